@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.22)
+project(calib VERSION 0.1.0 LANGUAGES CXX)
+
+# One project; every folder below is a library target or an executable (docs/DESIGN.md).
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CALIB_NATIVE "Tune for the build machine (-march=native); the hex kernel is vectorised across elements" ON)
+option(CALIB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(CALIB_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(CALIB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Dependencies: Debian 12 packages only, nothing vendored or downloaded (scripts/setup.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Catch2 2 REQUIRED)
+
+enable_testing()
+
+# Dependency direction, one way only:
+#   models <- calib/fe <- specimens <- calib/fit <- calib/cli ;  calib/io is used by fit and cli.
+add_subdirectory(models)
+foreach(room calib/io calib/fe specimens calib/fit calib/cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
+    add_subdirectory(${room})
+  endif()
+endforeach()
+add_subdirectory(tests)
