@@ -1,0 +1,183 @@
+// Closed-form and semi-closed-form homogeneous responses of the rubber laws
+// (formulations.md 1.4 and 1.7 "homogeneous verification").
+//
+//   nominal_stress_incompressible  incompressible two-term Mooney-Rivlin, nominal (1st PK) stress
+//       in the loading direction, for the three Abaqus/LS-DYNA fitting modes (formulations.md 1.4):
+//         uniaxial    (l, l^-1/2, l^-1/2):  P = 2 (l - l^-2) (C10 + C01/l)
+//         equibiaxial (l, l, l^-2):         P = 2 (l - l^-5) (C10 + l^2 C01)
+//         planar      (l, 1, 1/l):          P = 2 (l - l^-3) (C10 + C01)
+//   incompressible_basis           the same, split into P = C10 phi1 + C01 phi2 (linear in the
+//       constants; LS-DYNA's built-in MAT_027 fit is linear least squares on the uniaxial basis).
+//   homogeneous_compressible       any law with pk2(C) and cast<U>(): the free lateral stretch is
+//       solved by Newton for zero lateral stress, so a nearly incompressible law (nu = 0.495)
+//       can be compared with a single element and with the incompressible limit.
+//
+// Everything is templated on the scalar so ceres::Jet flows through: a curve fit differentiates
+// the responses with respect to C10, C01 (and nu).
+//
+// Example:
+//   using calib::models::Mode;
+//   double P = calib::models::nominal_stress_incompressible(Mode::uniaxial, 0.5, 4.2, 1.5);
+//   calib::models::MooneyRivlin027<double> mr{0.5, 4.2, 0.495};
+//   auto st = calib::models::homogeneous_compressible(Mode::uniaxial, mr, 1.5);  // st.P, st.l2
+#pragma once
+
+#include "models/tensor.hpp"
+
+#include <ceres/jet.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+
+namespace calib::models {
+
+enum class Mode { uniaxial, equibiaxial, planar };
+
+inline const char* to_string(Mode m) {
+  switch (m) {
+    case Mode::uniaxial: return "uniaxial";
+    case Mode::equibiaxial: return "equibiaxial";
+    case Mode::planar: return "planar";
+  }
+  return "?";
+}
+
+inline bool parse_mode(std::string_view s, Mode& m) {
+  if (s == "uniaxial") m = Mode::uniaxial;
+  else if (s == "equibiaxial" || s == "biaxial") m = Mode::equibiaxial;
+  else if (s == "planar" || s == "pure_shear" || s == "shear") m = Mode::planar;
+  else return false;
+  return true;
+}
+
+// Plain double value of a (possibly nested) Jet; used only for convergence tests and starting
+// guesses, never for the returned value, so derivatives are not cut.
+inline double value_of(double x) { return x; }
+template <class T, int N> double value_of(const ceres::Jet<T, N>& x) { return value_of(x.a); }
+
+// Linear basis of the incompressible two-term MR nominal stress: P = c10 phi1 + c01 phi2
+// (formulations.md 1.4; expand the factored forms above).
+template <class T> void incompressible_basis(Mode m, const T& lambda, T& phi1, T& phi2) {
+  const T& l = lambda;
+  const T l2 = l * l;
+  const T l3 = l2 * l;
+  switch (m) {
+    case Mode::uniaxial:  // 2(l - l^-2)(C10 + C01/l)
+      phi1 = T(2.0) * (l - T(1.0) / l2);
+      phi2 = T(2.0) * (T(1.0) - T(1.0) / l3);
+      return;
+    case Mode::equibiaxial:  // 2(l - l^-5)(C10 + l^2 C01)
+      phi1 = T(2.0) * (l - T(1.0) / (l3 * l2));
+      phi2 = T(2.0) * (l3 - T(1.0) / l3);
+      return;
+    case Mode::planar:  // 2(l - l^-3)(C10 + C01)
+      phi1 = T(2.0) * (l - T(1.0) / l3);
+      phi2 = phi1;
+      return;
+  }
+  throw std::invalid_argument("incompressible_basis: unknown mode");
+}
+
+template <class T> T nominal_stress_incompressible(Mode m, const T& c10, const T& c01, const T& lambda) {
+  T phi1, phi2;
+  incompressible_basis(m, lambda, phi1, phi2);
+  return c10 * phi1 + c01 * phi2;
+}
+
+template <class T> struct HomogeneousState {
+  T l1, l2, l3;  // principal stretches (1 = loading direction)
+  T P;           // nominal (1st PK) stress in direction 1: P11 = l1 S11
+};
+
+namespace detail {
+// Scalar type of a law template instance, e.g. MooneyRivlin027<double> -> double.
+template <class Law> struct law_scalar;
+template <template <class> class L, class S> struct law_scalar<L<S>> {
+  using type = S;
+};
+}  // namespace detail
+
+// Homogeneous state of a compressible law with the lateral stress free:
+//   uniaxial (l, s, s), equibiaxial (l, l, s), planar (l, 1, s); s solves S_33(l1, l2, s) = 0.
+// For a diagonal F the PK2 and Cauchy stresses are diagonal with sigma_i = l_i^2 S_i / J, so
+// S_33 = 0 is the same condition as zero lateral Cauchy (and nominal) stress.
+//
+// Newton on s, run in T so that when T is a Jet the derivative parts of s converge together with
+// the value. The Newton slope dS_33/ds is a central difference of the value (relative error
+// ~1e-10): the iteration s <- s - f(s)/f_s~ has the fixed point f(s) = 0 in every Jet component
+// whatever the slope, and with a slope this accurate each step contracts the error by ~1e-10, so
+// the value and the derivatives ds/dp = -f_p/f_s (implicit-function theorem) reach round-off.
+// (An exact slope by one more Jet direction is not available: a law cast to a nested
+// Jet<Jet<..>> does not compile because the laws write T(2.0) and Jet's scalar constructor is
+// explicit.) Stops when the step is below 4 ulp of s, then takes two settling steps; throws if
+// that does not happen in 60 iterations.
+//
+// T must be constructible from the law's scalar (a double law with a Jet lambda is fine; a Jet
+// law needs a Jet lambda: pass T(lambda)).
+template <class Law, class T> HomogeneousState<T> homogeneous_compressible(Mode m, const Law& law, const T& lambda) {
+  using S = typename detail::law_scalar<Law>::type;
+  static_assert(std::is_constructible_v<T, S>,
+                "homogeneous_compressible: pass lambda in the law's scalar type (e.g. T(lambda) for a Jet law)");
+  const auto law_t = law.template cast<T>();
+
+  const double lv = value_of(lambda);
+  if (!(lv > 0.0)) throw std::invalid_argument("homogeneous_compressible: stretch must be > 0");
+
+  // Stretch in direction 2: tied to s (uniaxial) or fixed.
+  auto l2_of = [&](const T& s) -> T {
+    switch (m) {
+      case Mode::uniaxial: return s;
+      case Mode::equibiaxial: return lambda;
+      case Mode::planar: return T(1.0);
+    }
+    return s;
+  };
+  auto lateral = [&](const T& s) -> T {
+    const Mat3<T> F = diag_stretch(lambda, l2_of(s), s);
+    return law_t.pk2(F.transpose() * F)(2, 2);
+  };
+  // Incompressible starting guess (formulations.md 1.4 paths).
+  double s0 = 1.0;
+  switch (m) {
+    case Mode::uniaxial: s0 = 1.0 / std::sqrt(lv); break;
+    case Mode::equibiaxial: s0 = 1.0 / (lv * lv); break;
+    case Mode::planar: s0 = 1.0 / lv; break;
+  }
+
+  constexpr double kEps = 2.220446049250313e-16;
+  T s = T(s0);
+  int settle = -1;  // >= 0 once the value has converged: remaining settling steps
+  for (int it = 0; it < 60 && settle != 0; ++it) {
+    const double sv = value_of(s);
+    const T f = lateral(s);
+    const double h = 1e-6 * sv;
+    const double fs = (value_of(lateral(T(sv + h))) - value_of(lateral(T(sv - h)))) / (2.0 * h);
+    if (!(std::abs(fs) > 0.0)) throw std::runtime_error("homogeneous_compressible: singular lateral stiffness");
+    T ds = f / fs;
+    // Keep s > 0 (a full step can overshoot at large compression where the I3^-2 term is steep).
+    double dsv = value_of(ds);
+    while (sv - dsv <= 0.0) {
+      ds = ds * 0.5;
+      dsv *= 0.5;
+    }
+    s = s - ds;
+    if (settle > 0) --settle;
+    else if (settle < 0 && (std::abs(dsv) <= 4.0 * kEps * sv || value_of(f) == 0.0)) settle = 2;
+  }
+  if (settle != 0)
+    throw std::runtime_error("homogeneous_compressible: Newton did not converge (mode " + std::string(to_string(m)) + ")");
+
+  HomogeneousState<T> out;
+  out.l1 = lambda;
+  out.l2 = l2_of(s);
+  out.l3 = s;
+  const Mat3<T> F = diag_stretch(out.l1, out.l2, out.l3);
+  const Mat3<T> Sg = law_t.pk2(F.transpose() * F);
+  out.P = out.l1 * Sg(0, 0);
+  return out;
+}
+
+}  // namespace calib::models
