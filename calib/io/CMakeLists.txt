@@ -1,0 +1,8 @@
+# calib/io: curve CSVs with units, atomic output files, material-card export and read-back.
+# Used by calib/fit and calib/cli; depends only on models (docs/DESIGN.md dependency direction).
+add_library(calib_io STATIC
+  csv.cpp
+  atomic_file.cpp
+)
+target_include_directories(calib_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(calib_io PUBLIC calib_models nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,0 +1,513 @@
+// Curve CSV reader (see csv.hpp for the accepted format). The reader is strict on purpose:
+// a calibration silently fitted to a misread column (kPa taken as MPa, % as fraction, a
+// swapped column) is worse than a refusal with a line number.
+#include "calib/io/csv.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "models/units.hpp"
+
+namespace calib::io {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Length and time factors not in models/units.hpp (which lists only the non-trivial ones
+// the rest of the code needs); value_internal = value_given * factor, internal mm and ms.
+constexpr double kMmPerM = 1.0e3;
+constexpr double kMsPerS = 1.0e3;
+
+std::string lower(std::string_view s) {
+  std::string r(s);
+  std::transform(r.begin(), r.end(), r.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return r;
+}
+
+// '"abc"'. Built with append(): GCC 12 warns falsely (-Wrestrict, PR105329) on "lit" + string.
+std::string quoted(std::string_view s) {
+  std::string r;
+  r.reserve(s.size() + 2);
+  return r.append(1, '"').append(s).append(1, '"');
+}
+
+std::string_view trim(std::string_view s) {
+  const auto ws = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; };
+  while (!s.empty() && ws(s.front())) s.remove_prefix(1);
+  while (!s.empty() && ws(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+// A cell with one pair of surrounding double quotes loses them (spreadsheets quote headers).
+std::string_view unquote(std::string_view s) {
+  s = trim(s);
+  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = trim(s.substr(1, s.size() - 2));
+  return s;
+}
+
+std::string read_text(const fs::path& file, const std::string& display) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw InputError(display, 0, "", InputRule::unreadable, "is a directory");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(display, 0, "", InputRule::unreadable, std::error_code(errno, std::generic_category()).message());
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(display, 0, "", InputRule::unreadable, "read failed");
+  return ss.str();
+}
+
+enum class Sep { comma, semicolon, whitespace };
+
+const char* sep_name(Sep s) {
+  switch (s) {
+    case Sep::comma: return "','";
+    case Sep::semicolon: return "';'";
+    case Sep::whitespace: return "whitespace";
+  }
+  return "?";
+}
+
+Sep detect_separator(std::string_view header) {
+  if (header.find(';') != std::string_view::npos) return Sep::semicolon;
+  if (header.find(',') != std::string_view::npos) return Sep::comma;
+  return Sep::whitespace;
+}
+
+std::vector<std::string> split(std::string_view line, Sep sep) {
+  std::vector<std::string> cells;
+  if (sep == Sep::whitespace) {
+    std::size_t i = 0;
+    while (i < line.size()) {
+      while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+      if (i >= line.size()) break;
+      std::size_t j = i;
+      while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
+      cells.emplace_back(line.substr(i, j - i));
+      i = j;
+    }
+    return cells;
+  }
+  const char c = sep == Sep::comma ? ',' : ';';
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t k = line.find(c, start);
+    cells.emplace_back(unquote(line.substr(start, k == std::string_view::npos ? std::string_view::npos : k - start)));
+    if (k == std::string_view::npos) break;
+    start = k + 1;
+  }
+  return cells;
+}
+
+// Whitespace-separated headers write units as separate tokens ("strain [%]  stress [MPa]"):
+// glue a token that starts with '[' or '(' to the one before it.
+std::vector<std::string> split_header(std::string_view line, Sep sep) {
+  std::vector<std::string> raw = split(line, sep);
+  if (sep != Sep::whitespace) return raw;
+  std::vector<std::string> out;
+  for (auto& t : raw) {
+    if (!out.empty() && (t.front() == '[' || t.front() == '(')) out.back() += " " + t;
+    else out.emplace_back(unquote(t));
+  }
+  return out;
+}
+
+// Tokens of a column name: lower-case alphanumeric runs ("Nominal_Stress_MPa" -> nominal, stress, mpa).
+std::vector<std::string> name_tokens(std::string_view name) {
+  std::vector<std::string> t;
+  std::string cur;
+  for (char ch : name) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (std::isalnum(u)) cur += char(std::tolower(u));
+    else if (!cur.empty()) t.push_back(std::move(cur)), cur.clear();
+  }
+  if (!cur.empty()) t.push_back(std::move(cur));
+  return t;
+}
+
+constexpr std::array<std::string_view, 8> kQuantities{"stretch", "strain", "true_strain", "stress",
+                                                      "true_stress", "force", "displacement", "time"};
+
+bool is_dimensionless(std::string_view q) { return q == "stretch" || q == "strain" || q == "true_strain"; }
+
+std::string known_units_text(std::string_view q) {
+  if (q == "stretch") return "-, 1 (or none)";
+  if (q == "strain" || q == "true_strain") return "-, 1, mm/mm, fraction, % (none = fraction)";
+  if (q == "stress" || q == "true_stress") return "MPa, N/mm2, kPa, Pa, GPa, psi, ksi, kgf/cm2";
+  if (q == "force") return "N, kN";
+  if (q == "displacement") return "mm, m";
+  if (q == "time") return "ms, s, us";
+  return "";
+}
+
+struct Column {
+  ColumnInfo info;
+  std::size_t index = 0;       // 0-based
+  std::string suffix_guess;    // "kpa" in "stress_kpa": for the missing-unit hint
+  bool unit_from_meta = false;
+};
+
+// "stress [MPa]" / "stress (MPa)" / "nominal_stress_MPa" / "stress".
+void split_name_unit(Column& c) {
+  std::string_view h = trim(c.info.header);
+  for (auto [open, close] : {std::pair{'[', ']'}, std::pair{'(', ')'}}) {
+    if (!h.empty() && h.back() == close) {
+      const std::size_t k = h.rfind(open);
+      if (k != std::string_view::npos) {
+        c.info.name = std::string(trim(h.substr(0, k)));
+        c.info.unit = std::string(trim(h.substr(k + 1, h.size() - k - 2)));
+        c.info.quantity = infer_quantity(c.info.name);
+        return;
+      }
+    }
+  }
+  c.info.name = std::string(h);
+  c.info.quantity = infer_quantity(h);
+  // Suffix form: only when the tail is a known unit of the quantity the rest of the name
+  // names, so "time_s" splits but "true_strain" does not.
+  const std::size_t us = h.rfind('_');
+  if (us != std::string_view::npos && us + 1 < h.size()) {
+    const std::string_view head = h.substr(0, us), tail = h.substr(us + 1);
+    const std::string q = infer_quantity(head);
+    if (!q.empty() && unit_factor(q, tail)) {
+      c.info.name = std::string(head);
+      c.info.unit = std::string(tail);
+      c.info.quantity = q;
+    } else if (!q.empty()) {
+      c.suffix_guess = std::string(tail);
+    }
+  }
+}
+
+struct RowRef {
+  std::size_t line;
+  std::vector<std::string> cells;
+};
+
+double parse_number(const std::string& cell, const std::string& path, std::size_t line, const Column& col, Sep sep) {
+  const std::string field = column_field(col.info.name, col.index + 1);
+  std::string_view s = unquote(cell);
+  if (s.empty()) throw InputError(path, line, field, InputRule::not_a_number, "empty cell");
+  std::string_view body = s;
+  if (body.front() == '+') body.remove_prefix(1);
+  double v = 0.0;
+  const auto [p, ec] = std::from_chars(body.data(), body.data() + body.size(), v, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range)
+    throw InputError(path, line, field, InputRule::not_finite, quoted(s).append(" is out of double range"));
+  if (ec != std::errc() || p != body.data() + body.size() || body.empty()) {
+    std::string d = quoted(s);
+    if (sep != Sep::comma && s.find(',') != std::string_view::npos) d += " (decimal comma? write '.')";
+    throw InputError(path, line, field, InputRule::not_a_number, d);
+  }
+  if (!std::isfinite(v)) throw InputError(path, line, field, InputRule::not_finite, quoted(s));
+  return v;
+}
+
+std::string column_list(const std::vector<Column>& cols) {
+  std::string s;
+  for (const auto& c : cols) s += (s.empty() ? "" : ", ") + c.info.header;
+  return s;
+}
+
+// Applies {"columns": {...}} from the metadata to the parsed header.
+void apply_metadata(std::vector<Column>& cols, const json& meta, const std::string& meta_path, std::size_t header_line,
+                    const std::string& csv_path) {
+  if (!meta.is_object()) throw InputError(meta_path, 0, "", InputRule::bad_metadata, "top level must be an object");
+  const auto it = meta.find("columns");
+  if (it == meta.end()) return;
+  if (!it->is_object())
+    throw InputError(meta_path, 0, "/columns", InputRule::bad_metadata, "must be an object of column name -> {quantity, unit}");
+  for (const auto& [key, val] : it->items()) {
+    const std::string where = "/columns/" + key;
+    auto c = std::find_if(cols.begin(), cols.end(), [&](const Column& x) {
+      return lower(x.info.name) == lower(key) || lower(x.info.header) == lower(key);
+    });
+    if (c == cols.end())
+      throw InputError(meta_path, 0, where, InputRule::bad_metadata,
+                       "names no column of " + csv_path + ":" + std::to_string(header_line) + " (have: " + column_list(cols) + ")");
+    if (!val.is_object()) throw InputError(meta_path, 0, where, InputRule::bad_metadata, "must be an object {quantity, unit}");
+    if (auto q = val.find("quantity"); q != val.end()) {
+      if (!q->is_string()) throw InputError(meta_path, 0, where + "/quantity", InputRule::bad_metadata, "must be a string");
+      const std::string qs = q->get<std::string>();
+      if (std::find(kQuantities.begin(), kQuantities.end(), qs) == kQuantities.end())
+        throw InputError(meta_path, 0, where + "/quantity", InputRule::bad_metadata,
+                         "unknown quantity \"" + qs + "\" (stretch, strain, true_strain, stress, true_stress, force, displacement, time)");
+      c->info.quantity = qs;
+    }
+    if (auto u = val.find("unit"); u != val.end()) {
+      if (!u->is_string()) throw InputError(meta_path, 0, where + "/unit", InputRule::bad_metadata, "must be a string");
+      const std::string us = u->get<std::string>();
+      if (!c->info.unit.empty() && c->info.unit != us)
+        throw InputError(meta_path, 0, where + "/unit", InputRule::bad_metadata,
+                         "\"" + us + "\" contradicts the header unit \"" + c->info.unit + "\" of " +
+                             column_field(c->info.name, c->index + 1));
+      c->info.unit = us;
+      c->unit_from_meta = true;
+    }
+  }
+}
+
+// Resolves the unit factor of a column the caller asked for.
+void resolve_unit(Column& c, const std::string& path, std::size_t header_line, const std::string& meta_path) {
+  const std::string field = column_field(c.info.name, c.index + 1);
+  // A unit from the JSON is the JSON's mistake, so point there.
+  const std::string& upath = c.unit_from_meta ? meta_path : path;
+  const std::size_t uline = c.unit_from_meta ? 0 : header_line;
+  if (c.info.quantity.empty())
+    throw InputError(path, header_line, field, InputRule::wrong_quantity,
+                     "cannot tell what \"" + c.info.header + "\" measures; name it (stretch, strain, stress, force, displacement, time) "
+                     "or give \"quantity\" in the metadata JSON");
+  if (c.info.unit.empty()) {
+    if (is_dimensionless(c.info.quantity)) {
+      c.info.factor = 1.0;
+      return;
+    }
+    std::string d = c.info.quantity + " needs a unit, e.g. \"" + c.info.name + " [MPa]\" or the metadata JSON";
+    if (!c.suffix_guess.empty()) d += "; suffix \"" + c.suffix_guess + "\" is not a " + c.info.quantity + " unit (" + known_units_text(c.info.quantity) + ")";
+    throw InputError(path, header_line, field, InputRule::missing_unit, d);
+  }
+  const auto f = unit_factor(c.info.quantity, c.info.unit);
+  if (!f)
+    throw InputError(upath, uline, field, InputRule::unknown_unit,
+                     "\"" + c.info.unit + "\" for " + c.info.quantity + " (known: " + known_units_text(c.info.quantity) + ")");
+  c.info.factor = *f;
+}
+
+std::size_t select_column(std::vector<Column>& cols, const std::vector<std::string>& wanted, const std::string& path,
+                          std::size_t header_line, const char* role) {
+  for (const auto& w : wanted) {
+    const std::string lw = lower(w);
+    for (auto& c : cols)
+      if (lower(c.info.name) == lw || lower(c.info.header) == lw) return c.index;
+    std::vector<std::size_t> hits;
+    for (auto& c : cols)
+      if (c.info.quantity == w) hits.push_back(c.index);
+    if (hits.size() == 1) return hits.front();
+    if (hits.size() > 1) {
+      std::string names;
+      for (auto i : hits) names += (names.empty() ? "" : ", ") + column_field(cols[i].info.name, i + 1);
+      throw InputError(path, header_line, "", InputRule::ambiguous_column,
+                       std::string(role) + ": several " + w + " columns (" + names + "); ask for one by name");
+    }
+  }
+  std::string want;
+  for (const auto& w : wanted) want += (want.empty() ? "" : " or ") + w;
+  throw InputError(path, header_line, "", InputRule::missing_column,
+                   std::string(role) + ": no column named or measuring " + want + " (have: " + column_list(cols) + ")");
+}
+
+}  // namespace
+
+std::optional<double> unit_factor(std::string_view q, std::string_view u) {
+  if (q == "stretch") {
+    if (u.empty() || u == "-" || u == "1") return 1.0;
+    return std::nullopt;
+  }
+  if (q == "strain" || q == "true_strain") {
+    if (u.empty() || u == "-" || u == "1" || u == "mm/mm" || u == "m/m" || u == "fraction") return 1.0;
+    if (u == "%" || u == "percent" || u == "pct") return 0.01;
+    return std::nullopt;
+  }
+  if (q == "stress" || q == "true_stress") {
+    if (u == "MPa" || u == "N/mm2" || u == "N/mm^2" || u == "N/mm\u00b2") return 1.0;
+    if (u == "kPa") return units::kPa;
+    if (u == "Pa" || u == "N/m2" || u == "N/m^2") return units::Pa;
+    if (u == "GPa") return units::GPa;
+    if (u == "psi") return units::psi;
+    if (u == "ksi") return 1.0e3 * units::psi;
+    // Treloar's tables say kg/cm^2 meaning kilogram-force (experiments/treloar/PROVENANCE.md).
+    if (u == "kgf/cm2" || u == "kgf/cm^2" || u == "kgf/cm\u00b2" || u == "kg/cm2" || u == "kg/cm^2" || u == "kg/cm\u00b2")
+      return units::kgf_per_cm2;
+    return std::nullopt;
+  }
+  if (q == "force") {
+    if (u == "N") return 1.0;
+    if (u == "kN") return units::kN;
+    return std::nullopt;
+  }
+  if (q == "displacement") {
+    if (u == "mm") return 1.0;
+    if (u == "m") return kMmPerM;
+    return std::nullopt;
+  }
+  if (q == "time") {
+    if (u == "ms") return 1.0;
+    if (u == "s") return kMsPerS;
+    if (u == "us" || u == "\u00b5s" || u == "\u03bcs") return units::micro_s;
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+std::string infer_quantity(std::string_view column_name) {
+  const auto t = name_tokens(column_name);
+  const auto has = [&](std::initializer_list<const char*> words) {
+    for (const auto& tok : t)
+      for (const char* w : words)
+        if (tok == w) return true;
+    return false;
+  };
+  // True/log measures are named so that they are never read as the nominal ones.
+  const bool is_true = has({"true", "log", "logarithmic", "hencky", "cauchy"});
+  if (has({"stretch", "lambda"})) return "stretch";
+  if (has({"strain", "eps", "epsilon"})) return is_true ? "true_strain" : "strain";
+  if (has({"stress", "sigma"})) return is_true ? "true_stress" : "stress";
+  if (has({"force", "load"})) return "force";
+  if (has({"displacement", "disp", "extension", "elongation", "deflection", "stroke"})) return "displacement";
+  if (has({"time", "t"})) return "time";
+  return "";
+}
+
+std::vector<double> Curve::stretch() const {
+  std::vector<double> s(x.size());
+  if (x_quantity == "stretch") return x;
+  if (x_quantity == "strain") {
+    std::transform(x.begin(), x.end(), s.begin(), stretch_from_strain);
+    return s;
+  }
+  if (x_quantity == "true_strain") {
+    std::transform(x.begin(), x.end(), s.begin(), [](double e) { return std::exp(e); });
+    return s;
+  }
+  throw InputError(path, 0, "column '" + x_name + "'", InputRule::wrong_quantity,
+                   "abscissa is " + (x_quantity.empty() ? std::string("unknown") : x_quantity) + ", not stretch or strain");
+}
+
+std::optional<fs::path> find_metadata(const fs::path& csv) {
+  const fs::path a = fs::path(csv.string() + ".json");
+  const fs::path b = csv.parent_path() / (csv.stem().string() + ".meta.json");
+  std::error_code ec;
+  const bool ha = fs::is_regular_file(a, ec), hb = fs::is_regular_file(b, ec);
+  if (ha && hb)
+    throw InputError(csv.string(), 0, "", InputRule::bad_metadata,
+                     "both " + a.string() + " and " + b.string() + " exist; keep one");
+  if (ha) return a;
+  if (hb) return b;
+  return std::nullopt;
+}
+
+json read_metadata(const fs::path& file) {
+  const std::string display = file.string();
+  const std::string text = read_text(file, display);
+  try {
+    json j = json::parse(text);
+    if (!j.is_object()) throw InputError(display, 0, "", InputRule::bad_metadata, "top level must be an object");
+    return j;
+  } catch (const json::parse_error& e) {
+    // e.byte is the 1-based offset of the offending character; turn it into line and char.
+    const std::size_t upto = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i < upto; ++i) {
+      if (text[i] == '\n') ++line, col = 1;
+      else ++col;
+    }
+    std::string msg = e.what();
+    if (const auto k = msg.find("] "); k != std::string::npos) msg = msg.substr(k + 2);
+    throw InputError(display, line, "char " + std::to_string(col), InputRule::bad_metadata, msg);
+  }
+}
+
+Curve parse_curve(std::string_view text, const std::string& path, const CurveSpec& spec,
+                  const std::optional<json>& meta, const std::string& meta_path) {
+  // Lines, 1-based, with comments and blank lines dropped but numbering kept.
+  std::vector<RowRef> rows;
+  std::optional<RowRef> header;
+  Sep sep = Sep::comma;
+  std::size_t line_no = 0, pos = 0;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 BOM from spreadsheet exports
+  while (pos <= text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string_view::npos) nl = text.size();
+    std::string_view line = text.substr(pos, nl - pos);
+    ++line_no;
+    pos = nl + 1;
+    const std::string_view t = trim(line);
+    if (t.empty() || t.front() == '#') {
+      if (nl == text.size()) break;
+      continue;
+    }
+    if (!header) {
+      sep = detect_separator(t);
+      header = RowRef{line_no, split_header(t, sep)};
+    } else {
+      rows.push_back(RowRef{line_no, split(t, sep)});
+    }
+    if (nl == text.size()) break;
+  }
+  if (!header) throw InputError(path, 0, "", InputRule::empty, "no header row (only blank or '#' lines)");
+
+  std::vector<Column> cols;
+  for (std::size_t i = 0; i < header->cells.size(); ++i) {
+    Column c;
+    c.info.header = header->cells[i];
+    c.index = i;
+    if (trim(c.info.header).empty())
+      throw InputError(path, header->line, "column " + std::to_string(i + 1), InputRule::missing_column, "empty header cell");
+    split_name_unit(c);
+    for (const auto& prev : cols)
+      if (lower(prev.info.name) == lower(c.info.name))
+        throw InputError(path, header->line, column_field(c.info.name, i + 1), InputRule::duplicate_column,
+                         "same name as column " + std::to_string(prev.index + 1));
+    cols.push_back(std::move(c));
+  }
+  if (meta) apply_metadata(cols, *meta, meta_path.empty() ? path + ".json" : meta_path, header->line, path);
+
+  const std::size_t ix = select_column(cols, spec.x, path, header->line, "abscissa");
+  const std::size_t iy = select_column(cols, spec.y, path, header->line, "ordinate");
+  if (ix == iy)
+    throw InputError(path, header->line, column_field(cols[ix].info.name, ix + 1), InputRule::ambiguous_column,
+                     "the same column would be both abscissa and ordinate");
+  const std::string mp = meta_path.empty() ? path + ".json" : meta_path;
+  resolve_unit(cols[ix], path, header->line, mp);
+  resolve_unit(cols[iy], path, header->line, mp);
+
+  Curve c;
+  c.path = path;
+  c.x_name = cols[ix].info.name;
+  c.y_name = cols[iy].info.name;
+  c.x_quantity = cols[ix].info.quantity;
+  c.y_quantity = cols[iy].info.quantity;
+  c.meta = meta ? *meta : json::object();
+  const std::size_t n = cols.size();
+  for (const auto& r : rows) {
+    if (r.cells.size() != n) {
+      const std::string d = std::to_string(r.cells.size()) + " cells, header has " + std::to_string(n) + " (separator " +
+                            sep_name(sep) + ")";
+      const std::string field = r.cells.size() > n ? "column " + std::to_string(n + 1) + " (extra)"
+                                                   : column_field(cols[r.cells.size()].info.name, r.cells.size() + 1) + " (missing)";
+      throw InputError(path, r.line, field, InputRule::ragged_row, d);
+    }
+    c.x.push_back(parse_number(r.cells[ix], path, r.line, cols[ix], sep) * cols[ix].info.factor);
+    c.y.push_back(parse_number(r.cells[iy], path, r.line, cols[iy], sep) * cols[iy].info.factor);
+  }
+  if (c.x.size() < spec.min_points)
+    throw InputError(path, 0, "", InputRule::too_few_points,
+                     std::to_string(c.x.size()) + " data rows, at least " + std::to_string(spec.min_points) + " needed");
+  if (spec.require_increasing_x)
+    for (std::size_t i = 1; i < c.x.size(); ++i)
+      if (!(c.x[i] > c.x[i - 1]))
+        throw InputError(path, rows[i].line, column_field(cols[ix].info.name, ix + 1), InputRule::not_increasing,
+                         rows[i].cells[ix] + " after " + rows[i - 1].cells[ix] + " (line " + std::to_string(rows[i - 1].line) + ")");
+  return c;
+}
+
+Curve read_curve(const fs::path& file, const CurveSpec& spec) {
+  const std::string display = file.string();
+  const std::string text = read_text(file, display);
+  std::optional<json> meta;
+  std::string meta_path;
+  if (auto m = find_metadata(file)) {
+    meta_path = m->string();
+    meta = read_metadata(*m);
+  }
+  return parse_curve(text, display, spec, meta, meta_path);
+}
+
+}  // namespace calib::io

@@ -1,0 +1,104 @@
+// Reading measured curves (CSV with units) into calib's internal units (models/units.hpp:
+// mm-ms-g-N-MPa-mJ; strain as a fraction).
+//
+// Accepted files
+//   - a header row of column names, then one row per point; '#' lines are comments, blank
+//     lines are skipped; separator ',' or ';' or whitespace, detected from the header row
+//     (';' if present, else ',' if present, else whitespace);
+//   - a unit per column, in the header:  "stress [MPa]", "stress (MPa)", "nominal_stress_MPa",
+//     "strain [%]"  — or in a metadata JSON beside the file, <file>.json ("x.csv.json") or
+//     <stem>.meta.json ("x.meta.json"):
+//       { "columns": { "strain": {"quantity": "strain", "unit": "%"},
+//                      "stress": {"quantity": "stress", "unit": "kPa"} },
+//         "mode": "uniaxial", "specimen": {...}, "provenance": "..." }
+//     The JSON may name a column's quantity and/or unit; if the header also gives a unit they
+//     must agree. Everything in the JSON is handed back in Curve::meta.
+//   - quantities (inferred from the column name, or "quantity" in the JSON) and units:
+//       stretch        -, 1, (none)
+//       strain         nominal (engineering): -, 1, mm/mm, fraction, (none) -> fraction; %
+//       stress         nominal: MPa, N/mm2, kPa, Pa, GPa, psi, ksi, kgf/cm2 (= kg/cm2)
+//       true_strain, true_stress   recognised so that they are never mistaken for the nominal
+//                      ones (names containing true/log/hencky/cauchy); ask for them by quantity
+//       force          N, kN
+//       displacement   mm, m
+//       time           ms, s, us
+//     A dimensional quantity without a unit is an error (missing_unit): we do not guess MPa.
+//
+// Example
+//   calib::io::Curve c = calib::io::read_curve("experiments/treloar/uniaxial.csv",
+//                                              {.x = {"stretch", "strain"}, .y = {"stress"}});
+//   std::vector<double> lambda = c.stretch();   // works for stretch or nominal strain columns
+//
+// Every problem raises InputError (error.hpp) naming file, line and column.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/io/error.hpp"
+
+namespace calib::io {
+
+struct Curve {
+  std::string path;                   // as given to the reader (used in error messages)
+  std::string x_name, y_name;         // column names without unit decoration
+  std::string x_quantity, y_quantity; // "stretch", "strain", "stress", "force", ...
+  std::vector<double> x, y;           // internal units (strain as fraction, stress MPa, ...)
+  nlohmann::json meta;                // the metadata JSON (object), or an empty object
+
+  // Stretch lambda from the abscissa: x itself for a stretch column, 1 + x for nominal strain,
+  // exp(x) for true strain. Any other quantity raises InputError(wrong_quantity).
+  std::vector<double> stretch() const;
+};
+
+// lambda = 1 + e for nominal (engineering) strain e.
+inline double stretch_from_strain(double nominal_strain) { return 1.0 + nominal_strain; }
+
+// Which columns to read. Each list is tried in order; an entry matches a column whose name
+// equals it (the raw header text or the name without its unit, case-insensitive), or, failing
+// any name match, whose quantity equals it (then it must be the only such column).
+struct CurveSpec {
+  std::vector<std::string> x{"stretch", "strain"};
+  std::vector<std::string> y{"stress"};
+  std::size_t min_points = 3;
+  bool require_increasing_x = true;  // strictly increasing abscissa (interpolation needs it)
+};
+
+// One column as understood from header + metadata (exposed for the CLI's `inspect`).
+struct ColumnInfo {
+  std::string header;    // raw header cell
+  std::string name;      // without unit decoration
+  std::string quantity;  // "" if not recognised
+  std::string unit;      // as written ("" if none)
+  double factor = 1.0;   // value_internal = value_file * factor
+};
+
+// Reads `file` (and its metadata JSON if present). Throws InputError.
+Curve read_curve(const std::filesystem::path& file, const CurveSpec& spec = {});
+
+// Same on text already in memory: `display_path` is used in messages; `meta` is the parsed
+// metadata (or nullopt). Used by tests and by callers that got the CSV from elsewhere.
+Curve parse_curve(std::string_view text, const std::string& display_path, const CurveSpec& spec = {},
+                  const std::optional<nlohmann::json>& meta = std::nullopt,
+                  const std::string& meta_path = "");
+
+// The metadata file that belongs to `csv` (<file>.json or <stem>.meta.json), if any. Both
+// present is an error (bad_metadata): we will not silently pick one.
+std::optional<std::filesystem::path> find_metadata(const std::filesystem::path& csv);
+
+// Reads and parses a metadata JSON; parse errors become InputError with line and char.
+nlohmann::json read_metadata(const std::filesystem::path& file);
+
+// Conversion factor to internal units for `unit` of `quantity`, or nullopt if unknown.
+std::optional<double> unit_factor(std::string_view quantity, std::string_view unit);
+
+// Quantity guessed from a column name ("nominal_stress" -> "stress"), "" if none.
+std::string infer_quantity(std::string_view column_name);
+
+}  // namespace calib::io

@@ -1,0 +1,12 @@
+# io_tests: CSV reader, atomic writer, card export/read-back. Test data: tests/io/bad/ (one file
+# per reader rule) and experiments/treloar/; paths are passed in as compile definitions so
+# the tests run from any working directory.
+add_executable(io_tests
+  csv_test.cpp
+  atomic_file_test.cpp
+)
+target_link_libraries(io_tests PRIVATE calib_io calib_catch_main)
+target_compile_definitions(io_tests PRIVATE
+  CALIB_IO_BAD_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bad"
+  CALIB_TRELOAR_DIR="${PROJECT_SOURCE_DIR}/experiments/treloar")
+catch_discover_tests(io_tests)
