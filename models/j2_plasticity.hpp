@@ -62,9 +62,10 @@ struct J2State {
 };
 
 struct J2Result3D {
-  Vec6<double> stress;
+  Vec6<double> stress = Vec6<double>::Zero();
   double eps_p = 0.0;
-  Mat6<double> tangent;       // d stress_{n+1} / d deps (engineering shears), MPa
+  Mat6<double> tangent = Mat6<double>::Zero();  // d stress_{n+1} / d deps (eng. shears), MPa;
+                                                // zero when not requested
   double delta_eps_p = 0.0;   // effective plastic strain increment of this step
   int iterations = 0;         // Newton (or bisection) iterations; 0 for an elastic step
   bool plastic = false;
@@ -79,10 +80,11 @@ struct PlaneStressState {
 };
 
 struct PlaneStressResult {
-  Vec3<double> stress;
+  Vec3<double> stress = Vec3<double>::Zero();
   double eps_p = 0.0;
   double deps33 = 0.0;        // thickness strain increment, elastic + plastic
-  Mat3<double> tangent;       // d stress_{n+1} / d (de11, de22, dgamma12), MPa
+  Mat3<double> tangent = Mat3<double>::Zero();  // d stress_{n+1} / d (de11, de22, dgamma12),
+                                                // MPa; zero when not requested
   double delta_eps_p = 0.0;
   double dgamma = 0.0;        // plastic multiplier of [SH98] / formulations.md 5.7, 1/MPa
   int iterations = 0;
@@ -142,6 +144,17 @@ class PiecewiseLinearJ2 {
   // H = d sigma_y / d eps_p, right-hand slope at a kink; 0 for a one-point table.
   double hardening_modulus(double eps_p) const { return ep_.size() == 1 ? 0.0 : slope_[segment(eps_p)]; }
 
+  // Both at once (one table search): returns sigma_y(eps_p), sets H.
+  double yield_stress(double eps_p, double& H) const {
+    if (ep_.size() == 1) {
+      H = 0.0;
+      return sy_[0];
+    }
+    const std::size_t i = segment(eps_p);
+    H = slope_[i];
+    return sy_[i] + slope_[i] * (eps_p - ep_[i]);
+  }
+
   // Index i of the segment [ep_i, ep_{i+1}) holding eps_p, clamped to the first / last segment.
   std::size_t segment(double eps_p) const {
     if (ep_.size() < 2) return 0;
@@ -193,8 +206,10 @@ class PiecewiseLinearJ2 {
     // r(dp) is strictly decreasing for H >= 0; sigma_y(eps_n + dp) >= sy_n gives r(hi) <= 0.
     const double three_g = 3.0 * G_;
     auto residual = [&](double dp, double& dr) {
-      dr = -three_g - hardening_modulus(st.eps_p + dp);
-      return q_tr - three_g * dp - yield_stress(st.eps_p + dp);
+      double H = 0.0;
+      const double sy = yield_stress(st.eps_p + dp, H);
+      dr = -three_g - H;
+      return q_tr - three_g * dp - sy;
     };
     const double hi = (q_tr - sy_n) / three_g;
     const auto sol = bracketed_newton(residual, q_tr - sy_n, hi, kTolRel * sy_n);
@@ -276,8 +291,8 @@ class PiecewiseLinearJ2 {
       const double xi = xi_of(dg, dxi);
       const double theta = std::sqrt(2.0 / 3.0 * xi);
       const double ep = st.eps_p + dg * theta;
-      const double R = yield_stress(ep);
-      const double H = hardening_modulus(ep);
+      double H = 0.0;
+      const double R = yield_stress(ep, H);
       df = 0.5 * dxi - 2.0 / 3.0 * R * H * (theta + dg * dxi / (3.0 * theta));
       return 0.5 * xi - R * R / 3.0;
     };
@@ -311,8 +326,8 @@ class PiecewiseLinearJ2 {
       const Vec3<double>& s = r.stress;
       const Vec3<double> n{(2.0 * s[0] - s[1]) / 3.0, (2.0 * s[1] - s[0]) / 3.0, 2.0 * s[2]};
       const Vec3<double> Xn = Xm * n;
-      const double R = yield_stress(r.eps_p);
-      const double H = hardening_modulus(r.eps_p);
+      double H = 0.0;
+      const double R = yield_stress(r.eps_p, H);
       const double c = 1.0 - 4.0 / 9.0 * R * H * dg / theta;
       const double h = 2.0 / 3.0 * R * H * theta;
       r.tangent = Xm - (c / (c * n.dot(Xn) + h)) * (Xn * Xn.transpose());
