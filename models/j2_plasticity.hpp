@@ -239,7 +239,7 @@ class PiecewiseLinearJ2 {
     return r;
   }
 
-  // Plane-stress return (Simo & Taylor 1986; [SH98] section 3.4; formulations.md 5.7).
+  // Plane-stress return (Simo & Taylor 1986; [SH98] ch. 3; formulations.md 5.7).
   // With P = 1/3 [[2,-1,0],[-1,2,0],[0,0,6]] (so sigma^T P sigma = 2/3 q^2) and Cps the
   // plane-stress moduli, backward Euler gives sigma = Xi sigma_tr, Xi = (I + dgamma Cps P)^-1,
   // diagonal in the common eigenbasis of Cps and P:
