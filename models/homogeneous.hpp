@@ -112,8 +112,9 @@ template <template <class> class L, class S> struct law_scalar<L<S>> {
 // the value and the derivatives ds/dp = -f_p/f_s (implicit-function theorem) reach round-off.
 // (An exact slope by one more Jet direction is not available: a law cast to a nested
 // Jet<Jet<..>> does not compile because the laws write T(2.0) and Jet's scalar constructor is
-// explicit.) Stops when the step is below 4 ulp of s, then takes two settling steps; throws if
-// that does not happen in 60 iterations.
+// explicit.) Stops when the step is below 4 ulp of s (or tiny and no longer contracting, i.e.
+// at round-off noise), then takes two settling steps; throws if that does not happen in 60
+// iterations.
 //
 // T must be constructible from the law's scalar (a double law with a Jet lambda is fine; a Jet
 // law needs a Jet lambda: pass T(lambda)).
@@ -149,6 +150,7 @@ template <class Law, class T> HomogeneousState<T> homogeneous_compressible(Mode 
 
   constexpr double kEps = 2.220446049250313e-16;
   T s = T(s0);
+  double prev_step = 0.0;
   int settle = -1;  // >= 0 once the value has converged: remaining settling steps
   for (int it = 0; it < 60 && settle != 0; ++it) {
     const double sv = value_of(s);
@@ -164,8 +166,12 @@ template <class Law, class T> HomogeneousState<T> homogeneous_compressible(Mode 
       dsv *= 0.5;
     }
     s = s - ds;
+    // Converged: step within 4 ulp, or already tiny and no longer contracting (the residual is
+    // at its round-off noise; a genuine Newton step here would shrink by orders of magnitude).
+    const bool at_noise = std::abs(dsv) <= 1e-10 * sv && std::abs(dsv) > 0.5 * prev_step;
+    prev_step = std::abs(dsv);
     if (settle > 0) --settle;
-    else if (settle < 0 && (std::abs(dsv) <= 4.0 * kEps * sv || value_of(f) == 0.0)) settle = 2;
+    else if (settle < 0 && (std::abs(dsv) <= 4.0 * kEps * sv || value_of(f) == 0.0 || at_noise)) settle = 2;
   }
   if (settle != 0)
     throw std::runtime_error("homogeneous_compressible: Newton did not converge (mode " + std::string(to_string(m)) + ")");

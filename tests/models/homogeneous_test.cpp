@@ -1,0 +1,182 @@
+// Homogeneous responses (models/homogeneous.hpp, formulations.md 1.4 and 1.7).
+#include "models/homogeneous.hpp"
+#include "models/mooney_rivlin.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+using namespace calib::models;
+using M3 = Mat3<double>;
+
+namespace {
+const Mode kModes[] = {Mode::uniaxial, Mode::equibiaxial, Mode::planar};
+
+std::vector<double> stretches() { return {0.15, 0.3, 0.5, 0.8, 0.97, 1.03, 1.3, 2.0, 3.5, 6.0, 10.0}; }
+
+Vec3<double> incompressible_path(Mode m, double l) {
+  switch (m) {
+    case Mode::uniaxial: return {l, 1.0 / std::sqrt(l), 1.0 / std::sqrt(l)};
+    case Mode::equibiaxial: return {l, l, 1.0 / (l * l)};
+    case Mode::planar: return {l, 1.0, 1.0 / l};
+  }
+  return {1, 1, 1};
+}
+double max_abs_diag(const M3& S) { return S.diagonal().cwiseAbs().maxCoeff(); }
+}  // namespace
+
+TEST_CASE("Mode names round-trip", "[models][homogeneous]") {
+  for (Mode m : kModes) {
+    Mode back = Mode::planar;
+    REQUIRE(parse_mode(to_string(m), back));
+    CHECK(back == m);
+  }
+  Mode x;
+  CHECK_FALSE(parse_mode("torsion", x));
+}
+
+// Independent route: evaluate the laws' own Cauchy stress on the isochoric stretches (J = 1)
+// and eliminate the undetermined pressure with the free lateral direction 3:
+// t = sigma_11 - sigma_33, P = t / lambda. At J = 1 the MAT_027 volumetric terms and the split
+// form's p are pure hydrostatic terms, so both laws must reproduce the incompressible MR
+// formula. Round-off only (stresses up to ~1e3 at lambda = 10): 1e-12 relative to max(|P|, G).
+TEST_CASE("Incompressible closed forms equal the laws with the pressure eliminated", "[models][homogeneous]") {
+  const double c10 = 0.5, c01 = 4.2;
+  const MooneyRivlin027<double> m027{c10, c01, 0.495};
+  const auto split = MooneyRivlinSplit<double>::from_nu(c10, c01, 0.495);
+  double worst = 0.0;
+  for (Mode m : kModes)
+    for (double l : stretches()) {
+      const Vec3<double> s = incompressible_path(m, l);
+      const M3 F = diag_stretch(s[0], s[1], s[2]);
+      const double P = nominal_stress_incompressible(m, c10, c01, l);
+      for (const M3& sig : {m027.cauchy(F), split.cauchy(F)}) {
+        const double Pref = (sig(0, 0) - sig(2, 2)) / l;
+        const double rel = std::abs(P - Pref) / std::max(std::abs(Pref), 9.4);
+        worst = std::max(worst, rel);
+        INFO(to_string(m) << " lambda " << l << " P " << P << " ref " << Pref);
+        CHECK(rel < 1e-12);
+      }
+      // the linear basis is the same function, and the factored forms of 1.4 agree
+      double phi1, phi2;
+      incompressible_basis(m, l, phi1, phi2);
+      CHECK(c10 * phi1 + c01 * phi2 == Approx(P).epsilon(1e-13).margin(1e-13));
+    }
+  // formulations.md 1.4 factored forms at one point, written out by hand: lambda = 2
+  CHECK(nominal_stress_incompressible(Mode::uniaxial, c10, c01, 2.0) == Approx(2 * (2 - 0.25) * (c10 + c01 / 2)));
+  CHECK(nominal_stress_incompressible(Mode::equibiaxial, c10, c01, 2.0) ==
+        Approx(2 * (2 - 1.0 / 32) * (c10 + 4 * c01)));
+  CHECK(nominal_stress_incompressible(Mode::planar, c10, c01, 2.0) == Approx(2 * (2 - 0.125) * (c10 + c01)));
+  std::printf("[homogeneous] incompressible closed form vs law, pressure eliminated: max rel err %.2e\n", worst);
+}
+
+// Nearly incompressible limit. The compressible state differs from the incompressible one
+// through the volume change J - 1 ~ sigma_mean / K, and K = 2G(1+nu)/(3(1-2nu)), so the
+// relative stress difference is O(|P| / K) = O((1 - 2 nu) |P| / G). Check both
+// (a) err <= 5 |P| / K at PR 0.4999 (K ~ 4.7e4 MPa; the constant 5 bounds the measured ~1-3,
+//     i.e. the ratio is O(1), not an accident of a loose bound), and
+// (b) the rate: going from PR 0.4999 to 0.49999 (1 - 2 nu ten times smaller) divides the error
+//     by 10 within [7, 13] (first order in 1 - 2 nu).
+// Lateral stress: zero to round-off, |S_33| <= 8 eps (max|S| + |s dS_33/ds|), i.e. within a
+// few ulps of the solved stretch s (measured ~1 in these units).
+TEST_CASE("Compressible homogeneous states approach the incompressible formula as PR -> 1/2", "[models][homogeneous]") {
+  const double c10 = 0.5, c01 = 4.2;
+  double worst_ratio = 0.0, worst_lat = 0.0, min_rate = 1e9, max_rate = 0.0;
+  auto run = [&](const auto& make_law) {
+    for (Mode m : kModes)
+      for (double l : {0.3, 0.6, 0.9, 1.1, 1.5, 2.5, 4.0}) {
+        const auto law1 = make_law(0.4999), law2 = make_law(0.49999);
+        const double Pi = nominal_stress_incompressible(m, c10, c01, l);
+        const auto s1 = homogeneous_compressible(m, law1, l);
+        const auto s2 = homogeneous_compressible(m, law2, l);
+        const double K1 = bulk_modulus_from_nu(9.4, 0.4999);
+        const double e1 = std::abs(s1.P - Pi), e2 = std::abs(s2.P - Pi);
+        const double ratio = e1 / (std::abs(Pi) * std::abs(Pi) / K1);
+        INFO(to_string(m) << " lambda " << l << " P " << s1.P << " inc " << Pi << " err " << e1 << " err(0.49999) " << e2);
+        CHECK(e1 <= 5.0 * std::abs(Pi) * std::abs(Pi) / K1);
+        const double rate = e1 / e2;
+        CHECK(rate > 7.0);
+        CHECK(rate < 13.0);
+        worst_ratio = std::max(worst_ratio, ratio);
+        min_rate = std::min(min_rate, rate);
+        max_rate = std::max(max_rate, rate);
+        // stretches of the path
+        if (m == Mode::equibiaxial) CHECK(s1.l2 == l);
+        if (m == Mode::planar) CHECK(s1.l2 == 1.0);
+        if (m == Mode::uniaxial) CHECK(s1.l2 == s1.l3);
+        for (const auto& [law, st] : {std::pair{law1, s1}, std::pair{law2, s2}}) {
+          const M3 F = diag_stretch(st.l1, st.l2, st.l3);
+          const M3 S = law.pk2(F.transpose() * F);
+          // Round-off floor of the residual: s itself is known to half an ulp, which moves S_33
+          // by ~eps |s dS33/ds| (dS33/ds ~ K: the volumetric stiffness), plus eps max|S|.
+          auto lateral = [&](double x) {
+            const M3 G = diag_stretch(st.l1, m == Mode::uniaxial ? x : st.l2, x);
+            return law.pk2(G.transpose() * G)(2, 2);
+          };
+          const double h = 1e-6 * st.l3;
+          const double slope = (lateral(st.l3 + h) - lateral(st.l3 - h)) / (2.0 * h);
+          const double scale = 2.220446049250313e-16 * (max_abs_diag(S) + std::abs(st.l3 * slope));
+          const double lat = std::abs(S(2, 2)) / scale;
+          worst_lat = std::max(worst_lat, lat);
+          CHECK(lat < 8.0);
+          if (m == Mode::uniaxial) CHECK(std::abs(S(1, 1)) < 8.0 * scale);
+          CHECK(st.P == Approx(st.l1 * S(0, 0)).epsilon(1e-15));
+        }
+      }
+  };
+  run([&](double nu) { return MooneyRivlin027<double>{c10, c01, nu}; });
+  run([&](double nu) { return MooneyRivlinSplit<double>::from_nu(c10, c01, nu); });
+  std::printf("[homogeneous] PR 0.4999: max err/(P^2/K) %.2f; error ratio 0.4999/0.49999 in [%.2f, %.2f]; "
+              "max |S_lat| / eps(max|S| + |s dS33/ds|) %.2f\n",
+              worst_ratio, min_rate, max_rate, worst_lat);
+}
+
+// Jets through the responses (what the curve fit relies on). Incompressible: P is linear in
+// (C10, C01), so dP/dC10 = phi1 and dP/dC01 = phi2 exactly. Compressible: the Jet derivative of
+// the Newton-solved state against central differences of the double-valued solve in C10, C01
+// (Richardson, error ~1e-11, see below): 1e-9 relative to max(|dP|, 1). Also d/dlambda.
+TEST_CASE("Jet derivatives of homogeneous responses", "[models][homogeneous]") {
+  using J3 = ceres::Jet<double, 3>;
+  const double c10 = 0.5, c01 = 4.2, nu = 0.495;
+  double worst = 0.0;
+  for (Mode m : kModes)
+    for (double l : {0.4, 0.9, 1.7, 3.0}) {
+      double phi1, phi2;
+      incompressible_basis(m, l, phi1, phi2);
+      const J3 Pj = nominal_stress_incompressible(m, J3(c10, 0), J3(c01, 1), J3(l, 2));
+      CHECK(Pj.v[0] == Approx(phi1).epsilon(1e-14));
+      CHECK(Pj.v[1] == Approx(phi2).epsilon(1e-14));
+
+      auto check = [&](auto make_law) {
+        const auto law_j = make_law(J3(c10, 0), J3(c01, 1), J3(nu));
+        const auto st = homogeneous_compressible(m, law_j, J3(l, 2));
+        auto P = [&](double a, double b, double lam) {
+          return homogeneous_compressible(m, make_law(a, b, nu), lam).P;
+        };
+        // Richardson-extrapolated central differences, h = 1e-3: truncation O(h^4) ~ 1e-12,
+        // noise ~ 3e-14 |P| / h ~ 3e-11 (the solved P carries ~3e-14 relative round-off).
+        auto rich = [](auto&& f, double h) {
+          const double d1 = (f(h) - f(-h)) / (2 * h), d2 = (f(h / 2) - f(-h / 2)) / h;
+          return (4 * d2 - d1) / 3;
+        };
+        const double h = 1e-3;
+        const double dA = rich([&](double d) { return P(c10 + d, c01, l); }, h);
+        const double dB = rich([&](double d) { return P(c10, c01 + d, l); }, h);
+        const double dl = rich([&](double d) { return P(c10, c01, l + d * l); }, h) / l;
+        // same arithmetic up to operation order/FMA, amplified by the K (J - 1) cancellation
+        CHECK(st.P.a == Approx(P(c10, c01, l)).epsilon(1e-12));
+        for (const auto& [jet, fd] : {std::pair{st.P.v[0], dA}, std::pair{st.P.v[1], dB}, std::pair{st.P.v[2], dl}}) {
+          const double rel = std::abs(jet - fd) / std::max(std::abs(fd), 1.0);
+          worst = std::max(worst, rel);
+          INFO(to_string(m) << " lambda " << l << " jet " << jet << " fd " << fd);
+          CHECK(rel < 1e-9);
+        }
+      };
+      check([](auto a, auto b, auto n) { return MooneyRivlin027<decltype(a)>{a, b, n}; });
+      check([](auto a, auto b, auto n) { return MooneyRivlinSplit<decltype(a)>::from_nu(a, b, n); });
+    }
+  std::printf("[homogeneous] Jet vs FD derivatives of the compressible state: max rel err %.2e\n", worst);
+}
