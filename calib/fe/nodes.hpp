@@ -65,6 +65,9 @@ class ForceSet {
   virtual void add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) = 0;
   // Largest stable step of this set at the current configuration (before the safety factor).
   virtual double stable_dt(const Nodes& nodes) const = 0;
+  // Which element controls stable_dt (for the "time step too small" failure message, so it can
+  // name the element). Added by the explicit-engine issue; default: nothing to say.
+  virtual std::string stable_dt_detail() const { return {}; }
 };
 
 // A kinematic constraint (embedded nodes, rigid walls, ties). Default hooks do nothing.

@@ -1,0 +1,679 @@
+// The F-bar / mean-dilatation hex kernel (formulations.md 4.5, 6.3, 6.4).
+//
+// Internal force, derived as the exact gradient of Pi = sum_g w detJ0 W(C_bar_g) with
+// F_bar = alpha F, alpha = (theta/J)^(1/3), theta = v / V0 (de Souza Neto et al. 1996):
+//   delta F_bar = alpha [delta F + (1/3)(delta theta/theta - F^-T : delta F) F],
+//   delta v     = sum_g w detJ0 cof(F_g) : delta F_g,       cof(F) = J F^-T,
+// so with s_g = S_bar : C_bar (= tr tau_bar, Kirchhoff) and p_bar = sum_g w detJ0 s_g / (3 v):
+//   P_eff,g = alpha^2 F S_bar - s_g / (3 J_g) cof(F_g) + p_bar cof(F_g),
+//   f_a     = sum_g w detJ0 P_eff,g grad0 N_a(xi_g).
+// For the split law this reduces to P_iso(F_g) + J_g p(theta) F_g^-T, the Simo-Taylor-Pister
+// (1985) mean-dilatation element; for MAT_027 it is its F-bar analogue. Writing the force as
+//   f = f_a + (p_bar - q) dv/dx,   dv/dx_a = sum_g w detJ0 cof(F_g) grad0 N_a
+// gives the bulk-viscosity pressure q (6.4) and the volume rate dv/dt = dv/dx . v for free.
+//
+// Layout: elements in batches of kBatch lanes, every per-element quantity an array over lanes,
+// every lane loop `omp simd`, no branches inside except selects; the rare lane that needs an
+// exact cube root outside [0.5, 2] or has J <= 0 is handled after the loop (OpenRadioss habit:
+// the rare case goes through an index list, not a branch in the hot loop).
+#include "calib/fe/hex8.hpp"
+
+#include "calib/fe/failure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace calib::fe {
+
+namespace {
+
+constexpr int NB = HexSet::kBatch;
+constexpr double kGauss = 0.57735026918962576451;  // 1/sqrt(3)
+constexpr int kSign[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                             {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+// Faces in LS-DYNA order (for the characteristic length L = V / A_max, formulations.md 6.3).
+constexpr int kFace[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+
+struct ShapeTable {
+  double dN[8][8][3];  // [gauss point][node][d/dxi_j]
+};
+constexpr ShapeTable make_table() {
+  ShapeTable t{};
+  for (int q = 0; q < 8; ++q)
+    for (int a = 0; a < 8; ++a) {
+      const double x[3] = {kSign[q][0] * kGauss, kSign[q][1] * kGauss, kSign[q][2] * kGauss};
+      const double s[3] = {double(kSign[a][0]), double(kSign[a][1]), double(kSign[a][2])};
+      t.dN[q][a][0] = 0.125 * s[0] * (1 + s[1] * x[1]) * (1 + s[2] * x[2]);
+      t.dN[q][a][1] = 0.125 * s[1] * (1 + s[0] * x[0]) * (1 + s[2] * x[2]);
+      t.dN[q][a][2] = 0.125 * s[2] * (1 + s[0] * x[0]) * (1 + s[1] * x[1]);
+    }
+  return t;
+}
+constexpr ShapeTable kT = make_table();
+
+// r^(-1/3) without division or libm (vectorisable): z <- z (1-h)^(-1/3), h = 1 - r z^3, with
+// the series of (1-h)^(-1/3) to h^4 (error ~ 0.11 h^5). Three passes from z = 1 are exact to
+// round-off for r in [0.5, 2]; `ok` is false outside that, and the caller then uses std::cbrt.
+inline double inv_cbrt(double r, bool& ok) {
+  double z = 1.0;
+  for (int it = 0; it < 3; ++it) {
+    const double h = 1.0 - r * z * z * z;
+    z *= 1.0 + h * (1.0 / 3.0 + h * (2.0 / 9.0 + h * (14.0 / 81.0 + h * (35.0 / 243.0))));
+  }
+  ok = r >= 0.5 && r <= 2.0;
+  return z;
+}
+
+// Symmetric 3x3 in Voigt order (0 11, 1 22, 2 33, 3 12, 4 23, 5 13).
+inline void adjugate_sym(const double c[6], double a[6]) {
+  a[0] = c[1] * c[2] - c[4] * c[4];
+  a[1] = c[0] * c[2] - c[5] * c[5];
+  a[2] = c[0] * c[1] - c[3] * c[3];
+  a[3] = c[5] * c[4] - c[3] * c[2];
+  a[4] = c[3] * c[5] - c[0] * c[4];
+  a[5] = c[3] * c[4] - c[5] * c[1];
+}
+
+// Law kernels: element constants from theta (det C_bar = theta^2 exactly), then S_bar(C_bar).
+// Written from formulations.md 1.3 / 1.5 in plain doubles; tests compare them with models/.
+struct Mr027Kernel {
+  double A, B, Cc, D, K, G;
+  explicit Mr027Kernel(const models::MooneyRivlin027<double>& m)
+      : A(m.A), B(m.B), Cc(m.C()), D(m.D()), K(m.bulk_modulus()), G(m.shear_modulus()) {}
+  // e[0] = W3(I3 = theta^2), element-constant because det C_bar = theta^2.
+  void element(double theta, double e[3]) const {
+    const double I3 = theta * theta;
+    e[0] = -2.0 * Cc / (I3 * I3 * I3) + 2.0 * D * (I3 - 1.0);
+    e[1] = e[2] = 0.0;
+  }
+  // S = 2 [(A + I1 B) I - B C + I3 W3 C^-1],  I3 C^-1 = adj(C)
+  void pk2(const double c[6], const double e[3], double S[6]) const {
+    double ad[6];
+    adjugate_sym(c, ad);
+    const double k1 = 2.0 * (A + (c[0] + c[1] + c[2]) * B);
+    const double w = 2.0 * e[0];
+    for (int i = 0; i < 3; ++i) S[i] = k1 - 2.0 * B * c[i] + w * ad[i];
+    for (int i = 3; i < 6; ++i) S[i] = -2.0 * B * c[i] + w * ad[i];
+  }
+};
+
+struct SplitKernel {
+  double C10, C01, invD1, K, G;
+  explicit SplitKernel(const models::MooneyRivlinSplit<double>& m)
+      : C10(m.C10), C01(m.C01), invD1(1.0 / m.D1), K(m.bulk_modulus()), G(m.shear_modulus()) {}
+  // e[0] = theta^(-2/3) (set by the caller, needs a cube root), e[1] = theta p, e[2] = 1/theta^2.
+  void element(double theta, double e[3]) const {
+    e[1] = theta * 2.0 * (theta - 1.0) * invD1;
+    e[2] = 1.0 / (theta * theta);
+  }
+  // S = J p C^-1 + J^-2/3 DEV(Sb), Sb = 2[(C10 + C01 I1b) I - C01 Cb], Cb = J^-2/3 C, J = theta.
+  void pk2(const double c[6], const double e[3], double S[6]) const {
+    double ad[6];
+    adjugate_sym(c, ad);
+    const double t23 = e[0];
+    const double I1 = c[0] + c[1] + c[2];
+    const double k1 = 2.0 * (C10 + C01 * t23 * I1);
+    const double k2 = -2.0 * C01 * t23;
+    const double CC = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + 2.0 * (c[3] * c[3] + c[4] * c[4] + c[5] * c[5]);
+    const double SbC = k1 * I1 + k2 * CC;
+    const double ka = (e[1] - t23 * SbC / 3.0) * e[2];
+    for (int i = 0; i < 3; ++i) S[i] = t23 * (k1 + k2 * c[i]) + ka * ad[i];
+    for (int i = 3; i < 6; ++i) S[i] = t23 * k2 * c[i] + ka * ad[i];
+  }
+};
+
+inline double det3(const double F[9]) {
+  return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) + F[2] * (F[3] * F[7] - F[4] * F[6]);
+}
+
+// Per-thread scratch of one batch (about 50 kB for kBatch = 32; lives on the stack).
+struct alignas(64) Scratch {
+  double x[8][3][NB];
+  double v[8][3][NB];
+  double F[8][9][NB];
+  double J[8][NB];
+  double fa[8][3][NB];
+  double fv[8][3][NB];
+  double theta[NB], psum[NB], e[3][NB], alpha2[8][NB];
+  unsigned char bad_J[NB], bad_root[8][NB];
+};
+
+// Reference data of one Gauss point: 9 entries of J0^-1 (row-major, dxi_i/dX_j), w detJ0.
+constexpr int kRefPerGp = 10;
+constexpr int kRefPerBatch = 8 * kRefPerGp * NB;
+
+}  // namespace
+
+std::array<double, 8> hex_shape_functions(const std::array<double, 3>& xi) {
+  std::array<double, 8> N;
+  for (int a = 0; a < 8; ++a)
+    N[a] = 0.125 * (1 + kSign[a][0] * xi[0]) * (1 + kSign[a][1] * xi[1]) * (1 + kSign[a][2] * xi[2]);
+  return N;
+}
+
+std::optional<std::array<double, 3>> hex_natural_coordinates(const Nodes& nodes, const Hex& h,
+                                                             const std::array<double, 3>& p, bool current) {
+  const auto& c = current ? nodes.x : nodes.X;
+  std::array<double, 3> xi{0, 0, 0};
+  for (int it = 0; it < 50; ++it) {
+    const auto N = hex_shape_functions(xi);
+    double r[3] = {-p[0], -p[1], -p[2]}, Jm[3][3] = {};
+    for (int a = 0; a < 8; ++a) {
+      const double s[3] = {double(kSign[a][0]), double(kSign[a][1]), double(kSign[a][2])};
+      const double dN[3] = {0.125 * s[0] * (1 + s[1] * xi[1]) * (1 + s[2] * xi[2]),
+                            0.125 * s[1] * (1 + s[0] * xi[0]) * (1 + s[2] * xi[2]),
+                            0.125 * s[2] * (1 + s[0] * xi[0]) * (1 + s[1] * xi[1])};
+      for (int i = 0; i < 3; ++i) {
+        r[i] += N[a] * c[i][h[a]];
+        for (int j = 0; j < 3; ++j) Jm[i][j] += c[i][h[a]] * dN[j];
+      }
+    }
+    const double Jf[9] = {Jm[0][0], Jm[0][1], Jm[0][2], Jm[1][0], Jm[1][1], Jm[1][2], Jm[2][0], Jm[2][1], Jm[2][2]};
+    const double det = det3(Jf);
+    if (!(std::abs(det) > 0)) return std::nullopt;
+    // xi -= J^-1 r (Cramer)
+    double d[3];
+    for (int k = 0; k < 3; ++k) {
+      double M[9];
+      std::memcpy(M, Jf, sizeof M);
+      for (int i = 0; i < 3; ++i) M[3 * i + k] = r[i];
+      d[k] = det3(M) / det;
+    }
+    double step = 0;
+    for (int k = 0; k < 3; ++k) {
+      xi[k] -= d[k];
+      step = std::max(step, std::abs(d[k]));
+    }
+    if (step < 1e-14) return xi;
+  }
+  return std::nullopt;
+}
+
+HexSet::HexSet(std::string name, const Nodes& nodes, HexConnectivity hexes, RubberLaw law, double rho0,
+               BulkViscosity bulk_viscosity)
+    : name_(std::move(name)), hexes_(std::move(hexes)), law_(law), rho0_(rho0), bv_(bulk_viscosity) {
+  const std::size_t ne = hexes_.size();
+  nbatch_ = (ne + NB - 1) / NB;
+  const std::size_t padded = nbatch_ * NB;
+  ref_.assign(nbatch_ * kRefPerBatch, 0.0);
+  vol0_.assign(padded, 0.0);
+  conn_.assign(nbatch_ * 8 * NB, 0);
+  fe_.assign(nbatch_ * 24 * NB, 0.0);
+  dt_elem_.assign(padded, std::numeric_limits<double>::infinity());
+  bv_power_.assign(padded, 0.0);
+
+  for (std::size_t e = 0; e < ne; ++e)
+    for (int a = 0; a < 8; ++a)
+      if (hexes_[e][a] < 0 || static_cast<std::size_t>(hexes_[e][a]) >= nodes.size())
+        throw SimulationFailure(SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e), 0.0,
+                                "HexSet " + name_ + ": element " + std::to_string(e) + " references a missing node");
+
+  // Reference data: computed once, total Lagrangian (see the header).
+  for (std::size_t ep = 0; ep < padded; ++ep) {
+    const std::size_t e = std::min(ep, ne - 1);  // padding lanes repeat the last element
+    const std::size_t b = ep / NB, l = ep % NB;
+    for (int a = 0; a < 8; ++a) conn_[(b * 8 + a) * NB + l] = hexes_[e][a];
+    double V0 = 0.0;
+    for (int q = 0; q < 8; ++q) {
+      double Jm[9] = {};
+      for (int a = 0; a < 8; ++a)
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) Jm[3 * i + j] += nodes.X[i][hexes_[e][a]] * kT.dN[q][a][j];
+      const double det = det3(Jm);
+      if (!(det > 0))
+        throw SimulationFailure(SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e), 0.0,
+                                "HexSet " + name_ + ": element " + std::to_string(e) +
+                                    " has a non-positive reference Jacobian (node order or inverted element)");
+      // inverse = adj / det; adj_ij = cof_ji
+      const double inv[9] = {(Jm[4] * Jm[8] - Jm[5] * Jm[7]) / det, (Jm[2] * Jm[7] - Jm[1] * Jm[8]) / det,
+                             (Jm[1] * Jm[5] - Jm[2] * Jm[4]) / det, (Jm[5] * Jm[6] - Jm[3] * Jm[8]) / det,
+                             (Jm[0] * Jm[8] - Jm[2] * Jm[6]) / det, (Jm[2] * Jm[3] - Jm[0] * Jm[5]) / det,
+                             (Jm[3] * Jm[7] - Jm[4] * Jm[6]) / det, (Jm[1] * Jm[6] - Jm[0] * Jm[7]) / det,
+                             (Jm[0] * Jm[4] - Jm[1] * Jm[3]) / det};
+      double* r = &ref_[b * kRefPerBatch + q * kRefPerGp * NB];
+      for (int k = 0; k < 9; ++k) r[k * NB + l] = inv[k];
+      r[9 * NB + l] = det;  // Gauss weight 1
+      V0 += det;
+    }
+    vol0_[ep] = V0;
+  }
+
+  // Deterministic assembly: each local node sums its element slots in increasing slot order.
+  node_list_ = nodes_of(hexes_);
+  const std::size_t nn = node_list_.size();
+  std::vector<Index> local(nodes.size(), -1);
+  for (std::size_t i = 0; i < nn; ++i) local[node_list_[i]] = static_cast<Index>(i);
+  inc_ptr_.assign(nn + 1, 0);
+  for (const Hex& h : hexes_)
+    for (Index g : h) ++inc_ptr_[local[g] + 1];
+  for (std::size_t i = 0; i < nn; ++i) inc_ptr_[i + 1] += inc_ptr_[i];
+  inc_slot_.assign(inc_ptr_[nn], 0);
+  std::vector<Index> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const std::size_t b = e / NB, l = e % NB;
+    for (int a = 0; a < 8; ++a) inc_slot_[fill[local[hexes_[e][a]]]++] = static_cast<Index>((b * 24 + a * 3) * NB + l);
+  }
+  for (int d = 0; d < 3; ++d) {
+    f_now_[d].assign(nn, 0.0);
+    f_prev_[d].assign(nn, 0.0);
+  }
+}
+
+void HexSet::reset_history() {
+  have_prev_ = false;
+  bv_work_ = 0.0;
+  dt_valid_ = false;
+}
+
+double HexSet::reference_volume() const {
+  double v = 0.0;
+  for (std::size_t e = 0; e < hexes_.size(); ++e) v += vol0_[e];
+  return v;
+}
+
+void HexSet::add_mass(std::vector<double>& m) const {
+  for (std::size_t e = 0; e < hexes_.size(); ++e)
+    for (Index g : hexes_[e]) m[g] += 0.125 * rho0_ * vol0_[e];
+}
+
+template <class Law>
+void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_bv) {
+  constexpr bool kSplit = std::is_same_v<Law, SplitKernel>;
+  const double M = law.K + 4.0 / 3.0 * law.G;  // dilatational modulus, small strain
+  const double inv_rho0 = 1.0 / rho0_;
+  const double q1 = bv_.q1, q2 = bv_.q2;
+  const std::size_t ne = hexes_.size();
+  std::int64_t bad_elem = std::numeric_limits<std::int64_t>::max();
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nbatch_; ++b) {
+    Scratch s;
+    const Index* cn = &conn_[b * 8 * NB];
+    const double* ref = &ref_[b * kRefPerBatch];
+    const double* V0 = &vol0_[b * NB];
+
+    // Gather (the only indirect access).
+    for (int a = 0; a < 8; ++a)
+      for (int d = 0; d < 3; ++d) {
+        const double* xd = nodes.x[d].data();
+        for (int l = 0; l < NB; ++l) s.x[a][d][l] = xd[cn[a * NB + l]];
+      }
+    if (with_bv)
+      for (int a = 0; a < 8; ++a)
+        for (int d = 0; d < 3; ++d) {
+          const double* vd = nodes.v[d].data();
+          for (int l = 0; l < NB; ++l) s.v[a][d][l] = vd[cn[a * NB + l]];
+        }
+
+    // Pass 0: F and J at the Gauss points, current volume.
+#pragma omp simd
+    for (int l = 0; l < NB; ++l) {
+      s.psum[l] = 0.0;
+      s.theta[l] = 0.0;
+      s.bad_J[l] = 0;
+    }
+    for (int q = 0; q < 8; ++q) {
+      const double* r = ref + q * kRefPerGp * NB;
+#pragma omp simd
+      for (int l = 0; l < NB; ++l) {
+        double Jx[9] = {};
+#pragma GCC unroll 8
+        for (int a = 0; a < 8; ++a)
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) Jx[3 * i + j] += s.x[a][i][l] * kT.dN[q][a][j];
+        double F[9];
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < 3; ++k)
+            F[3 * i + k] = Jx[3 * i] * r[k * NB + l] + Jx[3 * i + 1] * r[(3 + k) * NB + l] + Jx[3 * i + 2] * r[(6 + k) * NB + l];
+        for (int k = 0; k < 9; ++k) s.F[q][k][l] = F[k];
+        const double J = det3(F);
+        s.J[q][l] = J;
+        s.theta[l] += r[9 * NB + l] * J;  // current volume for now
+        s.bad_J[l] |= static_cast<unsigned char>(!(J > 0.0));
+      }
+    }
+    // J <= 0 (or NaN): stop. Recorded here, thrown after the parallel loop.
+    for (int l = 0; l < NB; ++l)
+      if (s.bad_J[l] && b * NB + l < ne) {
+#pragma omp critical(calib_hex_bad)
+        bad_elem = std::min<std::int64_t>(bad_elem, static_cast<std::int64_t>(b * NB + l));
+      }
+
+    // Element constants: theta, law constants, alpha^2 per Gauss point.
+    bool any_bad_root = false;
+#pragma omp simd
+    for (int l = 0; l < NB; ++l) {
+      const double vol = s.theta[l];
+      const double th = vol / V0[l];
+      s.theta[l] = th;
+      double e[3];
+      law.element(th, e);
+      if constexpr (kSplit) {
+        bool ok;
+        const double z = inv_cbrt(th, ok);
+        e[0] = z * z;
+      }
+      for (int k = 0; k < 3; ++k) s.e[k][l] = e[k];
+    }
+    for (int q = 0; q < 8; ++q)
+#pragma omp simd
+      for (int l = 0; l < NB; ++l) {
+        bool ok;
+        const double r = s.theta[l] / s.J[q][l];
+        const double z = inv_cbrt(r, ok);
+        s.alpha2[q][l] = r * z;  // (theta/J)^(2/3)
+        s.bad_root[q][l] = !ok;
+      }
+    for (int q = 0; q < 8; ++q)
+      for (int l = 0; l < NB; ++l) any_bad_root |= s.bad_root[q][l] != 0;
+    if (any_bad_root)  // rare: strongly non-uniform J inside one element
+      for (int q = 0; q < 8; ++q)
+        for (int l = 0; l < NB; ++l)
+          if (s.bad_root[q][l] && s.J[q][l] > 0) {
+            const double c = std::cbrt(s.theta[l] / s.J[q][l]);
+            s.alpha2[q][l] = c * c;
+          }
+    if constexpr (kSplit)
+      for (int l = 0; l < NB; ++l)
+        if (!(s.theta[l] >= 0.5 && s.theta[l] <= 2.0) && s.theta[l] > 0) {
+          const double c = std::cbrt(s.theta[l]);
+          s.e[0][l] = 1.0 / (c * c);
+        }
+
+    // Pass 1: stresses and element force pieces.
+    std::memset(s.fa, 0, sizeof s.fa);
+    std::memset(s.fv, 0, sizeof s.fv);
+    for (int q = 0; q < 8; ++q) {
+      const double* r = ref + q * kRefPerGp * NB;
+#pragma omp simd
+      for (int l = 0; l < NB; ++l) {
+        double F[9];
+        for (int k = 0; k < 9; ++k) F[k] = s.F[q][k][l];
+        const double J = s.J[q][l];
+        const double al2 = s.alpha2[q][l];
+        // C_bar = alpha^2 F^T F (Voigt)
+        double c[6];
+        c[0] = al2 * (F[0] * F[0] + F[3] * F[3] + F[6] * F[6]);
+        c[1] = al2 * (F[1] * F[1] + F[4] * F[4] + F[7] * F[7]);
+        c[2] = al2 * (F[2] * F[2] + F[5] * F[5] + F[8] * F[8]);
+        c[3] = al2 * (F[0] * F[1] + F[3] * F[4] + F[6] * F[7]);
+        c[4] = al2 * (F[1] * F[2] + F[4] * F[5] + F[7] * F[8]);
+        c[5] = al2 * (F[0] * F[2] + F[3] * F[5] + F[6] * F[8]);
+        const double e[3] = {s.e[0][l], s.e[1][l], s.e[2][l]};
+        double S[6];
+        law.pk2(c, e, S);
+        const double sc = S[0] * c[0] + S[1] * c[1] + S[2] * c[2] + 2.0 * (S[3] * c[3] + S[4] * c[4] + S[5] * c[5]);
+        const double wd = r[9 * NB + l];
+        s.psum[l] += wd * sc;
+        // cofactor of F (= J F^-T)
+        const double cf[9] = {F[4] * F[8] - F[5] * F[7], F[5] * F[6] - F[3] * F[8], F[3] * F[7] - F[4] * F[6],
+                              F[2] * F[7] - F[1] * F[8], F[0] * F[8] - F[2] * F[6], F[1] * F[6] - F[0] * F[7],
+                              F[1] * F[5] - F[2] * F[4], F[2] * F[3] - F[0] * F[5], F[0] * F[4] - F[1] * F[3]};
+        const double Sm[9] = {S[0], S[3], S[5], S[3], S[1], S[4], S[5], S[4], S[2]};
+        const double kc = sc / (3.0 * J);
+        double Pa[9];
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < 3; ++k)
+            Pa[3 * i + k] = al2 * (F[3 * i] * Sm[k] + F[3 * i + 1] * Sm[3 + k] + F[3 * i + 2] * Sm[6 + k]) - kc * cf[3 * i + k];
+        // G = w detJ0 P J0^-T  (so that f_a,i = sum_j G_ij dN_a/dxi_j)
+        double Ga[9], Gv[9];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) {
+            const double r0 = r[(3 * j) * NB + l], r1 = r[(3 * j + 1) * NB + l], r2 = r[(3 * j + 2) * NB + l];
+            Ga[3 * i + j] = wd * (Pa[3 * i] * r0 + Pa[3 * i + 1] * r1 + Pa[3 * i + 2] * r2);
+            Gv[3 * i + j] = wd * (cf[3 * i] * r0 + cf[3 * i + 1] * r1 + cf[3 * i + 2] * r2);
+          }
+#pragma GCC unroll 8
+        for (int a = 0; a < 8; ++a)
+          for (int i = 0; i < 3; ++i) {
+            const double d0 = kT.dN[q][a][0], d1 = kT.dN[q][a][1], d2 = kT.dN[q][a][2];
+            s.fa[a][i][l] += Ga[3 * i] * d0 + Ga[3 * i + 1] * d1 + Ga[3 * i + 2] * d2;
+            s.fv[a][i][l] += Gv[3 * i] * d0 + Gv[3 * i + 1] * d1 + Gv[3 * i + 2] * d2;
+          }
+      }
+    }
+
+    // Element pressure terms, bulk viscosity, stable step; write the element forces.
+    double* fe = &fe_[b * 24 * NB];
+    double* dte = &dt_elem_[b * NB];
+    double* bvp = &bv_power_[b * NB];
+#pragma omp simd
+    for (int l = 0; l < NB; ++l) {
+      const double th = s.theta[l];
+      const double vol = th * V0[l];
+      const double pbar = s.psum[l] / (3.0 * vol);
+      // largest face area (current), quad area = |d1 x d2| / 2
+      double amax2 = 0.0;
+      for (int f = 0; f < 6; ++f) {
+        double d1[3], d2[3];
+        for (int i = 0; i < 3; ++i) {
+          d1[i] = s.x[kFace[f][2]][i][l] - s.x[kFace[f][0]][i][l];
+          d2[i] = s.x[kFace[f][3]][i][l] - s.x[kFace[f][1]][i][l];
+        }
+        const double cx = d1[1] * d2[2] - d1[2] * d2[1], cy = d1[2] * d2[0] - d1[0] * d2[2],
+                     cz = d1[0] * d2[1] - d1[1] * d2[0];
+        const double a2 = 0.25 * (cx * cx + cy * cy + cz * cz);
+        amax2 = a2 > amax2 ? a2 : amax2;
+      }
+      const double L = vol / std::sqrt(amax2);
+      const double rho = rho0_ / th;
+      const double c = std::sqrt(M * th * inv_rho0);
+      double rate = 0.0;  // volumetric strain rate eps_kk = (dv/dt) / v
+      if (with_bv) {
+        double dvdt = 0.0;
+        for (int a = 0; a < 8; ++a)
+          for (int i = 0; i < 3; ++i) dvdt += s.fv[a][i][l] * s.v[a][i][l];
+        rate = dvdt / vol;
+      }
+      const double comp = rate < 0.0 ? -rate : 0.0;
+      const double qv = rho * L * (q1 * L * comp * comp + q2 * c * comp);
+      const double Qs = q2 * c * (comp > 0.0 ? 1.0 : 0.0) + q1 * L * comp;
+      dte[l] = L / (Qs + std::sqrt(Qs * Qs + c * c));
+      bvp[l] = qv * comp * vol;
+      const double pm = pbar - qv;
+      for (int a = 0; a < 8; ++a)
+        for (int i = 0; i < 3; ++i) fe[(a * 3 + i) * NB + l] = s.fa[a][i][l] + pm * s.fv[a][i][l];
+    }
+  }
+
+  if (bad_elem != std::numeric_limits<std::int64_t>::max()) {
+    std::ostringstream msg;
+    msg << "HexSet " << name_ << ": element " << bad_elem << " (nodes";
+    for (Index g : hexes_[bad_elem]) msg << ' ' << g;
+    msg << ") has a non-positive Jacobian at a Gauss point at t = " << t << " ms";
+    throw SimulationFailure(SimulationFailure::Kind::negative_jacobian, name_, bad_elem, t, msg.str());
+  }
+}
+
+void HexSet::gather_forces() {
+  const std::size_t nn = node_list_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nn; ++i) {
+    double f0 = 0, f1 = 0, f2 = 0;
+    for (Index k = inc_ptr_[i]; k < inc_ptr_[i + 1]; ++k) {
+      const Index sl = inc_slot_[k];
+      f0 += fe_[sl];
+      f1 += fe_[sl + NB];
+      f2 += fe_[sl + 2 * NB];
+    }
+    f_now_[0][i] = f0;
+    f_now_[1][i] = f1;
+    f_now_[2][i] = f2;
+  }
+}
+
+void HexSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) {
+  if (hexes_.empty()) return;
+  const bool with_bv = bv_.q1 != 0.0 || bv_.q2 != 0.0;
+  std::visit(
+      [&](const auto& m) {
+        using M = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<M, models::MooneyRivlin027<double>>)
+          run_kernel(Mr027Kernel(m), nodes, t, with_bv);
+        else
+          run_kernel(SplitKernel(m), nodes, t, with_bv);
+      },
+      law_);
+  gather_forces();
+
+  // Work of the internal forces over the last step, trapezoidal (formulations.md 6.5), and the
+  // force into the nodal accumulator. Serial: a fixed summation order for any thread count.
+  const std::size_t nn = node_list_.size();
+  double work = 0.0;
+  for (std::size_t i = 0; i < nn; ++i) {
+    const Index g = node_list_[i];
+    for (int d = 0; d < 3; ++d) {
+      const double fn = f_now_[d][i];
+      if (have_prev_) work += 0.5 * (f_prev_[d][i] + fn) * nodes.v[d][g] * dt;
+      nodes.f[d][g] -= fn;
+    }
+  }
+  std::swap(f_prev_, f_now_);
+  have_prev_ = true;
+  de.internal += work;
+
+  double bvp = 0.0, dtm = std::numeric_limits<double>::infinity();
+  Index arg = -1;
+  for (std::size_t e = 0; e < hexes_.size(); ++e) {
+    bvp += bv_power_[e];
+    if (dt_elem_[e] < dtm) {
+      dtm = dt_elem_[e];
+      arg = static_cast<Index>(e);
+    }
+  }
+  bv_work_ += bvp * dt;
+  dt_min_ = dtm;
+  dt_elem_min_ = arg;
+  dt_valid_ = true;
+  last_t_ = t;
+}
+
+double HexSet::stable_dt(const Nodes& nodes) const {
+  if (dt_valid_) return dt_min_;
+  // Before the first force evaluation: same formula without bulk viscosity (rates unknown).
+  const double M = std::visit([](const auto& m) { return m.bulk_modulus() + 4.0 / 3.0 * m.shear_modulus(); }, law_);
+  double dtm = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e < hexes_.size(); ++e) {
+    const Hex& h = hexes_[e];
+    const double vol = hex_volume(nodes, h, true);
+    double amax2 = 0.0;
+    for (const auto& f : kFace) {
+      double d1[3], d2[3];
+      for (int i = 0; i < 3; ++i) {
+        d1[i] = nodes.x[i][h[f[2]]] - nodes.x[i][h[f[0]]];
+        d2[i] = nodes.x[i][h[f[3]]] - nodes.x[i][h[f[1]]];
+      }
+      const double cx = d1[1] * d2[2] - d1[2] * d2[1], cy = d1[2] * d2[0] - d1[0] * d2[2], cz = d1[0] * d2[1] - d1[1] * d2[0];
+      amax2 = std::max(amax2, 0.25 * (cx * cx + cy * cy + cz * cz));
+    }
+    const double th = vol / vol0_[e];
+    const double c = std::sqrt(M * th / rho0_);
+    dtm = std::min(dtm, vol / std::sqrt(amax2) / c);
+  }
+  return dtm;
+}
+
+std::string HexSet::stable_dt_detail() const {
+  if (!dt_valid_ || dt_elem_min_ < 0) return {};
+  return "HexSet " + name_ + " element " + std::to_string(dt_elem_min_) + " (dt_e = " + std::to_string(dt_min_) + " ms)";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Slow reference paths (Eigen + models/ laws), used for output and as independent checks.
+namespace {
+using models::Mat3;
+struct GpKin {
+  Mat3<double> F;
+  double J, wd;
+  Mat3<double> G0;  // J0^-1
+};
+}  // namespace
+
+template <class Fn>
+static void for_each_gp(const Nodes& nodes, const Hex& h, Fn&& fn) {
+  GpKin g[8];
+  double vol = 0.0, V0 = 0.0;
+  for (int q = 0; q < 8; ++q) {
+    Mat3<double> J0 = Mat3<double>::Zero(), Jx = Mat3<double>::Zero();
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          J0(i, j) += nodes.X[i][h[a]] * kT.dN[q][a][j];
+          Jx(i, j) += nodes.x[i][h[a]] * kT.dN[q][a][j];
+        }
+    g[q].G0 = J0.inverse();
+    g[q].F = Jx * g[q].G0;
+    g[q].J = g[q].F.determinant();
+    g[q].wd = J0.determinant();
+    vol += g[q].wd * g[q].J;
+    V0 += g[q].wd;
+  }
+  const double theta = vol / V0;
+  for (int q = 0; q < 8; ++q) fn(q, g[q], theta, vol);
+}
+
+std::vector<std::array<double, 6>> HexSet::element_cauchy(const Nodes& nodes) const {
+  std::vector<std::array<double, 6>> out(hexes_.size());
+  for (std::size_t e = 0; e < hexes_.size(); ++e) {
+    Mat3<double> sum = Mat3<double>::Zero();
+    for_each_gp(nodes, hexes_[e], [&](int, const GpKin& g, double theta, double) {
+      const Mat3<double> Fb = std::cbrt(theta / g.J) * g.F;
+      sum += std::visit([&](const auto& m) { return m.cauchy(Fb); }, law_);
+    });
+    const models::Vec6<double> v = models::to_voigt_stress<double>(sum / 8.0);
+    for (int k = 0; k < 6; ++k) out[e][k] = v[k];
+  }
+  return out;
+}
+
+std::vector<double> HexSet::element_volume_ratio(const Nodes& nodes) const {
+  std::vector<double> out(hexes_.size());
+  for (std::size_t e = 0; e < hexes_.size(); ++e)
+    out[e] = hex_volume(nodes, hexes_[e], true) / hex_volume(nodes, hexes_[e], false);
+  return out;
+}
+
+double HexSet::strain_energy(const Nodes& nodes) const {
+  double W = 0.0;
+  for (const Hex& h : hexes_)
+    for_each_gp(nodes, h, [&](int, const GpKin& g, double theta, double) {
+      const Mat3<double> Fb = std::cbrt(theta / g.J) * g.F;
+      W += g.wd * std::visit([&](const auto& m) { return m.energy(Fb.transpose() * Fb); }, law_);
+    });
+  return W;
+}
+
+void HexSet::internal_forces(const Nodes& nodes, std::array<std::vector<double>, 3>& f) const {
+  // Same consistent F-bar force as the kernel, written with Eigen and the models/ pk2.
+  for (const Hex& h : hexes_) {
+    GpKin gs[8];
+    double th = 0, vol = 0, psum = 0;
+    for_each_gp(nodes, h, [&](int q, const GpKin& g, double theta, double v) { gs[q] = g; th = theta; vol = v; });
+    Mat3<double> Pa[8], cf[8];
+    for (int q = 0; q < 8; ++q) {
+      const double al2 = std::pow(th / gs[q].J, 2.0 / 3.0);
+      const Mat3<double> Cb = al2 * gs[q].F.transpose() * gs[q].F;
+      const Mat3<double> S = std::visit([&](const auto& m) { return m.pk2(Cb); }, law_);
+      const double sc = (S.array() * Cb.array()).sum();
+      psum += gs[q].wd * sc;
+      cf[q] = gs[q].J * gs[q].F.inverse().transpose();
+      Pa[q] = al2 * gs[q].F * S - sc / (3.0 * gs[q].J) * cf[q];
+    }
+    const double pbar = psum / (3.0 * vol);
+    for (int q = 0; q < 8; ++q) {
+      const Mat3<double> P = Pa[q] + pbar * cf[q];
+      for (int a = 0; a < 8; ++a) {
+        const Eigen::Vector3d dn(kT.dN[q][a][0], kT.dN[q][a][1], kT.dN[q][a][2]);
+        const Eigen::Vector3d grad0 = gs[q].G0.transpose() * dn;
+        const Eigen::Vector3d fa = gs[q].wd * P * grad0;
+        for (int i = 0; i < 3; ++i) f[i][h[a]] += fa[i];
+      }
+    }
+  }
+}
+
+}  // namespace calib::fe

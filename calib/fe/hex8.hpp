@@ -1,0 +1,140 @@
+// HexSet: 8-node hexahedra for the near-incompressible rubber (formulations.md 4.5).
+//
+//   * total Lagrangian: the stress of a hyperelastic law is a function of the total F
+//     (formulations.md 1.7, 4.5), so F = dx/dX is formed from current coordinates and
+//     reference-configuration gradients that never change; those (the inverse reference
+//     Jacobian and the weight w det J0 at each Gauss point) are computed once at construction
+//     and no objective rate is ever needed;
+//   * 2x2x2 Gauss points for the isochoric response, element-constant volume ratio
+//     theta = v / V0 (F-bar with the exact mean dilatation: de Souza Neto et al. 1996,
+//     Simo-Taylor-Pister 1985), F_bar = (theta / J_g)^(1/3) F_g, so PR = 0.495 does not lock
+//     and, being fully integrated, there are no hourglass modes (zero hourglass energy);
+//   * internal forces are the exact derivative of the discrete energy
+//       Pi = sum_g w_g detJ0_g W(C_bar_g)
+//     (consistent F-bar linearisation, see hex8.cpp), so energy is conserved to O(dt^2);
+//   * bulk viscosity q = rho L (Q1 L eps_kk^2 - Q2 c eps_kk) in compression (formulations.md
+//     6.4), applied as an element pressure, its work counted in the internal energy and also
+//     reported on its own;
+//   * stable step dt_e = L / (Q + sqrt(Q^2 + c^2)), L = V / A_max, c = sqrt((K + 4G/3) / rho)
+//     with the small-strain moduli and the current density (formulations.md 6.3).
+//
+// Both Mooney-Rivlin forms are supported, chosen per set at run time; the element kernel is a
+// template on the law (no virtual call per Gauss point) and runs over batches of kBatch
+// elements in structure-of-arrays layout so that the compiler vectorises across elements.
+// Element forces go into per-element buffers and are gathered node by node in a fixed order,
+// so results are bit-identical for any OpenMP thread count.
+//
+// Example:
+//   calib::fe::Nodes nodes;
+//   auto blk = calib::fe::add_block(nodes, {.nx = 4, .ny = 4, .nz = 4, .lx = 10, .ly = 10, .lz = 10});
+//   calib::fe::HexSet rubber("rubber", nodes, blk.hexes,
+//                            calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495}, 1.02e-3);
+#pragma once
+
+#include "calib/fe/mesh.hpp"
+#include "calib/fe/nodes.hpp"
+#include "models/mooney_rivlin.hpp"
+
+#include <array>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace calib::fe {
+
+using RubberLaw = std::variant<models::MooneyRivlin027<double>, models::MooneyRivlinSplit<double>>;
+
+// LS-DYNA *CONTROL_BULK_VISCOSITY defaults (formulations.md 6.4). q1 = q2 = 0 switches it off.
+struct BulkViscosity {
+  double q1 = 1.5;
+  double q2 = 0.06;
+};
+
+// Trilinear shape functions at natural coordinates (formulations.md 4.1), LS-DYNA node order.
+std::array<double, 8> hex_shape_functions(const std::array<double, 3>& xi);
+
+// Natural coordinates of point p in hex h (Newton on the trilinear map, reference coordinates
+// unless `current`); nullopt if Newton fails. The point is inside if all |xi_i| <= 1 (+ tol).
+std::optional<std::array<double, 3>> hex_natural_coordinates(const Nodes& nodes, const Hex& h,
+                                                             const std::array<double, 3>& p,
+                                                             bool current = false);
+
+class HexSet final : public ForceSet {
+ public:
+  static constexpr int kBatch = 32;  // elements per SoA batch (a few AVX registers per quantity)
+
+  // Reference geometry is read from nodes.X now; throws SimulationFailure(setup) if an element
+  // has a non-positive reference Jacobian at a Gauss point (wrong node order / inverted mesh).
+  HexSet(std::string name, const Nodes& nodes, HexConnectivity hexes, RubberLaw law, double rho0,
+         BulkViscosity bulk_viscosity = {});
+
+  // ForceSet
+  std::string name() const override { return name_; }
+  void add_mass(std::vector<double>& m) const override;                 // rho0 V0 / 8 per node
+  void add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) override;
+  double stable_dt(const Nodes& nodes) const override;                   // from the last add_forces scan
+  std::string stable_dt_detail() const override;
+
+  // Parameter updates between runs (the fit loop re-uses the mesh). Mass changes with rho0:
+  // re-initialise the model after set_density.
+  void set_law(const RubberLaw& law) { law_ = law; }
+  const RubberLaw& law() const { return law_; }
+  void set_density(double rho0) { rho0_ = rho0; }
+  double density() const { return rho0_; }
+  void set_bulk_viscosity(BulkViscosity bv) { bv_ = bv; }
+  // Forget the energy history (previous-step forces) before a fresh run.
+  void reset_history();
+
+  std::size_t size() const { return hexes_.size(); }
+  const HexConnectivity& connectivity() const { return hexes_; }
+  const NodeSet& node_list() const { return node_list_; }  // global ids of the set's nodes
+  double reference_volume() const;                          // sum of V0
+  double bulk_viscosity_work() const { return bv_work_; }   // mJ, dissipated so far
+
+  // --- Output and checks; not in the hot path. ------------------------------------------
+  // Gauss-point average of the Cauchy stress per element, Voigt (11, 22, 33, 12, 23, 13), MPa.
+  std::vector<std::array<double, 6>> element_cauchy(const Nodes& nodes) const;
+  std::vector<double> element_volume_ratio(const Nodes& nodes) const;   // theta = v / V0
+  // Stored energy sum_g w detJ0 W(C_bar_g) evaluated with the law's own energy() (Eigen path
+  // of models/), i.e. independently of the force kernel: the reference for energy tests.
+  double strain_energy(const Nodes& nodes) const;
+  // Internal nodal forces (no bulk viscosity) at the current configuration, per global node,
+  // added into f (which must be sized to nodes.size()).
+  void internal_forces(const Nodes& nodes, std::array<std::vector<double>, 3>& f) const;
+
+ private:
+  template <class Law> void run_kernel(const Law& law, const Nodes& nodes, double t, bool with_bv);
+  void gather_forces();
+
+  std::string name_;
+  HexConnectivity hexes_;
+  RubberLaw law_;
+  double rho0_;
+  BulkViscosity bv_;
+
+  // Reference data per batch, SoA: [batch][quantity][lane]. Padding lanes repeat the last
+  // element and are never scattered.
+  std::vector<double> ref_;          // per batch: 8 GP x (9 J0^-1 + 1 w detJ0) x kBatch
+  std::vector<double> vol0_;         // V0 per element (padded)
+  std::vector<Index> conn_;          // per batch: 8 x kBatch local node ids (padded)
+  std::size_t nbatch_ = 0;
+
+  // Per-element forces and node-wise gather (deterministic assembly).
+  std::vector<double> fe_;           // per batch: 24 x kBatch (internal force incl. bulk viscosity)
+  NodeSet node_list_;                // local node -> global node
+  std::vector<Index> inc_ptr_, inc_slot_;  // CSR: local node -> slots in fe_ (batch, a, lane)
+  std::array<std::vector<double>, 3> f_now_, f_prev_;  // set's internal force per local node
+  bool have_prev_ = false;
+
+  // Time step scan results (from add_forces at the current configuration).
+  std::vector<double> dt_elem_;      // per element (padded)
+  std::vector<double> bv_power_;     // per element: q * (-eps_kk) * v, >= 0
+  double dt_min_ = 0.0;
+  Index dt_elem_min_ = -1;
+  bool dt_valid_ = false;
+  double bv_work_ = 0.0;
+  double last_t_ = 0.0;
+};
+
+}  // namespace calib::fe

@@ -1,0 +1,248 @@
+#include "calib/fe/model.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace calib::fe {
+
+HexSet& Model::add_hexes(std::string name, HexConnectivity hexes, RubberLaw law, double rho0, BulkViscosity bv) {
+  return add_set(std::make_unique<HexSet>(std::move(name), nodes_, std::move(hexes), law, rho0, bv));
+}
+
+void Model::set_initial_velocity(const NodeSet& nodes, const std::array<double, 3>& v) {
+  for (Index n : nodes)
+    for (int d = 0; d < 3; ++d) nodes_.v[d][n] = v[d];
+}
+
+double Model::total_mass() const {
+  double m = 0.0;
+  for (double mi : nodes_.m) m += mi;
+  return m;
+}
+
+void Model::initialize() {
+  const std::size_t n = nodes_.size();
+  nodes_.m.assign(n, 0.0);
+  for (auto& s : sets_) {
+    s->add_mass(nodes_.m);
+    if (auto* h = dynamic_cast<HexSet*>(s.get())) h->reset_history();
+  }
+  for (auto& c : constraints_) c->transfer_mass(nodes_.m);
+  for (auto* a : {&v_old_, &R_, &R_prev_, &fd_, &fd_prev_, &f_last_})
+    for (auto& comp : *a) comp.assign(n, 0.0);
+  bc_.constrained_mask(n, bc_mask_);
+  t_ = 0.0;
+  dt_ = 0.0;
+  dt_first_ = 0.0;
+  dt_smallest_ = 0.0;
+  nsteps_ = 0;
+  energy_ = EnergyReport{};
+  energy_.internal_per_set.assign(sets_.size(), 0.0);
+  energy_.contact_per_constraint.assign(constraints_.size(), 0.0);
+  double ek = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) ek += 0.5 * nodes_.m[i] * nodes_.v[d][i] * nodes_.v[d][i];
+  energy_.kinetic = ek;
+  energy_.initial = ek;  // internal energy is counted from the reference state (0)
+  energy_.scale = std::abs(ek);
+  initialized_ = true;
+}
+
+double Model::step() {
+  if (!initialized_) initialize();
+  const std::size_t n = nodes_.size();
+  auto& f = nodes_.f;
+
+  // 1. forces at x^n (sets also scan their stable step here).
+  for (auto& comp : f) std::fill(comp.begin(), comp.end(), 0.0);
+  double dE_int = 0.0, dE_hg = 0.0, dE_ext = 0.0, dE_contact = 0.0;
+  for (std::size_t k = 0; k < sets_.size(); ++k) {
+    EnergyIncrement de;
+    sets_[k]->add_forces(nodes_, t_, dt_, de);
+    energy_.internal_per_set[k] += de.internal;
+    dE_int += de.internal;
+    dE_hg += de.hourglass;
+    dE_ext += de.external;
+    dE_contact += de.contact;
+  }
+  // 2. dependent-node forces to their masters.
+  for (auto& c : constraints_) c->transfer_forces(nodes_);
+  for (int d = 0; d < 3; ++d) f_last_[d] = f[d];
+
+  // 3. step and velocity update.
+  double dt_new = opt_.dt_max;
+  std::string who;
+  for (auto& s : sets_) {
+    const double d = opt_.tssfac * s->stable_dt(nodes_);
+    if (d < dt_new) {
+      dt_new = d;
+      who = s->name() + (s->stable_dt_detail().empty() ? "" : ": " + s->stable_dt_detail());
+    }
+  }
+  for (auto& c : constraints_) {
+    const double d = opt_.tssfac * c->stable_dt(nodes_);
+    if (d < dt_new) {
+      dt_new = d;
+      who = c->name();
+    }
+  }
+  if (!(dt_new > 0) || !std::isfinite(dt_new))
+    throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, who, -1, t_,
+                            "time step " + std::to_string(dt_new) + " ms is not positive and finite at t = " +
+                                std::to_string(t_) + " ms (" + who + ")");
+  if (nsteps_ == 0) dt_first_ = dt_new;
+  if (dt_new < opt_.dt_min || dt_new < opt_.dt_min_ratio * dt_first_) {
+    std::ostringstream msg;
+    msg << "time step " << dt_new << " ms fell below the limit (dt_min " << opt_.dt_min << " ms, "
+        << opt_.dt_min_ratio << " x first step " << dt_first_ << " ms) at t = " << t_ << " ms; controlled by " << who;
+    throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, who, -1, t_, msg.str());
+  }
+  const double dt_avg = nsteps_ == 0 ? dt_new : 0.5 * (dt_ + dt_new);  // v^(-1/2) = v^0 (6.1)
+  const double cd = opt_.mass_damping * dt_avg * 0.5;
+  const double damp_a = 1.0 / (1.0 + cd), damp_b = (1.0 - cd);
+  for (int d = 0; d < 3; ++d) {
+    auto& v = nodes_.v[d];
+    v_old_[d] = v;
+    const auto& mask = bc_mask_[d];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double m = nodes_.m[i];
+      if (!(m > 0)) continue;  // dependent (embedded) nodes: set by their constraint
+      const double acc = f[d][i] / m;
+      if (cd > 0 && !mask[i])
+        v[i] = (damp_b * v[i] + dt_avg * acc) * damp_a;
+      else
+        v[i] += dt_avg * acc;
+    }
+  }
+  // 4. boundary conditions (with reactions), then constraints.
+  for (int d = 0; d < 3; ++d) std::fill(R_[d].begin(), R_[d].end(), 0.0);
+  bc_.apply(nodes_, t_ + 0.5 * dt_new, dt_avg, R_);
+  for (std::size_t k = 0; k < constraints_.size(); ++k) {
+    EnergyIncrement de;
+    constraints_[k]->constrain_velocity(nodes_, t_, dt_new, de);
+    energy_.contact_per_constraint[k] += de.contact + de.external;
+    dE_contact += de.contact;
+    dE_ext += de.external;
+    dE_hg += de.hourglass;
+    dE_int += de.internal;
+  }
+
+  // 5. energies at t^n: trapezoidal work over [t^(n-1), t^n] with du = v^(n-1/2) dt^(n-1/2).
+  double ek = 0.0, w_reac = 0.0, w_damp = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    const auto& v = nodes_.v[d];
+    const auto& vo = v_old_[d];
+    const auto& mask = bc_mask_[d];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double vm = 0.5 * (v[i] + vo[i]);
+      ek += 0.5 * nodes_.m[i] * vm * vm;
+      const double du = vo[i] * dt_;
+      w_reac += 0.5 * (R_prev_[d][i] + R_[d][i]) * du;
+      fd_[d][i] = (cd > 0 && !mask[i]) ? -opt_.mass_damping * nodes_.m[i] * vm : 0.0;
+      w_damp -= 0.5 * (fd_prev_[d][i] + fd_[d][i]) * du;
+    }
+  }
+  if (nsteps_ == 0) {
+    w_reac = 0.0;
+    w_damp = 0.0;
+  }
+  energy_.kinetic = ek;
+  energy_.internal += dE_int;
+  energy_.hourglass += dE_hg;
+  energy_.contact += dE_contact;
+  energy_.external += dE_ext + w_reac;
+  energy_.damping += w_damp;
+  energy_.scale = std::max({energy_.scale, std::abs(ek) + std::abs(energy_.internal) + std::abs(energy_.hourglass) +
+                                               std::abs(energy_.contact) + std::abs(energy_.damping),
+                            std::abs(energy_.external)});
+  std::swap(R_prev_, R_);
+  std::swap(fd_prev_, fd_);
+
+  check_state();
+
+  // 6. positions.
+  for (int d = 0; d < 3; ++d) {
+    auto& x = nodes_.x[d];
+    const auto& v = nodes_.v[d];
+    for (std::size_t i = 0; i < n; ++i) x[i] += v[i] * dt_new;
+  }
+  for (auto& c : constraints_) c->constrain_position(nodes_);
+  t_ += dt_new;
+  dt_ = dt_new;
+  dt_smallest_ = nsteps_ == 0 ? dt_new : std::min(dt_smallest_, dt_new);
+  ++nsteps_;
+  return dt_new;
+}
+
+void Model::check_state() const {
+  const std::size_t n = nodes_.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d)
+      if (!std::isfinite(nodes_.v[d][i]) || !std::isfinite(nodes_.x[d][i])) {
+        std::ostringstream msg;
+        msg << "non-finite state at node " << i << " (component " << d << ", v = " << nodes_.v[d][i]
+            << ", x = " << nodes_.x[d][i] << ", f = " << f_last_[d][i] << ") at t = " << t_ << " ms";
+        throw SimulationFailure(SimulationFailure::Kind::not_finite, "nodes", static_cast<std::int64_t>(i), t_, msg.str());
+      }
+  if (opt_.energy_error_limit > 0 && energy_.scale > opt_.energy_check_floor &&
+      energy_.relative_error() > opt_.energy_error_limit) {
+    std::ostringstream msg;
+    msg << "energy balance error " << energy_.balance_error() << " mJ (" << 100 * energy_.relative_error()
+        << " % of " << energy_.scale << " mJ, limit " << 100 * opt_.energy_error_limit << " %) at t = " << t_
+        << " ms: kinetic " << energy_.kinetic << ", internal " << energy_.internal << ", external " << energy_.external
+        << ", contact " << energy_.contact << ", damping " << energy_.damping;
+    throw SimulationFailure(SimulationFailure::Kind::energy_balance, "model", -1, t_, msg.str());
+  }
+}
+
+RunStats Model::run(double t_end, Output output, const std::function<void(Model&)>& callback) {
+  if (!initialized_) initialize();
+  stop_requested_ = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  const long n0 = nsteps_;
+  double next_out = t_ + output.dt;
+  long last_out_step = nsteps_;
+  if (callback) callback(*this);
+  while (t_ < t_end && !stop_requested_) {
+    step();
+    bool out = false;
+    if (output.steps > 0 && nsteps_ - last_out_step >= output.steps) out = true;
+    if (output.dt > 0 && t_ >= next_out) {
+      out = true;
+      while (next_out <= t_) next_out += output.dt;
+    }
+    if (callback && out && t_ < t_end) {
+      last_out_step = nsteps_;
+      callback(*this);
+    }
+  }
+  if (callback) callback(*this);
+  RunStats st;
+  st.steps = nsteps_ - n0;
+  st.t_end = t_;
+  st.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.dt_first = dt_first_;
+  st.dt_last = dt_;
+  st.dt_smallest = dt_smallest_;
+  st.energy_error = energy_.relative_error();
+  st.energy_ratio = energy_.ratio();
+  return st;
+}
+
+std::array<double, 3> Model::reaction(const NodeSet& nodes) const {
+  std::array<double, 3> r{0, 0, 0};
+  for (Index i : nodes)
+    for (int d = 0; d < 3; ++d) r[d] += R_prev_[d][i];  // swapped: R_prev_ holds the last cycle
+  return r;
+}
+
+std::array<double, 3> Model::net_force(const NodeSet& nodes) const {
+  std::array<double, 3> r{0, 0, 0};
+  for (Index i : nodes)
+    for (int d = 0; d < 3; ++d) r[d] += f_last_[d][i];
+  return r;
+}
+
+}  // namespace calib::fe
