@@ -11,9 +11,17 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(CALIB_NATIVE "Tune for the build machine (-march=native); the hex kernel is vectorised across elements" ON)
+option(CALIB_BUILD_TESTS "Build the Catch2 test suite and benchmarks" ON)
 option(CALIB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # Debian 12's GCC 12 raises two known false positives inside its own headers, not in ours:
+  # -Wmaybe-uninitialized on _mm512_undefined_* in avx512fintrin.h when Eigen vectorises
+  # with AVX-512 (GCC PR 105593), and -Wrestrict in char_traits.h for std::string
+  # concatenation (GCC PR 105329). Both are fixed in GCC 13.
+  add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
+endif()
 if(CALIB_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -42,4 +50,6 @@ foreach(room calib/io calib/fe specimens calib/fit calib/cli)
     add_subdirectory(${room})
   endif()
 endforeach()
-add_subdirectory(tests)
+if(CALIB_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,171 @@
+// calib fit-curve: Mooney-Rivlin A1, A2 directly from homogeneous test curves (no FE).
+#include "calib/cli/command.hpp"
+#include "calib/cli/drucker_output.hpp"
+#include "calib/fit/curve_fit.hpp"
+#include "calib/io/atomic_file.hpp"
+#include "calib/io/csv.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+namespace calib::cli {
+namespace {
+
+struct FitCurveArgs {
+  std::vector<std::string> csv;
+  std::vector<std::string> modes;
+  std::vector<double> weights;
+  std::string method = "ceres";
+  std::optional<double> nu;
+  bool stable = false, nonneg = false, relative = false;
+  std::vector<double> a1_bounds, a2_bounds, start;
+  double max_stretch = std::numeric_limits<double>::infinity();
+  double min_stretch = 0.0;
+  std::string out;
+};
+
+// The i-th value of a per-curve option given 0 times (default), once (for all) or per curve.
+template <class T>
+T per_curve(const std::vector<T>& v, std::size_t i, std::size_t n, const T& fallback, const char* name) {
+  if (v.empty()) return fallback;
+  if (v.size() == 1) return v[0];
+  if (v.size() != n)
+    throw std::invalid_argument(fmt::format("{} given {} times for {} CSV files: give it once or once per file", name,
+                                            v.size(), n));
+  return v[i];
+}
+
+int run(const FitCurveArgs& a, const CommonFlags& flags) {
+  using models::Mode;
+  fit::CurveFitOptions opt;
+  if (a.method == "lsdyna") opt.method = fit::CurveFitOptions::Method::lsdyna;
+  else if (a.method != "ceres") throw std::invalid_argument("--method must be lsdyna or ceres, not '" + a.method + "'");
+  opt.nu = a.nu;
+  opt.stable = a.stable;
+  opt.relative = a.relative;
+  if (a.nu && !(*a.nu > -1.0 && *a.nu < 0.5)) throw std::invalid_argument("--nu must lie in (-1, 0.5)");
+  if (a.nonneg) opt.lower[0] = opt.lower[1] = 0.0;
+  auto bounds = [&](const std::vector<double>& b, int k, const char* name) {
+    if (b.empty()) return;
+    if (b.size() != 2) throw std::invalid_argument(fmt::format("{} takes two values: lower,upper", name));
+    opt.lower[k] = b[0];
+    opt.upper[k] = b[1];
+  };
+  bounds(a.a1_bounds, 0, "--A1-bounds");
+  bounds(a.a2_bounds, 1, "--A2-bounds");
+  if (!a.start.empty()) {
+    if (a.start.size() != 2) throw std::invalid_argument("--start takes two values: A1,A2");
+    opt.start[0] = a.start[0];
+    opt.start[1] = a.start[1];
+  }
+
+  std::vector<fit::CurveData> curves;
+  const std::size_t n = a.csv.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const io::Curve c = io::read_curve(a.csv[i]);
+    fit::CurveData d;
+    d.label = a.csv[i];
+    std::string mode_name = per_curve<std::string>(a.modes, i, n, "", "--mode");
+    if (mode_name.empty()) mode_name = c.meta.value("mode", std::string("uniaxial"));
+    if (!models::parse_mode(mode_name, d.mode))
+      throw std::invalid_argument(a.csv[i] + ": mode '" + mode_name + "' is not uniaxial, equibiaxial or planar");
+    d.weight = per_curve<double>(a.weights, i, n, 1.0, "--weight");
+    if (!(d.weight > 0.0)) throw std::invalid_argument(a.csv[i] + ": --weight must be positive");
+    const std::vector<double> lambda = c.stretch();
+    for (std::size_t k = 0; k < lambda.size(); ++k) {
+      if (lambda[k] <= 0.0)
+        throw std::invalid_argument(fmt::format("{}: data row {}: stretch {} is not positive", a.csv[i], k + 1, lambda[k]));
+      if (lambda[k] > a.max_stretch || lambda[k] < a.min_stretch) continue;
+      d.stretch.push_back(lambda[k]);
+      d.stress.push_back(c.y[k]);
+    }
+    if (d.stretch.size() < 2)
+      throw std::invalid_argument(a.csv[i] + ": fewer than 2 points inside the stretch window");
+    curves.push_back(std::move(d));
+  }
+
+  const fit::CurveFitResult r = fit::fit_mooney_rivlin(curves, opt);
+  const models::DruckerReport dr = models::drucker_mooney_rivlin(r.A1, r.A2);
+
+  nlohmann::json j;
+  j["A1"] = r.A1;
+  j["A2"] = r.A2;
+  j["method"] = a.method;
+  j["formulation"] = a.nu ? fmt::format("MAT_027 compressible, PR {}", *a.nu) : "incompressible";
+  nlohmann::json r2 = nlohmann::json::object(), per = nlohmann::json::array();
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    std::string key = models::to_string(curves[i].mode);
+    for (int dup = 2; r2.contains(key); ++dup) key = fmt::format("{}#{}", models::to_string(curves[i].mode), dup);
+    r2[key] = r.r2[i];
+    per.push_back({{"file", curves[i].label},
+                   {"mode", models::to_string(curves[i].mode)},
+                   {"points", curves[i].stretch.size()},
+                   {"stretch_range", {curves[i].stretch.front(), curves[i].stretch.back()}},
+                   {"weight", curves[i].weight},
+                   {"r2", r.r2[i]},
+                   {"rms_MPa", r.rms[i]}});
+  }
+  j["r2"] = r2;
+  j["curves"] = per;
+  j["cost"] = r.cost;
+  j["iterations"] = r.iterations;
+  j["converged"] = r.converged;
+  j["solver_message"] = r.message;
+  j["drucker"] = drucker_to_json(dr);
+  j["units"] = "MPa";
+
+  if (!a.out.empty()) io::write_file_atomically(a.out, j.dump(2) + "\n");
+
+  if (flags.json) {
+    print_json(j);
+  } else if (!flags.quiet) {
+    fmt::print("fit-curve ({}, {}): A1 = {:.6g} MPa, A2 = {:.6g} MPa  (mu0 = {:.6g} MPa)\n", a.method,
+               j["formulation"].get<std::string>(), r.A1, r.A2, 2.0 * (r.A1 + r.A2));
+    for (std::size_t i = 0; i < curves.size(); ++i)
+      fmt::print("  {:<12} {:<40} {:3d} points, stretch {:.3g}..{:.3g}: R^2 = {:.5f}, rms = {:.4g} MPa\n",
+                 models::to_string(curves[i].mode), curves[i].label, curves[i].stretch.size(),
+                 curves[i].stretch.front(), curves[i].stretch.back(), r.r2[i], r.rms[i]);
+    print_drucker_text(dr);
+    if (!a.out.empty()) fmt::print("  written: {}\n", a.out);
+  }
+  return r.converged ? kOk : kNotConverged;
+}
+
+}  // namespace
+
+Action add_fit_curve(CLI::App& app) {
+  auto a = std::make_shared<FitCurveArgs>();
+  app.add_option("csv", a->csv, "curve files: a stretch or nominal strain column and a nominal stress column")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--mode", a->modes, "uniaxial|equibiaxial|planar, once for all files or once per file (default: the "
+                                      "metadata's mode, else uniaxial)")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--method", a->method, "lsdyna: LS-DYNA's linear least squares (uniaxial); ceres: joint fit (default)");
+  app.add_option("--weight", a->weights, "residual weight, once for all files or once per file")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--nu", a->nu, "fit the compressible MAT_027 responses at this Poisson ratio (default: incompressible)");
+  app.add_flag("--stable", a->stable, "constrain A1, A2 to Drucker-stable constants (stable for nominal strain -0.9..9)");
+  app.add_flag("--nonneg", a->nonneg, "bounds A1 >= 0, A2 >= 0");
+  app.add_option("--A1-bounds", a->a1_bounds, "lower,upper bound of A1 (MPa)")->delimiter(',');
+  app.add_option("--A2-bounds", a->a2_bounds, "lower,upper bound of A2 (MPa)")->delimiter(',');
+  app.add_option("--start", a->start, "initial A1,A2 (MPa) for the ceres method")->delimiter(',');
+  app.add_flag("--relative", a->relative, "residuals relative to the measured stress");
+  app.add_option("--max-stretch", a->max_stretch, "use only points with stretch <= this");
+  app.add_option("--min-stretch", a->min_stretch, "use only points with stretch >= this");
+  app.add_option("--out", a->out, "also write the result JSON to this file");
+  app.footer(
+      "Example:\n  calib fit-curve --method lsdyna experiments/treloar/uniaxial.csv\n"
+      "  calib fit-curve --mode uniaxial experiments/treloar/uniaxial.csv --mode equibiaxial "
+      "experiments/treloar/equibiaxial.csv --json");
+  return [a](const CommonFlags& f) { return run(*a, f); };
+}
+
+}  // namespace calib::cli

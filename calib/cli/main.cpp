@@ -1,0 +1,58 @@
+// The `calib` executable: subcommands registered in command.hpp, shared flags, exit codes.
+#include "calib/cli/command.hpp"
+#include "calib/io/error.hpp"
+
+#include <exception>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+int main(int argc, char** argv) {
+  using namespace calib::cli;
+  CLI::App app{"calib: calibrate Mooney-Rivlin + cord tyre-rubber models for explicit crash codes"};
+  app.require_subcommand(1);
+  CommonFlags flags;
+
+  struct Entry {
+    CLI::App* sub;
+    Action action;
+  };
+  std::vector<Entry> entries;
+  auto reg = [&](const char* name, const char* help, Action (*add)(CLI::App&)) {
+    CLI::App* sub = app.add_subcommand(name, help);
+    sub->add_flag("--json", flags.json, "print the result as one JSON object on stdout");
+    sub->add_flag("--quiet,-q", flags.quiet, "no progress or report text on stderr");
+    entries.push_back({sub, add(*sub)});
+  };
+  reg("fit-curve", "fit Mooney-Rivlin A1, A2 directly to homogeneous stress-stretch curves", add_fit_curve);
+  reg("drucker", "Drucker stability of Mooney-Rivlin constants in the six Abaqus modes", add_drucker);
+  // reg("export", "write LS-DYNA keyword and Abaqus/CalculiX material cards", add_export);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kBadInput;
+  }
+
+  for (const auto& e : entries) {
+    if (!e.sub->parsed()) continue;
+    try {
+      return e.action(flags);
+    } catch (const calib::io::InputError& err) {
+      std::cerr << "calib " << e.sub->get_name() << ": " << err.what() << "\n";
+      return kBadInput;
+    } catch (const std::invalid_argument& err) {
+      std::cerr << "calib " << e.sub->get_name() << ": " << err.what() << "\n";
+      return kBadInput;
+    } catch (const std::exception& err) {
+      std::cerr << "calib " << e.sub->get_name() << ": failed: " << err.what() << "\n";
+      return kNotConverged;
+    }
+  }
+  return kBadInput;
+}

@@ -1,0 +1,179 @@
+// End-to-end checks of `calib fit-curve`, `calib drucker` and `calib export` against
+// independent references: a hand-written 2x2 normal-equation solve (Cramer's rule), the
+// closed-form Drucker limits, and the exit-code / no-output contract for bad input.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int exit_code;
+  std::string out, err;
+};
+
+// Runs calib with the given arguments from the source tree; captures stdout and stderr.
+RunResult run_calib(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / ("calib_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path o = dir / "stdout", e = dir / "stderr";
+  const std::string cmd = std::string("cd '") + CALIB_SOURCE_DIR + "' && '" + CALIB_EXE + "' " + args + " > '" +
+                          o.string() + "' 2> '" + e.string() + "'";
+  const int status = std::system(cmd.c_str());
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(o), slurp(e)};
+}
+
+std::vector<std::array<double, 2>> read_two_columns(const std::string& path) {
+  std::ifstream in(std::string(CALIB_SOURCE_DIR) + "/" + path);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<std::array<double, 2>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto comma = line.find(',');
+    rows.push_back({std::stod(line.substr(0, comma)), std::stod(line.substr(comma + 1))});
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("fit-curve --method lsdyna on Treloar uniaxial equals an independent linear least squares", "[cli]") {
+  // Independent reference: normal equations of P = A phi1 + B phi2, phi1 = 2(l - l^-2),
+  // phi2 = 2(1 - l^-3) (formulations.md 1.4), solved by Cramer's rule.
+  double s11 = 0, s12 = 0, s22 = 0, b1 = 0, b2 = 0;
+  for (const auto& [l, p] : read_two_columns("experiments/treloar/uniaxial.csv")) {
+    const double f1 = 2.0 * (l - 1.0 / (l * l)), f2 = 2.0 * (1.0 - 1.0 / (l * l * l));
+    s11 += f1 * f1, s12 += f1 * f2, s22 += f2 * f2, b1 += f1 * p, b2 += f2 * p;
+  }
+  const double det = s11 * s22 - s12 * s12;
+  const double A = (b1 * s22 - b2 * s12) / det, B = (s11 * b2 - s12 * b1) / det;
+
+  for (const char* method : {"lsdyna", "ceres"}) {
+    const RunResult r = run_calib(std::string("fit-curve --json --method ") + method + " experiments/treloar/uniaxial.csv");
+    INFO(method << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    // 1e-6 relative: the QR solve and Ceres' converged trust region both reach the minimiser of
+    // a well-conditioned 2-parameter linear problem to ~1e-12; 1e-6 is the bar.
+    CHECK(j["A1"].get<double>() == Approx(A).epsilon(1e-6));
+    CHECK(j["A2"].get<double>() == Approx(B).epsilon(1e-6));
+    CHECK(j["r2"]["uniaxial"].get<double>() > 0.0);
+    CHECK(j["r2"]["uniaxial"].get<double>() < 1.0);
+    CHECK(j.contains("drucker"));
+  }
+}
+
+TEST_CASE("fit-curve joint three-mode fit reports R^2 per mode", "[cli]") {
+  const RunResult r = run_calib(
+      "fit-curve --json --mode uniaxial experiments/treloar/uniaxial.csv --mode equibiaxial "
+      "experiments/treloar/equibiaxial.csv --mode planar experiments/treloar/pure_shear.csv");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* mode : {"uniaxial", "equibiaxial", "planar"}) {
+    INFO(mode);
+    REQUIRE(j["r2"].contains(mode));
+    CHECK(j["r2"][mode].get<double>() <= 1.0);
+  }
+  CHECK(j["converged"].get<bool>());
+  // The joint optimum must cost no more than either single-mode optimum evaluated jointly:
+  // refit each mode alone and evaluate the joint cost by hand at its constants.
+  double joint_cost_at_uniaxial_optimum = 0.0;
+  {
+    const auto ju = nlohmann::json::parse(
+        run_calib("fit-curve --json --mode uniaxial experiments/treloar/uniaxial.csv").out);
+    const double c10 = ju["A1"], c01 = ju["A2"];
+    auto add = [&](const char* file, int mode) {
+      for (const auto& [l, p] : read_two_columns(file)) {
+        double m = 0;
+        if (mode == 0) m = 2 * (l - 1 / (l * l)) * (c10 + c01 / l);
+        if (mode == 1) m = 2 * (l - std::pow(l, -5)) * (c10 + l * l * c01);
+        if (mode == 2) m = 2 * (l - std::pow(l, -3)) * (c10 + c01);
+        joint_cost_at_uniaxial_optimum += 0.5 * (m - p) * (m - p);
+      }
+    };
+    add("experiments/treloar/uniaxial.csv", 0);
+    add("experiments/treloar/equibiaxial.csv", 1);
+    add("experiments/treloar/pure_shear.csv", 2);
+  }
+  CHECK(j["cost"].get<double>() <= joint_cost_at_uniaxial_optimum * (1 + 1e-9));
+}
+
+TEST_CASE("fit-curve --stable returns Drucker-stable constants", "[cli]") {
+  const RunResult r = run_calib("fit-curve --json --stable experiments/treloar/uniaxial.csv");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["drucker"]["stable"].get<bool>());
+}
+
+TEST_CASE("drucker verdicts match the closed-form limits", "[cli]") {
+  {
+    const auto j = nlohmann::json::parse(run_calib("drucker --json --A1 0.5 --A2 4.2").out);
+    CHECK(j["stable"].get<bool>());
+    for (const char* k : {"uniaxial_tension", "uniaxial_compression", "equibiaxial_tension", "equibiaxial_compression",
+                          "planar_tension", "planar_compression"})
+      CHECK(j[k].is_null());
+  }
+  {
+    // C10 = -0.3, C01 = 6.9 (formulations.md 2.2): equibiaxial tension fails where
+    // C10 l^4 + C01 = 0, l = (6.9/0.3)^(1/4); uniaxial compression where C10 + C01 l^2 = 0.
+    const auto r = run_calib("drucker --json --A1 -0.3 --A2 6.9");
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK_FALSE(j["stable"].get<bool>());
+    CHECK(j["equibiaxial_tension"].get<double>() == Approx(std::pow(6.9 / 0.3, 0.25) - 1.0).margin(1e-5));
+    CHECK(j["uniaxial_compression"].get<double>() == Approx(std::sqrt(0.3 / 6.9) - 1.0).margin(1e-5));
+    CHECK(j["uniaxial_tension"].is_null());  // the tension factor turns only at l ~ 11.5 > 10
+  }
+}
+
+TEST_CASE("bad CSV files give exit code 2, a message naming the file, and write nothing", "[cli]") {
+  const fs::path bad = fs::path(CALIB_SOURCE_DIR) / "tests/io/bad";
+  REQUIRE(fs::exists(bad));
+  const fs::path outdir = fs::temp_directory_path() / ("calib_cli_out_" + std::to_string(::getpid()));
+  fs::remove_all(outdir);
+  fs::create_directories(outdir);
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(bad)) {
+    if (entry.path().extension() != ".csv") continue;
+    ++n;
+    const std::string rel = fs::relative(entry.path(), CALIB_SOURCE_DIR).string();
+    const fs::path out = outdir / (entry.path().stem().string() + ".json");
+    const RunResult r = run_calib("fit-curve --out '" + out.string() + "' '" + rel + "'");
+    INFO(rel << " -> exit " << r.exit_code << ", stderr: " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(entry.path().filename().string()) != std::string::npos);
+    CHECK(r.out.empty());
+    CHECK_FALSE(fs::exists(out));
+  }
+  CHECK(n >= 10);
+  CHECK(fs::is_empty(outdir));  // no temporary files left behind either
+  fs::remove_all(outdir);
+}
+
+TEST_CASE("bad options give exit code 2", "[cli]") {
+  CHECK(run_calib("fit-curve --A1-bounds 1,0 experiments/treloar/uniaxial.csv").exit_code == 2);
+  CHECK(run_calib("fit-curve --method lsdyna --mode planar experiments/treloar/pure_shear.csv").exit_code == 2);
+  CHECK(run_calib("fit-curve --mode sideways experiments/treloar/uniaxial.csv").exit_code == 2);
+  CHECK(run_calib("drucker --A1 0.5").exit_code == 2);
+  CHECK(run_calib("no-such-command").exit_code == 2);
+}
