@@ -38,6 +38,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS kinsol nvecserial)
 find_package(Catch2 2 REQUIRED)
 
 enable_testing()
@@ -45,7 +46,9 @@ enable_testing()
 # Dependency direction, one way only:
 #   models <- calib/fe <- specimens <- calib/fit <- calib/cli ;  calib/io is used by fit and cli.
 add_subdirectory(models)
-foreach(room calib/io calib/fe specimens calib/fit calib/cli)
+# calib/fe/static is the static-equilibrium path (KINSOL + sparse Cholesky) on top of the explicit
+# engine, in its own target so that the explicit engine needs neither SUNDIALS nor CHOLMOD.
+foreach(room calib/io calib/fe calib/fe/static specimens calib/fit calib/cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()
