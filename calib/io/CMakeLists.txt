@@ -3,6 +3,7 @@
 add_library(calib_io STATIC
   csv.cpp
   atomic_file.cpp
+  cards.cpp
 )
 target_include_directories(calib_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(calib_io PUBLIC calib_models nlohmann_json::nlohmann_json fmt::fmt)

@@ -23,7 +23,11 @@ namespace fs = std::filesystem;
 class TempFile {
  public:
   explicit TempFile(const fs::path& target) {
-    std::string tmpl = (target.parent_path() / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+    // Hidden name in the same directory; built with append() (GCC 12 -Wrestrict false positive
+    // on "lit" + string, PR105329).
+    std::string name(".");
+    name.append(target.filename().string()).append(".tmp.XXXXXX");
+    std::string tmpl = (target.parent_path() / name).string();
     fd_ = ::mkstemp(tmpl.data());
     if (fd_ < 0) fail("cannot create temporary file next to", target);
     path_ = tmpl;
