@@ -1,0 +1,222 @@
+// EmbeddedCords (calib/fe/embedded.hpp, formulations.md 3.4): inverse trilinear map, host search,
+// mass/momentum preservation, and embedded == shared-node cords when the cord nodes coincide with
+// mesh nodes (the same problem solved two ways).
+#include "calib/fe/embedded.hpp"
+#include "calib/fe/mesh.hpp"
+#include "calib/fe/model.hpp"
+#include "cords_harness.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <numeric>
+#include <random>
+
+using namespace calib::fe;
+
+namespace {
+constexpr double kE = 250.0, kA = 3.0, kRho = 0.67 * 1.02e-3;
+const calib::models::MooneyRivlin027<double> kRubber{0.5, 4.2, 0.495};
+
+std::vector<Index> flat(const HexConnectivity& h) {
+  std::vector<Index> c;
+  for (const auto& e : h) c.insert(c.end(), e.begin(), e.end());
+  return c;
+}
+
+double total(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s;
+}
+
+std::array<double, 3> momentum(const Nodes& n) {
+  std::array<double, 3> p{0, 0, 0};
+  for (std::size_t i = 0; i < n.size(); ++i)
+    for (int d = 0; d < 3; ++d) p[d] += n.m[i] * n.v[d][i];
+  return p;
+}
+}  // namespace
+
+TEST_CASE("trilinear inverse map recovers natural coordinates in a distorted hex", "[cords][embedded]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), w(-0.2, 0.2);
+  const std::array<std::array<double, 3>, 8> corner{{{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                                                      {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}};
+  std::array<std::array<double, 3>, 8> Xc{};
+  for (int I = 0; I < 8; ++I)
+    for (int d = 0; d < 3; ++d) Xc[I][d] = (d == 0 ? 2.5 : d == 1 ? 1.5 : 1.0) * (corner[I][d] + w(rng));
+  // Sum N = 1 and partition of unity of the derivatives.
+  const auto N0 = hex_shape({0.3, -0.2, 0.9});
+  CHECK(std::accumulate(N0.begin(), N0.end(), 0.0) == Approx(1.0).epsilon(1e-15));
+  double worst = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::array<double, 3> xi{u(rng), u(rng), u(rng)};
+    const auto N = hex_shape(xi);
+    std::array<double, 3> p{0, 0, 0};
+    for (int I = 0; I < 8; ++I)
+      for (int d = 0; d < 3; ++d) p[d] += N[I] * Xc[I][d];
+    std::array<double, 3> found{};
+    REQUIRE(trilinear_natural_coordinates(Xc, p, found));
+    for (int d = 0; d < 3; ++d) worst = std::max(worst, std::abs(found[d] - xi[d]));
+  }
+  CHECK(worst < 1e-12);
+  // A point well outside: Newton converges to |xi| > 1 (or fails): either way not accepted.
+  std::array<double, 3> xi{};
+  const bool ok = trilinear_natural_coordinates(Xc, {9.0, 0.0, 0.0}, xi);
+  CHECK((!ok || std::abs(xi[0]) > 1.0 + 1e-8));
+}
+
+TEST_CASE("embedding straight cords at 30 deg in a distorted mesh: hosts, mass, momentum", "[cords][embedded]") {
+  Nodes nodes;
+  const auto blk = add_block(nodes, {.nx = 8, .ny = 4, .nz = 2, .lx = 20, .ly = 10, .lz = 3.3});
+  distort(nodes, blk.interior_nodes(), 0.2 * 1.25, 11);
+  const std::size_t n_mesh = nodes.size();
+  CableSet cords("cords", {kE, kA}, kRho);
+  const auto made = make_straight_cords(nodes, cords, {.lo = {0, 0, 0}, .hi = {20, 10, 3.3}, .angle = std::numbers::pi / 6,
+                                                        .spacing = 1.7, .phase = 0.3, .z = {0.8, 1.65, 2.5}, .node_spacing = 0.9});
+  REQUIRE(made.cord_count > 10);
+  REQUIRE(made.cable_count == made.nodes.size() - made.cord_count);
+  for (std::size_t e = made.first_cable; e < made.first_cable + made.cable_count; ++e) {
+    CHECK(cords.reference_length(e) <= 0.9 + 1e-12);
+    const double dx = nodes.X[0][cords.node2(e)] - nodes.X[0][cords.node1(e)];
+    const double dy = nodes.X[1][cords.node2(e)] - nodes.X[1][cords.node1(e)];
+    CHECK(std::atan2(dy, dx) == Approx(std::numbers::pi / 6).epsilon(1e-10));
+  }
+  // Interior nodes are distorted, so hosts are not boxes: the inverse map must be exact.
+  const auto conn = flat(blk.hexes);
+  EmbeddedCords tie(nodes, conn, made.nodes);
+  REQUIRE(tie.size() == made.nodes.size());
+  double worst = 0.0;
+  for (std::size_t b = 0; b < tie.size(); ++b) {
+    for (int d = 0; d < 3; ++d) {
+      double s = 0.0;
+      for (int I = 0; I < 8; ++I) s += tie.weights(b)[I] * nodes.X[d][tie.host_nodes(b)[I]];
+      worst = std::max(worst, std::abs(s - nodes.X[d][tie.node(b)]));
+    }
+    CHECK(std::max({std::abs(tie.xi(b)[0]), std::abs(tie.xi(b)[1]), std::abs(tie.xi(b)[2])}) <= 1.0 + 1e-8);
+  }
+  CHECK(worst < 1e-12);
+  CHECK_THROWS_AS(EmbeddedCords(nodes, conn, std::vector<Index>{0}), std::invalid_argument);  // a hex node
+  Nodes outside = nodes;
+  const Index far = outside.add(25.0, 5.0, 1.0);
+  CHECK_THROWS_AS(EmbeddedCords(outside, conn, std::vector<Index>{far}), std::runtime_error);
+
+  // Mass: the cord mass moves to the hosts, total unchanged, cord nodes left with none.
+  std::vector<double> m(nodes.size(), 0.0);
+  HexSet rubber("rubber", nodes, blk.hexes, kRubber, kRho);
+  rubber.add_mass(m);
+  cords.add_mass(m);
+  const double before = total(m);
+  CHECK(before == Approx(kRho * (20 * 10 * 3.3) + cords.total_mass()).epsilon(1e-12));
+  tie.transfer_mass(m);
+  CHECK(total(m) == Approx(before).epsilon(1e-14));
+  for (Index b : made.nodes) CHECK(m[b] == 0.0);
+
+  // Momentum: free block with random host velocities and stretched cords, no supports. The
+  // host-lumped momentum is the physical one (cord mass at v_b = sum N v_I), and it is
+  // conserved by the cycle because the force transfer keeps sum f (sum N = 1).
+  Model model;
+  model.nodes() = nodes;
+  model.add_hexes("rubber", blk.hexes, kRubber, kRho, BulkViscosity{0.0, 0.0});
+  auto& c = model.add_set(std::make_unique<CableSet>(cords));
+  auto& t = model.add_constraint(std::make_unique<EmbeddedCords>(model.nodes(), conn, made.nodes));
+  t.couple(c);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 2.0);
+  for (std::size_t i = 0; i < n_mesh; ++i)
+    for (int d = 0; d < 3; ++d) model.nodes().v[d][i] = g(rng);
+  model.initialize();
+  t.sync(model.nodes());
+  const auto p0 = momentum(model.nodes());
+  // Physical momentum with the cord mass at its own nodes equals the lumped one.
+  {
+    std::array<double, 3> p_phys{0, 0, 0};
+    std::vector<double> mh(nodes.size(), 0.0);
+    model.sets()[0]->add_mass(mh);  // rubber only
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      for (int d = 0; d < 3; ++d) p_phys[d] += mh[i] * model.nodes().v[d][i];
+    for (std::size_t e = 0; e < c.size(); ++e)
+      for (Index a : {c.node1(e), c.node2(e)})
+        for (int d = 0; d < 3; ++d) p_phys[d] += 0.5 * c.element_mass(e) * model.nodes().v[d][a];
+    for (int d = 0; d < 3; ++d) CHECK(p_phys[d] == Approx(p0[d]).epsilon(1e-12));
+  }
+  double pscale = 0.0;
+  for (std::size_t i = 0; i < n_mesh; ++i) pscale += model.nodes().m[i] * 2.0;
+  model.run(0.06);
+  REQUIRE(model.steps() > 40);
+  double max_cord = 0.0;
+  for (std::size_t e = 0; e < c.size(); ++e) max_cord = std::max(max_cord, c.force(e));
+  CHECK(max_cord > 1.0);  // the cords did work during the run
+  const auto p1 = momentum(model.nodes());
+  for (int d = 0; d < 3; ++d) CHECK(std::abs(p1[d] - p0[d]) < 1e-12 * pscale);
+  CHECK(model.energies().relative_error() < 1e-2);
+}
+
+namespace {
+// Tension of a 6 x 2 x 1 block (2.5 mm cells), left face fixed in x, right face pulled at
+// 10 m/s; cords of the k = 3 diagonal family in the bottom and top layers, either between mesh
+// nodes (shared) or between extra nodes at the same places (embedded). Returns the right-face
+// reaction history and the cord force history.
+struct Tension {
+  std::vector<double> reaction, cord;
+  double dt = 0.0;
+};
+
+Tension run_tension(bool embedded) {
+  Model model;
+  const auto blk = add_block(model.nodes(), {.nx = 6, .ny = 2, .nz = 1, .lx = 15, .ly = 5, .lz = 2.5});
+  model.add_hexes("rubber", blk.hexes, kRubber, kRho);
+  auto& cords = model.add_set(std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{kE, kA}, kRho));
+  std::vector<Index> extra;
+  for (int k = 0; k <= 1; ++k) {
+    auto id = [&](int i, int j) {
+      if (!embedded) return blk.node(i, j, k);
+      const Index m = blk.node(i, j, k);
+      const Index e = model.nodes().add(model.nodes().X[0][m], model.nodes().X[1][m], model.nodes().X[2][m]);
+      extra.push_back(e);
+      return e;
+    };
+    // A fresh node per cable end in the embedded case (coincident nodes need not be merged).
+    add_diagonal_cords(cords, model.nodes(), {.ni = 7, .nj = 3, .k = 3}, id);
+  }
+  if (embedded) {
+    auto& tie = model.add_constraint(std::make_unique<EmbeddedCords>(model.nodes(), flat(blk.hexes), extra));
+    tie.couple(cords);
+  }
+  model.bc().fix(blk.face(Face::xmin), kDofX);
+  model.bc().fix(NodeSet{blk.node(0, 0, 0)}, kDofAll);
+  model.bc().fix(blk.face(Face::zmin), kDofZ);
+  const auto right = blk.face(Face::xmax);
+  model.bc().prescribe_velocity(right, 0, smooth_ramp(10.0, 0.05));
+  Tension out;
+  model.run(0.3, Output::every_steps(5), [&](Model& m) {
+    out.reaction.push_back(m.reaction(right)[0]);
+    double s = 0.0;
+    for (std::size_t e = 0; e < cords.size(); ++e) s += cords.force(e);
+    out.cord.push_back(s);
+  });
+  out.dt = model.dt();
+  return out;
+}
+}  // namespace
+
+TEST_CASE("embedded cord on coincident nodes == shared-node cord (force-displacement to 1e-10)", "[cords][embedded]") {
+  const auto shared = run_tension(false);
+  const auto emb = run_tension(true);
+  REQUIRE(shared.reaction.size() == emb.reaction.size());
+  REQUIRE(shared.reaction.size() > 20);
+  double scale = 0.0, diff = 0.0, cscale = 0.0, cdiff = 0.0;
+  for (std::size_t k = 0; k < shared.reaction.size(); ++k) {
+    scale = std::max(scale, std::abs(shared.reaction[k]));
+    diff = std::max(diff, std::abs(shared.reaction[k] - emb.reaction[k]));
+    cscale = std::max(cscale, shared.cord[k]);
+    cdiff = std::max(cdiff, std::abs(shared.cord[k] - emb.cord[k]));
+  }
+  CHECK(cscale > 10.0);  // cords loaded (N), so the comparison means something
+  CHECK(diff <= 1e-10 * scale);
+  CHECK(cdiff <= 1e-10 * cscale);
+  CHECK(emb.dt == Approx(shared.dt).epsilon(1e-12));
+}
