@@ -289,7 +289,8 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
   const std::size_t ne = hexes_.size();
   std::int64_t bad_elem = std::numeric_limits<std::int64_t>::max();
 
-#pragma omp parallel for schedule(static)
+  // Small sets run serially: a fork/join costs more than a few batches (results are the same).
+#pragma omp parallel for schedule(static) if (nbatch_ >= 4)
   for (std::size_t b = 0; b < nbatch_; ++b) {
     Scratch s;
     const Index* cn = &conn_[b * 8 * NB];
@@ -491,7 +492,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
 
 void HexSet::gather_forces() {
   const std::size_t nn = node_list_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nn >= 2048)
   for (std::size_t i = 0; i < nn; ++i) {
     double f0 = 0, f1 = 0, f2 = 0;
     for (Index k = inc_ptr_[i]; k < inc_ptr_[i + 1]; ++k) {

@@ -186,7 +186,7 @@ void Model::check_state() const {
             << ", x = " << nodes_.x[d][i] << ", f = " << f_last_[d][i] << ") at t = " << t_ << " ms";
         throw SimulationFailure(SimulationFailure::Kind::not_finite, "nodes", static_cast<std::int64_t>(i), t_, msg.str());
       }
-  if (opt_.energy_error_limit > 0 && energy_.scale > opt_.energy_check_floor &&
+  if (opt_.energy_error_limit > 0 && nsteps_ >= opt_.energy_check_start && energy_.scale > opt_.energy_check_floor &&
       energy_.relative_error() > opt_.energy_error_limit) {
     std::ostringstream msg;
     msg << "energy balance error " << energy_.balance_error() << " mJ (" << 100 * energy_.relative_error()

@@ -50,7 +50,8 @@ struct ModelOptions {
   double dt_min_ratio = 1e-2;   // abort when dt < ratio * first step (element collapsing)
   double mass_damping = 0.0;    // 1/ms, mass-proportional (quasi-static runs only)
   double energy_error_limit = 0.05;  // abort when |balance error| / scale exceeds this; <= 0 off
-  double energy_check_floor = 1e-9;  // mJ; no balance check while the scale is below this
+  double energy_check_floor = 0.0;   // mJ; no balance check while the scale is below this
+  long energy_check_start = 100;     // steps; the startup (v^(-1/2) = v^0) error is O(dt / t)
 };
 
 // When the run() callback fires: every `steps` cycles or every `dt` ms of model time
@@ -116,7 +117,12 @@ class Model {
   RunStats run(double t_end, Output output = {}, const std::function<void(Model&)>& callback = {});
   void stop() { stop_requested_ = true; }
 
+  // After step(): x, v and time() are at t^(n+1) (v at n+1/2), while energies(), reaction()
+  // and net_force() belong to the force evaluation at t^n = output_time(), whose positions are
+  // position_at_output(). Curves must pair forces with those positions, not with x.
   double time() const { return t_; }
+  double output_time() const { return t_ - dt_; }
+  double position_at_output(Index node, int d) const { return nodes_.x[d][node] - nodes_.v[d][node] * dt_; }
   double dt() const { return dt_; }              // last step taken (dt^(n-1/2) after step())
   long steps() const { return nsteps_; }
   const EnergyReport& energies() const { return energy_; }
