@@ -1,0 +1,157 @@
+// Static equilibrium path of an explicit-engine Model (DESIGN.md "Quasi-static tests"): the
+// same specimen, built for Model::run, solved as a sequence of equilibrium states instead of a
+// slow explicit run (the paper ran its quasi-static tests at 0.5 m/s "because slower loading
+// cost too much time").
+//
+// Quasi-static interpretation of the model's own loading:
+//   * pseudo-time t: every prescribed-velocity DOF sits at x0 + integral_0^t v_bc dt, where v_bc
+//     is exactly what BoundaryConditions::apply() imposes (so ramps, symmetry planes and "a
+//     fixed DOF wins" keep their explicit meaning); fixed and symmetry DOFs stay at x0;
+//     symmetry planes must be axis-aligned (an oblique plane throws std::invalid_argument);
+//   * no inertia, no bulk viscosity (v = 0): the residual is the net nodal force of all
+//     ForceSets on the free DOFs, g = f_int - f_ext = -(sum of ForceSet::add_forces);
+//   * EmbeddedCords: dependent nodes are eliminated (x_b from their hosts by
+//     constrain_position, forces moved to hosts by transfer_forces), never unknowns;
+//   * RigidWall (fixed or prescribed_velocity; free_mass is dynamic and throws): STICK contact.
+//     A slave node whose gap has closed is tied to the wall (normal displacement = wall motion,
+//     tangential position frozen where it touched), released if the wall would have to pull
+//     it. This is the static equivalent of high-friction contact: it is exact for no-slip
+//     (FRIC >= 1) and an assumption for the paper's Coulomb 0.778, to be checked against the
+//     explicit run (the compression prism's faces barely slide when mu ~ 0.8 holds them).
+//
+// Solution: load stepping over output times with step halving on failure and step growth on
+// success; each step starts from a tangent (Euler) predictor and is solved by KINSOL's Newton
+// method with line search (KIN_LINESEARCH; KINSOL user guide v6.4, sec. "KINSOL mathematical
+// considerations"). The tangent is sparse, assembled from coloured central differences of the
+// residual (exact for the F-bar hex whose forces are the gradient of the discrete energy, so it
+// is symmetric) and factorised by CHOLMOD supernodal LLT (LDLT fallback when not positive
+// definite), wrapped as a custom SUNLinearSolver; see static_system.hpp.
+//
+// Example (the Model::run example of calib/fe/model.hpp, solved statically):
+//   StaticOptions opt;
+//   opt.t_end = 4.0;  opt.output_dt = 0.05;
+//   auto stats = solve_static_path(model, opt, [&](Model& m, const StaticState& s) {
+//     curve.push_back({s.time(), s.reaction(blk.face(Face::xmax))[0]});
+//   });
+#pragma once
+
+#include "calib/fe/mesh.hpp"
+#include "calib/fe/model.hpp"
+#include "calib/fe/nodes.hpp"
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace calib::fe {
+
+class RigidWall;
+
+// Sparse factorisation behind the custom SUNLinearSolver.
+enum class StaticFactorization {
+  cholmod_supernodal,  // Eigen::CholmodSupernodalLLT; LDLT (CholmodSimplicialLDLT) if not SPD
+  simplicial_ldlt,     // Eigen::SimplicialLDLT (no CHOLMOD), for comparison
+};
+
+// Element node lists of a ForceSet the static path does not know (HexSet and CableSet are
+// built in): append one std::vector<Index> per element (the nodes it couples) and return true,
+// or return false if the set is not yours. Used for the sparsity pattern and its colouring.
+using ElementGraphHook = std::function<bool(const ForceSet&, std::vector<std::vector<Index>>&)>;
+
+struct StaticOptions {
+  double t_end = 1.0;      // pseudo-time of the last state (ms, the model's loading time)
+  double output_dt = 0.0;  // callback every output_dt (0: only at t_end); always also at t = 0
+  int initial_substeps = 1;   // load steps per output interval to try first
+  int max_step_halvings = 12; // a step cut below (output interval) / 2^this fails the path
+
+  // Newton (KINSOL). Convergence: ||g_free||_inf <= force_tol * F_ref, F_ref = the largest
+  // |net force| seen at any DOF (free or constrained) so far on the path (a reaction-level
+  // force), so the test is relative and unit-free.
+  double force_tol = 1e-10;
+  int max_newton_iterations = 30;
+  // KINSOL msbset: Newton iterations between tangent updates. 1 = full Newton (quadratic);
+  // > 1 = modified Newton, the factorisation reused while KINSOL's residual monitoring sees
+  // progress (KINSOL user guide, KINSetMaxSetupCalls / KINSetMaxSubSetupCalls).
+  int max_setup_calls = 1;
+  bool tangent_predictor = true;  // Euler predictor from the last tangent (else: last state)
+
+  // Central-difference step of the coloured tangent, relative to the node spacing.
+  double fd_relative_step = 1e-5;
+  StaticFactorization factorization = StaticFactorization::cholmod_supernodal;
+
+  int max_contact_passes = 8;      // re-solves of a step after tying / releasing wall nodes
+  double contact_gap_tol = 1e-9;   // relative to the node spacing
+  ElementGraphHook element_graph;  // sets other than HexSet / CableSet
+  int print_level = 0;             // KINSOL print level (0-3) to stderr
+};
+
+// Per converged load step.
+struct StaticStepInfo {
+  double t = 0.0;
+  double dt = 0.0;
+  int newton_iterations = 0;   // KINSOL nni
+  int tangent_setups = 0;      // factorisations (KINSOL lsetup calls)
+  int residual_evaluations = 0;  // KINSOL nfe (excluding the tangent's FD evaluations)
+  int contact_passes = 0;
+  double residual = 0.0;       // final ||g_free||_inf / F_ref
+  std::vector<double> residual_history;  // ||g_free||_inf / F_ref after each residual evaluation
+};
+
+struct StaticStats {
+  int steps = 0;          // converged load steps
+  int failed_steps = 0;   // cut and retried
+  int newton_iterations = 0;
+  int tangent_assemblies = 0;
+  int factorizations = 0;       // numeric
+  int symbolic_analyses = 0;
+  int residual_evaluations = 0;  // all, including FD tangents and predictors
+  int colors = 0;                // colour groups of the node graph (FD columns = 6 * colors)
+  long free_dofs = 0, constrained_dofs = 0, dependent_dofs = 0;
+  double wall_seconds = 0.0;
+  double tangent_seconds = 0.0;    // FD assembly
+  double symbolic_seconds = 0.0;
+  double numeric_seconds = 0.0;    // numeric factorisations
+  double solve_seconds = 0.0;      // triangular solves
+  double residual_seconds = 0.0;   // residual evaluations by KINSOL and predictors
+  bool used_ldlt_fallback = false;
+  std::vector<StaticStepInfo> step_info;
+};
+
+// The converged state handed to the callback. Model::reaction() belongs to the explicit
+// integrator (Model has no setter, and its reaction arrays are private), so the static
+// reactions live here: R = -(net ForceSet force) on every constrained DOF (prescribed, fixed,
+// symmetry, tied to a wall), the force the supports exert on the model; zero on free DOFs.
+// Positions are in model.nodes().x (v = 0, so Model::position_at_output() gives them too).
+class StaticState {
+ public:
+  double time() const { return t_; }
+  std::array<double, 3> reaction(const NodeSet& nodes) const;
+  // Normal force the model exerts on the wall (N, >= 0 in compression; RigidWall::force()'s
+  // meaning), summed over the nodes tied to it.
+  double wall_force(const RigidWall& wall) const;
+  std::size_t wall_contact_count(const RigidWall& wall) const;
+  const std::array<std::vector<double>, 3>& reactions() const { return R_; }
+  const StaticStepInfo& step() const { return step_; }
+
+  // For the implementation (static_solver.cpp).
+  struct WallTies {
+    const RigidWall* wall = nullptr;
+    std::vector<Index> nodes;
+    std::array<double, 3> normal{};
+  };
+  double t_ = 0.0;
+  std::array<std::vector<double>, 3> R_;
+  std::vector<WallTies> walls_;
+  StaticStepInfo step_;
+};
+
+using StaticCallback = std::function<void(Model&, const StaticState&)>;
+
+// Solves the equilibrium path t in (0, t_end], calling `callback` at t = 0 and every output
+// time. Leaves the model at the last converged state (nodes.x, v = 0, nodes.f = net force).
+// Throws SimulationFailure (time_step_too_small: the load step fell below the halving limit;
+// setup: an unsupported constraint / BC) naming the time and the last KINSOL flag.
+StaticStats solve_static_path(Model& model, const StaticOptions& options, const StaticCallback& callback = {});
+
+}  // namespace calib::fe
