@@ -5,3 +5,4 @@ add_executable(models_tests
   drucker_test.cpp)
 target_link_libraries(models_tests PRIVATE calib_models calib_catch_main)
 catch_discover_tests(models_tests)
+include(CMakeLists.j2.cmake)
