@@ -1,0 +1,494 @@
+// The virtual laboratory of [KM07] §3-5 (see specimen.hpp for the choices and their sources).
+#include "specimens/specimen.hpp"
+
+#include "calib/fe/boundary.hpp"
+#include "calib/fe/embedded.hpp"
+#include "calib/fe/mesh.hpp"
+#include "calib/fe/vtu.hpp"
+#include "specimens/meshes.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+#include <utility>
+
+namespace calib::specimens {
+
+const char* to_string(Test t) {
+  switch (t) {
+    case Test::tension_x: return "tension_x";
+    case Test::tension_y: return "tension_y";
+    case Test::compression_prism: return "compression_prism";
+    case Test::compression_cylinder: return "compression_cylinder";
+    case Test::drop_hammer: return "drop_hammer";
+    case Test::gas_gun: return "gas_gun";
+  }
+  return "?";
+}
+
+const char* to_string(CordPlacement c) {
+  switch (c) {
+    case CordPlacement::none: return "none";
+    case CordPlacement::shared_node: return "shared_node";
+    case CordPlacement::embedded: return "embedded";
+  }
+  return "?";
+}
+
+Test test_from_string(const std::string& s0) {
+  std::string s = s0;
+  std::replace(s.begin(), s.end(), '-', '_');
+  for (Test t : {Test::tension_x, Test::tension_y, Test::compression_prism, Test::compression_cylinder, Test::drop_hammer,
+                 Test::gas_gun})
+    if (s == to_string(t)) return t;
+  throw std::invalid_argument("unknown test '" + s0 +
+                              "' (tension_x, tension_y, compression_prism, compression_cylinder, drop_hammer, gas_gun)");
+}
+
+CordPlacement placement_from_string(const std::string& s0) {
+  std::string s = s0;
+  std::replace(s.begin(), s.end(), '-', '_');
+  for (CordPlacement c : {CordPlacement::none, CordPlacement::shared_node, CordPlacement::embedded})
+    if (s == to_string(c)) return c;
+  throw std::invalid_argument("unknown cord placement '" + s0 + "' (none, shared_node, embedded)");
+}
+
+bool is_impact(Test t) { return t == Test::drop_hammer || t == Test::gas_gun; }
+bool is_tension(Test t) { return t == Test::tension_x || t == Test::tension_y; }
+
+// ---------------------------------------------------------------------------------------------
+// Set-ups.
+
+Setup Setup::paper(Test t) {
+  Setup s;
+  s.test = t;
+  const double side = 12.5 * std::sqrt(std::numbers::pi);  // c = R sqrt(pi), §3
+  switch (t) {
+    case Test::tension_x:
+      break;  // the defaults of the struct
+    case Test::tension_y:
+      s.lx = 20.0, s.ly = 75.0, s.nx = 9, s.ny = 33;
+      s.max_strain = 1.10;  // §4: the y test ends at 110 %
+      break;
+    case Test::compression_prism:
+    case Test::drop_hammer:
+    case Test::gas_gun:
+      s.lx = s.ly = side, s.lz = 18.0, s.nx = s.ny = 9, s.nz = 11;
+      // 5 layers at stride 3 give r = 0.357, i.e. the paper's 0.737 rho0 of §5.
+      s.cord_layers = 5;
+      s.max_strain = 0.75;
+      if (t == Test::drop_hammer) s.speed = 7.0, s.impactor_mass = 12.0e3;
+      if (t == Test::gas_gun) s.speed = 50.0, s.impactor_mass = 385.0;
+      break;
+    case Test::compression_cylinder:
+      s.lx = s.ly = 25.0, s.lz = 18.0, s.nx = 8, s.ny = 3, s.nz = 11;
+      s.cords = CordPlacement::none;  // Fig. 8 compares rubber-only models
+      s.cord_layers = 0;
+      s.max_strain = 0.75;
+      break;
+  }
+  return s;
+}
+
+Setup Setup::fast(Test t) {
+  Setup s = paper(t);
+  if (is_impact(t)) return s;
+  // Loading times of ~10-20 bar-wave transits (see the quasi-static test): KE/IE stays below
+  // 1 % and the curve within 2 % of the 0.5 m/s one.
+  if (t == Test::tension_x) s.speed = 5.0;
+  if (t == Test::tension_y) s.speed = 10.0;
+  if (t == Test::compression_prism || t == Test::compression_cylinder) s.speed = 2.0;
+  s.ramp_time = 0.0;  // computed: several transits
+  return s;
+}
+
+Setup Setup::refined(int factor) const {
+  if (factor < 1) throw std::invalid_argument("refined: factor must be >= 1");
+  Setup s = *this;
+  s.nx *= factor, s.ny *= factor, s.nz *= factor;
+  if (s.test != Test::compression_cylinder) s.cord_stride *= factor;
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Curve.
+
+const Column& Curve::column(const std::string& name) const {
+  for (const auto& c : columns)
+    if (c.name == name) return c;
+  throw std::out_of_range("curve has no column '" + name + "'");
+}
+
+double Curve::interpolate(const std::string& xname, const std::string& yname, double at) const {
+  const auto& x = column(xname).values;
+  const auto& y = column(yname).values;
+  if (x.empty()) throw std::out_of_range("empty curve");
+  if (at <= x.front()) return y.front();
+  for (std::size_t i = 1; i < x.size(); ++i)
+    if (at <= x[i]) {
+      const double t = x[i] > x[i - 1] ? (at - x[i - 1]) / (x[i] - x[i - 1]) : 1.0;
+      return y[i - 1] + t * (y[i] - y[i - 1]);
+    }
+  return y.back();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Build.
+
+namespace {
+
+fe::RubberLaw rubber_law(const models::MaterialSet& m) {
+  if (m.form == models::RubberForm::split) return models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu);
+  return models::MooneyRivlin027<double>{m.A1, m.A2, m.nu};
+}
+
+// Displacement of fe::smooth_ramp(v, tr) at time t: the integral of v (1 - cos(pi t / tr)) / 2.
+double ramp_displacement(double v, double tr, double t) {
+  if (t <= 0) return 0.0;
+  if (!(tr > 0)) return v * t;
+  if (t < tr) return v * (0.5 * t - tr / (2 * std::numbers::pi) * std::sin(std::numbers::pi * t / tr));
+  return v * (t - 0.5 * tr);
+}
+
+std::vector<fe::Index> flat_connectivity(const fe::HexConnectivity& hexes) {
+  std::vector<fe::Index> c;
+  c.reserve(hexes.size() * 8);
+  for (const auto& h : hexes) c.insert(c.end(), h.begin(), h.end());
+  return c;
+}
+
+struct CordPair {
+  fe::Index a, b;
+};
+
+}  // namespace
+
+double Built::prescribed_displacement(double t) const {
+  if (is_impact(setup.test)) return 0.0;
+  return ramp_displacement(setup.speed, ramp_time, t);
+}
+
+Built build(const models::MaterialSet& material, const Setup& s) {
+  if (!(s.lx > 0 && s.ly > 0 && s.lz > 0) || s.nx < 1 || s.ny < 1 || s.nz < 1)
+    throw std::invalid_argument("specimen: dimensions and element counts must be positive");
+  if (!(s.speed > 0)) throw std::invalid_argument("specimen: speed must be > 0");
+  if (!(s.tssfac > 0 && s.tssfac <= 1)) throw std::invalid_argument("specimen: tssfac must lie in (0, 1]");
+  if (s.output_points < 2) throw std::invalid_argument("specimen: output_points must be >= 2");
+  if (!(material.A1 + material.A2 > 0) || !(material.nu > -1 && material.nu < 0.5))
+    throw std::invalid_argument("specimen: rubber needs A1 + A2 > 0 and -1 < nu < 0.5");
+  const bool with_cords = s.cords != CordPlacement::none && s.cord_layers > 0 && s.test != Test::compression_cylinder;
+  if (with_cords && !(material.cord_E > 0 && material.cord_area > 0))
+    throw std::invalid_argument("specimen: cords need cord_E > 0 and cord_area > 0");
+
+  fe::ModelOptions mo;
+  mo.tssfac = s.tssfac;
+  mo.mass_damping = s.mass_damping;
+  Built b(fe::Model(mo), s);
+  fe::Nodes& nodes = b.model.nodes();
+  fe::HexConnectivity hexes;
+
+  // --- Rubber mesh and the two loaded faces.
+  double dx = 0, dy = 0;  // in-plane cell sizes of the block (cord angle)
+  fe::Block blk;
+  if (s.test == Test::compression_cylinder) {
+    const CylinderMesh cyl = add_cylinder(nodes, 0.5 * s.lx, s.lz, s.nx, s.ny, s.nz);
+    hexes = cyl.hexes;
+    b.load_nodes = cyl.top;
+    b.support_nodes = cyl.bottom;
+    // Nominal stress on the true circle's area, as the laboratory divides by pi D^2 / 4.
+    b.area0 = std::numbers::pi * cyl.radius * cyl.radius;
+  } else {
+    blk = fe::add_block(nodes, {.nx = s.nx, .ny = s.ny, .nz = s.nz, .lx = s.lx, .ly = s.ly, .lz = s.lz});
+    hexes = blk.hexes;
+    dx = s.lx / s.nx, dy = s.ly / s.ny;
+    if (s.test == Test::tension_x) {
+      b.load_nodes = blk.face(fe::Face::xmax), b.support_nodes = blk.face(fe::Face::xmin), b.load_dof = 0;
+      b.area0 = s.ly * s.lz;
+    } else if (s.test == Test::tension_y) {
+      b.load_nodes = blk.face(fe::Face::ymax), b.support_nodes = blk.face(fe::Face::ymin), b.load_dof = 1;
+      b.area0 = s.lx * s.lz;
+    } else {
+      b.load_nodes = blk.face(fe::Face::zmax), b.support_nodes = blk.face(fe::Face::zmin), b.load_dof = 2;
+      b.area0 = s.lx * s.ly;
+    }
+  }
+  if (s.test != Test::tension_x && s.test != Test::tension_y) b.load_dof = 2;
+  const fe::Index n_solid = static_cast<fe::Index>(nodes.size());
+  for (const auto& h : hexes) b.rubber_volume += fe::hex_volume(nodes, h);
+  b.gauge_length = s.test == Test::tension_x ? s.lx : s.test == Test::tension_y ? s.ly : s.lz;
+
+  // --- Cords (formulations.md 3.4): the node pairs first, so that the reduced density (3.5),
+  // which the CableSet takes at construction, follows from the cords actually built.
+  std::vector<CordPair> pairs;
+  const models::CableLaw<double> cord_law{material.cord_E, material.cord_area};
+  if (with_cords) {
+    if (s.cords == CordPlacement::shared_node) {
+      // Cords at node planes nearest to equal z spacing, along (i, j) -> (i + k, j + 1).
+      fe::CableSet probe("probe", cord_law, 1.0);
+      for (int kl : layer_planes(s.nz, s.cord_layers))
+        fe::add_diagonal_cords(probe, nodes, {.ni = s.nx + 1, .nj = s.ny + 1, .k = s.cord_k, .stride = s.cord_stride},
+                               [&](int i, int j) { return blk.node(i, j, kl); });
+      for (std::size_t e = 0; e < probe.size(); ++e) pairs.push_back({probe.node1(e), probe.node2(e)});
+      b.cord_angle_deg = fe::diagonal_cord_angle(dx, dy, s.cord_k) * 180.0 / std::numbers::pi;
+    } else {
+      // Straight cords at the material's angle with the shared-node layout's perpendicular
+      // spacing (stride / k cells in y, times cos theta), at exact equal z spacing.
+      const double theta_mesh = fe::diagonal_cord_angle(dx, dy, s.cord_k);
+      const double spacing = s.cord_stride * dx * std::sin(theta_mesh);
+      const double dz = s.lz / s.nz;
+      std::vector<double> z = layer_heights(s.lz, s.cord_layers);
+      for (double& zl : z) {
+        // An embedded node may not be a hex node: move a layer off a node plane.
+        const double q = zl / dz;
+        if (std::abs(q - std::round(q)) < 1e-6) zl += 1e-3 * dz;
+      }
+      fe::CableSet probe("probe", cord_law, 1.0);
+      const fe::StraightCords sc = fe::make_straight_cords(
+          nodes, probe,
+          {.lo = {0.0, 0.0, 0.0}, .hi = {s.lx, s.ly, s.lz}, .angle = material.cord_angle_deg * std::numbers::pi / 180.0,
+           .spacing = spacing, .phase = 0.0, .z = z, .node_spacing = std::min(dx, dy)});
+      for (std::size_t e = 0; e < probe.size(); ++e) pairs.push_back({probe.node1(e), probe.node2(e)});
+      b.cord_nodes = sc.nodes;
+      b.cord_angle_deg = material.cord_angle_deg;
+    }
+    for (const auto& p : pairs) {
+      double L2 = 0;
+      for (int d = 0; d < 3; ++d) L2 += std::pow(nodes.X[d][p.b] - nodes.X[d][p.a], 2);
+      b.cord_length += std::sqrt(L2);
+    }
+  }
+  b.volume_fraction = b.cord_length * material.cord_area / b.rubber_volume;
+  b.reduced_density = material.reduced_density(b.volume_fraction);
+
+  // --- Sets. Rubber first (sets() order is the energies' order).
+  b.rubber = &b.model.add_hexes("rubber", hexes, rubber_law(material), b.reduced_density);
+  if (!pairs.empty()) {
+    auto cords = std::make_unique<fe::CableSet>("cords", cord_law, b.reduced_density);
+    for (const auto& p : pairs) cords->add(nodes, p.a, p.b);
+    b.cords = &b.model.add_set(std::move(cords));
+  }
+
+  // --- Wave transit (bar speed of the rubber, E = 2 mu (1 + nu)) sets the default ramp.
+  const double mu = 2.0 * (material.A1 + material.A2);
+  const double c_bar = std::sqrt(2.0 * mu * (1.0 + material.nu) / b.reduced_density);
+  b.transit_time = b.gauge_length / c_bar;
+
+  // --- Loading.
+  fe::NodeSet solid_nodes(static_cast<std::size_t>(n_solid));
+  for (fe::Index i = 0; i < n_solid; ++i) solid_nodes[static_cast<std::size_t>(i)] = i;
+  if (is_tension(s.test)) {
+    // §4: both ends pulled at constant speed, displacements perpendicular to tension fixed.
+    b.ramp_time = s.ramp_time > 0 ? s.ramp_time : (s.speed > 1.0 ? 4.0 : 1.0) * b.transit_time;
+    const unsigned lateral = s.test == Test::tension_x ? (fe::kDofY | fe::kDofZ) : (fe::kDofX | fe::kDofZ);
+    b.model.bc().prescribe_velocity(b.load_nodes, b.load_dof, fe::smooth_ramp(s.speed, b.ramp_time));
+    b.model.bc().prescribe_velocity(b.support_nodes, b.load_dof, fe::smooth_ramp(-s.speed, b.ramp_time));
+    b.model.bc().fix(b.load_nodes, lateral);
+    b.model.bc().fix(b.support_nodes, lateral);
+    const double per_end = 0.5 * s.max_strain * b.gauge_length;
+    b.t_end = per_end >= 0.5 * s.speed * b.ramp_time ? per_end / s.speed + 0.5 * b.ramp_time : b.ramp_time;
+  } else {
+    // §5: rigid walls with the measured static friction 0.778 on both faces; every solid node
+    // is a slave so that a bulging side that folds onto a platen is caught too.
+    fe::RigidWall::Options bottom;
+    bottom.point = {0, 0, 0}, bottom.normal = {0, 0, 1}, bottom.friction = s.friction;
+    b.bottom_wall = &b.model.add_constraint(std::make_unique<fe::RigidWall>("support", bottom, solid_nodes));
+    fe::RigidWall::Options top;
+    top.point = {0, 0, s.lz}, top.normal = {0, 0, -1}, top.friction = s.friction;
+    if (is_impact(s.test)) {
+      top.motion = fe::RigidWall::Motion::free_mass;
+      top.mass = s.impactor_mass;
+      top.velocity = s.speed;
+      b.t_end = 4.0 * s.max_displacement / s.speed + 10.0 * b.transit_time;  // stopped earlier by simulate()
+    } else {
+      b.ramp_time = s.ramp_time > 0 ? s.ramp_time : (s.speed > 1.0 ? 4.0 : 1.0) * b.transit_time;
+      top.motion = fe::RigidWall::Motion::prescribed_velocity;
+      top.velocity = s.speed;
+      top.velocity_of_time = fe::smooth_ramp(s.speed, b.ramp_time);
+      const double d = s.max_strain * b.gauge_length;
+      b.t_end = d >= 0.5 * s.speed * b.ramp_time ? d / s.speed + 0.5 * b.ramp_time : b.ramp_time;
+    }
+    b.top_wall = &b.model.add_constraint(std::make_unique<fe::RigidWall>("platen", top, solid_nodes));
+  }
+  // Embedded-node kinematics after the walls (calib/fe/embedded.hpp).
+  if (s.cords == CordPlacement::embedded && b.cords) {
+    const std::vector<fe::Index> conn = flat_connectivity(hexes);
+    auto tie = std::make_unique<fe::EmbeddedCords>(nodes, conn, b.cord_nodes);
+    tie->couple(*b.cords);
+    b.model.add_constraint(std::move(tie));
+  }
+  return b;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Simulate.
+
+namespace {
+
+// Cord force through the mid-plane of the gauge (reference coordinates), along the load: the
+// cords' part of the section force ([KM07] Fig. 6a records the middle cross-section).
+double cord_section_force(const Built& b) {
+  if (!b.cords) return 0.0;
+  const fe::Nodes& n = b.model.nodes();
+  const int d = b.load_dof;
+  const double mid = 0.5 * b.gauge_length;
+  double F = 0;
+  const fe::CableSet& c = *b.cords;
+  for (std::size_t e = 0; e < c.size(); ++e) {
+    const fe::Index a = c.node1(e), bb = c.node2(e);
+    const double Xa = n.X[d][a], Xb = n.X[d][bb];
+    if ((Xa - mid) * (Xb - mid) > 0 || Xa == Xb) continue;
+    if (std::max(Xa, Xb) == mid) continue;  // a cable ending on the plane is counted once, by its neighbour
+    const double L = c.length(e);
+    if (!(L > 0)) continue;
+    const double comp = std::abs(n.x[d][bb] - n.x[d][a]) / L;
+    F += c.force(e) * comp;
+  }
+  return F;
+}
+
+void write_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn, double t) {
+  fe::VtuFrame frame(b.model.nodes());
+  frame.add_hexes(conn);
+  const auto sig = b.rubber->element_cauchy(b.model.nodes());
+  auto& f = frame.cell_field("stress", 6).hex;
+  f.reserve(sig.size() * 6);
+  for (const auto& s : sig) f.insert(f.end(), s.begin(), s.end());
+  if (b.cords) frame.add_cables(*b.cords);
+  series.add(t, frame);
+}
+
+}  // namespace
+
+Result simulate(const models::MaterialSet& material, const Setup& setup, const SimulateOptions& options) {
+  if (setup.solver == Solver::static_equilibrium)
+    throw std::invalid_argument(
+        "specimens::simulate: the static-equilibrium path is run by calib/fe/static on specimens::build()'s model; "
+        "this build has no such solver hooked in");
+  const auto t0 = std::chrono::steady_clock::now();
+  Built b = build(material, setup);
+  fe::Model& model = b.model;
+  model.initialize();
+  const double build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const bool impact = is_impact(setup.test);
+  const bool tension = is_tension(setup.test);
+  // Output bins: the measured force is averaged over each bin (impulse / time), which is what
+  // a load cell behind a filter reports and removes the step-to-step chatter of a kinematic
+  // contact; the displacement is averaged the same way (time-weighted), so the pair is
+  // consistent. Bin width: t_end / (points - 1) (quasi-static), or the time the impactor
+  // would need for max_displacement / (points - 1) at its initial speed (impacts).
+  const int np = setup.output_points;
+  const double bin = impact ? setup.max_displacement / setup.speed / (np - 1) : b.t_end / (np - 1);
+  std::vector<double> c_time{0.0}, c_disp{0.0}, c_force{0.0}, c_cord{0.0}, c_vel;
+  if (impact) c_vel.push_back(setup.speed);
+  double acc_t = 0, acc_f = 0, acc_d = 0, acc_c = 0, acc_time = 0, acc_v = 0;
+  double ke_ie_max = 0, cord_share = 0, cord_force_max = 0;
+  bool share_taken = false;
+  const double share_disp = setup.cord_share_strain * b.gauge_length;
+  const std::vector<fe::Index> conn = (options.vtu_dir ? flat_connectivity(b.rubber->connectivity()) : std::vector<fe::Index>{});
+  std::optional<fe::PvdSeries> series;
+  if (options.vtu_dir) series.emplace(*options.vtu_dir, to_string(setup.test));
+  const double frame_dt = (impact ? setup.max_displacement / setup.speed * 1.5 : b.t_end) / std::max(1, options.vtu_frames - 1);
+  double next_frame = 0.0;
+
+  auto measure = [&](fe::Model& m) {
+    const double dt = m.dt();
+    if (!(dt > 0)) {
+      if (series && next_frame <= 0.0) write_frame(*series, b, conn, 0.0), next_frame = frame_dt;
+      return;
+    }
+    const double t = m.output_time();
+    double disp = 0, force = 0, vel = 0;
+    if (tension) {
+      disp = 2.0 * b.prescribed_displacement(t);  // elongation: both ends move
+      force = m.reaction(b.load_nodes)[b.load_dof];
+    } else {
+      disp = b.top_wall->displacement() - b.top_wall->velocity() * dt;
+      force = b.top_wall->force();
+      vel = b.top_wall->velocity();
+    }
+    const double cord = tension ? cord_section_force(b) : 0.0;
+    if (b.cords)
+      for (double F : b.cords->forces()) cord_force_max = std::max(cord_force_max, F);
+    // Kinetic / internal after 10 % of the loading (quasi-static check).
+    const auto& E = m.energies();
+    if (!impact && disp > 0.1 * setup.max_strain * b.gauge_length && E.internal > 0)
+      ke_ie_max = std::max(ke_ie_max, E.kinetic / E.internal);
+    if (tension && !share_taken && disp >= share_disp) {
+      share_taken = true;
+      cord_share = force != 0 ? cord / force : 0.0;
+    }
+    acc_t += t * dt, acc_d += disp * dt, acc_f += force * dt, acc_c += cord * dt, acc_v += vel * dt, acc_time += dt;
+    const double t_next = bin * static_cast<double>(c_time.size());
+    if (t >= t_next - 1e-12 * bin) {
+      c_time.push_back(acc_t / acc_time);
+      c_disp.push_back(acc_d / acc_time);
+      c_force.push_back(acc_f / acc_time);
+      c_cord.push_back(acc_c / acc_time);
+      if (impact) c_vel.push_back(acc_v / acc_time);
+      acc_t = acc_f = acc_d = acc_c = acc_time = acc_v = 0;
+    }
+    if (series && m.time() >= next_frame) {
+      write_frame(*series, b, conn, m.time());
+      next_frame += frame_dt;
+    }
+    if (impact && (disp >= setup.max_displacement || (vel <= 0.0 && disp > 0.0))) m.stop();
+  };
+  const fe::RunStats rs = model.run(b.t_end, fe::Output::every_steps(1), measure);
+  if (acc_time > 0.5 * bin) {  // last partial bin
+    c_time.push_back(acc_t / acc_time);
+    c_disp.push_back(acc_d / acc_time);
+    c_force.push_back(acc_f / acc_time);
+    c_cord.push_back(acc_c / acc_time);
+    if (impact) c_vel.push_back(acc_v / acc_time);
+  }
+
+  Result r;
+  if (impact) {
+    std::vector<double> load(c_force.size());
+    for (std::size_t i = 0; i < load.size(); ++i) load[i] = c_force[i] / 1e3;
+    r.curve.columns = {{"displacement", "displacement", "mm", c_disp},
+                       {"load", "force", "kN", load},
+                       {"time", "time", "ms", c_time},
+                       {"velocity", "velocity", "m/s", c_vel}};
+  } else {
+    std::vector<double> strain(c_disp.size()), stress(c_force.size());
+    for (std::size_t i = 0; i < strain.size(); ++i) {
+      strain[i] = c_disp[i] / b.gauge_length;
+      stress[i] = c_force[i] / b.area0;
+    }
+    r.curve.columns = {{"strain", "strain", "-", strain},
+                       {"stress", "stress", "MPa", stress},
+                       {"force", "force", "N", c_force},
+                       {"displacement", "displacement", "mm", c_disp},
+                       {"time", "time", "ms", c_time}};
+    if (tension) r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
+  }
+  RunStats& st = r.stats;
+  st.steps = rs.steps;
+  st.wall_seconds = rs.wall_seconds;
+  st.build_seconds = build_seconds;
+  st.t_end = rs.t_end;
+  st.dt_first = rs.dt_first;
+  st.dt_smallest = rs.dt_smallest;
+  st.energy_error = rs.energy_error;
+  st.kinetic_internal_max = ke_ie_max;
+  st.cord_force_share = cord_share;
+  st.cord_force_max = cord_force_max;
+  st.volume_fraction = b.volume_fraction;
+  st.reduced_density = b.reduced_density;
+  st.cord_angle_deg = b.cord_angle_deg;
+  st.hexes = b.rubber->size();
+  st.cables = b.cords ? b.cords->size() : 0;
+  st.nodes = model.nodes().size();
+  st.cord_length = b.cord_length;
+  st.rubber_volume = b.rubber_volume;
+  st.area0 = b.area0;
+  st.gauge_length = b.gauge_length;
+  return r;
+}
+
+}  // namespace calib::specimens

@@ -1,0 +1,181 @@
+// The virtual laboratory: small explicit FE models of the laboratory tests of [KM07] part II
+// §3-5, each built from a small parameter struct (Setup) and run for a MaterialSet, returning
+// what the laboratory measured (nominal stress-strain or load-displacement) plus run statistics.
+//
+//   tension_x            75 x 20 x 10 mm, 33 x 9 x 6 hexes (2.273 x 2.222 x 1.667 mm: 75/33,
+//                        20/9, 10/6 — the paper's "2.22 x 2.27 x 1.67" read as y x x x z, which
+//                        makes the shared-node cord angle atan(2.222 / (3 * 2.273)) = 18.05 deg,
+//                        Table 1's "~18 deg"), 4 cord layers; both ends pulled at +-v in x with y, z
+//                        fixed on the end faces (§4); nominal stress = end reaction / 200 mm^2,
+//                        nominal strain = elongation / 75 mm, to 40 %.
+//   tension_y            20 x 75 x 10 mm, 9 x 33 x 6 hexes (2.222 x 2.273 x 1.667), same cords
+//                        (still at ~18 deg to x: atan(2.273 / (3 * 2.222)) = 18.83 deg), to 110 %.
+//   compression_prism    the equivalent prism of the 25 mm cylinder (§3, Fig. 3): side R sqrt(pi)
+//                        = 22.16 mm, 18 mm high, 9 x 9 x 11 hexes (2.462 x 2.462 x 1.636 mm,
+//                        angle atan(1/3) = 18.43 deg), 5 cord layers (r = 0.357 <=> the paper's
+//                        0.737 rho0, §5); compressed in z between rigid walls with friction 0.778
+//                        (§5) to 75 %; nominal stress = wall force / initial area.
+//   compression_cylinder rubber-only 25 mm x 18 mm cylinder, O-grid hex mesh (Fig. 8).
+//   drop_hammer          prism on a fixed wall, hit by a 12 kg rigid wall at 7 m/s (§5, Fig. 9a).
+//   gas_gun              same, 0.385 kg at 50 m/s (§5, Fig. 9b).
+//
+// Cords (formulations.md 3.4): shared_node = two-node cables between hex nodes along the
+// diagonal family (i, j) -> (i + 3, j + 1) of each cord layer, every `cord_stride`-th line
+// (stride 3 gives the cord spacing dy = one cell, the paper's bookkeeping of §8, and r = 0.567
+// for the tension specimens); the angle is then set by the mesh and MaterialSet::cord_angle_deg
+// is not used. embedded = straight cords at MaterialSet::cord_angle_deg with the same
+// perpendicular spacing and exact equal z spacing, tied to the hexes (EmbeddedCords).
+// Reduced density (formulations.md 3.5): rho = rho0 / (1 + r), r = sum(L0) * area / V_rubber
+// from the cords actually built; rubber and cords both get rho.
+//
+// Quasi-static by explicit dynamics: a smooth velocity ramp (fe::smooth_ramp) then constant
+// speed; the paper's speed is 0.5 m/s (§4), a loading time long against the wave transit is
+// enough (Setup::fast()), and RunStats::kinetic_internal_max says whether it was (< 1 %).
+//
+// Cost: build() is a few ms (mesh, cords, hex reference data), so simulate() rebuilds the model
+// for every call: a fit may call it hundreds of times on the same Setup without any state.
+//
+// Example:
+//   auto setup = calib::specimens::Setup::fast(calib::specimens::Test::tension_x);
+//   auto res = calib::specimens::simulate(calib::models::MaterialSet{}, setup);
+//   const auto& s = res.curve.column("stress");   // MPa, res.curve.column("strain") fraction
+#pragma once
+
+#include "calib/fe/cable.hpp"
+#include "calib/fe/hex8.hpp"
+#include "calib/fe/model.hpp"
+#include "calib/fe/rigid_wall.hpp"
+#include "models/material_set.hpp"
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace calib::specimens {
+
+enum class Test { tension_x, tension_y, compression_prism, compression_cylinder, drop_hammer, gas_gun };
+enum class CordPlacement { none, shared_node, embedded };
+enum class Solver { explicit_dynamics, static_equilibrium };
+
+const char* to_string(Test t);
+const char* to_string(CordPlacement c);
+// Parses "tension_x", ... (also "tension-x"); throws std::invalid_argument.
+Test test_from_string(const std::string& s);
+CordPlacement placement_from_string(const std::string& s);
+bool is_impact(Test t);
+bool is_tension(Test t);
+
+struct Setup {
+  Test test = Test::tension_x;
+  // Geometry (mm) and elements. For compression_cylinder: lx = ly = diameter; nx = cells along
+  // each side of the O-grid's central square (4 nx around), ny = radial cells of the ring.
+  double lx = 75.0, ly = 20.0, lz = 10.0;
+  int nx = 33, ny = 9, nz = 6;
+  // Cords.
+  CordPlacement cords = CordPlacement::shared_node;
+  int cord_layers = 4;
+  int cord_k = 3;       // shared_node: cells along x per cell along y
+  int cord_stride = 3;  // shared_node: keep every stride-th diagonal line (spacing = stride cells / k)
+  // Loading. Quasi-static tests: speed of each pulled end (tension, each end moves at +-speed)
+  // or of the platen (compression), mm/ms = m/s, reached by a smooth ramp of ramp_time ms.
+  // Impacts: speed = impactor initial velocity, impactor_mass in g.
+  double speed = 0.5;
+  double ramp_time = 0.0;  // ms; 0 -> one wave transit time (computed)
+  double max_strain = 0.40;          // quasi-static: nominal strain at the end of the run
+  double max_displacement = 14.0;    // impacts: stop at this impactor displacement (mm)
+  double impactor_mass = 12.0e3;     // g
+  double friction = 0.778;           // walls ([KM07] §5)
+  Solver solver = Solver::explicit_dynamics;
+  // Explicit controls.
+  double tssfac = 0.9;
+  double mass_damping = 0.0;   // 1/ms (fe::ModelOptions::mass_damping); reaction then includes it
+  int output_points = 81;      // curve points over the loading
+  double cord_share_strain = 0.35;  // strain at which RunStats::cord_force_share is sampled
+
+  // The paper's set-up: 0.5 m/s constant speed (§4), impacts as §5.
+  static Setup paper(Test t);
+  // Quasi-static at a higher speed with a smooth ramp (loading time >> wave transit); same
+  // mesh as paper(). Impacts: same as paper().
+  static Setup fast(Test t);
+  // Every element size divided by `factor` (cord stride scaled so the cords stay the same).
+  Setup refined(int factor) const;
+};
+
+// A measured curve: named columns with quantity and unit (calib/io/csv.hpp conventions).
+struct Column {
+  std::string name, quantity, unit;
+  std::vector<double> values;
+};
+struct Curve {
+  std::vector<Column> columns;
+  const Column& column(const std::string& name) const;  // throws std::out_of_range
+  std::size_t size() const { return columns.empty() ? 0 : columns.front().values.size(); }
+  // Linear interpolation of column y at x-column value x (clamped at the ends).
+  double interpolate(const std::string& x, const std::string& y, double at) const;
+};
+
+struct RunStats {
+  long steps = 0;
+  double wall_seconds = 0.0;        // run only
+  double build_seconds = 0.0;       // mesh + model
+  double t_end = 0.0;               // ms
+  double dt_first = 0.0, dt_smallest = 0.0;  // ms
+  double energy_error = 0.0;        // |balance error| / largest energy (fe::EnergyReport)
+  double kinetic_internal_max = 0.0;  // max KE/IE over the loading after 10 % of max strain (quasi-static)
+  double cord_force_share = 0.0;    // cord part of the mid-section force at cord_share_strain (tension)
+  double cord_force_max = 0.0;      // N, largest single-cable force over the run
+  double volume_fraction = 0.0;     // r = V_fibres / V_rubber of the cords built
+  double reduced_density = 0.0;     // g/mm^3, rho0 / (1 + r)
+  double cord_angle_deg = 0.0;      // of the cords built (0 without cords)
+  std::size_t hexes = 0, cables = 0, nodes = 0;
+  double cord_length = 0.0;         // mm, sum of L0
+  double rubber_volume = 0.0;       // mm^3
+  double area0 = 0.0;               // mm^2, the nominal-stress area
+  double gauge_length = 0.0;        // mm
+};
+
+struct Result {
+  Curve curve;
+  RunStats stats;
+};
+
+// The model of one test, for simulate(), for the static solver (fe/static: solve equilibrium
+// along the prescribed motion of `model`), for the CalculiX cross-check (mesh) and for VTU.
+// Observers (non-owning) point into `model`, whose sets live on the heap: moving Built is fine.
+struct Built {
+  Built(fe::Model m, const Setup& s) : model(std::move(m)), setup(s) {}
+  fe::Model model;
+  Setup setup;
+  fe::HexSet* rubber = nullptr;
+  fe::CableSet* cords = nullptr;          // nullptr without cords
+  fe::RigidWall* top_wall = nullptr;      // compression: platen / impactor; tension: nullptr
+  fe::RigidWall* bottom_wall = nullptr;   // compression: fixed support
+  fe::NodeSet load_nodes;                 // tension: +end face (reaction measured here); compression: top face
+  fe::NodeSet support_nodes;              // tension: -end face; compression: bottom face
+  int load_dof = 0;                       // 0 = x, 1 = y, 2 = z
+  double gauge_length = 0.0, area0 = 0.0; // mm, mm^2
+  double t_end = 0.0;                     // ms (quasi-static: time to reach max_strain)
+  double ramp_time = 0.0;                 // ms actually used
+  double transit_time = 0.0;              // ms, length / bar-wave speed
+  double volume_fraction = 0.0, reduced_density = 0.0, cord_angle_deg = 0.0, cord_length = 0.0;
+  double rubber_volume = 0.0;
+  std::vector<fe::Index> cord_nodes;      // embedded placement: the dependent nodes
+  // Loading displacement (mm, >= 0) of the prescribed motion at model time t (ms), each end.
+  double prescribed_displacement(double t) const;
+};
+
+Built build(const models::MaterialSet& material, const Setup& setup);
+
+struct SimulateOptions {
+  std::optional<std::filesystem::path> vtu_dir;  // write a PVD series of the run here
+  int vtu_frames = 21;
+};
+
+// Runs the test; throws fe::SimulationFailure when the run fails its checks, and
+// std::invalid_argument for a Setup that makes no sense.
+Result simulate(const models::MaterialSet& material, const Setup& setup, const SimulateOptions& options = {});
+
+}  // namespace calib::specimens

@@ -1,0 +1,38 @@
+#include "specimens/synthetic.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+
+namespace calib::specimens {
+
+std::vector<Test> synthetic_tests() {
+  return {Test::tension_x, Test::tension_y, Test::compression_prism, Test::drop_hammer, Test::gas_gun};
+}
+
+std::string measured_column(Test t) { return is_impact(t) ? "load" : "stress"; }
+
+models::MaterialSet table1_material() {
+  models::MaterialSet m;
+  m.A1 = 0.5, m.A2 = 4.2, m.nu = 0.495;
+  m.cord_E = 250.0, m.cord_area = 3.0;
+  m.cord_angle_deg = std::atan(1.0 / 3.0) * 180.0 / std::numbers::pi;
+  m.rho0 = 1.02e-3;
+  return m;
+}
+
+void add_multiplicative_noise(Curve& c, const std::string& column, double sigma, std::uint32_t seed) {
+  std::vector<double>* y = nullptr;
+  for (auto& col : c.columns)
+    if (col.name == column) y = &col.values;
+  if (!y) throw std::out_of_range("curve has no column '" + column + "'");
+  std::mt19937 gen(seed);
+  auto uniform = [&] { return (static_cast<double>(gen()) + 0.5) / 4294967296.0; };  // (0, 1)
+  for (std::size_t i = 1; i < y->size(); ++i) {
+    const double z = std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * std::numbers::pi * uniform());
+    (*y)[i] *= 1.0 + sigma * z;
+  }
+}
+
+}  // namespace calib::specimens

@@ -1,0 +1,28 @@
+// Synthetic "laboratory" curves from a known material (experiments/tyre_synthetic): the virtual
+// tests run with Table 1 of [KM07] and seeded multiplicative Gaussian noise on the measured
+// column. They exist to test the calibration (does the fit recover the parameters it was made
+// from?), never as measured data.
+#pragma once
+
+#include "specimens/specimen.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace calib::specimens {
+
+// The five tests of the synthetic set, in file order.
+std::vector<Test> synthetic_tests();
+// The measured column of a test's curve: "stress" (quasi-static) or "load" (impacts).
+std::string measured_column(Test t);
+// Table 1 of [KM07]: A1 0.5, A2 4.2, nu 0.495, E 250 MPa, A 3 mm^2, angle atan(1/3), rho0 1020.
+models::MaterialSet table1_material();
+
+// y_i <- y_i (1 + sigma z_i), z_i standard normal from std::mt19937 (exactly specified by the
+// standard) through Box-Muller (our own, because std::normal_distribution is not specified
+// bit-for-bit across library versions); the first point (zero load) is left as is.
+// Deterministic for a given seed on every platform.
+void add_multiplicative_noise(Curve& c, const std::string& column, double sigma, std::uint32_t seed);
+
+}  // namespace calib::specimens
