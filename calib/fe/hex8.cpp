@@ -286,6 +286,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
   const double M = law.K + 4.0 / 3.0 * law.G;  // dilatational modulus, small strain
   const double inv_rho0 = 1.0 / rho0_;
   const double q1 = bv_.q1, q2 = bv_.q2;
+  const bool lsdyna = step_estimate_ == StepEstimate::lsdyna_face;
   const std::size_t ne = hexes_.size();
   std::int64_t bad_elem = std::numeric_limits<std::int64_t>::max();
 
@@ -460,7 +461,11 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
         const double a2 = 0.25 * (cx * cx + cy * cy + cz * cz);
         amax2 = a2 > amax2 ? a2 : amax2;
       }
-      const double L = vol / std::sqrt(amax2);
+      const double Lq = vol / std::sqrt(amax2);  // LS-DYNA length, also used in q (6.4)
+      double bb = 0.0;
+      for (int a = 0; a < 8; ++a)
+        for (int i = 0; i < 3; ++i) bb += s.fv[a][i][l] * s.fv[a][i][l];
+      const double L = lsdyna ? Lq : vol / std::sqrt(2.0 * bb);
       const double rho = rho0_ / th;
       const double c = std::sqrt(M * th * inv_rho0);
       double rate = 0.0;  // volumetric strain rate eps_kk = (dv/dt) / v
@@ -471,7 +476,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
         rate = dvdt / vol;
       }
       const double comp = rate < 0.0 ? -rate : 0.0;
-      const double qv = rho * L * (q1 * L * comp * comp + q2 * c * comp);
+      const double qv = rho * Lq * (q1 * Lq * comp * comp + q2 * c * comp);
       const double Qs = q2 * c * (comp > 0.0 ? 1.0 : 0.0) + q1 * L * comp;
       dte[l] = L / (Qs + std::sqrt(Qs * Qs + c * c));
       bvp[l] = qv * comp * vol;
@@ -553,6 +558,25 @@ void HexSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) 
   last_t_ = t;
 }
 
+// dv/dx_a of the current element volume (2x2x2 Gauss, exact for the trilinear hex).
+static std::array<std::array<double, 3>, 8> volume_gradient(const Nodes& nodes, const Hex& h) {
+  std::array<std::array<double, 3>, 8> b{};
+  for (int q = 0; q < 8; ++q) {
+    double Jx[9] = {};
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) Jx[3 * i + j] += nodes.x[i][h[a]] * kT.dN[q][a][j];
+    // d det(Jx) / d x_a,i = sum_j cof(Jx)_ij dN_a/dxi_j
+    const double cf[9] = {Jx[4] * Jx[8] - Jx[5] * Jx[7], Jx[5] * Jx[6] - Jx[3] * Jx[8], Jx[3] * Jx[7] - Jx[4] * Jx[6],
+                          Jx[2] * Jx[7] - Jx[1] * Jx[8], Jx[0] * Jx[8] - Jx[2] * Jx[6], Jx[1] * Jx[6] - Jx[0] * Jx[7],
+                          Jx[1] * Jx[5] - Jx[2] * Jx[4], Jx[2] * Jx[3] - Jx[0] * Jx[5], Jx[0] * Jx[4] - Jx[1] * Jx[3]};
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+        b[a][i] += cf[3 * i] * kT.dN[q][a][0] + cf[3 * i + 1] * kT.dN[q][a][1] + cf[3 * i + 2] * kT.dN[q][a][2];
+  }
+  return b;
+}
+
 double HexSet::stable_dt(const Nodes& nodes) const {
   if (dt_valid_) return dt_min_;
   // Before the first force evaluation: same formula without bulk viscosity (rates unknown).
@@ -573,7 +597,14 @@ double HexSet::stable_dt(const Nodes& nodes) const {
     }
     const double th = vol / vol0_[e];
     const double c = std::sqrt(M * th / rho0_);
-    dtm = std::min(dtm, vol / std::sqrt(amax2) / c);
+    double L = vol / std::sqrt(amax2);
+    if (step_estimate_ == StepEstimate::element_bound) {
+      double bb = 0.0;
+      const auto b = volume_gradient(nodes, h);
+      for (const auto& ba : b) bb += ba[0] * ba[0] + ba[1] * ba[1] + ba[2] * ba[2];
+      L = vol / std::sqrt(2.0 * bb);
+    }
+    dtm = std::min(dtm, L / c);
   }
   return dtm;
 }

@@ -15,8 +15,10 @@
 //   * bulk viscosity q = rho L (Q1 L eps_kk^2 - Q2 c eps_kk) in compression (formulations.md
 //     6.4), applied as an element pressure, its work counted in the internal energy and also
 //     reported on its own;
-//   * stable step dt_e = L / (Q + sqrt(Q^2 + c^2)), L = V / A_max, c = sqrt((K + 4G/3) / rho)
-//     with the small-strain moduli and the current density (formulations.md 6.3).
+//   * stable step dt_e = L / (Q + sqrt(Q^2 + c^2)), c = sqrt((K + 4G/3) / rho) with the
+//     small-strain moduli and the current density (formulations.md 6.3); L from StepEstimate
+//     below (default: the element eigenvalue bound, because LS-DYNA's V / A_max is not
+//     conservative for this element).
 //
 // Both Mooney-Rivlin forms are supported, chosen per set at run time; the element kernel is a
 // template on the law (no virtual call per Gauss point) and runs over batches of kBatch
@@ -51,6 +53,17 @@ struct BulkViscosity {
   double q2 = 0.06;
 };
 
+// Characteristic length for the stable step (formulations.md 6.3).
+//   element_bound: L = v / sqrt(2 sum_a |dv/dx_a|^2), the Flanagan-Belytschko (1981) bound on
+//                  the element's largest eigenvalue (exact for the dilatational mode, 0.577 h
+//                  for a cube). Never above the true critical step (Irons' element bound).
+//   lsdyna_face:   L = V / A_max as LS-DYNA (h for a cube). NOT conservative for this fully
+//                  integrated element: measured critical steps (power iteration on the kernel,
+//                  tests/fe/hex_timestep_test.cpp) are 0.58 h/c for a lone element and 0.82-0.86
+//                  h/c for 8x2x2 and 6x6x6 blocks, so TSSFAC 0.9 with it diverges; use it only
+//                  for LS-DYNA parity at TSSFAC <= 0.5 (the paper's runs).
+enum class StepEstimate { element_bound, lsdyna_face };
+
 // Trilinear shape functions at natural coordinates (formulations.md 4.1), LS-DYNA node order.
 std::array<double, 8> hex_shape_functions(const std::array<double, 3>& xi);
 
@@ -83,6 +96,8 @@ class HexSet final : public ForceSet {
   void set_density(double rho0) { rho0_ = rho0; }
   double density() const { return rho0_; }
   void set_bulk_viscosity(BulkViscosity bv) { bv_ = bv; }
+  void set_step_estimate(StepEstimate e) { step_estimate_ = e; dt_valid_ = false; }
+  StepEstimate step_estimate() const { return step_estimate_; }
   // Forget the energy history (previous-step forces) before a fresh run.
   void reset_history();
 
@@ -112,6 +127,7 @@ class HexSet final : public ForceSet {
   RubberLaw law_;
   double rho0_;
   BulkViscosity bv_;
+  StepEstimate step_estimate_ = StepEstimate::element_bound;
 
   // Reference data per batch, SoA: [batch][quantity][lane]. Padding lanes repeat the last
   // element and are never scattered.

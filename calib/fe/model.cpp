@@ -70,6 +70,14 @@ double Model::step() {
   // 2. dependent-node forces to their masters.
   for (auto& c : constraints_) c->transfer_forces(nodes_);
   for (int d = 0; d < 3; ++d) f_last_[d] = f[d];
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d)
+      if (!std::isfinite(f[d][i])) {
+        std::ostringstream msg;
+        msg << "non-finite force at node " << i << " (component " << d << ", f = " << f[d][i] << ") at t = " << t_
+            << " ms";
+        throw SimulationFailure(SimulationFailure::Kind::not_finite, "nodes", static_cast<std::int64_t>(i), t_, msg.str());
+      }
 
   // 3. step and velocity update.
   double dt_new = opt_.dt_max;

@@ -2,6 +2,7 @@
 add_executable(fe_tests
   hex_patch_test.cpp
   hex_uniaxial_test.cpp
+  hex_timestep_test.cpp
   model_wave_test.cpp
   model_energy_test.cpp
   model_threads_test.cpp
