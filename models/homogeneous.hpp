@@ -105,16 +105,20 @@ template <template <class> class L, class S> struct law_scalar<L<S>> {
 // For a diagonal F the PK2 and Cauchy stresses are diagonal with sigma_i = l_i^2 S_i / J, so
 // S_33 = 0 is the same condition as zero lateral Cauchy (and nominal) stress.
 //
-// Newton on s, run in T so that when T is a Jet the derivative parts of s converge together with
-// the value. The Newton slope dS_33/ds is a central difference of the value (relative error
-// ~1e-10): the iteration s <- s - f(s)/f_s~ has the fixed point f(s) = 0 in every Jet component
-// whatever the slope, and with a slope this accurate each step contracts the error by ~1e-10, so
-// the value and the derivatives ds/dp = -f_p/f_s (implicit-function theorem) reach round-off.
-// (An exact slope by one more Jet direction is not available: a law cast to a nested
-// Jet<Jet<..>> does not compile because the laws write T(2.0) and Jet's scalar constructor is
-// explicit.) Stops when the step is below 4 ulp of s (or tiny and no longer contracting, i.e.
-// at round-off noise), then takes two settling steps; throws if that does not happen in 60
-// iterations.
+// Solve: bracket + safeguarded Newton on the values (robust at low PR and large compression),
+// then Newton steps run in T from the converged value, so that when T is a Jet the derivative
+// parts of s satisfy ds/dp = -f_p/f_s (implicit-function theorem) and P carries the exact total
+// derivative with respect to the law's parameters and lambda. The Newton slope dS_33/ds is a
+// central difference of the value (relative error ~1e-10): the T iteration s <- s - f(s)/f_s~
+// has the fixed point f(s) = 0 in every Jet component whatever the slope, and with a slope this
+// accurate each step contracts the derivative error by ~1e-10. (An exact slope by one more Jet
+// direction is not available: a law cast to a nested Jet<Jet<..>> does not compile because the
+// laws write T(2.0) and Jet's scalar constructor is explicit.) The value is converged to a few
+// ulp of s; throws if no root is bracketed or the solve stalls.
+// Note (MAT_027): D = [A(5nu-2) + B(11nu-5)] / [2(1-2nu)] is negative for PR below
+// (2A + 5B)/(5A + 11B) (0.452 for A = 0.5, B = 4.2): the volumetric term is then not convex
+// and at finite strain a zero-lateral-stress state need not exist; this throws rather than
+// return a wrong state.
 //
 // T must be constructible from the law's scalar (a double law with a Jet lambda is fine; a Jet
 // law needs a Jet lambda: pass T(lambda)).
@@ -149,32 +153,59 @@ template <class Law, class T> HomogeneousState<T> homogeneous_compressible(Mode 
   }
 
   constexpr double kEps = 2.220446049250313e-16;
-  T s = T(s0);
-  double prev_step = 0.0;
-  int settle = -1;  // >= 0 once the value has converged: remaining settling steps
-  for (int it = 0; it < 60 && settle != 0; ++it) {
-    const double sv = value_of(s);
-    const T f = lateral(s);
-    const double h = 1e-6 * sv;
-    const double fs = (value_of(lateral(T(sv + h))) - value_of(lateral(T(sv - h)))) / (2.0 * h);
-    if (!(std::abs(fs) > 0.0)) throw std::runtime_error("homogeneous_compressible: singular lateral stiffness");
-    T ds = f / fs;
-    // Keep s > 0 (a full step can overshoot at large compression where the I3^-2 term is steep).
-    double dsv = value_of(ds);
-    while (sv - dsv <= 0.0) {
-      ds = ds * 0.5;
-      dsv *= 0.5;
+  auto fv = [&](double x) { return value_of(lateral(T(x))); };
+  auto slope = [&](double x) {
+    const double h = 1e-6 * x;
+    return (fv(x + h) - fv(x - h)) / (2.0 * h);
+  };
+  const std::string where = " (mode " + std::string(to_string(m)) + ", stretch " + std::to_string(lv) + ")";
+
+  // 1. Bracket the root on the values: the lateral stress rises with the lateral stretch
+  //    (f < 0 squeezed, f > 0 stretched). The root is near the incompressible guess s0 (offset
+  //    ~ J - 1), so search outwards from s0 in growing log-steps, 1e-4 * 2^k, which finds the
+  //    nearest sign change (a far one can exist for laws with D < 0, see the MAT_027 note).
+  double a = s0, b = s0, fa = fv(s0), fb = fa;
+  for (int k = 0; k < 24 && (fa > 0.0 || fb < 0.0); ++k) {
+    const double d = 1e-4 * std::ldexp(1.0, k);
+    if (fa > 0.0) {
+      b = a;
+      fb = fa;
+      a = s0 * std::exp(-d);
+      fa = fv(a);
+    } else {
+      a = b;
+      fa = fb;
+      b = s0 * std::exp(d);
+      fb = fv(b);
     }
-    s = s - ds;
-    // Converged: step within 4 ulp, or already tiny and no longer contracting (the residual is
-    // at its round-off noise; a genuine Newton step here would shrink by orders of magnitude).
-    const bool at_noise = std::abs(dsv) <= 1e-10 * sv && std::abs(dsv) > 0.5 * prev_step;
-    prev_step = std::abs(dsv);
-    if (settle > 0) --settle;
-    else if (settle < 0 && (std::abs(dsv) <= 4.0 * kEps * sv || value_of(f) == 0.0 || at_noise)) settle = 2;
   }
-  if (settle != 0)
-    throw std::runtime_error("homogeneous_compressible: Newton did not converge (mode " + std::string(to_string(m)) + ")");
+  if (!(fa <= 0.0 && fb >= 0.0)) throw std::runtime_error("homogeneous_compressible: no lateral-stress root" + where);
+
+  // 2. Safeguarded Newton on the values (bisection whenever the step leaves the bracket): plain
+  //    Newton from the incompressible guess can cycle at low PR under large compression.
+  double sv = (fa == 0.0) ? a : (fb == 0.0) ? b : s0;
+  if (!(sv > a && sv < b)) sv = 0.5 * (a + b);
+  bool converged = (fa == 0.0 || fb == 0.0);
+  for (int it = 0; it < 200 && !converged; ++it) {
+    const double f = fv(sv);
+    if (f == 0.0) break;
+    (f < 0.0 ? a : b) = sv;
+    const double fs = slope(sv);
+    double next = (fs > 0.0) ? sv - f / fs : 0.5 * (a + b);
+    if (!(next > a && next < b)) next = 0.5 * (a + b);
+    const double step = std::abs(next - sv);
+    sv = next;
+    converged = step <= 4.0 * kEps * sv || (b - a) <= 4.0 * kEps * b;
+  }
+  if (!converged && fv(sv) != 0.0) throw std::runtime_error("homogeneous_compressible: lateral solve did not converge" + where);
+
+  // 3. Newton steps in T from the converged value with the (value) slope there: the value moves
+  //    by round-off only, and each step carries the derivative parts to within ~1e-10 of the
+  //    implicit-function values; three steps reach round-off.
+  const double fs = slope(sv);
+  if (!(std::abs(fs) > 0.0)) throw std::runtime_error("homogeneous_compressible: singular lateral stiffness" + where);
+  T s = T(sv);
+  for (int k = 0; k < 3; ++k) s = s - lateral(s) / fs;
 
   HomogeneousState<T> out;
   out.l1 = lambda;

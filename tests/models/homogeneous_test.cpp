@@ -26,6 +26,16 @@ Vec3<double> incompressible_path(Mode m, double l) {
   return {1, 1, 1};
 }
 double max_abs_diag(const M3& S) { return S.diagonal().cwiseAbs().maxCoeff(); }
+
+// Round-off floor of a lateral PK2 residual for the MR laws at C = F^T F (paper constants
+// 0.5, 4.2): the solved s is known to ~half an ulp, which moves S_33 by ~eps |s dS33/ds|; and
+// S_33 is itself a cancellation of terms of size ~2 (C10 + C01 I1) (I1 = tr C, times J^-2/3 in
+// the split form), which at large stretch far exceed the result.
+double lateral_floor(const M3& S, const M3& C, double s, double slope) {
+  const double J = std::sqrt(C.determinant());
+  const double terms = 2.0 * (0.5 + 4.2 * C.trace() * std::max(1.0, std::pow(J, -2.0 / 3.0)));
+  return 2.220446049250313e-16 * (max_abs_diag(S) + std::abs(s * slope) + terms);
+}
 }  // namespace
 
 TEST_CASE("Mode names round-trip", "[models][homogeneous]") {
@@ -80,8 +90,8 @@ TEST_CASE("Incompressible closed forms equal the laws with the pressure eliminat
 //     i.e. the ratio is O(1), not an accident of a loose bound), and
 // (b) the rate: going from PR 0.4999 to 0.49999 (1 - 2 nu ten times smaller) divides the error
 //     by 10 within [7, 13] (first order in 1 - 2 nu).
-// Lateral stress: zero to round-off, |S_33| <= 8 eps (max|S| + |s dS_33/ds|), i.e. within a
-// few ulps of the solved stretch s (measured ~1 in these units).
+// Lateral stress: zero to round-off, |S_33| <= 8 x lateral_floor (a few ulps of the solved
+// stretch and of the cancelling terms; measured ~1 in these units).
 TEST_CASE("Compressible homogeneous states approach the incompressible formula as PR -> 1/2", "[models][homogeneous]") {
   const double c10 = 0.5, c01 = 4.2;
   double worst_ratio = 0.0, worst_lat = 0.0, min_rate = 1e9, max_rate = 0.0;
@@ -110,15 +120,13 @@ TEST_CASE("Compressible homogeneous states approach the incompressible formula a
         for (const auto& [law, st] : {std::pair{law1, s1}, std::pair{law2, s2}}) {
           const M3 F = diag_stretch(st.l1, st.l2, st.l3);
           const M3 S = law.pk2(F.transpose() * F);
-          // Round-off floor of the residual: s itself is known to half an ulp, which moves S_33
-          // by ~eps |s dS33/ds| (dS33/ds ~ K: the volumetric stiffness), plus eps max|S|.
           auto lateral = [&](double x) {
             const M3 G = diag_stretch(st.l1, m == Mode::uniaxial ? x : st.l2, x);
             return law.pk2(G.transpose() * G)(2, 2);
           };
           const double h = 1e-6 * st.l3;
           const double slope = (lateral(st.l3 + h) - lateral(st.l3 - h)) / (2.0 * h);
-          const double scale = 2.220446049250313e-16 * (max_abs_diag(S) + std::abs(st.l3 * slope));
+          const double scale = lateral_floor(S, F.transpose() * F, st.l3, slope);
           const double lat = std::abs(S(2, 2)) / scale;
           worst_lat = std::max(worst_lat, lat);
           CHECK(lat < 8.0);
@@ -130,7 +138,7 @@ TEST_CASE("Compressible homogeneous states approach the incompressible formula a
   run([&](double nu) { return MooneyRivlin027<double>{c10, c01, nu}; });
   run([&](double nu) { return MooneyRivlinSplit<double>::from_nu(c10, c01, nu); });
   std::printf("[homogeneous] PR 0.4999: max err/(P^2/K) %.2f; error ratio 0.4999/0.49999 in [%.2f, %.2f]; "
-              "max |S_lat| / eps(max|S| + |s dS33/ds|) %.2f\n",
+              "max |S_lat| / round-off floor %.2f\n",
               worst_ratio, min_rate, max_rate, worst_lat);
 }
 
@@ -179,4 +187,58 @@ TEST_CASE("Jet derivatives of homogeneous responses", "[models][homogeneous]") {
       check([](auto a, auto b, auto n) { return MooneyRivlinSplit<decltype(a)>::from_nu(a, b, n); });
     }
   std::printf("[homogeneous] Jet vs FD derivatives of the compressible state: max rel err %.2e\n", worst);
+}
+
+// Robustness of the lateral solve over the whole Abaqus stretch window and a range of PR (the
+// fit may visit any of them): it converges; the solved s is the root to ~16 ulp (sign change of
+// S_33 across s +- 16 ulp, or S_33 at the noise floor of the previous test where the slope is
+// small); nominal stress has the sign of the strain; the lateral stretch moves against the
+// axial one where the volume change is small. MAT_027 is only swept where D >= 0 (see the note
+// in homogeneous.hpp); below that a tensile state does not exist and the solver must say so.
+TEST_CASE("Compressible lateral solve is robust over stretch 0.1-10 and PR 0.2-0.49999", "[models][homogeneous]") {
+  double worst_lat = 0.0;
+  int n = 0;
+  auto run = [&](const auto& law, double nu) {
+    for (Mode m : kModes)
+      for (double l = 0.1; l <= 10.0 + 1e-9; l *= 1.07) {
+        const auto st = homogeneous_compressible(m, law, l);
+        ++n;
+        const M3 F = diag_stretch(st.l1, st.l2, st.l3);
+        const M3 S = law.pk2(F.transpose() * F);
+        auto lateral = [&](double x) {
+          const M3 G = diag_stretch(st.l1, m == Mode::uniaxial ? x : st.l2, x);
+          return law.pk2(G.transpose() * G)(2, 2);
+        };
+        const double h = 1e-6 * st.l3;
+        const double slope = (lateral(st.l3 + h) - lateral(st.l3 - h)) / (2.0 * h);
+        // Converged to round-off, stated without a model of the cancelling terms (at stretch
+        // ~10 the split form's DEV term cancels ~C01 I1^2 / C33 ~ 1e6 MPa): the lateral stress
+        // changes sign within +-16 ulp of the solved s, i.e. s is the root to ~16 ulp.
+        const double d = 16.0 * 2.220446049250313e-16 * st.l3;
+        const double lo = lateral(st.l3 - d), hi = lateral(st.l3 + d);
+        INFO(to_string(m) << " lambda " << l << " nu " << nu << " S33(s-16ulp) " << lo << " S33(s) " << S(2, 2)
+                          << " S33(s+16ulp) " << hi);
+        // Where the slope is small the residual is pure evaluation noise (~1e-14 MPa) and the
+        // sign test is meaningless; there the floor measure of the previous test applies.
+        const double lat = std::abs(S(2, 2)) / lateral_floor(S, F.transpose() * F, st.l3, slope);
+        worst_lat = std::max(worst_lat, lat);
+        CHECK(((lo <= 0.0 && hi >= 0.0) || lat < 8.0));
+        CHECK(slope > 0.0);
+        CHECK((st.P > 0.0) == (l > 1.0));
+        // Only in the nearly incompressible regime |P_incompressible| < K/10 (volume change
+        // small): beyond it, e.g. PR 0.46 uniaxial or PR 0.495 equibiaxial at lambda = 0.1
+        // (P_inc ~ 1e5 MPa >> K), the split form's only lateral-stress root is s ~ lambda
+        // (near-isotropic collapse, measured), a property of that energy, not of the solver.
+        if (std::abs(nominal_stress_incompressible(m, 0.5, 4.2, l)) < 0.1 * law.bulk_modulus())
+          CHECK((st.l3 < 1.0) == (l > 1.0));
+      }
+  };
+  for (double nu : {0.2, 0.3, 0.46, 0.495, 0.49999}) {
+    run(MooneyRivlinSplit<double>::from_nu(0.5, 4.2, nu), nu);
+    const MooneyRivlin027<double> m027{0.5, 4.2, nu};
+    if (m027.D() >= 0.0) run(m027, nu);
+  }
+  CHECK(MooneyRivlin027<double>{0.5, 4.2, 0.0}.D() < 0.0);
+  CHECK_THROWS(homogeneous_compressible(Mode::uniaxial, MooneyRivlin027<double>{0.5, 4.2, 0.0}, 1.5));
+  std::printf("[homogeneous] robustness: %d states, max |S_lat| / round-off floor %.2f\n", n, worst_lat);
 }
