@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   };
   reg("fit-curve", "fit Mooney-Rivlin A1, A2 directly to homogeneous stress-stretch curves", add_fit_curve);
   reg("drucker", "Drucker stability of Mooney-Rivlin constants in the six Abaqus modes", add_drucker);
-  // reg("export", "write LS-DYNA keyword and Abaqus/CalculiX material cards", add_export);
+  reg("export", "write LS-DYNA keyword and Abaqus/CalculiX material cards", add_export);
 
   try {
     app.parse(argc, argv);

@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "calib/io/cards.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -161,7 +163,8 @@ TEST_CASE("bad CSV files give exit code 2, a message naming the file, and write 
     const RunResult r = run_calib("fit-curve --out '" + out.string() + "' '" + rel + "'");
     INFO(rel << " -> exit " << r.exit_code << ", stderr: " << r.err);
     CHECK(r.exit_code == 2);
-    CHECK(r.err.find(entry.path().filename().string()) != std::string::npos);
+    // The message names the file at fault: the CSV, or its metadata JSON (same stem).
+    CHECK(r.err.find("tests/io/bad/" + entry.path().stem().string() + ".") != std::string::npos);
     CHECK(r.out.empty());
     CHECK_FALSE(fs::exists(out));
   }
@@ -176,4 +179,37 @@ TEST_CASE("bad options give exit code 2", "[cli]") {
   CHECK(run_calib("fit-curve --mode sideways experiments/treloar/uniaxial.csv").exit_code == 2);
   CHECK(run_calib("drucker --A1 0.5").exit_code == 2);
   CHECK(run_calib("no-such-command").exit_code == 2);
+}
+
+TEST_CASE("export writes cards that read back to the same numbers, and nothing on bad input", "[cli]") {
+  const fs::path out = fs::temp_directory_path() / ("calib_cli_export_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const RunResult r = run_calib("export --json --A1 0.5 --A2 4.2 --nu 0.495 --plate --out '" + out.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  const auto k = calib::io::parse_lsdyna_keyword(slurp(out / "tyre.k"), "tyre.k");
+  REQUIRE(k.rubber);
+  CHECK(k.rubber->a == Approx(0.5).epsilon(1e-12));
+  CHECK(k.rubber->b == Approx(4.2).epsilon(1e-12));
+  CHECK(k.rubber->pr == Approx(0.495).epsilon(1e-12));
+  // Reduced density rho0/(1+r) = 1.02e-3/1.567 ([KM07] section 3); 10-column field keeps 6 digits.
+  CHECK(k.rubber->ro == Approx(1.02e-3 / 1.567).epsilon(1e-5));
+  REQUIRE(k.plate);
+  CHECK(k.plate->es.back() == Approx(495.0));
+  const auto inp = calib::io::parse_abaqus_inp(slurp(out / "tyre_abaqus.inp"), "tyre_abaqus.inp");
+  REQUIRE_FALSE(inp.materials.empty());
+  REQUIRE(inp.materials[0].mooney_rivlin);
+  // D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(A1+A2) = 9.4 MPa (formulations.md 1.5): 2.1348e-3 /MPa.
+  CHECK((*inp.materials[0].mooney_rivlin)[2] == Approx(3.0 * 0.01 / (9.4 * 1.495)).epsilon(1e-9));
+
+  const fs::path out2 = out / "bad";
+  CHECK(run_calib("export --A1 0.5 --A2 4.2 --nu 0.7 --out '" + out2.string() + "'").exit_code == 2);
+  CHECK_FALSE(fs::exists(out2 / "tyre.k"));
+  fs::remove_all(out);
 }

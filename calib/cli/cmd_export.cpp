@@ -1,0 +1,124 @@
+// calib export: the calibrated material as LS-DYNA keyword and Abaqus/CalculiX cards.
+#include "calib/cli/command.hpp"
+#include "calib/io/atomic_file.hpp"
+#include "calib/io/cards.hpp"
+#include "calib/io/error.hpp"
+#include "models/units.hpp"
+
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+namespace calib::cli {
+namespace {
+
+struct ExportArgs {
+  std::string params;  // JSON with any of A1, A2, nu, cord_E, cord_area, cord_angle_deg
+  std::optional<double> a1, a2, nu, cord_e, cord_area, cord_length;
+  double rho0_kg_m3 = 1020.0;     // [KM07] section 3
+  double volume_fraction = 0.567; // r = V_fibres / V_rubber of the tensile models ([KM07] section 4)
+  bool no_cords = false, plate = false;
+  std::string out = ".";
+  std::string name = "tyre";
+};
+
+// Values from a params JSON (calib fit-curve --out, or calib fit's params.json) may be plain
+// numbers or {"value": x, ...} objects.
+std::optional<double> json_number(const nlohmann::json& j, const char* key, const std::string& path) {
+  if (!j.contains(key)) return std::nullopt;
+  const auto& v = j[key].is_object() && j[key].contains("value") ? j[key]["value"] : j[key];
+  if (!v.is_number())
+    throw io::InputError(path, 0, key, io::InputRule::not_a_number, "expected a number");
+  return v.get<double>();
+}
+
+int run(const ExportArgs& a, const CommonFlags& flags) {
+  models::MaterialSet m;
+  if (!a.params.empty()) {
+    std::ifstream in(a.params);
+    if (!in) throw io::InputError(a.params, 0, "", io::InputRule::unreadable, "cannot open");
+    nlohmann::json j;
+    try {
+      in >> j;
+    } catch (const nlohmann::json::parse_error& e) {
+      throw io::InputError(a.params, 0, "", io::InputRule::bad_metadata, e.what());
+    }
+    if (auto v = json_number(j, "A1", a.params)) m.A1 = *v;
+    if (auto v = json_number(j, "A2", a.params)) m.A2 = *v;
+    if (auto v = json_number(j, "nu", a.params)) m.nu = *v;
+    if (auto v = json_number(j, "cord_E", a.params)) m.cord_E = *v;
+    if (auto v = json_number(j, "cord_area", a.params)) m.cord_area = *v;
+    if (auto v = json_number(j, "cord_angle_deg", a.params)) m.cord_angle_deg = *v;
+  }
+  if (a.a1) m.A1 = *a.a1;
+  if (a.a2) m.A2 = *a.a2;
+  if (a.nu) m.nu = *a.nu;
+  if (a.cord_e) m.cord_E = *a.cord_e;
+  if (a.cord_area) m.cord_area = *a.cord_area;
+  if (!(m.nu > -1.0 && m.nu < 0.5)) throw std::invalid_argument("nu must lie in (-1, 0.5)");
+  if (!(a.volume_fraction >= 0.0)) throw std::invalid_argument("--volume-fraction must be >= 0");
+  if (!(a.rho0_kg_m3 > 0.0)) throw std::invalid_argument("--rho0 must be positive");
+
+  m.rho0 = a.rho0_kg_m3 * units::kg_per_m3;
+  io::CardSet s;
+  s.tyre = m;
+  // Both parts get the reduced density rho0/(1+r) ([KM07] section 3, formulations.md 3.5).
+  s.rubber_density = m.reduced_density(a.volume_fraction);
+  s.cord_density = a.no_cords ? 0.0 : s.rubber_density;
+  if (a.no_cords) s.tyre.cord_E = 0.0;
+  if (a.plate) s.plate = models::paper_plate_material();
+  s.cord_element_length = a.cord_length;
+  s.title = a.name;
+
+  namespace fs = std::filesystem;
+  const fs::path k = fs::path(a.out) / (a.name + ".k");
+  const fs::path inp = fs::path(a.out) / (a.name + "_abaqus.inp");
+  // Build both texts before writing either, so a validation error leaves no file behind.
+  const std::string k_text = io::lsdyna_keyword(s);
+  const std::string inp_text = io::abaqus_inp(s);
+  io::write_file_atomically(k, k_text);
+  io::write_file_atomically(inp, inp_text);
+
+  nlohmann::json j{{"files", {k.string(), inp.string()}},
+                   {"units", units::kSystemName},
+                   {"A1", m.A1},
+                   {"A2", m.A2},
+                   {"nu", m.nu},
+                   {"rubber_density", s.rubber_density},
+                   {"cord_E", s.tyre.cord_E},
+                   {"cord_area", m.cord_area},
+                   {"volume_fraction", a.volume_fraction}};
+  if (flags.json) print_json(j);
+  else if (!flags.quiet)
+    fmt::print("export: {} and {} ({}; rubber density {:.4g} g/mm^3 = rho0/(1+{}))\n", k.string(), inp.string(),
+               units::kSystemName, s.rubber_density, a.volume_fraction);
+  return kOk;
+}
+
+}  // namespace
+
+Action add_export(CLI::App& app) {
+  auto a = std::make_shared<ExportArgs>();
+  app.add_option("--params", a->params, "params JSON (fit-curve --out or fit's params.json); flags override it")
+      ->check(CLI::ExistingFile);
+  app.add_option("--A1", a->a1, "Mooney-Rivlin A1 = C10 (MPa)");
+  app.add_option("--A2", a->a2, "Mooney-Rivlin A2 = C01 (MPa)");
+  app.add_option("--nu", a->nu, "rubber Poisson ratio (default 0.495)");
+  app.add_option("--cord-E", a->cord_e, "cord Young's modulus (MPa, default 250)");
+  app.add_option("--cord-area", a->cord_area, "cord cross-section (mm^2, default 3)");
+  app.add_option("--cord-length", a->cord_length, "mean cable element length (mm): sets SECTION_BEAM VOL = CA L0");
+  app.add_option("--rho0", a->rho0_kg_m3, "actual tyre density (kg/m^3, default 1020)");
+  app.add_option("--volume-fraction", a->volume_fraction, "r = V_fibres/V_rubber; densities rho0/(1+r) (default 0.567)");
+  app.add_flag("--no-cords", a->no_cords, "rubber only");
+  app.add_flag("--plate", a->plate, "also the 2024 aluminium plate, MAT_024 with [KM07] Table 2");
+  app.add_option("--out", a->out, "output folder (default .)");
+  app.add_option("--name", a->name, "file stem (default tyre)");
+  app.footer("Example:\n  calib export --A1 0.5 --A2 4.2 --plate --out fits/out/table1");
+  return [a](const CommonFlags& f) { return run(*a, f); };
+}
+
+}  // namespace calib::cli
