@@ -44,6 +44,19 @@ void RigidWall::constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncr
   // Impulse -> force at t^n with the integrator's averaged step (6.1; v^(-1/2) = v^0 at start).
   const double dt_avg = dt_prev_ > 0.0 ? 0.5 * (dt_prev_ + dt) : dt;
 
+  // First step: the integrator takes v^0 as v^(-1/2) over a virtual step dt (6.1; Model uses
+  // dt_avg = dt then). v^0 of the slaves is recovered from the trial velocity and the net force,
+  // v^0 = v_trial - dt f/m (exact unless a boundary condition already overwrote the DOF), so the
+  // first impact is booked with the same trapezoid as every later one.
+  const bool first = !(dt_prev_ > 0.0);
+  const double dt_prev = first ? dt : dt_prev_;
+  if (first)
+    for (std::size_t k = 0; k < ns; ++k) {
+      const Index i = slaves_[k];
+      for (int d = 0; d < 3; ++d)
+        v_half_[d][k] = nodes.m[i] > 0.0 ? nodes.v[d][i] - dt * nodes.f[d][i] / nodes.m[i] : nodes.v[d][i];
+    }
+
   // Threshold wall velocity of each slave: contact iff V > v* (header comment).
   for (std::size_t k = 0; k < ns; ++k) {
     const Index i = slaves_[k];
@@ -97,7 +110,7 @@ void RigidWall::constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncr
   impulse_ = J_total;
   force_ = J_total / dt_avg;
 
-  // Trapezoidal work over [t^(n-1), t^n] (header comment); zero on the first step (dt_prev_ = 0).
+  // Trapezoidal work over [t^(n-1), t^n] (header comment).
   double W_nodes = 0.0, W_fric = 0.0;
   for (std::size_t k = 0; k < ns; ++k) {
     double Rm[3], rn = 0.0, un = 0.0, w = 0.0;
@@ -107,10 +120,10 @@ void RigidWall::constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncr
       rn += Rm[d] * n[d];
       un += v_half_[d][k] * n[d];
     }
-    W_nodes += w * dt_prev_;
-    W_fric += (w - rn * un) * dt_prev_;
+    W_nodes += w * dt_prev;
+    W_fric += (w - rn * un) * dt_prev;
   }
-  const double W_in = opt_.motion == Motion::fixed ? 0.0 : 0.5 * (force_prev_ + force_) * V_old * dt_prev_;
+  const double W_in = opt_.motion == Motion::fixed ? 0.0 : 0.5 * (force_prev_ + force_) * V_old * dt_prev;
   work_ += W_in;
   dissipated_ += W_in - W_nodes;
   friction_ -= W_fric;

@@ -64,7 +64,7 @@ class RigidWall final : public Constraint {
     Motion motion = Motion::fixed;
     double mass = 0.0;      // g, free_mass only
     double velocity = 0.0;  // mm/ms along n: V0 (free_mass) or the constant velocity (prescribed)
-    std::function<double(double)> velocity_of_time;  // prescribed only; overrides `velocity` if set
+    std::function<double(double)> velocity_of_time{};  // prescribed only; overrides `velocity` if set
   };
 
   RigidWall(std::string name, Options options, std::vector<Index> slave_nodes);

@@ -211,3 +211,70 @@ TEST_CASE("embedding does no work: cords on mass-only hosts keep kinetic + cord 
   CHECK(a.err < 0.02 * a.ie);
   CHECK(b.err < 0.35 * a.err);  // second order (0.25 ideal)
 }
+
+namespace {
+// Tension of a 6 x 2 x 1 block (2.5 mm cells), left face fixed in x, right face pulled at
+// 10 m/s; cords of the k = 3 diagonal family in the bottom and top layers, either between mesh
+// nodes (shared) or between extra nodes at the same places (embedded). Returns the right-face
+// reaction history and the cord force history.
+struct Tension {
+  std::vector<double> reaction, cord;
+  double dt = 0.0;
+};
+
+Tension run_tension(bool embedded) {
+  Model model;
+  const auto blk = add_block(model.nodes(), {.nx = 6, .ny = 2, .nz = 1, .lx = 15, .ly = 5, .lz = 2.5});
+  model.add_hexes("rubber", blk.hexes, kRubber, kRho);
+  auto& cords = model.add_set(std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{kE, kA}, kRho));
+  std::vector<Index> extra;
+  for (int k = 0; k <= 1; ++k) {
+    auto id = [&](int i, int j) {
+      if (!embedded) return blk.node(i, j, k);
+      const Index m = blk.node(i, j, k);
+      const Index e = model.nodes().add(model.nodes().X[0][m], model.nodes().X[1][m], model.nodes().X[2][m]);
+      extra.push_back(e);
+      return e;
+    };
+    // A fresh node per cable end in the embedded case (coincident nodes need not be merged).
+    add_diagonal_cords(cords, model.nodes(), {.ni = 7, .nj = 3, .k = 3}, id);
+  }
+  if (embedded) {
+    auto& tie = model.add_constraint(std::make_unique<EmbeddedCords>(model.nodes(), flat(blk.hexes), extra));
+    tie.couple(cords);
+  }
+  model.bc().fix(blk.face(Face::xmin), kDofX);
+  model.bc().fix(NodeSet{blk.node(0, 0, 0)}, kDofAll);
+  model.bc().fix(blk.face(Face::zmin), kDofZ);
+  const auto right = blk.face(Face::xmax);
+  model.bc().prescribe_velocity(right, 0, smooth_ramp(10.0, 0.05));
+  Tension out;
+  model.run(0.3, Output::every_steps(5), [&](Model& m) {
+    out.reaction.push_back(m.reaction(right)[0]);
+    double s = 0.0;
+    for (std::size_t e = 0; e < cords.size(); ++e) s += cords.force(e);
+    out.cord.push_back(s);
+  });
+  out.dt = model.dt();
+  return out;
+}
+}  // namespace
+
+TEST_CASE("embedded cord on coincident nodes == shared-node cord (force-displacement to 1e-10)", "[cords][embedded]") {
+  const auto shared = run_tension(false);
+  const auto emb = run_tension(true);
+  REQUIRE(shared.reaction.size() == emb.reaction.size());
+  REQUIRE(shared.reaction.size() > 20);
+  double scale = 0.0, diff = 0.0, cscale = 0.0, cdiff = 0.0;
+  for (std::size_t k = 0; k < shared.reaction.size(); ++k) {
+    scale = std::max(scale, std::abs(shared.reaction[k]));
+    diff = std::max(diff, std::abs(shared.reaction[k] - emb.reaction[k]));
+    cscale = std::max(cscale, shared.cord[k]);
+    cdiff = std::max(cdiff, std::abs(shared.cord[k] - emb.cord[k]));
+  }
+  CAPTURE(scale, diff, cscale, cdiff, emb.dt, shared.dt);
+  CHECK(cscale > 10.0);  // cords loaded (N), so the comparison means something
+  CHECK(diff <= 1e-10 * scale);
+  CHECK(cdiff <= 1e-10 * cscale);
+  CHECK(emb.dt == Approx(shared.dt).epsilon(1e-12));
+}
