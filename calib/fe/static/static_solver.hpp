@@ -96,6 +96,9 @@ struct StaticStepInfo {
   int contact_passes = 0;
   double residual = 0.0;       // final ||g_free||_inf / F_ref
   std::vector<double> residual_history;  // ||g_free||_inf / F_ref after each residual evaluation
+  // ||g_free||_inf / F_ref at each accepted Newton iterate where the tangent was rebuilt, and at
+  // the converged one: with max_setup_calls = 1 (full Newton) one entry per iteration.
+  std::vector<double> iterate_residuals;
 };
 
 struct StaticStats {

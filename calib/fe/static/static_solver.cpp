@@ -1,0 +1,427 @@
+#include "calib/fe/static/static_solver.hpp"
+
+#include "calib/fe/failure.hpp"
+#include "calib/fe/rigid_wall.hpp"
+#include "calib/fe/static/cholmod_linear_solver.hpp"
+#include "calib/fe/static/static_system.hpp"
+#include "calib/fe/static/sundials_raii.hpp"
+
+#include <kinsol/kinsol.h>
+#include <nvector/nvector_serial.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace calib::fe {
+
+std::array<double, 3> StaticState::reaction(const NodeSet& nodes) const {
+  std::array<double, 3> r{0, 0, 0};
+  for (Index i : nodes)
+    for (int d = 0; d < 3; ++d) r[d] += R_[d][i];
+  return r;
+}
+
+double StaticState::wall_force(const RigidWall& wall) const {
+  for (const auto& w : walls_)
+    if (w.wall == &wall) {
+      double f = 0.0;
+      for (Index i : w.nodes)
+        for (int d = 0; d < 3; ++d) f += R_[d][i] * w.normal[d];
+      return f;
+    }
+  return 0.0;
+}
+
+std::size_t StaticState::wall_contact_count(const RigidWall& wall) const {
+  for (const auto& w : walls_)
+    if (w.wall == &wall) return w.nodes.size();
+  return 0;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Vec = Eigen::VectorXd;
+
+// One rigid wall under stick contact.
+struct StickWall {
+  const RigidWall* wall = nullptr;
+  std::array<double, 3> n{}, p{};
+  std::vector<Index> slaves;
+  std::vector<char> tied;                      // per slave
+  std::vector<std::array<double, 3>> anchor;   // position when tied
+  std::vector<double> d_anchor;                // wall displacement when tied
+  std::function<double(double)> velocity;      // along n; empty for a fixed wall
+
+  // Wall displacement along n at pseudo-time t (3-point Gauss panels, as for the BCs).
+  double displacement(double t) const {
+    if (!velocity || !(t > 0)) return 0.0;
+    const int np = std::clamp(static_cast<int>(std::ceil(t / 1e-3)), 8, 4096);
+    const double h = t / np;
+    const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    double s = 0.0;
+    for (int k = 0; k < np; ++k)
+      for (int q = 0; q < 3; ++q) s += 0.5 * h * gw[q] * velocity(h * (k + 0.5 + 0.5 * gx[q]));
+    return s;
+  }
+  double gap(const Nodes& nd, Index i, double d) const {
+    double g = -d;
+    for (int k = 0; k < 3; ++k) g += (nd.x[k][i] - p[k]) * n[k];
+    return g;
+  }
+};
+
+struct Kin {
+  StaticSystem* sys = nullptr;
+  Vec u, F;
+  double fref = 1.0;
+  StaticStepInfo* info = nullptr;
+  double free_norm(const Vec& F) const {
+    double m = 0.0;
+    for (long k = 0; k < F.size(); ++k)
+      if (!sys->constrained()[k]) m = std::max(m, std::abs(F[k]));
+    return m;
+  }
+};
+
+// KINSOL system function (KINSOL user guide: KINSysFn; > 0 = recoverable, KINSOL halves the
+// step, which is exactly what an inverted element wants).
+int kin_residual(N_Vector u, N_Vector f, void* user) {
+  auto* k = static_cast<Kin*>(user);
+  const long n = N_VGetLength(u);
+  k->u = Eigen::Map<const Vec>(N_VGetArrayPointer(u), n);
+  if (!k->sys->residual(k->u, k->F)) return 1;
+  Eigen::Map<Vec>(N_VGetArrayPointer(f), n) = k->F;
+  if (k->info) k->info->residual_history.push_back(k->free_norm(k->F) / k->fref);
+  return 0;
+}
+
+// KINSOL Jacobian function (KINLsJacFn): the shell matrix J is ignored, the tangent goes into
+// the StaticSystem's own sparse matrix, which our SUNLinearSolver factorises in its setup.
+int kin_jacobian(N_Vector u, N_Vector, SUNMatrix, void* user, N_Vector, N_Vector) {
+  auto* k = static_cast<Kin*>(user);
+  const long n = N_VGetLength(u);
+  // KINSOL sets up at the accepted iterate uu, whose residual was the last one evaluated
+  // (the line search ends on the accepted point; kinsol.c KINLineSearch).
+  if (k->info && !k->info->residual_history.empty()) k->info->iterate_residuals.push_back(k->info->residual_history.back());
+  const Vec uu = Eigen::Map<const Vec>(N_VGetArrayPointer(u), n);
+  return k->sys->assemble_tangent(uu) ? 0 : 1;
+}
+
+void kin_silent(int, const char*, const char*, char*, void*) {}
+
+}  // namespace
+
+StaticStats solve_static_path(Model& model, const StaticOptions& opt, const StaticCallback& callback) {
+  const auto wall0 = Clock::now();
+  StaticSystem sys(model, opt);
+  Nodes& nd = model.nodes();
+  const long N = sys.size();
+  const double tol_gap = opt.contact_gap_tol * sys.length_scale();
+
+  // Walls.
+  std::vector<StickWall> walls;
+  for (const auto& c : model.constraints()) {
+    const auto* w = dynamic_cast<const RigidWall*>(c.get());
+    if (!w) continue;
+    StickWall s;
+    s.wall = w;
+    s.n = w->options().normal;
+    s.p = w->options().point;
+    s.slaves = w->slave_nodes();
+    s.tied.assign(s.slaves.size(), 0);
+    s.anchor.resize(s.slaves.size());
+    s.d_anchor.assign(s.slaves.size(), 0.0);
+    switch (w->options().motion) {
+      case RigidWall::Motion::fixed: break;
+      case RigidWall::Motion::prescribed_velocity:
+        if (w->options().velocity_of_time) s.velocity = w->options().velocity_of_time;
+        else {
+          const double v = w->options().velocity;
+          s.velocity = [v](double) { return v; };
+        }
+        break;
+      case RigidWall::Motion::free_mass:
+        throw SimulationFailure(SimulationFailure::Kind::setup, w->name(), -1, 0.0,
+                                "static path: free-mass wall '" + w->name() + "' is an impact, not a quasi-static load");
+    }
+    for (Index i : s.slaves)
+      if (sys.is_dependent(i))
+        throw SimulationFailure(SimulationFailure::Kind::setup, w->name(), i, 0.0,
+                                "static path: wall slave node " + std::to_string(i) + " is an embedded node");
+    walls.push_back(std::move(s));
+  }
+  auto apply_wall_targets = [&](double t) {
+    for (auto& w : walls) {
+      const double d = w.displacement(t);
+      for (std::size_t s = 0; s < w.slaves.size(); ++s) {
+        if (!w.tied[s]) continue;
+        const Index i = w.slaves[s];
+        for (int k = 0; k < 3; ++k) {
+          const long dof = sys.dof(i, k);
+          if (sys.bc_constrained()[dof]) continue;  // a BC on the same DOF wins
+          sys.target()[dof] = w.anchor[s][k] + (d - w.d_anchor[s]) * w.n[k] - sys.x0()[k][i];
+        }
+      }
+    }
+  };
+  auto refresh_constrained = [&]() {
+    for (long k = 0; k < N; ++k) sys.set_constrained(k, sys.bc_constrained()[k]);
+    for (auto& w : walls)
+      for (std::size_t s = 0; s < w.slaves.size(); ++s)
+        if (w.tied[s])
+          for (int k = 0; k < 3; ++k) sys.set_constrained(sys.dof(w.slaves[s], k), true);
+  };
+
+  // SUNDIALS objects: context first (destroyed last).
+  sundials::Context ctx = sundials::make_context();
+  sundials::Vector u = sundials::make_serial_vector(N, ctx.get());
+  sundials::Vector uscale = sundials::make_serial_vector(N, ctx.get());
+  sundials::Vector fscale = sundials::make_serial_vector(N, ctx.get());
+  N_VConst(1.0 / sys.length_scale(), uscale.get());
+  N_VConst(1.0, fscale.get());
+  CholmodLinearSolver ls(ctx.get(), &sys.matrix(), opt.factorization);
+  sundials::Kinsol kmem(KINCreate(ctx.get()));
+  if (!kmem) throw std::runtime_error("KINCreate failed");
+  Kin kin;
+  kin.sys = &sys;
+  sundials::check(KINInit(kmem.get(), kin_residual, u.get()), "KINInit");
+  sundials::check(KINSetUserData(kmem.get(), &kin), "KINSetUserData");
+  sundials::check(KINSetLinearSolver(kmem.get(), ls.get(), ls.shell_matrix()), "KINSetLinearSolver");
+  sundials::check(KINSetJacFn(kmem.get(), kin_jacobian), "KINSetJacFn");
+  sundials::check(KINSetFuncNormTol(kmem.get(), opt.force_tol), "KINSetFuncNormTol");
+  sundials::check(KINSetScaledStepTol(kmem.get(), 1e-15), "KINSetScaledStepTol");  // stagnation guard only
+  sundials::check(KINSetNumMaxIters(kmem.get(), opt.max_newton_iterations), "KINSetNumMaxIters");
+  sundials::check(KINSetMaxSetupCalls(kmem.get(), std::max(1, opt.max_setup_calls)), "KINSetMaxSetupCalls");
+  // Modified Newton: check progress every iteration and refactor unless the residual dropped
+  // by 3x (KINSOL's residual monitoring, KINSetResMonConstValue; its default omega up to 0.9
+  // would accept nearly stalled iterations).
+  sundials::check(KINSetMaxSubSetupCalls(kmem.get(), 1), "KINSetMaxSubSetupCalls");
+  sundials::check(KINSetResMonConstValue(kmem.get(), 0.3), "KINSetResMonConstValue");
+  // Newton steps are displacement increments; KINSOL's default cap (1000 ||u||, >= 1 scaled
+  // unit) would throttle the first step from u = 0.
+  sundials::check(KINSetMaxNewtonStep(kmem.get(), 1e12), "KINSetMaxNewtonStep");
+  sundials::check(KINSetPrintLevel(kmem.get(), opt.print_level), "KINSetPrintLevel");
+  if (opt.print_level == 0) sundials::check(KINSetErrHandlerFn(kmem.get(), kin_silent, nullptr), "KINSetErrHandlerFn");
+
+  StaticStats st;
+  st.colors = sys.colors();
+  for (long k = 0; k < N; ++k) (sys.bc_constrained()[k] ? st.constrained_dofs : st.free_dofs)++;
+  st.dependent_dofs = 3L * static_cast<long>(nd.size()) - N;
+
+  // State at t = 0.
+  Vec un = sys.current_displacement();
+  Vec bc_disp = Vec::Zero(N), g(N);
+  double tn = 0.0;
+  sys.target() = un;
+  for (auto& w : walls)
+    for (std::size_t s = 0; s < w.slaves.size(); ++s)
+      if (w.gap(nd, w.slaves[s], 0.0) <= tol_gap) {
+        w.tied[s] = 1;
+        for (int k = 0; k < 3; ++k) w.anchor[s][k] = nd.x[k][w.slaves[s]];
+        w.d_anchor[s] = 0.0;
+      }
+  refresh_constrained();
+  for (long k = 0; k < N; ++k)
+    if (sys.bc_constrained()[k]) sys.target()[k] = un[k];
+  apply_wall_targets(0.0);
+  bool factor_current = false;  // factorisation matches the constrained set and a recent state
+
+  StaticState state;
+  for (int d = 0; d < 3; ++d) state.R_[d].assign(nd.size(), 0.0);
+  auto report = [&](double t, const StaticStepInfo& info) {
+    for (int d = 0; d < 3; ++d) std::fill(state.R_[d].begin(), state.R_[d].end(), 0.0);
+    for (long k = 0; k < N; ++k)
+      if (sys.constrained()[k]) state.R_[k % 3][sys.node_of_dof(k)] = g[k];
+    state.walls_.clear();
+    for (const auto& w : walls) {
+      StaticState::WallTies t;
+      t.wall = w.wall;
+      t.normal = w.n;
+      for (std::size_t s = 0; s < w.slaves.size(); ++s)
+        if (w.tied[s]) t.nodes.push_back(w.slaves[s]);
+      state.walls_.push_back(std::move(t));
+    }
+    state.t_ = t;
+    state.step_ = info;
+    if (callback) callback(model, state);
+  };
+  if (!sys.net_force(un, g)) throw SimulationFailure(SimulationFailure::Kind::setup, "static", -1, 0.0, "static path: invalid initial state");
+  // F_ref: the largest |net force| seen so far (reaction-sized once loading starts).
+  kin.fref = g.lpNorm<Eigen::Infinity>();
+  report(0.0, StaticStepInfo{});
+
+  // Output times.
+  std::vector<double> outs;
+  if (opt.output_dt > 0)
+    for (int k = 1; k * opt.output_dt < opt.t_end * (1 - 1e-12); ++k) outs.push_back(k * opt.output_dt);
+  outs.push_back(opt.t_end);
+
+  Vec guess(N), w(N), gp(N), gm(N), du(N);
+  int last_flag = 0;
+
+  // One load step tn -> t1 from the converged un. Returns true and leaves u in `guess`.
+  auto try_step = [&](double t1, StaticStepInfo& info) -> bool {
+    Vec bc1 = bc_disp;
+    sys.integrate_bc(tn, t1, bc1);
+    for (long k = 0; k < N; ++k)
+      if (sys.bc_constrained()[k]) sys.target()[k] = bc1[k];
+    apply_wall_targets(t1);
+    // Tangent (Euler) predictor: K_ff du_f = -K_fc dc, with K_fc dc a central directional
+    // derivative of g along the prescribed increment (2 residuals), K_ff the last factorisation.
+    w.setZero();
+    for (long k = 0; k < N; ++k)
+      if (sys.constrained()[k]) w[k] = sys.target()[k] - un[k];
+    guess = un + w;
+    const double wmax = w.lpNorm<Eigen::Infinity>();
+    if (opt.tangent_predictor && wmax > 0) {
+      bool ok = true;
+      if (!factor_current) {
+        ok = sys.assemble_tangent(un) && ls.factorize();
+        factor_current = ok;
+      }
+      const double eps = sys.fd_step() / wmax;
+      ok = ok && sys.net_force(un + eps * w, gp) && sys.net_force(un - eps * w, gm);
+      if (ok) {
+        Vec rhs = -(gp - gm) / (2 * eps);
+        for (long k = 0; k < N; ++k)
+          if (sys.constrained()[k]) rhs[k] = 0.0;
+        if (ls.solve(rhs, du)) {
+          Vec trial = guess + du;
+          if (sys.net_force(trial, gp)) guess = trial;
+        }
+      }
+    }
+    for (int pass = 0;; ++pass) {
+      info.contact_passes = pass;
+      if (!sys.net_force(guess, g)) return false;
+      double gc = 0.0, gf = 0.0;
+      for (long k = 0; k < N; ++k) {
+        double& m = sys.constrained()[k] ? gc : gf;
+        m = std::max(m, std::abs(g[k]));
+      }
+      kin.fref = std::max(kin.fref, gc > 0 ? gc : gf);
+      if (!(kin.fref > 0)) kin.fref = 1.0;
+      N_VConst(1.0 / kin.fref, fscale.get());
+      Eigen::Map<Vec>(N_VGetArrayPointer(u.get()), N) = guess;
+      kin.info = &info;
+      sundials::check(KINSetNoInitSetup(kmem.get(), opt.max_setup_calls > 1 && factor_current), "KINSetNoInitSetup");
+      const int flag = KINSol(kmem.get(), u.get(), KIN_LINESEARCH, uscale.get(), fscale.get());
+      kin.info = nullptr;
+      last_flag = flag;
+      long nni = 0, nfe = 0, nje = 0;
+      KINGetNumNonlinSolvIters(kmem.get(), &nni);
+      KINGetNumFuncEvals(kmem.get(), &nfe);
+      KINGetNumJacEvals(kmem.get(), &nje);
+      info.newton_iterations += static_cast<int>(nni);
+      info.residual_evaluations += static_cast<int>(nfe);
+      info.tangent_setups += static_cast<int>(nje);
+      if (nje > 0) factor_current = ls.factorized();
+      if (flag < 0) {
+        factor_current = false;  // the factorisation may belong to a diverged iterate
+        return false;
+      }
+      guess = Eigen::Map<const Vec>(N_VGetArrayPointer(u.get()), N);
+      if (!sys.residual(guess, g)) return false;
+      info.residual = kin.free_norm(g) / kin.fref;
+      info.iterate_residuals.push_back(info.residual);
+      if (!(info.residual <= opt.force_tol)) return false;
+      sys.net_force(guess, g);  // reactions on constrained rows; the model now sits at `guess`
+
+      // Stick contact: tie penetrating slaves, release tied slaves the wall would pull.
+      bool changed = false;
+      for (auto& wl : walls) {
+        const double d = wl.displacement(t1);
+        for (std::size_t s = 0; s < wl.slaves.size(); ++s) {
+          const Index i = wl.slaves[s];
+          if (!wl.tied[s]) {
+            const double gap = wl.gap(nd, i, d);
+            if (gap < -tol_gap) {
+              wl.tied[s] = 1;
+              for (int k = 0; k < 3; ++k) wl.anchor[s][k] = nd.x[k][i] - gap * wl.n[k];
+              wl.d_anchor[s] = d;
+              changed = true;
+            }
+          } else {
+            double rn = 0.0;
+            for (int k = 0; k < 3; ++k) rn += g[sys.dof(i, k)] * wl.n[k];
+            if (rn < -10 * opt.force_tol * kin.fref) {
+              wl.tied[s] = 0;
+              changed = true;
+            }
+          }
+        }
+      }
+      if (!changed) return true;
+      if (pass + 1 >= opt.max_contact_passes) return false;
+      refresh_constrained();
+      apply_wall_targets(t1);
+      for (long k = 0; k < N; ++k)
+        if (sys.constrained()[k]) guess[k] = sys.target()[k];
+      factor_current = false;
+    }
+  };
+
+  double t_prev_out = 0.0;
+  for (double T : outs) {
+    const double interval = T - t_prev_out;
+    double dt = interval / std::max(1, opt.initial_substeps);
+    const double dt_min = interval / std::ldexp(1.0, opt.max_step_halvings);
+    StaticStepInfo info_last;
+    while (tn < T * (1 - 1e-13) && T - tn > 1e-14 * std::max(1.0, T)) {
+      double t1 = std::min(T, tn + dt);
+      if (T - t1 < 1e-9 * interval) t1 = T;
+      StaticStepInfo info;
+      info.t = t1;
+      info.dt = t1 - tn;
+      // Walls and BC state of the converged step, to restore on failure.
+      const auto walls_saved = walls;
+      if (try_step(t1, info)) {
+        un = guess;
+        sys.integrate_bc(tn, t1, bc_disp);
+        tn = t1;
+        ++st.steps;
+        st.newton_iterations += info.newton_iterations;
+        info_last = info;
+        st.step_info.push_back(info);
+        if (info.newton_iterations <= 6) dt = std::min(interval, 2 * dt);
+      } else {
+        walls = walls_saved;
+        refresh_constrained();
+        factor_current = false;
+        ++st.failed_steps;
+        dt *= 0.5;
+        if (dt < dt_min) {
+          std::ostringstream msg;
+          msg << "static path: load step fell below " << dt_min << " ms at t = " << tn << " ms (KINSOL flag "
+              << last_flag << ", " << KINGetReturnFlagName(last_flag) << ")";
+          throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, "static", -1, tn, msg.str());
+        }
+        sys.net_force(un, g);
+      }
+    }
+    // Model state and reactions at the converged un.
+    sys.net_force(un, g);
+    report(tn, info_last);
+    t_prev_out = T;
+  }
+
+  const auto& c = sys.counters();
+  st.tangent_assemblies = static_cast<int>(c.tangent_assemblies);
+  st.residual_evaluations = static_cast<int>(c.residual_evaluations);
+  st.tangent_seconds = c.tangent_seconds;
+  st.residual_seconds = c.residual_seconds;
+  st.factorizations = ls.stats().numeric;
+  st.symbolic_analyses = ls.stats().symbolic;
+  st.symbolic_seconds = ls.stats().symbolic_seconds;
+  st.numeric_seconds = ls.stats().numeric_seconds;
+  st.solve_seconds = ls.stats().solve_seconds;
+  st.used_ldlt_fallback = ls.stats().ldlt_factorizations > 0;
+  st.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
+  return st;
+}
+
+}  // namespace calib::fe
