@@ -23,6 +23,12 @@
 //       displacement   mm, m
 //       time           ms, s, us
 //     A dimensional quantity without a unit is an error (missing_unit): we do not guess MPa.
+//   - only the two requested columns must be numeric and have known units; other columns
+//     (a "note" column, a temperature) are carried past, but every row must have as many
+//     cells as the header and header names must be unique.
+//   - limits: no quoted separators inside cells; in whitespace-separated files a column name
+//     cannot contain blanks (write nominal_stress, not "nominal stress"), units in [..] or (..)
+//     may follow the name after a blank.
 //
 // Example
 //   calib::io::Curve c = calib::io::read_curve("experiments/treloar/uniaxial.csv",

@@ -298,7 +298,8 @@ TEST_CASE("LS-DYNA reader is strict on field widths and structure", "[cards][str
   const std::string good = calib::io::lsdyna_keyword(paper_set());
   const std::string card1 = "         1  6.834e-4     0.495       0.5       4.2       0.0";
   const auto bad = [&](const std::string& to) { return replace_line(good, card1, to); };
-  // Card 1 is line 14 of the deck (*KEYWORD, units, 10 note lines, keyword, comment).
+  // The line number of card 1 in the deck, for the expected messages.
+  REQUIRE(good.find(card1) != std::string::npos);
   const std::size_t card1_line = [&] {
     std::size_t n = 1;
     for (std::size_t i = 0; i < good.find(card1); ++i) n += good[i] == '\n';
