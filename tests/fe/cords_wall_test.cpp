@@ -5,6 +5,7 @@
 #include "calib/fe/model.hpp"
 #include "calib/fe/rigid_wall.hpp"
 #include "cords_harness.hpp"
+#include "models/homogeneous.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -237,4 +238,44 @@ TEST_CASE("moving wall with mass hits a free rubber block: momentum and energy c
   CHECK(wall.friction_dissipation() > 0.0);
   CHECK(e.kinetic + e.internal > 0.5 * E0);  // the block took most of the energy
   CHECK(wall.kinetic_energy() + wall.work_on_model() == Approx(E0).epsilon(0.01));
+}
+
+TEST_CASE("compression between a fixed and a moving wall: homogeneous when frictionless, both forces agree",
+          "[cords][wall][model]") {
+  // 10 mm cube between a fixed bottom wall (normal +z) and a top platen driven down at a smooth
+  // 2 m/s ramp (prescribed velocity, normal -z): 8 % nominal strain over ~50 wave transits, so
+  // the frictionless response is the homogeneous uniaxial state of MAT_027 with free lateral
+  // stretch (models/homogeneous.hpp), an independent reference; with friction 0.778 the faces
+  // cannot spread and the block barrels, so it is stiffer.
+  const double H = 10.0, v = 2.0, t_ramp = 0.1, d_end = 0.8;
+  const double t_end = t_ramp + (d_end - v * t_ramp / 2) / v;  // smooth_ramp covers v t_ramp / 2 while ramping
+  auto run = [&](double mu) {
+    Model model;
+    model.options().mass_damping = 5.0;  // 1/ms: quasi-static, damps the platen-start ringing
+    const auto blk = add_block(model.nodes(), {.nx = 4, .ny = 4, .nz = 4, .lx = H, .ly = H, .lz = H});
+    model.add_hexes("block", blk.hexes, kRubber, kRho);
+    auto& bottom = model.add_constraint(
+        std::make_unique<RigidWall>("anvil", RigidWall::Options{.normal = {0, 0, 1}, .friction = mu}, blk.face(Face::zmin)));
+    auto& top = model.add_constraint(std::make_unique<RigidWall>(
+        "platen",
+        RigidWall::Options{.point = {0, 0, H}, .normal = {0, 0, -1}, .friction = mu, .motion = RigidWall::Motion::prescribed_velocity,
+                           .velocity_of_time = smooth_ramp(v, t_ramp)},
+        blk.face(Face::zmax)));
+    // Lateral rigid-body drift has no stiffness with frictionless walls: hold one bottom node.
+    model.bc().fix(NodeSet{blk.node(2, 2, 0)}, kDofX | kDofY);
+    model.run(t_end);
+    return std::array<double, 3>{top.force(), bottom.force(), top.displacement()};
+  };
+  const auto free = run(0.0);
+  const double lambda = 1.0 - free[2] / H;
+  const auto ref = calib::models::homogeneous_compressible(calib::models::Mode::uniaxial, kRubber, lambda);
+  const double F_ref = -ref.P * H * H;  // compressive nominal stress x A0
+  CAPTURE(free[0], free[1], free[2], lambda, F_ref);
+  CHECK(free[2] == Approx(d_end).epsilon(1e-3));
+  CHECK(free[0] == Approx(F_ref).epsilon(0.03));
+  CHECK(free[1] == Approx(free[0]).epsilon(0.03));
+  const auto stuck = run(0.778);
+  CAPTURE(stuck[0], stuck[1]);
+  CHECK(stuck[1] == Approx(stuck[0]).epsilon(0.03));
+  CHECK(stuck[0] > 1.02 * free[0]);
 }
