@@ -12,5 +12,6 @@ add_library(calib_fe STATIC ${CALIB_FE_SOURCES})
 target_include_directories(calib_fe PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(calib_fe PUBLIC calib_models OpenMP::OpenMP_CXX)
 # The hex kernel is compute-bound and vectorised across elements (hex8.cpp); -O3 even in
-# RelWithDebInfo. No -ffast-math: the failure checks rely on NaN semantics.
-target_compile_options(calib_fe PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
+# RelWithDebInfo. No -ffast-math: the failure checks rely on NaN semantics; -fno-math-errno
+# only drops errno writes so that sqrt vectorises inside the element loops.
+target_compile_options(calib_fe PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno)

@@ -13,7 +13,8 @@
 // gives the bulk-viscosity pressure q (6.4) and the volume rate dv/dt = dv/dx . v for free.
 //
 // Layout: elements in batches of kBatch lanes, every per-element quantity an array over lanes,
-// every lane loop `omp simd`, no branches inside except selects; the rare lane that needs an
+// every lane loop innermost-vectorisable (GCC ivdep; `omp simd` made GCC 12 keep the local
+// arrays as simd arrays and give up), no branches inside except selects; the rare lane that needs an
 // exact cube root outside [0.5, 2] or has J <= 0 is handled after the loop (OpenRadioss habit:
 // the rare case goes through an index list, not a branch in the hot loop).
 #include "calib/fe/hex8.hpp"
@@ -58,15 +59,16 @@ constexpr ShapeTable kT = make_table();
 // r^(-1/3) without division or libm (vectorisable): z <- z (1-h)^(-1/3), h = 1 - r z^3, with
 // the series of (1-h)^(-1/3) to h^4 (error ~ 0.11 h^5). Three passes from z = 1 are exact to
 // round-off for r in [0.5, 2]; `ok` is false outside that, and the caller then uses std::cbrt.
-inline double inv_cbrt(double r, bool& ok) {
+inline double inv_cbrt(double r) {
   double z = 1.0;
+#pragma GCC unroll 3
   for (int it = 0; it < 3; ++it) {
     const double h = 1.0 - r * z * z * z;
     z *= 1.0 + h * (1.0 / 3.0 + h * (2.0 / 9.0 + h * (14.0 / 81.0 + h * (35.0 / 243.0))));
   }
-  ok = r >= 0.5 && r <= 2.0;
   return z;
 }
+inline bool inv_cbrt_exact(double r) { return r >= 0.5 && r <= 2.0; }
 
 // Symmetric 3x3 in Voigt order (0 11, 1 22, 2 33, 3 12, 4 23, 5 13).
 inline void adjugate_sym(const double c[6], double a[6]) {
@@ -139,7 +141,7 @@ struct alignas(64) Scratch {
   double fa[8][3][NB];
   double fv[8][3][NB];
   double theta[NB], psum[NB], e[3][NB], alpha2[8][NB];
-  unsigned char bad_J[NB], bad_root[8][NB];
+  unsigned char bad_J[NB];
 };
 
 // Reference data of one Gauss point: 9 entries of J0^-1 (row-major, dxi_i/dX_j), w detJ0.
@@ -312,7 +314,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
         }
 
     // Pass 0: F and J at the Gauss points, current volume.
-#pragma omp simd
+#pragma GCC ivdep
     for (int l = 0; l < NB; ++l) {
       s.psum[l] = 0.0;
       s.theta[l] = 0.0;
@@ -320,7 +322,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     }
     for (int q = 0; q < 8; ++q) {
       const double* r = ref + q * kRefPerGp * NB;
-#pragma omp simd
+#pragma GCC ivdep
       for (int l = 0; l < NB; ++l) {
         double Jx[9] = {};
 #pragma GCC unroll 8
@@ -347,7 +349,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
 
     // Element constants: theta, law constants, alpha^2 per Gauss point.
     bool any_bad_root = false;
-#pragma omp simd
+#pragma GCC ivdep
     for (int l = 0; l < NB; ++l) {
       const double vol = s.theta[l];
       const double th = vol / V0[l];
@@ -355,27 +357,24 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
       double e[3];
       law.element(th, e);
       if constexpr (kSplit) {
-        bool ok;
-        const double z = inv_cbrt(th, ok);
+        const double z = inv_cbrt(th);
         e[0] = z * z;
       }
       for (int k = 0; k < 3; ++k) s.e[k][l] = e[k];
     }
     for (int q = 0; q < 8; ++q)
-#pragma omp simd
+#pragma GCC ivdep
       for (int l = 0; l < NB; ++l) {
-        bool ok;
         const double r = s.theta[l] / s.J[q][l];
-        const double z = inv_cbrt(r, ok);
+        const double z = inv_cbrt(r);
         s.alpha2[q][l] = r * z;  // (theta/J)^(2/3)
-        s.bad_root[q][l] = !ok;
       }
     for (int q = 0; q < 8; ++q)
-      for (int l = 0; l < NB; ++l) any_bad_root |= s.bad_root[q][l] != 0;
+      for (int l = 0; l < NB; ++l) any_bad_root |= !inv_cbrt_exact(s.theta[l] / s.J[q][l]);
     if (any_bad_root)  // rare: strongly non-uniform J inside one element
       for (int q = 0; q < 8; ++q)
         for (int l = 0; l < NB; ++l)
-          if (s.bad_root[q][l] && s.J[q][l] > 0) {
+          if (!inv_cbrt_exact(s.theta[l] / s.J[q][l]) && s.J[q][l] > 0) {
             const double c = std::cbrt(s.theta[l] / s.J[q][l]);
             s.alpha2[q][l] = c * c;
           }
@@ -391,7 +390,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     std::memset(s.fv, 0, sizeof s.fv);
     for (int q = 0; q < 8; ++q) {
       const double* r = ref + q * kRefPerGp * NB;
-#pragma omp simd
+#pragma GCC ivdep
       for (int l = 0; l < NB; ++l) {
         double F[9];
         for (int k = 0; k < 9; ++k) F[k] = s.F[q][k][l];
@@ -439,51 +438,57 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
       }
     }
 
-    // Element pressure terms, bulk viscosity, stable step; write the element forces.
+    // Element pressure terms, bulk viscosity, stable step; write the element forces. Split in
+    // simple lane loops (one fused loop here defeated GCC 12's vectoriser).
     double* fe = &fe_[b * 24 * NB];
     double* dte = &dt_elem_[b * NB];
     double* bvp = &bv_power_[b * NB];
-#pragma omp simd
+    double amax2[NB], bb[NB], dvdt[NB];
+    for (int l = 0; l < NB; ++l) amax2[l] = bb[l] = dvdt[l] = 0.0;
+    for (int f = 0; f < 6; ++f) {
+      const int n0 = kFace[f][0], n1 = kFace[f][1], n2 = kFace[f][2], n3 = kFace[f][3];
+#pragma GCC ivdep
+      for (int l = 0; l < NB; ++l) {
+        // quad area = |d1 x d2| / 2 with the diagonals d1, d2
+        const double d1x = s.x[n2][0][l] - s.x[n0][0][l], d1y = s.x[n2][1][l] - s.x[n0][1][l], d1z = s.x[n2][2][l] - s.x[n0][2][l];
+        const double d2x = s.x[n3][0][l] - s.x[n1][0][l], d2y = s.x[n3][1][l] - s.x[n1][1][l], d2z = s.x[n3][2][l] - s.x[n1][2][l];
+        const double cx = d1y * d2z - d1z * d2y, cy = d1z * d2x - d1x * d2z, cz = d1x * d2y - d1y * d2x;
+        const double a2 = 0.25 * (cx * cx + cy * cy + cz * cz);
+        amax2[l] = a2 > amax2[l] ? a2 : amax2[l];
+      }
+    }
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+#pragma GCC ivdep
+        for (int l = 0; l < NB; ++l) bb[l] += s.fv[a][i][l] * s.fv[a][i][l];
+    if (with_bv)
+      for (int a = 0; a < 8; ++a)
+        for (int i = 0; i < 3; ++i)
+#pragma GCC ivdep
+          for (int l = 0; l < NB; ++l) dvdt[l] += s.fv[a][i][l] * s.v[a][i][l];
+    const double rho0 = rho0_;
+    double pm[NB];
+#pragma GCC ivdep
     for (int l = 0; l < NB; ++l) {
       const double th = s.theta[l];
       const double vol = th * V0[l];
       const double pbar = s.psum[l] / (3.0 * vol);
-      // largest face area (current), quad area = |d1 x d2| / 2
-      double amax2 = 0.0;
-      for (int f = 0; f < 6; ++f) {
-        double d1[3], d2[3];
-        for (int i = 0; i < 3; ++i) {
-          d1[i] = s.x[kFace[f][2]][i][l] - s.x[kFace[f][0]][i][l];
-          d2[i] = s.x[kFace[f][3]][i][l] - s.x[kFace[f][1]][i][l];
-        }
-        const double cx = d1[1] * d2[2] - d1[2] * d2[1], cy = d1[2] * d2[0] - d1[0] * d2[2],
-                     cz = d1[0] * d2[1] - d1[1] * d2[0];
-        const double a2 = 0.25 * (cx * cx + cy * cy + cz * cz);
-        amax2 = a2 > amax2 ? a2 : amax2;
-      }
-      const double Lq = vol / std::sqrt(amax2);  // LS-DYNA length, also used in q (6.4)
-      double bb = 0.0;
-      for (int a = 0; a < 8; ++a)
-        for (int i = 0; i < 3; ++i) bb += s.fv[a][i][l] * s.fv[a][i][l];
-      const double L = lsdyna ? Lq : vol / std::sqrt(2.0 * bb);
-      const double rho = rho0_ / th;
+      const double Lq = vol / std::sqrt(amax2[l]);  // LS-DYNA length, also used in q (6.4)
+      const double L = lsdyna ? Lq : vol / std::sqrt(2.0 * bb[l]);
+      const double rho = rho0 / th;
       const double c = std::sqrt(M * th * inv_rho0);
-      double rate = 0.0;  // volumetric strain rate eps_kk = (dv/dt) / v
-      if (with_bv) {
-        double dvdt = 0.0;
-        for (int a = 0; a < 8; ++a)
-          for (int i = 0; i < 3; ++i) dvdt += s.fv[a][i][l] * s.v[a][i][l];
-        rate = dvdt / vol;
-      }
+      const double rate = dvdt[l] / vol;  // volumetric strain rate eps_kk = (dv/dt) / v
       const double comp = rate < 0.0 ? -rate : 0.0;
       const double qv = rho * Lq * (q1 * Lq * comp * comp + q2 * c * comp);
-      const double Qs = q2 * c * (comp > 0.0 ? 1.0 : 0.0) + q1 * L * comp;
+      const double Qs = (comp > 0.0 ? q2 * c : 0.0) + q1 * L * comp;
       dte[l] = L / (Qs + std::sqrt(Qs * Qs + c * c));
       bvp[l] = qv * comp * vol;
-      const double pm = pbar - qv;
-      for (int a = 0; a < 8; ++a)
-        for (int i = 0; i < 3; ++i) fe[(a * 3 + i) * NB + l] = s.fa[a][i][l] + pm * s.fv[a][i][l];
+      pm[l] = pbar - qv;
     }
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+#pragma GCC ivdep
+        for (int l = 0; l < NB; ++l) fe[(a * 3 + i) * NB + l] = s.fa[a][i][l] + pm[l] * s.fv[a][i][l];
   }
 
   if (bad_elem != std::numeric_limits<std::int64_t>::max()) {
