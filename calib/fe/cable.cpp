@@ -86,6 +86,14 @@ double CableSet::stable_dt(const Nodes& nodes) const {
   return dt;
 }
 
+void CableSet::reset_history() {
+  for (std::size_t e = 0; e < size(); ++e) {
+    L_[e] = L0_[e];
+    F_[e] = law_.force(L0_[e], L0_[e]);
+  }
+  energy_ = 0.0;
+}
+
 double CableSet::strain_energy() const {
   double s = 0.0;
   for (std::size_t e = 0; e < size(); ++e) s += law_.energy(L_[e], L0_[e]);

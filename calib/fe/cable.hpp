@@ -71,6 +71,8 @@ class CableSet final : public ForceSet {
   // form sum of law().energy() at the current lengths (equal for an elastic law up to the
   // trapezoidal error; a check, not a second bookkeeping).
   double internal_energy() const { return energy_; }
+  // Forget the energy history (previous lengths/forces, accumulated energy) before a fresh run.
+  void reset_history();
   double strain_energy() const;
 
   // Sum over cables of the force component `dir` that the cables exert on the nodes flagged in

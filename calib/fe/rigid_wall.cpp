@@ -14,9 +14,19 @@ RigidWall::RigidWall(std::string name, Options options, std::vector<Index> slave
   for (double& c : n) c /= len;
   if (!(opt_.friction >= 0.0)) throw std::invalid_argument("RigidWall: friction must be >= 0");
   if (opt_.motion == Motion::free_mass && !(opt_.mass > 0.0)) throw std::invalid_argument("RigidWall: free wall needs mass > 0");
+  reset();
+}
+
+void RigidWall::reset() {
   V_ = opt_.motion == Motion::fixed ? 0.0 : opt_.velocity;
   if (opt_.motion == Motion::prescribed_velocity && opt_.velocity_of_time) V_ = opt_.velocity_of_time(0.0);
-  vstar_.resize(slaves_.size());
+  V_before_ = V_;
+  d_ = force_ = force_prev_ = impulse_ = dt_prev_ = 0.0;
+  work_ = dissipated_ = friction_ = 0.0;
+  ncontact_ = 0;
+  vstar_.assign(slaves_.size(), 0.0);
+  for (auto* a : {&R_, &R_prev_, &v_half_})
+    for (auto& c : *a) c.assign(slaves_.size(), 0.0);
 }
 
 double RigidWall::kinetic_energy() const {
@@ -35,9 +45,6 @@ void RigidWall::constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncr
   if (!(dt > 0.0)) return;
   const auto& n = opt_.normal;
   const std::size_t ns = slaves_.size();
-  if (R_[0].size() != ns)
-    for (auto* a : {&R_, &R_prev_, &v_half_})
-      for (auto& c : *a) c.assign(ns, 0.0);
   const double V_old = V_;  // V^(n-1/2)
   V_before_ = V_old;
   if (opt_.motion == Motion::prescribed_velocity && opt_.velocity_of_time) V_ = opt_.velocity_of_time(t + 0.5 * dt);

@@ -32,8 +32,10 @@
 //   external += W_in (0 for a fixed wall)    contact += W_in - W_nodes (dissipated, incl. friction)
 // so the wall leaves E_kin + E_int + E_contact - E_ext unchanged, and for a free wall
 // kinetic_energy() (1/2 M Vmean^2 at t^n) + work_on_model() stays at 1/2 M V0^2 to O(dt^2).
-// A node stopped in one step shows a one-step transient of 1/8 m v^2 in a mean-velocity
-// kinetic energy; that is the measure, not a loss.
+// On the first step v^0 serves as v^(-1/2) over a step dt (6.1), recovered as
+// v_trial - dt f/m. A node whose velocity jumps in one step shows a one-cycle transient in any
+// mean-of-half-steps kinetic energy (a quarter of its new kinetic energy for a node struck from
+// rest); the books close again the next cycle: that is the measure, not a loss.
 //
 // Example (drop hammer above a block whose top face is at z = h):
 //   RigidWall hammer("hammer", {.point = {0, 0, h}, .normal = {0, 0, -1}, .friction = 0.778,
@@ -64,13 +66,15 @@ class RigidWall final : public Constraint {
     Motion motion = Motion::fixed;
     double mass = 0.0;      // g, free_mass only
     double velocity = 0.0;  // mm/ms along n: V0 (free_mass) or the constant velocity (prescribed)
-    std::function<double(double)> velocity_of_time{};  // prescribed only; overrides `velocity` if set
+    std::function<double(double)> velocity_of_time{};  // prescribed only, evaluated at t^n + dt/2; overrides `velocity`
   };
 
   RigidWall(std::string name, Options options, std::vector<Index> slave_nodes);
 
   std::string name() const override { return name_; }
   void constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncrement& de) override;
+  // Back to the initial state (position, V0, zero accumulators) for a fresh run of the model.
+  void reset();
 
   const Options& options() const { return opt_; }
   const std::vector<Index>& slave_nodes() const { return slaves_; }

@@ -164,5 +164,8 @@ TEST_CASE("two masses on a stretched cord: release time, separation speed, energ
   CHECK(std::abs(c.internal_energy()) <= 0.5 * K * std::pow(u0 * w * dt, 2));
   CHECK(c.strain_energy() == 0.0);
   CHECK(run.kinetic_energy() == Approx(E0).epsilon(1e-3));
+  c.reset_history();  // back to the reference state: the next step books the stretch from L0
+  CHECK(c.internal_energy() == 0.0);
+  CHECK(c.length(0) == L0);
   CHECK(max_err / E0 < 1e-3);
 }

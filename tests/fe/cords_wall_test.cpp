@@ -46,6 +46,11 @@ TEST_CASE("moving wall with mass: common velocity (M V0 + sum m v)/(M + sum m), 
   CHECK(p == Approx(10 * 5 + 2 * 1 - 2 + 1.5).epsilon(1e-15));
   CHECK(w.force() == Approx(10 * (5 - V) / 0.01).epsilon(1e-12));  // M dV / dt
   CHECK(w.displacement() == Approx(V * 0.01).epsilon(1e-15));
+  w.reset();
+  CHECK(w.velocity() == 5.0);
+  CHECK(w.displacement() == 0.0);
+  CHECK(w.work_on_model() == 0.0);
+  CHECK(w.kinetic_energy() == 0.5 * 10.0 * 25.0);
 }
 
 TEST_CASE("moving wall: the contacting set is made consistent with the final wall velocity", "[cords][wall]") {
