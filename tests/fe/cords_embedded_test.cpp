@@ -278,3 +278,26 @@ TEST_CASE("embedded cord on coincident nodes == shared-node cord (force-displace
   CHECK(cdiff <= 1e-10 * cscale);
   CHECK(emb.dt == Approx(shared.dt).epsilon(1e-12));
 }
+
+TEST_CASE("embedded cord step: exact two-stencil eigenvalue, never below the smallest-host-mass bound", "[cords][embedded]") {
+  Nodes nodes;
+  const auto blk = add_block(nodes, {.nx = 1, .ny = 1, .nz = 1, .lx = 2, .ly = 2, .lz = 2});
+  const Index a = nodes.add(0.5, 1.0, 1.0), b = nodes.add(1.5, 1.0, 1.0);  // xi1 = -0.5 and +0.5, centre
+  CableSet cord("c", {kE, kA}, kRho);
+  cord.add(nodes, a, b);
+  EmbeddedCords tie(nodes, flat(blk.hexes), std::vector<Index>{a, b});
+  tie.couple(cord);
+  nodes.m.assign(nodes.size(), 0.0);
+  for (int I = 0; I < 8; ++I) nodes.m[blk.hexes[0][I]] = 1e-3 * (1 + I);  // unequal host masses
+  const auto Na = hex_shape({-0.5, 0, 0}), Nb = hex_shape({0.5, 0, 0});
+  double s = 0.0, m_min = 1e300;
+  for (int I = 0; I < 8; ++I) {
+    const double mI = nodes.m[blk.hexes[0][I]];
+    s += (Na[I] - Nb[I]) * (Na[I] - Nb[I]) / mI;
+    m_min = std::min(m_min, mI);
+  }
+  const double K = kE * kA / 1.0;
+  CHECK(tie.stable_dt(nodes) == Approx(2.0 / std::sqrt(K * s)).epsilon(1e-13));
+  CHECK(tie.stable_dt(nodes) >= 2.0 * std::sqrt(m_min * m_min / (2 * m_min * K)));  // 3.4 step 5 bound
+  for (int d = 0; d < 3; ++d) CHECK(tie.xi(0)[d] == Approx(d == 0 ? -0.5 : 0.0).margin(1e-14));
+}
