@@ -12,7 +12,7 @@
 //   PvdSeries series("out/tension", "tension_x");
 //   VtuFrame frame(nodes);
 //   frame.add_hexes(hex_conn);
-//   frame.cell_field("stress", 6).hex = hex_stress;     // 6 per hex, from the hex set
+//   frame.set_hex_field("stress", rubber.element_cauchy(nodes));  // 6 per hex, from the hex set
 //   frame.add_cables(cords);                           // lines + stress/strain/cord_force
 //   series.add(t, frame);                              // out/tension/tension_x_000000.vtu + tension_x.pvd
 #pragma once
@@ -20,6 +20,7 @@
 #include "calib/fe/cable.hpp"
 #include "calib/fe/nodes.hpp"
 
+#include <array>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -59,6 +60,14 @@ class VtuFrame {
   // valid until the next field is created.
   CellField& cell_field(const std::string& name, int components);
   PointField& point_field(const std::string& name, int components);
+  // Per-hex values in the element sets' output form, e.g. HexSet::element_cauchy():
+  //   frame.set_hex_field("stress", rubber.element_cauchy(nodes));
+  template <std::size_t N> void set_hex_field(const std::string& name, const std::vector<std::array<double, N>>& values) {
+    auto& f = cell_field(name, static_cast<int>(N));
+    f.hex.clear();
+    for (const auto& v : values) f.hex.insert(f.hex.end(), v.begin(), v.end());
+  }
+  void set_hex_field(const std::string& name, const std::vector<double>& values) { cell_field(name, 1).hex = values; }
 
   std::size_t hex_count() const { return hex_.size() / 8; }
   std::size_t line_count() const { return line_.size() / 2; }

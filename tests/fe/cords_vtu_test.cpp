@@ -123,7 +123,8 @@ TEST_CASE("VTU frames and PVD index parse with the right structure, counts and v
   PvdSeries series(dir, "block");
   VtuFrame frame(nodes);
   frame.add_hexes(conn);
-  frame.cell_field("stress", 6).hex = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  frame.set_hex_field("stress", std::vector<std::array<double, 6>>{{1, 2, 3, 4, 5, 6}, {7, 8, 9, 10, 11, 12}});
+  frame.set_hex_field("volume_ratio", std::vector<double>{0.99, 1.01});
   frame.add_cables(cords);
   frame.point_field("temperature", 1).values.assign(nodes.size(), 293.15);
   const auto f0 = series.add(0.0, frame);
@@ -201,6 +202,7 @@ TEST_CASE("VTU frames and PVD index parse with the right structure, counts and v
   CHECK(cf[0] == 0.0);  // hexes carry no cord force
   CHECK(cf[2] == cords.force(0));
   CHECK(cf[4] == cords.force(2));
+  CHECK(numbers(array_named(*cd, "volume_ratio")->text) == std::vector<double>{0.99, 1.01, 0, 0, 0});
   REQUIRE(array_named(*cd, "strain"));
   CHECK(numbers(array_named(*cd, "strain")->text).size() == 6 * nc);
 
