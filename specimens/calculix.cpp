@@ -1,0 +1,400 @@
+// See calculix.hpp. The runner uses fork/execve directly (no shell): paths need no quoting and
+// the child only calls async-signal-safe functions between fork and exec.
+#include "specimens/calculix.hpp"
+
+#include "calib/io/atomic_file.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <set>
+#include <signal.h>
+#include <sstream>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace calib::specimens::calculix {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Set names go verbatim into *NSET, *BOUNDARY and *NODE PRINT lines and come back upper case
+// in job.dat: restrict them so that the round trip is the identity.
+bool valid_name(const std::string& s) {
+  if (s.empty() || s.size() > 80 || !std::isupper(static_cast<unsigned char>(s[0]))) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isupper(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+// Shortest round-trip representation: the deck then carries exactly calib's doubles.
+std::string num(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, r.ptr);
+  // ccx reads Fortran free format: "1e-05" is fine, but make integers visibly real.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".";
+  return s;
+}
+
+void validate(const Deck& d) {
+  const auto nn = static_cast<fe::Index>(d.coordinates.size());
+  if (nn == 0) throw DeckError("calculix deck: no nodes");
+  if (d.hexes.empty()) throw DeckError("calculix deck: no elements");
+  for (std::size_t e = 0; e < d.hexes.size(); ++e)
+    for (fe::Index n : d.hexes[e])
+      if (n < 0 || n >= nn)
+        throw DeckError("calculix deck: element " + std::to_string(e) + " references node " + std::to_string(n) +
+                        " of " + std::to_string(nn));
+  for (const auto& c : d.coordinates)
+    for (double x : c)
+      if (!std::isfinite(x)) throw DeckError("calculix deck: non-finite coordinate");
+  if (!(d.law.C10 + d.law.C01 > 0.0) || !(d.law.D1 > 0.0))
+    throw DeckError("calculix deck: need C10 + C01 > 0 and D1 > 0 (ccx replaces D1 = 0 by its own nu = 0.475)");
+  if (!(d.density > 0.0)) throw DeckError("calculix deck: density must be positive");
+  std::set<std::string> names;
+  for (const auto& s : d.node_sets) {
+    if (!valid_name(s.name)) throw DeckError("calculix deck: set name '" + s.name + "': use [A-Z][A-Z0-9_]*");
+    if (!names.insert(s.name).second) throw DeckError("calculix deck: set '" + s.name + "' defined twice");
+    if (s.nodes.empty()) throw DeckError("calculix deck: set '" + s.name + "' is empty");
+    for (fe::Index n : s.nodes)
+      if (n < 0 || n >= nn) throw DeckError("calculix deck: set '" + s.name + "' has node " + std::to_string(n) + " out of range");
+  }
+  auto need = [&](const std::string& n, const char* where) {
+    if (!names.count(n)) throw DeckError(std::string("calculix deck: ") + where + " uses undefined set '" + n + "'");
+  };
+  auto dof_ok = [](int d) { return d >= 1 && d <= 3; };
+  for (const auto& f : d.fixed) {
+    need(f.nset, "*BOUNDARY (fixed)");
+    if (!dof_ok(f.first_dof) || !dof_ok(f.last_dof) || f.first_dof > f.last_dof)
+      throw DeckError("calculix deck: fixed DOF range " + std::to_string(f.first_dof) + ".." + std::to_string(f.last_dof));
+  }
+  for (const auto& p : d.prescribed) {
+    need(p.nset, "*BOUNDARY (prescribed)");
+    if (!dof_ok(p.dof)) throw DeckError("calculix deck: prescribed DOF " + std::to_string(p.dof));
+    if (!std::isfinite(p.value)) throw DeckError("calculix deck: non-finite prescribed displacement");
+  }
+  for (const auto& s : d.reaction_output) need(s, "*NODE PRINT RF");
+  for (const auto& s : d.displacement_output) need(s, "*NODE PRINT U");
+  const auto& in = d.increments;
+  if (!(in.initial > 0 && in.period > 0 && in.minimum > 0 && in.maximum >= in.initial && in.initial <= in.period &&
+        in.minimum <= in.initial && in.max_increments > 0))
+    throw DeckError("calculix deck: increments need 0 < minimum <= initial <= maximum, initial <= period");
+}
+
+// ccx's input reader takes at most 16 entries per data line for *NSET ("*NSET": "maximum 16
+// entries per line"); 8 per line keeps lines short.
+void write_id_list(std::ostream& os, const std::vector<fe::Index>& ids) {
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    os << ids[i] + 1;
+    os << ((i + 1) % 8 == 0 || i + 1 == ids.size() ? "\n" : ",");
+  }
+}
+
+std::string tail(const std::string& s, std::size_t lines) {
+  std::vector<std::string> v;
+  std::istringstream in(s);
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  std::string out;
+  for (std::size_t i = v.size() > lines ? v.size() - lines : 0; i < v.size(); ++i) out += v[i] + "\n";
+  return out.empty() ? std::string("(empty log)\n") : out;
+}
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool executable(const fs::path& p) { return !p.empty() && ::access(p.c_str(), X_OK) == 0 && !fs::is_directory(p); }
+
+fs::path resolve(const fs::path& exe) {
+  if (exe.has_parent_path()) return executable(exe) ? exe : fs::path{};
+  const char* path = std::getenv("PATH");
+  std::string_view sv = path ? path : "/usr/local/bin:/usr/bin:/bin";
+  while (!sv.empty()) {
+    const auto colon = sv.find(':');
+    const std::string_view dir = sv.substr(0, colon);
+    if (!dir.empty()) {
+      fs::path cand = fs::path(std::string(dir)) / exe;
+      if (executable(cand)) return cand;
+    }
+    if (colon == std::string_view::npos) break;
+    sv.remove_prefix(colon + 1);
+  }
+  return {};
+}
+
+// Owns a mkdtemp directory and removes it (recursively) unless kept.
+class WorkDir {
+ public:
+  explicit WorkDir(const fs::path& keep) {
+    if (!keep.empty()) {
+      fs::create_directories(keep);
+      path_ = keep;
+      keep_ = true;
+      return;
+    }
+    std::string tmpl = (fs::temp_directory_path() / "calib-ccx-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw RunError(std::string("calculix: mkdtemp failed: ") + std::strerror(errno));
+    path_ = tmpl;
+  }
+  ~WorkDir() {
+    if (!keep_) {
+      std::error_code ec;
+      fs::remove_all(path_, ec);
+    }
+  }
+  WorkDir(const WorkDir&) = delete;
+  WorkDir& operator=(const WorkDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+  bool keep_ = false;
+};
+
+double parse_double(std::string_view tok) {
+  // ccx prints Fortran E format (e.g. 9.068603E+00); strtod via a terminated copy.
+  std::string s(tok);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0') throw std::runtime_error("calculix dat: not a number: '" + s + "'");
+  return v;
+}
+
+std::vector<std::string_view> split_ws(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    const std::size_t j = i;
+    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i > j) out.push_back(line.substr(j, i - j));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string_view to_string(Element e) {
+  switch (e) {
+    case Element::C3D8: return "C3D8";
+    case Element::C3D8I: return "C3D8I";
+    case Element::C3D8R: return "C3D8R";
+  }
+  return "?";
+}
+
+std::vector<std::array<double, 3>> coordinates_of(const fe::Nodes& nodes) {
+  std::vector<std::array<double, 3>> c(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) c[i] = {nodes.X[0][i], nodes.X[1][i], nodes.X[2][i]};
+  return c;
+}
+
+std::string deck_text(const Deck& d) {
+  validate(d);
+  std::ostringstream os;
+  os << "** " << d.heading << "\n"
+     << "** written by calib (specimens/calculix.cpp); units mm, N, MPa, g/mm^3, step time 0..period\n"
+     << "*HEADING\n" << d.heading << "\n";
+  os << "*NODE, NSET=NALL\n";
+  for (std::size_t i = 0; i < d.coordinates.size(); ++i)
+    os << i + 1 << ", " << num(d.coordinates[i][0]) << ", " << num(d.coordinates[i][1]) << ", " << num(d.coordinates[i][2]) << "\n";
+  // Same node order as LS-DYNA / calib (see calculix.hpp header comment).
+  os << "*ELEMENT, TYPE=" << to_string(d.element) << ", ELSET=EALL\n";
+  for (std::size_t e = 0; e < d.hexes.size(); ++e) {
+    os << e + 1;
+    for (fe::Index n : d.hexes[e]) os << ", " << n + 1;
+    os << "\n";
+  }
+  for (const auto& s : d.node_sets) {
+    os << "*NSET, NSET=" << s.name << "\n";
+    write_id_list(os, s.nodes);
+  }
+  // "*HYPERELASTIC": MOONEY-RIVLIN data line C10, C01, D1 (split form, formulations.md 8.1).
+  os << "*MATERIAL, NAME=RUBBER\n"
+     << "*DENSITY\n" << num(d.density) << "\n"
+     << "*HYPERELASTIC, MOONEY-RIVLIN\n" << num(d.law.C10) << ", " << num(d.law.C01) << ", " << num(d.law.D1) << "\n"
+     << "*SOLID SECTION, ELSET=EALL, MATERIAL=RUBBER\n";
+  const auto& in = d.increments;
+  os << "*STEP, NLGEOM, INC=" << in.max_increments << "\n"
+     << "*STATIC\n" << num(in.initial) << ", " << num(in.period) << ", " << num(in.minimum) << ", " << num(in.maximum) << "\n";
+  os << "*BOUNDARY\n";
+  for (const auto& f : d.fixed) os << f.nset << ", " << f.first_dof << ", " << f.last_dof << ", 0.\n";
+  for (const auto& p : d.prescribed) os << p.nset << ", " << p.dof << ", " << p.dof << ", " << num(p.value) << "\n";
+  for (const auto& s : d.reaction_output) os << "*NODE PRINT, NSET=" << s << ", TOTALS=ONLY\nRF\n";
+  for (const auto& s : d.displacement_output) os << "*NODE PRINT, NSET=" << s << "\nU\n";
+  os << "*END STEP\n";
+  return os.str();
+}
+
+void write_deck(const std::filesystem::path& file, const Deck& deck) {
+  const std::string text = deck_text(deck);  // validate before touching the disk
+  io::write_file_atomically(file, text);
+}
+
+DatResults parse_dat(std::string_view text) {
+  DatResults out;
+  std::vector<std::string_view> lines;
+  for (std::size_t pos = 0; pos <= text.size();) {
+    const auto nl = text.find('\n', pos);
+    lines.push_back(text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
+    if (nl == std::string_view::npos) break;
+    pos = nl + 1;
+  }
+  // Header lines look like " total force (fx,fy,fz) for set PULL and time  0.1000000E+00".
+  auto header = [](std::string_view l, std::string_view kind, std::string& set, double& time) {
+    const auto k = l.find(kind);
+    if (k == std::string_view::npos) return false;
+    const auto fs_ = l.find(" for set ", k);
+    const auto at = l.find(" and time ", k);
+    if (fs_ == std::string_view::npos || at == std::string_view::npos || at < fs_)
+      throw std::runtime_error("calculix dat: malformed header: '" + std::string(l) + "'");
+    const auto name = split_ws(l.substr(fs_ + 9, at - fs_ - 9));
+    const auto t = split_ws(l.substr(at + 10));
+    if (name.size() != 1 || t.size() != 1) throw std::runtime_error("calculix dat: malformed header: '" + std::string(l) + "'");
+    set = std::string(name[0]);
+    time = parse_double(t[0]);
+    return true;
+  };
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    std::string set;
+    double time = 0.0;
+    if (header(lines[i], "total force (fx,fy,fz)", set, time)) {
+      std::size_t j = i + 1;
+      while (j < lines.size() && split_ws(lines[j]).empty()) ++j;
+      const auto tok = j < lines.size() ? split_ws(lines[j]) : std::vector<std::string_view>{};
+      if (tok.size() != 3) throw std::runtime_error("calculix dat: expected 3 totals after '" + std::string(lines[i]) + "'");
+      out.reactions[set].push_back({time, {parse_double(tok[0]), parse_double(tok[1]), parse_double(tok[2])}});
+      i = j;
+    } else if (header(lines[i], "displacements (vx,vy,vz)", set, time)) {
+      std::size_t j = i + 1;
+      while (j < lines.size() && split_ws(lines[j]).empty()) ++j;
+      for (; j < lines.size(); ++j) {
+        const auto tok = split_ws(lines[j]);
+        if (tok.size() != 4) break;
+        const int node = static_cast<int>(parse_double(tok[0]));
+        out.displacements[set][node].push_back({time, {parse_double(tok[1]), parse_double(tok[2]), parse_double(tok[3])}});
+      }
+      i = j - 1;
+    }
+  }
+  return out;
+}
+
+const std::vector<VectorSample>& RunResult::reactions(const std::string& set) const {
+  const auto it = dat.reactions.find(set);
+  if (it == dat.reactions.end()) throw RunError("calculix: no reaction totals for set '" + set + "' in job.dat");
+  return it->second;
+}
+
+std::optional<std::filesystem::path> find_ccx() {
+  if (const char* env = std::getenv("CALIB_CCX"); env && *env) {
+    fs::path p = resolve(env);
+    if (p.empty()) return std::nullopt;
+    return p;
+  }
+  fs::path p = resolve("ccx");
+  if (p.empty()) return std::nullopt;
+  return p;
+}
+
+RunResult run(const Deck& deck, const RunOptions& opt) {
+  const std::string text = deck_text(deck);
+  const fs::path exe = resolve(opt.ccx);
+  if (exe.empty())
+    throw RunError("calculix: executable '" + opt.ccx.string() +
+                   "' not found or not executable (Debian: apt-get install calculix-ccx; or set CALIB_CCX)");
+  WorkDir dir(opt.keep_dir);
+  io::write_file_atomically(dir.path() / "job.inp", text);
+  const fs::path log_path = dir.path() / "job.log";
+
+  // Everything the child needs is prepared before fork().
+  std::vector<std::string> env_store;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "OMP_NUM_THREADS=", 16) != 0) env_store.emplace_back(*e);
+  env_store.push_back("OMP_NUM_THREADS=" + std::to_string(std::max(1, opt.threads)));
+  std::vector<char*> envp;
+  for (auto& s : env_store) envp.push_back(s.data());
+  envp.push_back(nullptr);
+  std::string exe_s = exe.string(), arg_i = "-i", arg_job = "job";
+  char* argv[] = {exe_s.data(), arg_i.data(), arg_job.data(), nullptr};
+  const std::string dir_s = dir.path().string(), log_s = log_path.string();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw RunError(std::string("calculix: fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    // Child: own process group (so a timeout kills ccx and anything it starts), cwd, log.
+    // If the test process dies, ccx must not run on (Linux prctl, async-signal-safe syscall).
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::chdir(dir_s.c_str()) != 0) ::_exit(126);
+    const int fd = ::open(log_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) ::_exit(126);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::close(fd);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, 0);
+    ::execve(exe_s.c_str(), argv, envp.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  bool timed_out = false;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) throw RunError(std::string("calculix: waitpid failed: ") + std::strerror(errno));
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!timed_out && el > opt.timeout_seconds) {
+      ::kill(-pid, SIGKILL);  // the child's own process group only
+      timed_out = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  RunResult res;
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.log = read_all(log_path);
+  auto fail = [&](const std::string& why) {
+    throw RunError("calculix: " + why + " (dir " + dir.path().string() + (opt.keep_dir.empty() ? ", removed" : "") +
+                   "); tail of the ccx log:\n" + tail(res.log, 25));
+  };
+  if (timed_out) fail("ccx killed after " + std::to_string(opt.timeout_seconds) + " s");
+  if (!WIFEXITED(status)) fail("ccx terminated by signal " + std::to_string(WTERMSIG(status)));
+  if (WEXITSTATUS(status) == 127) fail("could not execute " + exe_s);
+  // ccx 2.20 may exit 0 after "*ERROR ... CalculiX stops": check the log too.
+  if (WEXITSTATUS(status) != 0) fail("ccx exited with status " + std::to_string(WEXITSTATUS(status)));
+  if (res.log.find("*ERROR") != std::string::npos) fail("ccx reported *ERROR");
+  const fs::path dat = dir.path() / "job.dat";
+  if (!fs::exists(dat)) fail("no job.dat written");
+  try {
+    res.dat = parse_dat(read_all(dat));
+  } catch (const std::runtime_error& e) {
+    fail(e.what());
+  }
+  for (const auto& s : deck.reaction_output) {
+    const auto it = res.dat.reactions.find(s);
+    if (it == res.dat.reactions.end() || it->second.empty()) fail("no reaction totals for set " + s + " in job.dat");
+    res.final_time = it->second.back().time;
+  }
+  if (!deck.reaction_output.empty() && res.final_time < deck.increments.period * (1.0 - 1e-9))
+    fail("step stopped at time " + std::to_string(res.final_time) + " of " + std::to_string(deck.increments.period));
+  return res;
+}
+
+}  // namespace calib::specimens::calculix

@@ -1,0 +1,175 @@
+// CalculiX (ccx 2.20) cross-check: a deck writer from a solver-neutral description of a small
+// rubber model, a runner for `ccx -i job` in a private temporary directory, and a parser of
+// the reaction totals ccx prints into job.dat. CalculiX is the free independent peer against
+// which every calib element is verified (issue "3/7 Virtual laboratory").
+//
+// What is written (CalculiX 2.20 User's Manual, keyword sections cited by name):
+//   *NODE, *ELEMENT TYPE=C3D8|C3D8I|C3D8R  node order as calib/fe/mesh.hpp (LS-DYNA order):
+//       ccx's 8-node brick ("Eight-node brick element", figure "8-node brick element") numbers
+//       nodes 1-4 counter-clockwise on the bottom face and 5-8 above them, the same order; a
+//       flipped order gives a negative Jacobian and ccx stops, which the single-element test
+//       would show. Ids are 1-based: calib node i is ccx node i+1, element e is e+1.
+//   C3D8H does not exist in ccx 2.20 ("C3D8H is an unknown element type"; manual section
+//       "Hyperelastic and hyperfoam materials": "CalculiX does not provide [hybrid] elements").
+//       C3D8 is fully integrated and, by the manual ("Eight-node brick element"), "will behave
+//       badly for isochoric material behavior" (volumetric locking at nu = 0.495); C3D8I
+//       (incompatible modes, "volumetric locking is much reduced") is the default here, C3D8R
+//       (one point + hourglass control) is available.
+//   *MATERIAL, *DENSITY, *HYPERELASTIC, MOONEY-RIVLIN with C10, C01, D1: U = C10 (I1b-3) +
+//       C01 (I2b-3) + (J-1)^2/D1 ("*HYPERELASTIC"), i.e. models::MooneyRivlinSplit exactly
+//       (formulations.md 1.5, 8.1), D1 = 3(1-2nu)/(mu0(1+nu)).
+//   *SOLID SECTION; *STEP, NLGEOM, INC=; *STATIC with initial/period/min/max increment;
+//   *BOUNDARY: fixed DOF ranges and prescribed displacements; in a *STATIC step without
+//       *AMPLITUDE a prescribed value is ramped linearly over the step time ("*STEP",
+//       AMPLITUDE=RAMP default), so u(t) = value * t / period (checked by the tests via U);
+//   *NODE PRINT, NSET=..., TOTALS=ONLY: RF summed over the set per converged increment
+//       ("total force (fx,fy,fz) for set NAME and time T" in job.dat); and *NODE PRINT, U for
+//       probe sets ("displacements (vx,vy,vz) for set NAME and time T").
+//
+// Example:
+//   namespace ccx = calib::specimens::calculix;
+//   ccx::Deck deck;
+//   deck.coordinates = ccx::coordinates_of(nodes);          // reference coordinates
+//   deck.hexes = blk.hexes;
+//   deck.law = calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495);
+//   deck.density = 1.02e-3;
+//   deck.node_sets = {{"FIX", blk.face(Face::ymin)}, {"PULL", blk.face(Face::ymax)}};
+//   deck.fixed = {{"FIX", 1, 3}};
+//   deck.prescribed = {{"PULL", 2, 82.5}, {"PULL", 1, 0.0}, {"PULL", 3, 0.0}};
+//   deck.reaction_output = {"PULL"};
+//   if (auto exe = ccx::find_ccx()) {
+//     ccx::RunResult r = ccx::run(deck, {.ccx = *exe, .threads = 2});
+//     for (const auto& s : r.reactions.at("PULL")) ... s.time, s.value[1] ...
+//   }
+#pragma once
+
+#include "calib/fe/mesh.hpp"
+#include "models/mooney_rivlin.hpp"
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace calib::specimens::calculix {
+
+enum class Element { C3D8, C3D8I, C3D8R };
+std::string_view to_string(Element e);
+
+// A node set by name. Names are written upper-case-insensitively by ccx (it prints them upper
+// case in job.dat), so use upper-case letters, digits and '_' only (checked).
+struct NamedSet {
+  std::string name;
+  fe::NodeSet nodes;  // calib (0-based) node indices
+};
+
+// *BOUNDARY  NSET, first_dof, last_dof   (value 0: held fixed through the step)
+struct FixedDofs {
+  std::string nset;
+  int first_dof = 1;  // 1 = x, 2 = y, 3 = z
+  int last_dof = 3;
+};
+
+// *BOUNDARY  NSET, dof, dof, value: displacement reached at the end of the step, ramped
+// linearly in step time (the *STATIC default amplitude).
+struct PrescribedDisplacement {
+  std::string nset;
+  int dof = 1;
+  double value = 0.0;  // mm
+};
+
+// *STEP, INC=max_increments and the *STATIC data line (manual "*STATIC": initial time
+// increment, time period of the step, minimum and maximum time increment). Automatic
+// incrementation: ccx cuts the increment on divergence and grows it after easy convergence.
+struct Increments {
+  double initial = 0.05;
+  double period = 1.0;
+  double minimum = 1e-6;
+  double maximum = 0.05;  // also the output spacing: one RF total per converged increment
+  int max_increments = 1000;
+};
+
+struct Deck {
+  std::string heading = "calib CalculiX cross-check";
+  std::vector<std::array<double, 3>> coordinates;  // node i (0-based), mm
+  fe::HexConnectivity hexes;                        // LS-DYNA node order (== ccx C3D8 order)
+  Element element = Element::C3D8I;
+  models::MooneyRivlinSplit<double> law{0.5, 4.2, 2.1348e-3};  // C10, C01 MPa; D1 1/MPa
+  double density = 1.02e-3;                                     // g/mm^3 (inert in *STATIC)
+  std::vector<NamedSet> node_sets;
+  std::vector<FixedDofs> fixed;
+  std::vector<PrescribedDisplacement> prescribed;
+  Increments increments;
+  std::vector<std::string> reaction_output;      // sets whose summed RF is printed per increment
+  std::vector<std::string> displacement_output;  // sets whose nodal U is printed per increment
+};
+
+// Reference coordinates of every node of a calib model, in node order.
+std::vector<std::array<double, 3>> coordinates_of(const fe::Nodes& nodes);
+
+// Invalid deck descriptions (unknown set, empty set, bad DOF, node index out of range, bad
+// name, non-positive constants): thrown before anything is written or run.
+class DeckError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// The deck text (validated; throws DeckError).
+std::string deck_text(const Deck& deck);
+// Writes deck_text() atomically (calib/io/atomic_file.hpp): a reader never sees half a deck.
+void write_deck(const std::filesystem::path& file, const Deck& deck);
+
+// --- results -----------------------------------------------------------------------------
+
+struct VectorSample {
+  double time = 0.0;                  // step time of the converged increment
+  std::array<double, 3> value{};      // RF total (N) or, for displacements, per-node U (mm)
+};
+
+struct DatResults {
+  // "total force ... for set NAME": one sample per converged increment, in time order.
+  std::map<std::string, std::vector<VectorSample>> reactions;
+  // "displacements ... for set NAME": [set][ccx node id] -> samples.
+  std::map<std::string, std::map<int, std::vector<VectorSample>>> displacements;
+};
+
+// Parses ccx's job.dat (the *NODE PRINT blocks above; other blocks are skipped). Throws
+// std::runtime_error on a malformed block.
+DatResults parse_dat(std::string_view text);
+
+struct RunOptions {
+  std::filesystem::path ccx = "ccx";   // executable (a bare name is searched on PATH)
+  int threads = 2;                     // OMP_NUM_THREADS for ccx (stiffness + solver threads)
+  double timeout_seconds = 600.0;      // ccx is killed after this
+  std::filesystem::path keep_dir{};    // if set: run here and keep every file (debugging)
+};
+
+struct RunResult {
+  DatResults dat;
+  std::string log;                     // ccx stdout + stderr
+  double wall_seconds = 0.0;           // ccx process wall time
+  double final_time = 0.0;             // last converged step time
+  // Convenience: dat.reactions (the usual use).
+  const std::vector<VectorSample>& reactions(const std::string& set) const;
+};
+
+// Thrown when ccx cannot be started, times out, reports *ERROR, exits non-zero, or does not
+// reach the end of the step; what() ends with the tail of the ccx log.
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The ccx executable: $CALIB_CCX if set, else `ccx` on PATH; nullopt if not found/executable.
+std::optional<std::filesystem::path> find_ccx();
+
+// Writes the deck as job.inp into a fresh temporary directory (or options.keep_dir), runs
+// `ccx -i job` there with OMP_NUM_THREADS = options.threads, parses job.dat, removes the
+// directory (unless keep_dir). Throws DeckError or RunError.
+RunResult run(const Deck& deck, const RunOptions& options = {});
+
+}  // namespace calib::specimens::calculix
