@@ -56,6 +56,46 @@ constexpr ShapeTable make_table() {
 }
 constexpr ShapeTable kT = make_table();
 
+// Sum factorisation (tensor-product structure of the trilinear hex at 2x2x2 Gauss points).
+// With phi(s, p) = (1 + s p g) / 2 the 1-D shape value of node sign s at point sign p,
+//   dN_a/dxi_j (q) = (s_j / 2) phi(s_A, p_A) phi(s_B, p_B)      ({A, B} = the other two axes),
+// so dx/dxi_j at the 4 (p_A, p_B) point pairs is the bilinear interpolation of the 4 edge
+// differences (x(s_j = +) - x(s_j = -)) / 2 — 20 operations per component instead of 64 — and,
+// because phi is symmetric in (s, p), the force assembly sum_q G_q dN_a(q) is the same
+// interpolation applied to G summed over p_j. Cuts the kernel from ~7.1 to ~4.9 kflop.
+constexpr int kOther[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+struct SfTables {
+  int node[3][2][4];  // [j][s_j (0 -, 1 +)][sA * 2 + sB] -> node a
+  int pair[3][8];     // [j][gauss point q] -> pA * 2 + pB
+};
+constexpr SfTables make_sf() {
+  SfTables t{};
+  for (int j = 0; j < 3; ++j)
+    for (int a = 0; a < 8; ++a) {
+      const int sj = (kSign[a][j] + 1) / 2, sA = (kSign[a][kOther[j][0]] + 1) / 2, sB = (kSign[a][kOther[j][1]] + 1) / 2;
+      t.node[j][sj][sA * 2 + sB] = a;
+      t.pair[j][a] = sA * 2 + sB;  // Gauss points use the same sign table
+    }
+  return t;
+}
+constexpr SfTables kSf = make_sf();
+
+// out[pA * 2 + pB] = sum_{sA, sB} phi(sA, pA) phi(sB, pB) v[sA * 2 + sB]; self-transpose.
+inline void interp4(const double v[4], double out[4]) {
+  constexpr double hg = 0.5 * kGauss;
+  double y[4];  // [sA * 2 + pB]
+  for (int sA = 0; sA < 2; ++sA) {
+    const double m = 0.5 * (v[sA * 2] + v[sA * 2 + 1]), d = hg * (v[sA * 2 + 1] - v[sA * 2]);
+    y[sA * 2] = m - d;
+    y[sA * 2 + 1] = m + d;
+  }
+  for (int pB = 0; pB < 2; ++pB) {
+    const double m = 0.5 * (y[pB] + y[2 + pB]), d = hg * (y[2 + pB] - y[pB]);
+    out[pB] = m - d;
+    out[2 + pB] = m + d;
+  }
+}
+
 // r^(-1/3) without division or libm (vectorisable): z <- z (1-h)^(-1/3), h = 1 - r z^3, with
 // the series of (1-h)^(-1/3) to h^4 (error ~ 0.11 h^5). Three passes from z = 1 are exact to
 // round-off for r in [0.5, 2]; `ok` is false outside that, and the caller then uses std::cbrt.
@@ -138,6 +178,9 @@ struct alignas(64) Scratch {
   double v[8][3][NB];
   double F[8][9][NB];
   double J[8][NB];
+  double X[3][3][4][NB];   // dx_i/dxi_j at the Gauss pairs [j][i][pair]
+  double HA[3][3][4][NB];  // sum over p_j of G_a [j][i][pair]
+  double HV[3][3][4][NB];  // same for G_v
   double fa[8][3][NB];
   double fv[8][3][NB];
   double theta[NB], psum[NB], e[3][NB], alpha2[8][NB];
@@ -320,15 +363,26 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
       s.theta[l] = 0.0;
       s.bad_J[l] = 0;
     }
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i)
+#pragma GCC ivdep
+        for (int l = 0; l < NB; ++l) {
+          double e[4], o[4];
+          for (int k = 0; k < 4; ++k) e[k] = 0.5 * (s.x[kSf.node[j][1][k]][i][l] - s.x[kSf.node[j][0][k]][i][l]);
+          interp4(e, o);
+          for (int k = 0; k < 4; ++k) s.X[j][i][k][l] = o[k];
+        }
     for (int q = 0; q < 8; ++q) {
       const double* r = ref + q * kRefPerGp * NB;
+      const int p0 = kSf.pair[0][q], p1 = kSf.pair[1][q], p2 = kSf.pair[2][q];
 #pragma GCC ivdep
       for (int l = 0; l < NB; ++l) {
-        double Jx[9] = {};
-#pragma GCC unroll 8
-        for (int a = 0; a < 8; ++a)
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) Jx[3 * i + j] += s.x[a][i][l] * kT.dN[q][a][j];
+        double Jx[9];
+        for (int i = 0; i < 3; ++i) {
+          Jx[3 * i] = s.X[0][i][p0][l];
+          Jx[3 * i + 1] = s.X[1][i][p1][l];
+          Jx[3 * i + 2] = s.X[2][i][p2][l];
+        }
         double F[9];
         for (int i = 0; i < 3; ++i)
           for (int k = 0; k < 3; ++k)
@@ -386,10 +440,11 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
         }
 
     // Pass 1: stresses and element force pieces.
-    std::memset(s.fa, 0, sizeof s.fa);
-    std::memset(s.fv, 0, sizeof s.fv);
+    std::memset(s.HA, 0, sizeof s.HA);
+    std::memset(s.HV, 0, sizeof s.HV);
     for (int q = 0; q < 8; ++q) {
       const double* r = ref + q * kRefPerGp * NB;
+      const int pr[3] = {kSf.pair[0][q], kSf.pair[1][q], kSf.pair[2][q]};
 #pragma GCC ivdep
       for (int l = 0; l < NB; ++l) {
         double F[9];
@@ -428,15 +483,34 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
             Ga[3 * i + j] = wd * (Pa[3 * i] * r0 + Pa[3 * i + 1] * r1 + Pa[3 * i + 2] * r2);
             Gv[3 * i + j] = wd * (cf[3 * i] * r0 + cf[3 * i + 1] * r1 + cf[3 * i + 2] * r2);
           }
-#pragma GCC unroll 8
-        for (int a = 0; a < 8; ++a)
+        for (int j = 0; j < 3; ++j)
           for (int i = 0; i < 3; ++i) {
-            const double d0 = kT.dN[q][a][0], d1 = kT.dN[q][a][1], d2 = kT.dN[q][a][2];
-            s.fa[a][i][l] += Ga[3 * i] * d0 + Ga[3 * i + 1] * d1 + Ga[3 * i + 2] * d2;
-            s.fv[a][i][l] += Gv[3 * i] * d0 + Gv[3 * i + 1] * d1 + Gv[3 * i + 2] * d2;
+            s.HA[j][i][pr[j]][l] += Ga[3 * i + j];
+            s.HV[j][i][pr[j]][l] += Gv[3 * i + j];
           }
       }
     }
+    // f_a,i = sum_j (s_j / 2) interp4(H_j,i)[sA(a), sB(a)]
+    std::memset(s.fa, 0, sizeof s.fa);
+    std::memset(s.fv, 0, sizeof s.fv);
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i)
+#pragma GCC ivdep
+        for (int l = 0; l < NB; ++l) {
+          double ha[4], hv[4], ta[4], tv[4];
+          for (int k = 0; k < 4; ++k) {
+            ha[k] = s.HA[j][i][k][l];
+            hv[k] = s.HV[j][i][k][l];
+          }
+          interp4(ha, ta);
+          interp4(hv, tv);
+          for (int k = 0; k < 4; ++k) {
+            s.fa[kSf.node[j][1][k]][i][l] += 0.5 * ta[k];
+            s.fa[kSf.node[j][0][k]][i][l] -= 0.5 * ta[k];
+            s.fv[kSf.node[j][1][k]][i][l] += 0.5 * tv[k];
+            s.fv[kSf.node[j][0][k]][i][l] -= 0.5 * tv[k];
+          }
+        }
 
     // Element pressure terms, bulk viscosity, stable step; write the element forces. Split in
     // simple lane loops (one fused loop here defeated GCC 12's vectoriser).
