@@ -276,6 +276,7 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
     for (long k = 0; k < N; ++k)
       if (sys.constrained()[k]) w[k] = sys.target()[k] - un[k];
     guess = un + w;
+    if (sys.counters().tangent_assemblies == 0 && !sys.assemble_tangent(un)) return false;  // sets the scale
     const double wmax = w.lpNorm<Eigen::Infinity>();
     if (opt.tangent_predictor && wmax > 0) {
       bool ok = true;
@@ -303,8 +304,10 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
         double& m = sys.constrained()[k] ? gc : gf;
         m = std::max(m, std::abs(g[k]));
       }
-      kin.fref = std::max(kin.fref, gc > 0 ? gc : gf);
-      if (!(kin.fref > 0)) kin.fref = 1.0;
+      // Floor: the nodal force of a 1e-3 strain (mean free tangent diagonal x node spacing), so
+      // that the relative test stays above round-off when the loads are tiny (the first steps
+      // of a smooth ramp move the grip by 1e-7 mm).
+      kin.fref = std::max({kin.fref, gc > 0 ? gc : gf, 1e-3 * sys.constraint_scale() * sys.length_scale()});
       N_VConst(1.0 / kin.fref, fscale.get());
       Eigen::Map<Vec>(N_VGetArrayPointer(u.get()), N) = guess;
       kin.info = &info;

@@ -66,8 +66,9 @@ struct StaticOptions {
   int max_step_halvings = 12; // a step cut below (output interval) / 2^this fails the path
 
   // Newton (KINSOL). Convergence: ||g_free||_inf <= force_tol * F_ref, F_ref = the largest
-  // |net force| seen at any DOF (free or constrained) so far on the path (a reaction-level
-  // force), so the test is relative and unit-free.
+  // |net force| seen at any constrained DOF so far on the path (a reaction-level force), but
+  // at least the nodal force of a 1e-3 strain (mean tangent diagonal x node spacing), so the
+  // test is relative, unit-free, and above round-off at tiny loads.
   double force_tol = 1e-10;
   int max_newton_iterations = 30;
   // KINSOL msbset: Newton iterations between tangent updates. 1 = full Newton (quadratic);

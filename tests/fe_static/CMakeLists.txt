@@ -1,0 +1,15 @@
+# Static-equilibrium path tests (fast: well under a minute) and its benchmark (LABEL bench).
+if(TARGET calib_fe_static)
+  add_executable(fe_static_tests
+    static_homogeneous_test.cpp
+    static_parts_test.cpp
+    static_cords_test.cpp
+    static_vs_explicit_test.cpp)
+  target_link_libraries(fe_static_tests PRIVATE calib_fe_static calib_catch_main)
+  catch_discover_tests(fe_static_tests)
+
+  add_executable(bench_static bench_static.cpp)
+  target_link_libraries(bench_static PRIVATE calib_fe_static)
+  add_test(NAME bench_static COMMAND bench_static)
+  set_tests_properties(bench_static PROPERTIES LABELS bench)
+endif()
