@@ -2,6 +2,16 @@
 // hexes (8000 elements) under a compressive prescribed velocity (bulk viscosity active), full
 // Model cycles and the HexSet force evaluation alone, 1 and 2 threads, median of repeats.
 //   bench_hex [repeats=7] [cycles=200]
+//
+// What limits it (measured on the 2-core AVX-512 EPYC VM, GCC 12, -O3 -march=native): the
+// sum-factorised kernel does ~4.6 kflop per element-cycle (pass 0 F and J ~0.8k, cube roots
+// ~0.4k, stresses and G = w detJ0 P J0^-T ~2.7k, assembly ~0.5k, step/bulk viscosity ~0.3k) and
+// reads ~1.5 kB (reference data 640 B, element forces 2 x 192 B, gathers). At ~0.2 us per
+// element-cycle that is ~23 Gflop/s and ~7 GB/s: compute-bound (reference data stream from L3,
+// the 8000-element working set of ~12 MB exceeds L2), limited by the non-FMA share of the
+// arithmetic, divisions/square roots and the 24 indirect loads per element, not by memory.
+// CPU time is printed next to wall time because the machine is shared (load 10-20 while the
+// other rooms build): wall time then measures the neighbours as much as the kernel.
 #include "calib/fe/model.hpp"
 
 #include <omp.h>
