@@ -70,11 +70,13 @@ int main(int argc, char** argv) {
       omp_set_num_threads(threads);
       Bench b(laws[li]);
       const double ne = static_cast<double>(b.set->size());
-      std::vector<double> full, kernel, kernel_cpu;
+      std::vector<double> full, kernel, kernel_cpu, full_cpu;
       for (int r = 0; r < repeats; ++r) {
         auto t0 = std::chrono::steady_clock::now();
+        const double f0 = cpu_seconds();
         for (int c = 0; c < cycles; ++c) b.model.step();
         auto t1 = std::chrono::steady_clock::now();
+        full_cpu.push_back((cpu_seconds() - f0) / (cycles * ne) * 1e6);
         full.push_back(std::chrono::duration<double>(t1 - t0).count() / (cycles * ne) * 1e6);
         Nodes& nodes = b.model.nodes();
         t0 = std::chrono::steady_clock::now();
@@ -88,9 +90,9 @@ int main(int argc, char** argv) {
         kernel.push_back(std::chrono::duration<double>(t1 - t0).count() / (cycles * ne) * 1e6);
       }
       std::printf("  %-7s %d thread%s: full cycle %.4f us/element-cycle, HexSet::add_forces %.4f us/element-cycle "
-                  "(min %.4f / %.4f); add_forces CPU time %.4f us/element-cycle summed over threads\n",
+                  "(min %.4f / %.4f); CPU time (summed over threads) full %.4f, add_forces %.4f us/element-cycle\n",
                   names[li], threads, threads > 1 ? "s" : " ", median(full), median(kernel),
-                  *std::min_element(full.begin(), full.end()), *std::min_element(kernel.begin(), kernel.end()), median(kernel_cpu));
+                  *std::min_element(full.begin(), full.end()), *std::min_element(kernel.begin(), kernel.end()), median(full_cpu), median(kernel_cpu));
     }
   return 0;
 }
