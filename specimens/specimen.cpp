@@ -349,6 +349,28 @@ double cord_section_force(const Built& b) {
   return F;
 }
 
+// Kinetic energy of v - v_affine (RunStats::kinetic_internal_max). Tension: the ends move at
+// +-v_end along the load, v_affine = v_end (2 X / L - 1); compression: the platen at v_end
+// (towards -z), v_affine = -v_end Z / H along z. Mid-step velocities: a check, not a balance.
+double excess_kinetic_energy(const Built& b, double v_end) {
+  const fe::Nodes& n = b.model.nodes();
+  const int d = b.load_dof;
+  const double L = b.gauge_length;
+  const bool tension = is_tension(b.setup.test);
+  double ke = 0;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!(n.m[i] > 0)) continue;
+    double e2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      double va = 0;
+      if (c == d) va = tension ? v_end * (2.0 * n.X[d][i] / L - 1.0) : -v_end * n.X[d][i] / L;
+      e2 += (n.v[c][i] - va) * (n.v[c][i] - va);
+    }
+    ke += 0.5 * n.m[i] * e2;
+  }
+  return ke;
+}
+
 void write_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn, double t) {
   fe::VtuFrame frame(b.model.nodes());
   frame.add_hexes(conn);
@@ -382,10 +404,10 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
   // would need for max_displacement / (points - 1) at its initial speed (impacts).
   const int np = setup.output_points;
   const double bin = impact ? setup.max_displacement / setup.speed / (np - 1) : b.t_end / (np - 1);
-  std::vector<double> c_time{0.0}, c_disp{0.0}, c_force{0.0}, c_cord{0.0}, c_vel;
+  std::vector<double> c_time{0.0}, c_disp{0.0}, c_force{0.0}, c_cord{0.0}, c_vel, c_ke{0.0};
   if (impact) c_vel.push_back(setup.speed);
   double acc_t = 0, acc_f = 0, acc_d = 0, acc_c = 0, acc_time = 0, acc_v = 0;
-  double ke_ie_max = 0, cord_share = 0, cord_force_max = 0;
+  double ke_ie_max = 0, ke_ie_raw_max = 0, last_ke_ie = 0, cord_share = 0, cord_force_max = 0;
   bool share_taken = false;
   const double share_disp = setup.cord_share_strain * b.gauge_length;
   const std::vector<fe::Index> conn = (options.vtu_dir ? flat_connectivity(b.rubber->connectivity()) : std::vector<fe::Index>{});
@@ -401,22 +423,27 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
       return;
     }
     const double t = m.output_time();
-    double disp = 0, force = 0, vel = 0;
+    double disp = 0, force = 0, vel = 0, vel_load = 0;
     if (tension) {
       disp = 2.0 * b.prescribed_displacement(t);  // elongation: both ends move
       force = m.reaction(b.load_nodes)[b.load_dof];
+      vel_load = m.nodes().v[b.load_dof][b.load_nodes.front()];
     } else {
       disp = b.top_wall->displacement() - b.top_wall->velocity() * dt;
       force = b.top_wall->force();
       vel = b.top_wall->velocity();
+      vel_load = vel;
     }
     const double cord = tension ? cord_section_force(b) : 0.0;
     if (b.cords)
       for (double F : b.cords->forces()) cord_force_max = std::max(cord_force_max, F);
     // Kinetic / internal after 10 % of the loading (quasi-static check).
     const auto& E = m.energies();
-    if (!impact && disp > 0.1 * setup.max_strain * b.gauge_length && E.internal > 0)
-      ke_ie_max = std::max(ke_ie_max, E.kinetic / E.internal);
+    if (!impact && disp > 0.1 * setup.max_strain * b.gauge_length && E.internal > 0 && m.steps() % 10 == 0) {
+      ke_ie_raw_max = std::max(ke_ie_raw_max, E.kinetic / E.internal);
+      last_ke_ie = excess_kinetic_energy(b, vel_load) / E.internal;
+      ke_ie_max = std::max(ke_ie_max, last_ke_ie);
+    }
     if (tension && !share_taken && disp >= share_disp) {
       share_taken = true;
       cord_share = force != 0 ? cord / force : 0.0;
@@ -428,6 +455,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
       c_disp.push_back(acc_d / acc_time);
       c_force.push_back(acc_f / acc_time);
       c_cord.push_back(acc_c / acc_time);
+      c_ke.push_back(last_ke_ie);
       if (impact) c_vel.push_back(acc_v / acc_time);
       acc_t = acc_f = acc_d = acc_c = acc_time = acc_v = 0;
     }
@@ -443,6 +471,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
     c_disp.push_back(acc_d / acc_time);
     c_force.push_back(acc_f / acc_time);
     c_cord.push_back(acc_c / acc_time);
+    c_ke.push_back(last_ke_ie);
     if (impact) c_vel.push_back(acc_v / acc_time);
   }
 
@@ -466,6 +495,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
                        {"displacement", "displacement", "mm", c_disp},
                        {"time", "time", "ms", c_time}};
     if (tension) r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
+    r.curve.columns.push_back({"kinetic_internal", "ratio", "-", c_ke});
   }
   RunStats& st = r.stats;
   st.steps = rs.steps;
@@ -476,6 +506,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
   st.dt_smallest = rs.dt_smallest;
   st.energy_error = rs.energy_error;
   st.kinetic_internal_max = ke_ie_max;
+  st.kinetic_internal_raw_max = ke_ie_raw_max;
   st.cord_force_share = cord_share;
   st.cord_force_max = cord_force_max;
   st.volume_fraction = b.volume_fraction;

@@ -124,7 +124,12 @@ struct RunStats {
   double t_end = 0.0;               // ms
   double dt_first = 0.0, dt_smallest = 0.0;  // ms
   double energy_error = 0.0;        // |balance error| / largest energy (fe::EnergyReport)
-  double kinetic_internal_max = 0.0;  // max KE/IE over the loading after 10 % of max strain (quasi-static)
+  // Quasi-static check, max over the loading after 10 % of max strain: the kinetic energy of
+  // the velocity minus the affine field of the prescribed motion (the ends of a tension
+  // specimen move at +-v, so 1/2 M v^2 / 3 is there even in a perfectly quasi-static pull and
+  // is no inertia effect), over the internal energy. Raw KE / IE alongside.
+  double kinetic_internal_max = 0.0;
+  double kinetic_internal_raw_max = 0.0;
   double cord_force_share = 0.0;    // cord part of the mid-section force at cord_share_strain (tension)
   double cord_force_max = 0.0;      // N, largest single-cable force over the run
   double volume_fraction = 0.0;     // r = V_fibres / V_rubber of the cords built

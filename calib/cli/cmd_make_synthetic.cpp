@@ -1,0 +1,84 @@
+// calib make-synthetic --out DIR: the synthetic "laboratory" set experiments/tyre_synthetic —
+// the five virtual tests of [KM07] §4-5 run with Table 1 and seeded 2 % multiplicative Gaussian
+// noise on the measured column, each CSV with a metadata JSON that says it is synthetic and how
+// it was made. For testing the calibration (recover Table 1 from them); never measured data.
+#include "calib/cli/command.hpp"
+#include "calib/io/atomic_file.hpp"
+#include "specimens/curve_text.hpp"
+#include "specimens/specimen.hpp"
+#include "specimens/synthetic.hpp"
+
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace calib::cli {
+
+namespace {
+struct SyntheticArgs {
+  std::string out = "experiments/tyre_synthetic";
+  unsigned seed = 20070201;
+  double noise = 0.02;
+  int points = 41;
+};
+}  // namespace
+
+Action add_make_synthetic(CLI::App& app) {
+  auto a = std::make_shared<SyntheticArgs>();
+  app.add_option("--out", a->out, "output directory")->capture_default_str();
+  app.add_option("--seed", a->seed, "noise seed (test i uses seed + i)")->capture_default_str();
+  app.add_option("--noise", a->noise, "relative standard deviation of the multiplicative noise")->capture_default_str();
+  app.add_option("--points", a->points, "points per curve")->check(CLI::Range(3, 10000))->capture_default_str();
+  app.footer("Example:\n  calib make-synthetic --out experiments/tyre_synthetic");
+  return [a](const CommonFlags& flags) {
+    using namespace calib::specimens;
+    const models::MaterialSet m = table1_material();
+    const std::string command = fmt::format("calib make-synthetic --out {} --seed {} --noise {} --points {}", a->out,
+                                            a->seed, a->noise, a->points);
+    nlohmann::json summary{{"ok", true}, {"out", a->out}, {"generated_by", command}, {"files", nlohmann::json::array()}};
+    unsigned index = 0;
+    for (Test t : synthetic_tests()) {
+      Setup s = Setup::fast(t);
+      s.output_points = a->points;
+      if (!flags.quiet && !flags.json) fmt::print(stderr, "make-synthetic: {} ...\n", to_string(t));
+      Result r = simulate(m, s);
+      const unsigned seed = a->seed + index++;
+      const std::string y = measured_column(t);
+      add_multiplicative_noise(r.curve, y, a->noise, seed);
+      const std::vector<std::string> cols =
+          is_impact(t) ? std::vector<std::string>{"displacement", "load", "time"} : std::vector<std::string>{"strain", "stress", "time"};
+      const std::filesystem::path csv = std::filesystem::path(a->out) / (std::string(to_string(t)) + ".csv");
+      io::write_file_atomically(csv, curve_csv(r.curve, cols));
+      nlohmann::json meta{
+          {"columns", curve_columns_json(r.curve, cols)},
+          {"specimen", setup_json(s)},
+          {"mode", is_impact(t) ? "impact" : (is_tension(t) ? "uniaxial_tension" : "uniaxial_compression")},
+          {"synthetic", true},
+          {"measured", false},
+          {"provenance",
+           "SYNTHETIC: simulated by calib's explicit virtual laboratory with [KM07] Table 1 and seeded "
+           "multiplicative Gaussian noise on '" + y + "'; not a measurement"},
+          {"generated_by", command},
+          {"seed", seed},
+          {"noise", {{"kind", "multiplicative_gaussian"}, {"relative_sigma", a->noise}, {"column", y},
+                     {"rng", "std::mt19937 + Box-Muller (specimens/synthetic.hpp)"}}},
+          {"parameters",
+           {{"A1", m.A1}, {"A2", m.A2}, {"nu", m.nu}, {"cord_E", m.cord_E}, {"cord_area", m.cord_area},
+            {"cord_angle_deg", m.cord_angle_deg}, {"rho0_kg_per_m3", m.rho0 * 1e6}, {"form", models::to_string(m.form)}}},
+          {"run", stats_json(r.stats)}};
+      meta["run"].erase("wall_seconds");  // keeps regenerated files byte-identical
+      meta["run"].erase("build_seconds");
+      io::write_file_atomically(csv.string() + ".json", meta.dump(2) + "\n");
+      summary["files"].push_back(csv.string());
+      if (!flags.quiet && !flags.json)
+        fmt::print(stderr, "  wrote {} ({} points, {} steps, {:.1f} s)\n", csv.string(), r.curve.size(), r.stats.steps,
+                   r.stats.wall_seconds);
+    }
+    if (flags.json) print_json(summary);
+    return static_cast<int>(kOk);
+  };
+}
+
+}  // namespace calib::cli

@@ -1,0 +1,140 @@
+// calib simulate <test> --params FILE: one virtual laboratory test ([KM07] §3-5, specimens/)
+// for a material, written as a curve CSV (atomically) with optional VTU fields.
+#include "calib/cli/command.hpp"
+#include "calib/io/atomic_file.hpp"
+#include "calib/io/error.hpp"
+#include "specimens/curve_text.hpp"
+#include "specimens/specimen.hpp"
+
+#include <fmt/core.h>
+
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace calib::cli {
+
+// Reads A1, A2, nu, cord_E, cord_area, cord_angle_deg (and optionally rho0, form) from a JSON
+// object; each a plain number or {"value": x} (the shape a fit's params.json uses). Missing
+// keys keep Table 1 of [KM07]. Throws io::InputError naming the file and the key.
+models::MaterialSet read_material_params(const std::string& file);
+
+models::MaterialSet read_material_params(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw io::InputError(file, 0, "", io::InputRule::unreadable, "cannot open the parameter file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw io::InputError(file, 0, "", io::InputRule::bad_metadata, std::string("not JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw io::InputError(file, 0, "", io::InputRule::bad_metadata, "must be a JSON object");
+  const nlohmann::json& p = j.contains("parameters") && j["parameters"].is_object() ? j["parameters"] : j;
+  models::MaterialSet m;
+  auto num = [&](const char* key, double& out) {
+    if (!p.contains(key)) return;
+    const nlohmann::json& v = p[key].is_object() && p[key].contains("value") ? p[key]["value"] : p[key];
+    if (!v.is_number())
+      throw io::InputError(file, 0, std::string("/") + key, io::InputRule::bad_metadata, "must be a number or {\"value\": number}");
+    out = v.get<double>();
+  };
+  num("A1", m.A1);
+  num("A2", m.A2);
+  num("nu", m.nu);
+  num("cord_E", m.cord_E);
+  num("cord_area", m.cord_area);
+  num("cord_angle_deg", m.cord_angle_deg);
+  num("rho0", m.rho0);
+  if (p.contains("form")) {
+    const std::string f = p["form"].is_string() ? p["form"].get<std::string>() : "";
+    if (f == "mat027") m.form = models::RubberForm::mat027;
+    else if (f == "split") m.form = models::RubberForm::split;
+    else throw io::InputError(file, 0, "/form", io::InputRule::bad_metadata, "must be \"mat027\" or \"split\"");
+  }
+  return m;
+}
+
+namespace {
+struct SimulateArgs {
+  std::string test, params, vtu, out, cords, speed_mode = "fast";
+  std::optional<double> speed;
+  int refine = 1;
+  double tssfac = 0.9;
+  double damping = 0.0;
+  int points = 81;
+};
+}  // namespace
+
+Action add_simulate(CLI::App& app) {
+  auto a = std::make_shared<SimulateArgs>();
+  app.add_option("test", a->test, "tension_x | tension_y | compression_prism | compression_cylinder | drop_hammer | gas_gun")
+      ->required();
+  app.add_option("--params", a->params, "material JSON: A1, A2, nu, cord_E, cord_area, cord_angle_deg")->required();
+  app.add_option("--out", a->out, "write the curve CSV here (atomically) and its metadata <out>.json");
+  app.add_option("--vtu", a->vtu, "write a ParaView series (.pvd + .vtu frames) into this directory");
+  app.add_option("--cords", a->cords, "cord placement: shared_node (paper) | embedded | none");
+  app.add_option("--loading", a->speed_mode, "fast (smooth ramp, quasi-static) | paper (0.5 m/s)")
+      ->check(CLI::IsMember({"fast", "paper"}));
+  app.add_option("--speed", a->speed, "override the loading / impact speed (m/s)");
+  app.add_option("--refine", a->refine, "divide every element size by this factor")->check(CLI::PositiveNumber);
+  app.add_option("--tssfac", a->tssfac, "time-step scale factor (0, 1]");
+  app.add_option("--mass-damping", a->damping, "mass-proportional damping (1/ms), quasi-static only");
+  app.add_option("--points", a->points, "curve points")->check(CLI::Range(2, 100000));
+  app.footer(
+      "Example:\n  calib simulate tension_x --params fits/out/table1/params.json --out out/tension_x.csv\n"
+      "  calib simulate drop_hammer --params p.json --vtu out/hammer --json");
+  return [a](const CommonFlags& flags) {
+    using namespace calib::specimens;
+    const Test t = test_from_string(a->test);
+    const models::MaterialSet m = read_material_params(a->params);
+    Setup s = a->speed_mode == "paper" ? Setup::paper(t) : Setup::fast(t);
+    if (!a->cords.empty()) s.cords = placement_from_string(a->cords);
+    if (a->speed) s.speed = *a->speed;
+    s.tssfac = a->tssfac;
+    s.mass_damping = a->damping;
+    s.output_points = a->points;
+    if (a->refine > 1) s = s.refined(a->refine);
+    SimulateOptions opt;
+    if (!a->vtu.empty()) opt.vtu_dir = a->vtu;
+    if (!flags.quiet && !flags.json)
+      fmt::print(stderr, "simulate {}: {} x {} x {} elements, cords {}, speed {} m/s ...\n", to_string(t), s.nx, s.ny, s.nz,
+                 to_string(s.cords), s.speed);
+    Result r;
+    try {
+      r = simulate(m, s, opt);
+    } catch (const fe::SimulationFailure& e) {
+      if (flags.json) print_json({{"ok", false}, {"error", e.what()}, {"where", e.where()}, {"time_ms", e.time()}});
+      else fmt::print(stderr, "simulate {}: simulation failed: {}\n", to_string(t), e.what());
+      return static_cast<int>(kNotConverged);
+    }
+    if (!a->out.empty()) {
+      io::write_file_atomically(a->out, curve_csv(r.curve));
+      nlohmann::json meta{{"columns", curve_columns_json(r.curve)},
+                          {"specimen", setup_json(s)},
+                          {"synthetic", true},
+                          {"simulated", true},
+                          {"provenance", "calib simulate (virtual test, not a measurement)"},
+                          {"parameters",
+                           {{"A1", m.A1}, {"A2", m.A2}, {"nu", m.nu}, {"cord_E", m.cord_E}, {"cord_area", m.cord_area},
+                            {"cord_angle_deg", m.cord_angle_deg}, {"rho0", m.rho0}, {"form", models::to_string(m.form)}}},
+                          {"run", stats_json(r.stats)}};
+      io::write_file_atomically(a->out + ".json", meta.dump(2) + "\n");
+    }
+    if (flags.json) {
+      nlohmann::json j{{"ok", true}, {"test", to_string(t)}, {"setup", setup_json(s)}, {"stats", stats_json(r.stats)}};
+      j["curve"] = curve_json(r.curve);
+      print_json(j);
+    } else if (!flags.quiet) {
+      fmt::print(stderr, "  {} steps, {:.2f} s wall, energy error {:.2e}, KE/IE (excess) max {:.2e}, r = {:.4f}, rho = {:.4f} rho0\n",
+                 r.stats.steps, r.stats.wall_seconds, r.stats.energy_error, r.stats.kinetic_internal_max,
+                 r.stats.volume_fraction, r.stats.reduced_density / m.rho0);
+      if (!a->out.empty()) fmt::print(stderr, "  wrote {} (+ .json)\n", a->out);
+    }
+    return static_cast<int>(kOk);
+  };
+}
+
+}  // namespace calib::cli

@@ -1,0 +1,22 @@
+# Virtual-laboratory tests. Default set: fast (< 3 min on 2 cores); LABEL validation: the slow
+# ones (paper speed 0.5 m/s, mesh halving). bench_specimens: LABEL bench.
+if(TARGET calib_specimens)
+  add_executable(specimens_tests specimens_test.cpp findings_test.cpp)
+  target_link_libraries(specimens_tests PRIVATE calib_specimens calib_catch_main)
+  catch_discover_tests(specimens_tests TEST_SPEC "~[validation]")
+  catch_discover_tests(specimens_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
+                       PROPERTIES LABELS validation)
+
+  # The two CLI subcommands of this room, compiled and driven stand-alone (cli_main.cpp).
+  if(TARGET calib_io)
+    add_executable(specimens_cli cli_main.cpp ${PROJECT_SOURCE_DIR}/calib/cli/cmd_simulate.cpp
+                                 ${PROJECT_SOURCE_DIR}/calib/cli/cmd_make_synthetic.cpp)
+    target_include_directories(specimens_cli PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(specimens_cli PRIVATE calib_specimens calib_io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  endif()
+
+  add_executable(bench_specimens ../bench/bench_specimens.cpp)
+  target_link_libraries(bench_specimens PRIVATE calib_specimens)
+  add_test(NAME bench_specimens COMMAND bench_specimens)
+  set_tests_properties(bench_specimens PROPERTIES LABELS bench)
+endif()
