@@ -50,7 +50,7 @@ void Model::initialize() {
   initialized_ = true;
 }
 
-double Model::step() {
+double Model::step(double dt_cap) {
   if (!initialized_) initialize();
   const std::size_t n = nodes_.size();
   auto& f = nodes_.f;
@@ -107,6 +107,8 @@ double Model::step() {
         << opt_.dt_min_ratio << " x first step " << dt_first_ << " ms) at t = " << t_ << " ms; controlled by " << who;
     throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, who, -1, t_, msg.str());
   }
+  const double dt_stable = dt_new;
+  dt_new = std::min(dt_new, dt_cap);
   const double dt_avg = nsteps_ == 0 ? dt_new : 0.5 * (dt_ + dt_new);  // v^(-1/2) = v^0 (6.1)
   const double cd = opt_.mass_damping * dt_avg * 0.5;
   const double damp_a = 1.0 / (1.0 + cd), damp_b = (1.0 - cd);
@@ -179,7 +181,7 @@ double Model::step() {
   for (auto& c : constraints_) c->constrain_position(nodes_);
   t_ += dt_new;
   dt_ = dt_new;
-  dt_smallest_ = nsteps_ == 0 ? dt_new : std::min(dt_smallest_, dt_new);
+  dt_smallest_ = nsteps_ == 0 ? dt_stable : std::min(dt_smallest_, dt_stable);
   ++nsteps_;
   return dt_new;
 }
@@ -213,15 +215,16 @@ RunStats Model::run(double t_end, Output output, const std::function<void(Model&
   double next_out = t_ + output.dt;
   long last_out_step = nsteps_;
   if (callback) callback(*this);
-  while (t_ < t_end && !stop_requested_) {
-    step();
+  // Stop within a relative 1e-12 of t_end rather than take a round-off-sized last step.
+  while (t_end - t_ > 1e-12 * std::max(1.0, std::abs(t_end)) && !stop_requested_) {
+    step(t_end - t_);
     bool out = false;
     if (output.steps > 0 && nsteps_ - last_out_step >= output.steps) out = true;
     if (output.dt > 0 && t_ >= next_out) {
       out = true;
       while (next_out <= t_) next_out += output.dt;
     }
-    if (callback && out && t_ < t_end) {
+    if (callback && out && t_end - t_ > 1e-12 * std::max(1.0, std::abs(t_end))) {
       last_out_step = nsteps_;
       callback(*this);
     }

@@ -109,11 +109,13 @@ class Model {
   // density. Throws SimulationFailure(setup) if a set's reference data are invalid.
   void initialize();
 
-  // One cycle; returns the step dt^(n+1/2) taken.
-  double step();
+  // One cycle; returns the step dt^(n+1/2) taken: the stable step, or dt_cap if smaller (run()
+  // uses it to land on t_end exactly; the too-small-step check applies to the stable step).
+  double step(double dt_cap = std::numeric_limits<double>::infinity());
 
-  // Advances to t_end (>= the current time), calling `callback` at the output times; the
-  // callback may call stop(). Throws SimulationFailure on any failure check.
+  // Advances to exactly t_end (the last step is shortened), calling `callback` at the output
+  // times (the first cycle at or after each), at the start and at the end; the callback may
+  // call stop(). Throws SimulationFailure on any failure check.
   RunStats run(double t_end, Output output = {}, const std::function<void(Model&)>& callback = {});
   void stop() { stop_requested_ = true; }
 

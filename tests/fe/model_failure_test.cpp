@@ -99,3 +99,19 @@ TEST_CASE("reaction forces balance the internal force of a statically held block
   CHECK(r1[0] == Approx(P11 * 1.0).epsilon(1e-10));
   CHECK(r0[0] == Approx(-P11 * 1.0).epsilon(1e-10));
 }
+
+TEST_CASE("run() lands on t_end and calls back at the output times", "[model]") {
+  Cube c;
+  c.model.nodes().v[2][c.blk.node(1, 1, 2)] = 1.0;
+  std::vector<double> times;
+  const auto st = c.model.run(0.0131, Output::every_time(0.002), [&](Model& m) { times.push_back(m.time()); });
+  CHECK(c.model.time() == Approx(0.0131).epsilon(1e-14));
+  CHECK(st.steps == c.model.steps());
+  REQUIRE(times.size() == 8);  // start, 6 outputs (first cycle at or after 0.002 k), end
+  CHECK(times.front() == 0.0);
+  for (std::size_t k = 1; k + 1 < times.size(); ++k) {
+    CHECK(times[k] >= 0.002 * k);
+    CHECK(times[k] < 0.002 * k + st.dt_first * 1.01);
+  }
+  CHECK(st.dt_smallest > 0.5 * st.dt_first);  // the shortened last step is not counted
+}
