@@ -4,7 +4,7 @@
 #
 # Catch tags -> ctest: tests tagged [validation] (the full-size tension_y and prism runs, tens
 # of seconds of ccx each on 2 cores) get the ctest LABEL "validation" and stay out of the quick
-# default selection (ctest -LE validation); everything else is the default suite.
+# default selection (ctest -LE validation); everything else is the default suite (LABEL calculix).
 # A test prints "CALIB_SKIP: ..." and passes only when ccx is not installed; ctest shows it as
 # skipped. Set CALIB_REQUIRE_CCX=1 (CI) to turn a missing ccx into a failure.
 add_executable(calculix_tests
@@ -23,7 +23,10 @@ else()
   target_link_libraries(calculix_tests PRIVATE calib_specimens calib_io)
 endif()
 target_link_libraries(calculix_tests PRIVATE calib_fe calib_catch_main)
-catch_discover_tests(calculix_tests TEST_SPEC "~[validation]"
-  PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 300 LABELS calculix)
-catch_discover_tests(calculix_tests TEST_SPEC "[validation]"
-  PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 1800 LABELS "calculix;validation")
+# OMP_NUM_THREADS=1 for calib's explicit runs: on these small meshes, with ccx and other tests
+# sharing 2 cores, OpenMP threads wait on each other (tension block: 24 s with 2 threads, 1.7 s
+# with 1). ccx itself gets RunOptions::threads (2), which the runner sets for the child only.
+catch_discover_tests(calculix_tests TEST_SPEC "~[validation]" TEST_PREFIX "calculix:"
+  PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 300 LABELS calculix ENVIRONMENT OMP_NUM_THREADS=1)
+catch_discover_tests(calculix_tests TEST_SPEC "[validation]" TEST_PREFIX "calculix:"
+  PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 1800 LABELS validation ENVIRONMENT OMP_NUM_THREADS=1)
