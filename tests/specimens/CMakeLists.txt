@@ -20,3 +20,8 @@ if(TARGET calib_specimens)
   add_test(NAME bench_specimens COMMAND bench_specimens)
   set_tests_properties(bench_specimens PROPERTIES LABELS bench)
 endif()
+
+# The CalculiX cross-check tests (another room's; tests/specimens/calculix.cmake).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calculix.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/calculix.cmake)
+endif()
