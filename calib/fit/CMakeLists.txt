@@ -1,5 +1,13 @@
-# calib/fit: parameters, residuals and fits. For now the direct (closed-form) curve fits; the
-# FE-specimen calibration joins it (issue 4/7).
-add_library(calib_fit STATIC curve_fit.cpp)
+# calib/fit: parameters, residuals and fits. The direct (closed-form) curve fits (curve_fit.cpp)
+# and the FE-specimen calibration framework (issue 4/7).
+add_library(calib_fit STATIC curve_fit.cpp
+  parameters.cpp definition.cpp registry.cpp calibrate.cpp report.cpp svg.cpp)
 target_include_directories(calib_fit PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(calib_fit PUBLIC calib_models Ceres::ceres)
+target_link_libraries(calib_fit PUBLIC calib_models Ceres::ceres calib_specimens calib_io NLopt::nlopt
+  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+# The FE homogeneous block lives in specimens/ (homogeneous_block.cmake); until
+# specimens/CMakeLists.txt includes it, compile it here so the registry links.
+get_target_property(_calib_spec_sources calib_specimens SOURCES)
+if(NOT _calib_spec_sources MATCHES "homogeneous_block")
+  target_sources(calib_fit PRIVATE ${PROJECT_SOURCE_DIR}/specimens/homogeneous_block.cpp)
+endif()

@@ -1,0 +1,140 @@
+// The calibration loop: experiments -> residual blocks -> Ceres Levenberg-Marquardt with bounds,
+// optional global start (NLopt / multistart), identifiability at the solution, checkpoints.
+//
+// Residuals. Experiment e with measured points (x_i, y_i) inside its range contributes the
+// block r_e,i = w_e / n_e * (y_sim(x_i) - y_i) (n_e = max |y| if "normalize", else 1), y_sim
+// from the experiment's Simulator (registry.hpp). Ceres sees one parameter block, the scaled
+// free parameters z = value / scale, with the table's bounds.
+// Derivatives: central differences in z (step fd_step * max(|z|, 1); one-sided at a bound or
+// when one side fails), all columns x experiments run in one OpenMP loop inside a ceres
+// EvaluationCallback, and every simulation is cached by parameter vector so that the value and
+// the Jacobian at a point share runs (ceres evaluation_callback.h, docs/examples-to-follow.md).
+// A trial point where any experiment throws (fe::SimulationFailure: element inversion, ...)
+// makes its cost function return false: Ceres rejects the step and shrinks the trust region;
+// the result counts these points (failed_points).
+//
+// Example:
+//   auto def = calib::fit::load_definition("fits/table1.json");
+//   auto res = calib::fit::run_fit(def, calib::fit::default_registry(), {});
+//   res.parameters.at("A2").value;   res.stages.back().ident.flags
+#pragma once
+
+#include "calib/fit/definition.hpp"
+#include "calib/fit/parameters.hpp"
+#include "calib/fit/registry.hpp"
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace calib::fit {
+
+// One experiment ready to run in one stage: measured points in the specimen's abscissa.
+struct PreparedExperiment {
+  std::string name, csv, specimen;
+  std::string x_name, y_name;     // CSV column names (plots)
+  std::vector<double> x_file;     // abscissa as read (internal units of the CSV's quantity)
+  std::vector<double> x;          // abscissa in the specimen's quantity (simulator input)
+  std::vector<double> y;          // measured, internal units
+  double factor = 1.0;            // weight / normaliser: residual = factor * (sim - y)
+  Simulator simulate;
+};
+
+struct IterationRecord {
+  int iteration = 0;  // within the stage
+  double cost = 0.0, step_norm = 0.0, elapsed_s = 0.0;
+  std::vector<double> values;  // free parameters, physical
+};
+
+struct ExperimentFit {
+  std::string name, x_name, y_name;
+  std::vector<double> x, measured, fitted;
+  double rms = 0.0, r2 = 0.0, cost = 0.0;
+};
+
+struct Identifiability {
+  std::vector<std::string> names;         // free parameters
+  std::vector<double> singular_values;    // of J in log-scaled parameters (d r / d ln p), descending
+  std::vector<double> relative_singular;  // / the largest
+  std::vector<std::vector<double>> null_directions;  // right singular vectors of flagged values
+  Eigen::MatrixXd covariance, correlation;  // physical units; NaN where not determined
+  std::vector<double> std_error, ci_low, ci_high;  // 95 % (Student t), NaN where not determined
+  double sigma2 = 0.0;                    // residual variance 2 cost / (m - n)
+  std::vector<std::string> flags;         // human-readable findings (empty: all determined)
+  bool determined = true;
+};
+
+struct GlobalStart {
+  std::vector<double> start, end;  // free physical values
+  double cost = 0.0;
+  bool ok = true;
+};
+
+struct StageResult {
+  std::string name;
+  std::vector<std::string> experiments, free;
+  ParameterTable parameters;          // after the stage
+  double initial_cost = 0.0, cost = 0.0;
+  int iterations = 0;
+  int failed_points = 0;              // rejected trial points (a simulation failed)
+  int failed_fd_points = 0;           // failed finite-difference perturbations (other side used)
+  long simulations = 0, fe_steps = 0;
+  bool converged = false;
+  std::string message, global_method;
+  std::vector<GlobalStart> global_starts;
+  std::vector<IterationRecord> history;
+  std::vector<ExperimentFit> fits;
+  Identifiability ident;
+  double wall_s = 0.0;
+  double volume_fraction = 0.0;       // of the last specimen run with cords
+};
+
+struct DruckerVerdict {
+  bool stable = true;
+  std::vector<std::string> unstable;  // "equibiaxial tension from nominal strain 1.19", ...
+};
+
+struct FitResult {
+  std::string name;
+  ParameterTable parameters;
+  std::vector<StageResult> stages;
+  DruckerVerdict drucker;
+  int iterations = 0, failed_points = 0;
+  double cost = 0.0, wall_s = 0.0;
+  bool converged = false;
+  bool interrupted = false;  // stopped by RunOptions::stop_after_iterations (checkpoint written)
+  bool resumed = false;
+};
+
+struct RunOptions {
+  bool resume = false;                 // continue from output_dir/checkpoint.json
+  std::ostream* progress = nullptr;    // one line per iteration; nullptr = silent
+  std::optional<std::filesystem::path> output_dir;  // overrides the definition's
+  bool checkpoint = true;              // write output_dir/checkpoint.json after every iteration
+  int stop_after_iterations = -1;      // testing: abort (as if killed) after this many iterations
+};
+
+// Reads every experiment of every stage, converts abscissae, builds simulators: all checks that
+// need no simulation. Throws io::InputError / std::invalid_argument.
+std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition& def, const SpecimenRegistry& reg);
+
+// Runs all stages (prepare_stages first, so bad input stops before any simulation).
+FitResult run_fit(const FitDefinition& def, const SpecimenRegistry& reg, const RunOptions& options);
+
+// Identifiability from a Jacobian in physical units (rows residuals, columns `names`).
+Identifiability analyse_identifiability(const Eigen::MatrixXd& J_physical, const std::vector<std::string>& names,
+                                        const std::vector<double>& values, double cost);
+
+DruckerVerdict drucker_verdict(double A1, double A2);
+
+// The --json object: A1, A2, nu, cord_E, cord_area, cord_angle_deg, cost, iterations, wall_s,
+// converged, failed_points, stages [...], std_errors {...}, flags [...], drucker_stable.
+nlohmann::json result_json(const FitResult& r);
+
+}  // namespace calib::fit

@@ -1,0 +1,230 @@
+#include "calib/fit/definition.hpp"
+
+#include "calib/fit/registry.hpp"
+#include "calib/io/error.hpp"
+
+#include <nlopt.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace calib::fit {
+namespace {
+
+using nlohmann::json;
+
+template <class T> T get(const json& j, const char* key, const std::string& where) {
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw std::invalid_argument(where + ": '" + key + "' missing or of the wrong type");
+  }
+}
+template <class T> T get_or(const json& j, const char* key, T def, const std::string& where) {
+  return j.contains(key) ? get<T>(j, key, where) : def;
+}
+
+double number(const json& j, const char* key, double def, const std::string& where) {
+  if (!j.contains(key)) return def;
+  const json& v = j[key];
+  if (v.is_number()) return v.get<double>();
+  // JSON has no infinity: allow the strings "inf"/"-inf" for open bounds.
+  if (v.is_string() && (v == "inf" || v == "+inf")) return 1e300;
+  if (v.is_string() && v == "-inf") return -1e300;
+  throw std::invalid_argument(where + ": '" + key + "' must be a number");
+}
+
+std::vector<std::string> string_list(const json& j, const char* key, const std::string& where) {
+  const json& v = j.at(key);
+  if (v.is_string()) return {v.get<std::string>()};
+  if (!v.is_array()) throw std::invalid_argument(where + ": '" + key + "' must be a string or an array of strings");
+  std::vector<std::string> out;
+  for (const auto& e : v) {
+    if (!e.is_string()) throw std::invalid_argument(where + ": '" + key + "' must contain strings");
+    out.push_back(e.get<std::string>());
+  }
+  return out;
+}
+
+void parse_global(const json& g, GlobalOptions& o, const std::string& where) {
+  check_keys(g, {"method", "starts", "seed", "max_evaluations"}, where);
+  o.method = get_or<std::string>(g, "method", o.method, where);
+  o.starts = get_or<int>(g, "starts", o.starts, where);
+  o.seed = get_or<unsigned>(g, "seed", o.seed, where);
+  o.max_evaluations = get_or<int>(g, "max_evaluations", o.max_evaluations, where);
+  if (o.method != "none" && o.method != "multistart") {
+    const nlopt_algorithm a = nlopt_algorithm_from_string(o.method.c_str());
+    if (static_cast<int>(a) < 0)
+      throw std::invalid_argument(where + ": method '" + o.method + "' is neither none, multistart nor an NLopt algorithm name");
+    // Only derivative-free algorithms: each gradient would cost a finite-difference Jacobian.
+    if (o.method.size() < 3 || o.method[1] != 'N' || o.method[2] != '_')
+      throw std::invalid_argument(where + ": NLopt algorithm '" + o.method + "' needs gradients; use a derivative-free one (GN_*, LN_*)");
+  }
+  if (o.starts < 1 || o.max_evaluations < 1) throw std::invalid_argument(where + ": starts and max_evaluations must be >= 1");
+}
+
+void parse_optimizer(const json& j, OptimizerOptions& o, const std::string& where) {
+  check_keys(j, {"max_iterations", "function_tolerance", "gradient_tolerance", "parameter_tolerance", "fd_step", "threads",
+                 "initial_trust_region_radius", "global"},
+             where);
+  o.max_iterations = get_or<int>(j, "max_iterations", o.max_iterations, where);
+  o.function_tolerance = number(j, "function_tolerance", o.function_tolerance, where);
+  o.gradient_tolerance = number(j, "gradient_tolerance", o.gradient_tolerance, where);
+  o.parameter_tolerance = number(j, "parameter_tolerance", o.parameter_tolerance, where);
+  o.fd_step = number(j, "fd_step", o.fd_step, where);
+  o.threads = get_or<int>(j, "threads", o.threads, where);
+  o.initial_trust_region_radius = number(j, "initial_trust_region_radius", o.initial_trust_region_radius, where);
+  if (j.contains("global")) parse_global(j["global"], o.global, where + ".global");
+  if (o.max_iterations < 0 || !(o.fd_step > 0.0 && o.fd_step < 0.1) || !(o.initial_trust_region_radius > 0.0))
+    throw std::invalid_argument(where + ": need max_iterations >= 0, 0 < fd_step < 0.1, initial_trust_region_radius > 0");
+}
+
+}  // namespace
+
+FitDefinition parse_definition(const json& j, const std::filesystem::path& base_dir) {
+  const std::string W = "fit definition";
+  check_keys(j, {"name", "description", "output_dir", "material", "parameters", "experiments", "stages", "optimizer", "drucker"}, W);
+  FitDefinition d;
+  d.source = j;
+  d.base_dir = base_dir;
+  d.name = get<std::string>(j, "name", W);
+  if (d.name.empty() || d.name.find('/') != std::string::npos) throw std::invalid_argument(W + ": name must be non-empty, without '/'");
+  d.description = get_or<std::string>(j, "description", "", W);
+  d.output_dir = base_dir / (j.contains("output_dir") ? std::filesystem::path(get<std::string>(j, "output_dir", W))
+                                                      : std::filesystem::path("out") / d.name);
+
+  if (j.contains("material")) {
+    const json& m = j["material"];
+    check_keys(m, {"form", "rho0", "cord_layers", "cord_nu"}, W + ".material");
+    const std::string form = get_or<std::string>(m, "form", "mat027", W + ".material");
+    if (form == "mat027") d.material.form = models::RubberForm::mat027;
+    else if (form == "split") d.material.form = models::RubberForm::split;
+    else throw std::invalid_argument(W + ".material: form must be mat027 or split");
+    d.material.rho0 = number(m, "rho0", d.material.rho0, W + ".material");
+    d.material.cord_layers = get_or<int>(m, "cord_layers", d.material.cord_layers, W + ".material");
+    d.material.cord_nu = number(m, "cord_nu", d.material.cord_nu, W + ".material");
+  }
+
+  if (j.contains("parameters")) {
+    const json& ps = j["parameters"];
+    if (!ps.is_object()) throw std::invalid_argument(W + ".parameters: must be an object");
+    for (const auto& [name, row] : ps.items()) {
+      const std::string w = W + ".parameters." + name;
+      if (!d.parameters.has(name)) throw std::invalid_argument(w + ": unknown parameter (known: A1, A2, nu, cord_E, cord_area, cord_angle_deg, density_factor)");
+      check_keys(row, {"value", "lower", "upper", "free", "scale", "unit"}, w);
+      Parameter& p = d.parameters.at(name);
+      p.value = number(row, "value", p.value, w);
+      p.lower = number(row, "lower", p.lower, w);
+      p.upper = number(row, "upper", p.upper, w);
+      p.free = get_or<bool>(row, "free", p.free, w);
+      p.scale = number(row, "scale", p.scale, w);
+      if (row.contains("unit") && get<std::string>(row, "unit", w) != p.unit)
+        throw std::invalid_argument(w + ": unit must be " + p.unit + " (calib's internal units, models/units.hpp)");
+    }
+  }
+
+  if (j.contains("drucker")) {
+    check_keys(j["drucker"], {"constrain"}, W + ".drucker");
+    d.drucker_constrain = get_or<bool>(j["drucker"], "constrain", false, W + ".drucker");
+  }
+  if (d.drucker_constrain)
+    for (const char* n : {"A1", "A2"}) {
+      Parameter& p = d.parameters.at(n);
+      p.lower = std::max(p.lower, 0.0);
+    }
+  d.parameters.validate();
+
+  if (j.contains("optimizer")) parse_optimizer(j["optimizer"], d.optimizer, W + ".optimizer");
+
+  if (!j.contains("experiments") || !j["experiments"].is_array() || j["experiments"].empty())
+    throw std::invalid_argument(W + ": 'experiments' must be a non-empty array");
+  std::set<std::string> names;
+  for (const auto& e : j["experiments"]) {
+    std::string w = W + ".experiments[" + std::to_string(d.experiments.size()) + "]";
+    check_keys(e, {"name", "csv", "x", "y", "specimen", "settings", "range", "weight", "normalize"}, w);
+    ExperimentDef x;
+    x.name = get<std::string>(e, "name", w);
+    w += " (" + x.name + ")";
+    if (!names.insert(x.name).second) throw std::invalid_argument(w + ": duplicate experiment name");
+    x.csv = base_dir / get<std::string>(e, "csv", w);
+    if (e.contains("x")) x.x_columns = string_list(e, "x", w);
+    if (e.contains("y")) x.y_columns = string_list(e, "y", w);
+    x.specimen = get<std::string>(e, "specimen", w);
+    if (e.contains("settings")) {
+      x.settings = e["settings"];
+      if (!x.settings.is_object()) throw std::invalid_argument(w + ": settings must be an object");
+    }
+    if (e.contains("range")) {
+      const json& r = e["range"];
+      if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() || !(r[0].get<double>() < r[1].get<double>()))
+        throw std::invalid_argument(w + ": range must be [lo, hi] with lo < hi");
+      x.range = std::pair{r[0].get<double>(), r[1].get<double>()};
+    }
+    x.weight = number(e, "weight", 1.0, w);
+    if (!(x.weight > 0.0) || !std::isfinite(x.weight)) throw std::invalid_argument(w + ": weight must be > 0");
+    x.normalize = get_or<bool>(e, "normalize", false, w);
+    d.experiments.push_back(std::move(x));
+  }
+
+  if (j.contains("stages")) {
+    if (!j["stages"].is_array() || j["stages"].empty()) throw std::invalid_argument(W + ": 'stages' must be a non-empty array");
+    for (const auto& s : j["stages"]) {
+      std::string w = W + ".stages[" + std::to_string(d.stages.size()) + "]";
+      check_keys(s, {"name", "experiments", "free", "set", "settings", "optimizer"}, w);
+      StageDef st;
+      st.name = get_or<std::string>(s, "name", "stage" + std::to_string(d.stages.size() + 1), w);
+      w += " (" + st.name + ")";
+      if (s.contains("experiments")) st.experiments = string_list(s, "experiments", w);
+      for (const auto& n : st.experiments)
+        if (!names.count(n)) throw std::invalid_argument(w + ": unknown experiment '" + n + "'");
+      if (s.contains("free")) {
+        st.free = string_list(s, "free", w);
+        for (const auto& n : *st.free)
+          if (!d.parameters.has(n)) throw std::invalid_argument(w + ": unknown parameter '" + n + "' in free");
+      }
+      if (s.contains("set")) {
+        if (!s["set"].is_object()) throw std::invalid_argument(w + ": set must be an object");
+        for (const auto& [n, v] : s["set"].items()) {
+          if (!d.parameters.has(n)) throw std::invalid_argument(w + ": unknown parameter '" + n + "' in set");
+          if (!v.is_number()) throw std::invalid_argument(w + ": set." + n + " must be a number");
+          const Parameter& p = d.parameters.at(n);
+          const double val = v.get<double>();
+          if (val < p.lower || val > p.upper) throw std::invalid_argument(w + ": set." + n + " = " + std::to_string(val) + " outside its bounds");
+          st.set[n] = val;
+        }
+      }
+      if (s.contains("settings")) {
+        st.settings = s["settings"];
+        if (!st.settings.is_object()) throw std::invalid_argument(w + ": settings must be an object");
+      }
+      st.optimizer = d.optimizer;
+      if (s.contains("optimizer")) parse_optimizer(s["optimizer"], st.optimizer, w + ".optimizer");
+      d.stages.push_back(std::move(st));
+    }
+  } else {
+    StageDef st;
+    st.name = "fit";
+    st.optimizer = d.optimizer;
+    d.stages.push_back(std::move(st));
+  }
+  return d;
+}
+
+FitDefinition load_definition(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw io::InputError(file.string(), 0, "", io::InputRule::unreadable, "cannot open fit definition");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(ss.str());
+  } catch (const json::parse_error& e) {
+    throw io::InputError(file.string(), 0, "", io::InputRule::bad_metadata, std::string("malformed fit definition JSON: ") + e.what());
+  }
+  return parse_definition(j, file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path());
+}
+
+}  // namespace calib::fit

@@ -1,0 +1,123 @@
+// Fit definition: the JSON file that says what to fit to what (fits/*.json, fits/README.md).
+//
+// Schema (every object rejects unknown keys; paths are relative to the definition's folder):
+//   {
+//     "name": "table1",                          required; output folder fits/out/<name>/ by default
+//     "description": "...",                      optional text
+//     "output_dir": "out/table1",                optional, relative to the definition's folder
+//     "material": {"form": "mat027"|"split", "rho0": 1.02e-3, "cord_layers": 4, "cord_nu": 0.3},
+//                                                optional base MaterialSet (values not fitted)
+//     "parameters": {                            rows of the parameter table (parameters.hpp);
+//       "A1": {"value": 0.0, "lower": -5, "upper": 20, "free": true, "scale": 1, "unit": "MPa"},
+//       ...                                      omitted rows/keys keep the defaults ([KM07] Table 1)
+//     },
+//     "experiments": [ {
+//       "name": "tension_y",                     required, unique
+//       "csv": "../experiments/tyre_synthetic/tension_y.csv",   required (calib/io/csv.hpp)
+//       "x": ["strain"], "y": ["stress"],        columns to read (names or quantities); default
+//                                                stretch|strain / stress
+//       "specimen": "tension_y",                 registry name (registry.hpp)
+//       "settings": {...},                       specimen settings (registry.hpp, per kind)
+//       "range": [0.0, 1.1],                     abscissa window in the CSV's x (internal units),
+//                                                optional; points outside are dropped
+//       "weight": 1.0,                           multiplies the residuals, default 1
+//       "normalize": false                       divide residuals by max |measured y| (mix stress
+//                                                and load curves without hand-made weights)
+//     } ],
+//     "stages": [ {                              optional; default one stage, all experiments,
+//                                                the table's free flags
+//       "name": "model_A",
+//       "experiments": ["tension_y", "compression"],  default all
+//       "free": ["A1", "A2"],                    free in this stage (others fixed at their current
+//                                                values); default the table's free flags
+//       "set": {"A1": 0.0},                      values assigned before the stage
+//       "settings": {"cords": "none"},           merged into every experiment's settings
+//       "optimizer": {...}                       overrides of the top-level optimizer keys
+//     } ],                                       stages run in order, each starts from the last
+//     "optimizer": {
+//       "max_iterations": 50, "function_tolerance": 1e-8, "gradient_tolerance": 1e-10,
+//       "parameter_tolerance": 1e-8, "fd_step": 1e-4 (relative step in scaled parameters),
+//       "threads": 0 (OpenMP default), "initial_trust_region_radius": 1e4,
+//       "global": {"method": "none" | "multistart" | an NLopt derivative-free algorithm name
+//                  such as "GN_CRS2_LM", "GN_DIRECT_L", "LN_BOBYQA", "LN_SBPLX",
+//                  "starts": 8, "seed": 1, "max_evaluations": 300}
+//     },
+//     "drucker": {"constrain": false}            true: A1, A2 lower bounds raised to 0, the
+//                                                quadrant inside the Drucker-stable cone
+//                                                (models/drucker.hpp: C10, C01 >= 0 is stable)
+//   }
+// Validation (parse_definition + Calibration's prepare) happens before any simulation and
+// throws std::invalid_argument (schema, bounds, unknown specimen/keys) or io::InputError (CSV).
+#pragma once
+
+#include "calib/fit/parameters.hpp"
+#include "models/material_set.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace calib::fit {
+
+struct GlobalOptions {
+  std::string method = "none";  // none | multistart | NLopt algorithm name
+  int starts = 8;
+  unsigned seed = 1;
+  int max_evaluations = 300;
+};
+
+struct OptimizerOptions {
+  int max_iterations = 50;
+  // Tighter than Ceres' defaults, looser than round-off: explicit FE curves carry ~1e-6 relative
+  // noise (time step and output sampling change with the parameters).
+  double function_tolerance = 1e-8;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-8;
+  double fd_step = 1e-4;
+  int threads = 0;
+  double initial_trust_region_radius = 1e4;
+  GlobalOptions global;
+};
+
+struct ExperimentDef {
+  std::string name;
+  std::filesystem::path csv;  // resolved
+  std::vector<std::string> x_columns{"stretch", "strain"}, y_columns{"stress"};
+  std::string specimen;
+  nlohmann::json settings = nlohmann::json::object();
+  std::optional<std::pair<double, double>> range;
+  double weight = 1.0;
+  bool normalize = false;
+};
+
+struct StageDef {
+  std::string name;
+  std::vector<std::string> experiments;           // empty = all
+  std::optional<std::vector<std::string>> free;   // empty optional = table's flags
+  std::map<std::string, double> set;
+  nlohmann::json settings = nlohmann::json::object();
+  OptimizerOptions optimizer;                     // top-level merged with the stage's overrides
+};
+
+struct FitDefinition {
+  std::string name, description;
+  std::filesystem::path base_dir, output_dir;
+  models::MaterialSet material;
+  ParameterTable parameters = ParameterTable::defaults();
+  std::vector<ExperimentDef> experiments;
+  std::vector<StageDef> stages;
+  OptimizerOptions optimizer;
+  bool drucker_constrain = false;
+  nlohmann::json source;  // as read, for the checkpoint's identity check and the report
+};
+
+// Parses and validates the schema (not the CSVs: see Calibration). base_dir resolves paths.
+FitDefinition parse_definition(const nlohmann::json& j, const std::filesystem::path& base_dir);
+// Reads the file (InputError if unreadable / not JSON) and parses it.
+FitDefinition load_definition(const std::filesystem::path& file);
+
+}  // namespace calib::fit

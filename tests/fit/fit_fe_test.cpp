@@ -1,0 +1,133 @@
+// The FE fit loop against the closed forms and the direct fits: the homogeneous FE block
+// (specimens/homogeneous_block.hpp) reproduces models/homogeneous.hpp, a rubber-only fit through
+// it recovers the constants that made the curves, and on Treloar's data it agrees with the
+// direct fit of calib/fit/curve_fit.hpp (same modes, same stretch window).
+#include "fit_test_util.hpp"
+
+#include "calib/fit/curve_fit.hpp"
+#include "calib/fit/definition.hpp"
+#include "calib/io/csv.hpp"
+#include "models/homogeneous.hpp"
+#include "models/mooney_rivlin.hpp"
+#include "specimens/homogeneous_block.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstdio>
+
+using namespace calib;
+using fit_test::rel;
+using nlohmann::json;
+
+namespace {
+double closed_form(models::Mode m, double A1, double A2, double nu, double l) {
+  return models::homogeneous_compressible(m, models::MooneyRivlin027<double>{A1, A2, nu}, l).P;
+}
+}  // namespace
+
+TEST_CASE("FE homogeneous block follows the closed-form responses", "[fit][block]") {
+  models::MaterialSet m;  // A1 0.5, A2 4.2, nu 0.495
+  struct Case {
+    models::Mode mode;
+    double end;
+  };
+  for (const Case c : {Case{models::Mode::uniaxial, 3.0}, Case{models::Mode::uniaxial, 0.5}, Case{models::Mode::equibiaxial, 2.0},
+                       Case{models::Mode::planar, 2.5}}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = specimens::simulate_homogeneous_block(m, {.mode = c.mode, .stretch_end = c.end});
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double err = 0;
+    for (std::size_t i = 0; i < r.stretch.size(); ++i) {
+      // Within 3 % of the reference state the ramp's lateral inertia dominates the (small)
+      // stress: 0.5-0.9 % there, 1e-4 after the ramp (measured).
+      if (std::abs(r.stretch[i] - 1.0) < 0.03) continue;
+      err = std::max(err, std::abs(r.stress[i] / closed_form(c.mode, m.A1, m.A2, m.nu, r.stretch[i]) - 1.0));
+    }
+    std::printf("block %s to %.1f: %zu points, max |P/P_closed - 1| = %.2e, KE/IE %.1e, %ld steps, %.3f s\n", models::to_string(c.mode), c.end,
+                r.stretch.size(), err, r.kinetic_internal_max, r.steps, wall);
+    CHECK(err < 1e-3);
+    CHECK(std::abs(r.stretch.back() - std::max(c.end, 1.0)) < 0.05);
+    CHECK(std::abs(r.stretch.front() - std::min(c.end, 1.0)) < 0.05);
+  }
+  // Two cells per edge give the same curve (the deformation is homogeneous).
+  const auto a = specimens::simulate_homogeneous_block(m, {.stretch_end = 2.0});
+  const auto b = specimens::simulate_homogeneous_block(m, {.stretch_end = 2.0, .cells = 2});
+  CHECK(rel(b.stress_at(1.8), a.stress_at(1.8)) < 1e-3);
+}
+
+TEST_CASE("rubber-only fit through the FE block returns the closed-form constants within 1 %", "[fit][block]") {
+  const auto dir = fit_test::temp_dir("fe_fit");
+  const double A1 = 0.5, A2 = 4.2, nu = 0.495;
+  struct Curve {
+    const char* name;
+    models::Mode mode;
+    double lo, hi;
+  };
+  const Curve curves[] = {{"uniaxial", models::Mode::uniaxial, 1.05, 3.0},
+                          {"compression", models::Mode::uniaxial, 0.6, 0.97},
+                          {"equibiaxial", models::Mode::equibiaxial, 1.05, 2.0},
+                          {"planar", models::Mode::planar, 1.05, 2.5}};
+  json ex = json::array();
+  for (const auto& c : curves) {
+    const auto x = fit_test::linspace(c.lo, c.hi, 15);
+    std::vector<double> y;
+    for (double l : x) y.push_back(closed_form(c.mode, A1, A2, nu, l));
+    fit_test::write_csv(dir / (std::string(c.name) + ".csv"), x, y);
+    ex.push_back({{"name", c.name}, {"csv", std::string(c.name) + ".csv"}, {"specimen", "fe_homogeneous_block"},
+                  {"settings", {{"mode", models::to_string(c.mode)}}}});
+  }
+  // The paper's start for Model A: A1 0, A2 6.8 ([KM07] section 4).
+  const json j{{"name", "fe_fit"},
+               {"parameters", {{"A1", {{"value", 0.0}, {"free", true}}}, {"A2", {{"value", 6.8}, {"free", true}}}}},
+               {"experiments", ex},
+               {"optimizer", {{"max_iterations", 30}, {"fd_step", 1e-4}}}};
+  const auto r = fit::run_fit(fit::parse_definition(j, dir), fit::default_registry(), {});
+  const auto& s = r.stages[0];
+  std::printf("FE-block fit: A1 %.5f (rel %.2e) A2 %.5f (rel %.2e), %d iterations, %ld simulations, %.2f s; R2", r.parameters.at("A1").value,
+              rel(r.parameters.at("A1").value, A1), r.parameters.at("A2").value, rel(r.parameters.at("A2").value, A2), r.iterations, s.simulations, r.wall_s);
+  for (const auto& f : s.fits) std::printf(" %s %.6f", f.name.c_str(), f.r2);
+  std::printf("\n");
+  CHECK(r.converged);
+  CHECK(rel(r.parameters.at("A1").value, A1) < 0.01);
+  CHECK(rel(r.parameters.at("A2").value, A2) < 0.01);
+  CHECK(r.failed_points == 0);
+}
+
+TEST_CASE("Treloar through the FE block agrees with the direct fit within 1 %", "[fit][block][treloar]") {
+  const auto dir = fit_test::temp_dir("treloar");
+  const std::string src = std::string(CALIB_SOURCE_DIR) + "/experiments/treloar/";
+  const double nu = 0.495, max_stretch = 3.0;
+  struct File {
+    const char* name;
+    models::Mode mode;
+  };
+  const File files[] = {{"uniaxial", models::Mode::uniaxial}, {"equibiaxial", models::Mode::equibiaxial}, {"pure_shear", models::Mode::planar}};
+  std::vector<fit::CurveData> direct;
+  json ex = json::array();
+  for (const auto& f : files) {
+    const auto c = io::read_curve(src + f.name + ".csv");
+    fit::CurveData d{f.mode, f.name, {}, {}, 1.0};
+    for (std::size_t i = 0; i < c.x.size(); ++i)
+      if (c.x[i] > 1.0 && c.x[i] <= max_stretch) d.stretch.push_back(c.x[i]), d.stress.push_back(c.y[i]);
+    direct.push_back(d);
+    // Same points for the FE fit (the definition's range keeps (1, 3]).
+    ex.push_back({{"name", f.name}, {"csv", src + f.name + ".csv"}, {"specimen", "fe_homogeneous_block"},
+                  {"settings", {{"mode", models::to_string(f.mode)}}}, {"range", {1.0 + 1e-9, max_stretch}}});
+  }
+  fit::CurveFitOptions o;
+  o.nu = nu;
+  const auto d = fit::fit_mooney_rivlin(direct, o);
+  const json j{{"name", "treloar_fe"},
+               {"parameters", {{"A1", {{"value", 0.3}, {"free", true}, {"scale", 0.1}}}, {"A2", {{"value", 0.0}, {"free", true}, {"scale", 0.1}}}}},
+               {"experiments", ex},
+               {"optimizer", {{"max_iterations", 30}}}};
+  const auto r = fit::run_fit(fit::parse_definition(j, "/"), fit::default_registry(), {});
+  const double a1 = r.parameters.at("A1").value, a2 = r.parameters.at("A2").value;
+  std::printf("Treloar stretch <= %.1f, nu %.3f: direct A1 %.6f A2 %.6f (R2 %.4f %.4f %.4f); FE block A1 %.6f A2 %.6f; rel diff %.2e %.2e; "
+              "%d iterations, %.2f s\n",
+              max_stretch, nu, d.A1, d.A2, d.r2[0], d.r2[1], d.r2[2], a1, a2, rel(a1, d.A1), rel(a2, d.A2), r.iterations, r.wall_s);
+  CHECK(r.converged);
+  CHECK(rel(a1, d.A1) < 0.01);
+  CHECK(rel(a2, d.A2) < 0.01);
+}
