@@ -7,8 +7,10 @@
 //     walls), pushed 2.4 mm (30 %) -- strongly barrelled, with a stress singularity along the
 //     bonded edges, so the force converges slowly with the mesh and the element formulations
 //     differ on a coarse mesh by far more than 2 % (measured at 30 %, 4x4x5 / 8x8x10 / 12x12x15
-//     hexes: calib 2550 / 2378 / 2306 N, ccx C3D8R 2317 / 2244 / 2192 N, ccx C3D8I 2083 N /
-//     no convergence). This test therefore checks what must hold instead: calib and ccx C3D8R
+//     hexes: calib 2550 / 2378 / 2306 N, ccx C3D8R 2317 / 2244 / 2192 N; ccx C3D8I 2083 N on
+//     4x4x5 but 1400 N on 8x8x10 (spurious plateau from 22 %, and no convergence to 40 %), so
+//     C3D8I is no reference in bonded compression). This test therefore checks what must hold
+//     instead: calib and ccx C3D8R
 //     converge to the same answer (the gap shrinks at least like h^0.4 from h to h/2), and
 //     agree within 2 % of peak up to 10 % strain where the singular edge zone is still small.
 // Done-when metric (tension): max |F_calib - F_ccx| over the ccx increments within 2 % of peak.

@@ -77,15 +77,17 @@ TEST_CASE("tension_y rubber only: specimens::simulate vs ccx C3D8I within 2 % of
 // strain on this mesh (C3D8I and C3D8R alike, "increment size smaller than minimum"): the
 // free side faces fold onto the platen plane along the bonded edges, which needs side-face
 // contact that neither no-slip model has (the specimen's rigid walls catch it, specimen.cpp).
-// So the comparison runs to 30 %, not to the 70-75 % of the fit range. Both ccx elements are
-// compared (C3D8I is the cross-check element; C3D8R, one point + hourglass control, bounds the
-// element-formulation spread on this coarse mesh).
-// KNOWN TO FAIL (measured, 1 m/s): calib is 24.5 % of peak above C3D8I and 3.7 % above C3D8R at
-// 28-30 % strain. Not a deck error: the bonded edges make the force mesh-sensitive, all three
-// elements converge from above toward one answer and calib's F-bar hex is the stiffest on a
-// coarse mesh (calculix_block_test.cpp has the refinement numbers). The Done-when 2 % for the
-// prism needs a finer prism mesh or a softer-in-bending element, not a looser tolerance.
-TEST_CASE("compression_prism rubber only, bonded platens: calib vs ccx within 2 % of peak stress to 30 %",
+// So the comparison runs to 30 %, not to the 70-75 % of the fit range.
+// Reference element: C3D8R (one point + hourglass control). C3D8I is printed, not checked: in
+// bonded compression it is not a reliable reference (bonded 10 x 10 x 8 block: 4x4x5 hexes
+// 2083 N at 30 %, 8x8x10 hexes 1400 N at 28.5 % on a plateau from 22 %, i.e. it softens
+// spuriously under refinement; at 30 % C3D8R 2317 / 2244 / 2192 N and calib 2550 / 2378 /
+// 2306 N for 4x4x5 / 8x8x10 / 12x12x15 converge monotonically toward each other).
+// KNOWN TO FAIL (measured): calib is 3.7 % of peak above C3D8R at 28.5 % strain (24.5 % above
+// C3D8I). Not a deck error: the bonded edges make the force mesh-sensitive and calib's F-bar hex
+// is the stiffer of the two on this coarse mesh. The Done-when 2 % for the prism needs a finer
+// prism mesh (or a comparison to 20 % strain only), not a looser tolerance.
+TEST_CASE("compression_prism rubber only, bonded platens: calib vs ccx C3D8R within 2 % of peak stress to 30 %",
           "[calculix][specimens][validation]") {
   const auto exe = ccx_or_skip();
   if (!exe) return;
@@ -112,16 +114,18 @@ TEST_CASE("compression_prism rubber only, bonded platens: calib vs ccx within 2 
   // 1 m/s KE/IE reached 1.26 %.
   const ExplicitCurve ex = run_explicit(p, 0.5, 0.5);
   for (auto el : {cx::Element::C3D8I, cx::Element::C3D8R}) {
+    const bool checked = el == cx::Element::C3D8R;
     const CcxCurve ref = run_ccx(p, *exe, el, 0.05);
     Curve ref_s = ref.curve, cal_s = ex.curve;  // to nominal strain / stress (compression > 0)
     for (auto* c : {&ref_s, &cal_s})
       for (std::size_t i = 0; i < c->u.size(); ++i) c->u[i] /= -b.gauge_length, c->F[i] /= -b.area0;
     const Comparison c = compare(ref_s, cal_s);
     print_curves("prism", ref_s, cal_s);
-    std::printf("prism bonded rubber only: calib vs ccx %s: max |d sigma| = %.3f %% of peak %.4f MPa at strain %.3f "
+    std::printf("prism bonded rubber only: %scalib vs ccx %s: max |d sigma| = %.3f %% of peak %.4f MPa at strain %.3f "
                 "(%d points); calib %ld steps %.1f s KE/IE %.2e; ccx %.1f s (%zu hexes)\n",
-                std::string(cx::to_string(el)).c_str(), 100 * c.max_diff_of_peak, c.peak, c.at_u, c.points, ex.steps,
+                checked ? "" : "(info) ", std::string(cx::to_string(el)).c_str(), 100 * c.max_diff_of_peak, c.peak, c.at_u, c.points, ex.steps,
                 ex.wall_seconds, ex.max_ke_ratio, ref.wall_seconds, p.hexes.size());
+    if (!checked) continue;
     CHECK(c.points >= 15);
     CHECK(ex.max_ke_ratio < 0.01);
     CHECK(c.max_diff_of_peak < 0.02);
