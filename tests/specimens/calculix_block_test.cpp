@@ -9,9 +9,10 @@
 //     differ on a coarse mesh by far more than 2 % (measured at 30 %, 4x4x5 / 8x8x10 / 12x12x15
 //     hexes: calib 2550 / 2378 / 2306 N, ccx C3D8R 2317 / 2244 / 2192 N; ccx C3D8I 2083 N on
 //     4x4x5 but 1400 N on 8x8x10 (spurious plateau from 22 %, and no convergence to 40 %), so
-//     C3D8I is no reference in bonded compression). This test therefore checks what must hold
-//     instead: calib and ccx C3D8R
-//     converge to the same answer (the gap shrinks at least like h^0.4 from h to h/2), and
+//     C3D8I is no reference in bonded compression; a quadratic ccx C3D20R check, written by hand
+//     outside this suite, gives 2466 / 2292 N on 4x4x5 / 8x8x10 quadratic hexes, converging
+//     from above toward the linear elements). This test therefore checks what must hold
+//     instead: calib and ccx C3D8R converge to the same answer (the gap shrinks at least like h^0.4 from h to h/2), and
 //     agree within 2 % of peak up to 10 % strain where the singular edge zone is still small.
 // Done-when metric (tension): max |F_calib - F_ccx| over the ccx increments within 2 % of peak.
 // ccx element: C3D8I (incompatible modes). ccx 2.20 has no C3D8H, and its fully integrated C3D8
