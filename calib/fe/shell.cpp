@@ -177,14 +177,22 @@ ShellSet::ShellSet(std::string name, const Nodes& nodes, QuadConnectivity quads,
   touched_ = nodes_of(quads_);
   scan_geometry(nodes);
   // Rotary inertia (5.8), from the reference geometry, added once at construction.
-  const double t = opt_.thickness, kappa = opt_.shear_factor;
+  const double t = opt_.thickness, kappa = opt_.shear_factor, nu = mat_.nu;
+  const double g = kappa / (2.0 * (1.0 + nu));
+  rot_ratio_.assign(ne, 1.0);
+  kdrill_.assign(ne, 0.0);
   for (std::size_t e = 0; e < ne; ++e) {
     ref_area_[e] = area_[e];
     const double Ls = c_ * dt_e_[e];
-    const double alpha = (t * t / 12.0 + kappa * (1.0 - mat_.nu) * Ls * Ls / 8.0) * opt_.rotary_scale;
+    const double need = 1.1 * (g * Ls * Ls + t * t / (3.0 * (1.0 - nu))) / (4.0 / (1.0 - nu * nu) - 4.0 * g);
+    const double alpha = std::max(t * t / 12.0, opt_.rotary_scale * need);
+    rot_ratio_[e] = std::min(1.0, std::sqrt(alpha / need));
+    kdrill_[e] = opt_.drill * mat_.E * t * area_[e] * alpha / ((1.0 - nu * nu) * Ls * Ls);
     const double m4 = mat_.rho * t * area_[e] / 4.0;
     for (Index i : quads_[e]) rot_->inertia[i] += m4 * alpha;
   }
+  for (std::size_t e = 0; e < ne; ++e) dt_e_[e] *= rot_ratio_[e];
+  dt_min_ = *std::min_element(dt_e_.begin(), dt_e_.end());
 }
 
 void ShellSet::scan_geometry(const Nodes& nodes) {
@@ -314,14 +322,14 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
     double xc[3] = {0, 0, 0};
     for (int I = 0; I < 4; ++I)
       for (int d = 0; d < 3; ++d) xc[d] += 0.25 * x[I][d];
-    double xl[4], yl[4], zl[4], vl[4][3], wl[4][2];
+    double xl[4], yl[4], zl[4], vl[4][3], wl[4][3];
     for (int I = 0; I < 4; ++I) {
       const double r[3] = {x[I][0] - xc[0], x[I][1] - xc[1], x[I][2] - xc[2]};
       xl[I] = R[0][0] * r[0] + R[0][1] * r[1] + R[0][2] * r[2];
       yl[I] = R[1][0] * r[0] + R[1][1] * r[1] + R[1][2] * r[2];
       zl[I] = R[2][0] * r[0] + R[2][1] * r[1] + R[2][2] * r[2];
       for (int a = 0; a < 3; ++a) vl[I][a] = R[a][0] * v[I][0] + R[a][1] * v[I][1] + R[a][2] * v[I][2];
-      for (int a = 0; a < 2; ++a) wl[I][a] = R[a][0] * w[I][0] + R[a][1] * w[I][1] + R[a][2] * w[I][2];
+      for (int a = 0; a < 3; ++a) wl[I][a] = R[a][0] * w[I][0] + R[a][1] * w[I][1] + R[a][2] * w[I][2];
     }
     const double A2 = (xl[2] - xl[0]) * (yl[3] - yl[1]) - (xl[3] - xl[1]) * (yl[2] - yl[0]);
     if (!(A2 > 0)) {
@@ -385,13 +393,14 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
     }
     const double Qx = qx_[e], Qy = qy_[e];
     // Internal nodal forces/moments in the local frame: transpose of the rate operator.
-    double fl[4][3], ml[4][2];
+    double fl[4][3], ml[4][3];
     for (int I = 0; I < 4; ++I) {
       fl[I][0] = A * (B1[I] * N[0] + B2[I] * N[2]);
       fl[I][1] = A * (B2[I] * N[1] + B1[I] * N[2]);
       fl[I][2] = A * (B1[I] * Qx + B2[I] * Qy);
       ml[I][0] = A * (-B2[I] * M[1] - B1[I] * M[2] - 0.25 * Qy);
       ml[I][1] = A * (B1[I] * M[0] + B2[I] * M[2] + 0.25 * Qx);
+      ml[I][2] = 0.0;
     }
 
     // Hourglass control (5.5): gamma projection [FB81 eq. 72], stiffness form.
@@ -428,19 +437,39 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
       fl[I][1] += gam[I] * Qh[4];
     }
 
-    // Back to global: f = R^T f_local (drilling moment zero). Pressure p A/4 along e3.
+    // Drilling stabilisation (see ShellOptions::drill): relative drilling rate w3_I - Omega.
+    if (kdrill_[e] > 0) {
+      double Om = 0.0;
+      for (int I = 0; I < 4; ++I) Om += 0.5 * (B1[I] * vl[I][1] - B2[I] * vl[I][0]);
+      double msum = 0.0;
+      for (int I = 0; I < 4; ++I) {
+        const double rate = wl[I][2] - Om, old = hg_[5 + I][e];
+        const double mz = old + dt * kdrill_[e] * rate;
+        hg_[5 + I][e] = mz;
+        hg_work += 0.5 * (old + mz) * rate * dt;
+        ml[I][2] += mz;
+        msum += mz;
+      }
+      // Power sum_I m_I (w3_I - Omega): the -msum Omega part acts on the translations.
+      for (int I = 0; I < 4; ++I) {
+        fl[I][0] += 0.5 * msum * B2[I];
+        fl[I][1] -= 0.5 * msum * B1[I];
+      }
+    }
+
+    // Back to global: f = R^T f_local. Pressure p A/4 along e3.
     double* out = &fe_[e * 36];
     for (int I = 0; I < 4; ++I) {
       for (int d = 0; d < 3; ++d) {
         out[9 * I + d] = R[0][d] * fl[I][0] + R[1][d] * fl[I][1] + R[2][d] * fl[I][2];
-        out[9 * I + 3 + d] = R[0][d] * ml[I][0] + R[1][d] * ml[I][1];
+        out[9 * I + 3 + d] = R[0][d] * ml[I][0] + R[1][d] * ml[I][1] + R[2][d] * ml[I][2];
         out[9 * I + 6 + d] = 0.25 * p * A * R[2][d];
       }
     }
     for (int a = 0; a < 3; ++a)
       for (int d = 0; d < 3; ++d) R_[3 * a + d][e] = R[a][d];
     area_[e] = A;
-    dt_e_[e] = shell_length(x, A, opt_.isdo) / c_;
+    dt_e_[e] = shell_length(x, A, opt_.isdo) / c_ * rot_ratio_[e];
     const double wmax = std::max({std::abs(zl[0]), std::abs(zl[1]), std::abs(zl[2]), std::abs(zl[3])}) / std::sqrt(A);
     warp = std::max(warp, wmax);
     if (wmax > opt_.warp_tolerance) ++warped;
@@ -532,6 +561,31 @@ void ShellRotations::constrain_velocity(Nodes&, double t, double dt, EnergyIncre
   ke_ = ke;
   e_damp_ += loss;
   dt_prev_ = dt;
+}
+
+// ----- nodal loads ---------------------------------------------------------------------------------
+NodalLoads::NodalLoads(std::string name, NodeSet nodes, std::array<double, 3> force, std::array<double, 3> moment,
+                       std::function<double(double)> scale, std::shared_ptr<ShellRotationState> rotations)
+    : name_(std::move(name)), nodes_(std::move(nodes)), F_(force), M_(moment), s_(std::move(scale)), rot_(std::move(rotations)) {
+  if (!s_) throw std::invalid_argument("NodalLoads: no scale function");
+  if (!rot_ && (M_[0] != 0 || M_[1] != 0 || M_[2] != 0)) throw std::invalid_argument("NodalLoads: moments need a rotation state");
+}
+
+void NodalLoads::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) {
+  const double s = s_(t), sm = 0.5 * (s_prev_ + s);
+  double w = 0.0;
+  for (Index i : nodes_)
+    for (int d = 0; d < 3; ++d) {
+      nodes.f[d][i] += s * F_[d];
+      w += sm * F_[d] * nodes.v[d][i] * dt;
+      if (rot_) {
+        rot_->mom[d][i] += s * M_[d];
+        w += sm * M_[d] * rot_->w[d][i] * dt;
+      }
+    }
+  s_prev_ = s;
+  work_ += w;
+  de.external += w;
 }
 
 // ----- convenience -------------------------------------------------------------------------------

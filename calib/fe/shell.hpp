@@ -106,11 +106,23 @@ struct ShellOptions {
   //   C_w = r_w kappa G t^3 BB / 12,  C_m = r_m E t A BB / 8,  BB = sum_I (B1I^2 + B2I^2).
   double hg_bending = 0.05, hg_transverse = 0.05, hg_membrane = 0.05;
   bool chiang_bending = false;
+  // Drilling stabilisation (5.4 "add a tiny drilling stiffness"): per node a moment about e3
+  // m_zI += k_d (w3_I - Omega) dt, Omega = in-plane spin of the element from its translations,
+  // k_d = r_d E t A alpha / ((1 - nu^2) L_s^2) (drilling frequency sqrt(r_d) times the membrane
+  // limit), with the reaction on the in-plane translations so that it is objective and does no
+  // net work in rigid rotation. Without it the drilling rotation of an edge node has no stiffness
+  // and, once its element has rotated (rolled strip), takes up energy and drifts. Work -> hourglass.
+  double drill = 0.01;
   int isdo = 0;                      // stable step length (6.3): 0 area / longest side, 1 area / longest diagonal
-  // Rotary inertia I = (rho t A / 4) (t^2 / 12 + kappa (1 - nu) L_s^2 / 8) * rotary_scale per
-  // element and node: the first term keeps the bending rotation frequency, the second the
-  // transverse-shear rotation frequency below the membrane one 2 c / L_s, so the rotations never
-  // set the step (5.8; LS-DYNA scales rotary inertia for the same reason).
+  // Rotary inertia per element and node I = (rho t A / 4) alpha (5.8). The largest rotational
+  // eigenvalue of one element (lumped masses; transverse shear coupled with v_z, plus bending):
+  //   lambda_rot <= (kappa G / rho) (4 / L^2 + 1 / alpha) + E t^2 / (3 (1 - nu) rho L^2 alpha)
+  // stays below the membrane limit (2 c / L_s)^2, c^2 = E / (rho (1 - nu^2)), L = L_s, when
+  //   alpha >= alpha_need = 1.1 (g L_s^2 + t^2 / (3 (1 - nu))) / (4 / (1 - nu^2) - 4 g),
+  //   g = kappa G / E (1.1: margin for the hourglass stiffness). alpha = max(t^2 / 12,
+  // rotary_scale alpha_need): with the default 1 the rotations never set the step (LS-DYNA also
+  // scales shell rotary inertia); rotary_scale = 0 keeps the physical t^2 / 12 and the element
+  // step is then reduced by sqrt(alpha / alpha_need) instead.
   double rotary_scale = 1.0;
   double warp_tolerance = 1e-3;      // warn when max |z_I| / sqrt(A) exceeds it (5.6; BWC not implemented)
 };
@@ -174,11 +186,13 @@ class ShellSet final : public ForceSet {
   // Per element: transverse shear resultants (Qx, Qy), hourglass stresses, strain accumulators,
   // current rotation rows (e1, e2, e3), area, stable step.
   std::vector<double> qx_, qy_;
-  std::array<std::vector<double>, 5> hg_;     // QB_x, QB_y, QB_3, QM_x, QM_y
+  std::array<std::vector<double>, 9> hg_;     // QB_x, QB_y, QB_3, QM_x, QM_y, drilling m_z1..4
   std::array<std::vector<double>, 6> strain_; // eps_m (xx, yy, gxy), kappa (xx, yy, 2xy) local
   std::array<std::vector<double>, 9> R_;
   std::vector<double> area_, dt_e_;
   std::vector<double> ref_area_;
+  std::vector<double> kdrill_;     // per element drilling stiffness k_d
+  std::vector<double> rot_ratio_;  // per element min(1, sqrt(alpha / alpha_need)): step reduction
   // Per element nodal output of the kernel, scattered afterwards: 4 nodes x (f3, m3, fext3).
   std::vector<double> fe_;
   // Nodal forces/moments of the previous cycle for the trapezoidal energy sums.
@@ -218,6 +232,29 @@ class ShellRotations final : public Constraint {
   std::string name_;
   std::shared_ptr<ShellRotationState> st_;
   double damping_ = 0.0, dt_prev_ = 0.0, ke_ = 0.0, e_damp_ = 0.0;
+};
+
+// ----- nodal loads ---------------------------------------------------------------------------------
+// Forces and moments of fixed global direction on a node set, scaled by s(t) (per node, N and
+// N mm); moments go to the shell rotational state. External work booked trapezoidally like
+// every other force (6.5): 1/2 (F^(n-1) + F^n) . v^(n-1/2) dt + 1/2 (M^(n-1) + M^n) . w^(n-1/2) dt.
+class NodalLoads final : public ForceSet {
+ public:
+  NodalLoads(std::string name, NodeSet nodes, std::array<double, 3> force, std::array<double, 3> moment,
+             std::function<double(double)> scale, std::shared_ptr<ShellRotationState> rotations = nullptr);
+  std::string name() const override { return name_; }
+  void add_mass(std::vector<double>&) const override {}
+  void add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) override;
+  double stable_dt(const Nodes&) const override { return 1e300; }
+  double work() const { return work_; }
+
+ private:
+  std::string name_;
+  NodeSet nodes_;
+  std::array<double, 3> F_, M_;
+  std::function<double(double)> s_;
+  std::shared_ptr<ShellRotationState> rot_;
+  double s_prev_ = 0.0, work_ = 0.0;
 };
 
 // ----- convenience ----------------------------------------------------------------------------
