@@ -1,3 +1,3 @@
 # calib/cli: the `calib` executable and its subcommands (one file each).
-add_executable(calib main.cpp cmd_fit_curve.cpp cmd_drucker.cpp cmd_export.cpp)
-target_link_libraries(calib PRIVATE calib_fit calib_io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+add_executable(calib main.cpp cmd_fit_curve.cpp cmd_drucker.cpp cmd_export.cpp cmd_simulate.cpp cmd_make_synthetic.cpp)
+target_link_libraries(calib PRIVATE calib_fit calib_specimens calib_io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

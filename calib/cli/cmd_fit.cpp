@@ -1,0 +1,64 @@
+// calib fit DEF [--resume] [--out DIR] [--threads N]: run a fit definition (calib/fit/definition.hpp,
+// fits/README.md) through the FE specimens, one progress line per iteration on stderr, outputs in
+// the definition's output folder (params.json, report.md, SVG plots, LS-DYNA / Abaqus cards).
+#include "calib/cli/command.hpp"
+#include "calib/fit/calibrate.hpp"
+#include "calib/fit/definition.hpp"
+#include "calib/fit/report.hpp"
+
+#include <fmt/core.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace calib::cli {
+
+Action add_fit(CLI::App& app);
+
+namespace {
+struct FitArgs {
+  std::string definition;
+  bool resume = false;
+  std::string out;
+  int threads = 0;
+};
+}  // namespace
+
+Action add_fit(CLI::App& app) {
+  auto a = std::make_shared<FitArgs>();
+  app.add_option("definition", a->definition, "fit definition JSON (fits/README.md)")->required();
+  app.add_flag("--resume", a->resume, "continue an interrupted fit from <out>/checkpoint.json");
+  app.add_option("--out", a->out, "output folder (default: the definition's, fits/out/<name>)");
+  app.add_option("--threads", a->threads, "OpenMP threads for the simulations (0 = default)");
+  return [a](const CommonFlags& flags) {
+    fit::FitDefinition def = fit::load_definition(a->definition);
+    if (a->threads > 0) {
+      def.optimizer.threads = a->threads;
+      for (auto& s : def.stages) s.optimizer.threads = a->threads;
+    }
+    fit::RunOptions ro;
+    ro.resume = a->resume;
+    ro.progress = flags.quiet ? nullptr : &std::cerr;
+    const std::filesystem::path out = a->out.empty() ? def.output_dir : std::filesystem::path(a->out);
+    ro.output_dir = out;
+    const fit::FitResult r = fit::run_fit(def, fit::default_registry(), ro);
+    const auto files = fit::write_outputs(r, def, out);
+    if (!flags.quiet) {
+      std::cerr << fmt::format("calib fit {}: {} in {} iterations, cost {:.6g}, {:.1f} s, {} rejected trial points\n", r.name,
+                               r.converged ? "converged" : "NOT converged", r.iterations, r.cost, r.wall_s, r.failed_points);
+      for (const auto& p : r.parameters.rows()) std::cerr << fmt::format("  {:<15} {:.6g} {}\n", p.name, p.value, p.unit);
+      for (const auto& s : r.stages)
+        for (const auto& f : s.ident.flags) std::cerr << "  [" << s.name << "] " << f << "\n";
+      std::cerr << "  Drucker: " << (r.drucker.stable ? "stable" : "UNSTABLE") << "\n  wrote " << files.size() << " files to " << out.string() << "\n";
+    }
+    if (flags.json) {
+      nlohmann::json j = fit::result_json(r);
+      j["output_dir"] = out.string();
+      print_json(j);
+    }
+    return r.converged ? kOk : kNotConverged;
+  };
+}
+
+}  // namespace calib::cli
