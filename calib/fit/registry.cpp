@@ -184,9 +184,10 @@ SpecimenKind paper_kind(specimens::Test test) {
       specimens::Setup run = st;
       double xmax = 0.0;
       for (double v : x) xmax = std::max(xmax, std::abs(v));
-      // Run a little past the last measured point so interpolation never clamps.
+      // Keep the set-up's own end (so a curve made with it is reproduced run for run) unless the
+      // data go further; then run a little past the last point so interpolation never clamps.
       if (impact) run.max_displacement = std::max(run.max_displacement, 1.02 * xmax);
-      else run.max_strain = 1.02 * xmax;
+      else run.max_strain = std::max(run.max_strain, 1.02 * xmax);
       models::MaterialSet mm = m;
       mm.cord_layers = run.cord_layers;
       const auto r = specimens::simulate(mm, run);

@@ -37,15 +37,19 @@ TEST_CASE("FE homogeneous block follows the closed-form responses", "[fit][block
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = specimens::simulate_homogeneous_block(m, {.mode = c.mode, .stretch_end = c.end});
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    double err = 0;
+    // During the velocity ramp (first ~5.3 % of the displacement: smooth_ramp over 10 % of the
+    // run) the lateral inertia of the accelerating block is a visible part of the still small
+    // stress (measured 0.5-0.9 % there); after it the block is quasi-static. Checked after the
+    // ramp, reported in it.
+    double err = 0, err_ramp = 0;
     for (std::size_t i = 0; i < r.stretch.size(); ++i) {
-      // Within 3 % of the reference state the ramp's lateral inertia dominates the (small)
-      // stress: 0.5-0.9 % there, 1e-4 after the ramp (measured).
-      if (std::abs(r.stretch[i] - 1.0) < 0.03) continue;
-      err = std::max(err, std::abs(r.stress[i] / closed_form(c.mode, m.A1, m.A2, m.nu, r.stretch[i]) - 1.0));
+      const double d = std::abs(r.stretch[i] - 1.0);
+      if (d < 1e-3) continue;
+      const double e = std::abs(r.stress[i] / closed_form(c.mode, m.A1, m.A2, m.nu, r.stretch[i]) - 1.0);
+      (d < 0.06 * std::abs(c.end - 1.0) ? err_ramp : err) = std::max(d < 0.06 * std::abs(c.end - 1.0) ? err_ramp : err, e);
     }
-    std::printf("block %s to %.1f: %zu points, max |P/P_closed - 1| = %.2e, KE/IE %.1e, %ld steps, %.3f s\n", models::to_string(c.mode), c.end,
-                r.stretch.size(), err, r.kinetic_internal_max, r.steps, wall);
+    std::printf("block %s to %.1f: %zu points, max |P/P_closed - 1| = %.2e after the ramp, %.2e in it, KE/IE %.1e, %ld steps, %.3f s\n",
+                models::to_string(c.mode), c.end, r.stretch.size(), err, err_ramp, r.kinetic_internal_max, r.steps, wall);
     CHECK(err < 1e-3);
     CHECK(std::abs(r.stretch.back() - std::max(c.end, 1.0)) < 0.05);
     CHECK(std::abs(r.stretch.front() - std::min(c.end, 1.0)) < 0.05);
