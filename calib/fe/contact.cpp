@@ -1,1 +1,313 @@
-// Node-to-surface penalty contact (formulations.md 7.1-7.4): work in progress, see contact.hpp.
+#include "calib/fe/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace calib::fe {
+
+MasterSurface shell_master_surface(const ShellSet& shells) {
+  MasterSurface m;
+  m.segments = shells.quads();
+  m.thickness.assign(m.segments.size(), shells.options().thickness);
+  const double E = shells.material().E, nu = shells.material().nu;
+  m.bulk_modulus = E / (3.0 * (1.0 - 2.0 * nu));
+  return m;
+}
+
+namespace {
+
+inline double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+double quad_area(const Nodes& nodes, const Quad& q) {
+  double a[3], b[3];
+  for (int d = 0; d < 3; ++d) {
+    a[d] = nodes.x[d][q[2]] - nodes.x[d][q[0]];
+    b[d] = nodes.x[d][q[3]] - nodes.x[d][q[1]];
+  }
+  const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  return 0.5 * std::sqrt(dot3(c, c));
+}
+
+struct Projection {
+  double xi = 0, eta = 0, N[4] = {0, 0, 0, 0}, p[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+  bool inside = false;
+};
+
+// Closest point of x_s on the bilinear segment (7.1 step 2): Gauss-Newton on the two
+// orthogonality conditions (exact in one step for flat parallelograms), with the normal
+// x_xi x x_eta at the result.
+Projection project(const double xs[3], const double X[4][3]) {
+  static constexpr double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
+  Projection P;
+  double xi = 0, eta = 0;
+  double txi[3], teta[3];
+  for (int it = 0; it < 6; ++it) {
+    double N[4], p[3] = {0, 0, 0};
+    for (int I = 0; I < 4; ++I) N[I] = 0.25 * (1 + sx[I] * xi) * (1 + sy[I] * eta);
+    for (int d = 0; d < 3; ++d) {
+      txi[d] = teta[d] = 0;
+      for (int I = 0; I < 4; ++I) {
+        p[d] += N[I] * X[I][d];
+        txi[d] += 0.25 * sx[I] * (1 + sy[I] * eta) * X[I][d];
+        teta[d] += 0.25 * sy[I] * (1 + sx[I] * xi) * X[I][d];
+      }
+    }
+    const double r[3] = {xs[0] - p[0], xs[1] - p[1], xs[2] - p[2]};
+    const double a = dot3(txi, txi), b = dot3(txi, teta), c = dot3(teta, teta);
+    const double f1 = dot3(r, txi), f2 = dot3(r, teta);
+    const double det = a * c - b * b;
+    if (!(det > 0)) break;
+    const double dxi = (c * f1 - b * f2) / det, deta = (a * f2 - b * f1) / det;
+    xi = std::clamp(xi + dxi, -1.5, 1.5);
+    eta = std::clamp(eta + deta, -1.5, 1.5);
+    if (std::abs(dxi) + std::abs(deta) < 1e-12) break;
+  }
+  P.xi = xi;
+  P.eta = eta;
+  for (int I = 0; I < 4; ++I) P.N[I] = 0.25 * (1 + sx[I] * xi) * (1 + sy[I] * eta);
+  for (int d = 0; d < 3; ++d) {
+    P.p[d] = 0;
+    txi[d] = teta[d] = 0;
+    for (int I = 0; I < 4; ++I) {
+      P.p[d] += P.N[I] * X[I][d];
+      txi[d] += 0.25 * sx[I] * (1 + sy[I] * eta) * X[I][d];
+      teta[d] += 0.25 * sy[I] * (1 + sx[I] * xi) * X[I][d];
+    }
+  }
+  double n[3] = {txi[1] * teta[2] - txi[2] * teta[1], txi[2] * teta[0] - txi[0] * teta[2], txi[0] * teta[1] - txi[1] * teta[0]};
+  const double ln = std::sqrt(dot3(n, n));
+  if (ln > 0)
+    for (int d = 0; d < 3; ++d) P.n[d] = n[d] / ln;
+  const double tol = 1.0 + 1e-6;
+  P.inside = ln > 0 && std::abs(xi) <= tol && std::abs(eta) <= tol;
+  return P;
+}
+
+inline long long cell_key(long long i, long long j, long long k) {
+  // 21 bits per axis (offset to keep them non-negative).
+  const long long o = 1LL << 20;
+  return ((i + o) << 42) | ((j + o) << 21) | (k + o);
+}
+
+}  // namespace
+
+std::vector<double> solid_face_stiffness(const Nodes& nodes, const NodeSet& slaves, const QuadConnectivity& faces,
+                                         const std::vector<double>& face_volume, double K) {
+  if (faces.size() != face_volume.size()) throw std::invalid_argument("solid_face_stiffness: one volume per face");
+  std::vector<double> k(slaves.size(), 0.0);
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const double A = quad_area(nodes, faces[f]);
+    const double kf = K * A * A / face_volume[f];
+    for (Index n : faces[f]) {
+      auto it = std::lower_bound(slaves.begin(), slaves.end(), n);
+      if (it != slaves.end() && *it == n) {
+        auto& kk = k[static_cast<std::size_t>(it - slaves.begin())];
+        kk = std::max(kk, kf);
+      }
+    }
+  }
+  return k;
+}
+
+NodeToSurfaceContact::NodeToSurfaceContact(std::string name, NodeSet slaves, std::vector<double> slave_stiffness,
+                                           MasterSurface master, ContactOptions options)
+    : name_(std::move(name)), slaves_(std::move(slaves)), ks_(std::move(slave_stiffness)), master_(std::move(master)), opt_(options) {
+  if (!std::is_sorted(slaves_.begin(), slaves_.end())) throw std::invalid_argument("NodeToSurfaceContact: slaves must be sorted");
+  if (!ks_.empty() && ks_.size() != slaves_.size()) throw std::invalid_argument("NodeToSurfaceContact: one slave stiffness per slave");
+  if (master_.thickness.size() != master_.segments.size())
+    throw std::invalid_argument("NodeToSurfaceContact: one thickness per master segment");
+  if (opt_.soft != 0 && opt_.soft != 1) throw std::invalid_argument("NodeToSurfaceContact: SOFT 0 or 1");
+  state_.assign(slaves_.size(), {});
+  touched_ = merge(slaves_, nodes_of(master_.segments));
+}
+
+void NodeToSurfaceContact::reset() {
+  state_.assign(slaves_.size(), {});
+  for (auto& c : fc_prev_) std::fill(c.begin(), c.end(), 0.0);
+  e_total_ = e_fric_ = max_pen_ = max_pen_ratio_ = dt0_ = 0.0;
+  spring_dt_ = 1e300;
+  km_.clear();
+}
+
+void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyIncrement& de) {
+  const std::size_t n = nodes.size(), ns = master_.segments.size();
+  if (fc_prev_[0].size() != n)
+    for (int d = 0; d < 3; ++d) {
+      fc_prev_[d].assign(n, 0.0);
+      fc_now_[d].assign(n, 0.0);
+    }
+  if (dt > 0 && dt0_ == 0.0) dt0_ = dt;
+  // Master stiffness from the current segment (7.2, shell: K A / max diagonal).
+  km_.resize(ns);
+  double h = 0.0, reach = 0.0;
+  std::vector<std::array<double, 6>> box(ns);
+  for (std::size_t s = 0; s < ns; ++s) {
+    const Quad& q = master_.segments[s];
+    double d13 = 0, d24 = 0;
+    auto& b = box[s];
+    b = {1e300, 1e300, 1e300, -1e300, -1e300, -1e300};
+    for (int d = 0; d < 3; ++d) {
+      d13 += std::pow(nodes.x[d][q[2]] - nodes.x[d][q[0]], 2);
+      d24 += std::pow(nodes.x[d][q[3]] - nodes.x[d][q[1]], 2);
+      for (Index i : q) {
+        b[d] = std::min(b[d], nodes.x[d][i]);
+        b[3 + d] = std::max(b[3 + d], nodes.x[d][i]);
+      }
+    }
+    const double A = quad_area(nodes, q);
+    km_[s] = opt_.slsfac * opt_.sfm * master_.bulk_modulus * A / std::sqrt(std::max(d13, d24));
+    for (int d = 0; d < 3; ++d) h = std::max(h, b[3 + d] - b[d]);
+    const double tm = opt_.ignore_thickness ? 0.0 : master_.thickness[s];
+    const double rel = opt_.release_depth > 0 ? opt_.release_depth : (tm > 0 ? tm : 0.5 * std::sqrt(A));
+    reach = std::max(reach, 0.5 * tm + rel);
+  }
+  // Uniform grid (7.1 step 1): each segment box inflated by the contact reach goes into every
+  // cell it overlaps; a slave looks only in its own cell.
+  const double cell = std::max(h, 2.0 * reach) + 1e-12;
+  grid_.clear();
+  for (std::size_t s = 0; s < ns; ++s) {
+    const auto& b = box[s];
+    long long lo[3], hi[3];
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = static_cast<long long>(std::floor((b[d] - reach) / cell));
+      hi[d] = static_cast<long long>(std::floor((b[3 + d] + reach) / cell));
+    }
+    for (long long i = lo[0]; i <= hi[0]; ++i)
+      for (long long j = lo[1]; j <= hi[1]; ++j)
+        for (long long k = lo[2]; k <= hi[2]; ++k) grid_.push_back({cell_key(i, j, k), static_cast<int>(s)});
+  }
+  std::sort(grid_.begin(), grid_.end());
+
+  for (Index i : touched_)
+    for (int d = 0; d < 3; ++d) fc_now_[d][i] = 0.0;
+  double w_fric = 0.0, spring_dt = 1e300;
+  int active = 0;
+  fsum_ = {0, 0, 0};
+  for (std::size_t k = 0; k < slaves_.size(); ++k) {
+    const Index sn = slaves_[k];
+    SlaveState& S = state_[k];
+    const double xs[3] = {nodes.x[0][sn], nodes.x[1][sn], nodes.x[2][sn]};
+    const long long key = cell_key(static_cast<long long>(std::floor(xs[0] / cell)), static_cast<long long>(std::floor(xs[1] / cell)),
+                                   static_cast<long long>(std::floor(xs[2] / cell)));
+    auto range = std::equal_range(grid_.begin(), grid_.end(), std::pair<long long, int>{key, -1},
+                                  [](const auto& a, const auto& b) { return a.first < b.first; });
+    int best = -1;
+    double best_abs = 1e300;
+    Projection bestP;
+    for (auto it = range.first; it != range.second; ++it) {
+      const int s = it->second;
+      if (s < 0) continue;
+      double X[4][3];
+      for (int I = 0; I < 4; ++I)
+        for (int d = 0; d < 3; ++d) X[I][d] = nodes.x[d][master_.segments[s][I]];
+      const Projection P = project(xs, X);
+      if (!P.inside) continue;
+      const double r[3] = {xs[0] - P.p[0], xs[1] - P.p[1], xs[2] - P.p[2]};
+      const double dist = dot3(r, P.n);
+      // The projection must be (nearly) along the normal: the node is over this segment.
+      if (std::abs(dist) < best_abs) {
+        best_abs = std::abs(dist);
+        best = s;
+        bestP = P;
+      }
+    }
+    S.pen = 0.0;
+    if (best < 0) {
+      S.side = 0;
+      S.ft[0] = S.ft[1] = S.ft[2] = 0.0;
+      continue;
+    }
+    const Projection& P = bestP;
+    const double r[3] = {xs[0] - P.p[0], xs[1] - P.p[1], xs[2] - P.p[2]};
+    const double dist = dot3(r, P.n);
+    const double tm = opt_.ignore_thickness ? 0.0 : master_.thickness[best];
+    const double rel = opt_.release_depth > 0 ? opt_.release_depth : (tm > 0 ? tm : 0.5 * std::sqrt(quad_area(nodes, master_.segments[best])));
+    if (S.side == 0) S.side = dist >= 0 ? 1 : -1;
+    const double g = S.side * dist - 0.5 * tm;
+    if (g >= 0.0) {
+      S.side = dist >= 0 ? 1 : -1;  // outside: remember which side
+      S.ft[0] = S.ft[1] = S.ft[2] = 0.0;
+      continue;
+    }
+    if (g <= -rel) {  // too deep: released (PENMAX-like)
+      S.ft[0] = S.ft[1] = S.ft[2] = 0.0;
+      continue;
+    }
+    ++active;
+    S.pen = -g;
+    max_pen_ = std::max(max_pen_, -g);
+    if (tm > 0) max_pen_ratio_ = std::max(max_pen_ratio_, -g / tm);
+    // Penalty stiffness (7.2).
+    double kk = km_[best];
+    const bool have_slave = !ks_.empty() && ks_[k] > 0;
+    const double kslave = have_slave ? opt_.slsfac * opt_.sfs * ks_[k] : 0.0;
+    if (have_slave) {
+      if (opt_.side == PenaltySide::slave) kk = kslave;
+      else if (opt_.side == PenaltySide::min) kk = std::min(kk, kslave);
+    }
+    double mm = 0.0;
+    for (int I = 0; I < 4; ++I) mm += P.N[I] * nodes.m[master_.segments[best][I]];
+    const double mstar = std::min(nodes.m[sn], mm > 0 ? mm : nodes.m[sn]);
+    if (opt_.soft == 1 && dt0_ > 0) kk = std::max(kk, opt_.sofscl * 0.5 * mstar / (dt0_ * dt0_));
+    if (nodes.m[sn] > 0) spring_dt = std::min(spring_dt, 2.0 * std::sqrt(nodes.m[sn] / kk));
+    const double fn = kk * (-g);
+    double fn_total = fn;  // with VDC damping
+    double nn[3];
+    for (int d = 0; d < 3; ++d) nn[d] = S.side * P.n[d];
+    // Friction (7.3).
+    double vrel[3];
+    for (int d = 0; d < 3; ++d) {
+      vrel[d] = nodes.v[d][sn];
+      for (int I = 0; I < 4; ++I) vrel[d] -= P.N[I] * nodes.v[d][master_.segments[best][I]];
+    }
+    const double vn = dot3(vrel, nn);
+    if (opt_.vdc > 0) fn_total = std::max(0.0, fn - 0.01 * opt_.vdc * 2.0 * std::sqrt(kk * mstar) * vn);
+    double vt[3] = {vrel[0] - vn * nn[0], vrel[1] - vn * nn[1], vrel[2] - vn * nn[2]};
+    const double vtm = std::sqrt(dot3(vt, vt));
+    double ft[3] = {0, 0, 0};
+    if (opt_.fs > 0 || opt_.fd > 0) {
+      const double mu = opt_.fd + (opt_.fs - opt_.fd) * std::exp(-opt_.dc * vtm);
+      double Fy = mu * fn_total;
+      if (opt_.vc > 0) Fy = std::min(Fy, opt_.vc * quad_area(nodes, master_.segments[best]));
+      // Old tangential force rotated into the current tangent plane, length kept.
+      const double old_len = std::sqrt(dot3(S.ft, S.ft));
+      double fo[3];
+      const double fon = dot3(S.ft, nn);
+      for (int d = 0; d < 3; ++d) fo[d] = S.ft[d] - fon * nn[d];
+      const double lo = std::sqrt(dot3(fo, fo));
+      if (lo > 0)
+        for (double& c : fo) c *= old_len / lo;
+      for (int d = 0; d < 3; ++d) ft[d] = fo[d] - kk * vt[d] * dt;
+      const double lf = std::sqrt(dot3(ft, ft));
+      if (lf > Fy && lf > 0)
+        for (double& c : ft) c *= Fy / lf;
+      // Friction work on the relative tangential motion over this step (7.4).
+      double fsum[3];
+      for (int d = 0; d < 3; ++d) fsum[d] = 0.5 * (fo[d] + ft[d]);
+      w_fric -= dot3(fsum, vt) * dt;
+    }
+    for (int d = 0; d < 3; ++d) S.ft[d] = ft[d];
+    for (int d = 0; d < 3; ++d) {
+      const double f = fn_total * nn[d] + ft[d];
+      fc_now_[d][sn] += f;
+      fsum_[d] += f;
+      for (int I = 0; I < 4; ++I) fc_now_[d][master_.segments[best][I]] -= P.N[I] * f;
+    }
+  }
+  // Work of the contact forces on the nodes (trapezoidal, 6.5); the contact energy is its negative.
+  double w = 0.0;
+  for (Index i : touched_)
+    for (int d = 0; d < 3; ++d) {
+      nodes.f[d][i] += fc_now_[d][i];
+      w += 0.5 * (fc_prev_[d][i] + fc_now_[d][i]) * nodes.v[d][i] * dt;
+    }
+  std::swap(fc_prev_, fc_now_);
+  e_total_ -= w;
+  e_fric_ += w_fric;
+  de.contact -= w;
+  active_ = active;
+  spring_dt_ = spring_dt;
+}
+
+}  // namespace calib::fe

@@ -1,0 +1,111 @@
+// *CONTACT_NODES_TO_SURFACE, penalty form, with Coulomb friction (formulations.md 7.1-7.4):
+// slave nodes against bilinear master segments of shells, contact on either side of the shell
+// with the thickness offset +-t/2 (7.1 step 3).
+//
+// Per cycle (a ForceSet, evaluated at x^n with v^(n-1/2) and dt^(n-1/2)):
+//   search   uniform grid over the segment bounding boxes (inflated by t/2 + release depth),
+//            rebuilt every cycle (7.1 step 1: our models are small);
+//   project  closest point on the bilinear segment by Newton on (x_s - x(xi,eta)).x_xi = 0,
+//            .x_eta = 0; accepted inside |xi|, |eta| <= 1 + 1e-6; the smallest |distance| wins;
+//   gap      g = side (n . (x_s - x_c)) - t/2, side = the side of the mid-surface the slave was on
+//            when last outside the shell (so a node cannot be pushed through a thin plate);
+//            contact while -release < g < 0;
+//   normal   f_s = k (-g) side n on the slave, -N_I(xi, eta) f_s on the master nodes (7.1 step 4);
+//   friction tangential spring with return (7.3): f* = f_t(rotated into the tangent plane)
+//            - k de, de = relative tangential velocity x dt; |f_t| <= mu |f_n|,
+//            mu = FD + (FS - FD) exp(-DC |v_t|), optionally <= VC A_segment;
+//   VDC      optional normal damping -VDC/100 2 sqrt(k m*) v_n while in contact (compressive only).
+// Penalty k (7.2): master k_m = SLSFAC SFM K_m A / max diagonal (shell segment); slave
+// k_s = SLSFAC SFS k_node (given per slave node, e.g. solid_face_stiffness(): K A^2 / V);
+// PenaltySide chooses master, slave or the smaller (default, 10.3). SOFT = 1: k = max(k0, SOFSCL
+// 0.5 m* / dt0^2) with m* = min(slave mass, N_I-weighted master mass), dt0 the first step.
+// Energies (7.4): the work of all contact forces on the nodes, trapezoidal like every force
+// (6.5), booked as `contact` ("sliding energy" = normal spring energy + friction work);
+// friction_energy() is the friction part (1/2 (f_t^(n-1) + f_t^n) . de), normal_energy() the rest.
+#pragma once
+
+#include "calib/fe/mesh.hpp"
+#include "calib/fe/nodes.hpp"
+#include "calib/fe/shell.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace calib::fe {
+
+enum class PenaltySide { master, slave, min };
+
+struct ContactOptions {
+  double slsfac = 0.1;        // *CONTROL_CONTACT SLSFAC
+  double sfs = 1.0, sfm = 1.0;
+  PenaltySide side = PenaltySide::min;
+  int soft = 0;               // 0 or 1
+  double sofscl = 0.1;
+  double fs = 0.0, fd = 0.0, dc = 0.0, vc = 0.0;  // friction, card 2 (Coulomb: FS = FD, DC = 0)
+  double vdc = 0.0;           // normal viscous damping, % of critical 2 sqrt(k m*) (card 2 VDC)
+  bool ignore_thickness = false;
+  double release_depth = 0.0;   // mm; 0: the master thickness (or half a segment size when thickness ignored)
+  bool limit_time_step = false; // include 2 sqrt(m_s / k) of the active springs in stable_dt (6.3)
+};
+
+struct MasterSurface {
+  QuadConnectivity segments;     // counter-clockwise from the +normal side
+  std::vector<double> thickness; // per segment, mm
+  double bulk_modulus = 0.0;     // MPa, of the master material (for k_m)
+};
+
+// The mid-surface segments of a shell set, its thickness and bulk modulus E / (3 (1 - 2 nu)).
+MasterSurface shell_master_surface(const ShellSet& shells);
+// Slave nodal stiffness base K A^2 / V of the solid face carrying each node (7.2), the largest
+// over the faces listed (faces: quads of hex faces with the volume of their hex).
+std::vector<double> solid_face_stiffness(const Nodes& nodes, const NodeSet& slaves, const QuadConnectivity& faces,
+                                         const std::vector<double>& face_volume, double bulk_modulus);
+
+class NodeToSurfaceContact final : public ForceSet {
+ public:
+  // slave_stiffness: per slave node (same order as `slaves`) the base k_node before SLSFAC SFS;
+  // empty = not available (then the master stiffness is used whatever PenaltySide says).
+  NodeToSurfaceContact(std::string name, NodeSet slaves, std::vector<double> slave_stiffness, MasterSurface master,
+                       ContactOptions options);
+
+  std::string name() const override { return name_; }
+  void add_mass(std::vector<double>&) const override {}
+  void add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) override;
+  double stable_dt(const Nodes&) const override { return opt_.limit_time_step ? spring_dt_ : 1e300; }
+  std::string stable_dt_detail() const override { return "contact spring 2 sqrt(m / k)"; }
+
+  double sliding_energy() const { return e_total_; }
+  double friction_energy() const { return e_fric_; }
+  double normal_energy() const { return e_total_ - e_fric_; }
+  double max_penetration() const { return max_pen_; }           // mm, over the run
+  double max_penetration_ratio() const { return max_pen_ratio_; }  // penetration / master thickness
+  double penetration(std::size_t k) const { return state_[k].pen; }  // current, slave k (0 if none)
+  int active() const { return active_; }
+  std::array<double, 3> slave_force() const { return fsum_; }   // total contact force on the slaves, N
+  double spring_dt() const { return spring_dt_; }              // smallest 2 sqrt(m / k) this cycle
+  const NodeSet& slaves() const { return slaves_; }
+  void reset();
+
+ private:
+  struct SlaveState {
+    int side = 0;
+    double ft[3] = {0, 0, 0};
+    double pen = 0.0;
+  };
+  std::string name_;
+  NodeSet slaves_;
+  std::vector<double> ks_;
+  MasterSurface master_;
+  ContactOptions opt_;
+  std::vector<SlaveState> state_;
+  std::vector<double> km_;  // per segment master stiffness
+  NodeSet touched_;         // slaves + master nodes
+  std::array<std::vector<double>, 3> fc_prev_, fc_now_;
+  std::vector<std::pair<long long, int>> grid_;
+  double e_total_ = 0.0, e_fric_ = 0.0, max_pen_ = 0.0, max_pen_ratio_ = 0.0, dt0_ = 0.0, spring_dt_ = 1e300;
+  int active_ = 0;
+  std::array<double, 3> fsum_{0, 0, 0};
+};
+
+}  // namespace calib::fe

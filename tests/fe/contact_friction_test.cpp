@@ -1,0 +1,110 @@
+// Node-to-surface penalty contact with Coulomb friction (formulations.md 7.1-7.4).
+//   1. Point masses sliding on a clamped shell plate under (scaled) gravity decelerate at mu g
+//      (within 2 %), on the +z face at +t/2 (thickness offset) and, with gravity reversed, on the
+//      -z face at -t/2; friction work = lost kinetic energy; the energy balance closes.
+//   2. A node dropped on the 1.6 mm [KM07] plate at 135 m/s x sin 30 deg = 67.5 m/s: with the
+//      master (plate) penalty the penetration stays below 5 % of the thickness; it rebounds and
+//      it rebounds no faster than it came (TSSFAC 0.45, [KM07]'s halved step).
+#include "calib/fe/contact.hpp"
+#include "calib/fe/model.hpp"
+#include "calib/fe/shell.hpp"
+
+#include "contact_harness.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+using namespace calib::fe;
+
+TEST_CASE("point masses sliding on a shell plate decelerate at mu g", "[contact][friction]") {
+  const double mu = 0.3, g = 0.981;  // 100 g (mm/ms^2) keeps the run short
+  for (int face : {+1, -1}) {
+    Model model;
+    const double t = 2.0;
+    Plate plate = add_plate(model.nodes(), {.nx = 12, .ny = 4, .lx = 120.0, .ly = 40.0});
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = t});
+    clamp(model, sh, plate.all_nodes());  // a rigid support: the test is about the contact
+    // Four point masses, a "block" (not connected), on the chosen face, 0.1 g each.
+    NodeSet block;
+    for (double y : {15.0, 25.0})
+      for (double x : {10.0, 14.0}) block.push_back(model.nodes().add(x, y, face * 0.5 * t));
+    const double m = 0.1, v0 = 2.0;
+    model.add_set(std::make_unique<test::PointMasses>(block, m, std::array<double, 3>{0, 0, -face * g}));
+    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>("contact", block, std::vector<double>{},
+                                                                  shell_master_surface(sh.set),
+                                                                  ContactOptions{.side = PenaltySide::master, .fs = mu, .fd = mu, .vdc = 20.0}));
+    model.set_initial_velocity(block, {v0, 0, 0});
+    double v1 = 0, v2 = 0;
+    const double t1 = 1.0, t2 = 5.0;  // stops at v0 / (mu g) = 6.8 ms
+    model.run(t1);
+    v1 = model.nodes().v[0][block[0]];
+    const double ke1 = model.energies().kinetic, ef1 = c.friction_energy();
+    model.run(t2);
+    v2 = model.nodes().v[0][block[0]];
+    const double decel = (v1 - v2) / (t2 - t1);
+    const double ke2 = model.energies().kinetic, ef2 = c.friction_energy();
+    INFO("face " << face << ": deceleration " << decel << " vs mu g " << mu * g << "; penetration " << c.max_penetration()
+                 << " mm; friction work " << ef2 - ef1 << " vs KE loss " << ke1 - ke2);
+    CHECK(decel == Approx(mu * g).epsilon(0.02));
+    CHECK(ef2 - ef1 == Approx(ke1 - ke2).epsilon(0.02));
+    CHECK(c.active() == 4);
+    CHECK(std::abs(model.nodes().x[2][block[0]] - face * 0.5 * t) < 0.01 * t);  // rides on the offset surface
+    CHECK(model.energies().relative_error() < 0.01);
+  }
+  SECTION("frictionless: no deceleration") {
+    Model model;
+    Plate plate = add_plate(model.nodes(), {.nx = 6, .ny = 2, .lx = 60.0, .ly = 20.0});
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = 2.0});
+    clamp(model, sh, plate.all_nodes());
+    NodeSet block{model.nodes().add(5.0, 10.0, 1.0)};
+    model.add_set(std::make_unique<test::PointMasses>(block, 0.1, std::array<double, 3>{0, 0, -g}));
+    model.add_set(std::make_unique<NodeToSurfaceContact>("contact", block, std::vector<double>{}, shell_master_surface(sh.set),
+                                                         ContactOptions{}));
+    model.set_initial_velocity(block, {2.0, 0, 0});
+    model.run(5.0);
+    CHECK(model.nodes().v[0][block[0]] == Approx(2.0).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("node dropped on the 1.6 mm plate at 67.5 m/s penetrates < 5 % of the thickness", "[contact][penetration]") {
+  // Slave node mass of a 2.5 mm rubber element of the ribbon: 1.02e-3 x 0.737 x 2.5^3 / ... ~ 0.012 g.
+  const double t = 1.6, m = 0.012, v = 67.5;
+  auto drop = [&](PenaltySide side, double k_slave, double tssfac) {
+    Model model({.tssfac = tssfac});
+    Plate plate = add_plate(model.nodes(), {.nx = 10, .ny = 10, .lx = 65.0, .ly = 65.0});
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = t});
+    clamp(model, sh, plate.boundary());
+    NodeSet node{model.nodes().add(32.5 + 1.3, 32.5 - 2.1, 0.5 * t + 0.2)};
+    model.add_set(std::make_unique<test::PointMasses>(node, m, std::array<double, 3>{0, 0, 0}));
+    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>("contact", node, std::vector<double>{k_slave},
+                                                                  shell_master_surface(sh.set), ContactOptions{.side = side}));
+    model.set_initial_velocity(node, {0, 0, -v});
+    double e_normal_max = 0;
+    model.run(0.1, Output::every_steps(1), [&](Model&) { e_normal_max = std::max(e_normal_max, c.normal_energy()); });
+    struct R { double pen, vz, e_normal_end, e_normal_max, err, ke0; };
+    return R{c.max_penetration_ratio(), model.nodes().v[2][node[0]], c.normal_energy(), e_normal_max,
+             model.energies().relative_error(), 0.5 * m * v * v};
+  };
+  // Rubber slave stiffness of 7.2: K A^2 / V = 936.9 x 6.25^2 / 10.31 / ... -> 355 N/mm after SLSFAC 0.1.
+  const double k_rubber = 3550.0;
+  const auto master = drop(PenaltySide::master, k_rubber, 0.45);
+  const auto soft = drop(PenaltySide::min, k_rubber, 0.45);
+  const auto master09 = drop(PenaltySide::master, k_rubber, 0.9);
+  std::cout << "TSSFAC 0.9: pen/t " << master09.pen << ", rebound " << master09.vz << ", normal energy end " << master09.e_normal_end << "\n";
+  std::cout << "node drop 67.5 m/s: penetration / t = " << master.pen << " (master penalty), " << soft.pen
+            << " (min = rubber slave penalty)\n";
+  INFO("master: pen/t " << master.pen << ", rebound vz " << master.vz << ", normal energy max " << master.e_normal_max
+                        << " end " << master.e_normal_end << ", balance " << master.err);
+  CHECK(master.pen < 0.05);
+  CHECK(master.vz > 0.0);                                // rebounded
+  CHECK(master.e_normal_max > 0.05 * master.ke0);        // the spring really worked
+  // No energy created at the paper's TSSFAC 0.45 (at 0.9 the spring, 2 sqrt(m/k) = 1.2 us vs a
+  // 1.07 us step, is barely resolved and the node rebounds faster than it came: see the output).
+  CHECK(master.vz <= v);
+  CHECK(master.err < 0.01);
+  // The softer rubber-side penalty penetrates much deeper (why the default matters, 10.3).
+  CHECK(soft.pen > 3.0 * master.pen);
+}
