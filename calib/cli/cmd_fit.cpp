@@ -14,7 +14,6 @@
 
 namespace calib::cli {
 
-Action add_fit(CLI::App& app);
 
 namespace {
 struct FitArgs {

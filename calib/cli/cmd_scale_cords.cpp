@@ -9,7 +9,6 @@
 
 namespace calib::cli {
 
-Action add_scale_cords(CLI::App& app);
 
 namespace {
 struct ScaleArgs {

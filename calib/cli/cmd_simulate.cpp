@@ -59,7 +59,7 @@ models::MaterialSet read_material_params(const std::string& file) {
 
 namespace {
 struct SimulateArgs {
-  std::string test, params, vtu, out, cords, speed_mode = "fast";
+  std::string test, params, vtu, out, cords, speed_mode = "fast", solver = "explicit";
   std::optional<double> speed;
   int refine = 1;
   double tssfac = 0.9;
@@ -78,6 +78,9 @@ Action add_simulate(CLI::App& app) {
   app.add_option("--cords", a->cords, "cord placement: shared_node (paper) | embedded | none");
   app.add_option("--loading", a->speed_mode, "fast (smooth ramp, quasi-static) | paper (0.5 m/s)")
       ->check(CLI::IsMember({"fast", "paper"}));
+  app.add_option("--solver", a->solver,
+                 "explicit (central differences, the paper's) | static (Newton equilibrium path, stick walls; quasi-static tests)")
+      ->check(CLI::IsMember({"explicit", "static"}));
   app.add_option("--speed", a->speed, "override the loading / impact speed (m/s)");
   app.add_option("--refine", a->refine, "divide every element size by this factor")->check(CLI::PositiveNumber);
   app.add_option("--tssfac", a->tssfac, "time-step scale factor (0, 1]");
@@ -85,6 +88,7 @@ Action add_simulate(CLI::App& app) {
   app.add_option("--points", a->points, "curve points")->check(CLI::Range(2, 100000));
   app.footer(
       "Example:\n  calib simulate tension_x --params fits/out/table1/params.json --out out/tension_x.csv\n"
+      "  calib simulate tension_y --params p.json --solver static --out out/tension_y_static.csv\n"
       "  calib simulate drop_hammer --params p.json --vtu out/hammer --json");
   return [a](const CommonFlags& flags) {
     using namespace calib::specimens;
@@ -93,6 +97,7 @@ Action add_simulate(CLI::App& app) {
     Setup s = a->speed_mode == "paper" ? Setup::paper(t) : Setup::fast(t);
     if (!a->cords.empty()) s.cords = placement_from_string(a->cords);
     if (a->speed) s.speed = *a->speed;
+    s.solver = a->solver == "static" ? Solver::static_equilibrium : Solver::explicit_dynamics;
     s.tssfac = a->tssfac;
     s.mass_damping = a->damping;
     s.output_points = a->points;
@@ -100,8 +105,8 @@ Action add_simulate(CLI::App& app) {
     SimulateOptions opt;
     if (!a->vtu.empty()) opt.vtu_dir = a->vtu;
     if (!flags.quiet && !flags.json)
-      fmt::print(stderr, "simulate {}: {} x {} x {} elements, cords {}, speed {} m/s ...\n", to_string(t), s.nx, s.ny, s.nz,
-                 to_string(s.cords), s.speed);
+      fmt::print(stderr, "simulate {}: {} x {} x {} elements, cords {}, speed {} m/s, {} solver ...\n", to_string(t), s.nx,
+                 s.ny, s.nz, to_string(s.cords), s.speed, a->solver);
     Result r;
     try {
       r = simulate(m, s, opt);
@@ -127,6 +132,11 @@ Action add_simulate(CLI::App& app) {
       nlohmann::json j{{"ok", true}, {"test", to_string(t)}, {"setup", setup_json(s)}, {"stats", stats_json(r.stats)}};
       j["curve"] = curve_json(r.curve);
       print_json(j);
+    } else if (!flags.quiet && r.stats.solver == Solver::static_equilibrium) {
+      fmt::print(stderr, "  {} load steps ({} cut), {} Newton iterations, {} tangents, {:.2f} s wall, r = {:.4f}\n",
+                 r.stats.steps, r.stats.step_cuts, r.stats.newton_iterations, r.stats.tangent_assemblies,
+                 r.stats.wall_seconds, r.stats.volume_fraction);
+      if (!a->out.empty()) fmt::print(stderr, "  wrote {} (+ .json)\n", a->out);
     } else if (!flags.quiet) {
       fmt::print(stderr, "  {} steps, {:.2f} s wall, energy error {:.2e}, KE/IE (excess) max {:.2e}, r = {:.4f}, rho = {:.4f} rho0\n",
                  r.stats.steps, r.stats.wall_seconds, r.stats.energy_error, r.stats.kinetic_internal_max,

@@ -34,5 +34,7 @@ Action add_drucker(CLI::App& app);
 Action add_export(CLI::App& app);
 Action add_simulate(CLI::App& app);
 Action add_make_synthetic(CLI::App& app);
+Action add_fit(CLI::App& app);
+Action add_scale_cords(CLI::App& app);
 
 }  // namespace calib::cli

@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   reg("fit-curve", "fit Mooney-Rivlin A1, A2 directly to homogeneous stress-stretch curves", add_fit_curve);
   reg("drucker", "Drucker stability of Mooney-Rivlin constants in the six Abaqus modes", add_drucker);
   reg("export", "write LS-DYNA keyword and Abaqus/CalculiX material cards", add_export);
+  reg("fit", "calibrate A1, A2 and the cords against FE models of the tests (fit definition JSON)", add_fit);
+  reg("scale-cords", "coarse-mesh cord scaling of [KM07] Eq. 6: beta, scaled cord area and diameter",
+      add_scale_cords);
   reg("simulate", "run one of the paper's virtual tests and write the curve it measures", add_simulate);
   reg("make-synthetic", "regenerate experiments/tyre_synthetic/ from Table 1 (synthetic, seeded noise)",
       add_make_synthetic);

@@ -17,3 +17,8 @@ if(CORD_TESTS)
   target_link_libraries(fe_cords_tests PRIVATE calib_fe calib_catch_main)
   catch_discover_tests(fe_cords_tests)
 endif()
+
+# Shell and contact tests (tests/fe/shell.cmake: fe_shell_tests).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shell.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/shell.cmake)
+endif()
