@@ -7,6 +7,7 @@ target_include_directories(calib_specimens PUBLIC ${PROJECT_SOURCE_DIR})
 if(TARGET calib_fe_static)
   target_link_libraries(calib_specimens PUBLIC calib_fe_static)
   target_compile_definitions(calib_specimens PUBLIC CALIB_HAVE_FE_STATIC=1)
+  target_sources(calib_specimens PRIVATE static_simulate.cpp)  # Solver::static_equilibrium
 endif()
 # fmt after calib_fe: calib/fe/vtu.cpp uses fmt but calib_fe does not link it (reported to the
 # fe-core room); a static library's dependencies must follow it on the link line.

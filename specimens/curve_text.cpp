@@ -56,7 +56,11 @@ nlohmann::json curve_json(const Curve& c) {
 }
 
 nlohmann::json stats_json(const RunStats& s) {
-  return {{"steps", s.steps},
+  return {{"solver", s.solver == Solver::static_equilibrium ? "static" : "explicit"},
+          {"steps", s.steps},
+          {"newton_iterations", s.newton_iterations},
+          {"step_cuts", s.step_cuts},
+          {"tangent_assemblies", s.tangent_assemblies},
           {"wall_seconds", s.wall_seconds},
           {"build_seconds", s.build_seconds},
           {"t_end_ms", s.t_end},

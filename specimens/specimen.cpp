@@ -6,6 +6,7 @@
 #include "calib/fe/mesh.hpp"
 #include "calib/fe/vtu.hpp"
 #include "specimens/meshes.hpp"
+#include "specimens/static_simulate.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -384,11 +385,21 @@ void write_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::In
 
 }  // namespace
 
+namespace detail {  // for the static path (static_simulate.hpp): one definition of each measurement
+double cord_mid_section_force(const Built& b) { return cord_section_force(b); }
+void write_vtu_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn, double t) {
+  write_frame(series, b, conn, t);
+}
+}  // namespace detail
+
 Result simulate(const models::MaterialSet& material, const Setup& setup, const SimulateOptions& options) {
-  if (setup.solver == Solver::static_equilibrium)
-    throw std::invalid_argument(
-        "specimens::simulate: the static-equilibrium path is run by calib/fe/static on specimens::build()'s model; "
-        "this build has no such solver hooked in");
+  if (setup.solver == Solver::static_equilibrium) {
+#ifdef CALIB_HAVE_FE_STATIC
+    return detail::simulate_static(material, setup, options);  // static_simulate.cpp
+#else
+    throw std::invalid_argument("specimens::simulate: this build has no calib/fe/static (static-equilibrium path)");
+#endif
+  }
   const auto t0 = std::chrono::steady_clock::now();
   Built b = build(material, setup);
   fe::Model& model = b.model;

@@ -118,7 +118,11 @@ struct Curve {
 };
 
 struct RunStats {
-  long steps = 0;
+  Solver solver = Solver::explicit_dynamics;
+  long steps = 0;                   // explicit: time steps; static: converged load steps
+  // Static path only (calib/fe/static): KINSOL Newton iterations, load steps cut and retried,
+  // FD tangent assemblies.
+  long newton_iterations = 0, step_cuts = 0, tangent_assemblies = 0;
   double wall_seconds = 0.0;        // run only
   double build_seconds = 0.0;       // mesh + model
   double t_end = 0.0;               // ms
@@ -180,7 +184,9 @@ struct SimulateOptions {
 };
 
 // Runs the test; throws fe::SimulationFailure when the run fails its checks, and
-// std::invalid_argument for a Setup that makes no sense.
+// std::invalid_argument for a Setup that makes no sense. Setup::solver = static_equilibrium
+// solves the same model's equilibrium path (calib/fe/static; quasi-static tests only, walls
+// in stick contact), same curve columns and definitions, at the same strains.
 Result simulate(const models::MaterialSet& material, const Setup& setup, const SimulateOptions& options = {});
 
 }  // namespace calib::specimens

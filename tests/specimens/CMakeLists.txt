@@ -1,7 +1,7 @@
 # Virtual-laboratory tests. Default set: fast (< 3 min on 2 cores); LABEL validation: the slow
 # ones (paper speed 0.5 m/s, mesh halving). bench_specimens: LABEL bench.
 if(TARGET calib_specimens)
-  add_executable(specimens_tests specimens_test.cpp findings_test.cpp)
+  add_executable(specimens_tests specimens_test.cpp findings_test.cpp static_vs_explicit_test.cpp)
   target_link_libraries(specimens_tests PRIVATE calib_specimens calib_catch_main)
   catch_discover_tests(specimens_tests TEST_SPEC "~[validation]")
   catch_discover_tests(specimens_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"

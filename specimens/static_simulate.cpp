@@ -1,0 +1,113 @@
+// Static-equilibrium path of the virtual laboratory (see static_simulate.hpp).
+#include "specimens/static_simulate.hpp"
+
+#include "calib/fe/static/static_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <stdexcept>
+
+namespace calib::specimens::detail {
+
+Result simulate_static(const models::MaterialSet& material, const Setup& setup, const SimulateOptions& options) {
+  if (is_impact(setup.test))
+    throw std::invalid_argument(std::string("specimens::simulate: ") + to_string(setup.test) +
+                                " is an impact (a free-mass wall): the static path has no inertia; use the explicit solver");
+  const auto t0 = std::chrono::steady_clock::now();
+  Built b = build(material, setup);
+  fe::Model& model = b.model;
+  // (fe::StaticSystem calls Model::initialize() itself: in wall_seconds here, in build_seconds explicitly.)
+  const double build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const bool tension = is_tension(setup.test);
+  const int np = setup.output_points;
+  fe::StaticOptions opt;
+  opt.t_end = b.t_end;
+  opt.output_dt = b.t_end / (np - 1);  // the explicit curve's bin width: same strain sampling
+
+  std::vector<double> c_time, c_disp, c_force, c_cord;
+  double cord_share = 0, cord_force_max = 0;
+  bool share_taken = false;
+  const double share_disp = setup.cord_share_strain * b.gauge_length;
+  double prev_disp = 0, prev_force = 0, prev_cord = 0;
+  const std::vector<fe::Index> conn = options.vtu_dir ? [&] {
+    std::vector<fe::Index> c;
+    for (const auto& h : b.rubber->connectivity()) c.insert(c.end(), h.begin(), h.end());
+    return c;
+  }() : std::vector<fe::Index>{};
+  std::optional<fe::PvdSeries> series;
+  if (options.vtu_dir) series.emplace(*options.vtu_dir, to_string(setup.test));
+  const double frame_dt = b.t_end / std::max(1, options.vtu_frames - 1);
+  double next_frame = 0.0;
+
+  auto measure = [&](fe::Model&, const fe::StaticState& s) {
+    const double t = s.time();
+    // Same definitions as the explicit run (specimen.cpp simulate()): tension = elongation (both
+    // ends move) and the reaction at the +end face along the load; compression = platen travel
+    // and the normal force on the platen.
+    const double disp = tension ? 2.0 * b.prescribed_displacement(t) : b.prescribed_displacement(t);
+    const double force = tension ? s.reaction(b.load_nodes)[b.load_dof] : s.wall_force(*b.top_wall);
+    const double cord = tension ? cord_mid_section_force(b) : 0.0;
+    if (b.cords)
+      for (double F : b.cords->forces()) cord_force_max = std::max(cord_force_max, F);
+    if (tension && !share_taken && disp >= share_disp) {
+      // Interpolated to cord_share_strain between the two states around it (the explicit run
+      // takes the first step past it, which is the same point within its dt).
+      share_taken = true;
+      const double w = disp > prev_disp ? (share_disp - prev_disp) / (disp - prev_disp) : 1.0;
+      const double Fi = prev_force + w * (force - prev_force), Ci = prev_cord + w * (cord - prev_cord);
+      cord_share = Fi != 0 ? Ci / Fi : 0.0;
+    }
+    prev_disp = disp, prev_force = force, prev_cord = cord;
+    c_time.push_back(t);
+    c_disp.push_back(disp);
+    c_force.push_back(force);
+    c_cord.push_back(cord);
+    if (series && t >= next_frame - 1e-9 * frame_dt) {
+      write_vtu_frame(*series, b, conn, t);
+      next_frame += frame_dt;
+    }
+  };
+  const fe::StaticStats ss = fe::solve_static_path(model, opt, measure);
+
+  Result r;
+  std::vector<double> strain(c_disp.size()), stress(c_force.size());
+  for (std::size_t i = 0; i < strain.size(); ++i) {
+    strain[i] = c_disp[i] / b.gauge_length;
+    stress[i] = c_force[i] / b.area0;
+  }
+  r.curve.columns = {{"strain", "strain", "-", strain},
+                     {"stress", "stress", "MPa", stress},
+                     {"force", "force", "N", c_force},
+                     {"displacement", "displacement", "mm", c_disp},
+                     {"time", "time", "ms", c_time}};
+  if (tension) r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
+  // No inertia on the static path: the quasi-static check column is identically 0.
+  r.curve.columns.push_back({"kinetic_internal", "ratio", "-", std::vector<double>(c_time.size(), 0.0)});
+
+  RunStats& st = r.stats;
+  st.solver = Solver::static_equilibrium;
+  st.steps = ss.steps;
+  st.newton_iterations = ss.newton_iterations;
+  st.step_cuts = ss.failed_steps;
+  st.tangent_assemblies = ss.tangent_assemblies;
+  st.wall_seconds = ss.wall_seconds;
+  st.build_seconds = build_seconds;
+  st.t_end = c_time.empty() ? 0.0 : c_time.back();
+  st.cord_force_share = cord_share;
+  st.cord_force_max = cord_force_max;
+  st.volume_fraction = b.volume_fraction;
+  st.reduced_density = b.reduced_density;
+  st.cord_angle_deg = b.cord_angle_deg;
+  st.hexes = b.rubber->size();
+  st.cables = b.cords ? b.cords->size() : 0;
+  st.nodes = model.nodes().size();
+  st.cord_length = b.cord_length;
+  st.rubber_volume = b.rubber_volume;
+  st.area0 = b.area0;
+  st.gauge_length = b.gauge_length;
+  return r;
+}
+
+}  // namespace calib::specimens::detail

@@ -1,0 +1,125 @@
+// Static equilibrium (Setup::solver = static_equilibrium: calib/fe/static, Newton on the same
+// model) vs the explicit runs of the virtual laboratory (issue "3/7 Virtual laboratory": "Explicit
+// at 0.5 m/s and Newton static agree within 2 % of the peak stress on every quasi-static curve";
+// "Record which is faster for each test"). Default set: static vs the fast smooth-ramp explicit
+// run on tension_y and tension_x. [validation]: static vs the paper's 0.5 m/s ([KM07] §4) on
+// tension_x, tension_y and the prism (minutes each), and the prism's wall friction (explicit
+// Coulomb 0.778, [KM07] §5, vs the static path's stick contact). Every measured number is printed.
+#include "specimens/specimen.hpp"
+#include "specimens/synthetic.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+using namespace calib::specimens;
+
+namespace {
+
+double peak(const Curve& c, const std::string& y) {
+  double p = 0;
+  for (double v : c.column(y).values) p = std::max(p, std::abs(v));
+  return p;
+}
+
+struct Difference {
+  double max = 0, at = 0;  // max |a(x) - b(x)| over b's points in (0, x_max], and its strain
+};
+
+// a interpolated at b's strains (the explicit curve's points are bin averages of time-paired
+// strain and stress, the static curve's points are exact states).
+Difference stress_difference(const Curve& a, const Curve& b, double x_max) {
+  Difference d;
+  const auto& bx = b.column("strain").values;
+  const auto& by = b.column("stress").values;
+  for (std::size_t i = 0; i < bx.size(); ++i)
+    if (bx[i] > 0 && bx[i] <= x_max) {
+      const double e = std::abs(a.interpolate("strain", "stress", bx[i]) - by[i]);
+      if (e > d.max) d = {e, bx[i]};
+    }
+  return d;
+}
+
+Setup static_of(Setup s) {
+  s.solver = Solver::static_equilibrium;
+  return s;
+}
+
+Result run_static(Test t) {
+  Result r = simulate(table1_material(), static_of(Setup::paper(t)));
+  std::printf("[static]   %-20s %4ld load steps, %3ld cut, %5ld Newton iterations, %4ld tangents, wall %7.2f s\n",
+              to_string(t), r.stats.steps, r.stats.step_cuts, r.stats.newton_iterations, r.stats.tangent_assemblies,
+              r.stats.wall_seconds);
+  return r;
+}
+
+Result run_explicit(const std::string& label, const Setup& s) {
+  Result r = simulate(table1_material(), s);
+  std::printf("[explicit] %-20s %-10s %8ld steps, wall %7.2f s, energy error %.2e, KE/IE excess %.2e\n",
+              to_string(s.test), label.c_str(), r.stats.steps, r.stats.wall_seconds, r.stats.energy_error,
+              r.stats.kinetic_internal_max);
+  return r;
+}
+
+// Compared up to 97 % of max_strain: the explicit curve's last point is a partial bin (as in
+// findings_test.cpp's fast vs 0.5 m/s comparison).
+double compare(const char* what, Test t, const Result& stat, const Result& expl, double x_max) {
+  const Difference d = stress_difference(stat.curve, expl.curve, x_max);
+  const double rel = d.max / peak(expl.curve, "stress");
+  std::printf("%s %s: static vs explicit max difference %.3f MPa = %.2f %% of peak %.3f MPa (at strain %.3f, to %.2f); "
+              "static %.2f s vs explicit %.2f s\n",
+              to_string(t), what, d.max, 100 * rel, peak(expl.curve, "stress"), d.at, x_max, stat.stats.wall_seconds,
+              expl.stats.wall_seconds);
+  return rel;
+}
+
+}  // namespace
+
+TEST_CASE("static path: same curve columns and statistics as the explicit run", "[specimens][static]") {
+  Setup s = static_of(Setup::fast(Test::tension_y));
+  s.max_strain = 0.2, s.output_points = 11;
+  const Result r = simulate(table1_material(), s);
+  REQUIRE(r.curve.size() == 11);
+  for (const char* c : {"strain", "stress", "force", "displacement", "time", "cord_force", "kinetic_internal"})
+    CHECK_NOTHROW(r.curve.column(c));
+  CHECK(r.curve.column("strain").values.back() == Approx(0.2).epsilon(1e-9));
+  CHECK(r.curve.column("stress").values.back() > 0);
+  CHECK(r.stats.solver == Solver::static_equilibrium);
+  CHECK(r.stats.steps >= 10);
+  CHECK(r.stats.newton_iterations >= r.stats.steps);
+  CHECK(r.stats.wall_seconds > 0);
+  // Impacts are dynamic.
+  CHECK_THROWS_AS(simulate(table1_material(), static_of(Setup::paper(Test::drop_hammer))), std::invalid_argument);
+}
+
+TEST_CASE("static and the fast-ramp explicit run agree within 2 % of peak on tension_y and tension_x", "[specimens][static]") {
+  for (Test t : {Test::tension_y, Test::tension_x}) {
+    const Result stat = run_static(t);
+    const Result fast = run_explicit("fast", Setup::fast(t));
+    CHECK(compare("fast", t, stat, fast, 0.97 * Setup::fast(t).max_strain) < 0.02);
+  }
+}
+
+TEST_CASE("static and the explicit run at the paper's 0.5 m/s agree within 2 % of peak", "[validation][static]") {
+  for (Test t : {Test::tension_x, Test::tension_y, Test::compression_prism}) {
+    const Result stat = run_static(t);
+    const Result paper = run_explicit("0.5 m/s", Setup::paper(t));
+    CHECK(compare("0.5 m/s", t, stat, paper, 0.97 * Setup::paper(t).max_strain) < 0.02);
+  }
+}
+
+TEST_CASE("prism and cylinder: stick walls (static) vs Coulomb 0.778 and no-slip explicit walls", "[validation][static]") {
+  for (Test t : {Test::compression_prism, Test::compression_cylinder}) {
+    const Result stat = run_static(t);
+    const Result coulomb = run_explicit("fast", Setup::fast(t));
+    Setup noslip = Setup::fast(t);
+    noslip.friction = 1.0;  // RigidWall: mu >= 1 is no slip (LS-DYNA FRIC = 1), the static path's stick
+    const Result stick = run_explicit("fast mu=1", noslip);
+    const double x_max = 0.97 * Setup::fast(t).max_strain;
+    compare("fast (mu 0.778)", t, stat, coulomb, x_max);
+    CHECK(compare("fast (mu 1, no slip)", t, stat, stick, x_max) < 0.02);
+  }
+}
