@@ -3,12 +3,12 @@
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/cards.hpp"
 #include "calib/io/error.hpp"
+#include "calib/io/params.hpp"
 #include "models/units.hpp"
 
 #include <fmt/core.h>
 
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -17,43 +17,18 @@ namespace calib::cli {
 namespace {
 
 struct ExportArgs {
-  std::string params;  // JSON with any of A1, A2, nu, cord_E, cord_area, cord_angle_deg
+  std::string params;  // calib/io/params.hpp: A1, A2, nu, cord_E, cord_area, cord_angle_deg, rho0
   std::optional<double> a1, a2, nu, cord_e, cord_area, cord_length;
-  double rho0_kg_m3 = 1020.0;     // [KM07] section 3
+  std::optional<double> rho0_kg_m3;  // default: the params file's rho0, else 1020 kg/m^3 ([KM07] section 3)
   double volume_fraction = 0.567; // r = V_fibres / V_rubber of the tensile models ([KM07] section 4)
   bool no_cords = false, plate = false;
   std::string out = ".";
   std::string name = "tyre";
 };
 
-// Values from a params JSON (calib fit-curve --out, or calib fit's params.json) may be plain
-// numbers or {"value": x, ...} objects.
-std::optional<double> json_number(const nlohmann::json& j, const char* key, const std::string& path) {
-  if (!j.contains(key)) return std::nullopt;
-  const auto& v = j[key].is_object() && j[key].contains("value") ? j[key]["value"] : j[key];
-  if (!v.is_number())
-    throw io::InputError(path, 0, key, io::InputRule::not_a_number, "expected a number");
-  return v.get<double>();
-}
-
 int run(const ExportArgs& a, const CommonFlags& flags) {
   models::MaterialSet m;
-  if (!a.params.empty()) {
-    std::ifstream in(a.params);
-    if (!in) throw io::InputError(a.params, 0, "", io::InputRule::unreadable, "cannot open");
-    nlohmann::json j;
-    try {
-      in >> j;
-    } catch (const nlohmann::json::parse_error& e) {
-      throw io::InputError(a.params, 0, "", io::InputRule::bad_metadata, e.what());
-    }
-    if (auto v = json_number(j, "A1", a.params)) m.A1 = *v;
-    if (auto v = json_number(j, "A2", a.params)) m.A2 = *v;
-    if (auto v = json_number(j, "nu", a.params)) m.nu = *v;
-    if (auto v = json_number(j, "cord_E", a.params)) m.cord_E = *v;
-    if (auto v = json_number(j, "cord_area", a.params)) m.cord_area = *v;
-    if (auto v = json_number(j, "cord_angle_deg", a.params)) m.cord_angle_deg = *v;
-  }
+  if (!a.params.empty()) m = io::read_material_params(a.params);
   if (a.a1) m.A1 = *a.a1;
   if (a.a2) m.A2 = *a.a2;
   if (a.nu) m.nu = *a.nu;
@@ -61,9 +36,9 @@ int run(const ExportArgs& a, const CommonFlags& flags) {
   if (a.cord_area) m.cord_area = *a.cord_area;
   if (!(m.nu > -1.0 && m.nu < 0.5)) throw std::invalid_argument("nu must lie in (-1, 0.5)");
   if (!(a.volume_fraction >= 0.0)) throw std::invalid_argument("--volume-fraction must be >= 0");
-  if (!(a.rho0_kg_m3 > 0.0)) throw std::invalid_argument("--rho0 must be positive");
+  if (a.rho0_kg_m3 && !(*a.rho0_kg_m3 > 0.0)) throw std::invalid_argument("--rho0 must be positive");
 
-  m.rho0 = a.rho0_kg_m3 * units::kg_per_m3;
+  if (a.rho0_kg_m3) m.rho0 = *a.rho0_kg_m3 * units::kg_per_m3;
   io::CardSet s;
   s.tyre = m;
   // Both parts get the reduced density rho0/(1+r) ([KM07] section 3, formulations.md 3.5).

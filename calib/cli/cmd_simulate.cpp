@@ -2,6 +2,7 @@
 // for a material, written as a curve CSV (atomically) with optional VTU fields.
 #include "calib/cli/command.hpp"
 #include "calib/io/atomic_file.hpp"
+#include "calib/io/params.hpp"
 #include "calib/io/error.hpp"
 #include "specimens/curve_text.hpp"
 #include "specimens/specimen.hpp"
@@ -16,46 +17,6 @@
 #include <string>
 
 namespace calib::cli {
-
-// Reads A1, A2, nu, cord_E, cord_area, cord_angle_deg (and optionally rho0, form) from a JSON
-// object; each a plain number or {"value": x} (the shape a fit's params.json uses). Missing
-// keys keep Table 1 of [KM07]. Throws io::InputError naming the file and the key.
-models::MaterialSet read_material_params(const std::string& file);
-
-models::MaterialSet read_material_params(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw io::InputError(file, 0, "", io::InputRule::unreadable, "cannot open the parameter file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw io::InputError(file, 0, "", io::InputRule::bad_metadata, std::string("not JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw io::InputError(file, 0, "", io::InputRule::bad_metadata, "must be a JSON object");
-  const nlohmann::json& p = j.contains("parameters") && j["parameters"].is_object() ? j["parameters"] : j;
-  models::MaterialSet m;
-  auto num = [&](const char* key, double& out) {
-    if (!p.contains(key)) return;
-    const nlohmann::json& v = p[key].is_object() && p[key].contains("value") ? p[key]["value"] : p[key];
-    if (!v.is_number())
-      throw io::InputError(file, 0, std::string("/") + key, io::InputRule::bad_metadata, "must be a number or {\"value\": number}");
-    out = v.get<double>();
-  };
-  num("A1", m.A1);
-  num("A2", m.A2);
-  num("nu", m.nu);
-  num("cord_E", m.cord_E);
-  num("cord_area", m.cord_area);
-  num("cord_angle_deg", m.cord_angle_deg);
-  num("rho0", m.rho0);
-  if (p.contains("form")) {
-    const std::string f = p["form"].is_string() ? p["form"].get<std::string>() : "";
-    if (f == "mat027") m.form = models::RubberForm::mat027;
-    else if (f == "split") m.form = models::RubberForm::split;
-    else throw io::InputError(file, 0, "/form", io::InputRule::bad_metadata, "must be \"mat027\" or \"split\"");
-  }
-  return m;
-}
 
 namespace {
 struct SimulateArgs {
@@ -93,7 +54,7 @@ Action add_simulate(CLI::App& app) {
   return [a](const CommonFlags& flags) {
     using namespace calib::specimens;
     const Test t = test_from_string(a->test);
-    const models::MaterialSet m = read_material_params(a->params);
+    const models::MaterialSet m = io::read_material_params(a->params);
     Setup s = a->speed_mode == "paper" ? Setup::paper(t) : Setup::fast(t);
     if (!a->cords.empty()) s.cords = placement_from_string(a->cords);
     if (a->speed) s.speed = *a->speed;

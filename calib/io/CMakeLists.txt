@@ -3,6 +3,7 @@
 add_library(calib_io STATIC
   csv.cpp
   atomic_file.cpp
+  params.cpp
   cards.cpp
 )
 target_include_directories(calib_io PUBLIC ${PROJECT_SOURCE_DIR})
