@@ -163,6 +163,7 @@ std::vector<fe::Index> flat_connectivity(const fe::HexConnectivity& hexes) {
 
 struct CordPair {
   fe::Index a, b;
+  bool cut_end = false;  // compression: a segment ending on a cut (traction-free) lateral face
 };
 
 }  // namespace
@@ -232,7 +233,27 @@ Built build(const models::MaterialSet& material, const Setup& s) {
       for (int kl : layer_planes(s.nz, s.cord_layers))
         fe::add_diagonal_cords(probe, nodes, {.ni = s.nx + 1, .nj = s.ny + 1, .k = s.cord_k, .stride = s.cord_stride},
                                [&](int i, int j) { return blk.node(i, j, kl); });
-      for (std::size_t e = 0; e < probe.size(); ++e) pairs.push_back({probe.node1(e), probe.node2(e)});
+      // Compression specimens are cut from the tyre, so each cord ends on a free lateral face,
+      // where its tension must vanish (traction-free end; the load enters the cord by shear over
+      // the shear-lag length, [KM07] §8: "the cords are attached only in the common nodes").
+      // A shared-node end segment instead pulls its full E A eps on one side-face node: with
+      // the lateral (Poisson) expansion of z compression that is up to ~400 N (eps ~ 50 %) at
+      // 60 % strain, which drags the cord-layer nodes of the free face ~4 mm inwards, wrinkles
+      // the face between the cord layers until the folds snap (kinetic energy 0.19 -> 4.0 J in
+      // 0.05 ms at 64 % strain, cords releasing 0.5 J), and, being a point load, worsens on
+      // refinement (Setup::refined(2) aborted at 61 %). Such segments keep their mass (the
+      // fibre volume is there: r and the reduced density are unchanged, 3.5) and carry no force.
+      // Tension specimens keep them: there the cords must carry the load into the gripped ends.
+      const bool cut_faces = !is_tension(s.test);
+      const double tol = 1e-9 * std::max(s.lx, s.ly);
+      auto on_cut_face = [&](fe::Index q) {
+        const double x = nodes.X[0][q], y = nodes.X[1][q];
+        return x < tol || y < tol || x > s.lx - tol || y > s.ly - tol;
+      };
+      for (std::size_t e = 0; e < probe.size(); ++e) {
+        const fe::Index a = probe.node1(e), c = probe.node2(e);
+        pairs.push_back({a, c, cut_faces && (on_cut_face(a) || on_cut_face(c))});
+      }
       b.cord_angle_deg = fe::diagonal_cord_angle(dx, dy, s.cord_k) * 180.0 / std::numbers::pi;
     } else {
       // Straight cords at the material's angle with the shared-node layout's perpendicular
@@ -266,10 +287,22 @@ Built build(const models::MaterialSet& material, const Setup& s) {
 
   // --- Sets. Rubber first (sets() order is the energies' order).
   b.rubber = &b.model.add_hexes("rubber", hexes, rubber_law(material), b.reduced_density);
-  if (!pairs.empty()) {
+  if (std::any_of(pairs.begin(), pairs.end(), [](const CordPair& p) { return !p.cut_end; })) {
     auto cords = std::make_unique<fe::CableSet>("cords", cord_law, b.reduced_density);
-    for (const auto& p : pairs) cords->add(nodes, p.a, p.b);
+    for (const auto& p : pairs)
+      if (!p.cut_end) cords->add(nodes, p.a, p.b);
     b.cords = &b.model.add_set(std::move(cords));
+  }
+  if (std::any_of(pairs.begin(), pairs.end(), [](const CordPair& p) { return p.cut_end; })) {
+    // Traction-free cut ends (above): the same cable, mass rho CA L0 (3.2), with a zero
+    // stress-strain curve (an LCID card of *MAT_CABLE_DISCRETE_BEAM, 3.1): no force, no step limit.
+    models::CableLaw<double> free_end = cord_law;
+    free_end.curve_strain = {0.0, 1.0};
+    free_end.curve_stress = {0.0, 0.0};
+    auto ends = std::make_unique<fe::CableSet>("cord_cut_ends", free_end, b.reduced_density);
+    for (const auto& p : pairs)
+      if (p.cut_end) ends->add(nodes, p.a, p.b);
+    b.model.add_set(std::move(ends));
   }
 
   // --- Wave transit (bar speed of the rubber, E = 2 mu (1 + nu)) sets the default ramp.

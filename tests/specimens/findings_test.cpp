@@ -96,9 +96,11 @@ TEST_CASE("tension_x: embedded cords give the shared-node curve", "[validation][
   CHECK(d < 0.05);
 }
 
-// KNOWN FAILURE at the time of writing: the cords add 13.4 % at 50 % (they are stretched by the
-// lateral bulge). Out of the default set; the paper's claim is not reproduced.
-TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)", "[validation][findings]") {
+// The cords add 3.7 % at 50 % (they are stretched by the lateral bulge). It was 13.4 % while the
+// cut cord ends on the lateral faces pulled their full tension on single free-face nodes (see the
+// "cut cord ends" regression below): those point loads, not the F-bar element or compressed
+// cords (the law is tension-only), made the difference.
+TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)", "[specimens][findings]") {
   const Result& with = run("prism fast", Setup::fast(Test::compression_prism));
   const Result& rubber = run("prism fast no cords", without_cords(Setup::fast(Test::compression_prism)));
   const double a = with.curve.interpolate("strain", "stress", 0.50);
@@ -176,4 +178,48 @@ TEST_CASE("halving the element size changes tension_y and the prism by < 2 %", "
                 to_string(t), fine.stats.hexes, fine.stats.wall_seconds, 100 * d, 100 * rel);
     CHECK(d < 0.02);
   }
+}
+
+// Regression (energy event of the cord-reinforced prism at 60-65 % strain): the shared-node
+// cords are cut at the prism's four lateral faces, where their tension must vanish; a segment
+// ending there carried its full E A eps (~400 N) as a point load on one free-face node, the
+// face wrinkled between the cord layers and the folds snapped (KE/IE excess 3 % at 64 %, the
+// halved mesh aborted on the energy balance at 61 %). Now such segments keep their mass only.
+TEST_CASE("prism: cut cord ends carry no force, keep their mass; no energy event to 75 %", "[specimens][findings]") {
+  const auto m = table1_material();
+  const Setup s = Setup::fast(Test::compression_prism);
+  const Built b = build(m, s);
+  REQUIRE(b.cords != nullptr);
+  const auto& X = b.model.nodes().X;
+  auto lateral = [&](calib::fe::Index q) {
+    return X[0][q] < 1e-9 || X[1][q] < 1e-9 || X[0][q] > s.lx - 1e-9 || X[1][q] > s.ly - 1e-9;
+  };
+  for (std::size_t e = 0; e < b.cords->size(); ++e) {
+    CHECK_FALSE(lateral(b.cords->node1(e)));
+    CHECK_FALSE(lateral(b.cords->node2(e)));
+  }
+  // All the cord mass is there: rubber + every cable = rho0 V_rubber (3.5).
+  double mass = 0;
+  for (double mi : b.model.nodes().m) mass += mi;
+  if (mass == 0) {  // masses are lumped by initialize(); sum the sets instead
+    for (const auto& set : b.model.sets())
+      if (const auto* c = dynamic_cast<const calib::fe::CableSet*>(set.get())) mass += c->total_mass();
+    mass += b.reduced_density * b.rubber_volume;
+  }
+  CHECK(mass == Approx(m.rho0 * b.rubber_volume).epsilon(1e-9));
+  CHECK(b.reduced_density / m.rho0 == Approx(0.737).margin(0.002));
+
+  const Result& r = run("prism fast", s);
+  std::printf("prism with cords to 75 %%: KE/IE excess max %.3g (raw %.3g), energy error %.2e, %zu load-carrying cables\n",
+              r.stats.kinetic_internal_max, r.stats.kinetic_internal_raw_max, r.stats.energy_error, r.stats.cables);
+  CHECK(r.curve.column("strain").values.back() > 0.74);
+  CHECK(r.stats.kinetic_internal_max < 0.01);
+}
+
+TEST_CASE("prism with cords, halved mesh: runs to 75 % without an energy event", "[validation][findings]") {
+  const Result& r = run("prism fast refined", Setup::fast(Test::compression_prism).refined(2));
+  std::printf("refined prism with cords: KE/IE excess max %.3g, energy error %.2e\n", r.stats.kinetic_internal_max,
+              r.stats.energy_error);
+  CHECK(r.curve.column("strain").values.back() > 0.74);
+  CHECK(r.stats.kinetic_internal_max < 0.01);
 }
