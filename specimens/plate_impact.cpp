@@ -1,0 +1,481 @@
+// [KM07] section 7: tyre ribbon on a clamped aluminium plate (see plate_impact.hpp).
+#include "specimens/plate_impact.hpp"
+
+#include "calib/fe/mesh.hpp"
+#include "calib/fe/vtu.hpp"
+#include "specimens/meshes.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+
+namespace calib::specimens {
+
+namespace {
+
+fe::RubberLaw rubber_law(const models::MaterialSet& m) {
+  if (m.form == models::RubberForm::split) return models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu);
+  return models::MooneyRivlin027<double>{m.A1, m.A2, m.nu};
+}
+
+double node_set_mass(const fe::Nodes& nodes, const fe::NodeSet& set) {
+  double m = 0;
+  for (fe::Index i : set) m += nodes.m[i];
+  return m;
+}
+
+double node_set_kinetic(const fe::Nodes& nodes, const fe::NodeSet& set) {
+  double e = 0;
+  for (fe::Index i : set) e += 0.5 * nodes.m[i] * (nodes.v[0][i] * nodes.v[0][i] + nodes.v[1][i] * nodes.v[1][i] + nodes.v[2][i] * nodes.v[2][i]);
+  return e;
+}
+
+std::array<double, 2> quad_centre(const fe::Nodes& nodes, const fe::Quad& q) {
+  std::array<double, 2> c{0, 0};
+  for (fe::Index i : q)
+    for (int d = 0; d < 2; ++d) c[d] += 0.25 * nodes.X[d][i];
+  return c;
+}
+
+// Same temporary + rename discipline as calib/fe/vtu.cpp (no reader sees a partial file).
+void write_text_atomically(const std::filesystem::path& file, const std::string& text) {
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  std::filesystem::path tmp = file;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("plate_impact: cannot open " + tmp.string());
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("plate_impact: write failed for " + tmp.string());
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+// The plate as VTK_QUAD (9) cells: fe::VtuFrame writes hexes and lines only.
+std::string plate_vtu(const PlateImpactModel& b) {
+  const fe::Nodes& n = b.model.nodes();
+  const fe::ShellSet& sh = *b.plate;
+  std::string s;
+  s += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n";
+  s += fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", b.plate_nodes.size(), b.quads.size());
+  std::vector<fe::Index> local(n.size(), -1);
+  for (std::size_t k = 0; k < b.plate_nodes.size(); ++k) local[b.plate_nodes[k]] = static_cast<fe::Index>(k);
+  s += "<PointData Vectors=\"displacement\">\n<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (fe::Index i : b.plate_nodes) s += fmt::format("{:.6g} {:.6g} {:.6g}\n", n.x[0][i] - n.X[0][i], n.x[1][i] - n.X[1][i], n.x[2][i] - n.X[2][i]);
+  s += "</DataArray>\n</PointData>\n<CellData Scalars=\"plastic_strain_distal\">\n";
+  for (int side : {-1, 1}) {
+    s += fmt::format("<DataArray type=\"Float64\" Name=\"plastic_strain_{}\" format=\"ascii\">\n", side < 0 ? "distal" : "near");
+    for (std::size_t e = 0; e < sh.size(); ++e) s += fmt::format("{:.6g}\n", sh.surface_plastic_strain(static_cast<fe::Index>(e), side));
+    s += "</DataArray>\n";
+  }
+  s += "<DataArray type=\"Float64\" Name=\"strain_distal\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t e = 0; e < sh.size(); ++e) {
+    const auto eps = sh.surface_strain(static_cast<fe::Index>(e), -1);
+    s += fmt::format("{:.6g} {:.6g} {:.6g}\n", eps[0], eps[1], eps[2]);
+  }
+  s += "</DataArray>\n</CellData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (fe::Index i : b.plate_nodes) s += fmt::format("{:.8g} {:.8g} {:.8g}\n", n.x[0][i], n.x[1][i], n.x[2][i]);
+  s += "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (const auto& q : b.quads) s += fmt::format("{} {} {} {}\n", local[q[0]], local[q[1]], local[q[2]], local[q[3]]);
+  s += "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t e = 0; e < b.quads.size(); ++e) s += fmt::format("{}\n", 4 * (e + 1));
+  s += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t e = 0; e < b.quads.size(); ++e) s += "9\n";
+  s += "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  return s;
+}
+
+std::string pvd(const std::vector<std::pair<double, std::string>>& frames) {
+  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [t, f] : frames) s += fmt::format("<DataSet timestep=\"{}\" file=\"{}\"/>\n", t, f);
+  s += "</Collection>\n</VTKFile>\n";
+  return s;
+}
+
+}  // namespace
+
+PlateImpactModel build_plate_impact(const models::MaterialSet& material, const PlateImpactSetup& s) {
+  if (s.ribbon_nx < 1 || s.ribbon_ny < 1 || s.ribbon_nz < 1 || !(s.ribbon_lx > 0 && s.ribbon_ly > 0 && s.ribbon_dz > 0))
+    throw std::invalid_argument("plate_impact: ribbon dimensions and element counts must be positive");
+  if (s.plate_elements < 2 || s.plate_elements % 2 != 0)
+    throw std::invalid_argument("plate_impact: plate_elements must be even (a node at the plate centre, Fig. 12)");
+  if (!(s.velocity > 0) || !(s.angle_deg > 0 && s.angle_deg <= 90))
+    throw std::invalid_argument("plate_impact: velocity > 0 and 0 < angle <= 90 deg required");
+  if (!(s.tssfac > 0 && s.tssfac <= 1)) throw std::invalid_argument("plate_impact: tssfac must lie in (0, 1]");
+  if (!(s.friction >= 0)) throw std::invalid_argument("plate_impact: friction must be >= 0");
+  if (!(s.ribbon_mass > 0)) throw std::invalid_argument("plate_impact: ribbon_mass must be > 0");
+
+  fe::ModelOptions mo;
+  mo.tssfac = s.tssfac;
+  PlateImpactModel b{fe::Model(mo)};
+  fe::Nodes& nodes = b.model.nodes();
+
+  // --- Ribbon, built centred at the origin in its own axes (x' long, y' wide, z' deep), then
+  // turned into the impact position (plate_impact.hpp: our reading of section 7.1's (0, 0, 30)).
+  const double lz = s.ribbon_nz * s.ribbon_dz;
+  const fe::Block blk = fe::add_block(nodes, {.nx = s.ribbon_nx, .ny = s.ribbon_ny, .nz = s.ribbon_nz, .lx = s.ribbon_lx,
+                                              .ly = s.ribbon_ly, .lz = lz,
+                                              .origin = {-0.5 * s.ribbon_lx, -0.5 * s.ribbon_ly, -0.5 * lz}});
+  b.hexes = blk.hexes;
+  b.ribbon_nodes = blk.all_nodes();
+  const double a = s.angle_deg * std::numbers::pi / 180.0, ca = std::cos(a), sa = std::sin(a);
+  const std::array<double, 3> ex{ca, 0.0, -sa};  // long axis = flight direction: down and towards +X
+  std::array<double, 3> ey{sa, 0.0, ca}, ez{0.0, -1.0, 0.0};  // width in the plane of incidence
+  if (s.plane == ImpactPlane::depth) ey = {0.0, 1.0, 0.0}, ez = {sa, 0.0, ca};
+  fe::map_nodes(nodes, b.ribbon_nodes, [&](std::array<double, 3> p) {
+    return std::array<double, 3>{p[0] * ex[0] + p[1] * ey[0] + p[2] * ez[0], p[0] * ex[1] + p[1] * ey[1] + p[2] * ez[1],
+                                 p[0] * ex[2] + p[1] * ey[2] + p[2] * ez[2]};
+  });
+  double zmin = 1e300;
+  for (fe::Index i : b.ribbon_nodes) zmin = std::min(zmin, nodes.X[2][i]);
+  const double lift = 0.5 * s.plate_thickness + s.gap - zmin;
+  fe::map_nodes(nodes, b.ribbon_nodes, [&](std::array<double, 3> p) { return std::array<double, 3>{p[0], p[1], p[2] + lift}; });
+  b.direction = ex;
+  for (const auto& h : b.hexes) b.rubber_volume += fe::hex_volume(nodes, h);
+
+  // --- Cords (section 7.2, Fig. 11; formulations.md 3.4): shared-node cables in 8 layers.
+  const models::CableLaw<double> cord_law{material.cord_E, material.cord_area};
+  std::vector<std::pair<fe::Index, fe::Index>> pairs;
+  if (s.cord_layers > 0) {
+    fe::CableSet probe("probe", cord_law, 1.0);
+    for (int kl : layer_planes(s.ribbon_nz, s.cord_layers))
+      fe::add_diagonal_cords(probe, nodes,
+                             {.ni = s.ribbon_nx + 1, .nj = s.ribbon_ny + 1, .k = s.cord_k, .stride = s.cord_stride},
+                             [&](int i, int j) { return blk.node(i, j, kl); });
+    for (std::size_t e = 0; e < probe.size(); ++e) {
+      pairs.emplace_back(probe.node1(e), probe.node2(e));
+      b.cord_length += probe.reference_length(e);
+    }
+    b.cord_angle_deg = fe::diagonal_cord_angle(s.ribbon_lx / s.ribbon_nx, s.ribbon_ly / s.ribbon_ny, s.cord_k) * 180.0 / std::numbers::pi;
+  }
+  b.cord_count = static_cast<int>(pairs.size());
+  // Reduced density of both parts (formulations.md 3.5) such that the ribbon weighs 28 g
+  // (section 7.1): rho = m / (V_rubber (1 + r)), r = V_cords / V_rubber.
+  b.volume_fraction = b.cord_length * material.cord_area / b.rubber_volume;
+  b.reduced_density = s.ribbon_mass / (b.rubber_volume * (1.0 + b.volume_fraction));
+  b.rubber = &b.model.add_hexes("rubber", b.hexes, rubber_law(material), b.reduced_density);
+  if (!pairs.empty()) {
+    auto cords = std::make_unique<fe::CableSet>("cords", cord_law, b.reduced_density);
+    for (const auto& [p, q] : pairs) cords->add(nodes, p, q);
+    b.cords = &b.model.add_set(std::move(cords));
+  }
+
+  // --- Plate (section 7.1, 7.2): clamped free span, mid-surface Z = 0.
+  const double half = 0.5 * s.plate_span;
+  const fe::Plate plate = fe::add_plate(nodes, {.nx = s.plate_elements, .ny = s.plate_elements, .lx = s.plate_span,
+                                                .ly = s.plate_span, .origin = {-half, -half, 0.0}});
+  b.quads = plate.quads;
+  b.plate_nodes = plate.all_nodes();
+  b.clamped = plate.boundary();
+  fe::ShellOptions so;
+  so.thickness = s.plate_thickness;
+  so.nip = s.plate_nip;
+  fe::Shells sh = fe::add_shells(b.model, "plate", plate.quads, models::paper_plate_material(), so);
+  fe::clamp(b.model, sh, b.clamped);
+  b.plate = &sh.set;
+  b.plate_rotations = &sh.rotations;
+
+  // Gauge elements (Fig. 12): right of the centre node; centres 100.75 mm from the +X edge.
+  const int nc = s.plate_elements / 2;
+  const double h = s.plate_span / s.plate_elements;
+  const int i_far = static_cast<int>(std::floor((s.plate_span - 100.75) / h));
+  b.gauge_elements = {plate.element(nc, nc - 1), plate.element(nc, nc), plate.element(i_far, nc - 1), plate.element(i_far, nc)};
+
+  // --- Contact (section 7.2; formulations.md 7.1-7.4): all ribbon surface nodes on the shells.
+  fe::NodeSet slaves;
+  for (fe::Face f : {fe::Face::xmin, fe::Face::xmax, fe::Face::ymin, fe::Face::ymax, fe::Face::zmin, fe::Face::zmax})
+    slaves = fe::merge(std::move(slaves), blk.face(f));
+  b.slaves = slaves;
+  fe::ContactOptions co;
+  co.slsfac = 0.1 * s.penalty_scale;
+  co.side = fe::PenaltySide::master;
+  co.fs = co.fd = s.friction;
+  co.limit_time_step = s.contact_limits_step;
+  b.contact = &b.model.add_set(std::make_unique<fe::NodeToSurfaceContact>("ribbon_on_plate", slaves, std::vector<double>{},
+                                                                          fe::shell_master_surface(sh.set), co));
+
+  // --- Initial velocity along the ribbon axis, then masses and the impact energy.
+  b.model.set_initial_velocity(b.ribbon_nodes, {s.velocity * ex[0], s.velocity * ex[1], s.velocity * ex[2]});
+  b.model.initialize();
+  b.ribbon_mass = node_set_mass(nodes, b.ribbon_nodes);
+  b.plate_mass = node_set_mass(nodes, b.plate_nodes);
+  b.kinetic_energy0 = node_set_kinetic(nodes, b.ribbon_nodes);
+  return b;
+}
+
+PlateImpactResult run_plate_impact(const models::MaterialSet& material, const PlateImpactSetup& s,
+                                   const PlateImpactRunOptions& options) {
+  PlateImpactModel b = build_plate_impact(material, s);
+  fe::Model& model = b.model;
+  const fe::Nodes& nodes = model.nodes();
+  PlateImpactResult r;
+  r.setup = s;
+  r.ribbon_mass = b.ribbon_mass, r.plate_mass = b.plate_mass, r.kinetic_energy0 = b.kinetic_energy0;
+  r.reduced_density = b.reduced_density, r.volume_fraction = b.volume_fraction, r.cord_angle_deg = b.cord_angle_deg;
+  r.hexes = b.hexes.size(), r.cables = b.cords ? b.cords->size() : 0, r.shells = b.quads.size();
+  r.nodes = nodes.size(), r.slaves = b.slaves.size();
+
+  auto set_index = [&](const fe::ForceSet* p) -> long {
+    for (std::size_t k = 0; k < model.sets().size(); ++k)
+      if (model.sets()[k].get() == p) return static_cast<long>(k);
+    return -1;
+  };
+  const long i_rubber = set_index(b.rubber), i_cords = set_index(b.cords), i_plate = set_index(b.plate);
+  auto per_set = [](const fe::EnergyReport& E, long k) {
+    return k >= 0 && static_cast<std::size_t>(k) < E.internal_per_set.size() ? E.internal_per_set[static_cast<std::size_t>(k)] : 0.0;
+  };
+
+  PlateImpactHistory& H = r.history;
+  double next_sample = 0.0, next_progress = 0.1;
+  std::size_t next_vtu = 0;
+  bool in_contact = false;
+  double t_on = 0.0;
+  std::vector<std::pair<double, double>> raw;
+  std::vector<std::pair<double, std::string>> ribbon_frames, plate_frames;
+  std::optional<fe::PvdSeries> ribbon_series;
+  std::vector<fe::Index> hex_conn;
+  if (options.vtu_dir) {
+    ribbon_series.emplace(*options.vtu_dir, "ribbon");
+    for (const auto& hx : b.hexes) hex_conn.insert(hex_conn.end(), hx.begin(), hx.end());
+  }
+  bool first_seen = false;
+
+  auto callback = [&](fe::Model& m) {
+    const double t = m.output_time();
+    const int act = b.contact->active();
+    if (act > 0 && !in_contact) in_contact = true, t_on = t;
+    if (act == 0 && in_contact) in_contact = false, raw.emplace_back(t_on, t);
+    if (act > 0 && !first_seen) first_seen = true, r.first_contact = t;
+    const fe::EnergyReport& E = m.energies();
+    r.energy_error = std::max(r.energy_error, E.relative_error());
+    for (int g = 0; g < 4; ++g) {
+      const double eps = b.plate->surface_strain(b.gauge_elements[g], -1)[b.gauge_component[g]];
+      if (std::abs(eps) > std::abs(r.peak_strain[g])) r.peak_strain[g] = eps, r.peak_time[g] = t;
+    }
+    const double ie_rib = per_set(E, i_rubber) + per_set(E, i_cords), ie_pl = per_set(E, i_plate);
+    const double ke_pl = node_set_kinetic(nodes, b.plate_nodes) + b.plate_rotations->kinetic_energy();
+    r.ie_ribbon_peak = std::max(r.ie_ribbon_peak, ie_rib);
+    r.ie_plate_peak = std::max(r.ie_plate_peak, ie_pl);
+    r.ke_plate_peak = std::max(r.ke_plate_peak, ke_pl);
+    if (t >= next_sample - 1e-12 || t >= s.t_end - 1e-12) {
+      next_sample += s.sample_dt;
+      H.t.push_back(t);
+      H.ke_ribbon.push_back(node_set_kinetic(nodes, b.ribbon_nodes));
+      H.ke_plate.push_back(ke_pl);
+      H.ke_plate_rot.push_back(b.plate_rotations->kinetic_energy());
+      H.ie_ribbon.push_back(ie_rib);
+      H.ie_plate.push_back(ie_pl);
+      H.sliding.push_back(b.contact->sliding_energy());
+      H.friction.push_back(b.contact->friction_energy());
+      H.hourglass.push_back(E.hourglass);
+      H.total.push_back(E.total());
+      H.balance.push_back(E.balance_error());
+      const auto f = b.contact->slave_force();
+      H.contact_force.push_back(std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
+      H.active.push_back(act);
+      for (int g = 0; g < 4; ++g) H.sg[g].push_back(b.plate->surface_strain(b.gauge_elements[g], -1)[b.gauge_component[g]]);
+    }
+    if (options.vtu_dir && next_vtu < s.vtu_times.size() && t >= s.vtu_times[next_vtu] - 1e-9) {
+      while (next_vtu < s.vtu_times.size() && t >= s.vtu_times[next_vtu] - 1e-9) ++next_vtu;
+      fe::VtuFrame frame(nodes);
+      frame.add_hexes(hex_conn);
+      frame.set_hex_field("stress", b.rubber->element_cauchy(nodes));
+      if (b.cords) frame.add_cables(*b.cords);
+      r.vtu_files.push_back(ribbon_series->add(t, frame).string());
+      const std::string name = fmt::format("plate_{:06d}.vtu", plate_frames.size());
+      write_text_atomically(*options.vtu_dir / name, plate_vtu(b));
+      plate_frames.emplace_back(t, name);
+      write_text_atomically(*options.vtu_dir / "plate.pvd", pvd(plate_frames));
+      r.vtu_files.push_back((*options.vtu_dir / name).string());
+    }
+    if (options.progress && t >= next_progress) {
+      next_progress += 0.1;
+      options.progress(t, m.steps());
+    }
+  };
+  const fe::RunStats st = model.run(s.t_end, fe::Output::every_steps(1), callback);
+  if (in_contact) raw.emplace_back(t_on, model.output_time());
+
+  // Contact intervals: separations shorter than 0.02 ms (a few nodes bouncing) merged.
+  for (const auto& iv : raw) {
+    if (!r.contact_intervals.empty() && iv.first - r.contact_intervals.back().second < 0.02)
+      r.contact_intervals.back().second = iv.second;
+    else
+      r.contact_intervals.push_back(iv);
+  }
+  r.steps = st.steps, r.wall_seconds = st.wall_seconds, r.dt_first = st.dt_first, r.dt_smallest = st.dt_smallest;
+  r.energy_error_end = st.energy_error;
+  r.max_penetration = b.contact->max_penetration();
+  r.max_penetration_ratio = b.contact->max_penetration_ratio();
+  const fe::EnergyReport& E = model.energies();
+  r.ke_ribbon_end = node_set_kinetic(nodes, b.ribbon_nodes);
+  r.ie_ribbon_end = per_set(E, i_rubber) + per_set(E, i_cords);
+  r.ie_plate_end = per_set(E, i_plate);
+  r.sliding_end = b.contact->sliding_energy();
+  r.friction_end = b.contact->friction_energy();
+  r.hourglass_end = E.hourglass;
+  r.bulk_viscosity_end = b.rubber->bulk_viscosity_work();
+
+  // Residual plastic strain (section 7.3, Fig. 18; 7.4.2): outermost Gauss points.
+  for (std::size_t e = 0; e < b.quads.size(); ++e) {
+    const auto id = static_cast<fe::Index>(e);
+    const double d = b.plate->surface_plastic_strain(id, -1), n = b.plate->surface_plastic_strain(id, 1);
+    if (d > r.max_plastic_distal) r.max_plastic_distal = d, r.max_plastic_distal_at = quad_centre(nodes, b.quads[e]);
+    if (n > r.max_plastic_near) r.max_plastic_near = n, r.max_plastic_near_at = quad_centre(nodes, b.quads[e]);
+  }
+  for (std::size_t e = 0; e < b.quads.size(); ++e) {
+    const auto c = quad_centre(nodes, b.quads[e]);
+    if (std::hypot(c[0] - r.max_plastic_distal_at[0], c[1] - r.max_plastic_distal_at[1]) > 30.0)
+      r.max_plastic_distal_secondary = std::max(r.max_plastic_distal_secondary, b.plate->surface_plastic_strain(static_cast<fe::Index>(e), -1));
+  }
+  if (options.vtu_dir) write_text_atomically(*options.vtu_dir / "plate.pvd", pvd(plate_frames));
+  return r;
+}
+
+std::string plate_impact_energy_csv(const PlateImpactResult& r) {
+  const auto& H = r.history;
+  std::string s =
+      "# [KM07] section 7.3 / Fig. 16 energy partition, J; plate KE includes the shell rotary KE; total = kinetic + "
+      "internal + hourglass + sliding; balance = total - initial - external\n"
+      "t_ms,projectile_ke,plate_ke,plate_ke_rot,projectile_deformation,plate_deformation,sliding,friction,hourglass,"
+      "total,balance,contact_nodes,contact_force_N\n";
+  for (std::size_t k = 0; k < H.t.size(); ++k)
+    s += fmt::format("{:.5f},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.4g},{},{:.5g}\n", H.t[k],
+                     1e-3 * H.ke_ribbon[k], 1e-3 * H.ke_plate[k], 1e-3 * H.ke_plate_rot[k], 1e-3 * H.ie_ribbon[k],
+                     1e-3 * H.ie_plate[k], 1e-3 * H.sliding[k], 1e-3 * H.friction[k], 1e-3 * H.hourglass[k],
+                     1e-3 * H.total[k], 1e-3 * H.balance[k], H.active[k], H.contact_force[k]);
+  return s;
+}
+
+nlohmann::json plate_impact_json(const PlateImpactResult& r) {
+  nlohmann::json j;
+  const double t0 = r.first_contact;
+  j["contact_intervals_ms"] = nlohmann::json::array();
+  for (const auto& [a, b] : r.contact_intervals) j["contact_intervals_ms"].push_back({a - t0, b - t0});
+  j["first_contact_ms"] = t0;
+  j["energy_J"] = {{"initial_kinetic", 1e-3 * r.kinetic_energy0},
+                   {"projectile_deformation_peak", 1e-3 * r.ie_ribbon_peak},
+                   {"projectile_deformation_end", 1e-3 * r.ie_ribbon_end},
+                   {"sliding_end", 1e-3 * r.sliding_end},
+                   {"friction_end", 1e-3 * r.friction_end},
+                   {"plate_kinetic_peak", 1e-3 * r.ke_plate_peak},
+                   {"plate_deformation_peak", 1e-3 * r.ie_plate_peak},
+                   {"plate_deformation_end", 1e-3 * r.ie_plate_end},
+                   {"projectile_kinetic_end", 1e-3 * r.ke_ribbon_end},
+                   {"hourglass_end", 1e-3 * r.hourglass_end},
+                   {"bulk_viscosity_end", 1e-3 * r.bulk_viscosity_end}};
+  j["peak_strain"] = {{"SG1", r.peak_strain[0]}, {"SG2", r.peak_strain[1]}, {"SG3", r.peak_strain[2]}, {"SG4", r.peak_strain[3]}};
+  j["max_plastic_strain_distal"] = r.max_plastic_distal;
+  j["max_plastic_strain_distal_secondary"] = r.max_plastic_distal_secondary;
+  j["max_plastic_strain_near"] = r.max_plastic_near;
+  j["energy_error"] = r.energy_error;
+  j["max_penetration_ratio"] = r.max_penetration_ratio;
+  j["ribbon_mass_g"] = r.ribbon_mass;
+  j["steps"] = r.steps;
+  j["wall_s"] = r.wall_seconds;
+  return j;
+}
+
+std::string plate_impact_strain_csv(const PlateImpactResult& r) {
+  const auto& H = r.history;
+  std::string s =
+      "# [KM07] Fig. 12 / 17: distal-surface total strain (formulations.md 5.7 end); SG1, SG3 x strain, SG2, SG4 y strain\n"
+      "t_ms,SG1,SG2,SG3,SG4\n";
+  for (std::size_t k = 0; k < H.t.size(); ++k)
+    s += fmt::format("{:.5f},{:.6g},{:.6g},{:.6g},{:.6g}\n", H.t[k], H.sg[0][k], H.sg[1][k], H.sg[2][k], H.sg[3][k]);
+  return s;
+}
+
+namespace {
+
+std::string diff(double ours, double paper) {
+  if (paper == 0) return "";
+  return fmt::format("{:+.0f} %", 100.0 * (ours - paper) / paper);
+}
+
+}  // namespace
+
+std::string plate_impact_report(const PlateImpactResult& r) {
+  const PaperPlateImpact P;
+  const auto& s = r.setup;
+  const double t0 = r.first_contact;
+  std::string o;
+  o += "# Validation: tyre ribbon on a clamped 2024 aluminium plate ([KM07] section 7)\n\n";
+  o += fmt::format("Impact {:.1f} m/s at {:.1f} deg, friction {:.3f}, TSSFAC {:.3f}, {:.2f} ms; ribbon plane of incidence: {}.\n\n",
+                   s.velocity, s.angle_deg, s.friction, s.tssfac, s.t_end, s.plane == ImpactPlane::width ? "width (15 mm) - side face slaps" : "depth (29.7 mm)");
+  o += "Interpretation of \"(0, 0, 30 deg)\": the ribbon flies along its long axis, inclined at 30 deg to the plate "
+       "(velocity components 0.866 V along the plate towards +X, 0.5 V into it); the rotation is about the ribbon's own "
+       "z' (depth) axis, so the 15 mm width lies in the plane of incidence. Section 7.3 (bending, sliding along the "
+       "plate, a second contact at 0.68 ms from the ribbon's flexibility, slide marks nearer the edge) fits a "
+       "shallow, along-the-axis impact.\n\n";
+  o += "## Model\n\n| quantity | ours | paper |\n|---|---|---|\n";
+  o += fmt::format("| ribbon mass | {:.3f} g | 28 g |\n", r.ribbon_mass);
+  o += fmt::format("| impact kinetic energy | {:.2f} J | 255 J (1/2 0.028 135^2) |\n", 1e-3 * r.kinetic_energy0);
+  o += fmt::format("| reduced density (both parts) | {:.1f} kg/m^3 (r = {:.3f}) | 28 g total |\n", 1e6 * r.reduced_density, r.volume_fraction);
+  o += fmt::format("| cord angle | {:.2f} deg | 18.4 deg |\n", r.cord_angle_deg);
+  o += fmt::format("| plate mass (free span) | {:.1f} g | (rho 2700 kg/m^3 assumed) |\n", r.plate_mass);
+  o += fmt::format("| hexes / cables / shells / nodes / slave nodes | {} / {} / {} / {} / {} | 2592 hexes, 1600 shells |\n", r.hexes,
+                   r.cables, r.shells, r.nodes, r.slaves);
+  o += fmt::format("| steps, first / smallest dt | {} , {:.3f} / {:.3f} us | |\n", r.steps, 1e3 * r.dt_first, 1e3 * r.dt_smallest);
+  o += fmt::format("| wall time | {:.1f} s | |\n\n", r.wall_seconds);
+
+  o += fmt::format("## Contact (times from first contact at {:.4f} ms)\n\n", t0);
+  o += "| interval | start (ms) | end (ms) |\n|---|---|---|\n";
+  for (std::size_t k = 0; k < r.contact_intervals.size(); ++k)
+    o += fmt::format("| {} | {:.3f} | {:.3f} |\n", k + 1, r.contact_intervals[k].first - t0, r.contact_intervals[k].second - t0);
+  o += "\n| event | ours (ms) | paper (ms) | diff |\n|---|---|---|---|\n";
+  if (!r.contact_intervals.empty()) {
+    const double e1 = r.contact_intervals.front().second - t0;
+    o += fmt::format("| first sliding contact ends | {:.3f} | {} | {} |\n", e1, P.contact1_end, diff(e1, P.contact1_end));
+    if (r.contact_intervals.size() > 1) {
+      const double s2 = r.contact_intervals[1].first - t0;
+      o += fmt::format("| second contact starts | {:.3f} | {} | {} |\n", s2, P.contact2_start, diff(s2, P.contact2_start));
+    } else {
+      o += fmt::format("| second contact starts | none (one merged interval) | {} | |\n", P.contact2_start);
+    }
+    const double el = r.contact_intervals.back().second - t0;
+    o += fmt::format("| contact lost | {:.3f} | {} | {} |\n", el, P.contact_lost, diff(el, P.contact_lost));
+  }
+  o += fmt::format("\nMax penetration {:.4f} mm = {:.2f} % of the plate thickness.\n\n", r.max_penetration, 100 * r.max_penetration_ratio);
+
+  o += "## Energies (J; Fig. 16, section 7.3)\n\n| quantity | ours (peak) | ours (at end) | paper | diff |\n|---|---|---|---|---|\n";
+  o += fmt::format("| projectile deformation | {:.1f} | {:.1f} | {} | {} (peak) |\n", 1e-3 * r.ie_ribbon_peak, 1e-3 * r.ie_ribbon_end, P.ie_ribbon,
+                   diff(1e-3 * r.ie_ribbon_peak, P.ie_ribbon));
+  o += fmt::format("| sliding (friction part) | | {:.1f} ({:.1f}) | {} | {} (end) |\n", 1e-3 * r.sliding_end, 1e-3 * r.friction_end, P.sliding,
+                   diff(1e-3 * r.sliding_end, P.sliding));
+  o += fmt::format("| plate kinetic (incl. rotary) | {:.1f} | {:.1f} | {} | {} (peak) |\n", 1e-3 * r.ke_plate_peak,
+                   r.history.ke_plate.empty() ? 0.0 : 1e-3 * r.history.ke_plate.back(), P.ke_plate, diff(1e-3 * r.ke_plate_peak, P.ke_plate));
+  o += fmt::format("| plate deformation | {:.1f} | {:.1f} | {} | {} (end) |\n", 1e-3 * r.ie_plate_peak, 1e-3 * r.ie_plate_end, P.ie_plate,
+                   diff(1e-3 * r.ie_plate_end, P.ie_plate));
+  o += fmt::format("| projectile kinetic | | {:.1f} | (255 at t = 0) | |\n", 1e-3 * r.ke_ribbon_end);
+  o += fmt::format("| hourglass (plate) | | {:.2f} | | |\n", 1e-3 * r.hourglass_end);
+  o += fmt::format("| bulk viscosity (in projectile deformation) | | {:.2f} | | |\n", 1e-3 * r.bulk_viscosity_end);
+  o += fmt::format("\nEnergy balance: max |error| / largest energy over the run = {:.3f} % (at end {:.3f} %).\n\n", 100 * r.energy_error,
+                   100 * r.energy_error_end);
+
+  o += "## Plate strains (distal surface; Fig. 12, 17)\n\n| gauge | component | peak | at (ms) | paper (Fig. 17b, read off) |\n|---|---|---|---|---|\n";
+  const char* comp[4] = {"x", "y", "x", "y"};
+  const char* paper_sg[4] = {"not stated (curve label near 0.006)", "0.014-0.016 (table 9 row 54)", "not stated (near 0)",
+                             "not stated (small, negative)"};
+  for (int g = 0; g < 4; ++g)
+    o += fmt::format("| SG{} | {} | {:.5f} | {:.3f} | {} |\n", g + 1, comp[g], r.peak_strain[g], r.peak_time[g] - t0, paper_sg[g]);
+  o += fmt::format("\nSG2 vs paper {}: {}.\n\n", P.sg2_peak, diff(r.peak_strain[1], P.sg2_peak));
+  o += "## Residual plastic strain (Fig. 18; section 7.4.2)\n\n| surface | max | at (X, Y) mm | paper |\n|---|---|---|---|\n";
+  o += fmt::format("| distal | {:.4f} | ({:.1f}, {:.1f}) | 0.048 (initial impact, mu 0.778) ({}) |\n", r.max_plastic_distal,
+                   r.max_plastic_distal_at[0], r.max_plastic_distal_at[1], diff(r.max_plastic_distal, P.max_plastic_distal));
+  o += fmt::format("| distal, > 30 mm from that | {:.4f} | | 0.02 (secondary impact) |\n", r.max_plastic_distal_secondary);
+  o += fmt::format("| near | {:.4f} | ({:.1f}, {:.1f}) | smaller, along the edge near the secondary impact |\n\n", r.max_plastic_near,
+                   r.max_plastic_near_at[0], r.max_plastic_near_at[1]);
+  o += "Plastic strains are those of the outermost Gauss points (zeta = +-0.906), not the surface itself.\n";
+  return o;
+}
+
+}  // namespace calib::specimens

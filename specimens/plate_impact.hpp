@@ -1,0 +1,174 @@
+// The validation event of [KM07] section 7: a 28 g tyre ribbon hits a clamped 2024 aluminium
+// plate at 30 deg and 135 m/s (formulations.md table 9, rows 30-60).
+//
+// Model (section 7.2):
+//   ribbon  60 long x 15 wide x 29.7 deep mm (x', y', z' of the ribbon), 24 x 6 x 18 hexes of
+//           2.5 x 2.5 x 1.65 mm (Fig. 11), Mooney-Rivlin (Table 1) + 8 cord layers parallel to
+//           (x', y') on the node planes nearest to equal z' spacing, shared-node cables along the
+//           diagonal family (i, j) -> (i + 3, j + 1) every third line: 18.43 deg to x', cord
+//           spacing one cell (2.5 mm) in y' ([KM07] section 8: (dy fz)_fine = 9.365 mm^2).
+//           Reduced density rho = m / (V_rubber (1 + r)) for both parts so that the ribbon
+//           weighs the measured 28 g (section 7.1; formulations.md 3.5 with the mass given).
+//   plate   260 x 260 x 1.6 mm free span in the global (X, Y) plane, mid-surface Z = 0,
+//           40 x 40 Belytschko-Tsay shells of 6.5 mm, 5 Gauss points, MAT_024 with Table 2,
+//           E = 72 GPa (nu 0.33, rho 2700 kg/m^3 assumed, formulations.md 10.7), all six DOFs
+//           of the boundary nodes fixed (clamped, 5.8).
+//   contact *CONTACT_NODES_TO_SURFACE: every ribbon surface node a slave, the plate's shell
+//           segments the master, both faces (+-t/2), Coulomb mu = 0.778 (section 7.2, 7.3).
+//           Penalty from the master segment (7.2: k = 0.1 K A / diagonal) - the rubber's own
+//           nodal stiffness is ~90 times softer and lets the ribbon sink a quarter of the
+//           plate thickness into it; the contact springs enter the stable step (6.3).
+//   step    TSSFAC 0.45 = half the LS-DYNA default 0.9 (section 7.2; formulations.md 6.3).
+//
+// Impact geometry (our reading of "(0, 0, 30 deg)" and of section 7.3, see the report): the
+// ribbon flies along its long axis x', which is inclined at 30 deg to the plate and lies in the
+// (X, Z) plane, pointing down (-Z) and in the direction of impact (+X, where the gauges SG3/SG4
+// are). The rotation (0, 0, 30 deg) is about the ribbon's own z' axis, so z' (the 29.7 mm depth)
+// lies along the plate (global -Y) and the 15 mm width y' is in the plane of incidence: the
+// ribbon's 60 x 29.7 mm side face slaps onto the plate and the ribbon bends in its flexible
+// direction (ImpactPlane::width). ImpactPlane::depth puts z' in the plane of incidence instead.
+// The ribbon centroid starts over the plate centre (X = Y = 0, section 7.1), its lowest corner
+// `gap` above the plate's upper face.
+//
+// Gauges (5.7 end, Fig. 12): distal (-Z) surface total strain of four elements: SG1 (x strain)
+// and SG2 (y strain) in the elements just right of the centre, below and above the X axis;
+// SG3 (x) and SG4 (y) in the elements whose centres are 100.75 mm from the +X edge.
+//
+// Example:
+//   auto setup = calib::specimens::PlateImpactSetup::paper();
+//   auto res = calib::specimens::run_plate_impact(calib::models::MaterialSet{}, setup);
+//   std::cout << calib::specimens::plate_impact_report(res);
+#pragma once
+
+#include "calib/fe/cable.hpp"
+#include "calib/fe/contact.hpp"
+#include "calib/fe/hex8.hpp"
+#include "calib/fe/model.hpp"
+#include "calib/fe/shell.hpp"
+#include "models/material_set.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace calib::specimens {
+
+// Which cross-section axis of the ribbon lies in the plane of incidence (see above).
+enum class ImpactPlane { width, depth };
+
+struct PlateImpactSetup {
+  // Ribbon (section 7.1, 7.2, Fig. 11).
+  double ribbon_lx = 60.0, ribbon_ly = 15.0, ribbon_dz = 1.65;  // mm; depth = nz dz = 29.7
+  int ribbon_nx = 24, ribbon_ny = 6, ribbon_nz = 18;
+  int cord_layers = 8, cord_k = 3, cord_stride = 3;
+  double ribbon_mass = 28.0;  // g
+  // Plate (section 7.1, 7.2).
+  double plate_span = 260.0, plate_thickness = 1.6;  // mm
+  int plate_elements = 40;                           // per side: 6.5 mm shells
+  int plate_nip = 5;
+  // Impact (section 7.3).
+  double velocity = 135.0;  // m/s = mm/ms
+  double angle_deg = 30.0;  // between the ribbon's long axis (= velocity) and the plate
+  ImpactPlane plane = ImpactPlane::width;
+  double gap = 0.2;         // mm, lowest ribbon node above the plate's upper face at t = 0
+  double friction = 0.778;  // section 7.2
+  double penalty_scale = 1.0;   // x SLSFAC 0.1 of the master penalty (7.2)
+  bool contact_limits_step = true;
+  // Run.
+  double tssfac = 0.45;     // formulations.md 6.3, open point 10.2
+  double t_end = 3.5;       // ms (Fig. 16)
+  double sample_dt = 0.002; // ms between history samples
+  std::vector<double> vtu_times{0.0, 0.3, 0.6, 0.68, 0.8, 1.16, 2.0, 3.5};  // ms (Figs. 14, 15)
+
+  static PlateImpactSetup paper() { return {}; }
+};
+
+// The built model. Observers point into `model` (sets live on the heap: moving is fine).
+struct PlateImpactModel {
+  explicit PlateImpactModel(fe::Model m) : model(std::move(m)) {}
+  fe::Model model;
+  fe::HexSet* rubber = nullptr;
+  fe::CableSet* cords = nullptr;
+  fe::ShellSet* plate = nullptr;
+  fe::ShellRotations* plate_rotations = nullptr;
+  fe::NodeToSurfaceContact* contact = nullptr;
+  fe::NodeSet ribbon_nodes, plate_nodes, clamped, slaves;
+  fe::HexConnectivity hexes;
+  fe::QuadConnectivity quads;
+  std::array<fe::Index, 4> gauge_elements{};  // SG1..SG4
+  std::array<int, 4> gauge_component{0, 1, 0, 1};  // x, y, x, y
+  std::array<double, 3> direction{};          // unit velocity of the ribbon
+  double rubber_volume = 0.0, cord_length = 0.0, volume_fraction = 0.0, reduced_density = 0.0;
+  double cord_angle_deg = 0.0;
+  double ribbon_mass = 0.0, plate_mass = 0.0, kinetic_energy0 = 0.0;  // g, g, mJ
+  int cord_count = 0;
+};
+
+PlateImpactModel build_plate_impact(const models::MaterialSet& material, const PlateImpactSetup& setup);
+
+// Histories sampled every sample_dt (mJ for energies), t^n pairing as fe::Model documents.
+struct PlateImpactHistory {
+  std::vector<double> t;                                       // ms
+  std::vector<double> ke_ribbon, ke_plate, ke_plate_rot;       // plate KE incl. rotational
+  std::vector<double> ie_ribbon, ie_plate;                     // deformation (rubber + cords incl. bulk viscosity; shells)
+  std::vector<double> sliding, friction, hourglass, total, balance;  // total = kinetic + internal + hg + contact
+  std::vector<double> contact_force;                           // N, |sum of contact forces on the ribbon|
+  std::vector<int> active;                                     // contact nodes
+  std::array<std::vector<double>, 4> sg;                       // SG1..SG4 distal total strain
+};
+
+struct PlateImpactResult {
+  PlateImpactSetup setup;
+  // Model bookkeeping.
+  double ribbon_mass = 0, plate_mass = 0, kinetic_energy0 = 0, reduced_density = 0, volume_fraction = 0;
+  double cord_angle_deg = 0;
+  std::size_t hexes = 0, cables = 0, shells = 0, nodes = 0, slaves = 0;
+  // Run.
+  long steps = 0;
+  double wall_seconds = 0, dt_first = 0, dt_smallest = 0;
+  double energy_error = 0;       // max over the samples of |balance| / largest energy
+  double energy_error_end = 0;
+  double max_penetration = 0, max_penetration_ratio = 0;  // mm, / plate thickness
+  double first_contact = 0;      // ms (absolute; intervals are reported relative to it too)
+  std::vector<std::pair<double, double>> contact_intervals;  // ms, absolute, gaps < 0.02 ms merged
+  // Energies (mJ): at the end and the peak over the run.
+  double ke_ribbon_end = 0, ke_plate_peak = 0, ie_ribbon_peak = 0, ie_ribbon_end = 0, ie_plate_peak = 0,
+         ie_plate_end = 0, sliding_end = 0, friction_end = 0, hourglass_end = 0, bulk_viscosity_end = 0;
+  std::array<double, 4> peak_strain{};   // largest |strain| with its sign
+  std::array<double, 4> peak_time{};     // ms
+  double max_plastic_distal = 0, max_plastic_near = 0;
+  std::array<double, 2> max_plastic_distal_at{}, max_plastic_near_at{};  // element centre (X, Y)
+  double max_plastic_distal_secondary = 0;  // distal max outside 30 mm of the primary maximum
+  PlateImpactHistory history;
+  std::vector<std::string> vtu_files;
+};
+
+struct PlateImpactRunOptions {
+  std::optional<std::filesystem::path> vtu_dir;  // ribbon_*.vtu + plate_*.vtu + .pvd
+  std::function<void(double t, long steps)> progress;  // every ~0.1 ms
+};
+
+// Builds and runs the event; throws fe::SimulationFailure when a check fails.
+PlateImpactResult run_plate_impact(const models::MaterialSet& material, const PlateImpactSetup& setup,
+                                   const PlateImpactRunOptions& options = {});
+
+// The paper's numbers (formulations.md table 9) and ours, as text.
+std::string plate_impact_energy_csv(const PlateImpactResult& r);   // J
+std::string plate_impact_strain_csv(const PlateImpactResult& r);
+std::string plate_impact_report(const PlateImpactResult& r);       // markdown
+// contact_intervals_ms (from first contact), energy_J, peak_strain, max_plastic_strain_*, energy_error, wall_s ...
+nlohmann::json plate_impact_json(const PlateImpactResult& r);
+// Paper values of section 7.3 / 7.4.2 used in the comparison (J, ms, -).
+struct PaperPlateImpact {
+  double contact1_end = 0.6, contact2_start = 0.68, contact_lost = 1.16;
+  double ie_ribbon = 70.0, sliding = 30.0, ke_plate = 10.0, ie_plate = 20.0;
+  double sg2_peak = 0.014, max_plastic_distal = 0.048, max_plastic_secondary = 0.02;
+};
+
+}  // namespace calib::specimens
