@@ -30,7 +30,7 @@ if(CALIB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Dependencies: Debian 12 packages only, nothing vendored or downloaded (scripts/setup.sh installs them).
+# Dependencies: Debian 12 packages only, nothing vendored or downloaded (scripts/calib-run installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(NLopt REQUIRED)
