@@ -110,6 +110,9 @@ TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)"
 }
 
 // KNOWN FAILURE at the time of writing: 8.5 % at 41 % strain (1.1 % at 70 %). Out of the default set.
+// Not a mesh defect: with frictionless walls (homogeneous compression) the two agree within 0.7 %
+// at 41-50 % (16.51 vs 16.40 kN, 29.55 vs 29.37 kN); the gap is the friction (0.778) barrelling,
+// which a square section constrains more than a circle of the same area.
 TEST_CASE("prism and cylinder agree within 5 % up to 70 % strain (Fig. 8)", "[validation][findings]") {
   const Result& prism = run("prism fast no cords", without_cords(Setup::fast(Test::compression_prism)));
   const Result& cyl = run("cylinder fast", Setup::fast(Test::compression_cylinder));
@@ -130,7 +133,9 @@ TEST_CASE("prism and cylinder agree within 5 % up to 70 % strain (Fig. 8)", "[va
 
 // KNOWN FAILURE at the time of writing: the 7 m/s load equals the static one within 2 % (the
 // loading lasts ~25 wave transits, so inertia is small in this model); 50 m/s exceeds it only
-// early (+21 % at 4 mm). Out of the default set; Fig. 10 is not reproduced.
+// early (+21 % at 4 mm). Out of the default set; Fig. 10 is not reproduced. After the cut-cord-end
+// fix: static 7.05 / 26.88 / 53.82 kN at 4 / 8 / 10 mm, 7 m/s 6.99 / 26.80 / 53.70, 50 m/s
+// 3.97 / 25.93 / 54.06 (all top-wall force, same walls, friction, mesh and bins of ~0.17 mm).
 TEST_CASE("impact loads exceed the static load at equal displacement (Fig. 10)", "[validation][findings]") {
   const Result& stat = run("prism fast", Setup::fast(Test::compression_prism));
   const Result& hammer = run("drop_hammer", Setup::paper(Test::drop_hammer));
@@ -216,6 +221,11 @@ TEST_CASE("prism: cut cord ends carry no force, keep their mass; no energy event
   CHECK(r.stats.kinetic_internal_max < 0.01);
 }
 
+// KNOWN FAILURE at the time of writing: before the cut-end fix the halved mesh aborted on the energy
+// balance at 5.87 ms (61 %, 24.7 %, 85 J kinetic); now it passes that point and stops at 6.47 ms
+// (~70 %) on a non-positive Gauss-point Jacobian in element 3333, next to node (3, 5, 11), where the
+// first load-carrying segment of a cut cord is anchored: the shared-node anchorage is still a point
+// load, which sharpens as h halves.
 TEST_CASE("prism with cords, halved mesh: runs to 75 % without an energy event", "[validation][findings]") {
   const Result& r = run("prism fast refined", Setup::fast(Test::compression_prism).refined(2));
   std::printf("refined prism with cords: KE/IE excess max %.3g, energy error %.2e\n", r.stats.kinetic_internal_max,
