@@ -25,6 +25,14 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
   fe::StaticOptions opt;
   opt.t_end = b.t_end;
   opt.output_dt = b.t_end / (np - 1);  // the explicit curve's bin width: same strain sampling
+  // Tension: modified Newton (tangent reused while KINSOL's residual monitoring sees a 3x drop,
+  // see static_solver.cpp): measured on tension_x (80 load steps, same end force to 1e-10),
+  // 79 tangents / 357 iterations in 35 s against full Newton's 163 / 161 in 80 s, the FD
+  // tangent and its factorisation being ~90 % of the cost. Compression (walls tie and release
+  // nodes as the sides fold onto the platens): full Newton; modified Newton hit KINSOL's
+  // iteration limit on the cylinder at 34 % strain, and on the prism it needed 10 cuts, 1075
+  // iterations and 264 s (full Newton: to 72 % strain in < 4 min on the same loaded machine).
+  opt.max_setup_calls = tension ? 10 : 1;
 
   std::vector<double> c_time, c_disp, c_force, c_cord;
   double cord_share = 0, cord_force_max = 0;

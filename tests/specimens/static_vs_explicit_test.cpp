@@ -108,18 +108,35 @@ TEST_CASE("static and the explicit run at the paper's 0.5 m/s agree within 2 % o
     const Result stat = run_static(t);
     const Result paper = run_explicit("0.5 m/s", Setup::paper(t));
     CHECK(compare("0.5 m/s", t, stat, paper, 0.97 * Setup::paper(t).max_strain) < 0.02);
+    // The prism below the explicit run's energy event near 60-65 % strain (being investigated
+    // in specimens/ and calib/fe/rigid_wall.*): printed, the 2 % check is the full range above.
+    if (t == Test::compression_prism) compare("0.5 m/s", t, stat, paper, 0.60);
   }
 }
 
-TEST_CASE("prism and cylinder: stick walls (static) vs Coulomb 0.778 and no-slip explicit walls", "[validation][static]") {
-  for (Test t : {Test::compression_prism, Test::compression_cylinder}) {
-    const Result stat = run_static(t);
-    const Result coulomb = run_explicit("fast", Setup::fast(t));
-    Setup noslip = Setup::fast(t);
-    noslip.friction = 1.0;  // RigidWall: mu >= 1 is no slip (LS-DYNA FRIC = 1), the static path's stick
-    const Result stick = run_explicit("fast mu=1", noslip);
-    const double x_max = 0.97 * Setup::fast(t).max_strain;
-    compare("fast (mu 0.778)", t, stat, coulomb, x_max);
-    CHECK(compare("fast (mu 1, no slip)", t, stat, stick, x_max) < 0.02);
-  }
+TEST_CASE("prism: stick walls (static) vs Coulomb 0.778 and no-slip explicit walls", "[validation][static]") {
+  const Test t = Test::compression_prism;
+  const Result stat = run_static(t);
+  const Result coulomb = run_explicit("fast", Setup::fast(t));
+  Setup noslip = Setup::fast(t);
+  noslip.friction = 1.0;  // RigidWall: mu >= 1 is no slip (LS-DYNA FRIC = 1), the static path's stick
+  const Result stick = run_explicit("fast mu=1", noslip);
+  const double x_max = 0.97 * Setup::fast(t).max_strain;
+  compare("fast (mu 0.778)", t, stat, coulomb, x_max);
+  compare("fast (mu 0.778)", t, stat, coulomb, 0.60);
+  CHECK(compare("fast (mu 1, no slip)", t, stat, stick, x_max) < 0.02);
+}
+
+// KNOWN FAILURE at the time of writing: the static path does not reach the end of the rubber-only
+// cylinder: modified Newton stops at 34 % strain (KIN_MAXITER_REACHED, load step below the
+// halving limit), full Newton passes 34.6 % (37 iterations, 2 contact passes) and then stalls
+// cutting steps beyond 35.5 % (no contact change in the printed states). The prism, same
+// walls, reaches 75 %. Out of the default set until calib/fe/static is looked at.
+TEST_CASE("cylinder: the static path reaches 75 % and agrees with the no-slip explicit run", "[validation][static]") {
+  const Test t = Test::compression_cylinder;
+  const Result stat = run_static(t);
+  Setup noslip = Setup::fast(t);
+  noslip.friction = 1.0;
+  const Result stick = run_explicit("fast mu=1", noslip);
+  CHECK(compare("fast (mu 1, no slip)", t, stat, stick, 0.97 * noslip.max_strain) < 0.02);
 }
