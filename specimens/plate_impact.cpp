@@ -247,6 +247,7 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
     for (const auto& hx : b.hexes) hex_conn.insert(hex_conn.end(), hx.begin(), hx.end());
   }
   bool first_seen = false;
+  double max_pen = 0.0;
 
   auto callback = [&](fe::Model& m) {
     const double t = m.output_time();
@@ -254,6 +255,15 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
     if (act > 0 && !in_contact) in_contact = true, t_on = t;
     if (act == 0 && in_contact) in_contact = false, raw.emplace_back(t_on, t);
     if (act > 0 && !first_seen) first_seen = true, r.first_contact = t;
+    if (act > 0)
+      for (std::size_t k = 0; k < b.slaves.size(); ++k) {
+        const double pen = b.contact->penetration(k);
+        if (pen > max_pen) {
+          max_pen = pen, r.max_penetration_time = t;
+          const fe::Index i = b.slaves[k];
+          r.max_penetration_at = {nodes.x[0][i], nodes.x[1][i], nodes.x[2][i]};
+        }
+      }
     const fe::EnergyReport& E = m.energies();
     r.energy_error = std::max(r.energy_error, E.relative_error());
     for (int g = 0; g < 4; ++g) {
@@ -304,9 +314,9 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
   const fe::RunStats st = model.run(s.t_end, fe::Output::every_steps(1), callback);
   if (in_contact) raw.emplace_back(t_on, model.output_time());
 
-  // Contact intervals: separations shorter than 0.02 ms (a few nodes bouncing) merged.
+  // Contact intervals: separations shorter than 5 us (one node bouncing for a few steps) merged.
   for (const auto& iv : raw) {
-    if (!r.contact_intervals.empty() && iv.first - r.contact_intervals.back().second < 0.02)
+    if (!r.contact_intervals.empty() && iv.first - r.contact_intervals.back().second < 0.005)
       r.contact_intervals.back().second = iv.second;
     else
       r.contact_intervals.push_back(iv);
@@ -378,6 +388,8 @@ nlohmann::json plate_impact_json(const PlateImpactResult& r) {
   j["max_plastic_strain_near"] = r.max_plastic_near;
   j["energy_error"] = r.energy_error;
   j["max_penetration_ratio"] = r.max_penetration_ratio;
+  j["max_penetration_time_ms"] = r.max_penetration_time - t0;
+  j["max_penetration_at_mm"] = r.max_penetration_at;
   j["ribbon_mass_g"] = r.ribbon_mass;
   j["steps"] = r.steps;
   j["wall_s"] = r.wall_seconds;
@@ -441,10 +453,17 @@ std::string plate_impact_report(const PlateImpactResult& r) {
     } else {
       o += fmt::format("| second contact starts | none (one merged interval) | {} | |\n", P.contact2_start);
     }
+    double gap = 0, gap_at = 0;
+    for (std::size_t k = 1; k < r.contact_intervals.size(); ++k)
+      if (r.contact_intervals[k].first - r.contact_intervals[k - 1].second > gap)
+        gap = r.contact_intervals[k].first - r.contact_intervals[k - 1].second, gap_at = r.contact_intervals[k - 1].second - t0;
+    o += fmt::format("| longest separation before the loss | {:.3f} ms long from {:.3f} | 0.08 ms from 0.6 | |\n", gap, gap_at);
     const double el = r.contact_intervals.back().second - t0;
     o += fmt::format("| contact lost | {:.3f} | {} | {} |\n", el, P.contact_lost, diff(el, P.contact_lost));
   }
-  o += fmt::format("\nMax penetration {:.4f} mm = {:.2f} % of the plate thickness.\n\n", r.max_penetration, 100 * r.max_penetration_ratio);
+  o += fmt::format("\nMax penetration {:.4f} mm = {:.2f} % of the plate thickness, at {:.3f} ms, slave node at ({:.1f}, {:.1f}, {:.2f}) mm.\n\n",
+                   r.max_penetration, 100 * r.max_penetration_ratio, r.max_penetration_time - t0, r.max_penetration_at[0],
+                   r.max_penetration_at[1], r.max_penetration_at[2]);
 
   o += "## Energies (J; Fig. 16, section 7.3)\n\n| quantity | ours (peak) | ours (at end) | paper | diff |\n|---|---|---|---|---|\n";
   o += fmt::format("| projectile deformation | {:.1f} | {:.1f} | {} | {} (peak) |\n", 1e-3 * r.ie_ribbon_peak, 1e-3 * r.ie_ribbon_end, P.ie_ribbon,

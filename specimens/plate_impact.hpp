@@ -135,8 +135,10 @@ struct PlateImpactResult {
   double energy_error = 0;       // max over the samples of |balance| / largest energy
   double energy_error_end = 0;
   double max_penetration = 0, max_penetration_ratio = 0;  // mm, / plate thickness
+  double max_penetration_time = 0;                        // ms, absolute
+  std::array<double, 3> max_penetration_at{};             // slave node position then (mm)
   double first_contact = 0;      // ms (absolute; intervals are reported relative to it too)
-  std::vector<std::pair<double, double>> contact_intervals;  // ms, absolute, gaps < 0.02 ms merged
+  std::vector<std::pair<double, double>> contact_intervals;  // ms, absolute: any slave in contact (gaps < 5 us merged)
   // Energies (mJ): at the end and the peak over the run.
   double ke_ribbon_end = 0, ke_plate_peak = 0, ie_ribbon_peak = 0, ie_ribbon_end = 0, ie_plate_peak = 0,
          ie_plate_end = 0, sliding_end = 0, friction_end = 0, hourglass_end = 0, bulk_viscosity_end = 0;

@@ -34,4 +34,10 @@ if(TARGET calib_specimens AND EXISTS ${PROJECT_SOURCE_DIR}/specimens/plate_impac
   catch_discover_tests(plate_impact_tests TEST_SPEC "~[validation]")
   catch_discover_tests(plate_impact_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
                        PROPERTIES LABELS validation)
+  if(TARGET calib_fit AND TARGET calib_io)
+    # `calib validate` driven stand-alone until it is registered in calib/cli/main.cpp.
+    add_executable(validate_cli validate_cli_main.cpp ${PROJECT_SOURCE_DIR}/calib/cli/cmd_validate.cpp)
+    target_include_directories(validate_cli PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(validate_cli PRIVATE calib_fit calib_specimens calib_io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  endif()
 endif()
