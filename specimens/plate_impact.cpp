@@ -137,7 +137,10 @@ PlateImpactModel build_plate_impact(const models::MaterialSet& material, const P
   double zmin = 1e300;
   for (fe::Index i : b.ribbon_nodes) zmin = std::min(zmin, nodes.X[2][i]);
   const double lift = 0.5 * s.plate_thickness + s.gap - zmin;
-  fe::map_nodes(nodes, b.ribbon_nodes, [&](std::array<double, 3> p) { return std::array<double, 3>{p[0], p[1], p[2] + lift}; });
+  // Centroid at (0, 0, lift); with Aim::trajectory shifted back along X so that its line of
+  // flight meets the plate's upper face at the centre.
+  const double shift_x = s.aim == PlateImpactSetup::Aim::trajectory ? -(lift - 0.5 * s.plate_thickness) * ca / sa : 0.0;
+  fe::map_nodes(nodes, b.ribbon_nodes, [&](std::array<double, 3> p) { return std::array<double, 3>{p[0] + shift_x, p[1], p[2] + lift}; });
   b.direction = ex;
   for (const auto& h : b.hexes) b.rubber_volume += fe::hex_volume(nodes, h);
 
@@ -423,6 +426,10 @@ std::string plate_impact_report(const PlateImpactResult& r) {
   o += "# Validation: tyre ribbon on a clamped 2024 aluminium plate ([KM07] section 7)\n\n";
   o += fmt::format("Impact {:.1f} m/s at {:.1f} deg, friction {:.3f}, TSSFAC {:.3f}, {:.2f} ms; ribbon plane of incidence: {}.\n\n",
                    s.velocity, s.angle_deg, s.friction, s.tssfac, s.t_end, s.plane == ImpactPlane::width ? "width (15 mm) - side face slaps" : "depth (29.7 mm)");
+  o += fmt::format("Aim: {}.\n\n", s.aim == PlateImpactSetup::Aim::trajectory
+                                       ? "the ribbon centroid's line of flight passes through the plate centre"
+                                       : "the ribbon centroid starts over the plate centre");
+  o += fmt::format("Contact penalty: SLSFAC {:.2f} on the master (plate) segments.\n\n", 0.1 * s.penalty_scale);
   o += "Interpretation of \"(0, 0, 30 deg)\": the ribbon flies along its long axis, inclined at 30 deg to the plate "
        "(velocity components 0.866 V along the plate towards +X, 0.5 V into it); the rotation is about the ribbon's own "
        "z' (depth) axis, so the 15 mm width lies in the plane of incidence. Section 7.3 (bending, sliding along the "

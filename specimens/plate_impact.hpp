@@ -77,6 +77,11 @@ struct PlateImpactSetup {
   double angle_deg = 30.0;  // between the ribbon's long axis (= velocity) and the plate
   ImpactPlane plane = ImpactPlane::width;
   double gap = 0.2;         // mm, lowest ribbon node above the plate's upper face at t = 0
+  // Where "the plate centre coincides with the centre of the ribbon" (section 7.1) holds:
+  // trajectory - the ribbon centroid's line of flight passes through the plate centre (a gun
+  // aimed at the centre; first contact then ~15 mm before it); over_centre - the centroid starts
+  // over the plate centre (first contact ~22 mm beyond it, at +X).
+  enum class Aim { trajectory, over_centre } aim = Aim::trajectory;
   double friction = 0.778;  // section 7.2
   double penalty_scale = 1.0;   // x SLSFAC 0.1 of the master penalty (7.2)
   bool contact_limits_step = true;

@@ -24,7 +24,8 @@ namespace {
 struct ValidateArgs {
   std::string which, params, out = "out/validate/plate-impact";
   std::optional<double> velocity, friction, tssfac, t_end;
-  std::string plane = "width";
+  std::string plane = "width", aim = "trajectory";
+  std::optional<double> penalty_scale;
   bool no_vtu = false;
 };
 
@@ -75,6 +76,9 @@ Action add_validate(CLI::App& app) {
   app.add_option("--t-end", a->t_end, "end time, ms (default 3.5, Fig. 16)");
   app.add_option("--plane", a->plane, "ribbon axis in the plane of incidence besides the long one: width (default) | depth")
       ->check(CLI::IsMember({"width", "depth"}));
+  app.add_option("--aim", a->aim, "trajectory (centroid's flight line through the plate centre, default) | over-centre")
+      ->check(CLI::IsMember({"trajectory", "over-centre"}));
+  app.add_option("--penalty-scale", a->penalty_scale, "contact penalty factor on SLSFAC 0.1 (default: the model's)");
   app.add_option("--out", a->out, "output directory (report.md, energies.csv, strains.csv, *.svg, result.json, vtu/)");
   app.add_flag("--no-vtu", a->no_vtu, "skip the VTU frames");
   app.footer("Example:\n  calib validate plate-impact --params fits/out/table1/params.json --out out/validate --json");
@@ -86,6 +90,8 @@ Action add_validate(CLI::App& app) {
     if (a->tssfac) s.tssfac = *a->tssfac;
     if (a->t_end) s.t_end = *a->t_end;
     s.plane = a->plane == "depth" ? specimens::ImpactPlane::depth : specimens::ImpactPlane::width;
+    s.aim = a->aim == "over-centre" ? specimens::PlateImpactSetup::Aim::over_centre : specimens::PlateImpactSetup::Aim::trajectory;
+    if (a->penalty_scale) s.penalty_scale = *a->penalty_scale;
     const std::filesystem::path dir(a->out);
     specimens::PlateImpactRunOptions opt;
     if (!a->no_vtu) opt.vtu_dir = dir / "vtu";

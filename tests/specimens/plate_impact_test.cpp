@@ -48,7 +48,9 @@ TEST_CASE("plate impact model: masses, impact energy, mesh, clamped edges", "[pl
     cy += n.X[1][i] / b.ribbon_nodes.size();
   }
   CHECK(zmin == Approx(0.8 + s.gap));
-  CHECK(cx == Approx(0.0).margin(1e-9));
+  // Aim::trajectory: the centroid's line of flight meets the upper face Z = 0.8 at X = 0.
+  const double cz = [&] { double z = 0; for (fe::Index i : b.ribbon_nodes) z += n.X[2][i] / b.ribbon_nodes.size(); return z; }();
+  CHECK(cx + (cz - 0.8) * b.direction[0] / -b.direction[2] == Approx(0.0).margin(1e-9));
   CHECK(cy == Approx(0.0).margin(1e-9));
   // Gauge elements (Fig. 12): centres (3.25, -3.25), (3.25, 3.25), (29.25, -3.25), (29.25, 3.25).
   const double expect[4][2] = {{3.25, -3.25}, {3.25, 3.25}, {29.25, -3.25}, {29.25, 3.25}};
