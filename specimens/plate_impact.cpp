@@ -250,6 +250,7 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
     for (const auto& hx : b.hexes) hex_conn.insert(hex_conn.end(), hx.begin(), hx.end());
   }
   bool first_seen = false;
+  std::vector<std::pair<double, double>> force_trace;  // (t, |contact force|) every step
   double max_pen = 0.0;
 
   auto callback = [&](fe::Model& m) {
@@ -258,15 +259,21 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
     if (act > 0 && !in_contact) in_contact = true, t_on = t;
     if (act == 0 && in_contact) in_contact = false, raw.emplace_back(t_on, t);
     if (act > 0 && !first_seen) first_seen = true, r.first_contact = t;
+    double pen_now = 0.0;
     if (act > 0)
       for (std::size_t k = 0; k < b.slaves.size(); ++k) {
         const double pen = b.contact->penetration(k);
+        pen_now = std::max(pen_now, pen);
         if (pen > max_pen) {
           max_pen = pen, r.max_penetration_time = t;
           const fe::Index i = b.slaves[k];
           r.max_penetration_at = {nodes.x[0][i], nodes.x[1][i], nodes.x[2][i]};
         }
       }
+    {
+      const auto f = b.contact->slave_force();
+      force_trace.emplace_back(t, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
+    }
     const fe::EnergyReport& E = m.energies();
     r.energy_error = std::max(r.energy_error, E.relative_error());
     for (int g = 0; g < 4; ++g) {
@@ -294,6 +301,7 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
       const auto f = b.contact->slave_force();
       H.contact_force.push_back(std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
       H.active.push_back(act);
+      H.penetration.push_back(pen_now);
       for (int g = 0; g < 4; ++g) H.sg[g].push_back(b.plate->surface_strain(b.gauge_elements[g], -1)[b.gauge_component[g]]);
     }
     if (options.vtu_dir && next_vtu < s.vtu_times.size() && t >= s.vtu_times[next_vtu] - 1e-9) {
@@ -317,12 +325,41 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
   const fe::RunStats st = model.run(s.t_end, fe::Output::every_steps(1), callback);
   if (in_contact) raw.emplace_back(t_on, model.output_time());
 
-  // Contact intervals: separations shorter than 5 us (one node bouncing for a few steps) merged.
-  for (const auto& iv : raw) {
-    if (!r.contact_intervals.empty() && iv.first - r.contact_intervals.back().second < 0.005)
-      r.contact_intervals.back().second = iv.second;
-    else
-      r.contact_intervals.push_back(iv);
+  // Contact intervals (see the header): merge short separations, then drop short blips.
+  auto clean = [](const std::vector<std::pair<double, double>>& in) {
+    std::vector<std::pair<double, double>> merged, out;
+    for (const auto& iv : in) {
+      if (!merged.empty() && iv.first - merged.back().second < 0.02) merged.back().second = iv.second;
+      else merged.push_back(iv);
+    }
+    for (const auto& iv : merged)
+      if (iv.second - iv.first >= 0.02) out.push_back(iv);
+    return out;
+  };
+  r.contact_intervals = clean(raw);
+  // Sliding-contact phases: the contact force averaged over 0.02 ms windows (the per-step force
+  // is spiky: single nodes hitting segment edges) above 10 % of its largest window mean.
+  {
+    std::vector<std::pair<double, double>> mean;  // (window start, mean force)
+    std::size_t k0 = 0;
+    while (k0 < force_trace.size()) {
+      std::size_t k1 = k0;
+      double acc = 0.0;
+      while (k1 < force_trace.size() && force_trace[k1].first < force_trace[k0].first + 0.02) acc += force_trace[k1++].second;
+      mean.emplace_back(force_trace[k0].first, acc / static_cast<double>(k1 - k0));
+      k0 = k1;
+    }
+    for (const auto& [t, f] : mean) r.peak_contact_force = std::max(r.peak_contact_force, f);
+    std::vector<std::pair<double, double>> fraw;
+    bool on = false;
+    double ton = 0.0;
+    for (std::size_t k = 0; k < mean.size(); ++k) {
+      const bool now = mean[k].second > 0.1 * r.peak_contact_force;
+      if (now && !on) on = true, ton = mean[k].first;
+      if (!now && on) on = false, fraw.emplace_back(ton, mean[k].first);
+    }
+    if (on) fraw.emplace_back(ton, force_trace.back().first);
+    r.force_intervals = clean(fraw);
   }
   r.steps = st.steps, r.wall_seconds = st.wall_seconds, r.dt_first = st.dt_first, r.dt_smallest = st.dt_smallest;
   r.energy_error_end = st.energy_error;
@@ -359,12 +396,12 @@ std::string plate_impact_energy_csv(const PlateImpactResult& r) {
       "# [KM07] section 7.3 / Fig. 16 energy partition, J; plate KE includes the shell rotary KE; total = kinetic + "
       "internal + hourglass + sliding; balance = total - initial - external\n"
       "t_ms,projectile_ke,plate_ke,plate_ke_rot,projectile_deformation,plate_deformation,sliding,friction,hourglass,"
-      "total,balance,contact_nodes,contact_force_N\n";
+      "total,balance,contact_nodes,contact_force_N,penetration_mm\n";
   for (std::size_t k = 0; k < H.t.size(); ++k)
-    s += fmt::format("{:.5f},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.4g},{},{:.5g}\n", H.t[k],
+    s += fmt::format("{:.5f},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.5g},{:.4g},{},{:.5g},{:.4g}\n", H.t[k],
                      1e-3 * H.ke_ribbon[k], 1e-3 * H.ke_plate[k], 1e-3 * H.ke_plate_rot[k], 1e-3 * H.ie_ribbon[k],
                      1e-3 * H.ie_plate[k], 1e-3 * H.sliding[k], 1e-3 * H.friction[k], 1e-3 * H.hourglass[k],
-                     1e-3 * H.total[k], 1e-3 * H.balance[k], H.active[k], H.contact_force[k]);
+                     1e-3 * H.total[k], 1e-3 * H.balance[k], H.active[k], H.contact_force[k], H.penetration[k]);
   return s;
 }
 
@@ -373,6 +410,9 @@ nlohmann::json plate_impact_json(const PlateImpactResult& r) {
   const double t0 = r.first_contact;
   j["contact_intervals_ms"] = nlohmann::json::array();
   for (const auto& [a, b] : r.contact_intervals) j["contact_intervals_ms"].push_back({a - t0, b - t0});
+  j["contact_force_intervals_ms"] = nlohmann::json::array();
+  for (const auto& [a, b] : r.force_intervals) j["contact_force_intervals_ms"].push_back({a - t0, b - t0});
+  j["peak_contact_force_N"] = r.peak_contact_force;
   j["first_contact_ms"] = t0;
   j["energy_J"] = {{"initial_kinetic", 1e-3 * r.kinetic_energy0},
                    {"projectile_deformation_peak", 1e-3 * r.ie_ribbon_peak},
@@ -447,26 +487,29 @@ std::string plate_impact_report(const PlateImpactResult& r) {
   o += fmt::format("| wall time | {:.1f} s | |\n\n", r.wall_seconds);
 
   o += fmt::format("## Contact (times from first contact at {:.4f} ms)\n\n", t0);
-  o += "| interval | start (ms) | end (ms) |\n|---|---|---|\n";
+  o += "| interval | any node in contact: start - end (ms) |\n|---|---|\n";
   for (std::size_t k = 0; k < r.contact_intervals.size(); ++k)
-    o += fmt::format("| {} | {:.3f} | {:.3f} |\n", k + 1, r.contact_intervals[k].first - t0, r.contact_intervals[k].second - t0);
-  o += "\n| event | ours (ms) | paper (ms) | diff |\n|---|---|---|---|\n";
-  if (!r.contact_intervals.empty()) {
-    const double e1 = r.contact_intervals.front().second - t0;
+    o += fmt::format("| {} | {:.3f} - {:.3f} |\n", k + 1, r.contact_intervals[k].first - t0, r.contact_intervals[k].second - t0);
+  o += fmt::format("\n| interval | contact force (0.02 ms means) > 10 % of its peak {:.0f} N: start - end (ms) |\n|---|---|\n", r.peak_contact_force);
+  for (std::size_t k = 0; k < r.force_intervals.size(); ++k)
+    o += fmt::format("| {} | {:.3f} - {:.3f} |\n", k + 1, r.force_intervals[k].first - t0, r.force_intervals[k].second - t0);
+  o += "\n(separations < 0.02 ms merged, blips < 0.02 ms dropped)\n\n| event (force intervals) | ours (ms) | paper (ms) | diff |\n|---|---|---|---|\n";
+  const auto& F = r.force_intervals;
+  if (!F.empty()) {
+    const double e1 = F.front().second - t0;
     o += fmt::format("| first sliding contact ends | {:.3f} | {} | {} |\n", e1, P.contact1_end, diff(e1, P.contact1_end));
-    if (r.contact_intervals.size() > 1) {
-      const double s2 = r.contact_intervals[1].first - t0;
+    if (F.size() > 1) {
+      const double s2 = F[1].first - t0;
       o += fmt::format("| second contact starts | {:.3f} | {} | {} |\n", s2, P.contact2_start, diff(s2, P.contact2_start));
     } else {
-      o += fmt::format("| second contact starts | none (one merged interval) | {} | |\n", P.contact2_start);
+      o += fmt::format("| second contact starts | none (one interval) | {} | |\n", P.contact2_start);
     }
-    double gap = 0, gap_at = 0;
-    for (std::size_t k = 1; k < r.contact_intervals.size(); ++k)
-      if (r.contact_intervals[k].first - r.contact_intervals[k - 1].second > gap)
-        gap = r.contact_intervals[k].first - r.contact_intervals[k - 1].second, gap_at = r.contact_intervals[k - 1].second - t0;
-    o += fmt::format("| longest separation before the loss | {:.3f} ms long from {:.3f} | 0.08 ms from 0.6 | |\n", gap, gap_at);
+    const double el = F.back().second - t0;
+    o += fmt::format("| contact lost (force) | {:.3f} | {} | {} |\n", el, P.contact_lost, diff(el, P.contact_lost));
+  }
+  if (!r.contact_intervals.empty()) {
     const double el = r.contact_intervals.back().second - t0;
-    o += fmt::format("| contact lost | {:.3f} | {} | {} |\n", el, P.contact_lost, diff(el, P.contact_lost));
+    o += fmt::format("| contact lost (any node) | {:.3f} | {} | {} |\n", el, P.contact_lost, diff(el, P.contact_lost));
   }
   o += fmt::format("\nMax penetration {:.4f} mm = {:.2f} % of the plate thickness, at {:.3f} ms, slave node at ({:.1f}, {:.1f}, {:.2f}) mm.\n\n",
                    r.max_penetration, 100 * r.max_penetration_ratio, r.max_penetration_time - t0, r.max_penetration_at[0],

@@ -15,7 +15,8 @@
 //           of the boundary nodes fixed (clamped, 5.8).
 //   contact *CONTACT_NODES_TO_SURFACE: every ribbon surface node a slave, the plate's shell
 //           segments the master, both faces (+-t/2), Coulomb mu = 0.778 (section 7.2, 7.3).
-//           Penalty from the master segment (7.2: k = 0.1 K A / diagonal) - the rubber's own
+//           Penalty from the master segment (7.2: k = SLSFAC K A / diagonal, SLSFAC 0.2, see
+//           penalty_scale) - the rubber's own
 //           nodal stiffness is ~90 times softer and lets the ribbon sink a quarter of the
 //           plate thickness into it; the contact springs enter the stable step (6.3).
 //   step    TSSFAC 0.45 = half the LS-DYNA default 0.9 (section 7.2; formulations.md 6.3).
@@ -83,7 +84,10 @@ struct PlateImpactSetup {
   // over the plate centre (first contact ~22 mm beyond it, at +X).
   enum class Aim { trajectory, over_centre } aim = Aim::trajectory;
   double friction = 0.778;  // section 7.2
-  double penalty_scale = 1.0;   // x SLSFAC 0.1 of the master penalty (7.2)
+  // x SLSFAC 0.1 of the master penalty (7.2). 2 (SLSFAC 0.2): with LS-DYNA's 0.1 the leading
+  // edge, crushed against the plate at ~0.16 ms (~3 kN on one node), sinks 6.1 % of t (1.5: 4.8 %,
+  // 2: 3.9 %; energy error 0.2 / 0.7 / 1.1 %).
+  double penalty_scale = 2.0;
   bool contact_limits_step = true;
   // Run.
   double tssfac = 0.45;     // formulations.md 6.3, open point 10.2
@@ -125,6 +129,7 @@ struct PlateImpactHistory {
   std::vector<double> sliding, friction, hourglass, total, balance;  // total = kinetic + internal + hg + contact
   std::vector<double> contact_force;                           // N, |sum of contact forces on the ribbon|
   std::vector<int> active;                                     // contact nodes
+  std::vector<double> penetration;                             // mm, largest current over the slaves
   std::array<std::vector<double>, 4> sg;                       // SG1..SG4 distal total strain
 };
 
@@ -143,7 +148,12 @@ struct PlateImpactResult {
   double max_penetration_time = 0;                        // ms, absolute
   std::array<double, 3> max_penetration_at{};             // slave node position then (mm)
   double first_contact = 0;      // ms (absolute; intervals are reported relative to it too)
-  std::vector<std::pair<double, double>> contact_intervals;  // ms, absolute: any slave in contact (gaps < 5 us merged)
+  // ms, absolute. Any slave in contact, separations < 0.02 ms merged, then blips < 0.02 ms
+  // dropped (single nodes touching); and the same for the contact force, averaged over 0.02 ms
+  // windows, above 10 % of its largest window mean (the sliding contacts of section 7.3; the
+  // threshold was chosen after seeing the force trace - a definition, not a fit).
+  std::vector<std::pair<double, double>> contact_intervals, force_intervals;
+  double peak_contact_force = 0;  // N, largest 0.02 ms window mean
   // Energies (mJ): at the end and the peak over the run.
   double ke_ribbon_end = 0, ke_plate_peak = 0, ie_ribbon_peak = 0, ie_ribbon_end = 0, ie_plate_peak = 0,
          ie_plate_end = 0, sliding_end = 0, friction_end = 0, hourglass_end = 0, bulk_viscosity_end = 0;
