@@ -64,13 +64,14 @@ Result run_explicit(const std::string& label, const Setup& s) {
   return r;
 }
 
-// Compared up to 97 % of max_strain: the explicit curve's last point is a partial bin (as in
+// |stat - expl| (first vs second curve) over expl's points, relative to expl's peak. Compared
+// up to 97 % of max_strain: the explicit curve's last point is a partial bin (as in
 // findings_test.cpp's fast vs 0.5 m/s comparison).
 double compare(const char* what, Test t, const Result& stat, const Result& expl, double x_max) {
   const Difference d = stress_difference(stat.curve, expl.curve, x_max);
   const double rel = d.max / peak(expl.curve, "stress");
-  std::printf("%s %s: static vs explicit max difference %.3f MPa = %.2f %% of peak %.3f MPa (at strain %.3f, to %.2f); "
-              "static %.2f s vs explicit %.2f s\n",
+  std::printf("%s %s: max difference %.3f MPa = %.2f %% of peak %.3f MPa (at strain %.3f, to %.2f); "
+              "wall %.2f s vs %.2f s\n",
               to_string(t), what, d.max, 100 * rel, peak(expl.curve, "stress"), d.at, x_max, stat.stats.wall_seconds,
               expl.stats.wall_seconds);
   return rel;
@@ -114,17 +115,33 @@ TEST_CASE("static and the explicit run at the paper's 0.5 m/s agree within 2 % o
   }
 }
 
+// The static path's stick walls against the explicit walls: Coulomb 0.778 ([KM07] §5) and no
+// slip (mu = 1), at the paper's 0.5 m/s (checked) and on the fast ramp (printed). Measured
+// (0.5 m/s): static vs mu 0.778 0.36 % of peak (0.32 % to 60 %); static vs mu 1 0.19 % to 60 %
+// but 2.37 % at 72.7 % strain, where explicit mu 1 also leaves explicit mu 0.778 (2.12 %; 0.67 %
+// at 2 m/s): past 60 % the no-slip explicit run diverges from both, in the range of the known
+// prism energy event (60-65 %, being investigated in specimens/ and calib/fe/rigid_wall.*), so
+// the no-slip check stops at 60 %. The static stick solution is path dependent at ~2 % near
+// 75 % (modified Newton, 10 cuts: 254.4 kN at the end; full Newton, 1 cut: 248.7 kN).
 TEST_CASE("prism: stick walls (static) vs Coulomb 0.778 and no-slip explicit walls", "[validation][static]") {
   const Test t = Test::compression_prism;
   const Result stat = run_static(t);
-  const Result coulomb = run_explicit("fast", Setup::fast(t));
-  Setup noslip = Setup::fast(t);
-  noslip.friction = 1.0;  // RigidWall: mu >= 1 is no slip (LS-DYNA FRIC = 1), the static path's stick
-  const Result stick = run_explicit("fast mu=1", noslip);
-  const double x_max = 0.97 * Setup::fast(t).max_strain;
-  compare("fast (mu 0.778)", t, stat, coulomb, x_max);
-  compare("fast (mu 0.778)", t, stat, coulomb, 0.60);
-  CHECK(compare("fast (mu 1, no slip)", t, stat, stick, x_max) < 0.02);
+  const double x_max = 0.97 * Setup::paper(t).max_strain;
+  for (bool paper : {true, false}) {
+    const Setup base = paper ? Setup::paper(t) : Setup::fast(t);
+    const char* speed = paper ? "0.5 m/s" : "fast";
+    const Result coulomb = run_explicit(speed, base);
+    Setup noslip = base;
+    noslip.friction = 1.0;  // RigidWall: mu >= 1 is no slip (LS-DYNA FRIC = 1), the static path's stick
+    const Result stick = run_explicit(std::string(speed) + " mu=1", noslip);
+    std::printf("-- explicit at %s --\n", speed);
+    compare("mu 0.778", t, stat, coulomb, x_max);
+    compare("mu 0.778", t, stat, coulomb, 0.60);
+    compare("mu 1 (no slip)", t, stat, stick, x_max);
+    const double d = compare("mu 1 (no slip)", t, stat, stick, 0.60);
+    compare("explicit mu 1 vs explicit mu 0.778", t, stick, coulomb, x_max);
+    if (paper) CHECK(d < 0.02);
+  }
 }
 
 // KNOWN FAILURE at the time of writing: the static path does not reach the end of the rubber-only
