@@ -285,7 +285,7 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
     r.ie_ribbon_peak = std::max(r.ie_ribbon_peak, ie_rib);
     r.ie_plate_peak = std::max(r.ie_plate_peak, ie_pl);
     r.ke_plate_peak = std::max(r.ke_plate_peak, ke_pl);
-    if (t >= next_sample - 1e-12 || t >= s.t_end - 1e-12) {
+    if (t >= next_sample - 1e-12 || m.time() >= s.t_end - 1e-12) {  // and the final cycle
       next_sample += s.sample_dt;
       H.t.push_back(t);
       H.ke_ribbon.push_back(node_set_kinetic(nodes, b.ribbon_nodes));
