@@ -36,5 +36,6 @@ Action add_simulate(CLI::App& app);
 Action add_make_synthetic(CLI::App& app);
 Action add_fit(CLI::App& app);
 Action add_scale_cords(CLI::App& app);
+Action add_validate(CLI::App& app);
 
 }  // namespace calib::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   reg("fit", "calibrate A1, A2 and the cords against FE models of the tests (fit definition JSON)", add_fit);
   reg("scale-cords", "coarse-mesh cord scaling of [KM07] Eq. 6: beta, scaled cord area and diameter",
       add_scale_cords);
+  reg("validate", "the paper's validation: tyre ribbon on a clamped aluminium plate, side by side", add_validate);
   reg("simulate", "run one of the paper's virtual tests and write the curve it measures", add_simulate);
   reg("make-synthetic", "regenerate experiments/tyre_synthetic/ from Table 1 (synthetic, seeded noise)",
       add_make_synthetic);
