@@ -23,10 +23,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace calib::fe {
 
@@ -172,19 +174,21 @@ inline double det3(const double F[9]) {
   return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) + F[2] * (F[3] * F[7] - F[4] * F[6]);
 }
 
-// Per-thread scratch of one batch (about 50 kB for kBatch = 32; lives on the stack).
+// Per-thread scratch of one batch of NL active lanes (about 50 kB for NL = kBatch = 32; lives on
+// the stack). Lane strides of the set's own arrays (ref_, conn_, fe_) stay kBatch for any NL.
+template <int NL>
 struct alignas(64) Scratch {
-  double x[8][3][NB];
-  double v[8][3][NB];
-  double F[8][9][NB];
-  double J[8][NB];
-  double X[3][3][4][NB];   // dx_i/dxi_j at the Gauss pairs [j][i][pair]
-  double HA[3][3][4][NB];  // sum over p_j of G_a [j][i][pair]
-  double HV[3][3][4][NB];  // same for G_v
-  double fa[8][3][NB];
-  double fv[8][3][NB];
-  double theta[NB], psum[NB], e[3][NB], alpha2[8][NB];
-  unsigned char bad_J[NB];
+  double x[8][3][NL];
+  double v[8][3][NL];
+  double F[8][9][NL];
+  double J[8][NL];
+  double X[3][3][4][NL];   // dx_i/dxi_j at the Gauss pairs [j][i][pair]
+  double HA[3][3][4][NL];  // sum over p_j of G_a [j][i][pair]
+  double HV[3][3][4][NL];  // same for G_v
+  double fa[8][3][NL];
+  double fv[8][3][NL];
+  double theta[NL], psum[NL], e[3][NL], alpha2[8][NL];
+  unsigned char bad_J[NL];
 };
 
 // Reference data of one Gauss point: 9 entries of J0^-1 (row-major, dxi_i/dX_j), w detJ0.
@@ -335,10 +339,10 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
   const std::size_t ne = hexes_.size();
   std::int64_t bad_elem = std::numeric_limits<std::int64_t>::max();
 
-  // Small sets run serially: a fork/join costs more than a few batches (results are the same).
-#pragma omp parallel for schedule(static) if (nbatch_ >= 4)
-  for (std::size_t b = 0; b < nbatch_; ++b) {
-    Scratch s;
+  // One batch with NL active lanes: NL = kBatch, or kTail for a last batch of at most kTail
+  // elements (a one-element model then costs 8 lanes, not 32; per-lane arithmetic is the same).
+  const auto batch = [&]<int NL>(std::size_t b) {
+    Scratch<NL> s;
     const Index* cn = &conn_[b * 8 * NB];
     const double* ref = &ref_[b * kRefPerBatch];
     const double* V0 = &vol0_[b * NB];
@@ -347,18 +351,18 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     for (int a = 0; a < 8; ++a)
       for (int d = 0; d < 3; ++d) {
         const double* xd = nodes.x[d].data();
-        for (int l = 0; l < NB; ++l) s.x[a][d][l] = xd[cn[a * NB + l]];
+        for (int l = 0; l < NL; ++l) s.x[a][d][l] = xd[cn[a * NB + l]];
       }
     if (with_bv)
       for (int a = 0; a < 8; ++a)
         for (int d = 0; d < 3; ++d) {
           const double* vd = nodes.v[d].data();
-          for (int l = 0; l < NB; ++l) s.v[a][d][l] = vd[cn[a * NB + l]];
+          for (int l = 0; l < NL; ++l) s.v[a][d][l] = vd[cn[a * NB + l]];
         }
 
     // Pass 0: F and J at the Gauss points, current volume.
 #pragma GCC ivdep
-    for (int l = 0; l < NB; ++l) {
+    for (int l = 0; l < NL; ++l) {
       s.psum[l] = 0.0;
       s.theta[l] = 0.0;
       s.bad_J[l] = 0;
@@ -366,7 +370,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i)
 #pragma GCC ivdep
-        for (int l = 0; l < NB; ++l) {
+        for (int l = 0; l < NL; ++l) {
           double e[4], o[4];
           for (int k = 0; k < 4; ++k) e[k] = 0.5 * (s.x[kSf.node[j][1][k]][i][l] - s.x[kSf.node[j][0][k]][i][l]);
           interp4(e, o);
@@ -376,7 +380,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
       const double* r = ref + q * kRefPerGp * NB;
       const int p0 = kSf.pair[0][q], p1 = kSf.pair[1][q], p2 = kSf.pair[2][q];
 #pragma GCC ivdep
-      for (int l = 0; l < NB; ++l) {
+      for (int l = 0; l < NL; ++l) {
         double Jx[9];
         for (int i = 0; i < 3; ++i) {
           Jx[3 * i] = s.X[0][i][p0][l];
@@ -395,7 +399,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
       }
     }
     // J <= 0 (or NaN): stop. Recorded here, thrown after the parallel loop.
-    for (int l = 0; l < NB; ++l)
+    for (int l = 0; l < NL; ++l)
       if (s.bad_J[l] && b * NB + l < ne) {
 #pragma omp critical(calib_hex_bad)
         bad_elem = std::min<std::int64_t>(bad_elem, static_cast<std::int64_t>(b * NB + l));
@@ -404,7 +408,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     // Element constants: theta, law constants, alpha^2 per Gauss point.
     bool any_bad_root = false;
 #pragma GCC ivdep
-    for (int l = 0; l < NB; ++l) {
+    for (int l = 0; l < NL; ++l) {
       const double vol = s.theta[l];
       const double th = vol / V0[l];
       s.theta[l] = th;
@@ -418,22 +422,22 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     }
     for (int q = 0; q < 8; ++q)
 #pragma GCC ivdep
-      for (int l = 0; l < NB; ++l) {
+      for (int l = 0; l < NL; ++l) {
         const double r = s.theta[l] / s.J[q][l];
         const double z = inv_cbrt(r);
         s.alpha2[q][l] = r * z;  // (theta/J)^(2/3)
       }
     for (int q = 0; q < 8; ++q)
-      for (int l = 0; l < NB; ++l) any_bad_root |= !inv_cbrt_exact(s.theta[l] / s.J[q][l]);
+      for (int l = 0; l < NL; ++l) any_bad_root |= !inv_cbrt_exact(s.theta[l] / s.J[q][l]);
     if (any_bad_root)  // rare: strongly non-uniform J inside one element
       for (int q = 0; q < 8; ++q)
-        for (int l = 0; l < NB; ++l)
+        for (int l = 0; l < NL; ++l)
           if (!inv_cbrt_exact(s.theta[l] / s.J[q][l]) && s.J[q][l] > 0) {
             const double c = std::cbrt(s.theta[l] / s.J[q][l]);
             s.alpha2[q][l] = c * c;
           }
     if constexpr (kSplit)
-      for (int l = 0; l < NB; ++l)
+      for (int l = 0; l < NL; ++l)
         if (!(s.theta[l] >= 0.5 && s.theta[l] <= 2.0) && s.theta[l] > 0) {
           const double c = std::cbrt(s.theta[l]);
           s.e[0][l] = 1.0 / (c * c);
@@ -446,7 +450,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
       const double* r = ref + q * kRefPerGp * NB;
       const int pr[3] = {kSf.pair[0][q], kSf.pair[1][q], kSf.pair[2][q]};
 #pragma GCC ivdep
-      for (int l = 0; l < NB; ++l) {
+      for (int l = 0; l < NL; ++l) {
         double F[9];
         for (int k = 0; k < 9; ++k) F[k] = s.F[q][k][l];
         const double J = s.J[q][l];
@@ -496,7 +500,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i)
 #pragma GCC ivdep
-        for (int l = 0; l < NB; ++l) {
+        for (int l = 0; l < NL; ++l) {
           double ha[4], hv[4], ta[4], tv[4];
           for (int k = 0; k < 4; ++k) {
             ha[k] = s.HA[j][i][k][l];
@@ -517,12 +521,12 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     double* fe = &fe_[b * 24 * NB];
     double* dte = &dt_elem_[b * NB];
     double* bvp = &bv_power_[b * NB];
-    double amax2[NB], bb[NB], dvdt[NB];
-    for (int l = 0; l < NB; ++l) amax2[l] = bb[l] = dvdt[l] = 0.0;
+    double amax2[NL], bb[NL], dvdt[NL];
+    for (int l = 0; l < NL; ++l) amax2[l] = bb[l] = dvdt[l] = 0.0;
     for (int f = 0; f < 6; ++f) {
       const int n0 = kFace[f][0], n1 = kFace[f][1], n2 = kFace[f][2], n3 = kFace[f][3];
 #pragma GCC ivdep
-      for (int l = 0; l < NB; ++l) {
+      for (int l = 0; l < NL; ++l) {
         // quad area = |d1 x d2| / 2 with the diagonals d1, d2
         const double d1x = s.x[n2][0][l] - s.x[n0][0][l], d1y = s.x[n2][1][l] - s.x[n0][1][l], d1z = s.x[n2][2][l] - s.x[n0][2][l];
         const double d2x = s.x[n3][0][l] - s.x[n1][0][l], d2y = s.x[n3][1][l] - s.x[n1][1][l], d2z = s.x[n3][2][l] - s.x[n1][2][l];
@@ -534,16 +538,16 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i)
 #pragma GCC ivdep
-        for (int l = 0; l < NB; ++l) bb[l] += s.fv[a][i][l] * s.fv[a][i][l];
+        for (int l = 0; l < NL; ++l) bb[l] += s.fv[a][i][l] * s.fv[a][i][l];
     if (with_bv)
       for (int a = 0; a < 8; ++a)
         for (int i = 0; i < 3; ++i)
 #pragma GCC ivdep
-          for (int l = 0; l < NB; ++l) dvdt[l] += s.fv[a][i][l] * s.v[a][i][l];
+          for (int l = 0; l < NL; ++l) dvdt[l] += s.fv[a][i][l] * s.v[a][i][l];
     const double rho0 = rho0_;
-    double pm[NB];
+    double pm[NL];
 #pragma GCC ivdep
-    for (int l = 0; l < NB; ++l) {
+    for (int l = 0; l < NL; ++l) {
       const double th = s.theta[l];
       const double vol = th * V0[l];
       const double pbar = s.psum[l] / (3.0 * vol);
@@ -562,8 +566,16 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i)
 #pragma GCC ivdep
-        for (int l = 0; l < NB; ++l) fe[(a * 3 + i) * NB + l] = s.fa[a][i][l] + pm[l] * s.fv[a][i][l];
-  }
+        for (int l = 0; l < NL; ++l) fe[(a * 3 + i) * NB + l] = s.fa[a][i][l] + pm[l] * s.fv[a][i][l];
+  };
+  // Small sets run serially: a fork/join costs more than a few batches (results are the same),
+  // and on this shared 2-core machine a barrier waits for a descheduled thread (measured: the
+  // 1782-hex tension_x specimen at 2 threads under load 7 cost 3.2 ms CPU / 10 ms wall per step
+  // against 0.34 ms CPU single-threaded). See HexSet::kMinParallelBatches.
+  const std::size_t nfull = ne % NB != 0 && ne % NB <= static_cast<std::size_t>(kTail) ? nbatch_ - 1 : nbatch_;
+#pragma omp parallel for schedule(static) if (nfull >= static_cast<std::size_t>(min_parallel_batches_))
+  for (std::size_t b = 0; b < nfull; ++b) batch.template operator()<NB>(b);
+  if (nfull < nbatch_) batch.template operator()<kTail>(nfull);
 
   if (bad_elem != std::numeric_limits<std::int64_t>::max()) {
     std::ostringstream msg;
@@ -576,7 +588,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
 
 void HexSet::gather_forces() {
   const std::size_t nn = node_list_.size();
-#pragma omp parallel for schedule(static) if (nn >= 2048)
+#pragma omp parallel for schedule(static) if (nn >= static_cast<std::size_t>(min_parallel_batches_) * NB)
   for (std::size_t i = 0; i < nn; ++i) {
     double f0 = 0, f1 = 0, f2 = 0;
     for (Index k = inc_ptr_[i]; k < inc_ptr_[i + 1]; ++k) {
@@ -594,6 +606,24 @@ void HexSet::gather_forces() {
 void HexSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) {
   if (hexes_.empty()) return;
   const bool with_bv = bv_.q1 != 0.0 || bv_.q2 != 0.0;
+  // Global step estimate: refresh the ratio before the real evaluation (the Lanczos run uses
+  // the kernel's buffers). Triggers: first call, age, or the element bound (previous step)
+  // moved by more than `retrigger` since the last run.
+  if (step_estimate_ == StepEstimate::global_lanczos) {
+    const bool moved = global_valid_ && dt_valid_ && global_dt_ref_ > 0 &&
+                       std::abs(dt_min_ / global_ratio_ - global_dt_ref_) > global_opt_.retrigger * global_dt_ref_;
+    if (!global_valid_ || global_age_ >= global_opt_.refresh_steps || moved) {
+      double elem = 0.0;
+      const double crit = lanczos_critical_step(nodes, elem, global_opt_.max_iterations, global_opt_.tolerance);
+      global_ratio_raw_ = crit / elem;
+      global_ratio_ = std::max(1.0, global_opt_.safety * global_ratio_raw_);
+      global_valid_ = true;
+      global_age_ = 0;
+      global_dt_ref_ = -1.0;  // set from this step's element bound below
+      ++global_runs_;
+    }
+    ++global_age_;
+  }
   std::visit(
       [&](const auto& m) {
         using M = std::decay_t<decltype(m)>;
@@ -631,10 +661,126 @@ void HexSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) 
     }
   }
   bv_work_ += bvp * dt;
+  if (step_estimate_ == StepEstimate::global_lanczos) {
+    if (global_dt_ref_ < 0) global_dt_ref_ = dtm;
+    dtm *= global_ratio_;
+  }
   dt_min_ = dtm;
   dt_elem_min_ = arg;
   dt_valid_ = true;
   last_t_ = t;
+}
+
+// Largest eigenvalue of the symmetric tridiagonal (a, b) (b[k] couples k and k+1) by Sturm
+// bisection (Golub & Van Loan 8.4.1): robust, no eigenvectors needed.
+static double tridiagonal_max_eigenvalue(const std::vector<double>& a, const std::vector<double>& b) {
+  const std::size_t n = a.size();
+  double lo = a[0], hi = a[0];
+  for (std::size_t k = 0; k < n; ++k) {  // Gershgorin interval
+    const double r = (k > 0 ? std::abs(b[k - 1]) : 0.0) + (k + 1 < n ? std::abs(b[k]) : 0.0);
+    lo = std::min(lo, a[k] - r);
+    hi = std::max(hi, a[k] + r);
+  }
+  const auto count_above = [&](double x) {  // eigenvalues > x
+    int c = 0;
+    double d = 1.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      d = a[k] - x - (k > 0 ? b[k - 1] * b[k - 1] / d : 0.0);
+      if (d == 0.0) d = 1e-300;
+      if (d > 0) ++c;
+    }
+    return c;
+  };
+  for (int it = 0; it < 200 && hi - lo > 1e-14 * std::max(std::abs(hi), std::abs(lo)); ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (count_above(mid) >= 1) lo = mid; else hi = mid;
+  }
+  return hi;
+}
+
+// Lanczos with full reorthogonalisation on A = M^-1/2 K M^-1/2 (M: the set's own lumped mass,
+// K: the tangent of the internal force at x by one-sided differences of the kernel, step 1e-6
+// of the smallest element size). The largest Ritz value converges from below to omega_max^2
+// (Kaniel-Paige), so the step it gives is >= the true critical step: GlobalStepOptions::safety
+// covers that and the change of state until the next refresh.
+double HexSet::lanczos_critical_step(const Nodes& nodes, double& element_min, int max_iterations, double tolerance) {
+  const std::size_t nn = node_list_.size(), ne = hexes_.size(), n = 3 * nn;
+  std::vector<double> mass(nodes.size(), 0.0);
+  add_mass(mass);
+  std::vector<double> rsm(nn);  // 1 / sqrt(m)
+  for (std::size_t i = 0; i < nn; ++i) rsm[i] = 1.0 / std::sqrt(mass[node_list_[i]]);
+  double vmin = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e < ne; ++e) vmin = std::min(vmin, vol0_[e]);
+  const double h = std::cbrt(vmin);
+  Nodes probe = nodes;  // only x (and v, unused without bulk viscosity) is read by the kernel
+  const auto eval = [&](std::vector<double>& out) {
+    std::visit(
+        [&](const auto& m) {
+          using L = std::decay_t<decltype(m)>;
+          if constexpr (std::is_same_v<L, models::MooneyRivlin027<double>>)
+            run_kernel(Mr027Kernel(m), probe, last_t_, false);
+          else
+            run_kernel(SplitKernel(m), probe, last_t_, false);
+        },
+        law_);
+    gather_forces();
+    for (std::size_t i = 0; i < nn; ++i)
+      for (int d = 0; d < 3; ++d) out[3 * i + d] = f_now_[d][i];
+    ++global_evals_;
+  };
+  std::vector<double> f0(n), f1(n);
+  eval(f0);
+  element_min = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e < ne; ++e) element_min = std::min(element_min, dt_elem_[e]);  // L / c (no q)
+
+  const int kmax = std::max(2, std::min<int>(max_iterations, static_cast<int>(n)));
+  std::vector<std::vector<double>> Q;
+  Q.reserve(kmax + 1);
+  std::vector<double> q(n), w(n), alpha, beta;
+  // Deterministic start vector with all frequencies (no <random>: same on every platform).
+  std::uint64_t seed = 0x9E3779B97F4A7C15ull;
+  double nrm = 0.0;
+  for (double& x : q) {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    x = static_cast<double>(seed >> 11) * 0x1.0p-53 - 0.5;
+    nrm += x * x;
+  }
+  for (double& x : q) x /= std::sqrt(nrm);
+  double theta = 0.0, theta_prev = 0.0;
+  for (int k = 0; k < kmax; ++k) {
+    Q.push_back(q);
+    // w = A q by differences: u = M^-1/2 q, K u ~ (f(x + eps u) - f(x)) / eps.
+    double umax = 0.0;
+    for (std::size_t i = 0; i < nn; ++i)
+      for (int d = 0; d < 3; ++d) umax = std::max(umax, std::abs(q[3 * i + d] * rsm[i]));
+    const double eps = 1e-6 * h / umax;
+    for (std::size_t i = 0; i < nn; ++i)
+      for (int d = 0; d < 3; ++d) probe.x[d][node_list_[i]] = nodes.x[d][node_list_[i]] + eps * q[3 * i + d] * rsm[i];
+    eval(f1);
+    for (std::size_t i = 0; i < nn; ++i)
+      for (int d = 0; d < 3; ++d) w[3 * i + d] = rsm[i] * (f1[3 * i + d] - f0[3 * i + d]) / eps;
+    double a = 0.0;
+    for (std::size_t j = 0; j < n; ++j) a += w[j] * q[j];
+    alpha.push_back(a);
+    // Full reorthogonalisation (twice is enough, Parlett): w -= Q (Q^T w).
+    for (int pass = 0; pass < 2; ++pass)
+      for (const auto& qj : Q) {
+        double c = 0.0;
+        for (std::size_t j = 0; j < n; ++j) c += qj[j] * w[j];
+        for (std::size_t j = 0; j < n; ++j) w[j] -= c * qj[j];
+      }
+    double b = 0.0;
+    for (double x : w) b += x * x;
+    b = std::sqrt(b);
+    theta = tridiagonal_max_eigenvalue(alpha, beta);
+    if (k >= 4 && std::abs(theta - theta_prev) <= tolerance * theta) break;
+    theta_prev = theta;
+    if (!(b > 1e-12 * std::abs(theta))) break;  // invariant subspace found: theta is exact
+    beta.push_back(b);
+    for (std::size_t j = 0; j < n; ++j) q[j] = w[j] / b;
+  }
+  dt_valid_ = false;  // the scan buffers hold the probe states now
+  return theta > 0 ? 2.0 / std::sqrt(theta) : std::numeric_limits<double>::infinity();
 }
 
 // dv/dx_a of the current element volume (2x2x2 Gauss, exact for the trilinear hex).
@@ -677,7 +823,7 @@ double HexSet::stable_dt(const Nodes& nodes) const {
     const double th = vol / vol0_[e];
     const double c = std::sqrt(M * th / rho0_);
     double L = vol / std::sqrt(amax2);
-    if (step_estimate_ == StepEstimate::element_bound) {
+    if (step_estimate_ != StepEstimate::lsdyna_face) {  // global_lanczos: element bound until the first run
       double bb = 0.0;
       const auto b = volume_gradient(nodes, h);
       for (const auto& ba : b) bb += ba[0] * ba[0] + ba[1] * ba[1] + ba[2] * ba[2];

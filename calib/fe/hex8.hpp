@@ -62,7 +62,30 @@ struct BulkViscosity {
 //                  tests/fe/hex_timestep_test.cpp) are 0.58 h/c for a lone element and 0.82-0.86
 //                  h/c for 8x2x2 and 6x6x6 blocks, so TSSFAC 0.9 with it diverges; use it only
 //                  for LS-DYNA parity at TSSFAC <= 0.5 (the paper's runs).
-enum class StepEstimate { element_bound, lsdyna_face };
+//   global_lanczos: the element bound scaled by the ratio r = dt_crit / dt_element of the whole
+//                  set, dt_crit = 2 / omega_max of its own lumped-mass system at the current
+//                  state, omega_max^2 from a Lanczos run (Paige 1972; Golub & Van Loan 10.1) on
+//                  finite differences of the kernel's internal force; refreshed every
+//                  GlobalStepOptions::refresh_steps force evaluations or when the element
+//                  bound moves by more than `retrigger`, with a safety factor, r >= 1 (never
+//                  below the element bound). This is the "global estimator" of Abaqus/Explicit
+//                  (Abaqus Analysis User's Guide 6.3.3, "Stability": element-by-element
+//                  estimate first, then the continuously updated global estimate) and the
+//                  assembled-system counterpart of the element eigenvalue inequality
+//                  omega_max <= max_e omega_e (Irons 1970; Belytschko, Liu & Moran,
+//                  "Nonlinear finite elements for continua and structures", 2000, 6.3): the set
+//                  is one "super-element" with its own mass, so min over sets stays safe when
+//                  other sets (cables) and constraints share the nodes. Measured r = 1.4-1.5
+//                  for blocks (tests/fe/hex_timestep_test.cpp).
+enum class StepEstimate { element_bound, lsdyna_face, global_lanczos };
+
+struct GlobalStepOptions {
+  int refresh_steps = 500;   // force evaluations between two Lanczos runs
+  int max_iterations = 60;   // Lanczos steps (each one kernel evaluation)
+  double tolerance = 1e-4;   // stop when the largest Ritz value moves less than this (relative)
+  double safety = 0.95;      // on dt_crit / dt_element (the Ritz value is a lower bound on omega^2)
+  double retrigger = 0.05;   // re-run when min dt_element moved by this fraction since the last run
+};
 
 // Trilinear shape functions at natural coordinates (formulations.md 4.1), LS-DYNA node order.
 std::array<double, 8> hex_shape_functions(const std::array<double, 3>& xi);
@@ -76,6 +99,12 @@ std::optional<std::array<double, 3>> hex_natural_coordinates(const Nodes& nodes,
 class HexSet final : public ForceSet {
  public:
   static constexpr int kBatch = 32;  // elements per SoA batch (a few AVX registers per quantity)
+  static constexpr int kTail = 8;    // lanes run for a last batch of <= kTail elements (1-hex models)
+  // Default of set_min_parallel_batches(): OpenMP only from 128 batches (4096 elements). Below
+  // that a step is < 1 ms and the fork/join + barrier, which on a loaded machine waits for a
+  // descheduled thread, costs more than it saves; the fit parallelises over runs instead
+  // (calib/fit/calibrate.cpp), where nested regions are inactive anyway.
+  static constexpr int kMinParallelBatches = 128;
 
   // Reference geometry is read from nodes.X now; throws SimulationFailure(setup) if an element
   // has a non-positive reference Jacobian at a Gauss point (wrong node order / inverted mesh).
@@ -96,8 +125,22 @@ class HexSet final : public ForceSet {
   void set_density(double rho0) { rho0_ = rho0; }
   double density() const { return rho0_; }
   void set_bulk_viscosity(BulkViscosity bv) { bv_ = bv; }
-  void set_step_estimate(StepEstimate e) { step_estimate_ = e; dt_valid_ = false; }
+  void set_step_estimate(StepEstimate e) { step_estimate_ = e; dt_valid_ = false; global_valid_ = false; }
+  void set_global_step_options(const GlobalStepOptions& o) { global_opt_ = o; global_valid_ = false; }
+  // global_lanczos: the last measured ratio dt_crit / dt_element (before the safety factor) and
+  // how many Lanczos runs / kernel evaluations they took.
+  double global_step_ratio() const { return global_ratio_raw_; }
+  long global_step_runs() const { return global_runs_; }
+  long global_step_evaluations() const { return global_evals_; }
+  // 2 / omega_max of this set alone (own lumped mass, no boundary conditions, no bulk
+  // viscosity) at the current x, by Lanczos; `element_min` gets min_e dt_e of the element bound
+  // at the same state. Leaves the set's energy history untouched. Public for the tests.
+  double lanczos_critical_step(const Nodes& nodes, double& element_min, int max_iterations = 60,
+                               double tolerance = 1e-4);
   StepEstimate step_estimate() const { return step_estimate_; }
+  // Element kernel and force gather use OpenMP only for at least this many batches (results
+  // are bit-identical either way).
+  void set_min_parallel_batches(int n) { min_parallel_batches_ = n; }
   // Forget the energy history (previous-step forces) before a fresh run.
   void reset_history();
 
@@ -128,6 +171,11 @@ class HexSet final : public ForceSet {
   double rho0_;
   BulkViscosity bv_;
   StepEstimate step_estimate_ = StepEstimate::element_bound;
+  int min_parallel_batches_ = kMinParallelBatches;
+  GlobalStepOptions global_opt_;
+  bool global_valid_ = false;
+  double global_ratio_ = 1.0, global_ratio_raw_ = 1.0, global_dt_ref_ = 0.0;
+  long global_age_ = 0, global_runs_ = 0, global_evals_ = 0;
 
   // Reference data per batch, SoA: [batch][quantity][lane]. Padding lanes repeat the last
   // element and are never scattered.

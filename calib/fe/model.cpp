@@ -79,33 +79,45 @@ double Model::step(double dt_cap) {
         throw SimulationFailure(SimulationFailure::Kind::not_finite, "nodes", static_cast<std::int64_t>(i), t_, msg.str());
       }
 
-  // 3. step and velocity update.
+  // 3. step and velocity update. The name of the controlling set / constraint is only built
+  // when a failure is reported: s->name() and stable_dt_detail() format strings (std::to_string)
+  // and cost more than the rest of the step for a one-element model.
   double dt_new = opt_.dt_max;
-  std::string who;
-  for (auto& s : sets_) {
-    const double d = opt_.tssfac * s->stable_dt(nodes_);
+  int who_set = -1, who_con = -1;
+  for (std::size_t k = 0; k < sets_.size(); ++k) {
+    const double d = opt_.tssfac * sets_[k]->stable_dt(nodes_);
     if (d < dt_new) {
       dt_new = d;
-      who = s->name() + (s->stable_dt_detail().empty() ? "" : ": " + s->stable_dt_detail());
+      who_set = static_cast<int>(k);
     }
   }
-  for (auto& c : constraints_) {
-    const double d = opt_.tssfac * c->stable_dt(nodes_);
+  for (std::size_t k = 0; k < constraints_.size(); ++k) {
+    const double d = opt_.tssfac * constraints_[k]->stable_dt(nodes_);
     if (d < dt_new) {
       dt_new = d;
-      who = c->name();
+      who_con = static_cast<int>(k);
     }
   }
-  if (!(dt_new > 0) || !std::isfinite(dt_new))
-    throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, who, -1, t_,
+  const auto who = [&]() -> std::string {
+    if (who_con >= 0) return constraints_[who_con]->name();
+    if (who_set < 0) return {};
+    const auto& s = sets_[who_set];
+    const std::string detail = s->stable_dt_detail();
+    return s->name() + (detail.empty() ? "" : ": " + detail);
+  };
+  if (!(dt_new > 0) || !std::isfinite(dt_new)) {
+    const std::string w = who();
+    throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, w, -1, t_,
                             "time step " + std::to_string(dt_new) + " ms is not positive and finite at t = " +
-                                std::to_string(t_) + " ms (" + who + ")");
+                                std::to_string(t_) + " ms (" + w + ")");
+  }
   if (nsteps_ == 0) dt_first_ = dt_new;
   if (dt_new < opt_.dt_min || dt_new < opt_.dt_min_ratio * dt_first_) {
+    const std::string w = who();
     std::ostringstream msg;
     msg << "time step " << dt_new << " ms fell below the limit (dt_min " << opt_.dt_min << " ms, "
-        << opt_.dt_min_ratio << " x first step " << dt_first_ << " ms) at t = " << t_ << " ms; controlled by " << who;
-    throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, who, -1, t_, msg.str());
+        << opt_.dt_min_ratio << " x first step " << dt_first_ << " ms) at t = " << t_ << " ms; controlled by " << w;
+    throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, w, -1, t_, msg.str());
   }
   const double dt_stable = dt_new;
   dt_new = std::min(dt_new, dt_cap);

@@ -36,6 +36,15 @@ double cpu_seconds() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+double load_average() {  // 1-minute load average at the time of the measurement
+  double l = -1.0;
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = -1.0;
+    std::fclose(f);
+  }
+  return l;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -90,9 +99,9 @@ int main(int argc, char** argv) {
         kernel.push_back(std::chrono::duration<double>(t1 - t0).count() / (cycles * ne) * 1e6);
       }
       std::printf("  %-7s %d thread%s: full cycle %.4f us/element-cycle, HexSet::add_forces %.4f us/element-cycle "
-                  "(min %.4f / %.4f); CPU time (summed over threads) full %.4f, add_forces %.4f us/element-cycle\n",
+                  "(min %.4f / %.4f); CPU time (summed over threads) full %.4f, add_forces %.4f us/element-cycle; load %.2f\n",
                   names[li], threads, threads > 1 ? "s" : " ", median(full), median(kernel),
-                  *std::min_element(full.begin(), full.end()), *std::min_element(kernel.begin(), kernel.end()), median(full_cpu), median(kernel_cpu));
+                  *std::min_element(full.begin(), full.end()), *std::min_element(kernel.begin(), kernel.end()), median(full_cpu), median(kernel_cpu), load_average());
     }
   return 0;
 }
