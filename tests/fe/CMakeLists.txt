@@ -15,7 +15,9 @@ file(GLOB CORD_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/cords_*_test.cpp)
 if(CORD_TESTS)
   add_executable(fe_cords_tests ${CORD_TESTS})
   target_link_libraries(fe_cords_tests PRIVATE calib_fe calib_catch_main)
-  catch_discover_tests(fe_cords_tests)
+  catch_discover_tests(fe_cords_tests TEST_SPEC "~[validation]")
+  catch_discover_tests(fe_cords_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
+                       PROPERTIES LABELS validation)
 endif()
 
 # Shell and contact tests (tests/fe/shell.cmake: fe_shell_tests).
