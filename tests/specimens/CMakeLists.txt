@@ -7,14 +7,6 @@ if(TARGET calib_specimens)
   catch_discover_tests(specimens_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
                        PROPERTIES LABELS validation)
 
-  # The two CLI subcommands of this room, compiled and driven stand-alone (cli_main.cpp).
-  if(TARGET calib_io)
-    add_executable(specimens_cli cli_main.cpp ${PROJECT_SOURCE_DIR}/calib/cli/cmd_simulate.cpp
-                                 ${PROJECT_SOURCE_DIR}/calib/cli/cmd_make_synthetic.cpp)
-    target_include_directories(specimens_cli PRIVATE ${PROJECT_SOURCE_DIR})
-    target_link_libraries(specimens_cli PRIVATE calib_specimens calib_io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
-  endif()
-
   add_executable(bench_specimens ../bench/bench_specimens.cpp)
   target_link_libraries(bench_specimens PRIVATE calib_specimens)
   add_test(NAME bench_specimens COMMAND bench_specimens)
@@ -34,10 +26,4 @@ if(TARGET calib_specimens AND EXISTS ${PROJECT_SOURCE_DIR}/specimens/plate_impac
   catch_discover_tests(plate_impact_tests TEST_SPEC "~[validation]")
   catch_discover_tests(plate_impact_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
                        PROPERTIES LABELS validation)
-  if(TARGET calib_fit AND TARGET calib_io)
-    # `calib validate` driven stand-alone until it is registered in calib/cli/main.cpp.
-    add_executable(validate_cli validate_cli_main.cpp ${PROJECT_SOURCE_DIR}/calib/cli/cmd_validate.cpp)
-    target_include_directories(validate_cli PRIVATE ${PROJECT_SOURCE_DIR})
-    target_link_libraries(validate_cli PRIVATE calib_fit calib_specimens calib_io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
-  endif()
 endif()
