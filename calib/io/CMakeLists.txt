@@ -2,6 +2,7 @@
 # Used by calib/fit and calib/cli; depends only on models (docs/DESIGN.md dependency direction).
 add_library(calib_io STATIC
   csv.cpp
+  nominal.cpp
   atomic_file.cpp
   params.cpp
   cards.cpp

@@ -250,16 +250,18 @@ void check_positive(double v, const char* what) {
 
 void validate(const CardSet& s) {
   check_positive(s.rubber_density, "rubber_density");
-  check_positive(s.cord_density, "cord_density");
+  if (s.cords) check_positive(s.cord_density, "cord_density");
   check_finite(s.tyre.A1, "A1");
   check_finite(s.tyre.A2, "A2");
   check_finite(s.tyre.nu, "nu");
   if (!(s.tyre.nu > -1.0 && s.tyre.nu < 0.5)) throw std::invalid_argument("card export: rubber nu must be in (-1, 0.5)");
   if (!(s.tyre.A1 + s.tyre.A2 > 0)) throw std::invalid_argument("card export: A1 + A2 must be > 0 (shear modulus 2(A1+A2))");
-  check_positive(s.tyre.cord_E, "cord_E");
-  check_positive(s.tyre.cord_area, "cord_area");
-  check_finite(s.tyre.cord_nu, "cord_nu");
-  if (s.cord_element_length) check_positive(*s.cord_element_length, "cord_element_length");
+  if (s.cords) {
+    check_positive(s.tyre.cord_E, "cord_E");
+    check_positive(s.tyre.cord_area, "cord_area");
+    check_finite(s.tyre.cord_nu, "cord_nu");
+    if (s.cord_element_length) check_positive(*s.cord_element_length, "cord_element_length");
+  }
   if (s.plate) {
     const auto& p = *s.plate;
     check_positive(p.E, "plate E");
@@ -379,13 +381,15 @@ LsDynaDeck lsdyna_deck(const CardSet& s) {
   // REF = 0 (no *INITIAL_FOAM_REFERENCE_GEOMETRY); card 2 all zero: A, B given, no curve fit.
   d.rubber = Mat027{s.ids.rubber_mid, s.rubber_density, s.tyre.nu, s.tyre.A1, s.tyre.A2, 0.0, 0.0, 0.0, 0.0, 0};
   // MAT_071 with E > 0 (a modulus, K = E*CA/L0), no curve, no preload (formulations.md 3.1).
-  d.cord = Mat071{s.ids.cord_mid, s.cord_density, s.tyre.cord_E, 0, 0.0, 0.0, 0.0, 0};
-  SectionBeam sb;
-  sb.secid = s.ids.cord_secid;
-  sb.elform = 6;
-  sb.ca = s.tyre.cord_area;
-  sb.vol = s.cord_element_length ? s.tyre.cord_area * *s.cord_element_length : 0.0;
-  d.cord_section = sb;
+  if (s.cords) {
+    d.cord = Mat071{s.ids.cord_mid, s.cord_density, s.tyre.cord_E, 0, 0.0, 0.0, 0.0, 0};
+    SectionBeam sb;
+    sb.secid = s.ids.cord_secid;
+    sb.elform = 6;
+    sb.ca = s.tyre.cord_area;
+    sb.vol = s.cord_element_length ? s.tyre.cord_area * *s.cord_element_length : 0.0;
+    d.cord_section = sb;
+  }
   if (s.plate) {
     const auto& p = *s.plate;
     Mat024 m;
@@ -480,14 +484,18 @@ std::string lsdyna_keyword(const CardSet& s) {
   if (s.tyre.form == models::RubberForm::split)
     notes.push_back("constants fitted with the split (Abaqus) form; MAT_027 is the coupled form: same small-strain "
                     "moduli, differs under finite volume change (formulations.md 1.2 vs 1.5)");
-  notes.push_back(fmt::format("cords MID {} SECID {}: tension-only cable, CA = {} mm^2, {} layers at {} deg", s.ids.cord_mid,
-                              s.ids.cord_secid, s.tyre.cord_area, s.tyre.cord_layers, s.tyre.cord_angle_deg));
-  if (s.cord_element_length)
-    notes.push_back(fmt::format("VOL = CA * L0 with mean cable length L0 = {} mm: mass rho*VOL per element "
-                                "(formulations.md 3.2)", *s.cord_element_length));
-  else
-    notes.push_back("VOL = 0: cable element length unknown, cord mass NOT included; set VOL = CA * L0 "
-                    "(formulations.md 3.2)");
+  if (!s.cords) {
+    notes.push_back("rubber only: no cord cards (calib export --no-cords)");
+  } else {
+    notes.push_back(fmt::format("cords MID {} SECID {}: tension-only cable, CA = {} mm^2, {} layers at {} deg", s.ids.cord_mid,
+                                s.ids.cord_secid, s.tyre.cord_area, s.tyre.cord_layers, s.tyre.cord_angle_deg));
+    if (s.cord_element_length)
+      notes.push_back(fmt::format("VOL = CA * L0 with mean cable length L0 = {} mm: mass rho*VOL per element "
+                                  "(formulations.md 3.2)", *s.cord_element_length));
+    else
+      notes.push_back("VOL = 0: cable element length unknown, cord mass NOT included; set VOL = CA * L0 "
+                      "(formulations.md 3.2)");
+  }
   notes.push_back("densities as used by the model (reduced rho0/(1+r) where the caller chose so, formulations.md 3.5)");
   if (s.plate)
     notes.push_back(fmt::format("plate MID {}: J2, isotropic hardening; LS-DYNA extrapolates the last segment", s.ids.plate_mid));
@@ -683,7 +691,7 @@ AbaqusDeck abaqus_deck(const CardSet& s) {
                         "differs under finite volume change (formulations.md 1.2)");
     d.materials.push_back(std::move(m));
   }
-  {
+  if (s.cords) {
     AbaqusMaterial m;
     m.name = s.ids.cord_name;
     m.density = s.cord_density;
@@ -887,6 +895,316 @@ AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
   }
   close_block();
   if (d.materials.empty()) rd.fail(0, "", "no *MATERIAL");
+  return d;
+}
+
+// ---------------------------------------------------------------------------------------------
+// OpenRadioss block format (cards.hpp cites the manual sections and the starter's cfg).
+
+namespace {
+
+constexpr std::size_t kRadiossColumns = 100;  // Radioss block-format data lines
+
+struct RadField {
+  const char* name;
+  bool integer;
+  int width;
+};
+using RadCard = std::span<const RadField>;
+
+constexpr RadField rad_rho[] = {{"RHO_I", false, 20}};
+// Columns 41-50 are read by the 2025 starter but not used (matl42_Ogden.cfg: "Jstrain").
+constexpr RadField rad_nu[] = {{"Nu", false, 20},         {"sigma_cut", false, 20}, {"unused", true, 10}, {"fct_IDblk", true, 10},
+                               {"Fscale_blk", false, 20}, {"M", true, 10},          {"Iform", true, 10}};
+constexpr RadField rad_mu[] = {{"mu_1", false, 20}, {"mu_2", false, 20}, {"mu_3", false, 20}, {"mu_4", false, 20}, {"mu_5", false, 20}};
+constexpr RadField rad_alpha[] = {{"alpha_1", false, 20}, {"alpha_2", false, 20}, {"alpha_3", false, 20},
+                                  {"alpha_4", false, 20}, {"alpha_5", false, 20}};
+
+std::string rad_comment(const RadCard& spec) {
+  std::string s;
+  for (const auto& f : spec) s += fmt::format("{:>{}}", f.name, f.width);
+  s[0] = '#';
+  return s;
+}
+
+std::string rad_line(const RadCard& spec, const std::vector<Out>& vals) {
+  if (vals.size() != spec.size()) throw std::logic_error("rad_line: value count does not match the layout");
+  std::string s;
+  for (std::size_t k = 0; k < vals.size(); ++k) {
+    const int w = spec[k].width;
+    if (vals[k].kind == Out::real) {
+      if (spec[k].integer) throw std::logic_error(std::string("rad_line: real into integer field ") + spec[k].name);
+      s += format_real(vals[k].r, w);
+    } else if (vals[k].kind == Out::integer) {
+      s += format_int(vals[k].i, w);
+    } else {
+      s += std::string(std::size_t(w), ' ');
+    }
+  }
+  return rtrim(s);
+}
+
+// Fields of one Radioss card; blank = nullopt. Same strictness as the LS-DYNA reader.
+std::vector<std::optional<double>> rad_fields(const std::string& path, std::size_t line, const std::string& where,
+                                              const std::string& t, const RadCard& spec) {
+  const auto fail = [&](const std::string& field, const std::string& what) {
+    throw InputError(path, line, field, InputRule::bad_card, what);
+  };
+  if (t.find('\t') != std::string::npos) fail(where, "tab character: block-format cards need spaces");
+  std::size_t total = 0;
+  for (const auto& f : spec) total += std::size_t(f.width);
+  if (t.size() > total)
+    fail(where, fmt::format("text beyond column {} (the last field, {}, ends there): \"{}\"", total, spec.back().name, t.substr(total)));
+  std::vector<std::optional<double>> out(spec.size());
+  std::size_t a = 0;
+  for (std::size_t k = 0; k < spec.size(); a += std::size_t(spec[k].width), ++k) {
+    const std::size_t w = std::size_t(spec[k].width);
+    if (a >= t.size()) break;
+    const std::string slot = t.substr(a, w);
+    const std::string_view v = trim(slot);
+    if (v.empty()) continue;
+    const std::string field = fmt::format("{} field {} '{}' (columns {}-{})", where, k + 1, spec[k].name, a + 1, a + w);
+    if (slot.size() < w || slot.back() == ' ')
+      fail(field, fmt::format("\"{}\" is not right-justified in its {}-column field (shifted card?)", slot, w));
+    if (v.find(' ') != std::string_view::npos)
+      fail(field, fmt::format("embedded blank in \"{}\" (two numbers in one field: a shifted card?)", slot));
+    if (spec[k].integer) {
+      const auto iv = to_integer(v);
+      if (!iv) fail(field, fmt::format("\"{}\" is not an integer", v));
+      out[k] = double(*iv);
+    } else {
+      const auto dv = to_double(v);
+      if (!dv) fail(field, fmt::format("\"{}\" is not a finite number", v));
+      out[k] = *dv;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+RadiossDeck radioss_deck(const CardSet& s) {
+  // Only the rubber goes into this file: check what it needs (validate() also checks cords
+  // and plate, which OpenRadioss takes from the .k file).
+  check_positive(s.rubber_density, "rubber_density");
+  check_finite(s.tyre.A1, "A1");
+  check_finite(s.tyre.A2, "A2");
+  check_finite(s.tyre.nu, "nu");
+  if (!(s.tyre.nu > -1.0 && s.tyre.nu < 0.5)) throw std::invalid_argument("card export: rubber nu must be in (-1, 0.5)");
+  // The starter replaces Nu = 0 by 0.495 (manual: "Default = 0.495"): 0 cannot be written.
+  if (s.tyre.nu == 0.0) throw std::invalid_argument("card export: OpenRadioss LAW42 reads nu = 0 as its default 0.495; use a nonzero nu");
+  if (!(s.tyre.A1 + s.tyre.A2 > 0)) throw std::invalid_argument("card export: A1 + A2 must be > 0 (shear modulus 2(A1+A2))");
+  RadiossDeck d;
+  d.units = units::kSystemName;
+  // The unit system by name: Radioss converts from the /UNIT the material points at (manual
+  // "/UNIT": mass, length and time unit strings); g-mm-ms gives N, MPa, mJ as inside calib.
+  d.unit = RadiossUnit{s.ids.radioss_unit, "calib units: mass g, length mm, time ms (force N, stress MPa)", "g", "mm", "ms"};
+  RadiossLaw42 m;
+  m.mat_id = s.ids.rubber_mid;
+  m.unit_id = s.ids.radioss_unit;
+  m.title = (s.ids.rubber_name + " " + s.title).substr(0, kRadiossColumns);
+  m.rho = s.rubber_density;
+  m.nu = s.tyre.nu;
+  // Mooney-Rivlin as two Ogden terms (cards.hpp): C10 = A1, C01 = A2.
+  m.mu[0] = 2.0 * s.tyre.A1;
+  m.alpha[0] = 2.0;
+  m.mu[1] = -2.0 * s.tyre.A2;
+  m.alpha[1] = -2.0;
+  d.rubber = m;
+  return d;
+}
+
+std::string write_radioss(const RadiossDeck& d, const std::vector<std::string>& notes) {
+  std::string o;
+  const auto line = [&](const std::string& s) {
+    if (s.size() > kRadiossColumns) throw std::invalid_argument("write_radioss: line longer than 100 columns");
+    o += s + "\n";
+  };
+  line("# units: " + (d.units.empty() ? std::string(units::kSystemName) : d.units));
+  for (const auto& n : notes)
+    for (const auto& w : wrap(n, kRadiossColumns - 2)) line("# " + w);
+  line("#---1----|----2----|----3----|----4----|----5----|----6----|----7----|----8----|----9----|---10----|");
+  if (d.unit) {
+    const auto& u = *d.unit;
+    for (const auto* str : {&u.mass, &u.length, &u.time})
+      if (str->empty() || str->size() > 20 || str->find(' ') != std::string::npos)
+        throw std::invalid_argument("write_radioss: unit names must be 1-20 characters without blanks");
+    line(fmt::format("/UNIT/{}", u.id));
+    line(u.title.substr(0, kRadiossColumns));
+    line("#              MUNIT               LUNIT               TUNIT");
+    line(fmt::format("{:>20}{:>20}{:>20}", u.mass, u.length, u.time));
+  }
+  if (d.rubber) {
+    const auto& m = *d.rubber;
+    if (m.m != 0) throw std::invalid_argument("write_radioss: Prony terms (M > 0) are not written by calib");
+    if (m.title.empty()) throw std::invalid_argument("write_radioss: LAW42 needs a material title");
+    line(m.unit_id > 0 ? fmt::format("/MAT/LAW42/{}/{}", m.mat_id, m.unit_id) : fmt::format("/MAT/LAW42/{}", m.mat_id));
+    line(m.title);
+    const auto opt = [](double v) { return v == 0.0 ? Blank() : R(v); };
+    const auto opt_i = [](int v) { return v == 0 ? Blank() : I(v); };
+    line(rad_comment(rad_rho));
+    line(rad_line(rad_rho, {R(m.rho)}));
+    line(rad_comment(rad_nu));
+    line(rad_line(rad_nu, {opt(m.nu), opt(m.sigma_cut), Blank(), opt_i(m.fct_id_blk), opt(m.fscale_blk), opt_i(m.m), opt_i(m.iform)}));
+    for (std::size_t half = 0; half < 2; ++half) {
+      const std::span<const double> v(half == 0 ? m.mu.data() : m.alpha.data(), 10);
+      const RadCard spec = half == 0 ? RadCard(rad_mu) : RadCard(rad_alpha);
+      std::vector<Out> first;
+      for (std::size_t k = 0; k < 5; ++k) first.push_back(opt(v[k]));
+      for (std::size_t k = 5; k < 10; ++k)
+        if (v[k] != 0.0) throw std::invalid_argument("write_radioss: calib writes at most 5 Ogden terms");
+      line(rad_comment(spec));
+      line(rad_line(spec, first));
+      // The manual's "Blank Format" card (mu_6..10 / alpha_6..10 in the 2025 starter).
+      line(half == 0 ? "#               mu_6 .. mu_10: blank card" : "#            alpha_6 .. alpha_10: blank card");
+      line("");
+    }
+  }
+  return o;
+}
+
+std::string radioss_inc(const CardSet& s) {
+  std::vector<std::string> notes{
+      "length mm, time ms, mass g; force N, stress MPa, density g/mm^3, energy mJ",
+      "calib material cards: " + s.title,
+      fmt::format("rubber /MAT/LAW42/{}: Mooney-Rivlin C10 = A1 = {}, C01 = A2 = {} MPa as Ogden terms mu_1 = 2 C10, "
+                  "alpha_1 = 2, mu_2 = -2 C01, alpha_2 = -2 (OpenRadioss Reference Guide, /MAT/LAW42 (OGDEN))",
+                  s.ids.rubber_mid, s.tyre.A1, s.tyre.A2),
+      fmt::format("bulk modulus from Nu = {} by the starter: K = (sum mu_p alpha_p)(1 + nu)/(3(1 - 2nu)) = {} MPa", s.tyre.nu,
+                  4.0 * (s.tyre.A1 + s.tyre.A2) * (1.0 + s.tyre.nu) / (3.0 * (1.0 - 2.0 * s.tyre.nu))),
+      "include with #include in a starter deck; /UNIT declares g-mm-ms. Cords and plate: OpenRadioss reads the "
+      "LS-DYNA .k file written next to this one"};
+  if (s.tyre.form == models::RubberForm::mat027)
+    notes.push_back("constants fitted with LS-DYNA's MAT_027 (coupled) form; LAW42 splits isochoric and volumetric parts: "
+                    "same small-strain moduli, differs under finite volume change (formulations.md 1.2 vs 1.5)");
+  notes.push_back("density as used by the model (reduced rho0/(1+r) where the caller chose so, formulations.md 3.5)");
+  return write_radioss(radioss_deck(s), notes);
+}
+
+RadiossDeck parse_radioss(std::string_view text, const std::string& path) {
+  RadiossDeck d;
+  struct Block {
+    std::string header;
+    std::size_t line;
+    std::vector<RawCard> cards;
+  };
+  std::vector<Block> blocks;
+  std::size_t line_no = 0, pos = 0;
+  const auto fail = [&](std::size_t line, const std::string& field, const std::string& what) {
+    throw InputError(path, line, field, InputRule::bad_card, what);
+  };
+  while (pos < text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string_view::npos) nl = text.size();
+    std::string l(text.substr(pos, nl - pos));
+    pos = nl + 1;
+    ++line_no;
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    while (!l.empty() && l.back() == ' ') l.pop_back();
+    if (l.size() > kRadiossColumns) fail(line_no, "", "line longer than 100 columns");
+    if (!l.empty() && l.front() == '#') {
+      std::string c = l.substr(1);
+      if (!c.empty() && c.front() == ' ') c.erase(0, 1);
+      if (c.rfind("units:", 0) == 0 && d.units.empty()) {
+        std::string_view u = trim(std::string_view(c).substr(6));
+        d.units = std::string(u.substr(0, u.find(' ')));
+      }
+      d.comments.push_back(std::move(c));
+      continue;
+    }
+    if (!l.empty() && l.front() == '/') {
+      blocks.push_back({l, line_no, {}});
+      continue;
+    }
+    if (blocks.empty()) {
+      if (l.empty()) continue;
+      fail(line_no, "", "data line before the first keyword (/UNIT, /MAT/LAW42)");
+    }
+    blocks.back().cards.push_back({line_no, l});
+  }
+  for (auto& b : blocks) {
+    // Trailing blank lines after a block's last card are layout, not cards (LAW42's two blank
+    // cards are inside the block, followed by its alpha card or by the next keyword).
+    std::vector<std::string> parts;
+    for (std::size_t a = 1;;) {
+      const std::size_t k = b.header.find('/', a);
+      parts.push_back(b.header.substr(a, k == std::string::npos ? std::string::npos : k - a));
+      if (k == std::string::npos) break;
+      a = k + 1;
+    }
+    const auto id_at = [&](std::size_t i, const char* what) -> int {
+      if (i >= parts.size() || parts[i].empty()) return 0;
+      const auto v = to_integer(parts[i]);
+      if (!v || *v <= 0 || *v > 2147483647) fail(b.line, b.header, fmt::format("{} \"{}\" is not a positive integer", what, parts[i]));
+      return int(*v);
+    };
+    const auto card = [&](std::size_t k) -> const RawCard& {
+      if (k >= b.cards.size()) fail(b.line, b.header, fmt::format("card {} missing: the block ends after {} card(s)", k + 1, b.cards.size()));
+      return b.cards[k];
+    };
+    const auto trailing_blank_only = [&](std::size_t from) {
+      for (std::size_t k = from; k < b.cards.size(); ++k)
+        if (!b.cards[k].text.empty()) fail(b.cards[k].line, b.header, fmt::format("unexpected card {} (calib writes {})", k + 1, from));
+    };
+    if (parts.size() >= 1 && parts[0] == "UNIT") {
+      if (d.unit) fail(b.line, b.header, "second /UNIT: calib writes one");
+      if (parts.size() != 2) fail(b.line, b.header, "expected /UNIT/unit_ID");
+      RadiossUnit u;
+      u.id = id_at(1, "unit_ID");
+      if (u.id == 0) fail(b.line, b.header, "unit_ID missing");
+      u.title = card(0).text;
+      const RawCard& c = card(1);
+      if (c.text.size() > 60) fail(c.line, "/UNIT card 2", "text beyond column 60 (MUNIT LUNIT TUNIT end there)");
+      std::string* out[] = {&u.mass, &u.length, &u.time};
+      const char* names[] = {"MUNIT", "LUNIT", "TUNIT"};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::string slot = k * 20 < c.text.size() ? c.text.substr(k * 20, 20) : std::string();
+        const std::string_view v = trim(slot);
+        if (v.empty() || v.find(' ') != std::string_view::npos)
+          fail(c.line, fmt::format("/UNIT card 2 field {} '{}' (columns {}-{})", k + 1, names[k], k * 20 + 1, k * 20 + 20),
+               fmt::format("expected one unit name, found \"{}\"", slot));
+        *out[k] = std::string(v);
+      }
+      trailing_blank_only(2);
+      d.unit = u;
+    } else if (parts.size() >= 2 && parts[0] == "MAT" && (parts[1] == "LAW42" || parts[1] == "OGDEN")) {
+      if (d.rubber) fail(b.line, b.header, "second /MAT/LAW42: calib writes one");
+      if (parts.size() > 4) fail(b.line, b.header, "expected /MAT/LAW42/mat_ID[/unit_ID]");
+      RadiossLaw42 m;
+      m.mat_id = id_at(2, "mat_ID");
+      if (m.mat_id == 0) fail(b.line, b.header, "mat_ID missing");
+      m.unit_id = id_at(3, "unit_ID");
+      m.title = card(0).text;
+      if (trim(m.title).empty()) fail(card(0).line, "/MAT/LAW42 card 1 'mat_title'", "blank title");
+      const auto f_rho = rad_fields(path, card(1).line, "/MAT/LAW42 card 2", card(1).text, rad_rho);
+      if (!f_rho[0]) fail(card(1).line, "/MAT/LAW42 card 2 field 1 'RHO_I'", "blank, but required");
+      m.rho = *f_rho[0];
+      const auto f_nu = rad_fields(path, card(2).line, "/MAT/LAW42 card 3", card(2).text, rad_nu);
+      m.nu = value_or(f_nu[0], 0.0);
+      m.sigma_cut = value_or(f_nu[1], 0.0);
+      m.fct_id_blk = int_or(f_nu[3], 0);
+      m.fscale_blk = value_or(f_nu[4], 0.0);
+      m.m = int_or(f_nu[5], 0);
+      m.iform = int_or(f_nu[6], 0);
+      if (m.m != 0) fail(card(2).line, "/MAT/LAW42 card 3 field 6 'M'", "Prony terms (M > 0) are not read by calib");
+      const auto f_mu = rad_fields(path, card(3).line, "/MAT/LAW42 card 4", card(3).text, rad_mu);
+      if (!card(4).text.empty())
+        fail(card(4).line, "/MAT/LAW42 card 5 (mu_6..mu_10)",
+             "must be the blank card; calib writes at most 5 Ogden terms (a missing blank card shifts alpha into mu)");
+      const auto f_al = rad_fields(path, card(5).line, "/MAT/LAW42 card 6", card(5).text, rad_alpha);
+      if (!card(6).text.empty())
+        fail(card(6).line, "/MAT/LAW42 card 7 (alpha_6..alpha_10)", "must be the blank card; calib writes at most 5 Ogden terms");
+      for (std::size_t k = 0; k < 5; ++k) {
+        m.mu[k] = value_or(f_mu[k], 0.0);
+        m.alpha[k] = value_or(f_al[k], 0.0);
+      }
+      trailing_blank_only(7);
+      d.rubber = m;
+    } else {
+      fail(b.line, b.header, "keyword not read by calib (known: /UNIT, /MAT/LAW42)");
+    }
+  }
+  if (!d.rubber && !d.unit) fail(0, "", "no /UNIT or /MAT/LAW42 block");
   return d;
 }
 

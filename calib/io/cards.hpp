@@ -1,4 +1,5 @@
-// Material-card export (LS-DYNA keyword, Abaqus/CalculiX .inp) and strict read-back.
+// Material-card export (LS-DYNA keyword, Abaqus/CalculiX .inp, OpenRadioss /MAT/LAW42) and strict
+// read-back.
 //
 // What is written (formulations.md section 8; field order and widths from the OpenRadioss
 // LS-DYNA cfg files named there):
@@ -66,6 +67,7 @@ struct CardIds {
   int cord_secid = 2;
   int plate_mid = 3;
   int plate_lcss = 3;  // *DEFINE_CURVE id, used only when the table exceeds 8 points
+  int radioss_unit = 1;  // /UNIT id the OpenRadioss /MAT/LAW42 refers to
   std::string rubber_name = "RUBBER";  // Abaqus material names
   std::string cord_name = "CORD";
   std::string plate_name = "PLATE";
@@ -81,6 +83,9 @@ struct CardSet {
   // LS-DYNA's lumped cable mass rho*VOL equals calib's rho*CA*L0 (formulations.md 3.2, open
   // point 10.5). Unknown (nullopt): VOL is written blank and a comment says so.
   std::optional<double> cord_element_length;
+  // false: rubber only (`calib export --no-cords`): no cable material, section or CORD
+  // material is written and the cord values are not checked.
+  bool cords = true;
   CardIds ids;
 };
 
@@ -169,5 +174,62 @@ std::string abaqus_inp(const CardSet& s);
 // Reads *MATERIAL blocks with *DENSITY, *HYPERELASTIC (MOONEY-RIVLIN or POLYNOMIAL, N=1),
 // *ELASTIC, *PLASTIC. Strict on value counts per line; InputError(bad_card) otherwise.
 AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path = "<inp>");
+
+// ---------------------------------------------------------------------------------------------
+// OpenRadioss (Radioss block format): the rubber as /MAT/LAW42 (OGDEN), with /UNIT.
+//
+// Source: OpenRadioss Reference Guide, Starter input, "/MAT/LAW42 (OGDEN)" (Block Format
+// Keyword) and "/UNIT"; field widths as read by the 2025 starter (hm_cfg_files/config/CFG/
+// radioss2025/MAT/matl42_Ogden.cfg, FORMAT(radioss2025)):
+//   /MAT/LAW42/mat_ID/unit_ID
+//   mat_title                                                      (100 characters)
+//   RHO_I                                                          20
+//   Nu(20) sigma_cut(20) [unused](10) fct_IDblk(10) Fscale_blk(20) M(10) Iform(10)
+//   mu_1 .. mu_5                                                   5 x 20
+//   mu_6 .. mu_10                                                  blank card (required)
+//   alpha_1 .. alpha_5                                             5 x 20
+//   alpha_6 .. alpha_10                                            blank card (required)
+//   /UNIT/unit_ID, title, then MUNIT LUNIT TUNIT as 3 x 20-character strings.
+// Radioss data lines are 100 columns; '#' lines are comments.
+// Law: W = sum_p mu_p/alpha_p (l1^ap + l2^ap + l3^ap - 3) on the isochoric stretches, plus a
+// bulk term with K = (sum_p mu_p alpha_p)(1 + nu) / (3(1 - 2nu)); the starter computes K from
+// Nu (a blank or zero Nu means 0.495) and needs sum_p mu_p alpha_p > 0.
+// Mooney-Rivlin in Ogden form (formulations.md 1.4; same incompressible response):
+//   mu_1 = 2 C10, alpha_1 = 2, mu_2 = -2 C01, alpha_2 = -2,
+// so sum mu_p alpha_p = 4 (C10 + C01) = 2 mu0 and K = 2 mu0 (1 + nu) / (3 (1 - 2 nu)), the same
+// initial bulk modulus as the Abaqus split form's 2 / D1 (formulations.md 1.5).
+// Cords and plate are not written in Radioss block format: OpenRadioss also reads the LS-DYNA
+// .k file through its LS-DYNA input interface.
+
+struct RadiossUnit {  // /UNIT
+  int id = 0;
+  std::string title;
+  std::string mass, length, time;  // "g", "mm", "ms"
+};
+struct RadiossLaw42 {  // /MAT/LAW42
+  int mat_id = 0, unit_id = 0;  // unit_id 0 = none on the header line
+  std::string title;
+  double rho = 0;
+  double nu = 0, sigma_cut = 0;  // 0 = blank = starter default (0.495 / no cut-off)
+  int fct_id_blk = 0;
+  double fscale_blk = 0;
+  int m = 0, iform = 0;
+  std::array<double, 10> mu{}, alpha{};
+};
+struct RadiossDeck {
+  std::string units;                   // from the "# units:" comment ("" if none)
+  std::vector<std::string> comments;   // all '#' lines, without the '#'
+  std::optional<RadiossUnit> unit;
+  std::optional<RadiossLaw42> rubber;
+};
+
+RadiossDeck radioss_deck(const CardSet& s);
+std::string write_radioss(const RadiossDeck& d, const std::vector<std::string>& notes = {});
+// The include file `calib export` writes (<name>_openradioss.inc): notes, /UNIT, /MAT/LAW42.
+std::string radioss_inc(const CardSet& s);
+// Strict reader of what write_radioss writes: fields in their slots and right-justified, no
+// tabs, lines <= 100 columns, the blank mu_6..10 / alpha_6..10 cards present, only /UNIT and
+// /MAT/LAW42 (M = 0: no Prony cards). Throws InputError(bad_card) naming line, card and field.
+RadiossDeck parse_radioss(std::string_view text, const std::string& path = "<rad>");
 
 }  // namespace calib::io

@@ -360,7 +360,8 @@ std::string infer_quantity(std::string_view column_name) {
   if (has({"strain", "eps", "epsilon"})) return is_true ? "true_strain" : "strain";
   if (has({"stress", "sigma"})) return is_true ? "true_stress" : "stress";
   if (has({"force", "load"})) return "force";
-  if (has({"displacement", "disp", "extension", "elongation", "deflection", "stroke"})) return "displacement";
+  // "travel": Zwick testXpert's "Standard travel" / "Crosshead travel" columns.
+  if (has({"displacement", "disp", "extension", "elongation", "deflection", "stroke", "travel"})) return "displacement";
   if (has({"time", "t"})) return "time";
   return "";
 }
@@ -393,13 +394,9 @@ std::optional<fs::path> find_metadata(const fs::path& csv) {
   return std::nullopt;
 }
 
-json read_metadata(const fs::path& file) {
-  const std::string display = file.string();
-  const std::string text = read_text(file, display);
+json parse_json_text(const std::string& text, const std::string& display, const std::string& what) {
   try {
-    json j = json::parse(text);
-    if (!j.is_object()) throw InputError(display, 0, "", InputRule::bad_metadata, "top level must be an object");
-    return j;
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based offset of the offending character; turn it into line and char.
     const std::size_t upto = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
@@ -410,8 +407,21 @@ json read_metadata(const fs::path& file) {
     }
     std::string msg = e.what();
     if (const auto k = msg.find("] "); k != std::string::npos) msg = msg.substr(k + 2);
-    throw InputError(display, line, "char " + std::to_string(col), InputRule::bad_metadata, msg);
+    throw InputError(display, line, "char " + std::to_string(col), InputRule::bad_metadata,
+                     what.empty() ? msg : what + ": " + msg);
   }
+}
+
+json read_json_file(const fs::path& file, const std::string& what) {
+  const std::string display = file.string();
+  return parse_json_text(read_text(file, display), display, what);
+}
+
+json read_metadata(const fs::path& file) {
+  const std::string display = file.string();
+  json j = parse_json_text(read_text(file, display), display, "");
+  if (!j.is_object()) throw InputError(display, 0, "", InputRule::bad_metadata, "top level must be an object");
+  return j;
 }
 
 Curve parse_curve(std::string_view text, const std::string& path, const CurveSpec& spec,
@@ -475,6 +485,12 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
   c.x_quantity = cols[ix].info.quantity;
   c.y_quantity = cols[iy].info.quantity;
   c.meta = meta ? *meta : json::object();
+  c.header_line = header->line;
+  c.x_column = ix + 1;
+  c.y_column = iy + 1;
+  c.x_unit = cols[ix].info.unit;
+  c.y_unit = cols[iy].info.unit;
+  c.meta_path = meta ? mp : std::string();
   const std::size_t n = cols.size();
   for (const auto& r : rows) {
     if (r.cells.size() != n) {
@@ -486,6 +502,7 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
     }
     c.x.push_back(parse_number(r.cells[ix], path, r.line, cols[ix], sep) * cols[ix].info.factor);
     c.y.push_back(parse_number(r.cells[iy], path, r.line, cols[iy], sep) * cols[iy].info.factor);
+    c.lines.push_back(r.line);
   }
   if (c.x.size() < spec.min_points)
     throw InputError(path, 0, "", InputRule::too_few_points,

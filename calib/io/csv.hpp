@@ -57,6 +57,13 @@ struct Curve {
   std::string x_quantity, y_quantity; // "stretch", "strain", "stress", "force", ...
   std::vector<double> x, y;           // internal units (strain as fraction, stress MPa, ...)
   nlohmann::json meta;                // the metadata JSON (object), or an empty object
+  // Where the data came from, for messages about a point or a column after reading
+  // (nominal.hpp's conversions): 1-based header line and column numbers, the units as written,
+  // the metadata file ("" if none) and the source line of every point.
+  std::size_t header_line = 0, x_column = 0, y_column = 0;
+  std::string x_unit, y_unit;
+  std::string meta_path;
+  std::vector<std::size_t> lines;
 
   // Stretch lambda from the abscissa: x itself for a stretch column, 1 + x for nominal strain,
   // exp(x) for true strain. Any other quantity raises InputError(wrong_quantity).
@@ -100,6 +107,11 @@ std::optional<std::filesystem::path> find_metadata(const std::filesystem::path& 
 
 // Reads and parses a metadata JSON; parse errors become InputError with line and char.
 nlohmann::json read_metadata(const std::filesystem::path& file);
+
+// Any JSON file (parameter files, ...): unreadable -> InputError(unreadable); a syntax error ->
+// InputError(bad_metadata) at "<file>:<line>: char <n>: <what>: <parser message>".
+nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& what);
+nlohmann::json parse_json_text(const std::string& text, const std::string& display_path, const std::string& what);
 
 // Conversion factor to internal units for `unit` of `quantity`, or nullopt if unknown.
 std::optional<double> unit_factor(std::string_view quantity, std::string_view unit);

@@ -33,6 +33,9 @@ enum class InputRule {
   duplicate_column,    // two header cells with the same name
   bad_metadata,        // metadata JSON malformed or inconsistent with the CSV
   bad_card,            // a material card that violates the fixed-width layout or is incomplete
+  bad_conversion,      // a test-machine curve that cannot be turned into nominal stress-strain
+                       // (force without area, area <= 0, true stress outside uniaxial mode)
+  bad_parameter,       // a material parameter file value outside its physical range
 };
 
 inline const char* describe(InputRule r) {
@@ -52,6 +55,8 @@ inline const char* describe(InputRule r) {
     case InputRule::duplicate_column: return "duplicate column name";
     case InputRule::bad_metadata: return "malformed metadata JSON";
     case InputRule::bad_card: return "bad card";
+    case InputRule::bad_conversion: return "cannot convert to nominal stress-strain";
+    case InputRule::bad_parameter: return "bad material parameter";
   }
   return "input error";
 }

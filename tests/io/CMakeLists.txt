@@ -5,6 +5,8 @@ add_executable(io_tests
   csv_test.cpp
   atomic_file_test.cpp
   cards_test.cpp
+  nominal_test.cpp
+  radioss_test.cpp
 )
 target_link_libraries(io_tests PRIVATE calib_io calib_catch_main)
 target_compile_definitions(io_tests PRIVATE
