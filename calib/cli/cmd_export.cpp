@@ -1,4 +1,4 @@
-// calib export: the calibrated material as LS-DYNA keyword and Abaqus/CalculiX cards.
+// calib export: the calibrated material as LS-DYNA keyword, Abaqus/CalculiX and OpenRadioss cards.
 #include "calib/cli/command.hpp"
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/cards.hpp"
@@ -12,6 +12,9 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace calib::cli {
 namespace {
@@ -24,53 +27,69 @@ struct ExportArgs {
   bool no_cords = false, plate = false;
   std::string out = ".";
   std::string name = "tyre";
+  std::vector<std::string> formats{"lsdyna", "abaqus", "openradioss"};
 };
 
 int run(const ExportArgs& a, const CommonFlags& flags) {
   models::MaterialSet m;
-  if (!a.params.empty()) m = io::read_material_params(a.params);
+  // A1/A2 may come from the flags instead of the file; then the file need not have them.
+  if (!a.params.empty()) m = io::read_material_params(a.params, !(a.a1 && a.a2));
   if (a.a1) m.A1 = *a.a1;
   if (a.a2) m.A2 = *a.a2;
   if (a.nu) m.nu = *a.nu;
   if (a.cord_e) m.cord_E = *a.cord_e;
   if (a.cord_area) m.cord_area = *a.cord_area;
-  if (!(m.nu > -1.0 && m.nu < 0.5)) throw std::invalid_argument("nu must lie in (-1, 0.5)");
+  if (!(m.nu > -1.0 && m.nu < 0.5)) throw std::invalid_argument(fmt::format("--nu {} must lie in (-1, 0.5)", m.nu));
+  if (!(m.A1 + m.A2 > 0.0))
+    throw std::invalid_argument(fmt::format("A1 + A2 = {} must be > 0 (shear modulus 2(A1 + A2))", m.A1 + m.A2));
   if (!(a.volume_fraction >= 0.0)) throw std::invalid_argument("--volume-fraction must be >= 0");
   if (a.rho0_kg_m3 && !(*a.rho0_kg_m3 > 0.0)) throw std::invalid_argument("--rho0 must be positive");
+  if (a.name.empty() || a.name.find('/') != std::string::npos)
+    throw std::invalid_argument("--name must be a non-empty file stem without '/'");
 
   if (a.rho0_kg_m3) m.rho0 = *a.rho0_kg_m3 * units::kg_per_m3;
   io::CardSet s;
   s.tyre = m;
   // Both parts get the reduced density rho0/(1+r) ([KM07] section 3, formulations.md 3.5).
   s.rubber_density = m.reduced_density(a.volume_fraction);
-  s.cord_density = a.no_cords ? 0.0 : s.rubber_density;
-  if (a.no_cords) s.tyre.cord_E = 0.0;
+  s.cords = !a.no_cords;
+  s.cord_density = s.rubber_density;
   if (a.plate) s.plate = models::paper_plate_material();
   s.cord_element_length = a.cord_length;
   s.title = a.name;
 
   namespace fs = std::filesystem;
-  const fs::path k = fs::path(a.out) / (a.name + ".k");
-  const fs::path inp = fs::path(a.out) / (a.name + "_abaqus.inp");
-  // Build both texts before writing either, so a validation error leaves no file behind.
-  const std::string k_text = io::lsdyna_keyword(s);
-  const std::string inp_text = io::abaqus_inp(s);
-  io::write_file_atomically(k, k_text);
-  io::write_file_atomically(inp, inp_text);
+  // Build every text before writing any, so a validation error leaves no file behind.
+  std::vector<std::pair<fs::path, std::string>> files;
+  for (const auto& f : a.formats) {
+    if (f == "lsdyna") files.emplace_back(fs::path(a.out) / (a.name + ".k"), io::lsdyna_keyword(s));
+    else if (f == "abaqus") files.emplace_back(fs::path(a.out) / (a.name + "_abaqus.inp"), io::abaqus_inp(s));
+    else if (f == "openradioss") files.emplace_back(fs::path(a.out) / (a.name + "_openradioss.inc"), io::radioss_inc(s));
+  }
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& [path, text] : files) {
+    io::write_file_atomically(path, text);
+    names.push_back(path.string());
+  }
 
-  nlohmann::json j{{"files", {k.string(), inp.string()}},
+  nlohmann::json j{{"files", names},
                    {"units", units::kSystemName},
                    {"A1", m.A1},
                    {"A2", m.A2},
                    {"nu", m.nu},
                    {"rubber_density", s.rubber_density},
+                   {"cords", s.cords},
                    {"cord_E", s.tyre.cord_E},
                    {"cord_area", m.cord_area},
                    {"volume_fraction", a.volume_fraction}};
-  if (flags.json) print_json(j);
-  else if (!flags.quiet)
-    fmt::print("export: {} and {} ({}; rubber density {:.4g} g/mm^3 = rho0/(1+{}))\n", k.string(), inp.string(),
-               units::kSystemName, s.rubber_density, a.volume_fraction);
+  if (flags.json) {
+    print_json(j);
+  } else if (!flags.quiet) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n.get<std::string>();
+    fmt::print("export: {} ({}; rubber density {:.4g} g/mm^3 = rho0/(1+{}))\n", list, units::kSystemName, s.rubber_density,
+               a.volume_fraction);
+  }
   return kOk;
 }
 
@@ -92,7 +111,14 @@ Action add_export(CLI::App& app) {
   app.add_flag("--plate", a->plate, "also the 2024 aluminium plate, MAT_024 with [KM07] Table 2");
   app.add_option("--out", a->out, "output folder (default .)");
   app.add_option("--name", a->name, "file stem (default tyre)");
-  app.footer("Example:\n  calib export --A1 0.5 --A2 4.2 --plate --out fits/out/table1");
+  app.add_option("--format", a->formats,
+                 "lsdyna (<name>.k), abaqus (<name>_abaqus.inp), openradioss (<name>_openradioss.inc, /MAT/LAW42); "
+                 "default all three")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"lsdyna", "abaqus", "openradioss"}));
+  app.footer(
+      "Example:\n  calib export --A1 0.5 --A2 4.2 --plate --out fits/out/table1\n"
+      "  calib export --params fits/out/table1/params.json --format openradioss --out out/radioss --json");
   return [a](const CommonFlags& f) { return run(*a, f); };
 }
 

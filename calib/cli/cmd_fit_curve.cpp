@@ -4,6 +4,7 @@
 #include "calib/fit/curve_fit.hpp"
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/csv.hpp"
+#include "calib/io/nominal.hpp"
 
 #include <fmt/core.h>
 
@@ -20,6 +21,7 @@ struct FitCurveArgs {
   std::vector<std::string> csv;
   std::vector<std::string> modes;
   std::vector<double> weights;
+  std::vector<double> gauge_lengths, areas;  // force-displacement files (io/nominal.hpp)
   std::string method = "ceres";
   std::optional<double> nu;
   bool stable = false, nonneg = false, relative = false;
@@ -66,20 +68,35 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
 
   std::vector<fit::CurveData> curves;
   const std::size_t n = a.csv.size();
+  std::vector<nlohmann::json> conversions;
   for (std::size_t i = 0; i < n; ++i) {
-    const io::Curve c = io::read_curve(a.csv[i]);
+    io::NominalSpec ns;
+    std::string mode_name = per_curve<std::string>(a.modes, i, n, "", "--mode");
+    if (!mode_name.empty()) ns.mode = mode_name;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (const double g = per_curve<double>(a.gauge_lengths, i, n, nan, "--gauge-length"); !std::isnan(g)) ns.gauge_length_mm = g;
+    if (const double ar = per_curve<double>(a.areas, i, n, nan, "--area"); !std::isnan(ar)) ns.area_mm2 = ar;
+    // Test-machine files (force-displacement, true stress-strain) become nominal here.
+    const io::Curve c = io::read_nominal_curve(a.csv[i], ns);
     fit::CurveData d;
     d.label = a.csv[i];
-    std::string mode_name = per_curve<std::string>(a.modes, i, n, "", "--mode");
+    // read_nominal_curve has checked that a metadata "mode" is a string.
     if (mode_name.empty()) mode_name = c.meta.value("mode", std::string("uniaxial"));
-    if (!models::parse_mode(mode_name, d.mode))
-      throw std::invalid_argument(a.csv[i] + ": mode '" + mode_name + "' is not uniaxial, equibiaxial or planar");
+    // make-synthetic and lab metadata say which way the uniaxial test went; the fit mode is uniaxial.
+    const std::string fit_mode = io::is_uniaxial_mode(mode_name) ? std::string("uniaxial") : mode_name;
+    if (!models::parse_mode(fit_mode, d.mode)) {
+      const std::string where = a.modes.empty() ? (c.meta_path.empty() ? a.csv[i] : c.meta_path + ": /mode") : a.csv[i] + ": --mode";
+      throw std::invalid_argument(where + ": mode '" + mode_name +
+                                  "' is not uniaxial (uniaxial_tension, uniaxial_compression), equibiaxial or planar");
+    }
     d.weight = per_curve<double>(a.weights, i, n, 1.0, "--weight");
     if (!(d.weight > 0.0)) throw std::invalid_argument(a.csv[i] + ": --weight must be positive");
     const std::vector<double> lambda = c.stretch();
     for (std::size_t k = 0; k < lambda.size(); ++k) {
       if (lambda[k] <= 0.0)
-        throw std::invalid_argument(fmt::format("{}: data row {}: stretch {} is not positive", a.csv[i], k + 1, lambda[k]));
+        throw io::InputError(a.csv[i], k < c.lines.size() ? c.lines[k] : 0, io::column_field(c.x_name, c.x_column),
+                             io::InputRule::bad_conversion,
+                             fmt::format("stretch {} is not positive (nominal strain <= -100 %)", lambda[k]));
       if (lambda[k] > a.max_stretch || lambda[k] < a.min_stretch) continue;
       d.stretch.push_back(lambda[k]);
       d.stress.push_back(c.y[k]);
@@ -87,6 +104,7 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
     if (d.stretch.size() < 2)
       throw std::invalid_argument(a.csv[i] + ": fewer than 2 points inside the stretch window");
     curves.push_back(std::move(d));
+    conversions.push_back(c.meta.value("conversion", nlohmann::json::array()));
   }
 
   const fit::CurveFitResult r = fit::fit_mooney_rivlin(curves, opt);
@@ -107,6 +125,7 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
                    {"points", curves[i].stretch.size()},
                    {"stretch_range", {curves[i].stretch.front(), curves[i].stretch.back()}},
                    {"weight", curves[i].weight},
+                   {"conversion", conversions[i]},
                    {"r2", r.r2[i]},
                    {"rms_MPa", r.rms[i]}});
   }
@@ -130,6 +149,10 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
       fmt::print("  {:<12} {:<40} {:3d} points, stretch {:.3g}..{:.3g}: R^2 = {:.5f}, rms = {:.4g} MPa\n",
                  models::to_string(curves[i].mode), curves[i].label, curves[i].stretch.size(),
                  curves[i].stretch.front(), curves[i].stretch.back(), r.r2[i], r.rms[i]);
+    for (std::size_t i = 0; i < curves.size(); ++i)
+      for (const auto& cv : conversions[i])
+        fmt::print("  {}: {} -> {}: {}\n", curves[i].label, cv.value("column", std::string()), cv.value("to", std::string()),
+                   cv.value("rule", std::string()));
     print_drucker_text(dr);
     if (!a.out.empty()) fmt::print("  written: {}\n", a.out);
   }
@@ -140,7 +163,9 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
 
 Action add_fit_curve(CLI::App& app) {
   auto a = std::make_shared<FitCurveArgs>();
-  app.add_option("csv", a->csv, "curve files: a stretch or nominal strain column and a nominal stress column")
+  app.add_option("csv", a->csv,
+                 "curve files: stretch, nominal or true strain, or displacement; nominal or true stress, or force "
+                 "(README: Input curves: accepted forms)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--mode", a->modes, "uniaxial|equibiaxial|planar, once for all files or once per file (default: the "
@@ -151,6 +176,18 @@ Action add_fit_curve(CLI::App& app) {
   app.add_option("--weight", a->weights, "residual weight, once for all files or once per file")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--gauge-length", a->gauge_lengths,
+                 "gauge length L0 (mm) for a displacement column, once for all files or once per file (default: the "
+                 "metadata's specimen.gauge_length_mm)")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->check(CLI::PositiveNumber);
+  app.add_option("--area", a->areas,
+                 "initial cross-section A0 (mm^2) for a force column, once for all files or once per file (default: the "
+                 "metadata's specimen.area_mm2)")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->check(CLI::PositiveNumber);
   app.add_option("--nu", a->nu, "fit the compressible MAT_027 responses at this Poisson ratio (default: incompressible)");
   app.add_flag("--stable", a->stable, "constrain A1, A2 to Drucker-stable constants (stable for nominal strain -0.9..9)");
   app.add_flag("--nonneg", a->nonneg, "bounds A1 >= 0, A2 >= 0");
@@ -164,7 +201,8 @@ Action add_fit_curve(CLI::App& app) {
   app.footer(
       "Example:\n  calib fit-curve --method lsdyna experiments/treloar/uniaxial.csv\n"
       "  calib fit-curve --mode uniaxial experiments/treloar/uniaxial.csv --mode equibiaxial "
-      "experiments/treloar/equibiaxial.csv --json");
+      "experiments/treloar/equibiaxial.csv --json\n"
+      "  calib fit-curve --gauge-length 75 --area 200 lab/force_displacement.csv   (README: Input curves)");
   return [a](const CommonFlags& f) { return run(*a, f); };
 }
 

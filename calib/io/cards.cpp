@@ -1070,7 +1070,7 @@ std::string radioss_inc(const CardSet& s) {
       fmt::format("rubber /MAT/LAW42/{}: Mooney-Rivlin C10 = A1 = {}, C01 = A2 = {} MPa as Ogden terms mu_1 = 2 C10, "
                   "alpha_1 = 2, mu_2 = -2 C01, alpha_2 = -2 (OpenRadioss Reference Guide, /MAT/LAW42 (OGDEN))",
                   s.ids.rubber_mid, s.tyre.A1, s.tyre.A2),
-      fmt::format("bulk modulus from Nu = {} by the starter: K = (sum mu_p alpha_p)(1 + nu)/(3(1 - 2nu)) = {} MPa", s.tyre.nu,
+      fmt::format("bulk modulus from Nu = {} by the starter: K = (sum mu_p alpha_p)(1 + nu)/(3(1 - 2nu)) = {:.6g} MPa", s.tyre.nu,
                   4.0 * (s.tyre.A1 + s.tyre.A2) * (1.0 + s.tyre.nu) / (3.0 * (1.0 - 2.0 * s.tyre.nu))),
       "include with #include in a starter deck; /UNIT declares g-mm-ms. Cords and plate: OpenRadioss reads the "
       "LS-DYNA .k file written next to this one"};
