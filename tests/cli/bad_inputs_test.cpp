@@ -388,3 +388,12 @@ TEST_CASE("fit-curve converts a force-displacement file with --gauge-length and 
   CHECK(b.code == 2);
   CHECK(b.err.find("fd.csv:1: column 'load' (2)") != std::string::npos);
 }
+
+TEST_CASE("scale-cords --quiet prints nothing", "[cli][flags][!mayfail]") {
+  // Known gap, reported: calib/cli/cmd_scale_cords.cpp prints its text result whatever --quiet
+  // says, unlike fit-curve, drucker and export.
+  Scratch io;
+  const Run r = run_calib({"scale-cords", "--fine", "9.365", "--coarse", "28.572", "--quiet"}, io.path);
+  CHECK(r.code == 0);
+  CHECK(r.out.empty());
+}
