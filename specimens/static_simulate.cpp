@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <optional>
 #include <stdexcept>
 
@@ -33,6 +36,17 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
   // iteration limit on the cylinder at 34 % strain, and on the prism it needed 10 cuts, 1075
   // iterations and 264 s (full Newton: to 72 % strain in < 4 min on the same loaded machine).
   opt.max_setup_calls = tension ? 10 : 1;
+  // Diagnostics (comparisons and timings from the command line, no effect unless set):
+  //   CALIB_STATIC_TANGENT = exact | finite_difference   (StaticOptions::tangent)
+  //   CALIB_STATIC_MSBSET  = n                           (StaticOptions::max_setup_calls)
+  //   CALIB_STATIC_STATS   = 1   prints the StaticStats time split to stderr
+  if (const char* e = std::getenv("CALIB_STATIC_TANGENT")) {
+    const std::string v = e;
+    if (v == "finite_difference" || v == "fd") opt.tangent = fe::StaticTangent::finite_difference;
+    else if (v == "exact") opt.tangent = fe::StaticTangent::exact;
+    else throw std::invalid_argument("CALIB_STATIC_TANGENT must be exact or finite_difference, not '" + v + "'");
+  }
+  if (const char* e = std::getenv("CALIB_STATIC_MSBSET")) opt.max_setup_calls = std::max(1, std::atoi(e));
 
   std::vector<double> c_time, c_disp, c_force, c_cord;
   double cord_share = 0, cord_force_max = 0;
@@ -78,6 +92,16 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
     }
   };
   const fe::StaticStats ss = fe::solve_static_path(model, opt, measure);
+  if (std::getenv("CALIB_STATIC_STATS"))
+    std::fprintf(stderr,
+                 "[static] %s: tangent %s, msbset %d: %d steps (%d cut), %d Newton, %d tangents (%d residuals inside), "
+                 "%d factorisations, %d residuals; wall %.2f s = tangent %.2f + symbolic %.2f + numeric %.2f + solve %.2f + "
+                 "residual %.2f (FD residuals included in both) + other; %ld free / %ld constrained DOFs\n",
+                 to_string(setup.test), opt.tangent == fe::StaticTangent::exact ? "exact" : "finite_difference",
+                 opt.max_setup_calls, ss.steps, ss.failed_steps, ss.newton_iterations, ss.tangent_assemblies,
+                 ss.tangent_residual_evaluations, ss.factorizations, ss.residual_evaluations, ss.wall_seconds,
+                 ss.tangent_seconds, ss.symbolic_seconds, ss.numeric_seconds, ss.solve_seconds, ss.residual_seconds,
+                 ss.free_dofs, ss.constrained_dofs);
 
   Result r;
   std::vector<double> strain(c_disp.size()), stress(c_force.size());

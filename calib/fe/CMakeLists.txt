@@ -1,6 +1,6 @@
 # calib/fe: the explicit FE engine (mesh, hexes, integrator, boundary conditions, energies) and
 # the cord / wall / output parts written against nodes.hpp. Sources listed explicitly.
-set(CALIB_FE_SOURCES mesh.cpp hex8.cpp boundary.cpp model.cpp)
+set(CALIB_FE_SOURCES mesh.cpp hex8.cpp hex8_stiffness.cpp boundary.cpp model.cpp)
 # Parts owned by the cords/walls/output work; optional so that either side builds alone.
 foreach(part cable embedded rigid_wall vtu)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}.cpp)

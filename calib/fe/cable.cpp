@@ -86,6 +86,50 @@ double CableSet::stable_dt(const Nodes& nodes) const {
   return dt;
 }
 
+double CableSet::tangent_stiffness(std::size_t e, double L) const {
+  const double L0 = L0_[e];
+  const double Lr = law_.rest_length(L0);
+  // Unclipped force and its slope on the branch models::CableLaw::force() evaluates.
+  double Fu = 0.0, slope = 0.0;
+  if (!law_.tabulated()) {
+    slope = law_.stiffness(L0);
+    Fu = law_.F0 + slope * (L - Lr);
+  } else {
+    // The segment curve_sigma() picks at this strain (end lines extrapolated).
+    const double eps = (L - Lr) / Lr;
+    const auto& es = law_.curve_strain;
+    const auto& ss = law_.curve_stress;
+    std::size_t i = 1;
+    while (i + 1 < es.size() && eps > es[i]) ++i;
+    slope = law_.area * (ss[i] - ss[i - 1]) / (es[i] - es[i - 1]) / Lr;
+    Fu = law_.area * law_.curve_sigma(eps);
+  }
+  if (Fu > 0.0) return slope;
+  // Exactly at the kink of max(Fu, 0) (a cord at its rest length: every cord of the reference
+  // state) take the loading branch, the right derivative: the first Newton step of a tension
+  // test then sees the cords instead of finding them by overshooting. Slack otherwise.
+  if (Fu == 0.0 && slope > 0.0) return slope;
+  return 0.0;
+}
+
+std::array<double, 9> CableSet::stiffness_block(const Nodes& nodes, std::size_t e) const {
+  const auto& x = nodes.x;
+  const Index a = n1_[e], b = n2_[e];
+  const double d[3] = {x[0][b] - x[0][a], x[1][b] - x[1][a], x[2][b] - x[2][a]};
+  const double L = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  std::array<double, 9> K{};
+  if (L == 0.0) return K;  // add_forces applies no force either
+  const double F = law_.force(L, L0_[e]);
+  const double kt = tangent_stiffness(e, L), sg = F / L;
+  if (!(F > 0.0) && !(kt > 0.0)) return K;  // slack
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double nn = d[i] * d[j] / (L * L);
+      K[3 * i + j] = kt * nn + sg * ((i == j ? 1.0 : 0.0) - nn);
+    }
+  return K;
+}
+
 void CableSet::reset_history() {
   for (std::size_t e = 0; e < size(); ++e) {
     L_[e] = L0_[e];

@@ -63,6 +63,19 @@ class CableSet final : public ForceSet {
   std::span<const Index> nodes2() const { return n2_; }
   // Largest tangent stiffness of element e (N/mm), for the stable step of whoever owns its ends.
   double max_stiffness(std::size_t e) const { return law_.max_stiffness(L0_[e]); }
+  // Consistent tangent of element e's internal force at the current nodes.x (for the static
+  // path, calib/fe/static): with d = x2 - x1, L = |d|, n = d / L, F = law().force(L, L0) the
+  // internal force is f_int,1 = -F n, f_int,2 = +F n, and
+  //   d f_int / d (x1, x2) = [[Kb, -Kb], [-Kb, Kb]],   Kb = k_t n n^T + (F / L) (I - n n^T),
+  // k_t = dF/dL (tangent_stiffness), the standard two-node truss tangent (material part along
+  // the cord, geometric "string" part across it; Crisfield 1991, vol. 1, ch. 3; Bonet & Wood
+  // 2008, truss example of ch. 7). Zero when slack (F = 0). Returned row-major (3x3).
+  std::array<double, 9> stiffness_block(const Nodes& nodes, std::size_t e) const;
+  // dF/dL of the law at length L of element e: K (linear) or CA / L0' times the slope of the
+  // curve segment that law().force() uses at that strain (tabulated); 0 when the cable is slack.
+  // Exactly at the kink (unclipped force 0, e.g. a cord at its rest length in the reference
+  // state) the loading branch (right derivative) is returned.
+  double tangent_stiffness(std::size_t e, double L) const;
   // Mass of element e (g), rho CA L0.
   double element_mass(std::size_t e) const { return rho_ * law_.area * L0_[e]; }
   double total_mass() const;

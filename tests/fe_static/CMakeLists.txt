@@ -4,7 +4,9 @@ if(TARGET calib_fe_static)
     static_homogeneous_test.cpp
     static_parts_test.cpp
     static_cords_test.cpp
-    static_vs_explicit_test.cpp)
+    static_vs_explicit_test.cpp
+    stiffness_test.cpp
+    exact_tangent_test.cpp)
   target_link_libraries(fe_static_tests PRIVATE calib_fe_static calib_catch_main)
   catch_discover_tests(fe_static_tests)
 

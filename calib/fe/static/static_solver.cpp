@@ -415,6 +415,7 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
   const auto& c = sys.counters();
   st.tangent_assemblies = static_cast<int>(c.tangent_assemblies);
   st.residual_evaluations = static_cast<int>(c.residual_evaluations);
+  st.tangent_residual_evaluations = static_cast<int>(c.tangent_residual_evaluations);
   st.tangent_seconds = c.tangent_seconds;
   st.residual_seconds = c.residual_seconds;
   st.factorizations = ls.stats().numeric;

@@ -22,10 +22,12 @@
 // Solution: load stepping over output times with step halving on failure and step growth on
 // success; each step starts from a tangent (Euler) predictor and is solved by KINSOL's Newton
 // method with line search (KIN_LINESEARCH; KINSOL user guide v6.4, sec. "KINSOL mathematical
-// considerations"). The tangent is sparse, assembled from coloured central differences of the
-// residual (exact for the F-bar hex whose forces are the gradient of the discrete energy, so it
-// is symmetric) and factorised by CHOLMOD supernodal LLT (LDLT fallback when not positive
-// definite), wrapped as a custom SUNLinearSolver; see static_system.hpp.
+// considerations"). The tangent is sparse and symmetric (the F-bar hex forces are the gradient
+// of the discrete energy), assembled from the closed-form element stiffnesses of the hexes and
+// cables (StaticTangent::exact, the default) or from coloured central differences of the
+// residual (StaticTangent::finite_difference), and factorised by CHOLMOD supernodal LLT (LDLT
+// fallback when not positive definite), wrapped as a custom SUNLinearSolver; see
+// static_system.hpp.
 //
 // Example (the Model::run example of calib/fe/model.hpp, solved statically):
 //   StaticOptions opt;
@@ -54,6 +56,15 @@ enum class StaticFactorization {
   simplicial_ldlt,     // Eigen::SimplicialLDLT (no CHOLMOD), for comparison
 };
 
+// Tangent of the residual (static_system.hpp):
+//   exact:             HexSet and CableSet element stiffnesses in closed form (hex8_stiffness.hpp,
+//                      CableSet::stiffness_block), embedded cord nodes eliminated exactly
+//                      (T^T K T with the fixed shape-function weights); coloured central
+//                      differences only for force sets the static path does not know;
+//   finite_difference: coloured central differences of the whole residual (the previous
+//                      default; kept to compare the two).
+enum class StaticTangent { exact, finite_difference };
+
 // Element node lists of a ForceSet the static path does not know (HexSet and CableSet are
 // built in): append one std::vector<Index> per element (the nodes it couples) and return true,
 // or return false if the set is not yours. Used for the sparsity pattern and its colouring.
@@ -77,6 +88,7 @@ struct StaticOptions {
   int max_setup_calls = 1;
   bool tangent_predictor = true;  // Euler predictor from the last tangent (else: last state)
 
+  StaticTangent tangent = StaticTangent::exact;
   // Central-difference step of the coloured tangent, relative to the node spacing.
   double fd_relative_step = 1e-5;
   StaticFactorization factorization = StaticFactorization::cholmod_supernodal;
@@ -110,14 +122,15 @@ struct StaticStats {
   int factorizations = 0;       // numeric
   int symbolic_analyses = 0;
   int residual_evaluations = 0;  // all, including FD tangents and predictors
+  int tangent_residual_evaluations = 0;  // of those, inside the tangent (0 for hexes + cables, exact)
   int colors = 0;                // colour groups of the node graph (FD columns = 6 * colors)
   long free_dofs = 0, constrained_dofs = 0, dependent_dofs = 0;
   double wall_seconds = 0.0;
-  double tangent_seconds = 0.0;    // FD assembly
+  double tangent_seconds = 0.0;    // tangent assembly (exact or FD, FD residuals included)
   double symbolic_seconds = 0.0;
   double numeric_seconds = 0.0;    // numeric factorisations
   double solve_seconds = 0.0;      // triangular solves
-  double residual_seconds = 0.0;   // residual evaluations by KINSOL and predictors
+  double residual_seconds = 0.0;   // residual evaluations by KINSOL and predictors (FD tangent's included)
   bool used_ldlt_fallback = false;
   std::vector<StaticStepInfo> step_info;
 };

@@ -4,6 +4,7 @@
 #include "calib/fe/embedded.hpp"
 #include "calib/fe/failure.hpp"
 #include "calib/fe/hex8.hpp"
+#include "calib/fe/hex8_stiffness.hpp"
 #include "calib/fe/rigid_wall.hpp"
 
 #include <algorithm>
@@ -71,6 +72,8 @@ StaticSystem::StaticSystem(Model& model, const StaticOptions& options) : model_(
   constrained_ = bc_mask_;
   target_ = Eigen::VectorXd::Zero(size());
   build_graph(options);
+  tangent_ = options.tangent;
+  build_exact_plan();
   s_ = 1.0;
 }
 
@@ -239,8 +242,7 @@ void StaticSystem::build_graph(const StaticOptions& options) {
   constrained_ = bc_mask_;
 }
 
-bool StaticSystem::net_force(const Eigen::VectorXd& u, Eigen::VectorXd& g) {
-  const auto t0 = Clock::now();
+void StaticSystem::place(const Eigen::VectorXd& u) {
   Nodes& nd = model_.nodes();
   const Index ns = static_cast<Index>(slot_node_.size());
   for (Index a = 0; a < ns; ++a) {
@@ -248,13 +250,24 @@ bool StaticSystem::net_force(const Eigen::VectorXd& u, Eigen::VectorXd& g) {
     for (int d = 0; d < 3; ++d) nd.x[d][i] = x0_[d][i] + u[3L * a + d];
   }
   for (const auto* e : embedded_) e->constrain_position(nd);
+}
+
+bool StaticSystem::force_of(const Eigen::VectorXd& u, Eigen::VectorXd& g, bool fd_sets_only) {
+  const auto t0 = Clock::now();
+  Nodes& nd = model_.nodes();
+  const Index ns = static_cast<Index>(slot_node_.size());
+  place(u);
   for (auto& f : nd.f) std::fill(f.begin(), f.end(), 0.0);
   bool ok = true;
   try {
-    for (const auto& s : model_.sets()) {
+    const auto eval = [&](ForceSet& s) {
       EnergyIncrement de;
-      s->add_forces(nd, 0.0, 0.0, de);  // dt = 0: no work booked, v = 0: no bulk viscosity
-    }
+      s.add_forces(nd, 0.0, 0.0, de);  // dt = 0: no work booked, v = 0: no bulk viscosity
+    };
+    if (fd_sets_only)
+      for (ForceSet* s : fd_sets_) eval(*s);
+    else
+      for (const auto& s : model_.sets()) eval(*s);
   } catch (const SimulationFailure&) {
     ok = false;  // inverted element: KINSOL backs off (recoverable), the driver cuts the step
   }
@@ -272,6 +285,8 @@ bool StaticSystem::net_force(const Eigen::VectorXd& u, Eigen::VectorXd& g) {
   return ok;
 }
 
+bool StaticSystem::net_force(const Eigen::VectorXd& u, Eigen::VectorXd& g) { return force_of(u, g, false); }
+
 bool StaticSystem::residual(const Eigen::VectorXd& u, Eigen::VectorXd& F) {
   if (!net_force(u, F)) return false;
   for (long k = 0; k < size(); ++k)
@@ -279,15 +294,124 @@ bool StaticSystem::residual(const Eigen::VectorXd& u, Eigen::VectorXd& F) {
   return true;
 }
 
-bool StaticSystem::assemble_tangent(const Eigen::VectorXd& u) {
-  const auto t0 = Clock::now();
-  const long N = size();
-  up_ = u;
+std::pair<int, int> StaticSystem::block(Index r, Index c) const {
+  // Column 3c holds the rows of every node coupled to c, 3 per node, sorted (build_graph), and
+  // columns 3c + 1, 3c + 2 repeat that list: entry (3r + d, 3c + e) = base + d + e * stride.
+  const int* outer = K_.outerIndexPtr();
+  const int* inner = K_.innerIndexPtr();
+  const long col = 3L * c;
+  const int* first = inner + outer[col];
+  const int* last = inner + outer[col + 1];
+  const int* p = std::lower_bound(first, last, static_cast<int>(3L * r));
+  if (p == last || *p != 3L * r) setup_failure("tangent", "element block outside the sparsity pattern");
+  return {static_cast<int>(p - inner), outer[col + 1] - outer[col]};
+}
+
+void StaticSystem::build_exact_plan() {
+  // Embedded node -> (its EmbeddedCords, index) for the host stencils.
+  std::vector<std::pair<const EmbeddedCords*, std::size_t>> dep(model_.nodes().size(), {nullptr, 0});
+  for (const auto* e : embedded_)
+    for (std::size_t b = 0; b < e->size(); ++b) dep[e->node(b)] = {e, b};
+  for (const auto& s : model_.sets()) {
+    if (const auto* h = dynamic_cast<const HexSet*>(s.get())) {
+      HexPlan p;
+      p.set = h;
+      const auto& conn = h->connectivity();
+      p.base.resize(64 * conn.size());
+      p.stride.resize(8 * conn.size());
+      for (std::size_t e = 0; e < conn.size(); ++e)
+        for (int b = 0; b < 8; ++b) {
+          if (slot_[conn[e][b]] < 0) setup_failure(h->name(), "a hex node is an embedded (dependent) node");
+          for (int a = 0; a < 8; ++a) {
+            const auto [base, stride] = block(slot_[conn[e][a]], slot_[conn[e][b]]);
+            p.base[64 * e + 8 * a + b] = base;
+            p.stride[8 * e + b] = stride;
+          }
+        }
+      hex_plans_.push_back(std::move(p));
+    } else if (const auto* c = dynamic_cast<const CableSet*>(s.get())) {
+      CablePlan p;
+      p.set = c;
+      p.ptr.assign(1, 0);
+      // End stencil: (slot, weight) pairs, the node itself or its 8 hosts with N_I(xi_b).
+      struct St {
+        Index slot[8];
+        double w[8];
+        int n;
+      };
+      const auto stencil = [&](Index node) {
+        St st{};
+        if (slot_[node] >= 0) {
+          st.slot[0] = slot_[node];
+          st.w[0] = 1.0;
+          st.n = 1;
+        } else {
+          const auto& [emb, b] = dep[node];
+          for (int k = 0; k < 8; ++k) {
+            st.slot[k] = slot_[emb->host_nodes(b)[k]];
+            st.w[k] = emb->weights(b)[k];
+          }
+          st.n = 8;
+        }
+        return st;
+      };
+      for (std::size_t e = 0; e < c->size(); ++e) {
+        const St ends[2] = {stencil(c->node1(e)), stencil(c->node2(e))};
+        for (int i = 0; i < 2; ++i)
+          for (int j = 0; j < 2; ++j)
+            for (int k = 0; k < ends[i].n; ++k)
+              for (int l = 0; l < ends[j].n; ++l) {
+                const auto [base, stride] = block(ends[i].slot[k], ends[j].slot[l]);
+                p.entries.push_back({base, stride, (i == j ? 1.0 : -1.0) * ends[i].w[k] * ends[j].w[l]});
+              }
+        p.ptr.push_back(static_cast<int>(p.entries.size()));
+      }
+      cable_plans_.push_back(std::move(p));
+    } else {
+      fd_sets_.push_back(s.get());
+    }
+  }
+}
+
+bool StaticSystem::add_exact_stiffness() {
+  double* val = K_.valuePtr();
+  const Nodes& nd = model_.nodes();
+  for (const HexPlan& p : hex_plans_) {
+    const bool ok = for_each_hex_stiffness(*p.set, nd, [&](std::size_t e, const HexMatrix& Ke) {
+      const int* base = &p.base[64 * e];
+      const int* stride = &p.stride[8 * e];
+      for (int a = 0; a < 8; ++a)
+        for (int b = 0; b < 8; ++b) {
+          double* blk = val + base[8 * a + b];
+          const int st = stride[b];
+          for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i) blk[i + j * st] += Ke[(3 * a + i) * 24 + 3 * b + j];
+        }
+    });
+    if (!ok) return false;
+  }
+  for (const CablePlan& p : cable_plans_)
+    for (std::size_t e = 0; e < p.set->size(); ++e) {
+      const std::array<double, 9> Kb = p.set->stiffness_block(nd, e);
+      bool any = false;
+      for (double v : Kb) any = any || v != 0.0;
+      if (!any) continue;  // slack
+      for (int k = p.ptr[e]; k < p.ptr[e + 1]; ++k) {
+        const CableEntry& c = p.entries[k];
+        double* blk = val + c.base;
+        for (int j = 0; j < 3; ++j)
+          for (int i = 0; i < 3; ++i) blk[i + j * c.stride] += c.coef * Kb[3 * i + j];
+      }
+    }
+  return true;
+}
+
+bool StaticSystem::fd_columns(const Eigen::VectorXd& u, bool fd_sets_only) {
   double* val = K_.valuePtr();
   const int* outer = K_.outerIndexPtr();
   const int* inner = K_.innerIndexPtr();
   const double inv2h = 0.5 / h_;
-  bool ok = true;
+  up_ = u;
   for (const auto& group : groups_) {
     for (int d = 0; d < 3; ++d) {
       bool any = false;
@@ -296,25 +420,50 @@ bool StaticSystem::assemble_tangent(const Eigen::VectorXd& u) {
       if (!any) continue;
       for (Index a : group)
         if (!constrained_[3L * a + d]) up_[3L * a + d] = u[3L * a + d] + h_;
-      ok = ok && net_force(up_, gp_);
+      bool ok = force_of(up_, gp_, fd_sets_only);
       for (Index a : group)
         if (!constrained_[3L * a + d]) up_[3L * a + d] = u[3L * a + d] - h_;
-      ok = ok && net_force(up_, gm_);
+      ok = ok && force_of(up_, gm_, fd_sets_only);
+      counters_.tangent_residual_evaluations += 2;
       for (Index a : group)
         if (!constrained_[3L * a + d]) up_[3L * a + d] = u[3L * a + d];
-      if (!ok) break;
+      if (!ok) return false;
       for (Index a : group) {
         const long j = 3L * a + d;
         if (constrained_[j]) continue;
-        for (int k = outer[j]; k < outer[j + 1]; ++k) {
-          const long i = inner[k];
-          val[k] = constrained_[i] ? 0.0 : (gp_[i] - gm_[i]) * inv2h;
-        }
+        for (int k = outer[j]; k < outer[j + 1]; ++k) val[k] += (gp_[inner[k]] - gm_[inner[k]]) * inv2h;
       }
     }
-    if (!ok) break;
+  }
+  return true;
+}
+
+bool StaticSystem::assemble_tangent(const Eigen::VectorXd& u) {
+  const auto t0 = Clock::now();
+  const long N = size();
+  double* val = K_.valuePtr();
+  const int* outer = K_.outerIndexPtr();
+  const int* inner = K_.innerIndexPtr();
+  std::fill(val, val + K_.nonZeros(), 0.0);
+  bool ok = true;
+  if (tangent_ == StaticTangent::finite_difference) {
+    ok = fd_columns(u, false);
+  } else {
+    if (!fd_sets_.empty()) ok = fd_columns(u, true);  // sets without a closed form
+    if (ok) {
+      place(u);
+      ok = add_exact_stiffness();
+    }
   }
   if (ok) {
+    for (long k = 0; k < K_.nonZeros(); ++k) ok = ok && std::isfinite(val[k]);
+  }
+  if (ok) {
+    // Free columns: constrained rows are not equations of the free block.
+    for (long j = 0; j < N; ++j)
+      if (!constrained_[j])
+        for (int k = outer[j]; k < outer[j + 1]; ++k)
+          if (constrained_[inner[k]]) val[k] = 0.0;
     // Constraint scale: the mean free diagonal, so constrained rows are stiffness-sized.
     double sum = 0.0;
     long cnt = 0;
@@ -331,7 +480,7 @@ bool StaticSystem::assemble_tangent(const Eigen::VectorXd& u) {
       if (!constrained_[j]) continue;
       for (int k = outer[j]; k < outer[j + 1]; ++k) val[k] = inner[k] == j ? s_ : 0.0;
     }
-    // Symmetrise (removes FD noise only; constrained rows/columns are already symmetric).
+    // Symmetrise (removes FD noise or round-off; constrained rows/columns are already symmetric).
     for (long j = 0; j < N; ++j)
       for (int k = outer[j]; k < outer[j + 1]; ++k) {
         const long kt = transpose_of_[k];
@@ -341,8 +490,13 @@ bool StaticSystem::assemble_tangent(const Eigen::VectorXd& u) {
           val[kt] = m;
         }
       }
-    // The model was left at the last perturbed state: put it back at u.
-    ok = net_force(u, gp_);
+    // The FD variant left the model at the last perturbed state: put it back at u.
+    if (tangent_ == StaticTangent::finite_difference) {
+      ok = net_force(u, gp_);
+      ++counters_.tangent_residual_evaluations;
+    } else if (!fd_sets_.empty()) {
+      place(u);
+    }
   }
   ++counters_.tangent_assemblies;
   counters_.tangent_seconds += seconds_since(t0);

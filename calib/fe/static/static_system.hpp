@@ -13,13 +13,24 @@
 // the pattern, its symbolic factorisation and KINSOL's vector length then never change when
 // wall nodes are tied or released, and the matrix stays symmetric.
 //
-// Tangent: coloured central differences (Curtis-Powell-Reid 1974 grouping): two nodes may be
-// perturbed together when no element couples both to a common node (distance-2 colouring of
-// the node graph), so each colour and direction costs two residual evaluations and gives
-// every column of its nodes without overlap. The graph comes from the element node lists of
-// every set (HexSet, CableSet, or StaticOptions::element_graph for others), with embedded
-// nodes replaced by their host nodes. The FD tangent is symmetrised, (K + K^T)/2: the exact
-// tangent of the hex (energy gradient) and cable is symmetric, so this only removes FD noise.
+// Tangent (StaticOptions::tangent):
+//   exact (default): the closed-form element stiffnesses of every HexSet (hex8_stiffness.hpp,
+//     the Hessian of the F-bar energy) and CableSet (CableSet::stiffness_block) scattered into
+//     the fixed pattern through a per-element plan of value positions made once. An embedded
+//     node b moves as u_b = sum_I N_I(xi_b) u_I (linear, fixed weights: the map of
+//     EmbeddedCords::constrain_position and, transposed, transfer_forces), so the reduced
+//     tangent is exactly T^T K T: a cable block between ends b and c goes to host pairs (I, J)
+//     with weight N_I(xi_b) N_J(xi_c). Sets of other types (none on the quasi-static
+//     specimens) get coloured central differences of their own forces only, added in. A model
+//     of hexes and cables needs no residual evaluation for its tangent.
+//   finite_difference: coloured central differences of the whole residual (Curtis-Powell-Reid
+//     1974 grouping): two nodes may be perturbed together when no element couples both to a
+//     common node (distance-2 colouring of the node graph), so each colour and direction costs
+//     two residual evaluations and gives every column of its nodes without overlap.
+// The graph comes from the element node lists of every set (HexSet, CableSet, or
+// StaticOptions::element_graph for others), with embedded nodes replaced by their host nodes.
+// The tangent is symmetrised, (K + K^T)/2: the exact tangent of the hex (energy gradient) and
+// cable is symmetric, so this only removes FD noise (or round-off).
 #pragma once
 
 #include "calib/fe/model.hpp"
@@ -28,11 +39,14 @@
 #include <Eigen/SparseCore>
 
 #include <array>
+#include <utility>
 #include <vector>
 
 namespace calib::fe {
 
 class EmbeddedCords;
+class HexSet;
+class CableSet;
 
 class StaticSystem {
  public:
@@ -68,10 +82,13 @@ class StaticSystem {
   bool residual(const Eigen::VectorXd& u, Eigen::VectorXd& F);
   double constraint_scale() const { return s_; }
 
-  // Coloured central-difference tangent dg/du at u into the fixed pattern of matrix(): the
-  // free-free block; constrained rows and columns replaced by s e_c. Returns false if a
-  // perturbed state is invalid. Sets the scale s from the free diagonal on the first call.
+  // Tangent dg/du at u (exact or coloured central differences, StaticOptions::tangent) into the
+  // fixed pattern of matrix(): the free-free block; constrained rows and columns replaced by
+  // s e_c. Returns false if the state (or, for FD, a perturbed state) is invalid. Sets the scale
+  // s from the mean free diagonal. Leaves the model's positions at u (nodes.f is only updated
+  // by the FD variant).
   bool assemble_tangent(const Eigen::VectorXd& u);
+  StaticTangent tangent_kind() const { return tangent_; }
   const SpMat& matrix() const { return K_; }
   // Symmetric pattern (all DOF pairs coupled by some element), values zero.
   int colors() const { return ncolor_; }
@@ -84,6 +101,7 @@ class StaticSystem {
 
   struct Counters {
     long residual_evaluations = 0;
+    long tangent_residual_evaluations = 0;  // of those, inside assemble_tangent
     long tangent_assemblies = 0;
     double residual_seconds = 0.0, tangent_seconds = 0.0;
   };
@@ -91,7 +109,15 @@ class StaticSystem {
 
  private:
   void build_graph(const StaticOptions& options);
+  void build_exact_plan();
   void probe_boundary_conditions();
+  void place(const Eigen::VectorXd& u);  // nodes.x (and dependent nodes) at u
+  // Net force of all sets, or only of the sets without a closed-form tangent (fd_sets_).
+  bool force_of(const Eigen::VectorXd& u, Eigen::VectorXd& g, bool fd_sets_only);
+  bool fd_columns(const Eigen::VectorXd& u, bool fd_sets_only);  // writes the FD columns
+  bool add_exact_stiffness();
+  // Value index of the 3x3 block (row node slot r, column node slot c) and its column stride.
+  std::pair<int, int> block(Index r, Index c) const;
 
   Model& model_;
   std::vector<Index> slot_;       // node -> slot (independent) or -1 (dependent)
@@ -104,6 +130,26 @@ class StaticSystem {
 
   SpMat K_;
   std::vector<long> transpose_of_;  // value index -> index of the transposed entry
+  StaticTangent tangent_ = StaticTangent::exact;
+
+  // Exact-tangent plans (value positions in K_, made once).
+  struct HexPlan {
+    const HexSet* set = nullptr;
+    std::vector<int> base;    // per element, 64 blocks (row node a, column node b): a * 8 + b
+    std::vector<int> stride;  // per element, 8 column strides (per column node b)
+  };
+  struct CableEntry {
+    int base, stride;
+    double coef;   // +-N_I(xi_b) N_J(xi_c): sign + for (end, end), - for the two cross blocks
+  };
+  struct CablePlan {
+    const CableSet* set = nullptr;
+    std::vector<int> ptr;  // per cable: entries [ptr[e], ptr[e + 1])
+    std::vector<CableEntry> entries;
+  };
+  std::vector<HexPlan> hex_plans_;
+  std::vector<CablePlan> cable_plans_;
+  std::vector<ForceSet*> fd_sets_;  // sets without a closed-form tangent
   std::vector<std::vector<Index>> groups_;
   int ncolor_ = 0;
 
