@@ -105,8 +105,8 @@ std::string pvd(const std::vector<std::pair<double, std::string>>& frames) {
 PlateImpactModel build_plate_impact(const models::MaterialSet& material, const PlateImpactSetup& s) {
   if (s.ribbon_nx < 1 || s.ribbon_ny < 1 || s.ribbon_nz < 1 || !(s.ribbon_lx > 0 && s.ribbon_ly > 0 && s.ribbon_dz > 0))
     throw std::invalid_argument("plate_impact: ribbon dimensions and element counts must be positive");
-  if (s.plate_elements < 2 || s.plate_elements % 2 != 0)
-    throw std::invalid_argument("plate_impact: plate_elements must be even (a node at the plate centre, Fig. 12)");
+  if (s.plate_elements < 2 || s.plate_elements % 2 != 0 || s.plate_elements_along_y() < 2 || s.plate_elements_along_y() % 2 != 0)
+    throw std::invalid_argument("plate_impact: plate_elements (and plate_elements_y) must be even (a node at the plate centre, Fig. 12)");
   if (!(s.velocity > 0) || !(s.angle_deg > 0 && s.angle_deg <= 90))
     throw std::invalid_argument("plate_impact: velocity > 0 and 0 < angle <= 90 deg required");
   if (!(s.tssfac > 0 && s.tssfac <= 1)) throw std::invalid_argument("plate_impact: tssfac must lie in (0, 1]");
@@ -126,6 +126,8 @@ PlateImpactModel build_plate_impact(const models::MaterialSet& material, const P
                                               .origin = {-0.5 * s.ribbon_lx, -0.5 * s.ribbon_ly, -0.5 * lz}});
   b.hexes = blk.hexes;
   b.ribbon_nodes = blk.all_nodes();
+  b.ribbon_front = blk.face(fe::Face::xmax);
+  b.ribbon_back = blk.face(fe::Face::xmin);
   const double a = s.angle_deg * std::numbers::pi / 180.0, ca = std::cos(a), sa = std::sin(a);
   const std::array<double, 3> ex{ca, 0.0, -sa};  // long axis = flight direction: down and towards +X
   std::array<double, 3> ey{sa, 0.0, ca}, ez{0.0, -1.0, 0.0};  // width in the plane of incidence
@@ -172,9 +174,9 @@ PlateImpactModel build_plate_impact(const models::MaterialSet& material, const P
   }
 
   // --- Plate (section 7.1, 7.2): clamped free span, mid-surface Z = 0.
-  const double half = 0.5 * s.plate_span;
-  const fe::Plate plate = fe::add_plate(nodes, {.nx = s.plate_elements, .ny = s.plate_elements, .lx = s.plate_span,
-                                                .ly = s.plate_span, .origin = {-half, -half, 0.0}});
+  const double half = 0.5 * s.plate_span, half_y = 0.5 * s.plate_span_along_y();
+  const fe::Plate plate = fe::add_plate(nodes, {.nx = s.plate_elements, .ny = s.plate_elements_along_y(), .lx = s.plate_span,
+                                                .ly = s.plate_span_along_y(), .origin = {-half, -half_y, 0.0}});
   b.quads = plate.quads;
   b.plate_nodes = plate.all_nodes();
   b.clamped = plate.boundary();
@@ -187,10 +189,10 @@ PlateImpactModel build_plate_impact(const models::MaterialSet& material, const P
   b.plate_rotations = &sh.rotations;
 
   // Gauge elements (Fig. 12): right of the centre node; centres 100.75 mm from the +X edge.
-  const int nc = s.plate_elements / 2;
+  const int nc = s.plate_elements / 2, ncy = s.plate_elements_along_y() / 2;
   const double h = s.plate_span / s.plate_elements;
-  const int i_far = static_cast<int>(std::floor((s.plate_span - 100.75) / h));
-  b.gauge_elements = {plate.element(nc, nc - 1), plate.element(nc, nc), plate.element(i_far, nc - 1), plate.element(i_far, nc)};
+  const int i_far = std::max(0, static_cast<int>(std::floor((s.plate_span - 100.75) / h)));
+  b.gauge_elements = {plate.element(nc, ncy - 1), plate.element(nc, ncy), plate.element(i_far, ncy - 1), plate.element(i_far, ncy)};
 
   // --- Contact (section 7.2; formulations.md 7.1-7.4): all ribbon surface nodes on the shells.
   fe::NodeSet slaves;
@@ -252,6 +254,23 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
   bool first_seen = false;
   std::vector<std::pair<double, double>> force_trace;  // (t, |contact force|) every step
   double max_pen = 0.0;
+  // Penetration-weighted slave position per step in contact (t, sum w X, sum w Y, sum w): where
+  // each contact phase happened (section 7.3: initial vs secondary impact area).
+  std::vector<std::array<double, 4>> where_trace;
+  std::array<double, 3> f_prev{0, 0, 0};
+  double t_prev = 0.0;
+  bool have_prev = false;
+  auto centroid = [&](const fe::NodeSet& set) {
+    std::array<double, 3> c{0, 0, 0};
+    for (fe::Index i : set)
+      for (int d = 0; d < 3; ++d) c[d] += nodes.x[d][i] / static_cast<double>(set.size());
+    return c;
+  };
+  // Angle of the ribbon's long axis (back -> front face centroids) to the plate, + = nose down.
+  auto pitch = [&] {
+    const auto f = centroid(b.ribbon_front), k = centroid(b.ribbon_back);
+    return std::atan2(k[2] - f[2], std::hypot(f[0] - k[0], f[1] - k[1])) * 180.0 / std::numbers::pi;
+  };
 
   auto callback = [&](fe::Model& m) {
     const double t = m.output_time();
@@ -260,19 +279,28 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
     if (act == 0 && in_contact) in_contact = false, raw.emplace_back(t_on, t);
     if (act > 0 && !first_seen) first_seen = true, r.first_contact = t;
     double pen_now = 0.0;
+    std::array<double, 4> where{t, 0, 0, 0};
     if (act > 0)
       for (std::size_t k = 0; k < b.slaves.size(); ++k) {
         const double pen = b.contact->penetration(k);
         pen_now = std::max(pen_now, pen);
+        if (pen > 0) {
+          where[1] += pen * nodes.x[0][b.slaves[k]], where[2] += pen * nodes.x[1][b.slaves[k]], where[3] += pen;
+        }
         if (pen > max_pen) {
           max_pen = pen, r.max_penetration_time = t;
           const fe::Index i = b.slaves[k];
           r.max_penetration_at = {nodes.x[0][i], nodes.x[1][i], nodes.x[2][i]};
         }
       }
+    if (where[3] > 0) where_trace.push_back(where);
     {
       const auto f = b.contact->slave_force();
       force_trace.emplace_back(t, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
+      // Contact impulse on the ribbon (trapezoidal in the force-evaluation times t^n).
+      if (have_prev)
+        for (int d = 0; d < 3; ++d) r.impulse[d] += 0.5 * (f_prev[d] + f[d]) * (t - t_prev);
+      f_prev = f, t_prev = t, have_prev = true;
     }
     const fe::EnergyReport& E = m.energies();
     r.energy_error = std::max(r.energy_error, E.relative_error());
@@ -284,7 +312,8 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
     const double ke_pl = node_set_kinetic(nodes, b.plate_nodes) + b.plate_rotations->kinetic_energy();
     r.ie_ribbon_peak = std::max(r.ie_ribbon_peak, ie_rib);
     r.ie_plate_peak = std::max(r.ie_plate_peak, ie_pl);
-    r.ke_plate_peak = std::max(r.ke_plate_peak, ke_pl);
+    if (ke_pl > r.ke_plate_peak) r.ke_plate_peak = ke_pl, r.t_ke_plate_peak = t, r.ie_plate_at_ke_peak = ie_pl;
+    r.ke_plate_rot_peak = std::max(r.ke_plate_rot_peak, b.plate_rotations->kinetic_energy());
     if (t >= next_sample - 1e-12 || m.time() >= s.t_end - 1e-12) {  // and the final cycle
       next_sample += s.sample_dt;
       H.t.push_back(t);
@@ -303,6 +332,7 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
       H.active.push_back(act);
       H.penetration.push_back(pen_now);
       for (int g = 0; g < 4; ++g) H.sg[g].push_back(b.plate->surface_strain(b.gauge_elements[g], -1)[b.gauge_component[g]]);
+      H.pitch_deg.push_back(pitch());
     }
     if (options.vtu_dir && next_vtu < s.vtu_times.size() && t >= s.vtu_times[next_vtu] - 1e-9) {
       while (next_vtu < s.vtu_times.size() && t >= s.vtu_times[next_vtu] - 1e-9) ++next_vtu;
@@ -386,6 +416,48 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
     if (std::hypot(c[0] - r.max_plastic_distal_at[0], c[1] - r.max_plastic_distal_at[1]) > 30.0)
       r.max_plastic_distal_secondary = std::max(r.max_plastic_distal_secondary, b.plate->surface_plastic_strain(static_cast<fe::Index>(e), -1));
   }
+  // Measurements behind report.md's "differences over 20 %".
+  r.normal_end = r.sliding_end - r.friction_end;
+  r.ke_plate_end = H.ke_plate.empty() ? 0.0 : H.ke_plate.back();
+  {
+    double mx = 0, mv[3] = {0, 0, 0};
+    for (fe::Index i : b.ribbon_nodes) {
+      mx += nodes.m[i];
+      for (int d = 0; d < 3; ++d) mv[d] += nodes.m[i] * nodes.v[d][i];
+    }
+    for (int d = 0; d < 3; ++d) r.ribbon_velocity_end[d] = mv[d] / mx;
+  }
+  const double t_loss = r.force_intervals.empty() ? model.output_time() : r.force_intervals.back().second;
+  if (!H.t.empty()) {
+    std::size_t kl = 0;
+    while (kl + 1 < H.t.size() && H.t[kl] < t_loss) ++kl;
+    r.ke_plate_at_loss = H.ke_plate[kl], r.ke_ribbon_at_loss = H.ke_ribbon[kl], r.pitch_at_loss_deg = H.pitch_deg[kl];
+    double acc = 0;
+    for (std::size_t k = kl; k < H.t.size(); ++k) acc += H.ke_plate[k];
+    r.ke_plate_mean_after = acc / static_cast<double>(H.t.size() - kl);
+    r.pitch0_deg = H.pitch_deg.front(), r.pitch_end_deg = H.pitch_deg.back();
+  }
+  for (const auto& [a, e] : r.force_intervals) {
+    ContactPhase ph;
+    ph.start = a, ph.end = e;
+    double w = 0;
+    for (const auto& q : where_trace)
+      if (q[0] >= a && q[0] <= e) ph.centre[0] += q[1], ph.centre[1] += q[2], w += q[3];
+    if (w > 0) ph.centre[0] /= w, ph.centre[1] /= w;
+    r.phases.push_back(ph);
+  }
+  if (!r.phases.empty())
+    for (std::size_t e = 0; e < b.quads.size(); ++e) {
+      const auto c = quad_centre(nodes, b.quads[e]);
+      std::size_t best = 0;
+      for (std::size_t p = 1; p < r.phases.size(); ++p)
+        if (std::hypot(c[0] - r.phases[p].centre[0], c[1] - r.phases[p].centre[1]) <
+            std::hypot(c[0] - r.phases[best].centre[0], c[1] - r.phases[best].centre[1]))
+          best = p;
+      const auto id = static_cast<fe::Index>(e);
+      r.phases[best].max_plastic_distal = std::max(r.phases[best].max_plastic_distal, b.plate->surface_plastic_strain(id, -1));
+      r.phases[best].max_plastic_near = std::max(r.phases[best].max_plastic_near, b.plate->surface_plastic_strain(id, 1));
+    }
   if (options.vtu_dir) write_text_atomically(*options.vtu_dir / "plate.pvd", pvd(plate_frames));
   return r;
 }
@@ -425,6 +497,20 @@ nlohmann::json plate_impact_json(const PlateImpactResult& r) {
                    {"projectile_kinetic_end", 1e-3 * r.ke_ribbon_end},
                    {"hourglass_end", 1e-3 * r.hourglass_end},
                    {"bulk_viscosity_end", 1e-3 * r.bulk_viscosity_end}};
+  j["energy_J"]["sliding_normal_end"] = 1e-3 * r.normal_end;
+  j["energy_J"]["plate_kinetic_end"] = 1e-3 * r.ke_plate_end;
+  j["energy_J"]["plate_kinetic_at_contact_loss"] = 1e-3 * r.ke_plate_at_loss;
+  j["energy_J"]["plate_kinetic_mean_after_contact_loss"] = 1e-3 * r.ke_plate_mean_after;
+  j["energy_J"]["plate_kinetic_rotary_peak"] = 1e-3 * r.ke_plate_rot_peak;
+  j["energy_J"]["projectile_kinetic_at_contact_loss"] = 1e-3 * r.ke_ribbon_at_loss;
+  j["contact_impulse_N_ms"] = r.impulse;
+  j["ribbon_velocity_end_m_s"] = r.ribbon_velocity_end;
+  j["pitch_deg"] = {{"start", r.pitch0_deg}, {"contact_loss", r.pitch_at_loss_deg}, {"end", r.pitch_end_deg}};
+  j["contact_phases"] = nlohmann::json::array();
+  for (const auto& ph : r.phases)
+    j["contact_phases"].push_back({{"start_ms", ph.start - t0}, {"end_ms", ph.end - t0}, {"centre_mm", ph.centre},
+                                   {"max_plastic_strain_distal", ph.max_plastic_distal},
+                                   {"max_plastic_strain_near", ph.max_plastic_near}});
   j["peak_strain"] = {{"SG1", r.peak_strain[0]}, {"SG2", r.peak_strain[1]}, {"SG3", r.peak_strain[2]}, {"SG4", r.peak_strain[3]}};
   j["max_plastic_strain_distal"] = r.max_plastic_distal;
   j["max_plastic_strain_distal_secondary"] = r.max_plastic_distal_secondary;
@@ -543,7 +629,242 @@ std::string plate_impact_report(const PlateImpactResult& r) {
   o += fmt::format("| distal, > 30 mm from that | {:.4f} | | 0.02 (secondary impact) |\n", r.max_plastic_distal_secondary);
   o += fmt::format("| near | {:.4f} | ({:.1f}, {:.1f}) | smaller, along the edge near the secondary impact |\n\n", r.max_plastic_near,
                    r.max_plastic_near_at[0], r.max_plastic_near_at[1]);
-  o += "Plastic strains are those of the outermost Gauss points (zeta = +-0.906), not the surface itself.\n";
+  o += "Plastic strains are those of the outermost Gauss points (zeta = +-0.906), not the surface itself.\n\n";
+  o += "| contact phase | start - end (ms) | centre (X, Y) mm | max distal | max near |\n|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < r.phases.size(); ++k)
+    o += fmt::format("| {} | {:.3f} - {:.3f} | ({:.1f}, {:.1f}) | {:.4f} | {:.4f} |\n", k + 1, r.phases[k].start - t0, r.phases[k].end - t0,
+                     r.phases[k].centre[0], r.phases[k].centre[1], r.phases[k].max_plastic_distal, r.phases[k].max_plastic_near);
+  o += "\n(each plate element is assigned to the nearest penetration-weighted contact-phase centre)\n\n";
+
+  // The measurements behind the differences over 20 % (specimens/plate_impact.md explains them).
+  const double it = std::hypot(r.impulse[0], r.impulse[1]);
+  o += "## Differences over 20 % from the paper: the measurements\n\n";
+  o += "### Sliding energy\n\n";
+  o += "Definition: LS-DYNA's GLSTAT \"sliding energy\" is the sum of the slave and master energies of SLEOUT, and the "
+       "frictional energy is already included in them; subtracting the frictional energy leaves the energy needed to prevent "
+       "penetration (dynasupport.com, \"Contact Energy\", http://www.dynasupport.com/howtos/general/contact-energy/; the same "
+       "text at lsdyna.ansys.com/contact-energy-2). Ours (calib/fe/contact.hpp) is that quantity: the work of all contact forces, "
+       "with the friction work booked separately. Like with like:\n\n";
+  o += "| part | ours at the end (J) | paper (J) |\n|---|---|---|\n";
+  o += fmt::format("| sliding interface energy (GLSTAT / SLEOUT SE + ME) | {:.1f} | 30 |\n", 1e-3 * r.sliding_end);
+  o += fmt::format("| of which friction work (SLEOUT FE) | {:.1f} | |\n", 1e-3 * r.friction_end);
+  o += fmt::format("| of which penalty (normal spring) part | {:.2f} | |\n\n", 1e-3 * r.normal_end);
+  o += fmt::format("Contact impulse on the projectile: X {:.0f}, Y {:.0f}, Z {:.0f} N ms (= g m/s; the projectile's momentum normal to "
+                   "the plate at impact is {:.0f} g m/s, along it {:.0f}); tangential / normal = {:.3f} (mu = {:.3f}: sliding throughout "
+                   "gives mu). Mean slip speed weighted by the friction force = friction work / |tangential impulse| = {:.1f} m/s "
+                   "(impact velocity along the plate {:.1f} m/s). Projectile centre-of-mass velocity at the end: X {:.1f}, Z {:.1f} m/s. "
+                   "Pitch of the long axis: {:.1f} deg at the start, {:.1f} deg at contact loss, {:.1f} deg at the end.\n\n",
+                   r.impulse[0], r.impulse[1], r.impulse[2], r.ribbon_mass * s.velocity * std::sin(s.angle_deg * std::numbers::pi / 180),
+                   r.ribbon_mass * s.velocity * std::cos(s.angle_deg * std::numbers::pi / 180), r.impulse[2] != 0 ? it / std::abs(r.impulse[2]) : 0.0,
+                   s.friction, it > 0 ? r.friction_end / it : 0.0, s.velocity * std::cos(s.angle_deg * std::numbers::pi / 180),
+                   r.ribbon_velocity_end[0], r.ribbon_velocity_end[2], r.pitch0_deg, r.pitch_at_loss_deg, r.pitch_end_deg);
+  o += "### Plate kinetic energy at different instants\n\n| instant | plate KE (J) |\n|---|---|\n";
+  o += fmt::format("| peak (at {:.3f} ms; plate deformation then {:.1f} J) | {:.1f} |\n", r.t_ke_plate_peak - t0, 1e-3 * r.ie_plate_at_ke_peak,
+                   1e-3 * r.ke_plate_peak);
+  o += fmt::format("| at contact loss (force) | {:.1f} |\n", 1e-3 * r.ke_plate_at_loss);
+  o += fmt::format("| mean from contact loss to the end | {:.1f} |\n", 1e-3 * r.ke_plate_mean_after);
+  o += fmt::format("| at the end ({:.2f} ms) | {:.1f} |\n", s.t_end, 1e-3 * r.ke_plate_end);
+  o += fmt::format("| rotary part, peak | {:.2f} |\n\n", 1e-3 * r.ke_plate_rot_peak);
+  return o;
+}
+
+
+PlateImpactSetup PlateImpactSetup::full_scale() {
+  PlateImpactSetup s;
+  s.title = "full-scale tyre fragment on a flat clamped 2024 aluminium panel ([KM07] section 8; panel assumed)";
+  // Fragment (section 8, Fig. 19): 425 x 100 x 28 mm, 1.335 kg, hexes 7.46 x 7.2 x 3.5 mm:
+  // 57 x 14 x 8 of exactly that size (425.2 x 100.8 x 28 mm; the waisted centre is not
+  // dimensioned in the text, so the block is uniform and the mass sets the density).
+  s.ribbon_nx = 57, s.ribbon_ny = 14, s.ribbon_nz = 8;
+  s.ribbon_lx = 57 * 7.46, s.ribbon_ly = 14 * 7.2, s.ribbon_dz = 3.5;
+  s.cord_layers = 7;                     // section 8: seven layers
+  s.cord_k = 3, s.cord_stride = 3;       // atan(7.2 / (3 x 7.46)) = 17.83 deg (paper 17.7)
+  s.ribbon_mass = 1335.0;                // g
+  // OUR ASSUMPTION (not in the text): flat 600 x 400 x 2 mm 2024 panel, clamped, 96 x 64 shells
+  // of 6.25 mm (close to the 6.5 mm of section 7.2), Table 2 hardening.
+  s.plate_span = 600.0, s.plate_span_y = 400.0, s.plate_thickness = 2.0;
+  s.plate_elements = 96, s.plate_elements_y = 64;
+  s.velocity = 114.0, s.angle_deg = 30.0;  // section 8 text (Fig. 20 caption: 110 m/s)
+  // The fragment "un-wraps" and arrives flat: its 425 x 100 mm face towards the panel, i.e. the
+  // 28 mm thickness in the plane of incidence (our reading; the text gives no orientation).
+  s.plane = ImpactPlane::depth;
+  s.gap = 0.5;
+  s.t_end = 5.0;  // ms: the fragment's 425 mm pass at 114 cos 30 = 98.7 m/s is ~4.3 ms
+  s.sample_dt = 0.005;
+  s.vtu_times = {0.0, 1.0, 2.0, 3.0, 4.0, 5.0};
+  return s;
+}
+
+namespace {
+
+std::string fmt_intervals(const std::vector<std::pair<double, double>>& iv, double t0) {
+  std::string o;
+  for (const auto& [a, e] : iv) o += fmt::format("{}{:.3f}-{:.3f}", o.empty() ? "" : ", ", a - t0, e - t0);
+  return o.empty() ? "none" : o;
+}
+
+}  // namespace
+
+std::vector<PlateImpactSetup> plate_impact_study_setups(Study study, const PlateImpactSetup& base) {
+  std::vector<PlateImpactSetup> out;
+  if (study == Study::velocity)
+    for (double v : {55.0, 75.0, 95.0, 135.0}) {  // section 7.4.1, mu 0.778
+      PlateImpactSetup s = base;
+      s.velocity = v, s.friction = 0.778;
+      out.push_back(s);
+    }
+  else
+    for (double mu : {0.6, 0.778, 0.95}) {  // section 7.4.2, 135 m/s
+      PlateImpactSetup s = base;
+      s.velocity = 135.0, s.friction = mu;
+      out.push_back(s);
+    }
+  return out;
+}
+
+std::string plate_impact_study_md(Study study, const std::vector<PlateImpactResult>& runs, const std::vector<double>& cpu) {
+  std::string o;
+  const bool vel = study == Study::velocity;
+  o += vel ? "# Study: impact velocity ([KM07] section 7.4.1), 30 deg, friction 0.778\n\n"
+           : "# Study: friction coefficient ([KM07] section 7.4.2), 30 deg, 135 m/s\n\n";
+  o += "Times in ms from first contact. Contact phases: the contact force, averaged over 0.02 ms, above 10 % of its peak "
+       "(plate_impact.hpp); 'any node' = any slave node in contact. Energies in J: projectile deformation = peak of rubber + "
+       "cords; sliding = LS-DYNA's sliding interface energy (penalty + friction work, see report.md) at the end, split into "
+       "friction work and penalty part; plate KE = peak (incl. rotary) and at the end. Plastic strain = outermost Gauss point "
+       "(zeta = +-0.906); 'phase k' = elements nearest to the penetration-weighted centre of contact phase k (1 = initial "
+       "impact, 2 = secondary).\n\n";
+  o += "| run | contact phases (force) | any node | proj. def. | sliding (friction + penalty) | plate KE peak / end | plate def. end "
+       "| SG1 | SG2 | SG3 | SG4 | distal max (X, Y) | distal phase 1 / phase 2 | near max (X, Y) | near phase 1 / 2 | pitch at loss "
+       "| KE proj. end | energy err. | CPU s |\n";
+  o += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto& r = runs[k];
+    const double t0 = r.first_contact;
+    auto ph = [&](std::size_t i, bool distal) {
+      return i < r.phases.size() ? fmt::format("{:.4f}", distal ? r.phases[i].max_plastic_distal : r.phases[i].max_plastic_near)
+                                 : std::string("-");
+    };
+    o += fmt::format(
+        "| {} | {} | {} | {:.1f} | {:.1f} ({:.1f} + {:.1f}) | {:.1f} / {:.1f} | {:.1f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} ({:.0f}, {:.0f}) "
+        "| {} / {} | {:.4f} ({:.0f}, {:.0f}) | {} / {} | {:.0f} deg | {:.1f} | {:.2f} % | {:.0f} |\n",
+        vel ? fmt::format("{:.0f} m/s", r.setup.velocity) : fmt::format("mu {:.3f}", r.setup.friction), fmt_intervals(r.force_intervals, t0),
+        fmt_intervals(r.contact_intervals, t0), 1e-3 * r.ie_ribbon_peak, 1e-3 * r.sliding_end, 1e-3 * r.friction_end, 1e-3 * r.normal_end,
+        1e-3 * r.ke_plate_peak, 1e-3 * r.ke_plate_end, 1e-3 * r.ie_plate_end, r.peak_strain[0], r.peak_strain[1], r.peak_strain[2],
+        r.peak_strain[3], r.max_plastic_distal, r.max_plastic_distal_at[0], r.max_plastic_distal_at[1], ph(0, true), ph(1, true),
+        r.max_plastic_near, r.max_plastic_near_at[0], r.max_plastic_near_at[1], ph(0, false), ph(1, false), r.pitch_at_loss_deg,
+        1e-3 * r.ke_ribbon_end, 100 * r.energy_error, k < cpu.size() ? cpu[k] : r.wall_seconds);
+  }
+  o += "\nContact phase centres (X, Y mm) and impulse on the ribbon (N ms = g m/s):\n\n| run | phase centres | impulse X / Y / Z | "
+       "mean slip speed = friction work / |tangential impulse| | ribbon velocity at end X / Z (m/s) |\n|---|---|---|---|---|\n";
+  for (const auto& r : runs) {
+    std::string c;
+    for (const auto& p : r.phases) c += fmt::format("{}({:.0f}, {:.0f})", c.empty() ? "" : ", ", p.centre[0], p.centre[1]);
+    const double it = std::hypot(r.impulse[0], r.impulse[1]);
+    o += fmt::format("| {} | {} | {:.0f} / {:.0f} / {:.0f} | {:.1f} m/s | {:.1f} / {:.1f} |\n",
+                     vel ? fmt::format("{:.0f} m/s", r.setup.velocity) : fmt::format("mu {:.3f}", r.setup.friction), c.empty() ? "-" : c,
+                     r.impulse[0], r.impulse[1], r.impulse[2], it > 0 ? r.friction_end / it : 0.0, r.ribbon_velocity_end[0],
+                     r.ribbon_velocity_end[2]);
+  }
+  o += "\n## The paper's statements (quoted from the text; the figures' curves are not in the text and are not digitised)\n\n";
+  if (vel) {
+    o += "Section 7.4.1: \"The responses of the examined aluminium plate to 30 deg impacts with initial velocities 95, 75 and 55 m/s "
+         "were simulated and compared. The projectile tends to tumble along the plate rather than to slide when decreasing the "
+         "impact velocity but nevertheless it hits the plate twice and plastic deformations occur in both areas of the initial and "
+         "secondary impact. The location of the maximum plastic strains also changes when decreasing the impact velocity. The "
+         "largest plastic strains occur in the area of the initial impact for initial velocities 95 m/s and higher, while lower "
+         "velocity impacts cause larger plastic strains in the area of the secondary impact.\"\n\n";
+    o += "Section 7.3 (135 m/s): first sliding phase until 0.6 ms, second contact at 0.68 ms, loss of contact at 1.16 ms; "
+         "projectile deformation 70 J, sliding 30 J, plate kinetic 10 J, plate deformation 20 J.\n\n";
+    o += "## Ours against those statements\n\n| run | two contact phases? | plastic strain in both areas? | larger distal max in | paper says |\n"
+         "|---|---|---|---|---|\n";
+    for (const auto& r : runs) {
+      const bool two = r.phases.size() >= 2;
+      const bool both = two && r.phases[0].max_plastic_distal > 0 && r.phases[1].max_plastic_distal > 0;
+      std::string where = "-";
+      if (two) where = r.phases[0].max_plastic_distal >= r.phases[1].max_plastic_distal ? "initial area" : "secondary area";
+      o += fmt::format("| {:.0f} m/s | {} ({}) | {} | {} | {} |\n", r.setup.velocity, two ? "yes" : "no", r.phases.size(),
+                       both ? "yes" : "no", where, r.setup.velocity >= 95.0 ? "initial area (>= 95 m/s)" : "secondary area (< 95 m/s)");
+    }
+  } else {
+    o += "Section 7.4.2: \"the variation of the friction coefficient does not influence the dynamics of the projectile for the "
+         "particular impact velocity. The increase of the friction coefficient however causes variation of the plastic strains in "
+         "the plate without affecting their locations. The largest plastic strains (max(ep) = 0.048) develop at the distal surface "
+         "in the area of the initial impact for friction coefficient 0.778, while the plastic strains in the area of the secondary "
+         "impact are only 0.02. Comparable plastic strains occur in the areas of the initial and secondary impacts when assuming "
+         "friction coefficients of 0.6 or 0.95. Maximum plastic strains 0.028 and 0.023 are associated with the friction "
+         "coefficient 0.6, while values of 0.033 and 0.028 for the maximum plastic strains occur for the friction coefficient 0.95, "
+         "but spread over a larger area. Plastic strains develop at the near surface in the area of the secondary impact as well, "
+         "when assuming friction coefficient 0.95, which is not observed for friction coefficients 0.6 and 0.778.\"\n\n";
+    o += "## Ours against those numbers (distal maxima, initial / secondary area)\n\n| mu | ours phase 1 / phase 2 | paper initial / "
+         "secondary | near surface, secondary area: ours | paper |\n|---|---|---|---|---|\n";
+    for (const auto& r : runs) {
+      const double mu = r.setup.friction;
+      const char* paper = std::abs(mu - 0.6) < 1e-6 ? "0.028 / 0.023" : std::abs(mu - 0.95) < 1e-6 ? "0.033 / 0.028" : "0.048 / 0.02";
+      const char* near = std::abs(mu - 0.95) < 1e-6 ? "present" : "not observed";
+      auto ph = [&](std::size_t i, bool distal) {
+        return i < r.phases.size() ? fmt::format("{:.4f}", distal ? r.phases[i].max_plastic_distal : r.phases[i].max_plastic_near)
+                                   : std::string("-");
+      };
+      o += fmt::format("| {:.3f} | {} / {} | {} | {} | {} |\n", mu, ph(0, true), ph(1, true), paper, ph(1, false), near);
+    }
+  }
+  return o;
+}
+
+nlohmann::json plate_impact_study_json(Study study, const std::vector<PlateImpactResult>& runs) {
+  nlohmann::json j;
+  j["study"] = study == Study::velocity ? "velocity" : "friction";
+  j["runs"] = nlohmann::json::array();
+  for (const auto& r : runs) {
+    nlohmann::json x = plate_impact_json(r);
+    x["velocity_m_s"] = r.setup.velocity;
+    x["friction"] = r.setup.friction;
+    j["runs"].push_back(std::move(x));
+  }
+  return j;
+}
+
+std::string full_scale_report(const PlateImpactResult& r, double beta, double cpu) {
+  const auto& s = r.setup;
+  const double t0 = r.first_contact;
+  std::string o;
+  o += "# Validation: full-scale tyre fragment ([KM07] section 8) on a flat clamped panel (our assumption)\n\n";
+  o += "The paper's target, a wing access panel [24, 25], is not specified in the text. We use a flat, fully clamped 2024 "
+       "aluminium panel (Table 2 hardening, E 72 GPa) - an assumption, so there are no paper numbers to compare with except the "
+       "model data of section 8 and its run time (\"over a day on a large Sun server\").\n\n";
+  o += "| quantity | ours | paper (section 8) |\n|---|---|---|\n";
+  o += fmt::format("| fragment | {:.1f} x {:.1f} x {:.1f} mm, uniform block | 425 x 100 x 28 mm, waisted centre |\n", s.ribbon_lx, s.ribbon_ly,
+                   s.ribbon_nz * s.ribbon_dz);
+  o += fmt::format("| mass | {:.1f} g | 1335 g |\n", r.ribbon_mass);
+  o += fmt::format("| hexes | {} of {:.2f} x {:.2f} x {:.2f} mm | 7.46 x 7.2 x 3.5 mm |\n", r.hexes, s.ribbon_lx / s.ribbon_nx,
+                   s.ribbon_ly / s.ribbon_ny, s.ribbon_dz);
+  o += fmt::format("| cord layers / angle | {} / {:.2f} deg | 7 / 17.7 deg |\n", s.cord_layers, r.cord_angle_deg);
+  o += fmt::format("| cord scaling beta (Eq. 6) | {:.4f} (calib scale-cords, 28.572 / 9.365) | 3.047 |\n", beta);
+  o += fmt::format("| cables | {} | |\n", r.cables);
+  o += fmt::format("| impact | {:.0f} m/s at {:.0f} deg, mu {:.3f}, KE {:.1f} J | 114 m/s (Fig. 20: 110), 30 deg |\n", s.velocity,
+                   s.angle_deg, s.friction, 1e-3 * r.kinetic_energy0);
+  o += fmt::format("| panel (ASSUMED) | {:.0f} x {:.0f} x {:.1f} mm, {} x {} shells, {:.1f} g | wing access panel, not given |\n",
+                   s.plate_span, s.plate_span_along_y(), s.plate_thickness, s.plate_elements, s.plate_elements_along_y(), r.plate_mass);
+  o += fmt::format("| orientation (ASSUMED) | long axis along the flight, {} in the plane of incidence | \"in the orientation required\" |\n",
+                   s.plane == ImpactPlane::depth ? "28 mm thickness (flat face hits)" : "100 mm width");
+  o += fmt::format("| steps, first / smallest dt | {}, {:.3f} / {:.3f} us | |\n", r.steps, 1e3 * r.dt_first, 1e3 * r.dt_smallest);
+  o += fmt::format("| wall / CPU time | {:.1f} s / {:.1f} s ({:.2f} ms simulated) | over a day |\n\n", r.wall_seconds, cpu, s.t_end);
+  o += fmt::format("## Contact (from first contact at {:.4f} ms)\n\nForce phases: {}; any node: {}. Max penetration {:.3f} mm = {:.2f} % of t.\n\n",
+                   t0, fmt_intervals(r.force_intervals, t0), fmt_intervals(r.contact_intervals, t0), r.max_penetration,
+                   100 * r.max_penetration_ratio);
+  o += "## Energies (J)\n\n| quantity | peak | end |\n|---|---|---|\n";
+  o += fmt::format("| fragment deformation | {:.1f} | {:.1f} |\n", 1e-3 * r.ie_ribbon_peak, 1e-3 * r.ie_ribbon_end);
+  o += fmt::format("| fragment kinetic | {:.1f} (t = 0) | {:.1f} |\n", 1e-3 * r.kinetic_energy0, 1e-3 * r.ke_ribbon_end);
+  o += fmt::format("| sliding (friction work + penalty part) | | {:.1f} ({:.1f} + {:.1f}) |\n", 1e-3 * r.sliding_end, 1e-3 * r.friction_end,
+                   1e-3 * r.normal_end);
+  o += fmt::format("| panel kinetic (incl. rotary) | {:.1f} | {:.1f} |\n", 1e-3 * r.ke_plate_peak, 1e-3 * r.ke_plate_end);
+  o += fmt::format("| panel deformation | {:.1f} | {:.1f} |\n", 1e-3 * r.ie_plate_peak, 1e-3 * r.ie_plate_end);
+  o += fmt::format("| hourglass | | {:.2f} |\n", 1e-3 * r.hourglass_end);
+  o += fmt::format("\nEnergy balance: max |error| / largest energy = {:.3f} % (at end {:.3f} %).\n\n", 100 * r.energy_error,
+                   100 * r.energy_error_end);
+  o += fmt::format("Residual plastic strain (outermost Gauss points): distal {:.4f} at ({:.0f}, {:.0f}) mm, near {:.4f} at ({:.0f}, {:.0f}) mm.\n",
+                   r.max_plastic_distal, r.max_plastic_distal_at[0], r.max_plastic_distal_at[1], r.max_plastic_near,
+                   r.max_plastic_near_at[0], r.max_plastic_near_at[1]);
   return o;
 }
 

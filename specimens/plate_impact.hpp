@@ -70,8 +70,11 @@ struct PlateImpactSetup {
   int cord_layers = 8, cord_k = 3, cord_stride = 3;
   double ribbon_mass = 28.0;  // g
   // Plate (section 7.1, 7.2).
-  double plate_span = 260.0, plate_thickness = 1.6;  // mm
-  int plate_elements = 40;                           // per side: 6.5 mm shells
+  double plate_span = 260.0, plate_thickness = 1.6;  // mm (span along X)
+  int plate_elements = 40;                           // along X: 6.5 mm shells
+  // A rectangular panel (section 8's full-scale case): span and elements along Y; 0 = square.
+  double plate_span_y = 0.0;
+  int plate_elements_y = 0;
   int plate_nip = 5;
   // Impact (section 7.3).
   double velocity = 135.0;  // m/s = mm/ms
@@ -95,7 +98,16 @@ struct PlateImpactSetup {
   double sample_dt = 0.002; // ms between history samples
   std::vector<double> vtu_times{0.0, 0.3, 0.6, 0.68, 0.8, 1.16, 2.0, 3.5};  // ms (Figs. 14, 15)
 
+  std::string title = "tyre ribbon on a clamped 2024 aluminium plate ([KM07] section 7)";
+
   static PlateImpactSetup paper() { return {}; }
+  // [KM07] section 8's full-scale fragment (425 x 100 x 28 mm, 1.335 kg, 7.46 x 7.2 x 3.5 mm
+  // hexes, seven cord layers at ~17.7 deg, 114 m/s, 30 deg) on OUR ASSUMED target: a flat
+  // clamped 600 x 400 x 2 mm 2024 panel of 6.25 mm shells (the paper's wing access panel is not
+  // specified in the text). The cord area is the caller's (scale by beta, Eq. 6).
+  static PlateImpactSetup full_scale();
+  double plate_span_along_y() const { return plate_span_y > 0 ? plate_span_y : plate_span; }
+  int plate_elements_along_y() const { return plate_elements_y > 0 ? plate_elements_y : plate_elements; }
 };
 
 // The built model. Observers point into `model` (sets live on the heap: moving is fine).
@@ -108,6 +120,7 @@ struct PlateImpactModel {
   fe::ShellRotations* plate_rotations = nullptr;
   fe::NodeToSurfaceContact* contact = nullptr;
   fe::NodeSet ribbon_nodes, plate_nodes, clamped, slaves;
+  fe::NodeSet ribbon_front, ribbon_back;  // x' = max (leading) and x' = min end faces: the ribbon's pitch
   fe::HexConnectivity hexes;
   fe::QuadConnectivity quads;
   std::array<fe::Index, 4> gauge_elements{};  // SG1..SG4
@@ -131,6 +144,14 @@ struct PlateImpactHistory {
   std::vector<int> active;                                     // contact nodes
   std::vector<double> penetration;                             // mm, largest current over the slaves
   std::array<std::vector<double>, 4> sg;                       // SG1..SG4 distal total strain
+  std::vector<double> pitch_deg;                               // ribbon long axis (back -> front) to the plate, + = nose down
+};
+
+// One contact phase (a force interval): where it happened and what it did.
+struct ContactPhase {
+  double start = 0, end = 0;            // ms, absolute
+  std::array<double, 2> centre{};       // penetration-weighted mean slave position (X, Y), mm
+  double max_plastic_distal = 0, max_plastic_near = 0;  // residual, elements nearest to this phase
 };
 
 struct PlateImpactResult {
@@ -162,6 +183,15 @@ struct PlateImpactResult {
   double max_plastic_distal = 0, max_plastic_near = 0;
   std::array<double, 2> max_plastic_distal_at{}, max_plastic_near_at{};  // element centre (X, Y)
   double max_plastic_distal_secondary = 0;  // distal max outside 30 mm of the primary maximum
+  // Measurements for the paper comparison (report.md "Differences over 20 %").
+  std::vector<ContactPhase> phases;         // one per force interval; elements go to the nearest centre
+  double normal_end = 0;                    // sliding_end - friction_end: penalty-spring part, mJ
+  double ke_plate_end = 0, ke_plate_rot_peak = 0, ke_plate_at_loss = 0, ke_plate_mean_after = 0;  // mJ
+  double ie_plate_at_ke_peak = 0, t_ke_plate_peak = 0;  // mJ, ms (absolute)
+  double ke_ribbon_at_loss = 0;             // mJ, at the end of the last force interval
+  std::array<double, 3> impulse{};          // N ms = g m/s: time integral of the contact force on the ribbon
+  std::array<double, 3> ribbon_velocity_end{};  // m/s, centre of mass
+  double pitch0_deg = 0, pitch_at_loss_deg = 0, pitch_end_deg = 0;
   PlateImpactHistory history;
   std::vector<std::string> vtu_files;
 };
@@ -181,6 +211,17 @@ std::string plate_impact_strain_csv(const PlateImpactResult& r);
 std::string plate_impact_report(const PlateImpactResult& r);       // markdown
 // contact_intervals_ms (from first contact), energy_J, peak_strain, max_plastic_strain_*, energy_error, wall_s ...
 nlohmann::json plate_impact_json(const PlateImpactResult& r);
+
+// Section 7.4 studies: velocity (55, 75, 95, 135 m/s at mu 0.778) and friction (0.6, 0.778, 0.95
+// at 135 m/s). study_setups gives the runs; plate_impact_study_md the table with the paper's
+// statements of 7.4.1 / 7.4.2 beside ours (quoted text only, no digitised curves).
+enum class Study { velocity, friction };
+std::vector<PlateImpactSetup> plate_impact_study_setups(Study study, const PlateImpactSetup& base);
+std::string plate_impact_study_md(Study study, const std::vector<PlateImpactResult>& runs,
+                                  const std::vector<double>& cpu_seconds);
+nlohmann::json plate_impact_study_json(Study study, const std::vector<PlateImpactResult>& runs);
+// The full-scale case (section 8) as text: the model, our assumptions, energies and timing.
+std::string full_scale_report(const PlateImpactResult& r, double cord_beta, double cpu_seconds);
 // Paper values of section 7.3 / 7.4.2 used in the comparison (J, ms, -).
 struct PaperPlateImpact {
   double contact1_end = 0.6, contact2_start = 0.68, contact_lost = 1.16;

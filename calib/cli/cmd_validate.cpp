@@ -3,7 +3,16 @@
 // written as DIR/report.md (paper side by side, formulations.md table 9 rows 30-60),
 // energies.csv, strains.csv, energies.svg, strains.svg, result.json and VTU frames.
 // The SVG plots are drawn here because specimens may not depend on calib/fit.
+//
+// calib validate plate-impact --study velocity|friction|all: the runs of section 7.4 (55, 75,
+// 95, 135 m/s at mu 0.778; mu 0.6, 0.778, 0.95 at 135 m/s) into DIR/study_<kind>/ with a
+// study.md table beside the paper's statements, study.json and each run's report/result.
+//
+// calib validate full-scale --params FILE: section 8's fragment (425 x 100 x 28 mm, 1.335 kg,
+// 7 cord layers, cords scaled by beta of Eq. 6 as calib scale-cords computes it) at 114 m/s and
+// 30 deg on an ASSUMED flat clamped 600 x 400 x 2 mm panel (PlateImpactSetup::full_scale()).
 #include "calib/cli/command.hpp"
+#include "calib/fit/cord_scaling.hpp"
 #include "calib/fit/svg.hpp"
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/params.hpp"
@@ -11,6 +20,7 @@
 
 #include <fmt/core.h>
 
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -26,8 +36,12 @@ struct ValidateArgs {
   std::optional<double> velocity, friction, tssfac, t_end;
   std::string plane = "width", aim = "trajectory";
   std::optional<double> penalty_scale;
+  std::string study;
   bool no_vtu = false;
 };
+
+// Process CPU seconds (the machine is shared: wall time alone says little).
+double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 std::vector<double> scaled(const std::vector<double>& v, double f) {
   std::vector<double> o(v.size());
@@ -66,9 +80,11 @@ void write_plots(const specimens::PlateImpactResult& r, const std::filesystem::p
 
 Action add_validate(CLI::App& app) {
   auto a = std::make_shared<ValidateArgs>();
-  app.add_option("case", a->which, "validation case: plate-impact ([KM07] section 7)")
+  app.add_option("case", a->which, "validation case: plate-impact ([KM07] section 7) | full-scale (section 8, assumed flat panel)")
       ->required()
-      ->check(CLI::IsMember({"plate-impact"}));
+      ->check(CLI::IsMember({"plate-impact", "full-scale"}));
+  app.add_option("--study", a->study, "plate-impact: run the section 7.4 study instead: velocity | friction | all")
+      ->check(CLI::IsMember({"velocity", "friction", "all"}));
   app.add_option("--params", a->params, "material JSON (calib fit's params.json): A1, A2, nu, cord_E, cord_area")->required();
   app.add_option("--velocity", a->velocity, "impact velocity, m/s (paper: 135; also 95, 75, 55 in section 7.4.1)");
   app.add_option("--friction", a->friction, "Coulomb friction coefficient (paper: 0.778; 0.6 and 0.95 in section 7.4.2)");
@@ -81,10 +97,18 @@ Action add_validate(CLI::App& app) {
   app.add_option("--penalty-scale", a->penalty_scale, "contact penalty factor on SLSFAC 0.1 (default: the model's)");
   app.add_option("--out", a->out, "output directory (report.md, energies.csv, strains.csv, *.svg, result.json, vtu/)");
   app.add_flag("--no-vtu", a->no_vtu, "skip the VTU frames");
-  app.footer("Example:\n  calib validate plate-impact --params fits/out/table1/params.json --out out/validate --json");
+  app.footer(
+      "Examples:\n  calib validate plate-impact --params fits/out/table1/params.json --out out/validate --json\n"
+      "  calib validate plate-impact --params P.json --study all --out out/validate   (section 7.4, 7 runs)\n"
+      "  calib validate full-scale --params P.json --out out/validate/full-scale      (section 8)");
   return [a](const CommonFlags& flags) {
-    const models::MaterialSet m = io::read_material_params(a->params);
-    specimens::PlateImpactSetup s = specimens::PlateImpactSetup::paper();
+    models::MaterialSet m = io::read_material_params(a->params);
+    const bool full = a->which == "full-scale";
+    specimens::PlateImpactSetup s = full ? specimens::PlateImpactSetup::full_scale() : specimens::PlateImpactSetup::paper();
+    // Section 8, Eq. 6: the coarse mesh's cords carry beta times the fine cord area, E unchanged.
+    const fit::CordScaling cs = fit::scale_cords(9.365, 28.572, m.cord_area, m.cord_E);
+    if (full) m.cord_area = cs.area_coarse;
+    if (full && a->out == "out/validate/plate-impact") a->out = "out/validate/full-scale";
     if (a->velocity) s.velocity = *a->velocity;
     if (a->friction) s.friction = *a->friction;
     if (a->tssfac) s.tssfac = *a->tssfac;
@@ -93,15 +117,55 @@ Action add_validate(CLI::App& app) {
     s.aim = a->aim == "over-centre" ? specimens::PlateImpactSetup::Aim::over_centre : specimens::PlateImpactSetup::Aim::trajectory;
     if (a->penalty_scale) s.penalty_scale = *a->penalty_scale;
     const std::filesystem::path dir(a->out);
+    const bool talk = !flags.quiet && !flags.json;
+    if (!a->study.empty() && !full) {
+      nlohmann::json all = nlohmann::json::object();
+      for (const char* kind : {"velocity", "friction"}) {
+        if (a->study != "all" && a->study != kind) continue;
+        const auto study = std::string(kind) == "velocity" ? specimens::Study::velocity : specimens::Study::friction;
+        const std::filesystem::path sdir = dir / fmt::format("study_{}", kind);
+        std::vector<specimens::PlateImpactResult> runs;
+        std::vector<double> cpu;
+        for (const auto& su : specimens::plate_impact_study_setups(study, s)) {
+          const std::string label = fmt::format("v{:03.0f}_mu{:.3f}", su.velocity, su.friction);
+          if (talk) fmt::print(stderr, "validate plate-impact --study {}: {} m/s, mu {} ...\n", kind, su.velocity, su.friction);
+          const double c0 = cpu_now();
+          try {
+            runs.push_back(specimens::run_plate_impact(m, su, {}));
+          } catch (const fe::SimulationFailure& e) {
+            if (flags.json) print_json({{"ok", false}, {"error", e.what()}, {"where", e.where()}, {"time_ms", e.time()}, {"run", label}});
+            else fmt::print(stderr, "validate plate-impact: {} failed: {}\n", label, e.what());
+            return static_cast<int>(kNotConverged);
+          }
+          cpu.push_back(cpu_now() - c0);
+          io::write_file_atomically(sdir / label / "report.md", specimens::plate_impact_report(runs.back()));
+          io::write_file_atomically(sdir / label / "energies.csv", specimens::plate_impact_energy_csv(runs.back()));
+          nlohmann::json rj = specimens::plate_impact_json(runs.back());
+          rj["cpu_s"] = cpu.back();
+          io::write_file_atomically(sdir / label / "result.json", rj.dump(2) + "\n");
+          if (talk) fmt::print(stderr, "  wall {:.1f} s, CPU {:.1f} s\n", runs.back().wall_seconds, cpu.back());
+        }
+        const std::string md = specimens::plate_impact_study_md(study, runs, cpu);
+        io::write_file_atomically(sdir / "study.md", md);
+        nlohmann::json sj = specimens::plate_impact_study_json(study, runs);
+        for (std::size_t k = 0; k < cpu.size(); ++k) sj["runs"][k]["cpu_s"] = cpu[k];
+        io::write_file_atomically(sdir / "study.json", sj.dump(2) + "\n");
+        all[kind] = sj;
+        if (talk) fmt::print(stderr, "\n{}\nwrote {}/study.md\n", md, sdir.string());
+      }
+      all["ok"] = true;
+      if (flags.json) print_json(all);
+      return static_cast<int>(kOk);
+    }
     specimens::PlateImpactRunOptions opt;
     if (!a->no_vtu) opt.vtu_dir = dir / "vtu";
-    const bool talk = !flags.quiet && !flags.json;
     if (talk) {
-      fmt::print(stderr, "validate plate-impact: {} m/s at {} deg, mu {}, TSSFAC {}, {} ms ...\n", s.velocity, s.angle_deg, s.friction,
+      fmt::print(stderr, "validate {}: {} m/s at {} deg, mu {}, TSSFAC {}, {} ms ...\n", a->which, s.velocity, s.angle_deg, s.friction,
                  s.tssfac, s.t_end);
       opt.progress = [](double t, long steps) { fmt::print(stderr, "  t = {:.2f} ms, {} steps\r", t, steps); };
     }
     specimens::PlateImpactResult r;
+    const double c0 = cpu_now();
     try {
       r = specimens::run_plate_impact(m, s, opt);
     } catch (const fe::SimulationFailure& e) {
@@ -109,13 +173,16 @@ Action add_validate(CLI::App& app) {
       else fmt::print(stderr, "validate plate-impact: simulation failed: {}\n", e.what());
       return static_cast<int>(kNotConverged);
     }
-    const std::string report = specimens::plate_impact_report(r);
+    const double cpu = cpu_now() - c0;
+    const std::string report = full ? specimens::full_scale_report(r, cs.beta, cpu) : specimens::plate_impact_report(r);
     io::write_file_atomically(dir / "report.md", report);
     io::write_file_atomically(dir / "energies.csv", specimens::plate_impact_energy_csv(r));
     io::write_file_atomically(dir / "strains.csv", specimens::plate_impact_strain_csv(r));
     write_plots(r, dir);
     nlohmann::json j = specimens::plate_impact_json(r);
     j["ok"] = true;
+    j["cpu_s"] = cpu;
+    if (full) j["cord_beta"] = cs.beta, j["cord_area_mm2"] = m.cord_area;
     io::write_file_atomically(dir / "result.json", j.dump(2) + "\n");
     if (flags.json) print_json(j);
     else if (!flags.quiet) fmt::print(stderr, "\n{}\nwrote {}/report.md (+ csv, svg, json, vtu)\n", report, dir.string());
