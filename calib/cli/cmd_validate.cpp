@@ -126,6 +126,7 @@ Action add_validate(CLI::App& app) {
         const std::filesystem::path sdir = dir / fmt::format("study_{}", kind);
         std::vector<specimens::PlateImpactResult> runs;
         std::vector<double> cpu;
+        std::vector<std::string> failed;
         for (const auto& su : specimens::plate_impact_study_setups(study, s)) {
           const std::string label = fmt::format("v{:03.0f}_mu{:.3f}", su.velocity, su.friction);
           if (talk) fmt::print(stderr, "validate plate-impact --study {}: {} m/s, mu {} ...\n", kind, su.velocity, su.friction);
@@ -133,9 +134,11 @@ Action add_validate(CLI::App& app) {
           try {
             runs.push_back(specimens::run_plate_impact(m, su, {}));
           } catch (const fe::SimulationFailure& e) {
-            if (flags.json) print_json({{"ok", false}, {"error", e.what()}, {"where", e.where()}, {"time_ms", e.time()}, {"run", label}});
-            else fmt::print(stderr, "validate plate-impact: {} failed: {}\n", label, e.what());
-            return static_cast<int>(kNotConverged);
+            // A failed run (e.g. the energy-balance check) is a result of the study: keep going
+            // and list it under the table rather than lose the other runs.
+            failed.push_back(fmt::format("- {} m/s, mu {}: {} (at {:.3f} ms, {})", su.velocity, su.friction, e.what(), e.time(), e.where()));
+            if (talk) fmt::print(stderr, "  failed: {}\n", e.what());
+            continue;
           }
           cpu.push_back(cpu_now() - c0);
           io::write_file_atomically(sdir / label / "report.md", specimens::plate_impact_report(runs.back()));
@@ -145,11 +148,16 @@ Action add_validate(CLI::App& app) {
           io::write_file_atomically(sdir / label / "result.json", rj.dump(2) + "\n");
           if (talk) fmt::print(stderr, "  wall {:.1f} s, CPU {:.1f} s\n", runs.back().wall_seconds, cpu.back());
         }
-        const std::string md = specimens::plate_impact_study_md(study, runs, cpu);
+        std::string md = specimens::plate_impact_study_md(study, runs, cpu);
+        if (!failed.empty()) {
+          md += "\n## Runs that failed (not in the table)\n\n";
+          for (const auto& f : failed) md += f + "\n";
+        }
         io::write_file_atomically(sdir / "study.md", md);
         nlohmann::json sj = specimens::plate_impact_study_json(study, runs);
         for (std::size_t k = 0; k < cpu.size(); ++k) sj["runs"][k]["cpu_s"] = cpu[k];
         io::write_file_atomically(sdir / "study.json", sj.dump(2) + "\n");
+        sj["failed"] = failed;
         all[kind] = sj;
         if (talk) fmt::print(stderr, "\n{}\nwrote {}/study.md\n", md, sdir.string());
       }
