@@ -665,6 +665,19 @@ std::string plate_impact_report(const PlateImpactResult& r) {
   o += fmt::format("| mean from contact loss to the end | {:.1f} |\n", 1e-3 * r.ke_plate_mean_after);
   o += fmt::format("| at the end ({:.2f} ms) | {:.1f} |\n", s.t_end, 1e-3 * r.ke_plate_end);
   o += fmt::format("| rotary part, peak | {:.2f} |\n\n", 1e-3 * r.ke_plate_rot_peak);
+  // The explanations (measured in specimens/plate_impact.md, section "differences over 20 %").
+  o += "### Explanations\n\n";
+  o += fmt::format("- Sliding: same definition as LS-DYNA's (above); the penalty part is {:.1f} % of it, so the difference to "
+                   "the paper's 30 J is friction work, not bookkeeping. Friction work = |tangential impulse| x mean slip speed = "
+                   "{:.0f} N ms x {:.1f} m/s; 30 J with these impulses needs a slip speed of {:.1f} m/s. Measured sensitivities "
+                   "(specimens/plate_impact.md): SLSFAC 0.1 -14 %; mu 0.6 / 0.95 within +5 %.\n",
+                   r.sliding_end > 0 ? 100 * r.normal_end / r.sliding_end : 0.0, it, it > 0 ? r.friction_end / it : 0.0,
+                   it > 0 ? 30e3 / it : 0.0);
+  o += fmt::format("- Plate KE: the peak is a transient of the last contact phase; after contact loss the plate KE averages "
+                   "{:.1f} J ({} vs the paper's 10 J), which is the level the paper quotes.\n",
+                   1e-3 * r.ke_plate_mean_after, diff(1e-3 * r.ke_plate_mean_after, P.ke_plate));
+  o += "- Distal plastic strain: same element size, Gauss-point output and hardening; the paper's own friction study moves "
+       "this maximum by +-40 % (0.028 / 0.048 / 0.033 at mu 0.6 / 0.778 / 0.95), ours by +-8 %.\n";
   return o;
 }
 
