@@ -28,18 +28,26 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
   fe::StaticOptions opt;
   opt.t_end = b.t_end;
   opt.output_dt = b.t_end / (np - 1);  // the explicit curve's bin width: same strain sampling
-  // Tension: modified Newton (tangent reused while KINSOL's residual monitoring sees a 3x drop,
-  // see static_solver.cpp): measured on tension_x (80 load steps, same end force to 1e-10),
-  // 79 tangents / 357 iterations in 35 s against full Newton's 163 / 161 in 80 s, the FD
-  // tangent and its factorisation being ~90 % of the cost. Compression (walls tie and release
-  // nodes as the sides fold onto the platens): full Newton; modified Newton hit KINSOL's
-  // iteration limit on the cylinder at 34 % strain, and on the prism it needed 10 cuts, 1075
-  // iterations and 264 s (full Newton: to 72 % strain in < 4 min on the same loaded machine).
+  // Newton settings, re-measured with the exact tangent (StaticTangent::exact, 16 ms per tangent
+  // on tension_x against 101 ms for the coloured FD one, CPU; tests/fe_static/bench_tangent.cpp).
+  // The numeric Cholesky (~100 ms CPU for the 7 140-DOF tension tangents with METIS ordering and
+  // Debian's ATLAS BLAS, ~35 ms for the prism) is now the dominant cost, so the fewer
+  // factorisations the better:
+  //   tension: modified Newton (msbset 10, refactorise unless the residual drops 3x): tension_x
+  //     80 steps, 370 iterations, 68 factorisations, 13.2 s CPU; full Newton 160 iterations but
+  //     161 factorisations, 21.4 s CPU; same curve to 1e-12 either way (msbset 30 / omega 0.5:
+  //     64 factorisations, no real gain).
+  //   compression (walls tie and release nodes as the sides fold onto the platens): full Newton.
+  //     Modified Newton, even refactorising at every step and contact pass, cuts steps (9-12 on
+  //     the prism) and follows a different stick path (2 % of peak at 75 %: the stick solution is
+  //     path dependent); full Newton keeps the FD path (3.5e-5 of peak) at 41 s CPU against 81 s.
   opt.max_setup_calls = tension ? 10 : 1;
   // Diagnostics (comparisons and timings from the command line, no effect unless set):
   //   CALIB_STATIC_TANGENT = exact | finite_difference   (StaticOptions::tangent)
   //   CALIB_STATIC_MSBSET  = n                           (StaticOptions::max_setup_calls)
-  //   CALIB_STATIC_STATS   = 1   prints the StaticStats time split to stderr
+  //   CALIB_STATIC_RESMON  = omega                       (StaticOptions::residual_monitor)
+  //   CALIB_STATIC_SETUP_EACH_STEP = 0 | 1               (StaticOptions::setup_each_step)
+  //   CALIB_STATIC_STATS   = 1   prints the StaticStats time split to stderr (2: and every step)
   if (const char* e = std::getenv("CALIB_STATIC_TANGENT")) {
     const std::string v = e;
     if (v == "finite_difference" || v == "fd") opt.tangent = fe::StaticTangent::finite_difference;
@@ -47,6 +55,8 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
     else throw std::invalid_argument("CALIB_STATIC_TANGENT must be exact or finite_difference, not '" + v + "'");
   }
   if (const char* e = std::getenv("CALIB_STATIC_MSBSET")) opt.max_setup_calls = std::max(1, std::atoi(e));
+  if (const char* e = std::getenv("CALIB_STATIC_RESMON")) opt.residual_monitor = std::atof(e);
+  if (const char* e = std::getenv("CALIB_STATIC_SETUP_EACH_STEP")) opt.setup_each_step = std::atoi(e) != 0;
 
   std::vector<double> c_time, c_disp, c_force, c_cord;
   double cord_share = 0, cord_force_max = 0;
@@ -102,6 +112,13 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
                  ss.tangent_residual_evaluations, ss.factorizations, ss.residual_evaluations, ss.wall_seconds,
                  ss.tangent_seconds, ss.symbolic_seconds, ss.numeric_seconds, ss.solve_seconds, ss.residual_seconds,
                  ss.free_dofs, ss.constrained_dofs);
+  if (const char* e = std::getenv("CALIB_STATIC_STATS"); e && std::string(e) == "2")
+    for (const auto& si : ss.step_info) {
+      std::fprintf(stderr, "  t %.4f: %d it, %d setups, %d passes:", si.t, si.newton_iterations, si.tangent_setups,
+                   si.contact_passes);
+      for (double rr : si.residual_history) std::fprintf(stderr, " %.0e", rr);
+      std::fprintf(stderr, "\n");
+    }
 
   Result r;
   std::vector<double> strain(c_disp.size()), stress(c_force.size());

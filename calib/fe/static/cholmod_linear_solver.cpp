@@ -42,6 +42,22 @@ CholmodLinearSolver::CholmodLinearSolver(SUNContext ctx, const SpMat* matrix, St
   M->ops->destroy = shell_destroy;
 }
 
+namespace {
+// Fill-reducing ordering: METIS nested dissection and AMD both, CHOLMOD keeping the one with
+// the least fill (cholmod_common nmethods / method[], CHOLMOD user guide, cholmod_analyze).
+// CHOLMOD's default (nmethods = 0) stops at AMD unless its fill is extreme; on the specimen
+// tangents METIS gives 16-30 % less fill and 1.5-1.9x faster numeric factorisations
+// (tests/fe_static/bench_tangent.cpp: tension_x 148 -> 98 ms, tension_y 181 -> 100 ms,
+// prism 107 -> 55 ms CPU). The analysis is done once per pattern, so its extra cost
+// (~20 ms) does not matter.
+void order_for_fill(cholmod_common& c) {
+  c.nmethods = 2;
+  c.method[0].ordering = CHOLMOD_METIS;
+  c.method[1].ordering = CHOLMOD_AMD;
+  c.postorder = 1;
+}
+}  // namespace
+
 bool CholmodLinearSolver::factorize() {
   factorized_ = false;
   if (kind_ == StaticFactorization::simplicial_ldlt) {
@@ -66,6 +82,7 @@ bool CholmodLinearSolver::factorize() {
     // "not positive definite" is an expected outcome here (we fall back to LDLT), not a
     // warning for stderr (cholmod_common.print: 0 = print nothing).
     llt_->cholmod().print = 0;
+    order_for_fill(llt_->cholmod());
   }
   if (!analysed_) {
     const auto t0 = Clock::now();
@@ -91,6 +108,7 @@ bool CholmodLinearSolver::factorize() {
   if (!ldlt_) {
     ldlt_ = std::make_unique<Eigen::CholmodSimplicialLDLT<SpMat, Eigen::Lower>>();
     ldlt_->cholmod().print = 0;
+    order_for_fill(ldlt_->cholmod());
   }
   if (!ldlt_analysed_) {
     const auto t0 = Clock::now();

@@ -197,10 +197,10 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
   sundials::check(KINSetNumMaxIters(kmem.get(), opt.max_newton_iterations), "KINSetNumMaxIters");
   sundials::check(KINSetMaxSetupCalls(kmem.get(), std::max(1, opt.max_setup_calls)), "KINSetMaxSetupCalls");
   // Modified Newton: check progress every iteration and refactor unless the residual dropped
-  // by 3x (KINSOL's residual monitoring, KINSetResMonConstValue; its default omega up to 0.9
-  // would accept nearly stalled iterations).
+  // by 1 / residual_monitor (default 3x; KINSOL's residual monitoring, KINSetResMonConstValue;
+  // its default omega up to 0.9 would accept nearly stalled iterations).
   sundials::check(KINSetMaxSubSetupCalls(kmem.get(), 1), "KINSetMaxSubSetupCalls");
-  sundials::check(KINSetResMonConstValue(kmem.get(), 0.3), "KINSetResMonConstValue");
+  sundials::check(KINSetResMonConstValue(kmem.get(), opt.residual_monitor), "KINSetResMonConstValue");
   // Newton steps are displacement increments; KINSOL's default cap (1000 ||u||, >= 1 scaled
   // unit) would throttle the first step from u = 0.
   sundials::check(KINSetMaxNewtonStep(kmem.get(), 1e12), "KINSetMaxNewtonStep");
@@ -311,7 +311,8 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
       N_VConst(1.0 / kin.fref, fscale.get());
       Eigen::Map<Vec>(N_VGetArrayPointer(u.get()), N) = guess;
       kin.info = &info;
-      sundials::check(KINSetNoInitSetup(kmem.get(), opt.max_setup_calls > 1 && factor_current), "KINSetNoInitSetup");
+      sundials::check(KINSetNoInitSetup(kmem.get(), opt.max_setup_calls > 1 && factor_current && !opt.setup_each_step),
+                      "KINSetNoInitSetup");
       const int flag = KINSol(kmem.get(), u.get(), KIN_LINESEARCH, uscale.get(), fscale.get());
       kin.info = nullptr;
       last_flag = flag;

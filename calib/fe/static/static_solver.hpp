@@ -86,6 +86,12 @@ struct StaticOptions {
   // > 1 = modified Newton, the factorisation reused while KINSOL's residual monitoring sees
   // progress (KINSOL user guide, KINSetMaxSetupCalls / KINSetMaxSubSetupCalls).
   int max_setup_calls = 1;
+  // Modified Newton only: refactorise when an iteration reduces ||g|| by less than this factor
+  // (KINSetResMonConstValue).
+  double residual_monitor = 0.3;
+  // Modified Newton only: factorise at the start of every load step and contact pass (false:
+  // keep the last factorisation across steps while it converges).
+  bool setup_each_step = false;
   bool tangent_predictor = true;  // Euler predictor from the last tangent (else: last state)
 
   StaticTangent tangent = StaticTangent::exact;
