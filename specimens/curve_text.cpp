@@ -91,11 +91,15 @@ nlohmann::json setup_json(const Setup& s) {
                    {"cord_layers", s.cord_layers},
                    {"cord_k", s.cord_k},
                    {"cord_stride", s.cord_stride},
+                   {"specimen_angle_deg", s.specimen_angle_deg},
                    {"speed_m_per_s", s.speed},
                    {"ramp_time_ms", s.ramp_time},
                    {"friction", s.friction},
                    {"solver", s.solver == Solver::explicit_dynamics ? "explicit" : "static"},
                    {"tssfac", s.tssfac},
+                   {"step_estimate", s.step_estimate == fe::StepEstimate::global_lanczos ? "global_lanczos"
+                                     : s.step_estimate == fe::StepEstimate::lsdyna_face  ? "lsdyna_face"
+                                                                                         : "element_bound"},
                    {"mass_damping_per_ms", s.mass_damping}};
   if (is_impact(s.test)) {
     j["impactor_mass_g"] = s.impactor_mass;

@@ -184,6 +184,10 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   const bool with_cords = s.cords != CordPlacement::none && s.cord_layers > 0 && s.test != Test::compression_cylinder;
   if (with_cords && !(material.cord_E > 0 && material.cord_area > 0))
     throw std::invalid_argument("specimen: cords need cord_E > 0 and cord_area > 0");
+  if (s.specimen_angle_deg != 0.0 && !(with_cords && s.cords == CordPlacement::embedded))
+    throw std::invalid_argument("specimen: specimen_angle_deg needs embedded cords (shared-node cords follow the mesh)");
+  if (!(std::abs(s.specimen_angle_deg) <= 90.0))
+    throw std::invalid_argument("specimen: specimen_angle_deg must lie in [-90, 90]");
 
   fe::ModelOptions mo;
   mo.tssfac = s.tssfac;
@@ -270,11 +274,11 @@ Built build(const models::MaterialSet& material, const Setup& s) {
       fe::CableSet probe("probe", cord_law, 1.0);
       const fe::StraightCords sc = fe::make_straight_cords(
           nodes, probe,
-          {.lo = {0.0, 0.0, 0.0}, .hi = {s.lx, s.ly, s.lz}, .angle = material.cord_angle_deg * std::numbers::pi / 180.0,
+          {.lo = {0.0, 0.0, 0.0}, .hi = {s.lx, s.ly, s.lz}, .angle = (material.cord_angle_deg - s.specimen_angle_deg) * std::numbers::pi / 180.0,
            .spacing = spacing, .phase = 0.0, .z = z, .node_spacing = std::min(dx, dy)});
       for (std::size_t e = 0; e < probe.size(); ++e) pairs.push_back({probe.node1(e), probe.node2(e)});
       b.cord_nodes = sc.nodes;
-      b.cord_angle_deg = material.cord_angle_deg;
+      b.cord_angle_deg = material.cord_angle_deg - s.specimen_angle_deg;
     }
     for (const auto& p : pairs) {
       double L2 = 0;
@@ -287,6 +291,7 @@ Built build(const models::MaterialSet& material, const Setup& s) {
 
   // --- Sets. Rubber first (sets() order is the energies' order).
   b.rubber = &b.model.add_hexes("rubber", hexes, rubber_law(material), b.reduced_density);
+  b.rubber->set_step_estimate(s.step_estimate);
   if (std::any_of(pairs.begin(), pairs.end(), [](const CordPair& p) { return !p.cut_end; })) {
     auto cords = std::make_unique<fe::CableSet>("cords", cord_law, b.reduced_density);
     for (const auto& p : pairs)

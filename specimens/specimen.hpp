@@ -79,6 +79,13 @@ struct Setup {
   int cord_layers = 4;
   int cord_k = 3;       // shared_node: cells along x per cell along y
   int cord_stride = 3;  // shared_node: keep every stride-th diagonal line (spacing = stride cells / k)
+  // Embedded cords only: the specimen's x axis is cut at this angle (deg, counter-clockwise)
+  // from the tyre direction that MaterialSet::cord_angle_deg is measured from, so the cords lie
+  // at cord_angle_deg - specimen_angle_deg in specimen axes. Tension at another in-plane angle
+  // is the test that separates the cord angle from the cord area (calib/fit identifiability):
+  // tension_x alone sees them only through E A f(angle). Shared-node cords refuse a non-zero
+  // value (their angle is the mesh's).
+  double specimen_angle_deg = 0.0;
   // Loading. Quasi-static tests: speed of each pulled end (tension, each end moves at +-speed)
   // or of the platen (compression), mm/ms = m/s, reached by a smooth ramp of ramp_time ms.
   // Impacts: speed = impactor initial velocity, impactor_mass in g.
@@ -91,6 +98,12 @@ struct Setup {
   Solver solver = Solver::explicit_dynamics;
   // Explicit controls.
   double tssfac = 0.9;
+  // Stable-step estimate of the rubber (fe::StepEstimate, calib/fe/hex8.hpp). Default: the
+  // global Lanczos estimate, the element bound scaled by the measured dt_crit / dt_element of
+  // the whole mesh (Abaqus/Explicit's global estimator), >= the element bound, never above the
+  // critical step: 1.3-1.8x fewer steps than the Flanagan-Belytschko element bound on these
+  // meshes for the same curve (tests/specimens). element_bound is the conservative fallback.
+  fe::StepEstimate step_estimate = fe::StepEstimate::global_lanczos;
   double mass_damping = 0.0;   // 1/ms (fe::ModelOptions::mass_damping); reaction then includes it
   int output_points = 81;      // curve points over the loading
   double cord_share_strain = 0.35;  // strain at which RunStats::cord_force_share is sampled

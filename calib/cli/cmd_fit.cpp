@@ -5,6 +5,7 @@
 #include "calib/fit/calibrate.hpp"
 #include "calib/fit/definition.hpp"
 #include "calib/fit/report.hpp"
+#include "calib/io/error.hpp"
 
 #include <fmt/core.h>
 
@@ -30,8 +31,27 @@ Action add_fit(CLI::App& app) {
   app.add_flag("--resume", a->resume, "continue an interrupted fit from <out>/checkpoint.json");
   app.add_option("--out", a->out, "output folder (default: the definition's, fits/out/<name>)");
   app.add_option("--threads", a->threads, "OpenMP threads for the simulations (0 = default)");
+  app.footer(
+      "Example:\n  calib fit fits/table1.json\n"
+      "  calib fit fits/table1.json --resume          # continue from fits/out/table1/checkpoint.json\n"
+      "  calib fit fits/table1.json --out /tmp/t1 --json --quiet");
   return [a](const CommonFlags& flags) {
-    fit::FitDefinition def = fit::load_definition(a->definition);
+    // Everything in the definition (schema, bounds, specimen names and settings, the curves it
+    // points to) is checked here, before any simulation: a schema error from parse_definition or
+    // prepare_stages is std::invalid_argument with the JSON path ("experiments[0].weight: ...");
+    // it becomes an InputError naming the definition file (exit 2). Errors of a CSV it points to
+    // are already InputErrors naming that CSV.
+    auto checked = [&](auto&& f) {
+      try {
+        return f();
+      } catch (const io::InputError&) {
+        throw;
+      } catch (const std::invalid_argument& e) {
+        throw io::InputError(a->definition, 0, "", io::InputRule::bad_metadata, e.what());
+      }
+    };
+    fit::FitDefinition def = checked([&] { return fit::load_definition(a->definition); });
+    checked([&] { return fit::prepare_stages(def, fit::default_registry()).size(); });
     if (a->threads > 0) {
       def.optimizer.threads = a->threads;
       for (auto& s : def.stages) s.optimizer.threads = a->threads;

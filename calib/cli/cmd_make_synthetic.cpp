@@ -22,6 +22,8 @@ struct SyntheticArgs {
   unsigned seed = 20070201;
   double noise = 0.02;
   int points = 41;
+  std::string cords = "shared_node";
+  std::vector<double> angle_tests;  // extra tension_x specimens cut at these angles (embedded cords)
 };
 }  // namespace
 
@@ -31,25 +33,51 @@ Action add_make_synthetic(CLI::App& app) {
   app.add_option("--seed", a->seed, "noise seed (test i uses seed + i)")->capture_default_str();
   app.add_option("--noise", a->noise, "relative standard deviation of the multiplicative noise")->capture_default_str();
   app.add_option("--points", a->points, "points per curve")->check(CLI::Range(3, 10000))->capture_default_str();
-  app.footer("Example:\n  calib make-synthetic --out experiments/tyre_synthetic");
+  app.add_option("--cords", a->cords, "cord placement of every test: shared_node (paper, angle set by the mesh) | embedded")
+      ->check(CLI::IsMember({"shared_node", "embedded"}))
+      ->capture_default_str();
+  app.add_option("--angle-test", a->angle_tests,
+                 "also a tension_x specimen cut at this angle (deg) from the tyre direction, written as "
+                 "tension_x_at_<deg>.csv (needs --cords embedded; repeatable)");
+  app.footer("Example:\n  calib make-synthetic --out experiments/tyre_synthetic\n"
+             "  calib make-synthetic --cords embedded --angle-test 45 --out experiments/tyre_synthetic_embedded");
   return [a](const CommonFlags& flags) {
     using namespace calib::specimens;
     const models::MaterialSet m = table1_material();
-    const std::string command = fmt::format("calib make-synthetic --out {} --seed {} --noise {} --points {}", a->out,
-                                            a->seed, a->noise, a->points);
+    const CordPlacement cords = placement_from_string(a->cords);
+    if (!a->angle_tests.empty() && cords != CordPlacement::embedded) {
+      fmt::print(stderr, "calib make-synthetic: --angle-test needs --cords embedded (shared-node cords follow the mesh)\n");
+      return static_cast<int>(kBadInput);
+    }
+    std::string command = fmt::format("calib make-synthetic --out {} --seed {} --noise {} --points {}", a->out, a->seed,
+                                      a->noise, a->points);
+    if (cords != CordPlacement::shared_node) command += " --cords " + a->cords;
+    for (double ang : a->angle_tests) command += fmt::format(" --angle-test {}", ang);
+    struct Item {
+      Test test;
+      double specimen_angle;
+    };
+    std::vector<Item> items;
+    for (Test t : synthetic_tests()) items.push_back({t, 0.0});
+    for (double ang : a->angle_tests) items.push_back({Test::tension_x, ang});
     nlohmann::json summary{{"ok", true}, {"out", a->out}, {"generated_by", command}, {"files", nlohmann::json::array()}};
     unsigned index = 0;
-    for (Test t : synthetic_tests()) {
+    for (const Item& item : items) {
+      const Test t = item.test;
       Setup s = Setup::fast(t);
       s.output_points = a->points;
-      if (!flags.quiet && !flags.json) fmt::print(stderr, "make-synthetic: {} ...\n", to_string(t));
+      s.cords = cords;
+      s.specimen_angle_deg = item.specimen_angle;
+      const std::string stem = item.specimen_angle != 0.0 ? fmt::format("{}_at_{}", to_string(t), item.specimen_angle)
+                                                           : std::string(to_string(t));
+      if (!flags.quiet && !flags.json) fmt::print(stderr, "make-synthetic: {} ...\n", stem);
       Result r = simulate(m, s);
       const unsigned seed = a->seed + index++;
       const std::string y = measured_column(t);
       add_multiplicative_noise(r.curve, y, a->noise, seed);
       const std::vector<std::string> cols =
           is_impact(t) ? std::vector<std::string>{"displacement", "load", "time"} : std::vector<std::string>{"strain", "stress", "time"};
-      const std::filesystem::path csv = std::filesystem::path(a->out) / (std::string(to_string(t)) + ".csv");
+      const std::filesystem::path csv = std::filesystem::path(a->out) / (stem + ".csv");
       io::write_file_atomically(csv, curve_csv(r.curve, cols));
       nlohmann::json meta{
           {"columns", curve_columns_json(r.curve, cols)},

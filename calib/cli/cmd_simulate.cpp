@@ -20,12 +20,13 @@ namespace calib::cli {
 
 namespace {
 struct SimulateArgs {
-  std::string test, params, vtu, out, cords, speed_mode = "fast", solver = "explicit";
+  std::string test, params, vtu, out, cords, speed_mode = "fast", solver = "explicit", step = "global";
   std::optional<double> speed;
   int refine = 1;
   double tssfac = 0.9;
   double damping = 0.0;
   int points = 81;
+  double specimen_angle = 0.0;
 };
 }  // namespace
 
@@ -42,9 +43,15 @@ Action add_simulate(CLI::App& app) {
   app.add_option("--solver", a->solver,
                  "explicit (central differences, the paper's) | static (Newton equilibrium path, stick walls; quasi-static tests)")
       ->check(CLI::IsMember({"explicit", "static"}));
+  app.add_option("--specimen-angle", a->specimen_angle,
+                 "embedded cords: the specimen axis is cut at this angle (deg) from the tyre direction of cord_angle_deg");
   app.add_option("--speed", a->speed, "override the loading / impact speed (m/s)");
   app.add_option("--refine", a->refine, "divide every element size by this factor")->check(CLI::PositiveNumber);
   app.add_option("--tssfac", a->tssfac, "time-step scale factor (0, 1]");
+  app.add_option("--step-estimate", a->step,
+                 "explicit stable step: global (Lanczos on the mesh, default) | element (Flanagan-Belytschko bound) | "
+                 "lsdyna (V / A_max, LS-DYNA's; needs --tssfac <= 0.5 for this element)")
+      ->check(CLI::IsMember({"global", "element", "lsdyna"}));
   app.add_option("--mass-damping", a->damping, "mass-proportional damping (1/ms), quasi-static only");
   app.add_option("--points", a->points, "curve points")->check(CLI::Range(2, 100000));
   app.footer(
@@ -58,8 +65,12 @@ Action add_simulate(CLI::App& app) {
     Setup s = a->speed_mode == "paper" ? Setup::paper(t) : Setup::fast(t);
     if (!a->cords.empty()) s.cords = placement_from_string(a->cords);
     if (a->speed) s.speed = *a->speed;
+    s.specimen_angle_deg = a->specimen_angle;
     s.solver = a->solver == "static" ? Solver::static_equilibrium : Solver::explicit_dynamics;
     s.tssfac = a->tssfac;
+    s.step_estimate = a->step == "element" ? fe::StepEstimate::element_bound
+                      : a->step == "lsdyna" ? fe::StepEstimate::lsdyna_face
+                                            : fe::StepEstimate::global_lanczos;
     s.mass_damping = a->damping;
     s.output_points = a->points;
     if (a->refine > 1) s = s.refined(a->refine);

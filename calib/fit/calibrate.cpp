@@ -38,7 +38,7 @@ class Evaluator {
  public:
   Evaluator(const std::vector<PreparedExperiment>& ex, const ParameterTable& table, const models::MaterialSet& base,
             const OptimizerOptions& opt)
-      : ex_(ex), table_(table), base_(base), fd_step_(opt.fd_step), threads_(opt.threads) {
+      : ex_(ex), table_(table), base_(base), fd_step_(opt.fd_step), fd_central_(opt.fd_central), threads_(opt.threads) {
     for (int i : table_.free_indices()) {
       const Parameter& p = table_.rows()[i];
       lb_.push_back(p.lower / p.scale);
@@ -186,7 +186,8 @@ class Evaluator {
     const double h = fd_step_ * std::max(std::abs(z[j]), 1.0);
     Point p, m;
     if (z[j] + h <= ub_[j]) p = z, (*p)[j] = z[j] + h;
-    if (z[j] - h >= lb_[j]) m = z, (*m)[j] = z[j] - h;
+    // Forward scheme: the backward point only where the forward one would leave the bounds.
+    if ((fd_central_ || !p) && z[j] - h >= lb_[j]) m = z, (*m)[j] = z[j] - h;
     return {p, m};
   }
 
@@ -194,6 +195,7 @@ class Evaluator {
   ParameterTable table_;
   models::MaterialSet base_;
   double fd_step_;
+  bool fd_central_ = true;
   int threads_;
   std::vector<double> lb_, ub_, scale_;
   std::map<std::pair<std::size_t, std::vector<double>>, Entry> cache_;

@@ -5,7 +5,8 @@
 // block r_e,i = w_e / n_e * (y_sim(x_i) - y_i) (n_e = max |y| if "normalize", else 1), y_sim
 // from the experiment's Simulator (registry.hpp). Ceres sees one parameter block, the scaled
 // free parameters z = value / scale, with the table's bounds.
-// Derivatives: central differences in z (step fd_step * max(|z|, 1); one-sided at a bound or
+// Derivatives: central differences in z, or forward ones with fd_scheme "forward" (step
+// fd_step * max(|z|, 1); one-sided at a bound or
 // when one side fails), all columns x experiments run in one OpenMP loop inside a ceres
 // EvaluationCallback, and every simulation is cached by parameter vector so that the value and
 // the Jacobian at a point share runs (ceres evaluation_callback.h, docs/examples-to-follow.md).

@@ -67,14 +67,19 @@ void parse_global(const json& g, GlobalOptions& o, const std::string& where) {
 }
 
 void parse_optimizer(const json& j, OptimizerOptions& o, const std::string& where) {
-  check_keys(j, {"max_iterations", "function_tolerance", "gradient_tolerance", "parameter_tolerance", "fd_step", "threads",
-                 "initial_trust_region_radius", "global"},
+  check_keys(j, {"max_iterations", "function_tolerance", "gradient_tolerance", "parameter_tolerance", "fd_step", "fd_scheme",
+                 "threads", "initial_trust_region_radius", "global"},
              where);
   o.max_iterations = get_or<int>(j, "max_iterations", o.max_iterations, where);
   o.function_tolerance = number(j, "function_tolerance", o.function_tolerance, where);
   o.gradient_tolerance = number(j, "gradient_tolerance", o.gradient_tolerance, where);
   o.parameter_tolerance = number(j, "parameter_tolerance", o.parameter_tolerance, where);
   o.fd_step = number(j, "fd_step", o.fd_step, where);
+  if (j.contains("fd_scheme")) {
+    const std::string fs = get_or<std::string>(j, "fd_scheme", "central", where);
+    if (fs != "central" && fs != "forward") throw std::invalid_argument(where + ".fd_scheme: must be central or forward, not '" + fs + "'");
+    o.fd_central = fs == "central";
+  }
   o.threads = get_or<int>(j, "threads", o.threads, where);
   o.initial_trust_region_radius = number(j, "initial_trust_region_radius", o.initial_trust_region_radius, where);
   if (j.contains("global")) parse_global(j["global"], o.global, where + ".global");

@@ -37,6 +37,7 @@
 //     "optimizer": {
 //       "max_iterations": 50, "function_tolerance": 1e-8, "gradient_tolerance": 1e-10,
 //       "parameter_tolerance": 1e-8, "fd_step": 1e-4 (relative step in scaled parameters),
+//       "fd_scheme": "central" | "forward" (2 or 1 runs per Jacobian column),
 //       "threads": 0 (OpenMP default), "initial_trust_region_radius": 1e4,
 //       "global": {"method": "none" | "multistart" | an NLopt derivative-free algorithm name
 //                  such as "GN_CRS2_LM", "GN_DIRECT_L", "LN_BOBYQA", "LN_SBPLX",
@@ -78,6 +79,11 @@ struct OptimizerOptions {
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
   double fd_step = 1e-4;
+  // Finite-difference columns: central (2 runs a parameter, O(h^2)) or forward (1 run, O(h)):
+  // forward halves the simulations of a Jacobian; with fd_step 1e-3 its truncation error is
+  // ~1e-3 of the column, far below what Gauss-Newton needs to converge (the residual, not the
+  // Jacobian, fixes the minimum), and the confidence intervals move by the same ~0.1 %.
+  bool fd_central = true;
   int threads = 0;
   double initial_trust_region_radius = 1e4;
   GlobalOptions global;

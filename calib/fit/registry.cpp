@@ -161,7 +161,8 @@ SpecimenKind paper_kind(specimens::Test test) {
                  impact ? "displacement" : "strain", impact ? "force" : "stress", {}};
   k.make = [test, impact](const nlohmann::json& s) -> Simulator {
     const std::string where = std::string("specimen ") + specimens::to_string(test);
-    check_keys(s, {"setup", "speed", "cords", "solver", "refine", "output_points", "mass_damping", "friction", "cord_layers", "ramp_time"},
+    check_keys(s, {"setup", "speed", "cords", "solver", "refine", "output_points", "mass_damping", "friction", "cord_layers", "ramp_time",
+                   "specimen_angle_deg"},
                where + " settings");
     const std::string base = get_or<std::string>(s, "setup", "fast", where);
     if (base != "fast" && base != "paper") throw std::invalid_argument(where + ": setup must be fast or paper");
@@ -180,6 +181,7 @@ SpecimenKind paper_kind(specimens::Test test) {
     st.friction = get_or<double>(s, "friction", st.friction, where);
     st.cord_layers = get_or<int>(s, "cord_layers", st.cord_layers, where);
     st.ramp_time = get_or<double>(s, "ramp_time", st.ramp_time, where);
+    st.specimen_angle_deg = get_or<double>(s, "specimen_angle_deg", st.specimen_angle_deg, where);
     return [st, impact](const models::MaterialSet& m, const std::vector<double>& x) {
       specimens::Setup run = st;
       double xmax = 0.0;

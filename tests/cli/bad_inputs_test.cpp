@@ -111,7 +111,7 @@ std::vector<std::string> expand(const std::vector<std::string>& args, const std:
 }
 
 // Runs one case and checks the contract. `name_file` false: the message is only required to
-// carry the field (known defects listed in the [!mayfail] test below).
+// carry the field (the schema cases are run both ways: see the test that names the file).
 void check_case(const Case& c, bool name_file = true) {
   Scratch io, out;
   const std::string in = kDir + c.input;
@@ -234,7 +234,7 @@ TEST_CASE("malformed input corpus: exit 2, file and line/field named, no crash, 
       ++covered;
     }
   for (const auto& c : fit_schema_cases()) {
-    check_case(c, false);  // the field and the contract; the file name: see [!mayfail] below
+    check_case(c, false);  // the field and the contract; the file name: its own test below
     ++covered;
   }
   CHECK(covered >= 45);
@@ -265,9 +265,9 @@ TEST_CASE("reader corpus tests/io/bad through calib fit (a definition per CSV)",
   CHECK(n >= 20);
 }
 
-TEST_CASE("fit-definition schema errors name the definition file", "[cli][bad_inputs][!mayfail]") {
-  // Known defect, reported to the owner of calib/fit/definition.cpp: parse_definition throws
-  // std::invalid_argument("fit definition.parameters.C10: ...") without the file name.
+TEST_CASE("fit-definition schema errors name the definition file", "[cli][bad_inputs]") {
+  // parse_definition / prepare_stages throw std::invalid_argument with the JSON path only;
+  // calib fit turns them into an InputError naming the definition file (cmd_fit.cpp).
   for (const auto& c : fit_schema_cases()) check_case(c, true);
 }
 
@@ -278,7 +278,7 @@ const std::vector<std::string> kSubcommands{"fit-curve", "drucker", "export", "f
 
 TEST_CASE("every subcommand's --help shows an example", "[cli][help]") {
   for (const auto& sub : kSubcommands) {
-    if (sub == "fit" || sub == "scale-cords") continue;  // see the [!mayfail] case below
+    if (sub == "fit" || sub == "scale-cords") continue;  // their own case below
     Scratch io;
     const Run r = run_calib({sub, "--help"}, io.path);
     INFO(sub << ": " << r.out << r.err);
@@ -291,8 +291,7 @@ TEST_CASE("every subcommand's --help shows an example", "[cli][help]") {
   }
 }
 
-TEST_CASE("fit and scale-cords --help show an example", "[cli][help][!mayfail]") {
-  // Known gap, reported: calib/cli/cmd_fit.cpp and cmd_scale_cords.cpp set no footer.
+TEST_CASE("fit and scale-cords --help show an example", "[cli][help]") {
   for (const char* sub : {"fit", "scale-cords"}) {
     Scratch io;
     const Run r = run_calib({sub, "--help"}, io.path);
@@ -389,9 +388,7 @@ TEST_CASE("fit-curve converts a force-displacement file with --gauge-length and 
   CHECK(b.err.find("fd.csv:1: column 'load' (2)") != std::string::npos);
 }
 
-TEST_CASE("scale-cords --quiet prints nothing", "[cli][flags][!mayfail]") {
-  // Known gap, reported: calib/cli/cmd_scale_cords.cpp prints its text result whatever --quiet
-  // says, unlike fit-curve, drucker and export.
+TEST_CASE("scale-cords --quiet prints nothing", "[cli][flags]") {
   Scratch io;
   const Run r = run_calib({"scale-cords", "--fine", "9.365", "--coarse", "28.572", "--quiet"}, io.path);
   CHECK(r.code == 0);
