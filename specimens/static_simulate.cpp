@@ -105,11 +105,11 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
   if (std::getenv("CALIB_STATIC_STATS"))
     std::fprintf(stderr,
                  "[static] %s: tangent %s, msbset %d: %d steps (%d cut), %d Newton, %d tangents (%d residuals inside), "
-                 "%d factorisations, %d residuals; wall %.2f s = tangent %.2f + symbolic %.2f + numeric %.2f + solve %.2f + "
+                 "%d factorisations (%d LDLT), %d residuals; wall %.2f s = tangent %.2f + symbolic %.2f + numeric %.2f + solve %.2f + "
                  "residual %.2f (FD residuals included in both) + other; %ld free / %ld constrained DOFs\n",
                  to_string(setup.test), opt.tangent == fe::StaticTangent::exact ? "exact" : "finite_difference",
                  opt.max_setup_calls, ss.steps, ss.failed_steps, ss.newton_iterations, ss.tangent_assemblies,
-                 ss.tangent_residual_evaluations, ss.factorizations, ss.residual_evaluations, ss.wall_seconds,
+                 ss.tangent_residual_evaluations, ss.factorizations, ss.ldlt_factorizations, ss.residual_evaluations, ss.wall_seconds,
                  ss.tangent_seconds, ss.symbolic_seconds, ss.numeric_seconds, ss.solve_seconds, ss.residual_seconds,
                  ss.free_dofs, ss.constrained_dofs);
   if (const char* e = std::getenv("CALIB_STATIC_STATS"); e && std::string(e) == "2")

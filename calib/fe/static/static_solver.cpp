@@ -425,6 +425,7 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
   st.numeric_seconds = ls.stats().numeric_seconds;
   st.solve_seconds = ls.stats().solve_seconds;
   st.used_ldlt_fallback = ls.stats().ldlt_factorizations > 0;
+  st.ldlt_factorizations = ls.stats().ldlt_factorizations;
   st.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
   return st;
 }

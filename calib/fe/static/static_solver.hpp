@@ -138,6 +138,7 @@ struct StaticStats {
   double solve_seconds = 0.0;      // triangular solves
   double residual_seconds = 0.0;   // residual evaluations by KINSOL and predictors (FD tangent's included)
   bool used_ldlt_fallback = false;
+  int ldlt_factorizations = 0;     // of the numeric ones, LDL^T after a failed LLT (not SPD)
   std::vector<StaticStepInfo> step_info;
 };
 
