@@ -230,6 +230,14 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   // which the CableSet takes at construction, follows from the cords actually built.
   std::vector<CordPair> pairs;
   const models::CableLaw<double> cord_law{material.cord_E, material.cord_area};
+  // Compression specimens are cut from the tyre: a cord segment that ends on a lateral face
+  // carries no force (see the shared-node comment below); both placements.
+  const bool cut_faces = !is_tension(s.test);
+  const double cut_tol = 1e-9 * std::max(s.lx, s.ly);
+  auto on_cut_face = [&](fe::Index q) {
+    const double x = nodes.X[0][q], y = nodes.X[1][q];
+    return x < cut_tol || y < cut_tol || x > s.lx - cut_tol || y > s.ly - cut_tol;
+  };
   if (with_cords) {
     if (s.cords == CordPlacement::shared_node) {
       // Cords at node planes nearest to equal z spacing, along (i, j) -> (i + k, j + 1).
@@ -248,12 +256,6 @@ Built build(const models::MaterialSet& material, const Setup& s) {
       // refinement (Setup::refined(2) aborted at 61 %). Such segments keep their mass (the
       // fibre volume is there: r and the reduced density are unchanged, 3.5) and carry no force.
       // Tension specimens keep them: there the cords must carry the load into the gripped ends.
-      const bool cut_faces = !is_tension(s.test);
-      const double tol = 1e-9 * std::max(s.lx, s.ly);
-      auto on_cut_face = [&](fe::Index q) {
-        const double x = nodes.X[0][q], y = nodes.X[1][q];
-        return x < tol || y < tol || x > s.lx - tol || y > s.ly - tol;
-      };
       for (std::size_t e = 0; e < probe.size(); ++e) {
         const fe::Index a = probe.node1(e), c = probe.node2(e);
         pairs.push_back({a, c, cut_faces && (on_cut_face(a) || on_cut_face(c))});
@@ -276,7 +278,14 @@ Built build(const models::MaterialSet& material, const Setup& s) {
           nodes, probe,
           {.lo = {0.0, 0.0, 0.0}, .hi = {s.lx, s.ly, s.lz}, .angle = (material.cord_angle_deg - s.specimen_angle_deg) * std::numbers::pi / 180.0,
            .spacing = spacing, .phase = 0.0, .z = z, .node_spacing = std::min(dx, dy)});
-      for (std::size_t e = 0; e < probe.size(); ++e) pairs.push_back({probe.node1(e), probe.node2(e)});
+      // Embedded cords are cut by the lateral faces too: their end segments (ending on a face)
+      // carry no force in the compression specimens, as the shared-node ones (measured without
+      // it: the embedded prism 15 % stiffer than the shared-node one at 5-60 % strain, the
+      // face folding at 74 %).
+      for (std::size_t e = 0; e < probe.size(); ++e) {
+        const fe::Index a = probe.node1(e), c = probe.node2(e);
+        pairs.push_back({a, c, cut_faces && (on_cut_face(a) || on_cut_face(c))});
+      }
       b.cord_nodes = sc.nodes;
       b.cord_angle_deg = material.cord_angle_deg - s.specimen_angle_deg;
     }
