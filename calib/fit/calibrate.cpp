@@ -239,14 +239,23 @@ class BatchCallback final : public ceres::EvaluationCallback {
 
 class IterationHook final : public ceres::IterationCallback {
  public:
-  explicit IterationHook(std::function<bool(const ceres::IterationSummary&)> f) : f_(std::move(f)) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    return f_(s) ? ceres::SOLVER_CONTINUE : ceres::SOLVER_ABORT;
-  }
+  explicit IterationHook(std::function<ceres::CallbackReturnType(const ceres::IterationSummary&)> f) : f_(std::move(f)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override { return f_(s); }
 
  private:
-  std::function<bool(const ceres::IterationSummary&)> f_;
+  std::function<ceres::CallbackReturnType(const ceres::IterationSummary&)> f_;
 };
+
+// Noise floor of an FE objective: the curves of an explicit run move by ~1e-6 of themselves
+// when a parameter changes (time step and output sampling change with it), so near the minimum
+// Levenberg-Marquardt keeps proposing steps whose predicted decrease is below that noise; each
+// is rejected and the trust region only halves (from 1e4: ~13 rejections, each a full set of
+// simulations, before the step shrinks). Measured on fits/table1_angle_45.json: rejected steps
+// of 0.0055 raised the cost by 5.5e-4 of itself, run after run. Three rejections in a row, each
+// within 1e-3 of the cost, mean no trial point is measurably better: stop as converged (a
+// rejected step far from the minimum raises the cost by far more).
+constexpr int kNoiseFloorRejections = 3;
+constexpr double kNoiseFloorRelativeChange = 1e-3;
 
 struct LocalOutcome {
   std::vector<double> z;
@@ -282,9 +291,20 @@ LocalOutcome local_fit(Evaluator& ev, std::vector<double> z0, const OptimizerOpt
     if (ev.lower()[j] > -1e299) problem.SetParameterLowerBound(z.data(), j, ev.lower()[j]);
     if (ev.upper()[j] < 1e299) problem.SetParameterUpperBound(z.data(), j, ev.upper()[j]);
   }
+  int noise_rejections = 0;
+  bool noise_floor = false;
   IterationHook hook([&](const ceres::IterationSummary& s) {
     out.radius = s.trust_region_radius;
-    return on_iter ? on_iter(s, z) : true;
+    if (on_iter && !on_iter(s, z)) return ceres::SOLVER_ABORT;
+    if (s.iteration > 0 && !s.step_is_successful && std::abs(s.cost_change) <= kNoiseFloorRelativeChange * std::abs(s.cost))
+      ++noise_rejections;
+    else
+      noise_rejections = 0;
+    if (noise_rejections >= kNoiseFloorRejections) {
+      noise_floor = true;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
   });
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
@@ -307,8 +327,10 @@ LocalOutcome local_fit(Evaluator& ev, std::vector<double> z0, const OptimizerOpt
   out.iterations = static_cast<int>(sum.iterations.empty() ? 0 : sum.iterations.back().iteration);
   out.aborted = sum.termination_type == ceres::USER_FAILURE;
   out.failed = sum.termination_type == ceres::FAILURE;
-  out.converged = sum.termination_type == ceres::CONVERGENCE;
-  out.message = sum.message;
+  out.converged = sum.termination_type == ceres::CONVERGENCE || (noise_floor && sum.termination_type == ceres::USER_SUCCESS);
+  out.message = noise_floor ? "noise floor: " + std::to_string(kNoiseFloorRejections) +
+                                  " rejected steps in a row changed the cost by <= 1e-3 of itself"
+                            : sum.message;
   return out;
 }
 
