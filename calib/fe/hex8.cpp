@@ -18,6 +18,7 @@
 // exact cube root outside [0.5, 2] or has J <= 0 is handled after the loop (OpenRadioss habit:
 // the rare case goes through an index list, not a branch in the hot loop).
 #include "calib/fe/hex8.hpp"
+#include "calib/fe/hex8_gauss.hpp"
 
 #include "calib/fe/failure.hpp"
 
@@ -35,28 +36,12 @@ namespace calib::fe {
 namespace {
 
 constexpr int NB = HexSet::kBatch;
-constexpr double kGauss = 0.57735026918962576451;  // 1/sqrt(3)
-constexpr int kSign[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
-                             {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+using hex8_detail::kGauss;
+using hex8_detail::kSign;
+using hex8_detail::ShapeTable;
 // Faces in LS-DYNA order (for the characteristic length L = V / A_max, formulations.md 6.3).
 constexpr int kFace[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
-
-struct ShapeTable {
-  double dN[8][8][3];  // [gauss point][node][d/dxi_j]
-};
-constexpr ShapeTable make_table() {
-  ShapeTable t{};
-  for (int q = 0; q < 8; ++q)
-    for (int a = 0; a < 8; ++a) {
-      const double x[3] = {kSign[q][0] * kGauss, kSign[q][1] * kGauss, kSign[q][2] * kGauss};
-      const double s[3] = {double(kSign[a][0]), double(kSign[a][1]), double(kSign[a][2])};
-      t.dN[q][a][0] = 0.125 * s[0] * (1 + s[1] * x[1]) * (1 + s[2] * x[2]);
-      t.dN[q][a][1] = 0.125 * s[1] * (1 + s[0] * x[0]) * (1 + s[2] * x[2]);
-      t.dN[q][a][2] = 0.125 * s[2] * (1 + s[0] * x[0]) * (1 + s[1] * x[1]);
-    }
-  return t;
-}
-constexpr ShapeTable kT = make_table();
+constexpr const ShapeTable& kT = hex8_detail::kShapeTable;
 
 // Sum factorisation (tensor-product structure of the trilinear hex at 2x2x2 Gauss points).
 // With phi(s, p) = (1 + s p g) / 2 the 1-D shape value of node sign s at point sign p,

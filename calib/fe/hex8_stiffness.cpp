@@ -30,6 +30,7 @@
 //             p = 2 (theta - 1) / D1, p~ = p + theta dp/dtheta = 2 (2 theta - 1) / D1,
 //             PP = II - (1/3) I (x) I (Holzapfel 2000, 6.6-6.7; formulations.md 1.5).
 #include "calib/fe/hex8_stiffness.hpp"
+#include "calib/fe/hex8_gauss.hpp"
 
 #include <cmath>
 #include <type_traits>
@@ -39,27 +40,10 @@ namespace calib::fe {
 
 namespace {
 
-constexpr double kGauss = 0.57735026918962576451;  // 1/sqrt(3)
-constexpr int kSign[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
-                             {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
-
-// dN_a/dxi_j at the 2x2x2 Gauss points, same table (and point order) as hex8.cpp.
-struct ShapeTable {
-  double dN[8][8][3];
-};
-constexpr ShapeTable make_table() {
-  ShapeTable t{};
-  for (int q = 0; q < 8; ++q)
-    for (int a = 0; a < 8; ++a) {
-      const double x[3] = {kSign[q][0] * kGauss, kSign[q][1] * kGauss, kSign[q][2] * kGauss};
-      const double s[3] = {double(kSign[a][0]), double(kSign[a][1]), double(kSign[a][2])};
-      t.dN[q][a][0] = 0.125 * s[0] * (1 + s[1] * x[1]) * (1 + s[2] * x[2]);
-      t.dN[q][a][1] = 0.125 * s[1] * (1 + s[0] * x[0]) * (1 + s[2] * x[2]);
-      t.dN[q][a][2] = 0.125 * s[2] * (1 + s[0] * x[0]) * (1 + s[1] * x[1]);
-    }
-  return t;
-}
-constexpr ShapeTable kT = make_table();
+using hex8_detail::kGauss;
+using hex8_detail::kSign;
+using hex8_detail::ShapeTable;
+constexpr const ShapeTable& kT = hex8_detail::kShapeTable;
 
 // Voigt order (11, 22, 33, 12, 23, 13); kVoigt[i][j] = position of (i, j).
 constexpr int kVoigt[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
