@@ -69,6 +69,13 @@ class Evaluator {
         if (p) points.push_back(*p);
         if (m) points.push_back(*m);
       }
+    // Bounded memory on very long fits; only here, never inside jacobian() (it holds references).
+    if (cache_.size() > 50000) cache_.clear();
+    run_points(points);
+  }
+
+  // Every simulation of every experiment at these points into the cache, in one parallel loop.
+  void run_points(const std::vector<std::vector<double>>& points) {
     std::vector<std::pair<std::size_t, std::vector<double>>> tasks;
     for (const auto& p : points)
       for (std::size_t e = 0; e < ex_.size(); ++e)
@@ -90,7 +97,6 @@ class Evaluator {
         out[k] = {false, {}, 0, 0.0, err.what()};
       }
     }
-    if (cache_.size() > 50000) cache_.clear();  // bounded memory on very long fits
     for (std::size_t k = 0; k < tasks.size(); ++k) {
       simulations_ += 1;
       fe_steps_ += out[k].steps;
@@ -122,13 +128,23 @@ class Evaluator {
     for (int j = 0; j < nfree(); ++j) {
       const auto [p, m] = neighbours(z, j);
       const Entry* ep = p ? &cache_.at({e, *p}) : nullptr;
-      const Entry* em = m ? &cache_.at({e, *m}) : nullptr;
+      auto mm = m;
+      if (!fd_central_ && !mm && !(ep && ep->ok)) {
+        // Forward scheme and the forward point failed (or leaves the bounds): the backward one.
+        const double h = fd_step_ * std::max(std::abs(z[j]), 1.0);
+        if (z[j] - h >= lb_[j]) {
+          mm = z;
+          (*mm)[j] = z[j] - h;
+          run_points({*mm});
+        }
+      }
+      const Entry* em = mm ? &cache_.at({e, *mm}) : nullptr;
       if (ep && !ep->ok) ep = nullptr, ++failed_fd_;
       if (em && !em->ok) em = nullptr, ++failed_fd_;
       const Entry* hi = ep ? ep : &c;
       const Entry* lo = em ? em : &c;
       if (hi == lo) return false;  // both neighbours failed or absent
-      const double dz = (ep ? (*p)[j] : z[j]) - (em ? (*m)[j] : z[j]);
+      const double dz = (ep ? (*p)[j] : z[j]) - (em ? (*mm)[j] : z[j]);
       for (std::size_t i = 0; i < n; ++i) J[i * nfree() + j] = ex.factor * (hi->y[i] - lo->y[i]) / dz;
     }
     return true;
