@@ -51,7 +51,7 @@ Action add_fit(CLI::App& app) {
       }
     };
     fit::FitDefinition def = checked([&] { return fit::load_definition(a->definition); });
-    checked([&] { return fit::prepare_stages(def, fit::default_registry()).size(); });
+    const auto prepared = checked([&] { return fit::prepare_stages(def, fit::default_registry()); });
     if (a->threads > 0) {
       def.optimizer.threads = a->threads;
       for (auto& s : def.stages) s.optimizer.threads = a->threads;
@@ -61,7 +61,7 @@ Action add_fit(CLI::App& app) {
     ro.progress = flags.quiet ? nullptr : &std::cerr;
     const std::filesystem::path out = a->out.empty() ? def.output_dir : std::filesystem::path(a->out);
     ro.output_dir = out;
-    const fit::FitResult r = fit::run_fit(def, fit::default_registry(), ro);
+    const fit::FitResult r = fit::run_fit(def, prepared, ro);
     const auto files = fit::write_outputs(r, def, out);
     if (!flags.quiet) {
       std::cerr << fmt::format("calib fit {}: {} in {} iterations, cost {:.6g}, {:.1f} s, {} rejected trial points\n", r.name,

@@ -129,14 +129,10 @@ class Evaluator {
       const auto [p, m] = neighbours(z, j);
       const Entry* ep = p ? &cache_.at({e, *p}) : nullptr;
       auto mm = m;
-      if (!fd_central_ && !mm && !(ep && ep->ok)) {
-        // Forward scheme and the forward point failed (or leaves the bounds): the backward one.
-        const double h = fd_step_ * std::max(std::abs(z[j]), 1.0);
-        if (z[j] - h >= lb_[j]) {
-          mm = z;
-          (*mm)[j] = z[j] - h;
-          run_points({*mm});
-        }
+      if (!mm && ep && !ep->ok) {
+        // Forward scheme and the forward simulation failed: fall back to the backward point.
+        mm = backward(z, j);
+        if (mm) run_points({*mm});
       }
       const Entry* em = mm ? &cache_.at({e, *mm}) : nullptr;
       if (ep && !ep->ok) ep = nullptr, ++failed_fd_;
@@ -198,13 +194,19 @@ class Evaluator {
     std::string error;
   };
   using Point = std::optional<std::vector<double>>;
+  double fd_h(const std::vector<double>& z, int j) const { return fd_step_ * std::max(std::abs(z[j]), 1.0); }
+  Point backward(const std::vector<double>& z, int j) const {
+    const double h = fd_h(z, j);
+    Point m;
+    if (z[j] - h >= lb_[j]) m = z, (*m)[j] = z[j] - h;
+    return m;
+  }
   std::pair<Point, Point> neighbours(const std::vector<double>& z, int j) const {
-    const double h = fd_step_ * std::max(std::abs(z[j]), 1.0);
-    Point p, m;
+    const double h = fd_h(z, j);
+    Point p;
     if (z[j] + h <= ub_[j]) p = z, (*p)[j] = z[j] + h;
     // Forward scheme: the backward point only where the forward one would leave the bounds.
-    if ((fd_central_ || !p) && z[j] - h >= lb_[j]) m = z, (*m)[j] = z[j] - h;
-    return {p, m};
+    return {p, fd_central_ || !p ? backward(z, j) : Point{}};
   }
 
   const std::vector<PreparedExperiment>& ex_;
@@ -615,8 +617,12 @@ DruckerVerdict drucker_verdict(double A1, double A2) {
 }
 
 FitResult run_fit(const FitDefinition& def, const SpecimenRegistry& reg, const RunOptions& opt) {
+  return run_fit(def, prepare_stages(def, reg), opt);  // all validation first, no simulation
+}
+
+FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<PreparedExperiment>>& prepared,
+                  const RunOptions& opt) {
   const auto t0 = Clock::now();
-  const auto prepared = prepare_stages(def, reg);  // all validation, no simulation
   const std::filesystem::path outdir = opt.output_dir.value_or(def.output_dir);
   const std::filesystem::path ckpath = outdir / "checkpoint.json";
 

@@ -127,6 +127,10 @@ std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition&
 
 // Runs all stages (prepare_stages first, so bad input stops before any simulation).
 FitResult run_fit(const FitDefinition& def, const SpecimenRegistry& reg, const RunOptions& options);
+// The same on stages already prepared by prepare_stages(def, ...) (a caller that validated
+// first, e.g. to report errors against the definition file, does not read the curves twice).
+FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<PreparedExperiment>>& prepared,
+                  const RunOptions& options);
 
 // Identifiability from a Jacobian in physical units (rows residuals, columns `names`).
 Identifiability analyse_identifiability(const Eigen::MatrixXd& J_physical, const std::vector<std::string>& names,
