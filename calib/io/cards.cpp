@@ -297,6 +297,36 @@ std::vector<std::string> wrap(std::string s, std::size_t max) {
   return out;
 }
 
+// The text of a deck being written: lines no longer than the format allows (`limit`, checked
+// as they are added; 0 = unchecked), and comments under the format's prefix ("$ ", "** ",
+// "# ") wrapped to `comment_columns`. The three writers below share it.
+class DeckText {
+ public:
+  // too_long: the std::invalid_argument message for a line over the limit.
+  DeckText(std::string too_long, std::size_t limit, std::string prefix, std::size_t comment_columns)
+      : too_long_(std::move(too_long)), limit_(limit), prefix_(std::move(prefix)), comment_columns_(comment_columns) {}
+  void line(const std::string& s) {
+    if (limit_ > 0 && s.size() > limit_) throw std::invalid_argument(too_long_);
+    text_ += s + "\n";
+  }
+  void comment(const std::string& note) {
+    for (const auto& w : wrap(note, comment_columns_ - prefix_.size())) line(prefix_ + w);
+  }
+  // "<prefix>units: ..." then the notes.
+  void header(const std::string& units, const std::vector<std::string>& notes) {
+    line(prefix_ + "units: " + (units.empty() ? std::string(units::kSystemName) : units));
+    for (const auto& n : notes) comment(n);
+  }
+  std::string& text() { return text_; }
+
+ private:
+  std::string too_long_;
+  std::size_t limit_;
+  std::string prefix_;
+  std::size_t comment_columns_;
+  std::string text_;
+};
+
 
 // Shortest exact spelling for Abaqus free-format data lines (no width limit that matters).
 std::string abaqus_number(double v) {
@@ -416,12 +446,10 @@ LsDynaDeck lsdyna_deck(const CardSet& s) {
 }
 
 std::string write_lsdyna_keyword(const LsDynaDeck& d, const std::vector<std::string>& notes) {
-  std::string o;
-  const auto line = [&](const std::string& s) { o += s + "\n"; };
+  DeckText deck("", 0, "$ ", kCardColumns);
+  const auto line = [&](const std::string& s) { deck.line(s); };
   line("*KEYWORD");
-  line("$ units: " + (d.units.empty() ? std::string(units::kSystemName) : d.units));
-  for (const auto& n : notes)
-    for (const auto& w : wrap(n, kCardColumns - 2)) line("$ " + w);
+  deck.header(d.units, notes);
   if (d.rubber) {
     const auto& m = *d.rubber;
     line("*MAT_MOONEY-RIVLIN_RUBBER");
@@ -472,7 +500,7 @@ std::string write_lsdyna_keyword(const LsDynaDeck& d, const std::vector<std::str
     for (const auto& [x, y] : c.points) line(card_line(curve_point, {R(x), R(y)}, kCurveWidth));
   }
   line("*END");
-  return o;
+  return std::move(deck.text());
 }
 
 std::string lsdyna_keyword(const CardSet& s) {
@@ -718,20 +746,14 @@ AbaqusDeck abaqus_deck(const CardSet& s) {
 }
 
 std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>& notes) {
-  std::string o;
-  const auto line = [&](const std::string& s) {
-    if (s.size() > kAbaqusColumns) throw std::invalid_argument("write_abaqus_inp: line longer than 256 characters");
-    o += s + "\n";
-  };
-  line("** units: " + (d.units.empty() ? std::string(units::kSystemName) : d.units));
-  for (const auto& n : notes)
-    for (const auto& w : wrap(n, kCardColumns - 3)) line("** " + w);
+  DeckText deck("write_abaqus_inp: line longer than 256 characters", kAbaqusColumns, "** ", kCardColumns);
+  const auto line = [&](const std::string& s) { deck.line(s); };
+  deck.header(d.units, notes);
   for (const auto& m : d.materials) {
     if (m.name.empty() || m.name.find_first_of(", \t=\n") != std::string::npos)
       throw std::invalid_argument("write_abaqus_inp: material name must be non-empty, without blanks, commas or '='");
     line("**");
-    for (const auto& n : m.notes)
-      for (const auto& w : wrap(n, kCardColumns - 3)) line("** " + w);
+    for (const auto& n : m.notes) deck.comment(n);
     line("*MATERIAL, NAME=" + m.name);
     if (m.density) {
       line("*DENSITY");
@@ -751,7 +773,7 @@ std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>
       for (const auto& [sy, ep] : m.plastic) line(abaqus_number(sy) + ", " + abaqus_number(ep));
     }
   }
-  return o;
+  return std::move(deck.text());
 }
 
 std::string abaqus_inp(const CardSet& s) {
@@ -1015,14 +1037,9 @@ RadiossDeck radioss_deck(const CardSet& s) {
 }
 
 std::string write_radioss(const RadiossDeck& d, const std::vector<std::string>& notes) {
-  std::string o;
-  const auto line = [&](const std::string& s) {
-    if (s.size() > kRadiossColumns) throw std::invalid_argument("write_radioss: line longer than 100 columns");
-    o += s + "\n";
-  };
-  line("# units: " + (d.units.empty() ? std::string(units::kSystemName) : d.units));
-  for (const auto& n : notes)
-    for (const auto& w : wrap(n, kRadiossColumns - 2)) line("# " + w);
+  DeckText deck("write_radioss: line longer than 100 columns", kRadiossColumns, "# ", kRadiossColumns);
+  const auto line = [&](const std::string& s) { deck.line(s); };
+  deck.header(d.units, notes);
   line("#---1----|----2----|----3----|----4----|----5----|----6----|----7----|----8----|----9----|---10----|");
   if (d.unit) {
     const auto& u = *d.unit;
@@ -1060,7 +1077,7 @@ std::string write_radioss(const RadiossDeck& d, const std::vector<std::string>& 
       line("");
     }
   }
-  return o;
+  return std::move(deck.text());
 }
 
 std::string radioss_inc(const CardSet& s) {
