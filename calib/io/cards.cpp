@@ -147,19 +147,21 @@ Out R(const std::optional<double>& v) { return v ? R(*v) : Blank(); }
 
 // One card. An integer may go into a real field (RRCON etc.: a real field reads "0"); a real
 // into an integer field is a bug.
+// One value right-aligned in a field of `width` columns (real, integer or blank); a real into an
+// integer field is a programming error of the card layout. Shared by card_line and rad_line.
+std::string field_text(const Out& v, bool integer_field, const char* name, int width, const char* who) {
+  if (v.kind == Out::real) {
+    if (integer_field) throw std::logic_error(std::string(who) + ": real into integer field " + name);
+    return format_real(v.r, width);
+  }
+  if (v.kind == Out::integer) return format_int(v.i, width);
+  return std::string(std::size_t(width), ' ');
+}
+
 std::string card_line(const CardSpec& spec, const std::vector<Out>& vals, int width) {
   if (vals.size() != spec.size()) throw std::logic_error("card_line: value count does not match the layout");
   std::string s;
-  for (std::size_t k = 0; k < vals.size(); ++k) {
-    if (vals[k].kind == Out::real) {
-      if (spec[k].integer) throw std::logic_error(std::string("card_line: real into integer field ") + spec[k].name);
-      s += format_real(vals[k].r, width);
-    } else if (vals[k].kind == Out::integer) {
-      s += format_int(vals[k].i, width);
-    } else {
-      s += std::string(std::size_t(width), ' ');
-    }
-  }
+  for (std::size_t k = 0; k < vals.size(); ++k) s += field_text(vals[k], spec[k].integer, spec[k].name, width, "card_line");
   return rtrim(s);
 }
 
@@ -952,17 +954,8 @@ std::string rad_comment(const RadCard& spec) {
 std::string rad_line(const RadCard& spec, const std::vector<Out>& vals) {
   if (vals.size() != spec.size()) throw std::logic_error("rad_line: value count does not match the layout");
   std::string s;
-  for (std::size_t k = 0; k < vals.size(); ++k) {
-    const int w = spec[k].width;
-    if (vals[k].kind == Out::real) {
-      if (spec[k].integer) throw std::logic_error(std::string("rad_line: real into integer field ") + spec[k].name);
-      s += format_real(vals[k].r, w);
-    } else if (vals[k].kind == Out::integer) {
-      s += format_int(vals[k].i, w);
-    } else {
-      s += std::string(std::size_t(w), ' ');
-    }
-  }
+  for (std::size_t k = 0; k < vals.size(); ++k)
+    s += field_text(vals[k], spec[k].integer, spec[k].name, spec[k].width, "rad_line");
   return rtrim(s);
 }
 
