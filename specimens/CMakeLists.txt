@@ -14,7 +14,7 @@ endif()
 target_link_libraries(calib_specimens PUBLIC calib_fe fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(calib_specimens PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 
-foreach(part calculix homogeneous_block plate_impact)
+foreach(part calculix homogeneous_block plate_impact decks)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
   endif()

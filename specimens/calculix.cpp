@@ -86,6 +86,40 @@ void validate(const Deck& d) {
     if (!dof_ok(p.dof)) throw DeckError("calculix deck: prescribed DOF " + std::to_string(p.dof));
     if (!std::isfinite(p.value)) throw DeckError("calculix deck: non-finite prescribed displacement");
   }
+  for (const auto& g : d.springs) {
+    if (!valid_name(g.elset) || names.count(g.elset))
+      throw DeckError("calculix deck: spring set name '" + g.elset + "': use [A-Z][A-Z0-9_]*, distinct from the node sets");
+    names.insert(g.elset);
+    if (g.ends.empty()) throw DeckError("calculix deck: spring set '" + g.elset + "' is empty");
+    if (!(g.stiffness > 0.0) || !std::isfinite(g.stiffness) || !(g.reach > 0.0))
+      throw DeckError("calculix deck: spring set '" + g.elset + "' needs stiffness > 0 and reach > 0");
+    for (const auto& e : g.ends)
+      for (fe::Index n : e)
+        if (n < 0 || n >= nn)
+          throw DeckError("calculix deck: spring set '" + g.elset + "' has node " + std::to_string(n) + " out of range");
+  }
+  std::set<fe::Index> tied;
+  for (const auto& t : d.ties) {
+    if (t.node < 0 || t.node >= nn || !tied.insert(t.node).second)
+      throw DeckError("calculix deck: tied node " + std::to_string(t.node) + " out of range or tied twice");
+    double sum = 0.0;
+    for (const auto& [n, w] : t.terms) {
+      if (n < 0 || n >= nn || n == t.node || !std::isfinite(w))
+        throw DeckError("calculix deck: tie of node " + std::to_string(t.node) + " has a bad term (node " +
+                        std::to_string(n) + ")");
+      sum += w;
+    }
+    if (t.terms.empty() || std::abs(sum - 1.0) > 1e-9)
+      throw DeckError("calculix deck: tie of node " + std::to_string(t.node) + ": weights must sum to 1 (got " +
+                      std::to_string(sum) + ")");
+  }
+  // A tied node is eliminated by its *EQUATION: it may not also carry a *BOUNDARY.
+  for (const auto& s : d.node_sets)
+    for (fe::Index n : s.nodes)
+      if (tied.count(n) && (std::any_of(d.fixed.begin(), d.fixed.end(), [&](const FixedDofs& f) { return f.nset == s.name; }) ||
+                            std::any_of(d.prescribed.begin(), d.prescribed.end(),
+                                        [&](const PrescribedDisplacement& p) { return p.nset == s.name; })))
+        throw DeckError("calculix deck: tied node " + std::to_string(n) + " is in constrained set '" + s.name + "'");
   for (const auto& s : d.reaction_output) need(s, "*NODE PRINT RF");
   for (const auto& s : d.displacement_output) need(s, "*NODE PRINT U");
   const auto& in = d.increments;
@@ -221,15 +255,39 @@ std::string deck_text(const Deck& d) {
     for (fe::Index n : d.hexes[e]) os << ", " << n + 1;
     os << "\n";
   }
+  std::size_t next_id = d.hexes.size() + 1;
+  for (const auto& g : d.springs) {
+    os << "*ELEMENT, TYPE=SPRINGA, ELSET=" << g.elset << "\n";
+    for (const auto& e : g.ends) os << next_id++ << ", " << e[0] + 1 << ", " << e[1] + 1 << "\n";
+  }
   for (const auto& s : d.node_sets) {
     os << "*NSET, NSET=" << s.name << "\n";
     write_id_list(os, s.nodes);
   }
+  // "*EQUATION": number of terms, then node, DOF, coefficient triples (at most four per line);
+  // the first term is the dependent DOF: u_b - sum_k w_k u_k = 0.
+  if (!d.ties.empty()) os << "*EQUATION\n";
+  for (const auto& t : d.ties)
+    for (int dof = 1; dof <= 3; ++dof) {
+      os << t.terms.size() + 1 << "\n" << t.node + 1 << ", " << dof << ", 1.";
+      for (std::size_t k = 0; k < t.terms.size(); ++k)
+        os << ((k + 1) % 4 == 0 ? "\n" : ", ") << t.terms[k].first + 1 << ", " << dof << ", " << num(-t.terms[k].second);
+      os << "\n";
+    }
   // "*HYPERELASTIC": MOONEY-RIVLIN data line C10, C01, D1 (split form, formulations.md 8.1).
   os << "*MATERIAL, NAME=RUBBER\n"
      << "*DENSITY\n" << num(d.density) << "\n"
      << "*HYPERELASTIC, MOONEY-RIVLIN\n" << num(d.law.C10) << ", " << num(d.law.C01) << ", " << num(d.law.D1) << "\n"
      << "*SOLID SECTION, ELSET=EALL, MATERIAL=RUBBER\n";
+  // "*SPRING": for SPRINGA the second line is empty (no DOFs), then force, elongation pairs in
+  // increasing elongation; ccx interpolates linearly between them.
+  for (const auto& g : d.springs) {
+    const double slack = g.tension_only ? 0.0 : -g.stiffness * g.reach;
+    os << "*SPRING, ELSET=" << g.elset << ", NONLINEAR\n\n"
+       << num(slack) << ", " << num(-g.reach) << "\n"
+       << "0., 0.\n"
+       << num(g.stiffness * g.reach) << ", " << num(g.reach) << "\n";
+  }
   const auto& in = d.increments;
   os << "*STEP, NLGEOM, INC=" << in.max_increments << "\n"
      << "*STATIC\n" << num(in.initial) << ", " << num(in.period) << ", " << num(in.minimum) << ", " << num(in.maximum) << "\n";

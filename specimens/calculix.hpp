@@ -93,6 +93,30 @@ struct Increments {
   int max_increments = 1000;
 };
 
+// Axial springs between node pairs (*ELEMENT, TYPE=SPRINGA; *SPRING, ELSET=..., NONLINEAR): the
+// cords of calib/fe/cable.hpp as ccx can carry them. A SPRINGA force acts along the current
+// line of its two nodes and is a function of the elongation L - L0 ("*SPRING": force-elongation
+// pairs for NONLINEAR), so the linear tension-only cable F = K max(L - L0, 0), K = E CA / L0
+// (formulations.md 3.1), is the table (-reach, 0), (0, 0), (reach, K reach): exactly linear
+// in tension, exactly zero when slack, within +-reach of elongation. All springs of one group
+// share one K (write one group per distinct K).
+struct SpringGroup {
+  std::string elset;                              // [A-Z][A-Z0-9_]* like the node sets
+  std::vector<std::array<fe::Index, 2>> ends;     // calib (0-based) node pairs
+  double stiffness = 0.0;                         // K, N/mm (> 0)
+  bool tension_only = true;                       // false: linear in compression too
+  double reach = 1.0e3;                           // mm of elongation the table covers
+};
+
+// A node that moves with an interpolation of others, u_node = sum_k w_k u_{n_k} in x, y and z
+// (*EQUATION, one per DOF, the dependent node first: "*EQUATION" makes the first term's DOF
+// the one eliminated). An embedded cord node in its host hex is such a node with the trilinear
+// shape-function weights (calib/fe/embedded.hpp), which is exact for the 8-node hex.
+struct LinearTie {
+  fe::Index node = 0;
+  std::vector<std::pair<fe::Index, double>> terms;  // (host node, weight), weights sum to 1
+};
+
 struct Deck {
   std::string heading = "calib CalculiX cross-check";
   std::vector<std::array<double, 3>> coordinates;  // node i (0-based), mm
@@ -100,6 +124,8 @@ struct Deck {
   Element element = Element::C3D8I;
   models::MooneyRivlinSplit<double> law{0.5, 4.2, 2.1348e-3};  // C10, C01 MPa; D1 1/MPa
   double density = 1.02e-3;                                     // g/mm^3 (inert in *STATIC)
+  std::vector<SpringGroup> springs;  // element ids follow the hexes, in group order
+  std::vector<LinearTie> ties;
   std::vector<NamedSet> node_sets;
   std::vector<FixedDofs> fixed;
   std::vector<PrescribedDisplacement> prescribed;

@@ -15,6 +15,11 @@ if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/calculix_specimens_test.cpp AND TARGET calib
   target_sources(calculix_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/calculix_specimens_test.cpp)
   target_link_libraries(calculix_tests PRIVATE calib_specimens)
 endif()
+# The runnable specimen decks (specimens/decks.hpp) run by ccx.
+if(TARGET calib_specimen_decks)
+  target_sources(calculix_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/deck_export_test.cpp)
+  target_link_libraries(calculix_tests PRIVATE calib_specimen_decks)
+endif()
 # The runner lives in calib_calculix (specimens/calculix.cmake) or, if the specimens room compiles
 # calculix.cpp into calib_specimens instead, there; it needs calib_io (atomic deck writing).
 if(TARGET calib_calculix)

@@ -1,0 +1,408 @@
+// See decks.hpp.
+#include "specimens/decks.hpp"
+
+#include "calib/fe/embedded.hpp"
+#include "calib/io/cards.hpp"
+#include "models/mooney_rivlin.hpp"
+#include "models/units.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace calib::specimens {
+namespace {
+
+namespace cx = calculix;
+
+// Spring groups of one cable set: one SPRINGA *SPRING table per distinct K = E CA / L0'. The
+// shared-node cords of a regular mesh have one or two segment lengths; embedded cords have a
+// few (clipped end segments). K is grouped to a relative 1e-12, far below any physical effect.
+std::vector<cx::SpringGroup> springs_of(const fe::CableSet& cords, const std::string& prefix) {
+  const auto& law = cords.law();
+  if (law.tabulated() || !(law.E > 0.0) || law.F0 != 0.0)
+    throw cx::DeckError("calculix specimen deck: only the linear tension-only cord (E > 0, no curve, no preload) is written");
+  std::map<long long, cx::SpringGroup> by_k;
+  for (std::size_t e = 0; e < cords.size(); ++e) {
+    const double K = law.stiffness(cords.reference_length(e));
+    const long long key = std::llround(std::log(K) * 1e12);
+    auto& g = by_k[key];
+    if (g.ends.empty()) g.stiffness = K;
+    g.ends.push_back({cords.node1(e), cords.node2(e)});
+  }
+  std::vector<cx::SpringGroup> out;
+  for (auto& [key, g] : by_k) {
+    g.elset = prefix + std::to_string(out.size() + 1);
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+std::vector<fe::Index> flat(const fe::HexConnectivity& hexes) {
+  std::vector<fe::Index> c;
+  c.reserve(hexes.size() * 8);
+  for (const auto& h : hexes) c.insert(c.end(), h.begin(), h.end());
+  return c;
+}
+
+}  // namespace
+
+cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup& setup, const CalculixDeckOptions& o) {
+  if (is_impact(setup.test))
+    throw cx::DeckError(std::string("calculix specimen deck: ") + to_string(setup.test) +
+                        " is an impact (explicit dynamics); only the quasi-static tests are written for CalculiX, "
+                        "use the LS-DYNA deck");
+  if (!(o.increment > 0.0 && o.increment <= 1.0))
+    throw std::invalid_argument("calculix specimen deck: increment must lie in (0, 1]");
+  const Built b = build(material, setup);
+  const fe::Nodes& nodes = b.model.nodes();
+
+  cx::Deck d;
+  d.heading = fmt::format("calib {} specimen, A1 {} A2 {} nu {} MPa, cords {}", to_string(setup.test), material.A1, material.A2,
+                          material.nu, to_string(setup.cords));
+  d.coordinates = cx::coordinates_of(nodes);
+  d.hexes = b.rubber->connectivity();
+  d.element = o.element;
+  d.law = models::MooneyRivlinSplit<double>::from_nu(material.A1, material.A2, material.nu);
+  d.density = b.reduced_density;
+  if (b.cords) d.springs = springs_of(*b.cords, "CORD");
+  if (setup.cords == CordPlacement::embedded && b.cords) {
+    const std::vector<fe::Index> conn = flat(b.rubber->connectivity());
+    const fe::EmbeddedCords tie(nodes, conn, b.cord_nodes);
+    for (std::size_t k = 0; k < tie.size(); ++k) {
+      cx::LinearTie t{tie.node(k), {}};
+      const auto& hn = tie.host_nodes(k);
+      const auto& w = tie.weights(k);
+      double sum = 0.0;
+      for (int i = 0; i < 8; ++i) sum += w[i];
+      // The trilinear weights sum to 1 exactly in exact arithmetic; renormalise the rounding.
+      for (int i = 0; i < 8; ++i)
+        if (w[i] != 0.0) t.terms.emplace_back(hn[i], w[i] / sum);
+      d.ties.push_back(std::move(t));
+    }
+  }
+  d.node_sets = {{"LOAD", b.load_nodes}, {"SUPPORT", b.support_nodes}};
+  const int dof = b.load_dof + 1;
+  if (is_tension(setup.test)) {
+    // Both grips move +-U/2 along the load with the other two DOFs held ([KM07] §4).
+    const double half = 0.5 * setup.max_strain * b.gauge_length;
+    for (const char* set : {"LOAD", "SUPPORT"})
+      for (int other = 1; other <= 3; ++other)
+        if (other != dof) d.fixed.push_back({set, other, other});
+    d.prescribed = {{"LOAD", dof, half}, {"SUPPORT", dof, -half}};
+  } else {
+    // Bonded platens: the support face held, the loaded face moved down by max_strain * H.
+    d.fixed = {{"SUPPORT", 1, 3}, {"LOAD", 1, 2}};
+    d.prescribed = {{"LOAD", 3, -setup.max_strain * b.gauge_length}};
+  }
+  d.reaction_output = {"LOAD", "SUPPORT"};
+  d.increments = {o.increment, 1.0, o.minimum_increment, o.increment, o.max_increments};
+  return d;
+}
+
+Curve curve_from_calculix(const cx::RunResult& run, const models::MaterialSet& material, const Setup& setup) {
+  const Built b = build(material, setup);
+  const int d = b.load_dof;
+  // Tension pulls the LOAD face along +load (RF > 0); compression pushes it down (RF_z < 0).
+  const double sign = is_tension(setup.test) ? 1.0 : -1.0;
+  std::vector<double> strain{0.0}, stress{0.0}, force{0.0};
+  for (const auto& s : run.reactions("LOAD")) {
+    strain.push_back(setup.max_strain * s.time);  // step period 1 (calculix_specimen_deck)
+    force.push_back(sign * s.value[d]);
+    stress.push_back(force.back() / b.area0);
+  }
+  Curve c;
+  c.columns = {{"strain", "strain", "-", strain}, {"stress", "stress", "MPa", stress}, {"force", "force", "N", force}};
+  return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// LS-DYNA
+
+namespace {
+
+// Fixed-width card writer: each field right-justified in its width (LS-DYNA fixed format).
+class Card {
+ public:
+  Card& i(long long v, int w = 10) { s_ += io::format_int(v, w); return *this; }
+  Card& r(double v, int w = 10) { s_ += io::format_real(v, w); return *this; }
+  Card& blank(int w = 10) { s_ += std::string(std::size_t(w), ' '); return *this; }
+  std::string str() const {
+    std::string t = s_;
+    while (!t.empty() && t.back() == ' ') t.pop_back();
+    return t;
+  }
+
+ private:
+  std::string s_;
+};
+
+class Keyword {
+ public:
+  void kw(const std::string& name) { out_ += "*" + name + "\n"; }
+  // LS-DYNA reads 80 columns of a card: long comments are wrapped at word boundaries.
+  void comment(const std::string& c) {
+    std::string rest = c;
+    while (rest.size() > 78) {
+      auto cut = rest.rfind(' ', 78);
+      if (cut == std::string::npos || cut == 0) cut = 78;
+      out_ += "$ " + rest.substr(0, cut) + "\n";
+      rest = rest.substr(cut + (rest[cut] == ' ' ? 1 : 0));
+      rest.insert(0, "  ");
+    }
+    out_ += "$ " + rest + "\n";
+  }
+  void card(const Card& c) { out_ += c.str() + "\n"; }
+  void raw(const std::string& s) { out_ += s; }
+  std::string& text() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+struct Box {
+  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+};
+
+Box bounds(const fe::Nodes& n) {
+  Box b;
+  for (std::size_t i = 0; i < n.size(); ++i)
+    for (int c = 0; c < 3; ++c) b.lo[c] = std::min(b.lo[c], n.X[c][i]), b.hi[c] = std::max(b.hi[c], n.X[c][i]);
+  return b;
+}
+
+void node_set(Keyword& k, int sid, const fe::NodeSet& nodes, const std::string& title) {
+  k.comment(title);
+  k.kw("SET_NODE_LIST");
+  k.comment("       SID       DA1       DA2       DA3       DA4");
+  k.card(Card().i(sid));
+  for (std::size_t j = 0; j < nodes.size(); j += 8) {
+    Card c;
+    for (std::size_t m = j; m < std::min(nodes.size(), j + 8); ++m) c.i(nodes[m] + 1);
+    k.card(c);
+  }
+}
+
+// Displacement history of the loaded face (or platen) as *DEFINE_CURVE points: dense over the
+// smooth ramp, then the constant-speed part is linear (two points suffice).
+void motion_curve(Keyword& k, int lcid, const Built& b) {
+  k.comment("loaded-face displacement (mm) vs time (ms): the specimen's smooth ramp, then constant speed");
+  k.kw("DEFINE_CURVE");
+  k.comment("      LCID      SIDR       SFA       SFO      OFFA      OFFO    DATTYP");
+  k.card(Card().i(lcid).i(0).r(1.0).r(1.0).r(0.0).r(0.0).i(0));
+  const double tr = std::min(b.ramp_time, b.t_end);
+  const int n_ramp = tr > 0.0 ? 40 : 0;
+  if (n_ramp == 0) k.card(Card().r(0.0, 20).r(b.prescribed_displacement(0.0), 20));
+  for (int i = 0; n_ramp > 0 && i <= n_ramp; ++i) {
+    const double t = tr * i / n_ramp;
+    k.card(Card().r(t, 20).r(b.prescribed_displacement(t), 20));
+  }
+  if (b.t_end > tr) k.card(Card().r(b.t_end, 20).r(b.prescribed_displacement(b.t_end), 20));
+  // Beyond the last point LS-DYNA extrapolates the last segment: the constant speed goes on.
+}
+
+}  // namespace
+
+std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setup& setup) {
+  if (setup.cords == CordPlacement::embedded)
+    throw cx::DeckError("lsdyna specimen deck: embedded cords are not written for LS-DYNA (use --cords shared_node, "
+                        "or the CalculiX deck, which ties embedded cord nodes by *EQUATION)");
+  const Built b = build(material, setup);
+  const fe::Nodes& nodes = b.model.nodes();
+  const bool impact = is_impact(setup.test), tension = is_tension(setup.test);
+
+  // Material cards (calib/io/cards.hpp), without their *END: the model follows.
+  io::CardSet cs;
+  cs.tyre = material;
+  cs.rubber_density = b.reduced_density;
+  cs.cord_density = b.reduced_density;
+  cs.cords = b.cords != nullptr;
+  if (b.cords && b.cords->size() > 0) cs.cord_element_length = b.cord_length / double(b.cords->size());
+  cs.title = std::string("specimen ") + to_string(setup.test);
+  std::string cards = io::lsdyna_keyword(cs);
+  const auto end = cards.rfind("*END");
+  if (end == std::string::npos) throw std::logic_error("lsdyna_keyword wrote no *END");
+  cards.erase(end);
+
+  Keyword k;
+  k.raw(cards);
+  const int pid_rubber = 1, pid_cord = 2, pid_top = 3, pid_bottom = 4;
+  const int secid_solid = 1, secid_shell = 10, mid_top = 10, mid_bottom = 11;
+  const int lcid_motion = 1;
+  const double t_end = b.t_end;
+  const double dt_out = t_end / std::max(1, setup.output_points - 1);
+
+  k.kw("TITLE");
+  k.raw(fmt::format("calib {} specimen ({} cords)\n", to_string(setup.test), to_string(setup.cords)));
+  k.comment(fmt::format("same mesh, cords, loading and measurement as calib simulate {} (specimens/specimen.hpp)",
+                        to_string(setup.test)));
+  k.comment(fmt::format("reduced density rho0/(1+r), r = {:.6f} ([KM07] section 3); cord angle {:.3f} deg",
+                        b.volume_fraction, b.cord_angle_deg));
+  if (tension)
+    k.comment(fmt::format("measured: nominal stress = load-face force (NODFOR group 1) / {:.6g} mm^2, strain = 2 u / {:.6g} mm",
+                          b.area0, b.gauge_length));
+  else
+    k.comment(fmt::format("measured: platen force (RCFORC, contact with part {}) / {:.6g} mm^2 vs platen travel / {:.6g} mm",
+                          pid_top, b.area0, b.gauge_length));
+  if (!tension && b.cords)
+    k.comment("the traction-free cut cord ends of the compression specimen (no force in calib) are not written");
+
+  k.kw("CONTROL_TERMINATION");
+  k.comment("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");
+  k.card(Card().r(t_end));
+  k.kw("CONTROL_TIMESTEP");
+  k.comment("    DTINIT    TSSFAC      ISDO    TSLIMT     DT2MS      LCTM     ERODE     MS1ST");
+  k.card(Card().r(0.0).r(setup.tssfac));
+  k.kw("CONTROL_ENERGY");
+  k.comment("      HGEN      RWEN    SLNTEN     RYLEN");
+  k.card(Card().i(2).i(2).i(2).i(2));
+  for (const char* db : {"DATABASE_GLSTAT", "DATABASE_MATSUM"}) {
+    k.kw(db);
+    k.card(Card().r(dt_out));
+  }
+  k.kw(tension ? "DATABASE_NODFOR" : "DATABASE_RCFORC");
+  k.card(Card().r(dt_out));
+  k.kw("DATABASE_BINARY_D3PLOT");
+  k.card(Card().r(t_end / 20.0));
+
+  // Parts and sections.
+  k.kw("PART");
+  k.raw("rubber (Mooney-Rivlin)\n");
+  k.comment("       PID     SECID       MID");
+  k.card(Card().i(pid_rubber).i(secid_solid).i(cs.ids.rubber_mid));
+  k.kw("SECTION_SOLID");
+  k.comment("     SECID    ELFORM       AET");
+  k.card(Card().i(secid_solid).i(2));
+  if (b.cords) {
+    k.kw("PART");
+    k.raw("cords (tension-only cable)\n");
+    k.comment("       PID     SECID       MID");
+    k.card(Card().i(pid_cord).i(cs.ids.cord_secid).i(cs.ids.cord_mid));
+  }
+
+  // Nodes and elements (calib node i -> id i + 1, LS-DYNA corner order = calib's).
+  k.kw("NODE");
+  k.comment("   NID               X               Y               Z      TC      RC");
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    k.card(Card().i(long(i) + 1, 8).r(nodes.X[0][i], 16).r(nodes.X[1][i], 16).r(nodes.X[2][i], 16));
+  k.kw("ELEMENT_SOLID");
+  k.comment("   EID     PID      N1      N2      N3      N4      N5      N6      N7      N8");
+  const auto& hexes = b.rubber->connectivity();
+  for (std::size_t e = 0; e < hexes.size(); ++e) {
+    Card c;
+    c.i(long(e) + 1, 8).i(pid_rubber, 8);
+    for (fe::Index n : hexes[e]) c.i(n + 1, 8);
+    k.card(c);
+  }
+  long next_eid = long(hexes.size()) + 1;
+  if (b.cords) {
+    k.kw("ELEMENT_BEAM");
+    k.comment("   EID     PID      N1      N2");
+    for (std::size_t e = 0; e < b.cords->size(); ++e)
+      k.card(Card().i(next_eid++, 8).i(pid_cord, 8).i(b.cords->node1(e) + 1, 8).i(b.cords->node2(e) + 1, 8));
+  }
+
+  if (tension) {
+    node_set(k, 1, b.load_nodes, "load face (+ end): moved +u(t), force measured here");
+    node_set(k, 2, b.support_nodes, "support face (- end): moved -u(t)");
+    motion_curve(k, lcid_motion, b);
+    const int dof = b.load_dof + 1;
+    k.kw("BOUNDARY_PRESCRIBED_MOTION_SET");
+    k.comment("      NSID       DOF       VAD      LCID        SF");
+    k.card(Card().i(1).i(dof).i(2).i(lcid_motion).r(1.0));
+    k.card(Card().i(2).i(dof).i(2).i(lcid_motion).r(-1.0));
+    k.kw("BOUNDARY_SPC_SET");
+    k.comment("      NSID       CID      DOFX      DOFY      DOFZ     DOFRX     DOFRY     DOFRZ");
+    for (int sid : {1, 2}) {
+      Card c;
+      c.i(sid).i(0);
+      for (int q = 1; q <= 3; ++q) c.i(q == dof ? 0 : 1);
+      k.card(c);
+    }
+    k.kw("DATABASE_NODAL_FORCE_GROUP");
+    k.comment("      NSID       CID");
+    k.card(Card().i(1).i(0));
+  } else {
+    // Rigid shell platens. Automatic contact offsets a shell's contact surface by half its
+    // thickness, so the mid-surfaces sit t/2 outside the specimen faces (zero initial gap).
+    const Box box = bounds(nodes);
+    const double t = 1.0;
+    const double cx0 = 0.5 * (box.lo[0] + box.hi[0]), cy0 = 0.5 * (box.lo[1] + box.hi[1]);
+    const double half = std::max(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1]);  // platens twice the specimen
+    const double area = 4.0 * half * half;
+    const long n0 = long(nodes.size());
+    const double z_top = box.hi[2] + 0.5 * t, z_bottom = box.lo[2] - 0.5 * t;
+    k.kw("NODE");
+    k.comment("   NID               X               Y               Z");
+    for (int p = 0; p < 2; ++p) {
+      const double z = p == 0 ? z_top : z_bottom;
+      const double xs[4] = {cx0 - half, cx0 + half, cx0 + half, cx0 - half};
+      const double ys[4] = {cy0 - half, cy0 - half, cy0 + half, cy0 + half};
+      for (int q = 0; q < 4; ++q) k.card(Card().i(n0 + 4 * p + q + 1, 8).r(xs[q], 16).r(ys[q], 16).r(z, 16));
+    }
+    k.kw("ELEMENT_SHELL");
+    k.comment("   EID     PID      N1      N2      N3      N4");
+    k.card(Card().i(next_eid, 8).i(pid_top, 8).i(n0 + 1, 8).i(n0 + 2, 8).i(n0 + 3, 8).i(n0 + 4, 8));
+    k.card(Card().i(next_eid + 1, 8).i(pid_bottom, 8).i(n0 + 5, 8).i(n0 + 6, 8).i(n0 + 7, 8).i(n0 + 8, 8));
+    k.kw("SECTION_SHELL");
+    k.comment("     SECID    ELFORM      SHRF       NIP");
+    k.card(Card().i(secid_shell).i(2).r(1.0).i(2));
+    k.comment("        T1        T2        T3        T4");
+    k.card(Card().r(t).r(t).r(t).r(t));
+    // *MAT_RIGID: RO sets the platen mass (impactor: its mass over the shell volume); E, PR
+    // only size the contact stiffness (steel). CMO = 1: CON1 global translations, CON2
+    // rotations held (4 = x and y, 7 = all).
+    const double steel_e = 210.0e3, steel_rho = 7.85e-3;
+    for (int p = 0; p < 2; ++p) {
+      const bool top = p == 0;
+      const double ro = top && impact ? setup.impactor_mass / (area * t) : steel_rho;
+      k.kw("MAT_RIGID");
+      k.comment(top ? (impact ? fmt::format("impactor platen: {} g", setup.impactor_mass) : std::string("loading platen"))
+                    : std::string("support platen (fixed)"));
+      k.comment("       MID        RO         E        PR         N    COUPLE         M     ALIAS");
+      k.card(Card().i(top ? mid_top : mid_bottom).r(ro).r(steel_e).r(0.3));
+      k.comment("       CMO      CON1      CON2");
+      k.card(Card().r(1.0).r(top ? 4.0 : 7.0).r(7.0));
+      k.comment("   LCO/A1        A2        A3        V1        V2        V3");
+      k.card(Card());
+      k.kw("PART");
+      k.raw(top ? "top platen (rigid)\n" : "bottom platen (rigid)\n");
+      k.comment("       PID     SECID       MID");
+      k.card(Card().i(top ? pid_top : pid_bottom).i(secid_shell).i(top ? mid_top : mid_bottom));
+    }
+    k.kw("SET_PART_LIST");
+    k.comment("       SID");
+    k.card(Card().i(1));
+    k.card(Card().i(pid_top).i(pid_bottom));
+    // Rubber nodes (part 1) against both platens, Coulomb friction ([KM07] section 5).
+    k.kw("CONTACT_AUTOMATIC_NODES_TO_SURFACE");
+    k.comment("      SSID      MSID     SSTYP     MSTYP");
+    k.card(Card().i(pid_rubber).i(1).i(3).i(2));
+    k.comment("        FS        FD        DC        VC");
+    k.card(Card().r(setup.friction).r(setup.friction));
+    k.comment("       SFS       SFM       SST       MST");
+    k.card(Card());
+    if (impact) {
+      k.kw("INITIAL_VELOCITY_GENERATION");
+      k.comment("        ID      STYP     OMEGA        VX        VY        VZ");
+      k.card(Card().i(pid_top).i(2).r(0.0).r(0.0).r(0.0).r(-setup.speed));
+      k.comment("        XC        YC        ZC        NX        NY        NZ     PHASE    IRIGID");
+      k.card(Card().r(0.0).r(0.0).r(0.0).r(0.0).r(0.0).r(0.0).i(0).i(0));
+    } else {
+      motion_curve(k, lcid_motion, b);
+      k.kw("BOUNDARY_PRESCRIBED_MOTION_RIGID");
+      k.comment("       PID       DOF       VAD      LCID        SF");
+      k.card(Card().i(pid_top).i(3).i(2).i(lcid_motion).r(-1.0));
+    }
+  }
+  k.kw("END");
+  return std::move(k.text());
+}
+
+}  // namespace calib::specimens
