@@ -1,10 +1,15 @@
 # calib/fit: parameters, residuals and fits. The direct (closed-form) curve fits (curve_fit.cpp)
 # and the FE-specimen calibration framework (issue 4/7).
 add_library(calib_fit STATIC curve_fit.cpp
-  parameters.cpp definition.cpp registry.cpp calibrate.cpp report.cpp svg.cpp)
+  parameters.cpp definition.cpp registry.cpp calibrate.cpp report.cpp plot.cpp svg.cpp png.cpp)
 target_include_directories(calib_fit PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(calib_fit PUBLIC calib_models Ceres::ceres calib_specimens calib_io NLopt::nlopt
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+# PNG plots beside the SVGs (png.cpp): cairo from Debian's libcairo2-dev, found through pkg-config
+# as its Debian package ships no CMake config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(calib_fit PUBLIC PkgConfig::CAIRO)
 # The FE homogeneous block lives in specimens/ (homogeneous_block.cmake); until
 # specimens/CMakeLists.txt includes it, compile it here so the registry links.
 get_target_property(_calib_spec_sources calib_specimens SOURCES)

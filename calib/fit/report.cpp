@@ -1,8 +1,9 @@
 #include "calib/fit/report.hpp"
 
-#include "calib/fit/svg.hpp"
+#include "calib/fit/plot.hpp"
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/cards.hpp"
+#include "calib/io/html.hpp"
 
 #include <cmath>
 #include <map>
@@ -84,7 +85,7 @@ std::string report_markdown(const FitResult& r, const FitDefinition& def) {
   for (const auto& s : r.stages) {
     md << "## Stage " << s.name << "\n\nFree: ";
     for (const auto& f : s.free) md << f << " ";
-    md << "\nCost " << g(s.initial_cost, 6) << " -> " << g(s.cost, 6) << " in " << s.iterations << " iterations (" << (s.converged ? "converged" : "not converged")
+    md << " \nCost " << g(s.initial_cost, 6) << " -> " << g(s.cost, 6) << " in " << s.iterations << " iterations (" << (s.converged ? "converged" : "not converged")
        << ": " << s.message << "); " << s.simulations << " simulations, " << s.failed_points << " rejected trial points, " << s.failed_fd_points
        << " failed finite-difference points; " << g(s.wall_s, 4) << " s.\n\n";
     if (!s.global_starts.empty()) {
@@ -113,15 +114,27 @@ std::string report_markdown(const FitResult& r, const FitDefinition& def) {
     }
     md << "\n";
   }
-  md << "Files: params.json, fit_<experiment>.svg, convergence.svg, tyre.k (LS-DYNA), tyre_abaqus.inp (Abaqus/CalculiX).\n";
+  md << "Files: params.json, report.html (this report with the figures inline), fit_<experiment>.svg and .png, convergence.svg and .png, "
+        "tyre.k (LS-DYNA), tyre_abaqus.inp (Abaqus/CalculiX).\n";
   return md.str();
+}
+
+std::string report_html(const FitResult& r, const FitDefinition& def, const std::vector<WrittenPlot>& figures) {
+  std::vector<io::HtmlFigure> figs;
+  for (const auto& f : figures) figs.push_back(html_figure(f));
+  return io::html_report("Calibration report: " + r.name, report_markdown(r, def), figs);
 }
 
 std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDefinition& def, const std::filesystem::path& dir) {
   std::vector<std::filesystem::path> files;
+  std::vector<WrittenPlot> figures;
   auto put = [&](const std::string& name, const std::string& text) {
     io::write_file_atomically(dir / name, text);
     files.push_back(dir / name);
+  };
+  auto plot = [&](const std::string& stem, const SvgPlot& p, const std::vector<SvgSeries>& series) {
+    figures.push_back(write_plot_files(dir / stem, p, series));
+    files.push_back(figures.back().svg), files.push_back(figures.back().png);
   };
   put("params.json", params_json(r).dump(2) + "\n");
   put("report.md", report_markdown(r, def));
@@ -131,7 +144,7 @@ std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDe
     for (const auto& f : s.fits) last[f.name] = &f;
   for (const auto& [name, f] : last) {
     SvgPlot p{name + " (" + r.name + ")", f->x_name, f->y_name, false, 640, 420};
-    put("fit_" + name + ".svg", svg_plot(p, {{"measured", f->x, f->measured, true}, {"fitted", f->x, f->fitted, false}}));
+    plot("fit_" + name, p, {{"measured", f->x, f->measured, true}, {"fitted", f->x, f->fitted, false}});
   }
   std::vector<SvgSeries> conv;
   int offset = 0;
@@ -141,7 +154,7 @@ std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDe
     offset += s.iterations;
     conv.push_back(c);
   }
-  put("convergence.svg", svg_plot({"convergence (" + r.name + ")", "iteration", "cost", true, 640, 420}, conv));
+  plot("convergence", {"convergence (" + r.name + ")", "iteration", "cost", true, 640, 420}, conv);
   // Cards: reduced density from the cords the specimens built (formulations.md 3.5).
   double vf = 0.0;
   for (const auto& s : r.stages) vf = s.volume_fraction > 0 ? s.volume_fraction : vf;
@@ -151,6 +164,7 @@ std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDe
   cs.title = r.name;
   put("tyre.k", io::lsdyna_keyword(cs));
   put("tyre_abaqus.inp", io::abaqus_inp(cs));
+  put("report.html", report_html(r, def, figures));
   return files;
 }
 

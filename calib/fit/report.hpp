@@ -4,12 +4,15 @@
 //   report.md        Table-1-style table with confidence intervals, residual and R^2 per
 //                    experiment, correlations, singular values, identifiability findings,
 //                    Drucker verdict, failed-step count, wall time
-//   fit_<exp>.svg    measured vs fitted per experiment (last stage that used it)
-//   convergence.svg  cost per iteration, all stages
+//   report.html      report.md's content with the figures inline, one self-contained file
+//                    (calib/io/html.hpp)
+//   fit_<exp>.svg/.png  measured vs fitted per experiment (last stage that used it)
+//   convergence.svg/.png  cost per iteration, all stages
 //   tyre.k, tyre_abaqus.inp  LS-DYNA / Abaqus-CalculiX cards (calib/io/cards.hpp)
 #pragma once
 
 #include "calib/fit/calibrate.hpp"
+#include "calib/fit/plot.hpp"
 
 #include <filesystem>
 #include <string>
@@ -21,6 +24,8 @@ namespace calib::fit {
 std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDefinition& def, const std::filesystem::path& dir);
 
 std::string report_markdown(const FitResult& r, const FitDefinition& def);
+// report_markdown's content as a self-contained HTML page with `figures` (write_plot_files) inline.
+std::string report_html(const FitResult& r, const FitDefinition& def, const std::vector<WrittenPlot>& figures);
 nlohmann::json params_json(const FitResult& r);
 
 }  // namespace calib::fit

@@ -6,6 +6,7 @@ add_library(calib_io STATIC
   atomic_file.cpp
   params.cpp
   cards.cpp
+  html.cpp
 )
 target_include_directories(calib_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(calib_io PUBLIC calib_models nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,10 +1,15 @@
 # calib/fit tests: one executable; the default suite stays under a few minutes on 2 cores,
 # longer runs carry the ctest label "validation" (Catch tag [validation]).
-add_executable(fit_tests fit_framework_test.cpp fit_fe_test.cpp)
+add_executable(fit_tests fit_framework_test.cpp fit_fe_test.cpp plot_test.cpp report_html_test.cpp)
 target_link_libraries(fit_tests PRIVATE calib_fit calib_catch_main)
 target_compile_definitions(fit_tests PRIVATE CALIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-catch_discover_tests(fit_tests TEST_SPEC "~[validation]")
+catch_discover_tests(fit_tests TEST_SPEC "~[validation]~[chromium]")
 catch_discover_tests(fit_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:" PROPERTIES LABELS validation)
 # [KM07] Eq. 6 with the paper's (dy/fz) values: beta = 28.572 / 9.365 = 3.051 (printed 3.047).
 add_test(NAME fit_cli:scale_cords COMMAND calib scale-cords --fine 9.365 --coarse 28.572 --json)
 set_tests_properties(fit_cli:scale_cords PROPERTIES PASS_REGULAR_EXPRESSION "\"beta\": 3.05")
+# report.html rendered by headless Chromium (report_html_test.cpp): its own ctest entry so that a
+# machine without chromium shows it as skipped, not passed; CALIB_REQUIRE_CHROMIUM=1 makes that a
+# failure instead. The test bounds chromium itself at 60 s (coreutils timeout).
+add_test(NAME fit:report_html_chromium COMMAND fit_tests "[chromium]")
+set_tests_properties(fit:report_html_chromium PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: chromium not found" TIMEOUT 120)

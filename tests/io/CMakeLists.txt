@@ -7,6 +7,7 @@ add_executable(io_tests
   cards_test.cpp
   nominal_test.cpp
   radioss_test.cpp
+  html_test.cpp
 )
 target_link_libraries(io_tests PRIVATE calib_io calib_catch_main)
 target_compile_definitions(io_tests PRIVATE
