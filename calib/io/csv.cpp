@@ -224,7 +224,11 @@ void apply_metadata(std::vector<Column>& cols, const json& meta, const std::stri
   if (it == meta.end()) return;
   if (!it->is_object())
     throw InputError(meta_path, 0, "/columns", InputRule::bad_metadata, "must be an object of column name -> {quantity, unit}");
-  for (const auto& [key, val] : it->items()) {
+  for (const auto& item : it->items()) {
+    // Named copies, not a structured binding: clang 14 (the sanitizer/fuzz build) cannot
+    // capture structured bindings in the lambda below (P1091, clang 16).
+    const std::string& key = item.key();
+    const json& val = item.value();
     const std::string where = "/columns/" + key;
     auto c = std::find_if(cols.begin(), cols.end(), [&](const Column& x) {
       return lower(x.info.name) == lower(key) || lower(x.info.header) == lower(key);
