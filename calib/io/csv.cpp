@@ -413,6 +413,12 @@ json parse_json_text(const std::string& text, const std::string& display, const 
     if (const auto k = msg.find("] "); k != std::string::npos) msg = msg.substr(k + 2);
     throw InputError(display, line, "char " + std::to_string(col), InputRule::bad_metadata,
                      what.empty() ? msg : what + ": " + msg);
+  } catch (const json::out_of_range& e) {
+    // The parser's other exception: a number outside double range ("1e400", error 406). It
+    // carries no position, so no line; the message quotes the number.
+    std::string msg = e.what();
+    if (const auto k = msg.find("] "); k != std::string::npos) msg = msg.substr(k + 2);
+    throw InputError(display, 0, "", InputRule::bad_metadata, what.empty() ? msg : what + ": " + msg);
   }
 }
 

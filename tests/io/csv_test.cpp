@@ -231,6 +231,22 @@ TEST_CASE("bad metadata JSON: parse position, unknown unit, unknown column, cont
   }
 }
 
+// Found by tests/fuzz/fuzz_csv: a metadata number outside double range made nlohmann throw
+// out_of_range (406), not parse_error, which escaped as an internal failure (exit 1).
+TEST_CASE("metadata JSON with a number outside double range is an InputError", "[csv][bad]") {
+  for (const std::string text : {"{\"mode\": 1e400}", "[-1e999]"}) {
+    INFO(text);
+    try {
+      calib::io::parse_json_text(text, "x.csv.json", "");
+      FAIL("no InputError");
+    } catch (const InputError& e) {
+      CHECK(e.rule() == InputRule::bad_metadata);
+      CHECK(e.file() == "x.csv.json");
+      CHECK_THAT(e.what(), StartsWith("x.csv.json: malformed metadata JSON: number overflow parsing '"));
+    }
+  }
+}
+
 TEST_CASE("unreadable file", "[csv][bad]") {
   const std::string path = kBad + "/does_not_exist.csv";
   try {
