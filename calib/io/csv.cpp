@@ -210,6 +210,16 @@ double parse_number(const std::string& cell, const std::string& path, std::size_
   return v;
 }
 
+// The cell in internal units. A finite file value can overflow in the unit conversion
+// ("1e306" GPa is 1e309 MPa): that is as unusable as an "inf" cell, so the same rule.
+double scaled(const std::string& cell, const std::string& path, std::size_t line, const Column& col, Sep sep) {
+  const double v = parse_number(cell, path, line, col, sep) * col.info.factor;
+  if (!std::isfinite(v))
+    throw InputError(path, line, column_field(col.info.name, col.index + 1), InputRule::not_finite,
+                     quoted(unquote(cell)).append(" ").append(col.info.unit).append(" is out of double range in calib's units"));
+  return v;
+}
+
 std::string column_list(const std::vector<Column>& cols) {
   std::string s;
   for (const auto& c : cols) s += (s.empty() ? "" : ", ") + c.info.header;
@@ -510,8 +520,8 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
                                                    : column_field(cols[r.cells.size()].info.name, r.cells.size() + 1) + " (missing)";
       throw InputError(path, r.line, field, InputRule::ragged_row, d);
     }
-    c.x.push_back(parse_number(r.cells[ix], path, r.line, cols[ix], sep) * cols[ix].info.factor);
-    c.y.push_back(parse_number(r.cells[iy], path, r.line, cols[iy], sep) * cols[iy].info.factor);
+    c.x.push_back(scaled(r.cells[ix], path, r.line, cols[ix], sep));
+    c.y.push_back(scaled(r.cells[iy], path, r.line, cols[iy], sep));
     c.lines.push_back(r.line);
   }
   if (c.x.size() < spec.min_points)

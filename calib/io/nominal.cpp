@@ -109,6 +109,16 @@ ModeInfo mode_of(const Curve& c, const NominalSpec& spec) {
   return {};
 }
 
+// A converted value must stay finite: e = d / L0 with a tiny L0, exp(eps) - 1 of a large true
+// strain or F / A0 with a tiny A0 can overflow from finite inputs (found by tests/fuzz/fuzz_csv's
+// finiteness check), and an inf would only surface later as a meaningless fit.
+void require_finite(const Curve& c, const std::vector<double>& v, const std::string& field, const char* rule) {
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (!std::isfinite(v[k]))
+      throw InputError(c.path, k < c.lines.size() ? c.lines[k] : 0, field, InputRule::bad_conversion,
+                       fmt::format("{} gives {}: out of double range", rule, v[k]));
+}
+
 }  // namespace
 
 CurveSpec nominal_columns(const NominalSpec& spec) {
@@ -136,12 +146,14 @@ Curve to_nominal(Curve c, const NominalSpec& spec) {
                                    "{{\"specimen\": {{\"gauge_length_mm\": ...}}}} in {} or {}",
                                    meta_name(c), spec.gauge_length_name));
     for (double& v : c.x) v /= L0->v;
+    require_finite(c, c.x, xfield, "e = d / L0");
     notes.push_back({{"column", xcol}, {"from", "displacement"}, {"to", "nominal strain"}, {"rule", "e = d / L0"},
                      {"L0_mm", L0->v}, {"source", L0->source}});
     c.x_quantity = "strain";
   } else if (c.x_quantity == "true_strain") {
     // expm1: exp(eps) - 1 without cancellation at small strains.
     for (double& v : c.x) v = std::expm1(v);
+    require_finite(c, c.x, xfield, "e = exp(eps) - 1");
     notes.push_back({{"column", xcol}, {"from", "true strain"}, {"to", "nominal strain"}, {"rule", "e = exp(eps) - 1"}});
     c.x_quantity = "strain";
   } else if (c.x_quantity != "strain" && c.x_quantity != "stretch") {
@@ -158,6 +170,7 @@ Curve to_nominal(Curve c, const NominalSpec& spec) {
                                    "{{\"specimen\": {{\"area_mm2\": ...}}}} in {} or {}",
                                    meta_name(c), spec.area_name));
     for (double& v : c.y) v /= A0->v;  // N / mm^2 = MPa (models/units.hpp)
+    require_finite(c, c.y, yfield, "P = F / A0");
     notes.push_back({{"column", ycol}, {"from", "force"}, {"to", "nominal stress"}, {"rule", "P = F / A0"},
                      {"A0_mm2", A0->v}, {"source", A0->source}});
     c.y_quantity = "stress";
@@ -178,6 +191,7 @@ Curve to_nominal(Curve c, const NominalSpec& spec) {
                          fmt::format("stretch {} <= 0 (nominal strain <= -100 %): no specimen length", lambda));
       c.y[k] /= lambda;
     }
+    require_finite(c, c.y, yfield, "P = sigma / lambda");
     notes.push_back({{"column", ycol}, {"from", "true stress"}, {"to", "nominal stress"},
                      {"rule", "P = sigma / lambda (incompressible uniaxial)"}, {"mode", m.mode}});
     c.y_quantity = "stress";

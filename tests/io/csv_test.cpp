@@ -247,6 +247,19 @@ TEST_CASE("metadata JSON with a number outside double range is an InputError", "
   }
 }
 
+// A finite cell that overflows in the unit conversion (1e306 GPa = 1e309 MPa) is as unusable
+// as an "inf" cell (the finiteness check of tests/fuzz/fuzz_csv).
+TEST_CASE("a value out of double range after unit conversion is not_finite", "[csv][bad]") {
+  try {
+    calib::io::parse_curve("strain,stress [GPa]\n0,0\n0.1,1e306\n0.2,3\n", "x.csv");
+    FAIL("no InputError");
+  } catch (const InputError& e) {
+    CHECK(e.rule() == InputRule::not_finite);
+    CHECK(e.line() == 3);
+    CHECK_THAT(e.what(), StartsWith("x.csv:3: column 'stress' (2): not a finite number: \"1e306\" GPa is out of double range"));
+  }
+}
+
 TEST_CASE("unreadable file", "[csv][bad]") {
   const std::string path = kBad + "/does_not_exist.csv";
   try {

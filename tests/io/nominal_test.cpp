@@ -243,6 +243,23 @@ TEST_CASE("bad combinations name the file, the line or JSON key, and the rule", 
   }
 }
 
+// Finite file values whose conversion overflows (the finiteness check of tests/fuzz/fuzz_csv):
+// the result would be inf, so the conversion refuses, naming the line of the point.
+TEST_CASE("a conversion that overflows double range is an InputError", "[nominal][bad]") {
+  ScratchDir d;
+  const std::string disp = d.put("tiny_l0.csv", "displacement [mm],force [N]\n0,0\n1,2\n2,3\n",
+                                 R"({"specimen": {"gauge_length_mm": 1e-310, "area_mm2": 1}})");
+  expect_error([&] { calib::io::read_nominal_curve(disp); }, InputRule::bad_conversion, disp,
+               ":3: column 'displacement' (1): cannot convert to nominal stress-strain: e = d / L0 gives inf");
+  const std::string area = d.put("tiny_a0.csv", "strain,force [N]\n0,0\n0.1,2\n0.2,3\n",
+                                 R"({"specimen": {"area_mm2": 1e-310}})");
+  expect_error([&] { calib::io::read_nominal_curve(area); }, InputRule::bad_conversion, area,
+               ":3: column 'force' (2): cannot convert to nominal stress-strain: P = F / A0 gives inf");
+  const std::string eps = d.put("true_strain.csv", "true strain,stress [MPa]\n0,1\n800,2\n900,3\n");
+  expect_error([&] { calib::io::read_nominal_curve(eps); }, InputRule::bad_conversion, eps,
+               ":3: column 'true strain' (1): cannot convert to nominal stress-strain: e = exp(eps) - 1 gives inf");
+}
+
 TEST_CASE("parameter files: required rubber constants, types, ranges, syntax position", "[params][bad]") {
   ScratchDir d;
   const auto put = [&](const char* name, std::string_view text) {
