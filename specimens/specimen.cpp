@@ -522,6 +522,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
       next_frame += frame_dt;
     }
     if (impact && (disp >= setup.max_displacement || (vel <= 0.0 && disp > 0.0))) m.stop();
+    if (options.progress) options.progress(m.time() / b.t_end);
   };
   const fe::RunStats rs = model.run(b.t_end, fe::Output::every_steps(1), measure);
   if (acc_time > 0.5 * bin) {  // last partial bin

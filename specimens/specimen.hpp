@@ -49,6 +49,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -194,6 +195,9 @@ Built build(const models::MaterialSet& material, const Setup& setup);
 struct SimulateOptions {
   std::optional<std::filesystem::path> vtu_dir;  // write a PVD series of the run here
   int vtu_frames = 21;
+  // Fraction of the run done (model time / end time; an impact may stop before 1), called every
+  // explicit step for a progress display (calib/cli/progress.hpp); empty = not called.
+  std::function<void(double fraction)> progress;
 };
 
 // Runs the test; throws fe::SimulationFailure when the run fails its checks, and

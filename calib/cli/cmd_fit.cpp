@@ -2,6 +2,7 @@
 // fits/README.md) through the FE specimens, one progress line per iteration on stderr, outputs in
 // the definition's output folder (params.json, report.md, SVG plots, LS-DYNA / Abaqus cards).
 #include "calib/cli/command.hpp"
+#include "calib/cli/progress.hpp"
 #include "calib/fit/calibrate.hpp"
 #include "calib/fit/definition.hpp"
 #include "calib/fit/report.hpp"
@@ -59,9 +60,19 @@ Action add_fit(CLI::App& app) {
     fit::RunOptions ro;
     ro.resume = a->resume;
     ro.progress = flags.quiet ? nullptr : &std::cerr;
+    // On a terminal: a bar over the iteration budget, the per-iteration lines printed above it.
+    ProgressBar bar(progress_wanted(flags), "fit " + def.name, /*eta_bound=*/true);
+    std::optional<BarLineStream> lines;
+    if (bar.enabled()) {
+      lines.emplace(bar);
+      ro.progress = &*lines;
+      ro.on_progress = [&bar](double f) { bar.update(f); };
+    }
     const std::filesystem::path out = a->out.empty() ? def.output_dir : std::filesystem::path(a->out);
     ro.output_dir = out;
     const fit::FitResult r = fit::run_fit(def, prepared, ro);
+    lines.reset();
+    bar.finish();
     const auto files = fit::write_outputs(r, def, out);
     if (!flags.quiet) {
       std::cerr << fmt::format("calib fit {}: {} in {} iterations, cost {:.6g}, {:.1f} s, {} rejected trial points\n", r.name,

@@ -1,6 +1,7 @@
 // calib simulate <test> --params FILE: one virtual laboratory test ([KM07] §3-5, specimens/)
 // for a material, written as a curve CSV (atomically) with optional VTU fields.
 #include "calib/cli/command.hpp"
+#include "calib/cli/progress.hpp"
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/params.hpp"
 #include "calib/io/error.hpp"
@@ -79,10 +80,15 @@ Action add_simulate(CLI::App& app) {
     if (!flags.quiet && !flags.json)
       fmt::print(stderr, "simulate {}: {} x {} x {} elements, cords {}, speed {} m/s, {} solver ...\n", to_string(t), s.nx,
                  s.ny, s.nz, to_string(s.cords), s.speed, a->solver);
+    // Explicit runs report model time / end time every step; the static path reports nothing.
+    ProgressBar bar(progress_wanted(flags), std::string("simulate ") + to_string(t));
+    if (bar.enabled()) opt.progress = [&bar](double f) { bar.update(f); };
     Result r;
     try {
       r = simulate(m, s, opt);
+      bar.finish();
     } catch (const fe::SimulationFailure& e) {
+      bar.abort();
       if (flags.json) print_json({{"ok", false}, {"error", e.what()}, {"where", e.where()}, {"time_ms", e.time()}});
       else fmt::print(stderr, "simulate {}: simulation failed: {}\n", to_string(t), e.what());
       return static_cast<int>(kNotConverged);

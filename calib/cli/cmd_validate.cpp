@@ -1,8 +1,9 @@
 // calib validate plate-impact --params FILE: the validation event of [KM07] section 7 (tyre
 // ribbon at 30 deg / 135 m/s on a clamped 2024 aluminium plate, specimens/plate_impact.hpp),
-// written as DIR/report.md (paper side by side, formulations.md table 9 rows 30-60),
-// energies.csv, strains.csv, energies.svg, strains.svg, result.json and VTU frames.
-// The SVG plots are drawn here because specimens may not depend on calib/fit.
+// written as DIR/report.md (paper side by side, formulations.md table 9 rows 30-60), report.html
+// (the same with the plots inline, calib/io/html.hpp), energies.csv, strains.csv, energies,
+// strains and contact_force as .svg and .png, result.json and VTU frames.
+// The plots are drawn here because specimens may not depend on calib/fit.
 //
 // calib validate plate-impact --study velocity|friction|all: the runs of section 7.4 (55, 75,
 // 95, 135 m/s at mu 0.778; mu 0.6, 0.778, 0.95 at 135 m/s) into DIR/study_<kind>/ with a
@@ -12,9 +13,11 @@
 // 7 cord layers, cords scaled by beta of Eq. 6 as calib scale-cords computes it) at 114 m/s and
 // 30 deg on an ASSUMED flat clamped 600 x 400 x 2 mm panel (PlateImpactSetup::full_scale()).
 #include "calib/cli/command.hpp"
+#include "calib/cli/progress.hpp"
 #include "calib/fit/cord_scaling.hpp"
-#include "calib/fit/svg.hpp"
+#include "calib/fit/plot.hpp"
 #include "calib/io/atomic_file.hpp"
+#include "calib/io/html.hpp"
 #include "calib/io/params.hpp"
 #include "specimens/plate_impact.hpp"
 
@@ -49,13 +52,15 @@ std::vector<double> scaled(const std::vector<double>& v, double f) {
   return o;
 }
 
-void write_plots(const specimens::PlateImpactResult& r, const std::filesystem::path& dir) {
+// Writes the plots (.svg and .png each) and returns them as report.html's figures.
+std::vector<io::HtmlFigure> write_plots(const specimens::PlateImpactResult& r, const std::filesystem::path& dir) {
   const auto& H = r.history;
   std::vector<double> t(H.t.size());
   for (std::size_t k = 0; k < t.size(); ++k) t[k] = H.t[k] - r.first_contact;
-  io::write_file_atomically(
-      dir / "energies.svg",
-      fit::svg_plot({.title = "Energy partition (cf. [KM07] Fig. 16)", .xlabel = "time from first contact [ms]", .ylabel = "energy [J]"},
+  std::vector<fit::WrittenPlot> plots;
+  plots.push_back(fit::write_plot_files(
+      dir / "energies",
+      {.title = "Energy partition (cf. [KM07] Fig. 16)", .xlabel = "time from first contact [ms]", .ylabel = "energy [J]"},
                     {{"projectile KE", t, scaled(H.ke_ribbon, 1e-3)},
                      {"plate KE (incl. rotary)", t, scaled(H.ke_plate, 1e-3)},
                      {"projectile deformation", t, scaled(H.ie_ribbon, 1e-3)},
@@ -63,17 +68,20 @@ void write_plots(const specimens::PlateImpactResult& r, const std::filesystem::p
                      {"sliding", t, scaled(H.sliding, 1e-3)},
                      {"hourglass", t, scaled(H.hourglass, 1e-3)},
                      {"total", t, scaled(H.total, 1e-3)}}));
-  io::write_file_atomically(
-      dir / "strains.svg",
-      fit::svg_plot({.title = "Distal gauge strains (cf. [KM07] Fig. 17b)", .xlabel = "time from first contact [ms]", .ylabel = "strain"},
+  plots.push_back(fit::write_plot_files(
+      dir / "strains",
+      {.title = "Distal gauge strains (cf. [KM07] Fig. 17b)", .xlabel = "time from first contact [ms]", .ylabel = "strain"},
                     {{"SG1 (x, centre)", t, H.sg[0]},
                      {"SG2 (y, centre)", t, H.sg[1]},
                      {"SG3 (x, 100.75 mm from edge)", t, H.sg[2]},
                      {"SG4 (y, 100.75 mm from edge)", t, H.sg[3]}}));
-  io::write_file_atomically(
-      dir / "contact_force.svg",
-      fit::svg_plot({.title = "Total contact force on the ribbon", .xlabel = "time from first contact [ms]", .ylabel = "force [N]"},
+  plots.push_back(fit::write_plot_files(
+      dir / "contact_force",
+      {.title = "Total contact force on the ribbon", .xlabel = "time from first contact [ms]", .ylabel = "force [N]"},
                     {{"|sum of contact forces|", t, H.contact_force}}));
+  std::vector<io::HtmlFigure> figures;
+  for (const auto& p : plots) figures.push_back(fit::html_figure(p));
+  return figures;
 }
 
 }  // namespace
@@ -95,7 +103,7 @@ Action add_validate(CLI::App& app) {
   app.add_option("--aim", a->aim, "trajectory (centroid's flight line through the plate centre, default) | over-centre")
       ->check(CLI::IsMember({"trajectory", "over-centre"}));
   app.add_option("--penalty-scale", a->penalty_scale, "contact penalty factor on SLSFAC 0.1 (default: the model's)");
-  app.add_option("--out", a->out, "output directory (report.md, energies.csv, strains.csv, *.svg, result.json, vtu/)");
+  app.add_option("--out", a->out, "output directory (report.md, report.html, energies.csv, strains.csv, *.svg, *.png, result.json, vtu/)");
   app.add_flag("--no-vtu", a->no_vtu, "skip the VTU frames");
   app.footer(
       "Examples:\n  calib validate plate-impact --params fits/out/table1/params.json --out out/validate --json\n"
@@ -127,17 +135,26 @@ Action add_validate(CLI::App& app) {
         std::vector<specimens::PlateImpactResult> runs;
         std::vector<double> cpu;
         std::vector<std::string> failed;
-        for (const auto& su : specimens::plate_impact_study_setups(study, s)) {
+        const auto setups = specimens::plate_impact_study_setups(study, s);
+        // One bar over the whole study: run k of n at model time t counts (k + t / t_end) / n.
+        ProgressBar bar(progress_wanted(flags), fmt::format("validate --study {}", kind));
+        for (std::size_t k = 0; k < setups.size(); ++k) {
+          const auto& su = setups[k];
           const std::string label = fmt::format("v{:03.0f}_mu{:.3f}", su.velocity, su.friction);
-          if (talk) fmt::print(stderr, "validate plate-impact --study {}: {} m/s, mu {} ...\n", kind, su.velocity, su.friction);
+          if (talk) bar.print_line(fmt::format("validate plate-impact --study {}: {} m/s, mu {} ...", kind, su.velocity, su.friction));
+          specimens::PlateImpactRunOptions sopt;
+          if (bar.enabled())
+            sopt.progress = [&bar, k, n = setups.size(), t_end = su.t_end](double t, long) {
+              bar.update((static_cast<double>(k) + t / t_end) / static_cast<double>(n));
+            };
           const double c0 = cpu_now();
           try {
-            runs.push_back(specimens::run_plate_impact(m, su, {}));
+            runs.push_back(specimens::run_plate_impact(m, su, sopt));
           } catch (const fe::SimulationFailure& e) {
             // A failed run (e.g. the energy-balance check) is a result of the study: keep going
             // and list it under the table rather than lose the other runs.
             failed.push_back(fmt::format("- {} m/s, mu {}: {} (at {:.3f} ms, {})", su.velocity, su.friction, e.what(), e.time(), e.where()));
-            if (talk) fmt::print(stderr, "  failed: {}\n", e.what());
+            if (talk) bar.print_line(fmt::format("  failed: {}", e.what()));
             continue;
           }
           cpu.push_back(cpu_now() - c0);
@@ -146,14 +163,16 @@ Action add_validate(CLI::App& app) {
           nlohmann::json rj = specimens::plate_impact_json(runs.back());
           rj["cpu_s"] = cpu.back();
           io::write_file_atomically(sdir / label / "result.json", rj.dump(2) + "\n");
-          if (talk) fmt::print(stderr, "  wall {:.1f} s, CPU {:.1f} s\n", runs.back().wall_seconds, cpu.back());
+          if (talk) bar.print_line(fmt::format("  wall {:.1f} s, CPU {:.1f} s", runs.back().wall_seconds, cpu.back()));
         }
+        bar.finish();
         std::string md = specimens::plate_impact_study_md(study, runs, cpu);
         if (!failed.empty()) {
           md += "\n## Runs that failed (not in the table)\n\n";
           for (const auto& f : failed) md += f + "\n";
         }
         io::write_file_atomically(sdir / "study.md", md);
+        io::write_file_atomically(sdir / "study.html", io::html_report(fmt::format("Validation study: {}", kind), md, {}));
         nlohmann::json sj = specimens::plate_impact_study_json(study, runs);
         for (std::size_t k = 0; k < cpu.size(); ++k) sj["runs"][k]["cpu_s"] = cpu[k];
         io::write_file_atomically(sdir / "study.json", sj.dump(2) + "\n");
@@ -167,16 +186,19 @@ Action add_validate(CLI::App& app) {
     }
     specimens::PlateImpactRunOptions opt;
     if (!a->no_vtu) opt.vtu_dir = dir / "vtu";
-    if (talk) {
+    if (talk)
       fmt::print(stderr, "validate {}: {} m/s at {} deg, mu {}, TSSFAC {}, {} ms ...\n", a->which, s.velocity, s.angle_deg, s.friction,
                  s.tssfac, s.t_end);
-      opt.progress = [](double t, long steps) { fmt::print(stderr, "  t = {:.2f} ms, {} steps\r", t, steps); };
-    }
+    // On a terminal only (the former "t = .. ms\r" line went into logs and pipes as well).
+    ProgressBar bar(progress_wanted(flags), "validate " + a->which);
+    if (bar.enabled()) opt.progress = [&bar, t_end = s.t_end](double t, long) { bar.update(t / t_end); };
     specimens::PlateImpactResult r;
     const double c0 = cpu_now();
     try {
       r = specimens::run_plate_impact(m, s, opt);
+      bar.finish();
     } catch (const fe::SimulationFailure& e) {
+      bar.abort();
       if (flags.json) print_json({{"ok", false}, {"error", e.what()}, {"where", e.where()}, {"time_ms", e.time()}});
       else fmt::print(stderr, "validate plate-impact: simulation failed: {}\n", e.what());
       return static_cast<int>(kNotConverged);
@@ -186,14 +208,15 @@ Action add_validate(CLI::App& app) {
     io::write_file_atomically(dir / "report.md", report);
     io::write_file_atomically(dir / "energies.csv", specimens::plate_impact_energy_csv(r));
     io::write_file_atomically(dir / "strains.csv", specimens::plate_impact_strain_csv(r));
-    write_plots(r, dir);
+    io::write_file_atomically(dir / "report.html", io::html_report(full ? "Validation: full-scale fragment" : "Validation: plate impact",
+                                                                   report, write_plots(r, dir)));
     nlohmann::json j = specimens::plate_impact_json(r);
     j["ok"] = true;
     j["cpu_s"] = cpu;
     if (full) j["cord_beta"] = cs.beta, j["cord_area_mm2"] = m.cord_area;
     io::write_file_atomically(dir / "result.json", j.dump(2) + "\n");
     if (flags.json) print_json(j);
-    else if (!flags.quiet) fmt::print(stderr, "\n{}\nwrote {}/report.md (+ csv, svg, json, vtu)\n", report, dir.string());
+    else if (!flags.quiet) fmt::print(stderr, "\n{}\nwrote {}/report.md (+ report.html, csv, svg, png, json, vtu)\n", report, dir.string());
     return static_cast<int>(kOk);
   };
 }

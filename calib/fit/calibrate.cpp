@@ -797,6 +797,9 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
         os << "  elapsed " << fmt_num(seconds_since(t0)) << " s  remaining <= " << fmt_num(eta) << " s\n";
         *opt.progress << os.str() << std::flush;
       }
+      if (opt.on_progress)
+        opt.on_progress((static_cast<double>(k) + std::min(1.0, static_cast<double>(it) / std::max(sd.optimizer.max_iterations, 1))) /
+                        static_cast<double>(def.stages.size()));
       write_checkpoint(zc, s.trust_region_radius, it, true);
       if (opt.stop_after_iterations >= 0 && s.iteration > 0 && total_iterations >= opt.stop_after_iterations) {
         stop = true;

@@ -116,6 +116,10 @@ struct FitResult {
 struct RunOptions {
   bool resume = false;                 // continue from output_dir/checkpoint.json
   std::ostream* progress = nullptr;    // one line per iteration; nullptr = silent
+  // Fraction of the iteration budget used, (stage + iteration / max_iterations) / stages, at
+  // every iteration, for a progress bar (calib/cli/progress.hpp); an upper bound on the work
+  // left, since stages usually converge early. Empty = not called.
+  std::function<void(double fraction)> on_progress;
   std::optional<std::filesystem::path> output_dir;  // overrides the definition's
   bool checkpoint = true;              // write output_dir/checkpoint.json after every iteration
   int stop_after_iterations = -1;      // testing: abort (as if killed) after this many iterations
