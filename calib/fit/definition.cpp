@@ -226,7 +226,9 @@ FitDefinition load_definition(const std::filesystem::path& file) {
   json j;
   try {
     j = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, or out_of_range for a number outside double range ("1e400"): both are the
+    // file's fault (found by tests/fuzz/fuzz_fit_definition).
     throw io::InputError(file.string(), 0, "", io::InputRule::bad_metadata, std::string("malformed fit definition JSON: ") + e.what());
   }
   return parse_definition(j, file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path());

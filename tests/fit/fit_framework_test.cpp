@@ -113,6 +113,23 @@ TEST_CASE("bad input stops before any simulation with a clear message", "[fit][v
   CHECK(calls->load() == 0);  // not a single simulation was run
 }
 
+// Found by tests/fuzz/fuzz_fit_definition: a number outside double range ("1e400") made
+// nlohmann throw out_of_range (406), which load_definition did not catch (only parse_error),
+// so calib fit reported an internal failure (exit 1) instead of bad input (exit 2).
+TEST_CASE("a fit definition with a number outside double range is an InputError", "[fit][validation-input]") {
+  const auto dir = fit_test::temp_dir("overflow");
+  const auto file = dir / "fit.json";
+  std::ofstream(file) << "{\"name\": \"x\", \"optimizer\": {\"fd_step\": 1e400}}\n";
+  try {
+    load_definition(file);
+    FAIL("no InputError");
+  } catch (const calib::io::InputError& e) {
+    CHECK(e.rule() == calib::io::InputRule::bad_metadata);
+    CHECK(e.file() == file.string());
+    CHECK(std::string(e.what()).find("number overflow parsing '1e400'") != std::string::npos);
+  }
+}
+
 TEST_CASE("a failing trial point is a rejected step and the fit still converges", "[fit]") {
   const auto dir = fit_test::temp_dir("fail");
   auto calls = std::make_shared<std::atomic<long>>(0);
