@@ -49,6 +49,17 @@ std::vector<std::string> string_list(const json& j, const char* key, const std::
   return out;
 }
 
+// Whether `name` is one of NLopt's algorithm names. Not nlopt_algorithm_from_string: for an
+// unknown name it returns (nlopt_algorithm)-1, outside the enum's range, and merely loading that
+// value is undefined behaviour (UBSan "not a valid value for type 'const nlopt_algorithm'",
+// found by tests/fuzz/fuzz_fit_definition on "method": "mulrtitast"); an optimiser may also
+// drop the "< 0" test that was meant to catch it.
+bool is_nlopt_algorithm(const std::string& name) {
+  for (int i = 0; i < NLOPT_NUM_ALGORITHMS; ++i)
+    if (const char* s = nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(i)); s && name == s) return true;
+  return false;
+}
+
 void parse_global(const json& g, GlobalOptions& o, const std::string& where) {
   check_keys(g, {"method", "starts", "seed", "max_evaluations"}, where);
   o.method = get_or<std::string>(g, "method", o.method, where);
@@ -56,8 +67,7 @@ void parse_global(const json& g, GlobalOptions& o, const std::string& where) {
   o.seed = get_or<unsigned>(g, "seed", o.seed, where);
   o.max_evaluations = get_or<int>(g, "max_evaluations", o.max_evaluations, where);
   if (o.method != "none" && o.method != "multistart") {
-    const nlopt_algorithm a = nlopt_algorithm_from_string(o.method.c_str());
-    if (static_cast<int>(a) < 0)
+    if (!is_nlopt_algorithm(o.method))
       throw std::invalid_argument(where + ": method '" + o.method + "' is neither none, multistart nor an NLopt algorithm name");
     // Only derivative-free algorithms: each gradient would cost a finite-difference Jacobian.
     if (o.method.size() < 3 || o.method[1] != 'N' || o.method[2] != '_')

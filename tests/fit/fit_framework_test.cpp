@@ -98,6 +98,14 @@ TEST_CASE("bad input stops before any simulation with a clear message", "[fit][v
     expect_invalid(j, "unknown parameter");
   }
   {
+    // An unknown global method once went through nlopt_algorithm_from_string, whose -1 for an
+    // unknown name is no valid nlopt_algorithm (UBSan report in the sanitizer build, found by
+    // tests/fuzz/fuzz_fit_definition on "mulrtitast").
+    json j = good;
+    j["optimizer"]["global"] = {{"method", "mulrtitast"}};
+    expect_invalid(j, "method 'mulrtitast' is neither none, multistart nor an NLopt algorithm name");
+  }
+  {
     // Broken CSV: a non-numeric cell -> io::InputError naming file and line.
     std::ofstream(dir / "broken.csv") << "stretch,nominal_stress_MPa\n1,0\n1.5,abc\n2,3\n";
     json j = good;
