@@ -18,7 +18,10 @@ using nlohmann::json;
 
 template <class T> T get(const json& j, const char* key, const std::string& where) {
   try {
-    return j.at(key).get<T>();
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>)
+      return integer_value<T>(j.at(key), where + ": '" + key + "'");
+    else
+      return j.at(key).get<T>();
   } catch (const json::exception&) {
     throw std::invalid_argument(where + ": '" + key + "' missing or of the wrong type");
   }

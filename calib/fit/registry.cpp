@@ -56,7 +56,10 @@ models::Mode mode_setting(const nlohmann::json& s, const std::string& where) {
 template <class T> T get_or(const nlohmann::json& s, const char* key, T def, const std::string& where) {
   if (!s.contains(key)) return def;
   try {
-    return s[key].get<T>();
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>)
+      return integer_value<T>(s[key], where + ": setting '" + key + "'");
+    else
+      return s[key].get<T>();
   } catch (const nlohmann::json::exception&) {
     throw std::invalid_argument(where + ": setting '" + key + "' has the wrong type");
   }

@@ -38,9 +38,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace calib::fit {
@@ -78,5 +84,26 @@ SpecimenRegistry default_registry();
 
 // Throws std::invalid_argument if `settings` is not an object or has a key outside `allowed`.
 void check_keys(const nlohmann::json& settings, const std::vector<std::string>& allowed, const std::string& where);
+
+// v.get<T>() for an integral T, with the range check nlohmann leaves out: it converts a JSON
+// number by static_cast, so 1e300 or -1e20 read as int is undefined behaviour (UBSan, found by
+// tests/fuzz/fuzz_fit_definition on "max_iterations": 1e300) and 2.5 silently becomes 2.
+// Throws std::invalid_argument "<what> must be an integer in [min, max]" for a number that is
+// not integral or that T cannot hold; a non-number goes to get<T>() (nlohmann type_error).
+template <class T> T integer_value(const nlohmann::json& v, const std::string& what) {
+  static_assert(std::is_integral_v<T> && !std::is_same_v<T, bool>);
+  bool ok = true;
+  if (v.is_number_unsigned()) ok = std::in_range<T>(v.get<std::uint64_t>());
+  else if (v.is_number_integer()) ok = std::in_range<T>(v.get<std::int64_t>());
+  else if (v.is_number_float()) {
+    const double d = v.get<double>();
+    ok = d == std::floor(d) && d >= static_cast<double>(std::numeric_limits<T>::min()) &&
+         d <= static_cast<double>(std::numeric_limits<T>::max());
+  }
+  if (!ok)
+    throw std::invalid_argument(what + " must be an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+                                std::to_string(std::numeric_limits<T>::max()) + "], got " + v.dump());
+  return v.get<T>();
+}
 
 }  // namespace calib::fit

@@ -106,6 +106,21 @@ TEST_CASE("bad input stops before any simulation with a clear message", "[fit][v
     expect_invalid(j, "method 'mulrtitast' is neither none, multistart nor an NLopt algorithm name");
   }
   {
+    // Integers out of int range were converted by static_cast (UBSan "1e+300 is outside the
+    // range of representable values of type 'int'", found by tests/fuzz/fuzz_fit_definition),
+    // in the definition and in a specimen's settings alike.
+    json j = good;
+    j["optimizer"]["max_iterations"] = 1e300;
+    expect_invalid(j, "'max_iterations' must be an integer in [-2147483648, 2147483647], got 1e+300");
+    j = good;
+    j["optimizer"]["global"] = {{"method", "multistart"}, {"seed", -1}};
+    expect_invalid(j, "'seed' must be an integer in [0, 4294967295], got -1");
+    j = good;
+    j["experiments"][0]["specimen"] = "fe_homogeneous_block";
+    j["experiments"][0]["settings"] = {{"cells", 2.5}};
+    expect_invalid(j, "setting 'cells' must be an integer in [-2147483648, 2147483647], got 2.5");
+  }
+  {
     // Broken CSV: a non-numeric cell -> io::InputError naming file and line.
     std::ofstream(dir / "broken.csv") << "stretch,nominal_stress_MPa\n1,0\n1.5,abc\n2,3\n";
     json j = good;
