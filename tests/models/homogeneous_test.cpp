@@ -117,7 +117,11 @@ TEST_CASE("Compressible homogeneous states approach the incompressible formula a
         if (m == Mode::equibiaxial) CHECK(s1.l2 == l);
         if (m == Mode::planar) CHECK(s1.l2 == 1.0);
         if (m == Mode::uniaxial) CHECK(s1.l2 == s1.l3);
-        for (const auto& [law, st] : {std::pair{law1, s1}, std::pair{law2, s2}}) {
+        for (const auto& pair : {std::pair{law1, s1}, std::pair{law2, s2}}) {
+          // Named references, not a structured binding: clang 14 (the sanitizer build) cannot
+          // capture structured bindings in the lambda below (P1091, clang 16).
+          const auto& law = pair.first;
+          const auto& st = pair.second;
           const M3 F = diag_stretch(st.l1, st.l2, st.l3);
           const M3 S = law.pk2(F.transpose() * F);
           auto lateral = [&](double x) {
