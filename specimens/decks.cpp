@@ -158,6 +158,11 @@ class Keyword {
     }
     out_ += "$ " + rest + "\n";
   }
+  // A field-name line laid out like its card ("$" in column 1, LS-DYNA's comment mark).
+  void fields(std::string header) {
+    if (!header.empty()) header[0] = '$';
+    out_ += header + "\n";
+  }
   void card(const Card& c) { out_ += c.str() + "\n"; }
   void raw(const std::string& s) { out_ += s; }
   std::string& text() { return out_; }
@@ -180,7 +185,7 @@ Box bounds(const fe::Nodes& n) {
 void node_set(Keyword& k, int sid, const fe::NodeSet& nodes, const std::string& title) {
   k.comment(title);
   k.kw("SET_NODE_LIST");
-  k.comment("       SID       DA1       DA2       DA3       DA4");
+  k.fields("       SID       DA1       DA2       DA3       DA4");
   k.card(Card().i(sid));
   for (std::size_t j = 0; j < nodes.size(); j += 8) {
     Card c;
@@ -194,7 +199,7 @@ void node_set(Keyword& k, int sid, const fe::NodeSet& nodes, const std::string& 
 void motion_curve(Keyword& k, int lcid, const Built& b) {
   k.comment("loaded-face displacement (mm) vs time (ms): the specimen's smooth ramp, then constant speed");
   k.kw("DEFINE_CURVE");
-  k.comment("      LCID      SIDR       SFA       SFO      OFFA      OFFO    DATTYP");
+  k.fields("      LCID      SIDR       SFA       SFO      OFFA      OFFO    DATTYP");
   k.card(Card().i(lcid).i(0).r(1.0).r(1.0).r(0.0).r(0.0).i(0));
   const double tr = std::min(b.ramp_time, b.t_end);
   const int n_ramp = tr > 0.0 ? 40 : 0;
@@ -254,13 +259,13 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
     k.comment("the traction-free cut cord ends of the compression specimen (no force in calib) are not written");
 
   k.kw("CONTROL_TERMINATION");
-  k.comment("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");
+  k.fields("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");
   k.card(Card().r(t_end));
   k.kw("CONTROL_TIMESTEP");
-  k.comment("    DTINIT    TSSFAC      ISDO    TSLIMT     DT2MS      LCTM     ERODE     MS1ST");
+  k.fields("    DTINIT    TSSFAC      ISDO    TSLIMT     DT2MS      LCTM     ERODE     MS1ST");
   k.card(Card().r(0.0).r(setup.tssfac));
   k.kw("CONTROL_ENERGY");
-  k.comment("      HGEN      RWEN    SLNTEN     RYLEN");
+  k.fields("      HGEN      RWEN    SLNTEN     RYLEN");
   k.card(Card().i(2).i(2).i(2).i(2));
   for (const char* db : {"DATABASE_GLSTAT", "DATABASE_MATSUM"}) {
     k.kw(db);
@@ -274,25 +279,25 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
   // Parts and sections.
   k.kw("PART");
   k.raw("rubber (Mooney-Rivlin)\n");
-  k.comment("       PID     SECID       MID");
+  k.fields("       PID     SECID       MID");
   k.card(Card().i(pid_rubber).i(secid_solid).i(cs.ids.rubber_mid));
   k.kw("SECTION_SOLID");
-  k.comment("     SECID    ELFORM       AET");
+  k.fields("     SECID    ELFORM       AET");
   k.card(Card().i(secid_solid).i(2));
   if (b.cords) {
     k.kw("PART");
     k.raw("cords (tension-only cable)\n");
-    k.comment("       PID     SECID       MID");
+    k.fields("       PID     SECID       MID");
     k.card(Card().i(pid_cord).i(cs.ids.cord_secid).i(cs.ids.cord_mid));
   }
 
   // Nodes and elements (calib node i -> id i + 1, LS-DYNA corner order = calib's).
   k.kw("NODE");
-  k.comment("   NID               X               Y               Z      TC      RC");
+  k.fields("   NID               X               Y               Z      TC      RC");
   for (std::size_t i = 0; i < nodes.size(); ++i)
     k.card(Card().i(long(i) + 1, 8).r(nodes.X[0][i], 16).r(nodes.X[1][i], 16).r(nodes.X[2][i], 16));
   k.kw("ELEMENT_SOLID");
-  k.comment("   EID     PID      N1      N2      N3      N4      N5      N6      N7      N8");
+  k.fields("   EID     PID      N1      N2      N3      N4      N5      N6      N7      N8");
   const auto& hexes = b.rubber->connectivity();
   for (std::size_t e = 0; e < hexes.size(); ++e) {
     Card c;
@@ -303,7 +308,7 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
   long next_eid = long(hexes.size()) + 1;
   if (b.cords) {
     k.kw("ELEMENT_BEAM");
-    k.comment("   EID     PID      N1      N2");
+    k.fields("   EID     PID      N1      N2");
     for (std::size_t e = 0; e < b.cords->size(); ++e)
       k.card(Card().i(next_eid++, 8).i(pid_cord, 8).i(b.cords->node1(e) + 1, 8).i(b.cords->node2(e) + 1, 8));
   }
@@ -314,11 +319,11 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
     motion_curve(k, lcid_motion, b);
     const int dof = b.load_dof + 1;
     k.kw("BOUNDARY_PRESCRIBED_MOTION_SET");
-    k.comment("      NSID       DOF       VAD      LCID        SF");
+    k.fields("      NSID       DOF       VAD      LCID        SF");
     k.card(Card().i(1).i(dof).i(2).i(lcid_motion).r(1.0));
     k.card(Card().i(2).i(dof).i(2).i(lcid_motion).r(-1.0));
     k.kw("BOUNDARY_SPC_SET");
-    k.comment("      NSID       CID      DOFX      DOFY      DOFZ     DOFRX     DOFRY     DOFRZ");
+    k.fields("      NSID       CID      DOFX      DOFY      DOFZ     DOFRX     DOFRY     DOFRZ");
     for (int sid : {1, 2}) {
       Card c;
       c.i(sid).i(0);
@@ -326,7 +331,7 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
       k.card(c);
     }
     k.kw("DATABASE_NODAL_FORCE_GROUP");
-    k.comment("      NSID       CID");
+    k.fields("      NSID       CID");
     k.card(Card().i(1).i(0));
   } else {
     // Rigid shell platens. Automatic contact offsets a shell's contact surface by half its
@@ -339,7 +344,7 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
     const long n0 = long(nodes.size());
     const double z_top = box.hi[2] + 0.5 * t, z_bottom = box.lo[2] - 0.5 * t;
     k.kw("NODE");
-    k.comment("   NID               X               Y               Z");
+    k.fields("   NID               X               Y               Z");
     for (int p = 0; p < 2; ++p) {
       const double z = p == 0 ? z_top : z_bottom;
       const double xs[4] = {cx0 - half, cx0 + half, cx0 + half, cx0 - half};
@@ -347,13 +352,13 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
       for (int q = 0; q < 4; ++q) k.card(Card().i(n0 + 4 * p + q + 1, 8).r(xs[q], 16).r(ys[q], 16).r(z, 16));
     }
     k.kw("ELEMENT_SHELL");
-    k.comment("   EID     PID      N1      N2      N3      N4");
+    k.fields("   EID     PID      N1      N2      N3      N4");
     k.card(Card().i(next_eid, 8).i(pid_top, 8).i(n0 + 1, 8).i(n0 + 2, 8).i(n0 + 3, 8).i(n0 + 4, 8));
     k.card(Card().i(next_eid + 1, 8).i(pid_bottom, 8).i(n0 + 5, 8).i(n0 + 6, 8).i(n0 + 7, 8).i(n0 + 8, 8));
     k.kw("SECTION_SHELL");
-    k.comment("     SECID    ELFORM      SHRF       NIP");
+    k.fields("     SECID    ELFORM      SHRF       NIP");
     k.card(Card().i(secid_shell).i(2).r(1.0).i(2));
-    k.comment("        T1        T2        T3        T4");
+    k.fields("        T1        T2        T3        T4");
     k.card(Card().r(t).r(t).r(t).r(t));
     // *MAT_RIGID: RO sets the platen mass (impactor: its mass over the shell volume); E, PR
     // only size the contact stiffness (steel). CMO = 1: CON1 global translations, CON2
@@ -365,39 +370,39 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
       k.kw("MAT_RIGID");
       k.comment(top ? (impact ? fmt::format("impactor platen: {} g", setup.impactor_mass) : std::string("loading platen"))
                     : std::string("support platen (fixed)"));
-      k.comment("       MID        RO         E        PR         N    COUPLE         M     ALIAS");
+      k.fields("       MID        RO         E        PR         N    COUPLE         M     ALIAS");
       k.card(Card().i(top ? mid_top : mid_bottom).r(ro).r(steel_e).r(0.3));
-      k.comment("       CMO      CON1      CON2");
+      k.fields("       CMO      CON1      CON2");
       k.card(Card().r(1.0).r(top ? 4.0 : 7.0).r(7.0));
-      k.comment("   LCO/A1        A2        A3        V1        V2        V3");
+      k.fields("    LCO/A1        A2        A3        V1        V2        V3");
       k.card(Card());
       k.kw("PART");
       k.raw(top ? "top platen (rigid)\n" : "bottom platen (rigid)\n");
-      k.comment("       PID     SECID       MID");
+      k.fields("       PID     SECID       MID");
       k.card(Card().i(top ? pid_top : pid_bottom).i(secid_shell).i(top ? mid_top : mid_bottom));
     }
     k.kw("SET_PART_LIST");
-    k.comment("       SID");
+    k.fields("       SID");
     k.card(Card().i(1));
     k.card(Card().i(pid_top).i(pid_bottom));
     // Rubber nodes (part 1) against both platens, Coulomb friction ([KM07] section 5).
     k.kw("CONTACT_AUTOMATIC_NODES_TO_SURFACE");
-    k.comment("      SSID      MSID     SSTYP     MSTYP");
+    k.fields("      SSID      MSID     SSTYP     MSTYP");
     k.card(Card().i(pid_rubber).i(1).i(3).i(2));
-    k.comment("        FS        FD        DC        VC");
+    k.fields("        FS        FD        DC        VC");
     k.card(Card().r(setup.friction).r(setup.friction));
-    k.comment("       SFS       SFM       SST       MST");
+    k.fields("       SFS       SFM       SST       MST");
     k.card(Card());
     if (impact) {
       k.kw("INITIAL_VELOCITY_GENERATION");
-      k.comment("        ID      STYP     OMEGA        VX        VY        VZ");
+      k.fields("        ID      STYP     OMEGA        VX        VY        VZ");
       k.card(Card().i(pid_top).i(2).r(0.0).r(0.0).r(0.0).r(-setup.speed));
-      k.comment("        XC        YC        ZC        NX        NY        NZ     PHASE    IRIGID");
+      k.fields("        XC        YC        ZC        NX        NY        NZ     PHASE    IRIGID");
       k.card(Card().r(0.0).r(0.0).r(0.0).r(0.0).r(0.0).r(0.0).i(0).i(0));
     } else {
       motion_curve(k, lcid_motion, b);
       k.kw("BOUNDARY_PRESCRIBED_MOTION_RIGID");
-      k.comment("       PID       DOF       VAD      LCID        SF");
+      k.fields("       PID       DOF       VAD      LCID        SF");
       k.card(Card().i(pid_top).i(3).i(2).i(lcid_motion).r(-1.0));
     }
   }

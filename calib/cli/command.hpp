@@ -32,6 +32,7 @@ inline void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std:
 Action add_fit_curve(CLI::App& app);
 Action add_drucker(CLI::App& app);
 Action add_export(CLI::App& app);
+Action add_export_deck(CLI::App& app);
 Action add_simulate(CLI::App& app);
 Action add_make_synthetic(CLI::App& app);
 Action add_fit(CLI::App& app);
