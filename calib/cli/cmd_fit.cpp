@@ -7,6 +7,9 @@
 #include "calib/fit/definition.hpp"
 #include "calib/fit/report.hpp"
 #include "calib/io/error.hpp"
+#ifdef CALIB_HAVE_MPI
+#include "calib/fit/mpi_pool.hpp"
+#endif
 
 #include <fmt/core.h>
 
@@ -59,9 +62,23 @@ Action add_fit(CLI::App& app) {
     }
     fit::RunOptions ro;
     ro.resume = a->resume;
-    ro.progress = flags.quiet ? nullptr : &std::cerr;
+    // Under mpirun every rank runs the same fit (calib/fit/simulation_pool.hpp); rank 0 alone
+    // reports, checkpoints and writes the outputs.
+    int rank = 0, ranks = 1;
+#ifdef CALIB_HAVE_MPI
+    std::optional<fit::MpiPool> pool;
+    pool.emplace();
+    rank = pool->rank(), ranks = pool->size();
+    if (ranks > 1) ro.pool = &*pool;
+#endif
+    CommonFlags shown = flags;
+    if (rank != 0) shown = {.json = false, .quiet = true};
+    ro.checkpoint = rank == 0;
+    ro.progress = shown.quiet ? nullptr : &std::cerr;
+    if (rank == 0 && ranks > 1 && !shown.quiet)
+      std::cerr << fmt::format("calib fit {}: simulations spread over {} MPI ranks\n", def.name, ranks);
     // On a terminal: a bar over the iteration budget, the per-iteration lines printed above it.
-    ProgressBar bar(progress_wanted(flags), "fit " + def.name, /*eta_bound=*/true);
+    ProgressBar bar(progress_wanted(shown), "fit " + def.name, /*eta_bound=*/true);
     std::optional<BarLineStream> lines;
     if (bar.enabled()) {
       lines.emplace(bar);
@@ -73,6 +90,7 @@ Action add_fit(CLI::App& app) {
     const fit::FitResult r = fit::run_fit(def, prepared, ro);
     lines.reset();
     bar.finish();
+    if (rank != 0) return r.converged ? kOk : kNotConverged;
     const auto files = fit::write_outputs(r, def, out);
     if (!flags.quiet) {
       std::cerr << fmt::format("calib fit {}: {} in {} iterations, cost {:.6g}, {:.1f} s, {} rejected trial points\n", r.name,
@@ -85,6 +103,7 @@ Action add_fit(CLI::App& app) {
     if (flags.json) {
       nlohmann::json j = fit::result_json(r);
       j["output_dir"] = out.string();
+      j["mpi_ranks"] = ranks;
       print_json(j);
     }
     return r.converged ? kOk : kNotConverged;

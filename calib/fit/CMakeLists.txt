@@ -16,3 +16,12 @@ get_target_property(_calib_spec_sources calib_specimens SOURCES)
 if(NOT _calib_spec_sources MATCHES "homogeneous_block")
   target_sources(calib_fit PRIVATE ${PROJECT_SOURCE_DIR}/specimens/homogeneous_block.cpp)
 endif()
+# Where the simulations of a batch run (simulation_pool.hpp): here, or over MPI ranks with
+# -DCALIB_MPI=ON (mpi_pool.hpp; OpenMPI from Debian).
+target_sources(calib_fit PRIVATE simulation_pool.cpp)
+if(CALIB_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_sources(calib_fit PRIVATE mpi_pool.cpp)
+  target_link_libraries(calib_fit PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(calib_fit PUBLIC CALIB_HAVE_MPI=1)
+endif()

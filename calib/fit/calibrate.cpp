@@ -37,8 +37,9 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 class Evaluator {
  public:
   Evaluator(const std::vector<PreparedExperiment>& ex, const ParameterTable& table, const models::MaterialSet& base,
-            const OptimizerOptions& opt)
-      : ex_(ex), table_(table), base_(base), fd_step_(opt.fd_step), fd_central_(opt.fd_central), threads_(opt.threads) {
+            const OptimizerOptions& opt, SimulationPool* pool)
+      : ex_(ex), table_(table), base_(base), fd_step_(opt.fd_step), fd_central_(opt.fd_central), threads_(opt.threads),
+        pool_(pool), cost_hint_(ex.size(), 1.0) {
     for (int i : table_.free_indices()) {
       const Parameter& p = table_.rows()[i];
       lb_.push_back(p.lower / p.scale);
@@ -74,34 +75,48 @@ class Evaluator {
     run_points(points);
   }
 
-  // Every simulation of every experiment at these points into the cache, in one parallel loop.
+  // Every simulation of every experiment at these points into the cache, as one batch: here in
+  // one parallel loop, or spread over the ranks of the pool (simulation_pool.hpp).
   void run_points(const std::vector<std::vector<double>>& points) {
-    std::vector<std::pair<std::size_t, std::vector<double>>> tasks;
+    std::vector<SimulationTask> tasks;
     for (const auto& p : points)
       for (std::size_t e = 0; e < ex_.size(); ++e)
-        if (!cache_.count({e, p})) tasks.emplace_back(e, p);
+        if (!cache_.count({e, p})) tasks.push_back({e, p});
     if (tasks.empty()) return;
-    std::vector<Entry> out(tasks.size());
-    const int nt = threads_ > 0 ? threads_ : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic) num_threads(nt)
-    for (std::size_t k = 0; k < tasks.size(); ++k) {
-      const auto& [e, p] = tasks[k];
+    const auto run_one = [this](const SimulationTask& t) {
+      const auto t0 = Clock::now();
+      SimulationOutcome o;
       try {
-        const models::MaterialSet m = table_at(p).apply(base_);
-        SimOutput s = ex_[e].simulate(m, ex_[e].x);
-        if (s.y.size() != ex_[e].x.size()) throw std::runtime_error("simulator returned a curve of the wrong length");
+        const models::MaterialSet m = table_at(t.z).apply(base_);
+        SimOutput s = ex_[t.experiment].simulate(m, ex_[t.experiment].x);
+        if (s.y.size() != ex_[t.experiment].x.size()) throw std::runtime_error("simulator returned a curve of the wrong length");
         for (double v : s.y)
           if (!std::isfinite(v)) throw std::runtime_error("simulator returned a non-finite value");
-        out[k] = {true, std::move(s.y), s.steps, s.volume_fraction, {}};
+        o = {true, std::move(s.y), s.steps, s.volume_fraction, 0.0, {}};
       } catch (const std::exception& err) {
-        out[k] = {false, {}, 0, 0.0, err.what()};
+        o = {false, {}, 0, 0.0, 0.0, err.what()};
       }
+      o.seconds = seconds_since(t0);
+      return o;
+    };
+    std::vector<SimulationOutcome> out;
+    if (pool_) {
+      out = pool_->run(tasks, cost_hint_, run_one, threads_);
+    } else {
+      out.resize(tasks.size());
+      const int nt = threads_ > 0 ? threads_ : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic) num_threads(nt)
+      for (std::size_t k = 0; k < tasks.size(); ++k) out[k] = run_one(tasks[k]);
     }
     for (std::size_t k = 0; k < tasks.size(); ++k) {
       simulations_ += 1;
       fe_steps_ += out[k].steps;
       if (out[k].ok && out[k].volume_fraction > 0.0) volume_fraction_ = out[k].volume_fraction;
-      cache_[tasks[k]] = std::move(out[k]);
+      // Load balancing of the next batches: the last run time of each experiment (every rank
+      // sees the same, gathered, numbers).
+      if (out[k].ok && out[k].seconds > 0.0) cost_hint_[tasks[k].experiment] = out[k].seconds;
+      cache_[{tasks[k].experiment, tasks[k].z}] = Entry{out[k].ok, std::move(out[k].y), out[k].steps, out[k].volume_fraction,
+                                                        std::move(out[k].error)};
     }
   }
 
@@ -215,6 +230,8 @@ class Evaluator {
   double fd_step_;
   bool fd_central_ = true;
   int threads_;
+  SimulationPool* pool_ = nullptr;  // nullptr: run batches here
+  std::vector<double> cost_hint_;   // per experiment, seconds of its last run
   std::vector<double> lb_, ub_, scale_;
   std::map<std::pair<std::size_t, std::vector<double>>, Entry> cache_;
   std::set<std::vector<double>> failed_centers_;
@@ -595,13 +612,31 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J, const std::vec
     if (undetermined[j])
       for (Eigen::Index b = 0; b < n; ++b) id.covariance(j, b) = id.covariance(b, j) = kNaN;
   }
+  // Pairs: |rho| > 0.99 the data hardly separate them; |rho| > 0.95 only weakly (a 5 % error of
+  // one is then compensated by the other within the noise: the no-45-degree cord fit of
+  // fits/table1_angle.json lands 13 % off in area at |rho(area, angle)| = 0.968). Either way the
+  // pair is reported as not determined, with the remedy where calib knows one.
   for (Eigen::Index a = 0; a < n; ++a)
-    for (Eigen::Index b = a + 1; b < n; ++b)
-      if (std::abs(id.correlation(a, b)) > 0.99) {
-        id.determined = false;
-        id.flags.push_back("|correlation(" + names[a] + ", " + names[b] + ")| = " + fmt_num(std::abs(id.correlation(a, b))) +
-                           " > 0.99: the data hardly separate them");
-      }
+    for (Eigen::Index b = a + 1; b < n; ++b) {
+      const double rho = std::abs(id.correlation(a, b));
+      if (!(rho > 0.95)) continue;
+      id.determined = false;
+      std::string msg = "|correlation(" + names[a] + ", " + names[b] + ")| = " + fmt_num(rho) +
+                        (rho > 0.99 ? " > 0.99: the data hardly separate them" : " > 0.95: the data separate them only weakly");
+      const double sa = id.std_error[static_cast<std::size_t>(a)], sb = id.std_error[static_cast<std::size_t>(b)];
+      if (std::isfinite(sa) && std::isfinite(sb) && values[a] != 0.0 && values[b] != 0.0)
+        msg += " (95 % intervals +-" + fmt_num(100 * t * sa / std::abs(values[a])) + " % and +-" +
+               fmt_num(100 * t * sb / std::abs(values[b])) + " %)";
+      const auto is = [&](const char* x, const char* y) {
+        return (names[a] == x && names[b] == y) || (names[a] == y && names[b] == x);
+      };
+      if (is("cord_area", "cord_angle_deg") || is("cord_E", "cord_angle_deg"))
+        msg += ". A tension test along the tyre direction sees the cords only through their axial stiffness "
+               "resolved on the load, E*A times a function of the angle, so a smaller angle trades for a smaller area; "
+               "tension at another in-plane angle separates them: add a tension_x experiment cut at 45 degrees "
+               "(specimen setting \"specimen_angle_deg\": 45, embedded cords; fits/table1_angle_45.json)";
+      id.flags.push_back(msg);
+    }
   return id;
 }
 
@@ -675,7 +710,7 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
       st.message = c.at("message").get<std::string>();
       st.wall_s = c.at("wall_s").get<double>();
       st.history = history_from(c.at("history"));
-      Evaluator ev(prepared[k], table, def.material, sd.optimizer);
+      Evaluator ev(prepared[k], table, def.material, sd.optimizer, opt.pool);
       finish_stage(st, ev, table.free_scaled());
       st.failed_points += c.at("failed_points").get<int>();
       total_iterations += st.iterations;
@@ -702,7 +737,7 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
       for (const auto& [n, v] : sd.set) table.at(n).value = v;
     }
 
-    Evaluator ev(prepared[k], table, def.material, sd.optimizer);
+    Evaluator ev(prepared[k], table, def.material, sd.optimizer, opt.pool);
     std::vector<double> z = table.free_scaled();
     auto write_checkpoint = [&](const std::vector<double>& zc, double r, int its, bool gdone) {
       if (!opt.checkpoint) return;
@@ -760,6 +795,10 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
             },
             &ctx);
         if (g.method.rfind("GN_", 0) == 0 || g.method.rfind("GD_", 0) == 0) no.set_population(0);
+        // NLopt's stochastic methods seed from the clock unless told (NLopt reference, "Pseudorandom
+        // numbers"): the definition's seed makes a fit repeatable, and every MPI rank take the
+        // same path (simulation_pool.hpp).
+        nlopt::srand(static_cast<unsigned long>(g.seed));
         std::vector<double> x = z;
         double fmin = 0.0;
         try {

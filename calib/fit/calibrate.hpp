@@ -23,6 +23,7 @@
 #include "calib/fit/definition.hpp"
 #include "calib/fit/parameters.hpp"
 #include "calib/fit/registry.hpp"
+#include "calib/fit/simulation_pool.hpp"
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
@@ -123,6 +124,10 @@ struct RunOptions {
   std::optional<std::filesystem::path> output_dir;  // overrides the definition's
   bool checkpoint = true;              // write output_dir/checkpoint.json after every iteration
   int stop_after_iterations = -1;      // testing: abort (as if killed) after this many iterations
+  // Where the simulation batches run (simulation_pool.hpp); nullptr: here, OpenMP threads.
+  // With an MPI pool every rank calls run_fit identically; give rank 0 alone the progress
+  // stream and checkpoint = true.
+  SimulationPool* pool = nullptr;
 };
 
 // Reads every experiment of every stage, converts abscissae, builds simulators: all checks that

@@ -1,6 +1,6 @@
 # calib/fit tests: one executable; the default suite stays under a few minutes on 2 cores,
 # longer runs carry the ctest label "validation" (Catch tag [validation]).
-add_executable(fit_tests fit_framework_test.cpp fit_fe_test.cpp plot_test.cpp report_html_test.cpp)
+add_executable(fit_tests fit_framework_test.cpp fit_fe_test.cpp plot_test.cpp report_html_test.cpp identifiability_test.cpp)
 target_link_libraries(fit_tests PRIVATE calib_fit calib_catch_main)
 target_compile_definitions(fit_tests PRIVATE CALIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(fit_tests TEST_SPEC "~[validation]~[chromium]")
@@ -13,3 +13,12 @@ set_tests_properties(fit_cli:scale_cords PROPERTIES PASS_REGULAR_EXPRESSION "\"b
 # failure instead. The test bounds chromium itself at 60 s (coreutils timeout).
 add_test(NAME fit:report_html_chromium COMMAND fit_tests "[chromium]")
 set_tests_properties(fit:report_html_chromium PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: chromium not found" TIMEOUT 120)
+
+# MPI fits (calib/fit/mpi_pool.hpp, -DCALIB_MPI=ON): mpirun -np 2 and 3 against serial, and a
+# rank killed mid-fit then resumed (tests/fit/mpi_fit_test.sh). LABEL mpi.
+if(CALIB_MPI AND TARGET calib)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_test(NAME mpi_fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_fit_test.sh $<TARGET_FILE:calib> ${MPIEXEC_EXECUTABLE}
+                                ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_fit_work)
+  set_tests_properties(mpi_fit PROPERTIES LABELS mpi TIMEOUT 1200)
+endif()
