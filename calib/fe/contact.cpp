@@ -141,11 +141,11 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
   // Master stiffness from the current segment (7.2, shell: K A / max diagonal).
   km_.resize(ns);
   double h = 0.0, reach = 0.0;
-  std::vector<std::array<double, 6>> box(ns);
+  box_.resize(ns);
   for (std::size_t s = 0; s < ns; ++s) {
     const Quad& q = master_.segments[s];
     double d13 = 0, d24 = 0;
-    auto& b = box[s];
+    auto& b = box_[s];
     b = {1e300, 1e300, 1e300, -1e300, -1e300, -1e300};
     for (int d = 0; d < 3; ++d) {
       d13 += std::pow(nodes.x[d][q[2]] - nodes.x[d][q[0]], 2);
@@ -164,21 +164,88 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
   }
   // Uniform grid (7.1 step 1): each segment box inflated by the contact reach goes into every
   // cell it overlaps; a slave looks only in its own cell.
+  // Stored as a dense bucket grid over the covered cells (the per-cycle std::sort of the
+  // (key, segment) list was ~30 % of the plate-impact run): cells filled in ascending segment
+  // order, so each list is ordered as the sorted list's equal range was.
   const double cell = std::max(h, 2.0 * reach) + 1e-12;
-  grid_.clear();
+  cells_.resize(ns);
+  long long cmin[3] = {0, 0, 0}, cmax[3] = {-1, -1, -1};
+  std::size_t entries = 0;
   for (std::size_t s = 0; s < ns; ++s) {
-    const auto& b = box[s];
-    long long lo[3], hi[3];
+    const auto& b = box_[s];
+    auto& c = cells_[s];
     for (int d = 0; d < 3; ++d) {
-      lo[d] = static_cast<long long>(std::floor((b[d] - reach) / cell));
-      hi[d] = static_cast<long long>(std::floor((b[3 + d] + reach) / cell));
+      c[d] = static_cast<long long>(std::floor((b[d] - reach) / cell));
+      c[3 + d] = static_cast<long long>(std::floor((b[3 + d] + reach) / cell));
+      cmin[d] = s == 0 ? c[d] : std::min(cmin[d], c[d]);
+      cmax[d] = s == 0 ? c[3 + d] : std::max(cmax[d], c[3 + d]);
     }
-    for (long long i = lo[0]; i <= hi[0]; ++i)
-      for (long long j = lo[1]; j <= hi[1]; ++j)
-        for (long long k = lo[2]; k <= hi[2]; ++k) grid_.push_back({cell_key(i, j, k), static_cast<int>(s)});
+    entries += static_cast<std::size_t>((c[3] - c[0] + 1) * (c[4] - c[1] + 1) * (c[5] - c[2] + 1));
   }
-  std::sort(grid_.begin(), grid_.end());
+  // Dense unless the boxes are spread over many more cells than they fill (a segment flung far
+  // away): then the sorted list, whose cost does not depend on the extent.
+  double ncell = 1.0;
+  for (int d = 0; d < 3; ++d) {
+    glo_[d] = cmin[d];
+    gn_[d] = cmax[d] - cmin[d] + 1;
+    ncell *= static_cast<double>(std::max<long long>(gn_[d], 0));
+  }
+  dense_ = ns > 0 && ncell <= 8.0 * static_cast<double>(entries) + 4096.0;
+  if (dense_) {
+    const auto nc = static_cast<std::size_t>(ncell);
+    cell_ptr_.assign(nc + 1, 0);
+    auto cid = [&](long long i, long long j, long long k) {
+      return static_cast<std::size_t>(((k - glo_[2]) * gn_[1] + (j - glo_[1])) * gn_[0] + (i - glo_[0]));
+    };
+    for (std::size_t s = 0; s < ns; ++s) {
+      const auto& c = cells_[s];
+      for (long long k = c[2]; k <= c[5]; ++k)
+        for (long long j = c[1]; j <= c[4]; ++j)
+          for (long long i = c[0]; i <= c[3]; ++i) ++cell_ptr_[cid(i, j, k) + 1];
+    }
+    for (std::size_t c = 0; c < nc; ++c) cell_ptr_[c + 1] += cell_ptr_[c];
+    cell_seg_.resize(entries);
+    // Fill with a running cursor per cell (cell_ptr_[c] advanced, restored by the shift below).
+    for (std::size_t s = 0; s < ns; ++s) {
+      const auto& c = cells_[s];
+      for (long long k = c[2]; k <= c[5]; ++k)
+        for (long long j = c[1]; j <= c[4]; ++j)
+          for (long long i = c[0]; i <= c[3]; ++i) cell_seg_[static_cast<std::size_t>(cell_ptr_[cid(i, j, k)]++)] = static_cast<int>(s);
+    }
+    for (std::size_t c = nc; c > 0; --c) cell_ptr_[c] = cell_ptr_[c - 1];
+    cell_ptr_[0] = 0;
+  } else {
+    grid_.clear();
+    for (std::size_t s = 0; s < ns; ++s) {
+      const auto& c = cells_[s];
+      for (long long i = c[0]; i <= c[3]; ++i)
+        for (long long j = c[1]; j <= c[4]; ++j)
+          for (long long k = c[2]; k <= c[5]; ++k) grid_.push_back({cell_key(i, j, k), static_cast<int>(s)});
+    }
+    std::sort(grid_.begin(), grid_.end());
+    cell_seg_.resize(grid_.size());
+    for (std::size_t e = 0; e < grid_.size(); ++e) cell_seg_[e] = grid_[e].second;
+  }
+  // Candidate segments of the cell holding x: [first, last) into cell_seg_ or grid_.
+  auto candidates = [&](const double x[3], const int*& first, const int*& last) {
+    long long ijk[3];
+    for (int d = 0; d < 3; ++d) ijk[d] = static_cast<long long>(std::floor(x[d] / cell));
+    first = last = nullptr;
+    if (dense_) {
+      for (int d = 0; d < 3; ++d)
+        if (ijk[d] < glo_[d] || ijk[d] >= glo_[d] + gn_[d]) return;
+      const auto c = static_cast<std::size_t>(((ijk[2] - glo_[2]) * gn_[1] + (ijk[1] - glo_[1])) * gn_[0] + (ijk[0] - glo_[0]));
+      first = cell_seg_.data() + cell_ptr_[c];
+      last = cell_seg_.data() + cell_ptr_[c + 1];
+      return;
+    }
+    auto range = std::equal_range(grid_.begin(), grid_.end(), std::pair<long long, int>{cell_key(ijk[0], ijk[1], ijk[2]), -1},
+                                  [](const auto& a, const auto& b) { return a.first < b.first; });
+    first = cell_seg_.data() + (range.first - grid_.begin());
+    last = cell_seg_.data() + (range.second - grid_.begin());
+  };
 
+  const double pre = 1.25 * reach;
   for (Index i : touched_)
     for (int d = 0; d < 3; ++d) fc_now_[d][i] = 0.0;
   double w_fric = 0.0, spring_dt = 1e300;
@@ -188,16 +255,24 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     const Index sn = slaves_[k];
     SlaveState& S = state_[k];
     const double xs[3] = {nodes.x[0][sn], nodes.x[1][sn], nodes.x[2][sn]};
-    const long long key = cell_key(static_cast<long long>(std::floor(xs[0] / cell)), static_cast<long long>(std::floor(xs[1] / cell)),
-                                   static_cast<long long>(std::floor(xs[2] / cell)));
-    auto range = std::equal_range(grid_.begin(), grid_.end(), std::pair<long long, int>{key, -1},
-                                  [](const auto& a, const auto& b) { return a.first < b.first; });
+    const int *first = nullptr, *last = nullptr;
+    candidates(xs, first, last);
     int best = -1;
     double best_abs = 1e300;
     Projection bestP;
-    for (auto it = range.first; it != range.second; ++it) {
-      const int s = it->second;
-      if (s < 0) continue;
+    for (const int* it = first; it != last; ++it) {
+      const int s = *it;
+      // Box test before the Newton projection: a segment can hold the slave in contact only if
+      // |dist| < t/2 + release <= reach, and then the slave lies within reach of the foot point,
+      // which is in the segment's box (|xi|, |eta| <= 1 + 1e-6); 1.25 reach covers the 1e-6
+      // extrapolation and an unconverged tangential residual. Skipped segments could only have
+      // been the nearest of segments all out of reach (no contact either way; the slave's side
+      // is then re-taken when it comes within reach, at least reach - t/2 before touching, far
+      // more than one cycle's motion). Most cell candidates fail it (cells are 2 reach wide).
+      const auto& bx = box_[s];
+      if (xs[0] < bx[0] - pre || xs[0] > bx[3] + pre || xs[1] < bx[1] - pre || xs[1] > bx[4] + pre || xs[2] < bx[2] - pre ||
+          xs[2] > bx[5] + pre)
+        continue;
       double X[4][3];
       for (int I = 0; I < 4; ++I)
         for (int d = 0; d < 3; ++d) X[I][d] = nodes.x[d][master_.segments[s][I]];

@@ -4,7 +4,12 @@
 //
 // Per cycle (a ForceSet, evaluated at x^n with v^(n-1/2) and dt^(n-1/2)):
 //   search   uniform grid over the segment bounding boxes (inflated by t/2 + release depth),
-//            rebuilt every cycle (7.1 step 1: our models are small);
+//            rebuilt every cycle (7.1 step 1) as a dense bucket grid (counting sort, CSR) over
+//            the cells the boxes cover, O(segments + cells) and no allocation once sized; a
+//            slave reads its own cell's list. The candidates of a slave and their order
+//            (ascending segment) are those of a sorted (cell key, segment) list, so the choice
+//            of segment does not depend on how the grid is stored (a sorted list is kept as
+//            the fallback when the covered cells would be many more than the entries);
 //   project  closest point on the bilinear segment by Newton on (x_s - x(xi,eta)).x_xi = 0,
 //            .x_eta = 0; accepted inside |xi|, |eta| <= 1 + 1e-6; the smallest |distance| wins;
 //   gap      g = side (n . (x_s - x_c)) - t/2, side = the side of the mid-surface the slave was on
@@ -102,7 +107,13 @@ class NodeToSurfaceContact final : public ForceSet {
   std::vector<double> km_;  // per segment master stiffness
   NodeSet touched_;         // slaves + master nodes
   std::array<std::vector<double>, 3> fc_prev_, fc_now_;
-  std::vector<std::pair<long long, int>> grid_;
+  // Search grid, rebuilt each cycle into these buffers (no per-cycle allocation once sized).
+  std::vector<std::array<double, 6>> box_;           // per segment: min xyz, max xyz
+  std::vector<std::array<long long, 6>> cells_;      // per segment: lo ijk, hi ijk of the inflated box
+  long long glo_[3] = {0, 0, 0}, gn_[3] = {0, 0, 0};  // dense grid: first cell, cells per axis
+  bool dense_ = true;
+  std::vector<int> cell_ptr_, cell_seg_;             // dense: CSR cell -> segments (ascending)
+  std::vector<std::pair<long long, int>> grid_;      // fallback: sorted (cell key, segment)
   double e_total_ = 0.0, e_fric_ = 0.0, max_pen_ = 0.0, max_pen_ratio_ = 0.0, dt0_ = 0.0, spring_dt_ = 1e300;
   int active_ = 0;
   std::array<double, 3> fsum_{0, 0, 0};
