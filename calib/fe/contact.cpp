@@ -119,7 +119,8 @@ NodeToSurfaceContact::NodeToSurfaceContact(std::string name, NodeSet slaves, std
     throw std::invalid_argument("NodeToSurfaceContact: one thickness per master segment");
   if (opt_.soft != 0 && opt_.soft != 1) throw std::invalid_argument("NodeToSurfaceContact: SOFT 0 or 1");
   state_.assign(slaves_.size(), {});
-  touched_ = merge(slaves_, nodes_of(master_.segments));
+  master_nodes_ = nodes_of(master_.segments);
+  touched_ = merge(slaves_, master_nodes_);
 }
 
 void NodeToSurfaceContact::reset() {
@@ -128,46 +129,21 @@ void NodeToSurfaceContact::reset() {
   e_total_ = e_fric_ = max_pen_ = max_pen_ratio_ = dt0_ = 0.0;
   spring_dt_ = 1e300;
   km_.clear();
+  grid_valid_ = false;
 }
 
-void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyIncrement& de) {
-  const std::size_t n = nodes.size(), ns = master_.segments.size();
-  if (fc_prev_[0].size() != n)
-    for (int d = 0; d < 3; ++d) {
-      fc_prev_[d].assign(n, 0.0);
-      fc_now_[d].assign(n, 0.0);
-    }
-  if (dt > 0 && dt0_ == 0.0) dt0_ = dt;
-  // Master stiffness from the current segment (7.2, shell: K A / max diagonal).
-  km_.resize(ns);
-  double h = 0.0, reach = 0.0;
-  box_.resize(ns);
-  for (std::size_t s = 0; s < ns; ++s) {
-    const Quad& q = master_.segments[s];
-    double d13 = 0, d24 = 0;
-    auto& b = box_[s];
-    b = {1e300, 1e300, 1e300, -1e300, -1e300, -1e300};
-    for (int d = 0; d < 3; ++d) {
-      d13 += std::pow(nodes.x[d][q[2]] - nodes.x[d][q[0]], 2);
-      d24 += std::pow(nodes.x[d][q[3]] - nodes.x[d][q[1]], 2);
-      for (Index i : q) {
-        b[d] = std::min(b[d], nodes.x[d][i]);
-        b[3 + d] = std::max(b[3 + d], nodes.x[d][i]);
-      }
-    }
-    const double A = quad_area(nodes, q);
-    km_[s] = opt_.slsfac * opt_.sfm * master_.bulk_modulus * A / std::sqrt(std::max(d13, d24));
-    for (int d = 0; d < 3; ++d) h = std::max(h, b[3 + d] - b[d]);
-    const double tm = opt_.ignore_thickness ? 0.0 : master_.thickness[s];
-    const double rel = opt_.release_depth > 0 ? opt_.release_depth : (tm > 0 ? tm : 0.5 * std::sqrt(A));
-    reach = std::max(reach, 0.5 * tm + rel);
+void NodeToSurfaceContact::build_grid(const Nodes& nodes, double h, double pre, double skin) {
+  const std::size_t ns = master_.segments.size();
+  const double inflate = pre + skin;
+  const double cell = std::max(h, 2.0 * inflate) + 1e-12;
+  grid_cell_ = cell;
+  grid_pre_ = pre;
+  grid_skin_ = skin;
+  grid_valid_ = true;
+  for (int d = 0; d < 3; ++d) {
+    grid_x_[d].resize(master_nodes_.size());
+    for (std::size_t k = 0; k < master_nodes_.size(); ++k) grid_x_[d][k] = nodes.x[d][master_nodes_[k]];
   }
-  // Uniform grid (7.1 step 1): each segment box inflated by the contact reach goes into every
-  // cell it overlaps; a slave looks only in its own cell.
-  // Stored as a dense bucket grid over the covered cells (the per-cycle std::sort of the
-  // (key, segment) list was ~30 % of the plate-impact run): cells filled in ascending segment
-  // order, so each list is ordered as the sorted list's equal range was.
-  const double cell = std::max(h, 2.0 * reach) + 1e-12;
   cells_.resize(ns);
   long long cmin[3] = {0, 0, 0}, cmax[3] = {-1, -1, -1};
   std::size_t entries = 0;
@@ -175,8 +151,8 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     const auto& b = box_[s];
     auto& c = cells_[s];
     for (int d = 0; d < 3; ++d) {
-      c[d] = static_cast<long long>(std::floor((b[d] - reach) / cell));
-      c[3 + d] = static_cast<long long>(std::floor((b[3 + d] + reach) / cell));
+      c[d] = static_cast<long long>(std::floor((b[d] - inflate) / cell));
+      c[3 + d] = static_cast<long long>(std::floor((b[3 + d] + inflate) / cell));
       cmin[d] = s == 0 ? c[d] : std::min(cmin[d], c[d]);
       cmax[d] = s == 0 ? c[3 + d] : std::max(cmax[d], c[3 + d]);
     }
@@ -226,6 +202,64 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     cell_seg_.resize(grid_.size());
     for (std::size_t e = 0; e < grid_.size(); ++e) cell_seg_[e] = grid_[e].second;
   }
+}
+
+void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyIncrement& de) {
+  const std::size_t n = nodes.size(), ns = master_.segments.size();
+  if (fc_prev_[0].size() != n)
+    for (int d = 0; d < 3; ++d) {
+      fc_prev_[d].assign(n, 0.0);
+      fc_now_[d].assign(n, 0.0);
+    }
+  if (dt > 0 && dt0_ == 0.0) dt0_ = dt;
+  // Master stiffness from the current segment (7.2, shell: K A / max diagonal).
+  km_.resize(ns);
+  double h = 0.0, reach = 0.0;
+  box_.resize(ns);
+  for (std::size_t s = 0; s < ns; ++s) {
+    const Quad& q = master_.segments[s];
+    double d13 = 0, d24 = 0;
+    auto& b = box_[s];
+    b = {1e300, 1e300, 1e300, -1e300, -1e300, -1e300};
+    for (int d = 0; d < 3; ++d) {
+      d13 += std::pow(nodes.x[d][q[2]] - nodes.x[d][q[0]], 2);
+      d24 += std::pow(nodes.x[d][q[3]] - nodes.x[d][q[1]], 2);
+      for (Index i : q) {
+        b[d] = std::min(b[d], nodes.x[d][i]);
+        b[3 + d] = std::max(b[3 + d], nodes.x[d][i]);
+      }
+    }
+    const double A = quad_area(nodes, q);
+    km_[s] = opt_.slsfac * opt_.sfm * master_.bulk_modulus * A / std::sqrt(std::max(d13, d24));
+    for (int d = 0; d < 3; ++d) h = std::max(h, b[3 + d] - b[d]);
+    const double tm = opt_.ignore_thickness ? 0.0 : master_.thickness[s];
+    const double rel = opt_.release_depth > 0 ? opt_.release_depth : (tm > 0 ? tm : 0.5 * std::sqrt(A));
+    reach = std::max(reach, 0.5 * tm + rel);
+  }
+  // Search grid (7.1 step 1): each segment box inflated by pre + skin goes into every cell it
+  // overlaps; a slave looks only in its own cell. A slave is tested against a segment only if it
+  // lies in the segment's CURRENT box inflated by pre = 1.25 reach (box test in the slave loop
+  // below), so the grid only has to list a superset of those segments per cell: built with boxes
+  // inflated by pre + skin, it stays such a superset while no master node has moved more than
+  // `skin` along any axis since the build (a box face moves at most as far as its nodes) and pre
+  // has not grown. Checked every cycle (one pass over the master nodes), rebuilt when violated:
+  // with skin = reach / 2 (1.2 mm for the 1.6 mm plate) and plate nodes at <= ~0.02 mm per cycle
+  // the 135 m/s ribbon case rebuilds every ~60 cycles or less often, not every cycle. Stored as a
+  // dense bucket grid over the covered cells (the per-cycle std::sort of a (key, segment) list was
+  // ~30 % of the plate-impact run): cells filled in ascending segment order, so each list is
+  // ordered as the sorted list's equal range was.
+  const double pre = 1.25 * reach;
+  bool rebuild = !grid_valid_ || pre > grid_pre_ || grid_x_[0].size() != master_nodes_.size();
+  if (!rebuild)
+    for (int d = 0; d < 3 && !rebuild; ++d) {
+      const double* x = nodes.x[d].data();
+      const double* x0 = grid_x_[d].data();
+      double m = 0.0;
+      for (std::size_t k = 0; k < master_nodes_.size(); ++k) m = std::max(m, std::abs(x[master_nodes_[k]] - x0[k]));
+      rebuild = m > grid_skin_;
+    }
+  if (rebuild) build_grid(nodes, h, pre, 0.5 * reach);
+  const double cell = grid_cell_;
   // Candidate segments of the cell holding x: [first, last) into cell_seg_ or grid_.
   auto candidates = [&](const double x[3], const int*& first, const int*& last) {
     long long ijk[3];
@@ -245,7 +279,6 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     last = cell_seg_.data() + (range.second - grid_.begin());
   };
 
-  const double pre = 1.25 * reach;
   for (Index i : touched_)
     for (int d = 0; d < 3; ++d) fc_now_[d][i] = 0.0;
   double w_fric = 0.0, spring_dt = 1e300;
@@ -268,7 +301,7 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
       // extrapolation and an unconverged tangential residual. Skipped segments could only have
       // been the nearest of segments all out of reach (no contact either way; the slave's side
       // is then re-taken when it comes within reach, at least reach - t/2 before touching, far
-      // more than one cycle's motion). Most cell candidates fail it (cells are 2 reach wide).
+      // more than one cycle's motion). Most cell candidates fail it (cells are > 2 pre wide).
       const auto& bx = box_[s];
       if (xs[0] < bx[0] - pre || xs[0] > bx[3] + pre || xs[1] < bx[1] - pre || xs[1] > bx[4] + pre || xs[2] < bx[2] - pre ||
           xs[2] > bx[5] + pre)

@@ -3,13 +3,14 @@
 // with the thickness offset +-t/2 (7.1 step 3).
 //
 // Per cycle (a ForceSet, evaluated at x^n with v^(n-1/2) and dt^(n-1/2)):
-//   search   uniform grid over the segment bounding boxes (inflated by t/2 + release depth),
-//            rebuilt every cycle (7.1 step 1) as a dense bucket grid (counting sort, CSR) over
-//            the cells the boxes cover, O(segments + cells) and no allocation once sized; a
-//            slave reads its own cell's list. The candidates of a slave and their order
-//            (ascending segment) are those of a sorted (cell key, segment) list, so the choice
-//            of segment does not depend on how the grid is stored (a sorted list is kept as
-//            the fallback when the covered cells would be many more than the entries);
+//   search   a slave is projected on the segments whose current bounding box, inflated by
+//            1.25 (t/2 + release depth), holds it (ascending segment order), found through a
+//            uniform grid (7.1 step 1) of the boxes inflated by that plus a skin of half the
+//            reach, rebuilt only when a master node has moved more than the skin since the
+//            last build (Verlet-list idea: the grid then still lists every such segment); a
+//            dense bucket grid (counting sort, CSR) over the covered cells, no allocation once
+//            sized (a sorted (cell key, segment) list is the fallback when the boxes are spread
+//            over far more cells than they fill);
 //   project  closest point on the bilinear segment by Newton on (x_s - x(xi,eta)).x_xi = 0,
 //            .x_eta = 0; accepted inside |xi|, |eta| <= 1 + 1e-6; the smallest |distance| wins;
 //   gap      g = side (n . (x_s - x_c)) - t/2, side = the side of the mid-surface the slave was on
@@ -107,8 +108,14 @@ class NodeToSurfaceContact final : public ForceSet {
   std::vector<double> km_;  // per segment master stiffness
   NodeSet touched_;         // slaves + master nodes
   std::array<std::vector<double>, 3> fc_prev_, fc_now_;
-  // Search grid, rebuilt each cycle into these buffers (no per-cycle allocation once sized).
-  std::vector<std::array<double, 6>> box_;           // per segment: min xyz, max xyz
+  void build_grid(const Nodes& nodes, double h, double pre, double skin);
+
+  // Search grid (rebuilt into these buffers when the skin is used up; see add_forces).
+  std::vector<std::array<double, 6>> box_;           // per segment, current: min xyz, max xyz
+  NodeSet master_nodes_;                             // nodes of the segments
+  std::array<std::vector<double>, 3> grid_x_;        // their positions at the last build
+  double grid_cell_ = 0.0, grid_pre_ = 0.0, grid_skin_ = 0.0;
+  bool grid_valid_ = false;
   std::vector<std::array<long long, 6>> cells_;      // per segment: lo ijk, hi ijk of the inflated box
   long long glo_[3] = {0, 0, 0}, gn_[3] = {0, 0, 0};  // dense grid: first cell, cells per axis
   bool dense_ = true;
