@@ -161,6 +161,7 @@ ShellSet::ShellSet(std::string name, const Nodes& nodes, QuadConnectivity quads,
       if (i < 0 || static_cast<std::size_t>(i) >= n) throw std::invalid_argument("ShellSet: node index out of range");
   c_ = std::sqrt(mat_.E / (mat_.rho * (1.0 - mat_.nu * mat_.nu)));
   for (auto* a : {&s11_, &s22_, &s12_, &ep_}) a->assign(ne * nip_, 0.0);
+  sy_.assign(ne * nip_, law_.yield_stress(0.0));
   qx_.assign(ne, 0.0);
   qy_.assign(ne, 0.0);
   for (auto& a : hg_) a.assign(ne, 0.0);
@@ -248,6 +249,7 @@ void ShellSet::add_mass(std::vector<double>& m) const {
 
 void ShellSet::reset_history() {
   for (auto* a : {&s11_, &s22_, &s12_, &ep_, &qx_, &qy_}) std::fill(a->begin(), a->end(), 0.0);
+  std::fill(sy_.begin(), sy_.end(), law_.yield_stress(0.0));
   for (auto& a : hg_) std::fill(a.begin(), a.end(), 0.0);
   for (auto& a : strain_) std::fill(a.begin(), a.end(), 0.0);
   for (auto& a : f_prev_) std::fill(a.begin(), a.end(), 0.0);
@@ -292,6 +294,7 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
   const double cB = opt_.hg_bending * E * th * th * th / 192.0, cW = opt_.hg_transverse * kappa * G * th * th * th / 12.0,
                cM = opt_.hg_membrane * E * th / 8.0;
   const double h[4] = {1.0, -1.0, 1.0, -1.0};
+  const double nu_el = law_.poisson_ratio(), c0_el = law_.youngs_modulus() / (1.0 - nu_el * nu_el), G_el = law_.shear_modulus();
   const auto& W = rot_->w;
   double dtmin = 1e300, hg_work = 0.0, warp = 0.0;
   Index who = -1;
@@ -375,20 +378,34 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
 
     // Through-thickness integration (5.3) and resultants (5.4): N = sum sigma w t/2,
     // M = sum z sigma w t/2 (M conjugate to kappa: power = A (N.d_m + M.kappa + Q.gamma)).
+    // Elastic points (most of the plate, most of the time) are done here: the trial stress and
+    // yield test are PiecewiseLinearJ2::update_plane_stress's own expressions (same result to
+    // the bit), with sigma_y(eps_p) cached per point (sy_, it changes only on a plastic step)
+    // instead of a table search, a call and a zero-initialised result with a 3x3 tangent per
+    // point; plastic points go through the law's return map.
     double N[3] = {0, 0, 0}, M[3] = {0, 0, 0};
     for (int g = 0; g < nip_; ++g) {
       const std::size_t k = e * nip_ + g;
       const double z = 0.5 * th * zeta_[g], wt = 0.5 * th * weight_[g];
-      const models::Vec3<double> deps((dxx + z * kxx) * dt, (dyy + z * kyy) * dt, (gxy + z * kxy) * dt);
-      const models::PlaneStressState st{models::Vec3<double>(s11_[k], s22_[k], s12_[k]), ep_[k]};
-      const auto r = law_.update_plane_stress(st, deps, false);
-      s11_[k] = r.stress[0];
-      s22_[k] = r.stress[1];
-      s12_[k] = r.stress[2];
-      ep_[k] = r.eps_p;
+      const double de0 = (dxx + z * kxx) * dt, de1 = (dyy + z * kyy) * dt, de2 = (gxy + z * kxy) * dt;
+      const double t0 = s11_[k] + c0_el * (de0 + nu_el * de1), t1 = s22_[k] + c0_el * (nu_el * de0 + de1),
+                   t2 = s12_[k] + G_el * de2;
+      const double sum_tr = t0 + t1, dif_tr = t1 - t0, sy = sy_[k];
+      const double a_tr = sum_tr * sum_tr / 6.0, b_tr = 0.5 * dif_tr * dif_tr + 2.0 * t2 * t2;
+      double sig[3] = {t0, t1, t2};
+      if (!(0.5 * (a_tr + b_tr) - sy * sy / 3.0 <= 0.0)) {
+        const models::PlaneStressState st{models::Vec3<double>(s11_[k], s22_[k], s12_[k]), ep_[k]};
+        const auto r = law_.update_plane_stress(st, models::Vec3<double>(de0, de1, de2), false);
+        for (int c = 0; c < 3; ++c) sig[c] = r.stress[c];
+        ep_[k] = r.eps_p;
+        sy_[k] = law_.yield_stress(r.eps_p);
+      }
+      s11_[k] = sig[0];
+      s22_[k] = sig[1];
+      s12_[k] = sig[2];
       for (int c = 0; c < 3; ++c) {
-        N[c] += wt * r.stress[c];
-        M[c] += wt * z * r.stress[c];
+        N[c] += wt * sig[c];
+        M[c] += wt * z * sig[c];
       }
     }
     const double Qx = qx_[e], Qy = qy_[e];

@@ -183,6 +183,7 @@ class ShellSet final : public ForceSet {
 
   // Per element per point (index e * nip + g): in-plane stress (local frame), plastic strain.
   std::vector<double> s11_, s22_, s12_, ep_;
+  std::vector<double> sy_;  // sigma_y(ep_) per point, kept with ep_ (the kernel's elastic test)
   // Per element: transverse shear resultants (Qx, Qy), hourglass stresses, strain accumulators,
   // current rotation rows (e1, e2, e3), area, stable step.
   std::vector<double> qx_, qy_;
