@@ -206,6 +206,23 @@ template <class Law, class T> HomogeneousState<T> homogeneous_compressible(Mode 
   if (!(std::abs(fs) > 0.0)) throw std::runtime_error("homogeneous_compressible: singular lateral stiffness" + where);
   T s = T(sv);
   for (int k = 0; k < 3; ++k) s = s - lateral(s) / fs;
+  // 4. Plain doubles: where the lateral stress is the difference of large terms (stretch ~9,
+  //    PR 0.46: terms ~1e3 MPa, evaluation noise ~1e-11 MPa, i.e. tens of ulps of the stress,
+  //    more with one compiler's operation order than another's) the Newton steps end a few
+  //    ulps of s off the best double. Take the double within +-16 ulp of s whose lateral
+  //    stress is smallest in magnitude: the answer no longer depends on how the compiler
+  //    orders the cancelling terms. (A Jet keeps step 3's value: its derivative parts are
+  //    what matters there, and ulps of the value do not change them.)
+  if constexpr (std::is_same_v<T, double>) {
+    double best = s, best_f = std::abs(lateral(s));
+    double x = s;
+    for (int k = 0; k < 16; ++k) x = std::nextafter(x, 0.0);
+    for (int k = -16; k <= 16; ++k, x = std::nextafter(x, 1e300)) {
+      const double f = std::abs(lateral(x));
+      if (f < best_f) best = x, best_f = f;
+    }
+    s = best;
+  }
 
   HomogeneousState<T> out;
   out.l1 = lambda;

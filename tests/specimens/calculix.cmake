@@ -31,7 +31,10 @@ target_link_libraries(calculix_tests PRIVATE calib_fe calib_catch_main)
 # OMP_NUM_THREADS=1 for calib's explicit runs: on these small meshes, with ccx and other tests
 # sharing 2 cores, OpenMP threads wait on each other (tension block: 24 s with 2 threads, 1.7 s
 # with 1). ccx itself gets RunOptions::threads (2), which the runner sets for the child only.
+# TIMEOUT 900: the exported tension_y deck (ccx ~90 s on a loaded machine) beside calib's own
+# run, which the AddressSanitizer build of the test command's second phase makes several
+# times slower (timed out at 300 s there at load 6-10). A bound on a hung ccx, not a benchmark.
 catch_discover_tests(calculix_tests TEST_SPEC "~[validation]" TEST_PREFIX "calculix:"
-  PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 300 LABELS calculix ENVIRONMENT OMP_NUM_THREADS=1)
+  PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 900 LABELS calculix ENVIRONMENT OMP_NUM_THREADS=1)
 catch_discover_tests(calculix_tests TEST_SPEC "[validation]" TEST_PREFIX "calculix:"
   PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 1800 LABELS validation ENVIRONMENT OMP_NUM_THREADS=1)
