@@ -140,6 +140,7 @@ void NodeToSurfaceContact::build_grid(const Nodes& nodes, double h, double pre, 
   grid_pre_ = pre;
   grid_skin_ = skin;
   grid_valid_ = true;
+  ++grid_builds_;
   for (int d = 0; d < 3; ++d) {
     grid_x_[d].resize(master_nodes_.size());
     for (std::size_t k = 0; k < master_nodes_.size(); ++k) grid_x_[d][k] = nodes.x[d][master_nodes_[k]];
@@ -243,8 +244,8 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
   // inflated by pre + skin, it stays such a superset while no master node has moved more than
   // `skin` along any axis since the build (a box face moves at most as far as its nodes) and pre
   // has not grown. Checked every cycle (one pass over the master nodes), rebuilt when violated:
-  // with skin = reach / 2 (1.2 mm for the 1.6 mm plate) and plate nodes at <= ~0.02 mm per cycle
-  // the 135 m/s ribbon case rebuilds every ~60 cycles or less often, not every cycle. Stored as a
+  // with skin = reach / 2 (1.2 mm for the 1.6 mm plate) the 135 m/s ribbon case builds it 68
+  // times in 13 003 cycles (tests/bench/bench_plate_impact 3.5 model). Stored as a
   // dense bucket grid over the covered cells (the per-cycle std::sort of a (key, segment) list was
   // ~30 % of the plate-impact run): cells filled in ascending segment order, so each list is
   // ordered as the sorted list's equal range was.

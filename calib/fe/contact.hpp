@@ -91,6 +91,7 @@ class NodeToSurfaceContact final : public ForceSet {
   std::array<double, 3> slave_force() const { return fsum_; }   // total contact force on the slaves, N
   double spring_dt() const { return spring_dt_; }              // smallest 2 sqrt(m / k) this cycle
   const NodeSet& slaves() const { return slaves_; }
+  long grid_builds() const { return grid_builds_; }  // search-grid rebuilds so far (skin used up)
   void reset();
 
  private:
@@ -116,6 +117,7 @@ class NodeToSurfaceContact final : public ForceSet {
   std::array<std::vector<double>, 3> grid_x_;        // their positions at the last build
   double grid_cell_ = 0.0, grid_pre_ = 0.0, grid_skin_ = 0.0;
   bool grid_valid_ = false;
+  long grid_builds_ = 0;
   std::vector<std::array<long long, 6>> cells_;      // per segment: lo ijk, hi ijk of the inflated box
   long long glo_[3] = {0, 0, 0}, gn_[3] = {0, 0, 0};  // dense grid: first cell, cells per axis
   bool dense_ = true;
