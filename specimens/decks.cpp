@@ -44,13 +44,6 @@ std::vector<cx::SpringGroup> springs_of(const fe::CableSet& cords, const std::st
   return out;
 }
 
-std::vector<fe::Index> flat(const fe::HexConnectivity& hexes) {
-  std::vector<fe::Index> c;
-  c.reserve(hexes.size() * 8);
-  for (const auto& h : hexes) c.insert(c.end(), h.begin(), h.end());
-  return c;
-}
-
 }  // namespace
 
 cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup& setup, const CalculixDeckOptions& o) {
@@ -73,7 +66,7 @@ cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup
   d.density = b.reduced_density;
   if (b.cords) d.springs = springs_of(*b.cords, "CORD");
   if (setup.cords == CordPlacement::embedded && b.cords) {
-    const std::vector<fe::Index> conn = flat(b.rubber->connectivity());
+    const std::vector<fe::Index> conn = flat_connectivity(b.rubber->connectivity());
     const fe::EmbeddedCords tie(nodes, conn, b.cord_nodes);
     for (std::size_t k = 0; k < tie.size(); ++k) {
       cx::LinearTie t{tie.node(k), {}};

@@ -154,13 +154,6 @@ double ramp_displacement(double v, double tr, double t) {
   return v * (t - 0.5 * tr);
 }
 
-std::vector<fe::Index> flat_connectivity(const fe::HexConnectivity& hexes) {
-  std::vector<fe::Index> c;
-  c.reserve(hexes.size() * 8);
-  for (const auto& h : hexes) c.insert(c.end(), h.begin(), h.end());
-  return c;
-}
-
 struct CordPair {
   fe::Index a, b;
   bool cut_end = false;  // compression: a segment ending on a cut (traction-free) lateral face
@@ -431,6 +424,13 @@ void write_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::In
 }
 
 }  // namespace
+
+std::vector<fe::Index> flat_connectivity(const fe::HexConnectivity& hexes) {
+  std::vector<fe::Index> c;
+  c.reserve(hexes.size() * 8);
+  for (const auto& h : hexes) c.insert(c.end(), h.begin(), h.end());
+  return c;
+}
 
 namespace detail {  // for the static path (static_simulate.hpp): one definition of each measurement
 double cord_mid_section_force(const Built& b) { return cord_section_force(b); }

@@ -192,6 +192,9 @@ struct Built {
 
 Built build(const models::MaterialSet& material, const Setup& setup);
 
+// 8 node ids per hex, in order: the flat connectivity of fe::EmbeddedCords and the VTU writer.
+std::vector<fe::Index> flat_connectivity(const fe::HexConnectivity& hexes);
+
 struct SimulateOptions {
   std::optional<std::filesystem::path> vtu_dir;  // write a PVD series of the run here
   int vtu_frames = 21;
