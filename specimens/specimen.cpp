@@ -16,6 +16,10 @@
 #include <stdexcept>
 #include <utility>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace calib::specimens {
 
 const char* to_string(Test t) {
@@ -110,7 +114,7 @@ Setup Setup::refined(int factor) const {
   if (factor < 1) throw std::invalid_argument("refined: factor must be >= 1");
   Setup s = *this;
   s.nx *= factor, s.ny *= factor, s.nz *= factor;
-  if (s.test != Test::compression_cylinder) s.cord_stride *= factor;
+  if (s.test != Test::compression_cylinder) s.cord_stride *= factor;  // the same cords
   return s;
 }
 
@@ -447,9 +451,30 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
     throw std::invalid_argument("specimens::simulate: this build has no calib/fe/static (static-equilibrium path)");
 #endif
   }
+  if (options.threads < 0) throw std::invalid_argument("specimens::simulate: threads must be >= 0");
   const auto t0 = std::chrono::steady_clock::now();
   Built b = build(material, setup);
   fe::Model& model = b.model;
+  // One run on several threads (SimulateOptions::threads): the hex set's batches in parallel
+  // whatever its size, and this thread's OpenMP team size set for the run and restored after.
+  struct TeamSize {
+    int saved = 0;
+    explicit TeamSize(int n) {
+#ifdef _OPENMP
+      if (n > 0) saved = omp_get_max_threads(), omp_set_num_threads(n);
+#else
+      (void)n;
+#endif
+    }
+    ~TeamSize() {
+#ifdef _OPENMP
+      if (saved > 0) omp_set_num_threads(saved);
+#endif
+    }
+    TeamSize(const TeamSize&) = delete;
+    TeamSize& operator=(const TeamSize&) = delete;
+  } team(options.threads);
+  if (options.threads > 1) b.rubber->set_min_parallel_batches(1);
   model.initialize();
   const double build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -462,9 +487,9 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
   // would need for max_displacement / (points - 1) at its initial speed (impacts).
   const int np = setup.output_points;
   const double bin = impact ? setup.max_displacement / setup.speed / (np - 1) : b.t_end / (np - 1);
-  std::vector<double> c_time{0.0}, c_disp{0.0}, c_force{0.0}, c_cord{0.0}, c_vel, c_ke{0.0};
+  std::vector<double> c_time{0.0}, c_disp{0.0}, c_force{0.0}, c_cord{0.0}, c_vel, c_ke{0.0}, c_support{0.0};
   if (impact) c_vel.push_back(setup.speed);
-  double acc_t = 0, acc_f = 0, acc_d = 0, acc_c = 0, acc_time = 0, acc_v = 0;
+  double acc_t = 0, acc_f = 0, acc_d = 0, acc_c = 0, acc_time = 0, acc_v = 0, acc_s = 0;
   double ke_ie_max = 0, ke_ie_raw_max = 0, last_ke_ie = 0, cord_share = 0, cord_force_max = 0;
   bool share_taken = false;
   const double share_disp = setup.cord_share_strain * b.gauge_length;
@@ -481,7 +506,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
       return;
     }
     const double t = m.output_time();
-    double disp = 0, force = 0, vel = 0, vel_load = 0;
+    double disp = 0, force = 0, vel = 0, vel_load = 0, support = 0;
     if (tension) {
       disp = 2.0 * b.prescribed_displacement(t);  // elongation: both ends move
       force = m.reaction(b.load_nodes)[b.load_dof];
@@ -489,6 +514,10 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
     } else {
       disp = b.top_wall->displacement() - b.top_wall->velocity() * dt;
       force = b.top_wall->force();
+      // The fixed support's force too: under an impact it differs from the platen's by the
+      // rate of the specimen's momentum (F_support - F_platen = -dp/dt), i.e. it is what a load
+      // cell under the specimen reads; quasi-statically the two are equal.
+      support = b.bottom_wall->force();
       vel = b.top_wall->velocity();
       vel_load = vel;
     }
@@ -506,7 +535,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
       share_taken = true;
       cord_share = force != 0 ? cord / force : 0.0;
     }
-    acc_t += t * dt, acc_d += disp * dt, acc_f += force * dt, acc_c += cord * dt, acc_v += vel * dt, acc_time += dt;
+    acc_t += t * dt, acc_d += disp * dt, acc_f += force * dt, acc_c += cord * dt, acc_v += vel * dt, acc_s += support * dt, acc_time += dt;
     const double t_next = bin * static_cast<double>(c_time.size());
     if (t >= t_next - 1e-12 * bin) {
       c_time.push_back(acc_t / acc_time);
@@ -514,8 +543,9 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
       c_force.push_back(acc_f / acc_time);
       c_cord.push_back(acc_c / acc_time);
       c_ke.push_back(last_ke_ie);
+      c_support.push_back(acc_s / acc_time);
       if (impact) c_vel.push_back(acc_v / acc_time);
-      acc_t = acc_f = acc_d = acc_c = acc_time = acc_v = 0;
+      acc_t = acc_f = acc_d = acc_c = acc_time = acc_v = acc_s = 0;
     }
     if (series && m.time() >= next_frame) {
       write_frame(*series, b, conn, m.time());
@@ -531,17 +561,19 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
     c_force.push_back(acc_f / acc_time);
     c_cord.push_back(acc_c / acc_time);
     c_ke.push_back(last_ke_ie);
+    c_support.push_back(acc_s / acc_time);
     if (impact) c_vel.push_back(acc_v / acc_time);
   }
 
   Result r;
   if (impact) {
-    std::vector<double> load(c_force.size());
-    for (std::size_t i = 0; i < load.size(); ++i) load[i] = c_force[i] / 1e3;
+    std::vector<double> load(c_force.size()), support_load(c_support.size());
+    for (std::size_t i = 0; i < load.size(); ++i) load[i] = c_force[i] / 1e3, support_load[i] = c_support[i] / 1e3;
     r.curve.columns = {{"displacement", "displacement", "mm", c_disp},
                        {"load", "force", "kN", load},
                        {"time", "time", "ms", c_time},
-                       {"velocity", "velocity", "m/s", c_vel}};
+                       {"velocity", "velocity", "m/s", c_vel},
+                       {"support_load", "force", "kN", support_load}};
   } else {
     std::vector<double> strain(c_disp.size()), stress(c_force.size());
     for (std::size_t i = 0; i < strain.size(); ++i) {
@@ -554,6 +586,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
                        {"displacement", "displacement", "mm", c_disp},
                        {"time", "time", "ms", c_time}};
     if (tension) r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
+    else r.curve.columns.push_back({"support_force", "force", "N", c_support});
     r.curve.columns.push_back({"kinetic_internal", "ratio", "-", c_ke});
   }
   RunStats& st = r.stats;

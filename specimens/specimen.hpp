@@ -114,7 +114,10 @@ struct Setup {
   // Quasi-static at a higher speed with a smooth ramp (loading time >> wave transit); same
   // mesh as paper(). Impacts: same as paper().
   static Setup fast(Test t);
-  // Every element size divided by `factor` (cord stride scaled so the cords stay the same).
+  // Every element size divided by `factor`; the cords stay the same (stride scaled with the
+  // cells; same layers and area). Note for shared-node cords: [KM07] §8 (Eq. 6) instead changes
+  // the cords with the mesh (more, thinner layers); tried for the halved prism with cords, it
+  // inverts an element at 66 % strain (6.11 ms) where these same cords do at 70 % (6.47 ms).
   Setup refined(int factor) const;
 };
 
@@ -201,6 +204,13 @@ struct SimulateOptions {
   // Fraction of the run done (model time / end time; an impact may stop before 1), called every
   // explicit step for a progress display (calib/cli/progress.hpp); empty = not called.
   std::function<void(double fraction)> progress;
+  // OpenMP threads for this one run's element loops (explicit path). 0 = the fe defaults: a
+  // specimen-sized hex set (< HexSet::kMinParallelBatches batches) runs serially, which is what
+  // a fit wants (it runs several simulations side by side, one thread each). n >= 1: the hex set
+  // runs its batches on n threads however small it is — one curve on an idle multi-core machine
+  // (measured in tests/bench/bench_specimens.cpp). Results do not depend on it (the batches'
+  // forces are gathered in a fixed order; tested bit-identical).
+  int threads = 0;
 };
 
 // Runs the test; throws fe::SimulationFailure when the run fails its checks, and

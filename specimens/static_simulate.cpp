@@ -58,7 +58,7 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
   if (const char* e = std::getenv("CALIB_STATIC_RESMON")) opt.residual_monitor = std::atof(e);
   if (const char* e = std::getenv("CALIB_STATIC_SETUP_EACH_STEP")) opt.setup_each_step = std::atoi(e) != 0;
 
-  std::vector<double> c_time, c_disp, c_force, c_cord;
+  std::vector<double> c_time, c_disp, c_force, c_cord, c_support;
   double cord_share = 0, cord_force_max = 0;
   bool share_taken = false;
   const double share_disp = setup.cord_share_strain * b.gauge_length;
@@ -81,6 +81,7 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
     const double disp = tension ? 2.0 * b.prescribed_displacement(t) : b.prescribed_displacement(t);
     const double force = tension ? s.reaction(b.load_nodes)[b.load_dof] : s.wall_force(*b.top_wall);
     const double cord = tension ? cord_mid_section_force(b) : 0.0;
+    const double support = tension ? 0.0 : s.wall_force(*b.bottom_wall);  // = force at equilibrium
     if (b.cords)
       for (double F : b.cords->forces()) cord_force_max = std::max(cord_force_max, F);
     if (tension && !share_taken && disp >= share_disp) {
@@ -96,6 +97,7 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
     c_disp.push_back(disp);
     c_force.push_back(force);
     c_cord.push_back(cord);
+    c_support.push_back(support);
     if (series && t >= next_frame - 1e-9 * frame_dt) {
       write_vtu_frame(*series, b, conn, t);
       next_frame += frame_dt;
@@ -132,6 +134,7 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
                      {"displacement", "displacement", "mm", c_disp},
                      {"time", "time", "ms", c_time}};
   if (tension) r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
+  else r.curve.columns.push_back({"support_force", "force", "N", c_support});
   // No inertia on the static path: the quasi-static check column is identically 0.
   r.curve.columns.push_back({"kinetic_internal", "ratio", "-", std::vector<double>(c_time.size(), 0.0)});
 

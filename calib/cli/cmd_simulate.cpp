@@ -27,6 +27,7 @@ struct SimulateArgs {
   double tssfac = 0.9;
   double damping = 0.0;
   int points = 81;
+  int threads = 0;
   double specimen_angle = 0.0;
 };
 }  // namespace
@@ -55,6 +56,11 @@ Action add_simulate(CLI::App& app) {
       ->check(CLI::IsMember({"global", "element", "lsdyna"}));
   app.add_option("--mass-damping", a->damping, "mass-proportional damping (1/ms), quasi-static only");
   app.add_option("--points", a->points, "curve points")->check(CLI::Range(2, 100000));
+  app.add_option("--threads", a->threads,
+                 "OpenMP threads for this run's element loops (explicit). Default 0: a specimen-sized mesh (< 4096 "
+                 "hexes) runs on one thread, safest on a busy machine; N >= 1 uses N threads whatever the size "
+                 "(on an idle 2-core machine 2 nearly halve the time; the curve is the same)")
+      ->check(CLI::Range(0, 1024));
   app.footer(
       "Example:\n  calib simulate tension_x --params fits/out/table1/params.json --out out/tension_x.csv\n"
       "  calib simulate tension_y --params p.json --solver static --out out/tension_y_static.csv\n"
@@ -77,6 +83,7 @@ Action add_simulate(CLI::App& app) {
     if (a->refine > 1) s = s.refined(a->refine);
     SimulateOptions opt;
     if (!a->vtu.empty()) opt.vtu_dir = a->vtu;
+    opt.threads = a->threads;
     if (!flags.quiet && !flags.json)
       fmt::print(stderr, "simulate {}: {} x {} x {} elements, cords {}, speed {} m/s, {} solver ...\n", to_string(t), s.nx,
                  s.ny, s.nz, to_string(s.cords), s.speed, a->solver);

@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -51,14 +53,19 @@ std::array<std::array<double, 3>, 8> hex_shape_derivatives(const std::array<doub
 
 bool trilinear_natural_coordinates(const std::array<std::array<double, 3>, 8>& Xc, const std::array<double, 3>& p,
                              std::array<double, 3>& xi, int max_iterations) {
-  // Size scale for the residual test: the longest bounding-box edge.
-  double size = 0.0;
+  // Scales for the residual test: the longest bounding-box edge, and the largest coordinate
+  // magnitude, because r = p - sum N_I X_I cannot fall below the round-off of the coordinates
+  // themselves (~8 eps max|X|): a 1 mm element 73 mm from the origin has a floor of ~1e-13 mm,
+  // above 1e-14 x its size, so the test must allow it (found on the halved tension_y mesh,
+  // whose embedded cord nodes near y = 72.7 mm were all rejected as lying in no hex).
+  double size = 0.0, magnitude = std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
   for (int d = 0; d < 3; ++d) {
     double mn = Xc[0][d], mx = Xc[0][d];
-    for (const auto& X : Xc) mn = std::min(mn, X[d]), mx = std::max(mx, X[d]);
+    for (const auto& X : Xc) mn = std::min(mn, X[d]), mx = std::max(mx, X[d]), magnitude = std::max(magnitude, std::abs(X[d]));
     size = std::max(size, mx - mn);
   }
   if (!(size > 0.0)) return false;
+  const double r_tol = 1e-14 * size + 32.0 * std::numeric_limits<double>::epsilon() * magnitude;
   xi = {0.0, 0.0, 0.0};
   for (int it = 0; it < max_iterations; ++it) {
     const auto N = hex_shape(xi);
@@ -70,7 +77,7 @@ bool trilinear_natural_coordinates(const std::array<std::array<double, 3>, 8>& X
         r[d] -= N[I] * Xc[I][d];
         for (int q = 0; q < 3; ++q) J(d, q) += Xc[I][d] * dN[I][q];
       }
-    if (r.norm() <= 1e-14 * size) return true;
+    if (r.norm() <= r_tol) return true;
     const Eigen::FullPivLU<Eigen::Matrix3d> lu(J);
     if (!lu.isInvertible()) return false;
     const Eigen::Vector3d dxi = lu.solve(r);
@@ -172,7 +179,11 @@ EmbeddedCords::EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn
         best_xi = xi;
       }
     }
-    if (best < 0) throw std::runtime_error("EmbeddedCords: node " + std::to_string(id) + " lies in no hex");
+    if (best < 0) {
+      std::ostringstream msg;
+      msg << "EmbeddedCords: node " << id << " at (" << p[0] << ", " << p[1] << ", " << p[2] << ") mm lies in no hex";
+      throw std::runtime_error(msg.str());
+    }
     slot_[id] = static_cast<Index>(node_.size());
     node_.push_back(id);
     host_.push_back(best);

@@ -10,7 +10,7 @@ if(TARGET calib_specimens)
 
   add_executable(bench_specimens ../bench/bench_specimens.cpp)
   target_link_libraries(bench_specimens PRIVATE calib_specimens)
-  add_test(NAME bench_specimens COMMAND bench_specimens)
+  add_test(NAME bench_specimens COMMAND bench_specimens --repeats 3)
   set_tests_properties(bench_specimens PROPERTIES LABELS bench)
 endif()
 

@@ -12,6 +12,10 @@
 #include <map>
 #include <string>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 using namespace calib::specimens;
 
 namespace {
@@ -109,13 +113,21 @@ TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)"
   CHECK(std::abs(a / b - 1) < 0.10);
 }
 
-// KNOWN FAILURE at the time of writing: 8.5 % at 41 % strain (1.1 % at 70 %). Out of the default set.
-// Not a mesh defect: with frictionless walls (homogeneous compression) the two agree within 0.7 %
-// at 41-50 % (16.51 vs 16.40 kN, 29.55 vs 29.37 kN); the gap is the friction (0.778) barrelling,
-// which a square section constrains more than a circle of the same area.
-TEST_CASE("prism and cylinder agree within 5 % up to 70 % strain (Fig. 8)", "[validation][findings]") {
-  const Result& prism = run("prism fast no cords", without_cords(Setup::fast(Test::compression_prism)));
-  const Result& cyl = run("cylinder fast", Setup::fast(Test::compression_cylinder));
+// Fig. 8 is a statement about two shapes, so the comparison needs meshes whose own error is
+// well below the 5 % asked. The paper's meshes are not: with friction 0.778 halving the prism's
+// elements lowers its stress by 6.8 % at 41 % strain (43.57 -> 40.61 MPa; the cylinder's O-grid
+// changes by 1.2 %, 40.21 -> 39.74), because the stuck corner nodes of the coarse square carry a
+// too-stiff barrel. On the paper's meshes the prism is 8.3 % above the cylinder at 41 %; on the
+// halved meshes the two agree within 3.6 % (5-70 %; cylinder below the prism to 50 %, above
+// beyond). Measured with `calib simulate compression_{prism,cylinder} --cords none --refine 1|2`;
+// the prism refined 3x (24 057 hexes, 592 s) moves a further 2.0 % at 41 % (40.61 -> 39.78 MPa;
+// successive changes shrink by 2.4-4x, i.e. converging), and is within 2.4 % of the halved
+// cylinder over 10-70 %.
+// With frictionless walls (homogeneous compression) the coarse meshes agree within 0.7 %.
+// Both halved runs together take ~2-4 minutes: [validation].
+TEST_CASE("prism and cylinder agree within 5 % up to 70 % strain (Fig. 8), halved meshes", "[validation][findings]") {
+  const Result& prism = run("prism fast no cords refined", without_cords(Setup::fast(Test::compression_prism)).refined(2));
+  const Result& cyl = run("cylinder fast refined", Setup::fast(Test::compression_cylinder).refined(2));
   double worst = 0, at = 0;
   const auto& x = cyl.curve.column("strain").values;
   const auto& y = cyl.curve.column("stress").values;
@@ -125,17 +137,27 @@ TEST_CASE("prism and cylinder agree within 5 % up to 70 % strain (Fig. 8)", "[va
     const double rel = std::abs(p - y[i]) / y[i];
     if (rel > worst) worst = rel, at = x[i];
   }
-  std::printf("prism vs cylinder (rubber only), 5..70 %%: max relative difference %.2f %% at strain %.3f; at 70 %%: "
-              "%.2f vs %.2f MPa\n",
-              100 * worst, at, prism.curve.interpolate("strain", "stress", 0.70), cyl.curve.interpolate("strain", "stress", 0.70));
+  std::printf("prism vs cylinder (rubber only, halved meshes: %zu / %zu hexes), 5..70 %%: max relative difference %.2f %% "
+              "at strain %.3f; at 70 %%: %.2f vs %.2f MPa\n",
+              prism.stats.hexes, cyl.stats.hexes, 100 * worst, at, prism.curve.interpolate("strain", "stress", 0.70),
+              cyl.curve.interpolate("strain", "stress", 0.70));
+  CHECK(prism.curve.column("strain").values.back() > 0.70);
+  CHECK(cyl.curve.column("strain").values.back() > 0.70);
   CHECK(worst < 0.05);
 }
 
-// KNOWN FAILURE at the time of writing: the 7 m/s load equals the static one within 2 % (the
-// loading lasts ~25 wave transits, so inertia is small in this model); 50 m/s exceeds it only
-// early (+21 % at 4 mm). Out of the default set; Fig. 10 is not reproduced. After the cut-cord-end
-// fix: static 7.05 / 26.88 / 53.82 kN at 4 / 8 / 10 mm, 7 m/s 6.99 / 26.80 / 53.70, 50 m/s
-// 3.97 / 25.93 / 54.06 (all top-wall force, same walls, friction, mesh and bins of ~0.17 mm).
+// KNOWN FAILURE (measured, and what the physics of this model predicts): at 7 m/s the load equals
+// the static one within 1 %, slightly below it. Platen / support force at 4, 8, 10 mm: static
+// (2 m/s ramp) 7.05 / 26.88 / 53.82 kN (0.5 m/s: 7.05 / 26.84 / 53.78); 7 m/s platen 6.99 /
+// 26.80 / 53.72, support 6.98 / 26.79 / 53.71; 50 m/s platen 4.14 / 25.72 / 54.16, support 7.92 /
+// 28.48 / 54.24 (the 50 m/s curves carry the compression wave: +21 % early, then both sides of
+// static). Why: the model is rate independent, so only inertia can raise the load, and the
+// inertia terms of a compressed disc (Samanta's correction, rho (a^2/8) d2eps/dt2 and
+// rho (a^2/16) (deps/dt)^2, each ~ rho a^2 (v/h)^2 / 8-16) are < 10 kPa at 7 m/s (a 11 mm, h 10 mm,
+// rho 0.75 t/m^3) against ~50 MPa of nominal stress there; the load cell side does not matter
+// (support - platen = -dp/dt of the specimen, < 0.1 kN). So Fig. 10's increase at 7 m/s cannot
+// come from this model's inertia; the paper attributes it to inertia without numbers. The test
+// stays at the paper's claim, out of the default set.
 TEST_CASE("impact loads exceed the static load at equal displacement (Fig. 10)", "[validation][findings]") {
   const Result& stat = run("prism fast", Setup::fast(Test::compression_prism));
   const Result& hammer = run("drop_hammer", Setup::paper(Test::drop_hammer));
@@ -225,11 +247,50 @@ TEST_CASE("prism: cut cord ends carry no force, keep their mass; no energy event
 // balance at 5.87 ms (61 %, 24.7 %, 85 J kinetic); now it passes that point and stops at 6.47 ms
 // (~70 %) on a non-positive Gauss-point Jacobian in element 3333, next to node (3, 5, 11), where the
 // first load-carrying segment of a cut cord is anchored: the shared-node anchorage is still a point
-// load, which sharpens as h halves.
+// load, which sharpens as h halves. Tried this session: embedded cords on the halved prism invert
+// element 4028 at 6.16 ms, and [KM07] Eq. 6's refinement of shared-node cords (2x the layers, half
+// the spacing, a quarter of the area) inverts element 4013 (lateral face, mid-height) at 6.11 ms;
+// the rubber-only halved prism runs to 75 % (and changes by 0.8 % of peak: 466.9 vs 470.7 MPa).
 TEST_CASE("prism with cords, halved mesh: runs to 75 % without an energy event", "[validation][findings]") {
   const Result& r = run("prism fast refined", Setup::fast(Test::compression_prism).refined(2));
   std::printf("refined prism with cords: KE/IE excess max %.3g, energy error %.2e\n", r.stats.kinetic_internal_max,
               r.stats.energy_error);
   CHECK(r.curve.column("strain").values.back() > 0.74);
   CHECK(r.stats.kinetic_internal_max < 0.01);
+}
+
+// SimulateOptions::threads: one run's hex batches on two threads give the one-thread curve to
+// the last bit (forces are gathered per node in a fixed order, hex8.cpp gather_forces), and the
+// caller's OpenMP team size is restored. The compression run also checks the support column:
+// quasi-statically the support carries the platen's force (to the inertia of a 2 m/s ramp).
+TEST_CASE("one run on two threads: the same curve; support force = platen force quasi-statically", "[specimens]") {
+#ifdef _OPENMP
+  const int before = omp_get_max_threads();
+#endif
+  for (Test t : {Test::tension_y, Test::compression_prism}) {
+    Setup s = Setup::fast(t);
+    s.max_strain = 0.15, s.output_points = 16;
+    const Result one = simulate(table1_material(), s);
+    SimulateOptions two_threads;
+    two_threads.threads = 2;
+    const Result two = simulate(table1_material(), s, two_threads);
+    REQUIRE(one.curve.columns.size() == two.curve.columns.size());
+    for (std::size_t c = 0; c < one.curve.columns.size(); ++c) CHECK(one.curve.columns[c].values == two.curve.columns[c].values);
+    CHECK(one.stats.steps == two.stats.steps);
+    if (t == Test::compression_prism) {
+      const auto& F = one.curve.column("force").values;
+      const auto& S = one.curve.column("support_force").values;
+      REQUIRE(F.size() == S.size());
+      double worst = 0;
+      for (std::size_t i = F.size() / 2; i < F.size(); ++i) worst = std::max(worst, std::abs(S[i] - F[i]) / F[i]);
+      std::printf("prism to 15 %%: support vs platen force, 7.5-15 %%: max relative difference %.2e\n", worst);
+      CHECK(worst < 0.01);
+    }
+  }
+#ifdef _OPENMP
+  CHECK(omp_get_max_threads() == before);
+#endif
+  SimulateOptions bad;
+  bad.threads = -1;
+  CHECK_THROWS_AS(simulate(table1_material(), Setup::fast(Test::tension_y), bad), std::invalid_argument);
 }

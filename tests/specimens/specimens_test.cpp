@@ -84,13 +84,22 @@ TEST_CASE("embedded cords: same spacing, same volume fraction, the material's an
   CHECK(build(m, s).cord_angle_deg == Approx(25.0));
 }
 
-TEST_CASE("refined() halves the elements and keeps the cords", "[specimens]") {
+TEST_CASE("refined() halves the elements and keeps the cords (shared-node and embedded)", "[specimens]") {
   const auto m = table1_material();
-  const Setup s = Setup::paper(Test::tension_y);
-  const Built a = build(m, s), b = build(m, s.refined(2));
-  CHECK(b.rubber->size() == 8 * a.rubber->size());
-  CHECK(b.cord_angle_deg == Approx(a.cord_angle_deg));
-  CHECK(b.cord_length == Approx(a.cord_length).epsilon(0.02));
+  for (Test t : {Test::tension_y, Test::compression_prism}) {
+    for (CordPlacement c : {CordPlacement::shared_node, CordPlacement::embedded}) {
+      Setup s = Setup::paper(t);
+      s.cords = c;
+      // Embedded on the halved tension_y: every cord node near y = 72.7 mm used to be rejected
+      // ("lies in no hex": the natural-coordinate residual test was below the coordinates'
+      // round-off there; calib/fe/embedded.cpp).
+      const Built a = build(m, s), b = build(m, s.refined(2));
+      CHECK(b.rubber->size() == 8 * a.rubber->size());
+      CHECK(b.cord_angle_deg == Approx(a.cord_angle_deg));
+      CHECK(b.cord_length == Approx(a.cord_length).epsilon(0.02));
+      CHECK(b.volume_fraction == Approx(a.volume_fraction).epsilon(0.02));
+    }
+  }
 }
 
 TEST_CASE("bad set-ups are rejected", "[specimens]") {
