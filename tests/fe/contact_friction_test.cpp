@@ -69,6 +69,73 @@ TEST_CASE("point masses sliding on a shell plate decelerate at mu g", "[contact]
   }
 }
 
+// The same with a solid block: 3 x 3 x 2 Mooney-Rivlin hexes (Table 1 rubber, 12 x 12 x 6 mm,
+// 0.88 g) under gravity, its 16 bottom-face nodes the slaves, sliding on the clamped plate. The
+// friction at the bottom face tips the block forward (the front nodes carry more of the weight),
+// but as long as every bottom node slides the resultant friction is mu m g, so the centre of
+// mass decelerates at mu g (Coulomb, either side of the shell). TSSFAC 0.45 as [KM07] §7.2.1 for
+// its rubber-on-plate contact: at 0.9 the master (aluminium) penalty on these 0.01-0.03 g rubber
+// nodes is not resolved and the energy balance fails within 0.25 ms even without friction
+// (measured: 10.4 % frictionless, 6.1 % at mu 0.3). Measured at 0.45: deceleration +0.03 % /
+// -0.26 % from mu g (upper / lower face); the block rocks, so only some bottom nodes touch at a
+// given instant; friction work 1.121 mJ of the 1.158 mJ kinetic energy lost (the rest is the
+// tipped block's strain energy and the normal damping).
+TEST_CASE("a rubber block sliding on a shell plate decelerates at mu g", "[contact][friction]") {
+  const double mu = 0.3, g = 0.981;
+  for (int face : {+1, -1}) {
+    Model model({.tssfac = 0.45});
+    const double t = 2.0;
+    Plate plate = add_plate(model.nodes(), {.nx = 12, .ny = 4, .lx = 120.0, .ly = 40.0});
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = t});
+    clamp(model, sh, plate.all_nodes());
+    // The block: on top of the +z face, or hanging under the -z face (gravity reversed).
+    const Index first = static_cast<Index>(model.nodes().size());
+    Block blk = add_block(model.nodes(), {.nx = 3, .ny = 3, .nz = 2, .lx = 12.0, .ly = 12.0, .lz = 6.0});
+    const Index last = static_cast<Index>(model.nodes().size());
+    NodeSet all;
+    for (Index i = first; i < last; ++i) {
+      all.push_back(i);
+      auto& X = model.nodes().X;
+      auto& x = model.nodes().x;
+      X[0][i] += 10.0, X[1][i] += 14.0;
+      X[2][i] = face > 0 ? X[2][i] + 0.5 * t : -X[2][i] - 0.5 * t;  // below: mirrored in z
+      for (int d = 0; d < 3; ++d) x[d][i] = X[d][i];
+    }
+    HexConnectivity hexes = blk.hexes;
+    if (face < 0)  // mirroring z reverses the orientation: swap the bottom and top faces
+      for (auto& h : hexes) std::swap_ranges(h.begin(), h.begin() + 4, h.begin() + 4);
+    model.add_hexes("block", hexes, calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495}, 1.02e-3);
+    const NodeSet slaves = blk.face(Face::zmin);
+    model.add_set(std::make_unique<test::Gravity>(all, std::array<double, 3>{0, 0, -face * g}));
+    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>("contact", slaves, std::vector<double>{},
+                                                                  shell_master_surface(sh.set),
+                                                                  ContactOptions{.side = PenaltySide::master, .fs = mu, .fd = mu, .vdc = 20.0,
+                                                                                 .limit_time_step = true}));
+    const double v0 = 2.0;
+    model.set_initial_velocity(all, {v0, 0, 0});
+    auto mean_vx = [&] {
+      double p = 0, m = 0;
+      for (Index i : all) p += model.nodes().m[i] * model.nodes().v[0][i], m += model.nodes().m[i];
+      return p / m;
+    };
+    const double t1 = 1.0, t2 = 5.0;  // stops at v0 / (mu g) = 6.8 ms
+    model.run(t1);
+    const double v1 = mean_vx(), ke1 = model.energies().kinetic, ef1 = c.friction_energy();
+    model.run(t2);
+    const double v2 = mean_vx(), ke2 = model.energies().kinetic, ef2 = c.friction_energy();
+    const double decel = (v1 - v2) / (t2 - t1);
+    std::cout << "rubber block, face " << face << ": deceleration " << decel << " vs mu g " << mu * g << " ("
+              << 100 * (decel / (mu * g) - 1) << " %), " << c.active() << " of " << slaves.size()
+              << " slaves in contact, penetration " << c.max_penetration() << " mm, friction work " << ef2 - ef1
+              << " vs KE loss " << ke1 - ke2 << ", energy error " << model.energies().relative_error() << "\n";
+    CHECK(decel == Approx(mu * g).epsilon(0.02));
+    CHECK(c.max_penetration() < 0.01 * t);
+    CHECK(ef2 - ef1 > 0.9 * (ke1 - ke2));  // friction takes (nearly) all of the kinetic energy lost
+    CHECK(ef2 - ef1 < ke1 - ke2);
+    CHECK(model.energies().relative_error() < 0.01);
+  }
+}
+
 TEST_CASE("node dropped on the 1.6 mm plate at 67.5 m/s penetrates < 5 % of the thickness", "[contact][penetration]") {
   // Slave node mass of a 2.5 mm rubber element of the ribbon: 1.02e-3 x 0.737 x 2.5^3 / ... ~ 0.012 g.
   const double t = 1.6, m = 0.012, v = 67.5;

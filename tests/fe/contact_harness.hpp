@@ -33,4 +33,25 @@ class PointMasses final : public ForceSet {
   std::array<double, 3> g_;
 };
 
+// Gravity on nodes that already carry mass (e.g. a hex block): f_i = m_i g with the lumped mass
+// the model assembled (Nodes::m, after initialize()); adds no mass of its own.
+class Gravity final : public ForceSet {
+ public:
+  Gravity(NodeSet nodes, std::array<double, 3> g) : nodes_(std::move(nodes)), g_(g) {}
+  std::string name() const override { return "gravity"; }
+  void add_mass(std::vector<double>&) const override {}
+  void add_forces(Nodes& nodes, double, double dt, EnergyIncrement& de) override {
+    for (Index i : nodes_)
+      for (int d = 0; d < 3; ++d) {
+        nodes.f[d][i] += nodes.m[i] * g_[d];
+        de.external += nodes.m[i] * g_[d] * nodes.v[d][i] * dt;
+      }
+  }
+  double stable_dt(const Nodes&) const override { return 1e300; }
+
+ private:
+  NodeSet nodes_;
+  std::array<double, 3> g_;
+};
+
 }  // namespace calib::fe::test
