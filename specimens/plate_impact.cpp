@@ -257,6 +257,13 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
   // Penetration-weighted slave position per step in contact (t, sum w X, sum w Y, sum w): where
   // each contact phase happened (section 7.3: initial vs secondary impact area).
   std::vector<std::array<double, 4>> where_trace;
+  // Per step: the contact force split and friction state (ContactPhase, friction fields).
+  struct FrictionSample {
+    double t;
+    std::array<double, 3> fn, ft;
+    double stick, all, slip_w, e_fric;
+  };
+  std::vector<FrictionSample> fric_trace;
   std::array<double, 3> f_prev{0, 0, 0};
   double t_prev = 0.0;
   bool have_prev = false;
@@ -294,6 +301,10 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
         }
       }
     if (where[3] > 0) where_trace.push_back(where);
+    if (b.contact->gap_contacts() > r.gap_contacts) {
+      if (r.gap_contacts == 0) r.gap_first = t;
+      r.gap_last = t, r.gap_contacts = b.contact->gap_contacts();
+    }
     {
       const auto f = b.contact->slave_force();
       force_trace.emplace_back(t, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
@@ -301,6 +312,8 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
       if (have_prev)
         for (int d = 0; d < 3; ++d) r.impulse[d] += 0.5 * (f_prev[d] + f[d]) * (t - t_prev);
       f_prev = f, t_prev = t, have_prev = true;
+      fric_trace.push_back({t, b.contact->normal_force(), b.contact->tangential_force(), b.contact->normal_sticking(),
+                            b.contact->normal_total(), b.contact->slip_weighted(), b.contact->friction_energy()});
     }
     const fe::EnergyReport& E = m.energies();
     r.energy_error = std::max(r.energy_error, E.relative_error());
@@ -444,6 +457,26 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
     for (const auto& q : where_trace)
       if (q[0] >= a && q[0] <= e) ph.centre[0] += q[1], ph.centre[1] += q[2], w += q[3];
     if (w > 0) ph.centre[0] /= w, ph.centre[1] /= w;
+    // Friction state (trapezoidal in the force-evaluation times, as the impulse above).
+    std::array<double, 3> In{0, 0, 0}, It{0, 0, 0};
+    double i_stick = 0, i_all = 0, e0 = -1, e1 = 0, ws0 = 0, wa0 = 0, ws1 = 0, wa1 = 0;
+    for (std::size_t k = 1; k < fric_trace.size(); ++k) {
+      const auto &p = fric_trace[k - 1], &q = fric_trace[k];
+      if (q.t < a || q.t > e) continue;
+      const double dt = q.t - p.t;
+      for (int d = 0; d < 3; ++d) In[d] += 0.5 * (p.fn[d] + q.fn[d]) * dt, It[d] += 0.5 * (p.ft[d] + q.ft[d]) * dt;
+      i_stick += 0.5 * (p.stick + q.stick) * dt, i_all += 0.5 * (p.all + q.all) * dt;
+      if (e0 < 0) e0 = p.e_fric;
+      e1 = q.e_fric;
+      if (q.t <= a + 0.02) ws0 += q.slip_w, wa0 += q.all;
+      if (q.t >= e - 0.02) ws1 += q.slip_w, wa1 += q.all;
+    }
+    ph.normal_impulse = std::hypot(In[0], In[1], In[2]);
+    ph.tangential_impulse = std::hypot(It[0], It[1], It[2]);
+    ph.friction_work = e0 < 0 ? 0.0 : e1 - e0;
+    ph.stick_share = i_all > 0 ? i_stick / i_all : 0.0;
+    ph.slip_speed_start = wa0 > 0 ? ws0 / wa0 : 0.0;
+    ph.slip_speed_end = wa1 > 0 ? ws1 / wa1 : 0.0;
     r.phases.push_back(ph);
   }
   if (!r.phases.empty())
@@ -510,7 +543,14 @@ nlohmann::json plate_impact_json(const PlateImpactResult& r) {
   for (const auto& ph : r.phases)
     j["contact_phases"].push_back({{"start_ms", ph.start - t0}, {"end_ms", ph.end - t0}, {"centre_mm", ph.centre},
                                    {"max_plastic_strain_distal", ph.max_plastic_distal},
-                                   {"max_plastic_strain_near", ph.max_plastic_near}});
+                                   {"max_plastic_strain_near", ph.max_plastic_near},
+                                   {"normal_impulse_N_ms", ph.normal_impulse},
+                                   {"tangential_impulse_N_ms", ph.tangential_impulse},
+                                   {"tangential_over_normal", ph.normal_impulse > 0 ? ph.tangential_impulse / ph.normal_impulse : 0.0},
+                                   {"friction_work_J", 1e-3 * ph.friction_work},
+                                   {"stick_share_of_normal_impulse", ph.stick_share},
+                                   {"slip_speed_first_0.02ms_m_s", ph.slip_speed_start},
+                                   {"slip_speed_last_0.02ms_m_s", ph.slip_speed_end}});
   j["peak_strain"] = {{"SG1", r.peak_strain[0]}, {"SG2", r.peak_strain[1]}, {"SG3", r.peak_strain[2]}, {"SG4", r.peak_strain[3]}};
   j["max_plastic_strain_distal"] = r.max_plastic_distal;
   j["max_plastic_strain_distal_secondary"] = r.max_plastic_distal_secondary;
@@ -520,6 +560,9 @@ nlohmann::json plate_impact_json(const PlateImpactResult& r) {
   j["max_penetration_time_ms"] = r.max_penetration_time - t0;
   j["max_penetration_at_mm"] = r.max_penetration_at;
   j["ribbon_mass_g"] = r.ribbon_mass;
+  j["contact_gap_fallback"] = {{"slave_cycles", r.gap_contacts}, {"first_ms", r.gap_first - t0}, {"last_ms", r.gap_last - t0}};
+  j["plane"] = r.setup.plane == ImpactPlane::depth ? "depth" : "width";  // cross-section axis in the plane of incidence
+  j["ribbon_elements"] = {r.setup.ribbon_nx, r.setup.ribbon_ny, r.setup.ribbon_nz};
   j["steps"] = r.steps;
   j["wall_s"] = r.wall_seconds;
   return j;
@@ -705,6 +748,15 @@ PlateImpactSetup PlateImpactSetup::full_scale() {
   s.t_end = 5.0;  // ms: the fragment's 425 mm pass at 114 cos 30 = 98.7 m/s is ~4.3 ms
   s.sample_dt = 0.005;
   s.vtu_times = {0.0, 1.0, 2.0, 3.0, 4.0, 5.0};
+  return s;
+}
+
+PlateImpactSetup PlateImpactSetup::ribbon_refined(int n) const {
+  if (n < 1) throw std::invalid_argument("plate_impact: ribbon refinement must be >= 1");
+  PlateImpactSetup s = *this;
+  s.ribbon_nx *= n, s.ribbon_ny *= n, s.ribbon_nz *= n;
+  s.ribbon_dz /= n;
+  s.cord_stride *= n;
   return s;
 }
 

@@ -106,6 +106,11 @@ struct PlateImpactSetup {
   // clamped 600 x 400 x 2 mm 2024 panel of 6.25 mm shells (the paper's wing access panel is not
   // specified in the text). The cord area is the caller's (scale by beta, Eq. 6).
   static PlateImpactSetup full_scale();
+  // The same ribbon on an n times finer hex mesh (mesh sensitivity): n x the elements along each
+  // axis, dz / n, and cord_stride x n, so that the kept cord lines (c = i - k j, c % stride == 0)
+  // are the same lines in space (every 3 x 2.5 = 7.5 mm along x' for the paper's ribbon), cut
+  // into n x as many cables; cord angle atan(dy / (k dx)) and total mass unchanged.
+  PlateImpactSetup ribbon_refined(int n) const;
   double plate_span_along_y() const { return plate_span_y > 0 ? plate_span_y : plate_span; }
   int plate_elements_along_y() const { return plate_elements_y > 0 ? plate_elements_y : plate_elements; }
 };
@@ -152,6 +157,15 @@ struct ContactPhase {
   double start = 0, end = 0;            // ms, absolute
   std::array<double, 2> centre{};       // penetration-weighted mean slave position (X, Y), mm
   double max_plastic_distal = 0, max_plastic_near = 0;  // residual, elements nearest to this phase
+  // Friction state over the phase (fe::NodeToSurfaceContact's split of the contact force, every
+  // step): |integral of the normal / tangential force on the ribbon| (N ms), the friction work
+  // (mJ), the share of the normal impulse carried by sticking slaves (trial force inside the
+  // Coulomb cone), and the normal-force-weighted slip speed |v_t| over the phase's first and
+  // last 0.02 ms (m/s). Rigid-body impact theory: once slip stops, the tangential impulse and
+  // the friction loss are set by the kinematics, not by mu (whether it stops: plate_impact.md,
+  // "Sliding energy" item 5).
+  double normal_impulse = 0, tangential_impulse = 0, friction_work = 0, stick_share = 0;
+  double slip_speed_start = 0, slip_speed_end = 0;
 };
 
 struct PlateImpactResult {
@@ -192,6 +206,10 @@ struct PlateImpactResult {
   std::array<double, 3> impulse{};          // N ms = g m/s: time integral of the contact force on the ribbon
   std::array<double, 3> ribbon_velocity_end{};  // m/s, centre of mass
   double pitch0_deg = 0, pitch_at_loss_deg = 0, pitch_end_deg = 0;
+  // Slave-cycles caught by the contact's convex-edge gap fallback (fe::NodeToSurfaceContact::
+  // gap_contacts) and the first / last time one was (ms, absolute; 0 if none).
+  long gap_contacts = 0;
+  double gap_first = 0, gap_last = 0;
   PlateImpactHistory history;
   std::vector<std::string> vtu_files;
 };

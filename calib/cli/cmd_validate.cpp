@@ -37,8 +37,14 @@ namespace {
 struct ValidateArgs {
   std::string which, params, out = "out/validate/plate-impact";
   std::optional<double> velocity, friction, tssfac, t_end;
-  std::string plane = "width", aim = "trajectory";
+  // Unset: the case's own orientation (plate-impact: width, PlateImpactSetup::paper(); full-scale:
+  // depth, full_scale()). A "width" default here used to override full_scale()'s depth, so
+  // `calib validate full-scale` ran the fragment edge-on while its setup and the [validation]
+  // test hit flat face down (specimens/plate_impact.md, full-scale case).
+  std::optional<std::string> plane;
+  std::string aim = "trajectory";
   std::optional<double> penalty_scale;
+  int ribbon_refine = 1;
   std::string study;
   bool no_vtu = false;
 };
@@ -98,11 +104,16 @@ Action add_validate(CLI::App& app) {
   app.add_option("--friction", a->friction, "Coulomb friction coefficient (paper: 0.778; 0.6 and 0.95 in section 7.4.2)");
   app.add_option("--tssfac", a->tssfac, "time-step scale factor (default 0.45 = half LS-DYNA's 0.9, section 7.2)");
   app.add_option("--t-end", a->t_end, "end time, ms (default 3.5, Fig. 16)");
-  app.add_option("--plane", a->plane, "ribbon axis in the plane of incidence besides the long one: width (default) | depth")
+  app.add_option("--plane", a->plane,
+                 "ribbon axis in the plane of incidence besides the long one: width | depth (default: plate-impact width, "
+                 "full-scale depth = flat face down)")
       ->check(CLI::IsMember({"width", "depth"}));
   app.add_option("--aim", a->aim, "trajectory (centroid's flight line through the plate centre, default) | over-centre")
       ->check(CLI::IsMember({"trajectory", "over-centre"}));
   app.add_option("--penalty-scale", a->penalty_scale, "contact penalty factor on SLSFAC 0.1 (default: the model's)");
+  app.add_option("--ribbon-refine", a->ribbon_refine,
+                 "plate-impact: n x finer ribbon hexes along each axis, same cord lines (mesh sensitivity; default 1 = Fig. 11)")
+      ->check(CLI::Range(1, 4));
   app.add_option("--out", a->out, "output directory (report.md, report.html, energies.csv, strains.csv, *.svg, *.png, result.json, vtu/)");
   app.add_flag("--no-vtu", a->no_vtu, "skip the VTU frames");
   app.footer(
@@ -121,9 +132,10 @@ Action add_validate(CLI::App& app) {
     if (a->friction) s.friction = *a->friction;
     if (a->tssfac) s.tssfac = *a->tssfac;
     if (a->t_end) s.t_end = *a->t_end;
-    s.plane = a->plane == "depth" ? specimens::ImpactPlane::depth : specimens::ImpactPlane::width;
+    if (a->plane) s.plane = *a->plane == "depth" ? specimens::ImpactPlane::depth : specimens::ImpactPlane::width;
     s.aim = a->aim == "over-centre" ? specimens::PlateImpactSetup::Aim::over_centre : specimens::PlateImpactSetup::Aim::trajectory;
     if (a->penalty_scale) s.penalty_scale = *a->penalty_scale;
+    if (a->ribbon_refine > 1) s = s.ribbon_refined(a->ribbon_refine);
     const std::filesystem::path dir(a->out);
     const bool talk = !flags.quiet && !flags.json;
     if (!a->study.empty() && !full) {

@@ -34,12 +34,13 @@ struct Projection {
   bool inside = false;
 };
 
+Projection evaluate(const double X[4][3], double xi, double eta);
+
 // Closest point of x_s on the bilinear segment (7.1 step 2): Gauss-Newton on the two
 // orthogonality conditions (exact in one step for flat parallelograms), with the normal
 // x_xi x x_eta at the result.
 Projection project(const double xs[3], const double X[4][3]) {
   static constexpr double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
-  Projection P;
   double xi = 0, eta = 0;
   double txi[3], teta[3];
   for (int it = 0; it < 6; ++it) {
@@ -63,6 +64,15 @@ Projection project(const double xs[3], const double X[4][3]) {
     eta = std::clamp(eta + deta, -1.5, 1.5);
     if (std::abs(dxi) + std::abs(deta) < 1e-12) break;
   }
+  return evaluate(X, xi, eta);
+}
+
+// Point, shape functions and unit normal of the segment at (xi, eta); inside = within
+// |xi|, |eta| <= 1 + 1e-6.
+Projection evaluate(const double X[4][3], double xi, double eta) {
+  static constexpr double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
+  Projection P;
+  double txi[3], teta[3];
   P.xi = xi;
   P.eta = eta;
   for (int I = 0; I < 4; ++I) P.N[I] = 0.25 * (1 + sx[I] * xi) * (1 + sy[I] * eta);
@@ -121,12 +131,27 @@ NodeToSurfaceContact::NodeToSurfaceContact(std::string name, NodeSet slaves, std
   state_.assign(slaves_.size(), {});
   master_nodes_ = nodes_of(master_.segments);
   touched_ = merge(slaves_, master_nodes_);
+  // Edges shared by two segments (edge e of a segment: eta = -1, xi = +1, eta = +1, xi = -1 for
+  // e = 0..3, i.e. nodes (e, e + 1)): only across these may a slave in a convex-edge gap be taken.
+  std::vector<std::pair<std::pair<Index, Index>, int>> edges;
+  for (std::size_t s = 0; s < master_.segments.size(); ++s)
+    for (int e = 0; e < 4; ++e) {
+      const Index a = master_.segments[s][e], b = master_.segments[s][(e + 1) % 4];
+      edges.push_back({{std::min(a, b), std::max(a, b)}, static_cast<int>(4 * s + e)});
+    }
+  std::sort(edges.begin(), edges.end());
+  interior_edge_.assign(4 * master_.segments.size(), 0);
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const bool shared = (k > 0 && edges[k - 1].first == edges[k].first) || (k + 1 < edges.size() && edges[k + 1].first == edges[k].first);
+    if (shared) interior_edge_[static_cast<std::size_t>(edges[k].second)] = 1;
+  }
 }
 
 void NodeToSurfaceContact::reset() {
   state_.assign(slaves_.size(), {});
   for (auto& c : fc_prev_) std::fill(c.begin(), c.end(), 0.0);
   e_total_ = e_fric_ = max_pen_ = max_pen_ratio_ = dt0_ = 0.0;
+  gap_contacts_ = 0;
   spring_dt_ = 1e300;
   km_.clear();
   grid_valid_ = false;
@@ -284,7 +309,8 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     for (int d = 0; d < 3; ++d) fc_now_[d][i] = 0.0;
   double w_fric = 0.0, spring_dt = 1e300;
   int active = 0;
-  fsum_ = {0, 0, 0};
+  fsum_ = fnsum_ = ftsum_ = {0, 0, 0};
+  fn_stick_ = fn_all_ = slip_w_ = 0.0;
   for (std::size_t k = 0; k < slaves_.size(); ++k) {
     const Index sn = slaves_[k];
     SlaveState& S = state_[k];
@@ -294,6 +320,11 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     int best = -1;
     double best_abs = 1e300;
     Projection bestP;
+    // Gap fallback: the candidate whose projection overshoots only across interior edges, by the
+    // least (see below).
+    int gap = -1;
+    double gap_excess = kGapExcess, gap_xi = 0, gap_eta = 0;
+    double gapX[4][3];
     for (const int* it = first; it != last; ++it) {
       const int s = *it;
       // Box test before the Newton projection: a segment can hold the slave in contact only if
@@ -311,7 +342,26 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
       for (int I = 0; I < 4; ++I)
         for (int d = 0; d < 3; ++d) X[I][d] = nodes.x[d][master_.segments[s][I]];
       const Projection P = project(xs, X);
-      if (!P.inside) continue;
+      if (!P.inside) {
+        // A slave over a convex edge between two segments (a ridge, however slight: the plate
+        // bent under the impact, or a slave row exactly over a node row) projects just outside
+        // both, by about dist tan(kink / 2); found by neither it gets no force and its side is
+        // reset, and it sinks (section 8 case: a slave over the panel's Y = 0 node row, missed for
+        // 28 cycles by < 0.0006 in eta, found again 0.76 mm = 38 % of t deep; specimens/
+        // plate_impact.md). Remember the candidate that overshoots the least, if only across
+        // interior edges.
+        const double ex = std::max(std::abs(P.xi), std::abs(P.eta)) - 1.0;
+        const std::size_t e0 = 4 * static_cast<std::size_t>(s);
+        const bool across_interior = (P.eta >= -1.0 || interior_edge_[e0 + 0]) && (P.xi <= 1.0 || interior_edge_[e0 + 1]) &&
+                                     (P.eta <= 1.0 || interior_edge_[e0 + 2]) && (P.xi >= -1.0 || interior_edge_[e0 + 3]);
+        if (across_interior && ex < gap_excess) {
+          gap_excess = ex;
+          gap = s;
+          gap_xi = P.xi, gap_eta = P.eta;
+          std::copy(&X[0][0], &X[0][0] + 12, &gapX[0][0]);
+        }
+        continue;
+      }
       const double r[3] = {xs[0] - P.p[0], xs[1] - P.p[1], xs[2] - P.p[2]};
       const double dist = dot3(r, P.n);
       // The projection must be (nearly) along the normal: the node is over this segment.
@@ -320,6 +370,13 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
         best = s;
         bestP = P;
       }
+    }
+    // No segment holds the slave: take the gap candidate, with the foot point clamped onto its
+    // edge (or corner), i.e. contact with the edge, normal of the segment there (7.1 step 2).
+    const bool via_gap = best < 0 && gap >= 0;
+    if (via_gap) {
+      best = gap;
+      bestP = evaluate(gapX, std::clamp(gap_xi, -1.0, 1.0), std::clamp(gap_eta, -1.0, 1.0));
     }
     S.pen = 0.0;
     if (best < 0) {
@@ -344,6 +401,7 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
       continue;
     }
     ++active;
+    if (via_gap) ++gap_contacts_;
     S.pen = -g;
     max_pen_ = std::max(max_pen_, -g);
     if (tm > 0) max_pen_ratio_ = std::max(max_pen_ratio_, -g / tm);
@@ -375,6 +433,7 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     double vt[3] = {vrel[0] - vn * nn[0], vrel[1] - vn * nn[1], vrel[2] - vn * nn[2]};
     const double vtm = std::sqrt(dot3(vt, vt));
     double ft[3] = {0, 0, 0};
+    bool sticking = false;
     if (opt_.fs > 0 || opt_.fd > 0) {
       const double mu = opt_.fd + (opt_.fs - opt_.fd) * std::exp(-opt_.dc * vtm);
       double Fy = mu * fn_total;
@@ -389,6 +448,7 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
         for (double& c : fo) c *= old_len / lo;
       for (int d = 0; d < 3; ++d) ft[d] = fo[d] - kk * vt[d] * dt;
       const double lf = std::sqrt(dot3(ft, ft));
+      sticking = !(lf > Fy);
       if (lf > Fy && lf > 0)
         for (double& c : ft) c *= Fy / lf;
       // Friction work on the relative tangential motion over this step (7.4).
@@ -397,7 +457,12 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
       w_fric -= dot3(fsum, vt) * dt;
     }
     for (int d = 0; d < 3; ++d) S.ft[d] = ft[d];
+    fn_all_ += fn_total;
+    if (sticking) fn_stick_ += fn_total;
+    slip_w_ += fn_total * vtm;
     for (int d = 0; d < 3; ++d) {
+      fnsum_[d] += fn_total * nn[d];
+      ftsum_[d] += ft[d];
       const double f = fn_total * nn[d] + ft[d];
       fc_now_[d][sn] += f;
       fsum_[d] += f;

@@ -13,6 +13,9 @@
 //            over far more cells than they fill);
 //   project  closest point on the bilinear segment by Newton on (x_s - x(xi,eta)).x_xi = 0,
 //            .x_eta = 0; accepted inside |xi|, |eta| <= 1 + 1e-6; the smallest |distance| wins;
+//            if none holds it (a slave over a convex edge projects just outside both segments),
+//            the one overshooting least, across interior edges only and by < kGapExcess, with the
+//            foot clamped onto that edge (edge contact; the plate's free border stays open);
 //   gap      g = side (n . (x_s - x_c)) - t/2, side = the side of the mid-surface the slave was on
 //            when last outside the shell (so a node cannot be pushed through a thin plate);
 //            contact while -release < g < 0;
@@ -91,7 +94,25 @@ class NodeToSurfaceContact final : public ForceSet {
   std::array<double, 3> slave_force() const { return fsum_; }   // total contact force on the slaves, N
   double spring_dt() const { return spring_dt_; }              // smallest 2 sqrt(m / k) this cycle
   const NodeSet& slaves() const { return slaves_; }
+  // This cycle's split of slave_force() (N): the normal (penalty + VDC) and the tangential
+  // (friction) parts, and the friction state of the active slaves: the normal force carried by
+  // slaves whose trial tangential force stayed inside the Coulomb cone (sticking: |f*| <= mu f_n,
+  // 7.3), the normal force of all active slaves, and sum f_n |v_t| (a normal-force-weighted slip
+  // speed is slip_weighted() / normal_total(), mm/ms = m/s).
+  std::array<double, 3> normal_force() const { return fnsum_; }
+  std::array<double, 3> tangential_force() const { return ftsum_; }
+  double normal_sticking() const { return fn_stick_; }
+  double normal_total() const { return fn_all_; }
+  double slip_weighted() const { return slip_w_; }
   long grid_builds() const { return grid_builds_; }  // search-grid rebuilds so far (skin used up)
+  // Slave-cycles in contact through the convex-edge gap fallback so far (project: no segment
+  // holds the slave, one overshoots by < kGapExcess across interior edges only).
+  long gap_contacts() const { return gap_contacts_; }
+  // Largest parametric overshoot |xi| or |eta| - 1 accepted by that fallback: the gap at a convex
+  // edge is ~ dist tan(kink / 2) wide, dist <= reach = t/2 + release; 0.5 (a quarter of a
+  // segment of size h) covers kinks up to 2 atan(h / (4 reach)) = 55 deg on the 6.25 mm shells of
+  // the 2 mm panel (reach 3 mm), 68 deg on the 6.5 mm ones of the 1.6 mm plate (2.4 mm).
+  static constexpr double kGapExcess = 0.5;
   void reset();
 
  private:
@@ -117,7 +138,8 @@ class NodeToSurfaceContact final : public ForceSet {
   std::array<std::vector<double>, 3> grid_x_;        // their positions at the last build
   double grid_cell_ = 0.0, grid_pre_ = 0.0, grid_skin_ = 0.0;
   bool grid_valid_ = false;
-  long grid_builds_ = 0;
+  long grid_builds_ = 0, gap_contacts_ = 0;
+  std::vector<char> interior_edge_;                  // per segment edge (4 s + e): shared with another segment
   std::vector<std::array<long long, 6>> cells_;      // per segment: lo ijk, hi ijk of the inflated box
   long long glo_[3] = {0, 0, 0}, gn_[3] = {0, 0, 0};  // dense grid: first cell, cells per axis
   bool dense_ = true;
@@ -125,7 +147,8 @@ class NodeToSurfaceContact final : public ForceSet {
   std::vector<std::pair<long long, int>> grid_;      // fallback: sorted (cell key, segment)
   double e_total_ = 0.0, e_fric_ = 0.0, max_pen_ = 0.0, max_pen_ratio_ = 0.0, dt0_ = 0.0, spring_dt_ = 1e300;
   int active_ = 0;
-  std::array<double, 3> fsum_{0, 0, 0};
+  std::array<double, 3> fsum_{0, 0, 0}, fnsum_{0, 0, 0}, ftsum_{0, 0, 0};
+  double fn_stick_ = 0.0, fn_all_ = 0.0, slip_w_ = 0.0;
 };
 
 }  // namespace calib::fe

@@ -30,3 +30,8 @@ if(TARGET calib_specimens AND EXISTS ${PROJECT_SOURCE_DIR}/specimens/plate_impac
   add_test(NAME bench_plate_impact CONFIGURATIONS bench COMMAND bench_plate_impact 0.3)
   set_tests_properties(bench_plate_impact PROPERTIES LABELS bench)
 endif()
+# Per-cycle penetration trace of the section 8 full-scale case (run by hand, no ctest entry).
+if(TARGET calib_specimens AND EXISTS ${PROJECT_SOURCE_DIR}/specimens/plate_impact.cpp)
+  add_executable(trace_penetration trace_penetration.cpp)
+  target_link_libraries(trace_penetration PRIVATE calib_specimens)
+endif()

@@ -213,3 +213,26 @@ TEST_CASE("export writes cards that read back to the same numbers, and nothing o
   CHECK_FALSE(fs::exists(out2 / "tyre.k"));
   fs::remove_all(out);
 }
+
+TEST_CASE("validate runs each case in its own orientation unless --plane is given", "[cli]") {
+  // Regression: --plane defaulted to "width" and overrode PlateImpactSetup::full_scale()'s depth
+  // (flat face down), so `calib validate full-scale` ran the fragment edge-on (10.7 % of t
+  // penetration, the number in specimens/plate_impact.md) while the [validation] test ran it
+  // flat face down (38.0 %). 0.001 ms: a model build and a few steps, enough to read the setup.
+  const fs::path out = fs::temp_directory_path() / ("calib_cli_validate_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  { std::ofstream(out / "P.json") << "{\"A1\": 0.5, \"A2\": 4.2}\n"; }
+  auto plane = [&](const std::string& args) {
+    const RunResult r = run_calib("validate " + args + " --params '" + (out / "P.json").string() + "' --t-end 0.001 --no-vtu --json --out '" +
+                                  (out / "run").string() + "'");
+    INFO(args << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    return nlohmann::json::parse(r.out)["plane"].get<std::string>();
+  };
+  CHECK(plane("full-scale") == "depth");           // PlateImpactSetup::full_scale()
+  CHECK(plane("plate-impact") == "width");         // PlateImpactSetup::paper()
+  CHECK(plane("full-scale --plane width") == "width");
+  CHECK(plane("plate-impact --plane depth") == "depth");
+  fs::remove_all(out);
+}

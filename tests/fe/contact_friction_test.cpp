@@ -108,3 +108,39 @@ TEST_CASE("node dropped on the 1.6 mm plate at 67.5 m/s penetrates < 5 % of the 
   // The softer rubber-side penalty penetrates much deeper (why the default matters, 10.3).
   CHECK(soft.pen > 3.0 * master.pen);
 }
+
+TEST_CASE("a node dropped exactly over a convex edge between two segments is caught, not let through", "[contact][penetration]") {
+  // Regression (section 8 full-scale case, specimens/plate_impact.md): a slave over a convex
+  // edge - here a ridge of 2 deg per side along the node row x = 32.5 mm, held rigid - projects
+  // just outside both segments. Before the gap fallback it got no contact, sank into the shell
+  // and was pushed out 0.76 mm deep in the fragment run; here it fell through the 1.6 mm plate.
+  // Beyond the plate's free border (x < 0) there is no segment to fall back to: no contact.
+  const double t = 1.6, m = 0.012, v = 67.5, xr = 32.5, rise = 6.5 * std::tan(2.0 * 3.14159265358979 / 180.0);
+  auto drop = [&](double x0) {
+    Model model({.tssfac = 0.45});
+    Plate plate = add_plate(model.nodes(), {.nx = 10, .ny = 10, .lx = 65.0, .ly = 65.0});
+    Nodes& n = model.nodes();
+    for (Index i : plate.all_nodes())
+      if (std::abs(n.X[0][i] - xr) < 1e-9) n.X[2][i] = n.x[2][i] = rise;
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = t});
+    clamp(model, sh, plate.all_nodes());  // a rigid support: the test is about the search
+    const double z0 = (x0 == xr ? rise : 0.0) + 0.5 * t + 0.2;
+    NodeSet node{n.add(x0, 32.5 - 2.1, z0)};
+    model.add_set(std::make_unique<test::PointMasses>(node, m, std::array<double, 3>{0, 0, 0}));
+    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>("contact", node, std::vector<double>{},
+                                                                  shell_master_surface(sh.set), ContactOptions{.side = PenaltySide::master}));
+    model.set_initial_velocity(node, {0, 0, -v});
+    model.run(0.1);
+    struct R { double pen, vz, z; long gaps; };
+    return R{c.max_penetration_ratio(), model.nodes().v[2][node[0]], model.nodes().x[2][node[0]], c.gap_contacts()};
+  };
+  const auto ridge = drop(xr);
+  INFO("over the ridge: pen/t " << ridge.pen << ", vz " << ridge.vz << ", z " << ridge.z << ", gap contacts " << ridge.gaps);
+  CHECK(ridge.gaps > 0);       // found through the fallback only
+  CHECK(ridge.vz > 0.0);       // rebounded
+  CHECK(ridge.z > rise);       // above the plate
+  CHECK(ridge.pen < 0.05);     // as on a flat plate (test above)
+  const auto outside = drop(-0.5);
+  CHECK(outside.gaps == 0);
+  CHECK(outside.vz == Approx(-v));  // fell past the free border untouched
+}

@@ -56,6 +56,27 @@ TEST_CASE("full-scale case (section 8): fragment, cords and the assumed panel", 
   CHECK(zmin == Approx(1.0 + s.gap));
 }
 
+TEST_CASE("plate impact: ribbon_refined(2) keeps the ribbon, its mass and its cord lines", "[plate_impact]") {
+  const PlateImpactSetup s = PlateImpactSetup::paper(), f = s.ribbon_refined(2);
+  CHECK(f.ribbon_nx == 48);
+  CHECK(f.ribbon_ny == 12);
+  CHECK(f.ribbon_nz == 36);
+  CHECK(f.ribbon_dz == Approx(0.825));
+  CHECK(f.cord_stride == 6);
+  const models::MaterialSet m;
+  const specimens::PlateImpactModel a = specimens::build_plate_impact(m, s), b = specimens::build_plate_impact(m, f);
+  CHECK(b.hexes.size() == 8 * a.hexes.size());
+  CHECK(b.rubber_volume == Approx(a.rubber_volume).epsilon(1e-12));
+  CHECK(b.ribbon_mass == Approx(28.0).epsilon(1e-9));
+  CHECK(b.cord_angle_deg == Approx(a.cord_angle_deg).margin(1e-12));
+  // The same cord lines cut into twice as many cables (per layer 48 of 7.906 mm -> 96 of
+  // 3.953 mm: both grids end a line on the same node), so the same cord length and volume fraction.
+  CHECK(b.cords->size() == 2 * a.cords->size());
+  CHECK(b.cord_length == Approx(a.cord_length).epsilon(1e-12));
+  CHECK(b.volume_fraction == Approx(a.volume_fraction).epsilon(1e-12));
+  CHECK_THROWS(s.ribbon_refined(0));
+}
+
 TEST_CASE("plate impact study table: two 0.05 ms runs, the paper's statements beside them", "[plate_impact]") {
   PlateImpactSetup base = PlateImpactSetup::paper();
   base.t_end = 0.05;
@@ -88,8 +109,11 @@ TEST_CASE("plate impact study table: two 0.05 ms runs, the paper's statements be
 }
 
 TEST_CASE("full-scale case (section 8): 5 ms of the 114 m/s fragment on the assumed panel", "[plate_impact][validation]") {
-  // Measured (this machine, one thread): 114 s CPU; energy error 0.027 %, penetration 10.7 % of
-  // the 2 mm panel at SLSFAC 0.2 (the fragment's nodes are ~20 times heavier than the ribbon's).
+  // Measured (this machine, one thread, branch issue6-impact): ~42 s CPU; energy error 0.025 %,
+  // penetration 8.88 % of the 2 mm panel at SLSFAC 0.2 (the fragment's nodes are ~20 times heavier
+  // than the ribbon's), flat face down (full_scale()). Before the contact's convex-edge gap
+  // fallback: 38.0 %, one slave missed by the search for 28 cycles (specimens/plate_impact.md).
+  // The 10.7 % once quoted here was `calib validate full-scale` running edge-on (--plane default).
   PlateImpactSetup s = PlateImpactSetup::full_scale();
   s.vtu_times.clear();
   models::MaterialSet m;
