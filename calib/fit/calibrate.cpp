@@ -350,6 +350,20 @@ LocalOutcome local_fit(Evaluator& ev, std::vector<double> z0, const OptimizerOpt
   so.gradient_tolerance = o.gradient_tolerance;
   so.parameter_tolerance = o.parameter_tolerance;
   so.initial_trust_region_radius = radius0;
+  // With bounds, Ceres 2.1 runs a projected Armijo line search along every trust-region step
+  // (TrustRegionMinimizer::DoLineSearch) before it evaluates the candidate. Two costs for an FE
+  // objective: (1) with the default CUBIC interpolation each line-search point asks for the
+  // gradient, i.e. a whole finite-difference Jacobian (E (1 + c P) simulations instead of E) —
+  // measured on fits/table1.json's first stage: every evaluation was a Jacobian batch and each
+  // rejected step cost ~24 simulations (~30 s); (2) when the full step fails Armijo, the search
+  // shrinks it along the same direction until the simulations' noise lets a tiny step pass, and
+  // the stage then stops on the parameter tolerance far from the minimum (measured with
+  // bisection and 20 contractions: stage 1 stopped at cost 0.030 against 0.0049). So: function
+  // values only (BISECTION) and a single trial (the full, bound-projected step): if it fails
+  // Armijo the line search reports failure, Ceres keeps the full step, and the trust region
+  // accepts or rejects it and shrinks its radius as Levenberg-Marquardt does without bounds.
+  so.line_search_interpolation_type = ceres::BISECTION;
+  so.max_num_line_search_step_size_iterations = 1;
   so.num_threads = 1;  // the parallelism is in Evaluator::prepare
   so.update_state_every_iteration = true;
   so.callbacks.push_back(&hook);
