@@ -33,7 +33,7 @@ TEST_CASE("cable law: linear E > 0 gives E CA strain in tension, nothing in comp
   CHECK(cord.energy(1.1 * L0, L0) == Approx(F * F / (2 * cord.stiffness(L0))).epsilon(1e-14));
 }
 
-TEST_CASE("cable law: E < 0 is a stiffness; OFFSET and F0 shift the slack point", "[cords][law]") {
+TEST_CASE("cable law: E < 0 is a stiffness, OFFSET and F0 shift the slack point", "[cords][law]") {
   const double L0 = 10.0;
   const CableLaw<double> spring{-50.0, 3.0};
   CHECK(spring.stiffness(L0) == 50.0);

@@ -3,4 +3,4 @@
 file(GLOB CALIB_SHELL_TESTS ${CMAKE_CURRENT_LIST_DIR}/shell_*_test.cpp ${CMAKE_CURRENT_LIST_DIR}/contact_*_test.cpp)
 add_executable(fe_shell_tests ${CALIB_SHELL_TESTS})
 target_link_libraries(fe_shell_tests PRIVATE calib_fe calib_catch_main)
-catch_discover_tests(fe_shell_tests)
+catch_discover_tests(fe_shell_tests EXTRA_ARGS -w NoTests)

@@ -8,7 +8,7 @@ if(TARGET calib_fe_static)
     stiffness_test.cpp
     exact_tangent_test.cpp)
   target_link_libraries(fe_static_tests PRIVATE calib_fe_static calib_catch_main)
-  catch_discover_tests(fe_static_tests)
+  catch_discover_tests(fe_static_tests EXTRA_ARGS -w NoTests)
 
   add_executable(bench_static bench_static.cpp)
   target_link_libraries(bench_static PRIVATE calib_fe_static)

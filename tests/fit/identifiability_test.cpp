@@ -45,7 +45,7 @@ TEST_CASE("identifiability: |rho| > 0.95 flags the pair, and cord area vs angle 
   CHECK(id.relative_singular[1] > 1e-3);
 }
 
-TEST_CASE("identifiability: a pair at |rho| = 0.9 is determined; at 0.995 it is 'hardly separated'", "[fit]") {
+TEST_CASE("identifiability: a pair at |rho| = 0.9 is determined, at 0.995 it is 'hardly separated'", "[fit]") {
   const auto ok = calib::fit::analyse_identifiability(pair_with_inner_product(0.9), {"A1", "A2"}, {1.0, 1.0}, 0.01);
   CHECK(ok.correlation(0, 1) == Approx(-0.9).epsilon(1e-9));
   CHECK(ok.determined);

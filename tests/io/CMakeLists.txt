@@ -13,4 +13,4 @@ target_link_libraries(io_tests PRIVATE calib_io calib_catch_main)
 target_compile_definitions(io_tests PRIVATE
   CALIB_IO_BAD_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bad"
   CALIB_TRELOAR_DIR="${PROJECT_SOURCE_DIR}/experiments/treloar")
-catch_discover_tests(io_tests)
+catch_discover_tests(io_tests EXTRA_ARGS -w NoTests)

@@ -222,7 +222,7 @@ TEST_CASE("LS-DYNA deck of the paper's set reads back exactly", "[cards][lsdyna]
 // >= 8 significant digits (<= 5e-8) and densities O(1e-4..1e-3) in scientific notation with 6
 // (6.50925e-4: 5.2e-7); the 20-column curve points are exact. A density whose mantissa is near
 // 1 (e.g. 1.000004e-3) would only meet 5e-6 - see "format_real precision bound by magnitude".
-TEST_CASE("LS-DYNA deck of a fitted set reads back to relative 1e-6; >8 points go to LCSS", "[cards][lsdyna]") {
+TEST_CASE("LS-DYNA deck of a fitted set reads back to relative 1e-6, >8 points go to LCSS", "[cards][lsdyna]") {
   const CardSet s = fitted_set();
   const auto d = calib::io::parse_lsdyna_keyword(calib::io::lsdyna_keyword(s), "fit.k");
   const double tol = 1e-6;
@@ -255,7 +255,7 @@ TEST_CASE("LS-DYNA deck of a fitted set reads back to relative 1e-6; >8 points g
   CHECK_THAT(calib::io::lsdyna_keyword(s), Contains("$ constants fitted with the split (Abaqus) form"));
 }
 
-TEST_CASE("Abaqus/CalculiX deck reads back exactly; D1 from nu", "[cards][abaqus]") {
+TEST_CASE("Abaqus/CalculiX deck reads back exactly, D1 from nu", "[cards][abaqus]") {
   for (const CardSet& s : {paper_set(), fitted_set()}) {
     const std::string inp = calib::io::abaqus_inp(s);
     CHECK_THAT(inp, StartsWith("** units: mm-ms-g-N-MPa-mJ\n"));

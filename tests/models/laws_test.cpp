@@ -134,7 +134,7 @@ TEST_CASE("Cauchy equals J^-1 F S F^T", "[models][laws]") {
 // round-off ~eps |S| / h, both <~1e-9 relative to max|D|; tolerance 1e-6 relative.
 // MAT_027 closed form vs Jet: same function, two exact routes -> round-off, 1e-11 relative
 // (the volumetric terms reach ~1e3 x the shear terms, hence not 1e-14).
-TEST_CASE("Jet tangent equals FD tangent; MAT_027 closed-form tangent equals Jet tangent", "[models][laws]") {
+TEST_CASE("Jet tangent equals FD tangent, MAT_027 closed-form tangent equals Jet tangent", "[models][laws]") {
   const Laws L;
   double worst_fd = 0.0, worst_cf = 0.0;
   auto check_fd = [&](const auto& law) {
@@ -229,7 +229,7 @@ TEST_CASE("Small-strain shear modulus G = 2(A+B)", "[models][laws]") {
 // compliance -D^-1_21 / D^-1_11), round-off 1e-10; (b) from a tiny uniaxial strain eps = 1e-6
 // with the lateral stress solved (homogeneous_compressible): nu_eff = -(l2 - 1)/eps differs from
 // PR by O(eps) (the first nonlinear term), so 1e-5 relative; E0 = P/eps = 2G(1+nu) likewise.
-TEST_CASE("Small-strain Poisson ratio equals PR; Young's modulus 2G(1+nu)", "[models][laws]") {
+TEST_CASE("Small-strain Poisson ratio equals PR, Young's modulus 2G(1+nu)", "[models][laws]") {
   for (double nu : {0.3, 0.45, 0.495}) {
     const MooneyRivlin027<double> m{0.5, 4.2, nu};
     const auto s = MooneyRivlinSplit<double>::from_nu(0.5, 4.2, nu);

@@ -4,8 +4,8 @@ if(TARGET calib_specimens)
   add_executable(specimens_tests specimens_test.cpp findings_test.cpp static_vs_explicit_test.cpp synthetic_set_test.cpp)
   target_link_libraries(specimens_tests PRIVATE calib_specimens calib_catch_main)
   target_compile_definitions(specimens_tests PRIVATE CALIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(specimens_tests TEST_SPEC "~[validation]")
-  catch_discover_tests(specimens_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
+  catch_discover_tests(specimens_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[validation]")
+  catch_discover_tests(specimens_tests EXTRA_ARGS -w NoTests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
                        PROPERTIES LABELS validation)
 
   add_executable(bench_specimens ../bench/bench_specimens.cpp)
@@ -24,7 +24,7 @@ endif()
 if(TARGET calib_specimens AND EXISTS ${PROJECT_SOURCE_DIR}/specimens/plate_impact.cpp)
   add_executable(plate_impact_tests plate_impact_test.cpp plate_impact_study_test.cpp)
   target_link_libraries(plate_impact_tests PRIVATE calib_specimens calib_catch_main)
-  catch_discover_tests(plate_impact_tests TEST_SPEC "~[validation]")
-  catch_discover_tests(plate_impact_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
+  catch_discover_tests(plate_impact_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[validation]")
+  catch_discover_tests(plate_impact_tests EXTRA_ARGS -w NoTests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
                        PROPERTIES LABELS validation)
 endif()

@@ -212,7 +212,7 @@ TEST_CASE("halving the element size changes tension_y and the prism by < 2 %", "
 // ending there carried its full E A eps (~400 N) as a point load on one free-face node, the
 // face wrinkled between the cord layers and the folds snapped (KE/IE excess 3 % at 64 %, the
 // halved mesh aborted on the energy balance at 61 %). Now such segments keep their mass only.
-TEST_CASE("prism: cut cord ends carry no force, keep their mass; no energy event to 75 %", "[specimens][findings]") {
+TEST_CASE("prism: cut cord ends carry no force, keep their mass, no energy event to 75 %", "[specimens][findings]") {
   const auto m = table1_material();
   const Setup s = Setup::fast(Test::compression_prism);
   const Built b = build(m, s);
@@ -263,7 +263,7 @@ TEST_CASE("prism with cords, halved mesh: runs to 75 % without an energy event",
 // the last bit (forces are gathered per node in a fixed order, hex8.cpp gather_forces), and the
 // caller's OpenMP team size is restored. The compression run also checks the support column:
 // quasi-statically the support carries the platen's force (to the inertia of a 2 m/s ramp).
-TEST_CASE("one run on two threads: the same curve; support force = platen force quasi-statically", "[specimens]") {
+TEST_CASE("one run on two threads: the same curve, support force = platen force quasi-statically", "[specimens]") {
 #ifdef _OPENMP
   const int before = omp_get_max_threads();
 #endif
