@@ -7,7 +7,6 @@
 #include <mpi.h>
 #endif
 
-#include <cstdlib>
 #include <exception>
 #include <stdexcept>
 #include <utility>
@@ -79,27 +78,22 @@ int run(int argc, char** argv, bool& threw) {
     return kBadInput;
   }
 
-  // With --json a subcommand that ends in an exception still prints one JSON object on stdout
-  // ({"ok": false, "error", "exit_code"}), so scripts never parse an empty stdout. Under mpirun
-  // only rank 0 prints it (OpenMPI's OMPI_COMM_WORLD_RANK), as rank 0 alone prints results.
-  auto fail = [&](const std::string& name, const std::string& message, int code) {
-    std::cerr << "calib " << name << ": " << message << "\n";
-    const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
-    if (flags.json && (!rank || std::string(rank) == "0"))
-      calib::cli::print_json({{"ok", false}, {"error", message}, {"exit_code", code}});
-    threw = true;
-    return code;
-  };
   for (const auto& e : entries) {
     if (!e.sub->parsed()) continue;
     try {
       return e.action(flags);
     } catch (const calib::io::InputError& err) {
-      return fail(e.sub->get_name(), err.what(), kBadInput);
+      std::cerr << "calib " << e.sub->get_name() << ": " << err.what() << "\n";
+      threw = true;
+      return kBadInput;
     } catch (const std::invalid_argument& err) {
-      return fail(e.sub->get_name(), err.what(), kBadInput);
+      std::cerr << "calib " << e.sub->get_name() << ": " << err.what() << "\n";
+      threw = true;
+      return kBadInput;
     } catch (const std::exception& err) {
-      return fail(e.sub->get_name(), std::string("failed: ") + err.what(), kNotConverged);
+      std::cerr << "calib " << e.sub->get_name() << ": failed: " << err.what() << "\n";
+      threw = true;
+      return kNotConverged;
     }
   }
   return kBadInput;

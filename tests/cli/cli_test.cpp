@@ -173,16 +173,6 @@ TEST_CASE("bad CSV files give exit code 2, a message naming the file, and write 
   fs::remove_all(outdir);
 }
 
-TEST_CASE("--json: a subcommand that fails still prints one JSON object with ok false", "[cli]") {
-  const RunResult r = run_calib("fit --json no_such_definition.json");
-  CHECK(r.exit_code == 2);
-  const auto j = nlohmann::json::parse(r.out);
-  CHECK(j.at("ok") == false);
-  CHECK(j.at("exit_code") == 2);
-  CHECK(j.at("error").get<std::string>().find("no_such_definition.json") != std::string::npos);
-  CHECK(r.err.find("no_such_definition.json") != std::string::npos);
-}
-
 TEST_CASE("bad options give exit code 2", "[cli]") {
   CHECK(run_calib("fit-curve --A1-bounds 1,0 experiments/treloar/uniaxial.csv").exit_code == 2);
   CHECK(run_calib("fit-curve --method lsdyna --mode planar experiments/treloar/pure_shear.csv").exit_code == 2);
