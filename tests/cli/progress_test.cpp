@@ -55,7 +55,7 @@ std::string contents(std::FILE* f) {
 }
 }  // namespace
 
-TEST_CASE("ProgressBar: nothing when disabled or for a run under a second, \\r redraws and one newline otherwise", "[cli][progress]") {
+TEST_CASE("ProgressBar: nothing when disabled or for a run under a second, carriage-return redraws and one newline otherwise", "[cli][progress]") {
   {
     std::unique_ptr<std::FILE, FileCloser> f(std::tmpfile());
     ProgressBar off(false, "x", false, f.get());
