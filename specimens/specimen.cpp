@@ -499,6 +499,17 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
   const double frame_dt = (impact ? setup.max_displacement / setup.speed * 1.5 : b.t_end) / std::max(1, options.vtu_frames - 1);
   double next_frame = 0.0;
 
+  // One output point: the time-weighted means of the bin just ended.
+  auto close_bin = [&] {
+    c_time.push_back(acc_t / acc_time);
+    c_disp.push_back(acc_d / acc_time);
+    c_force.push_back(acc_f / acc_time);
+    c_cord.push_back(acc_c / acc_time);
+    c_ke.push_back(last_ke_ie);
+    c_support.push_back(acc_s / acc_time);
+    if (impact) c_vel.push_back(acc_v / acc_time);
+    acc_t = acc_f = acc_d = acc_c = acc_time = acc_v = acc_s = 0;
+  };
   auto measure = [&](fe::Model& m) {
     const double dt = m.dt();
     if (!(dt > 0)) {
@@ -537,16 +548,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
     }
     acc_t += t * dt, acc_d += disp * dt, acc_f += force * dt, acc_c += cord * dt, acc_v += vel * dt, acc_s += support * dt, acc_time += dt;
     const double t_next = bin * static_cast<double>(c_time.size());
-    if (t >= t_next - 1e-12 * bin) {
-      c_time.push_back(acc_t / acc_time);
-      c_disp.push_back(acc_d / acc_time);
-      c_force.push_back(acc_f / acc_time);
-      c_cord.push_back(acc_c / acc_time);
-      c_ke.push_back(last_ke_ie);
-      c_support.push_back(acc_s / acc_time);
-      if (impact) c_vel.push_back(acc_v / acc_time);
-      acc_t = acc_f = acc_d = acc_c = acc_time = acc_v = acc_s = 0;
-    }
+    if (t >= t_next - 1e-12 * bin) close_bin();
     if (series && m.time() >= next_frame) {
       write_frame(*series, b, conn, m.time());
       next_frame += frame_dt;
@@ -555,15 +557,7 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
     if (options.progress) options.progress(m.time() / b.t_end);
   };
   const fe::RunStats rs = model.run(b.t_end, fe::Output::every_steps(1), measure);
-  if (acc_time > 0.5 * bin) {  // last partial bin
-    c_time.push_back(acc_t / acc_time);
-    c_disp.push_back(acc_d / acc_time);
-    c_force.push_back(acc_f / acc_time);
-    c_cord.push_back(acc_c / acc_time);
-    c_ke.push_back(last_ke_ie);
-    c_support.push_back(acc_s / acc_time);
-    if (impact) c_vel.push_back(acc_v / acc_time);
-  }
+  if (acc_time > 0.5 * bin) close_bin();  // last partial bin
 
   Result r;
   if (impact) {

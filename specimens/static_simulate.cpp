@@ -63,11 +63,7 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
   bool share_taken = false;
   const double share_disp = setup.cord_share_strain * b.gauge_length;
   double prev_disp = 0, prev_force = 0, prev_cord = 0;
-  const std::vector<fe::Index> conn = options.vtu_dir ? [&] {
-    std::vector<fe::Index> c;
-    for (const auto& h : b.rubber->connectivity()) c.insert(c.end(), h.begin(), h.end());
-    return c;
-  }() : std::vector<fe::Index>{};
+  const std::vector<fe::Index> conn = options.vtu_dir ? flat_connectivity(b.rubber->connectivity()) : std::vector<fe::Index>{};
   std::optional<fe::PvdSeries> series;
   if (options.vtu_dir) series.emplace(*options.vtu_dir, to_string(setup.test));
   const double frame_dt = b.t_end / std::max(1, options.vtu_frames - 1);

@@ -357,8 +357,10 @@ LocalOutcome local_fit(Evaluator& ev, std::vector<double> z0, const OptimizerOpt
   // measured on fits/table1.json's first stage: every evaluation was a Jacobian batch and each
   // rejected step cost ~24 simulations (~30 s); (2) when the full step fails Armijo, the search
   // shrinks it along the same direction until the simulations' noise lets a tiny step pass, and
-  // the stage then stops on the parameter tolerance far from the minimum (measured with
-  // bisection and 20 contractions: stage 1 stopped at cost 0.030 against 0.0049). So: function
+  // the stage then stops on the parameter tolerance instead of the trust region rejecting the
+  // step. (Table 1's stage-1 stop at cost 0.030 against 0.0049 was the finite-difference step,
+  // not this: it happens with 20 contractions and with one alike at fd_step 1e-3, and with
+  // neither at 1e-2; definition.hpp.) So: function
   // values only (BISECTION) and a single trial (the full, bound-projected step): if it fails
   // Armijo the line search reports failure, Ceres keeps the full step, and the trust region
   // accepts or rejects it and shrinks its radius as Levenberg-Marquardt does without bounds.
