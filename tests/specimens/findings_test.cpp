@@ -146,18 +146,32 @@ TEST_CASE("prism and cylinder agree within 5 % up to 70 % strain (Fig. 8), halve
   CHECK(worst < 0.05);
 }
 
-// KNOWN FAILURE (measured, and what the physics of this model predicts): at 7 m/s the load equals
-// the static one within 1 %, slightly below it. Platen / support force at 4, 8, 10 mm: static
-// (2 m/s ramp) 7.05 / 26.88 / 53.82 kN (0.5 m/s: 7.05 / 26.84 / 53.78); 7 m/s platen 6.99 /
-// 26.80 / 53.72, support 6.98 / 26.79 / 53.71; 50 m/s platen 4.14 / 25.72 / 54.16, support 7.92 /
-// 28.48 / 54.24 (the 50 m/s curves carry the compression wave: +21 % early, then both sides of
-// static). Why: the model is rate independent, so only inertia can raise the load, and the
-// inertia terms of a compressed disc (Samanta's correction, rho (a^2/8) d2eps/dt2 and
-// rho (a^2/16) (deps/dt)^2, each ~ rho a^2 (v/h)^2 / 8-16) are < 10 kPa at 7 m/s (a 11 mm, h 10 mm,
-// rho 0.75 t/m^3) against ~50 MPa of nominal stress there; the load cell side does not matter
-// (support - platen = -dp/dt of the specimen, < 0.1 kN). So Fig. 10's increase at 7 m/s cannot
-// come from this model's inertia; the paper attributes it to inertia without numbers. The test
-// stays at the paper's claim, out of the default set.
+// KNOWN FAILURE (measured, and what the physics of this model predicts): at 7 m/s the load lies
+// 0.2-2 % BELOW the static one (platen / support at 4, 8, 10 mm: static (2 m/s ramp) 7.05 /
+// 26.88 / 53.82 kN, 0.5 m/s 7.05 / 26.84 / 53.78; 7 m/s platen 6.99 / 26.80 / 53.72, support
+// 6.98 / 26.79 / 53.71; 50 m/s platen 4.14 / 25.72 / 54.16, support 7.92 / 28.48 / 54.24, the
+// 50 m/s curves carrying the compression wave: +21 % early, then both sides of static).
+// Why (session 7, measured with a scratch driver on specimens::build):
+// - Inertia is the only rate effect of this rate-independent model, and it is small: the
+//   platen driven at 7 m/s with a smooth start (Setup::fast, speed 7) is +0.06 to +0.10 % above
+//   the 0.5 m/s curve at 4-7 mm, as Samanta's inertia terms of a compressed disc predict
+//   (rho a^2 (eps'' / 8 + 3 eps'^2 / 16) ~ 5-12 N here).
+// - The deficit is the impact's start. A sudden start slips the faces on the platens: mean
+//   lateral slip of the original top / bottom face 0.069 / 0.042 mm and 15 / 5 mJ of friction
+//   work, all within the first 1.5 mm, then they stick. The static compression never slips them
+//   (0 mm and 0 J until the side faces roll onto the platens at ~8 mm). The slipped specimen is
+//   less constrained, so softer: -70 to -150 N at equal displacement from 3 to 12 mm (-40 % at
+//   1 mm, -12 % at 2, -3 % at 4, then -0.1 to -0.7 %).
+// - The same happens with the platen at a constant 7 m/s started suddenly, or with a 1e9 g
+//   hammer. A 0.05 ms ramp, or frictionless walls, oscillate about the static curve without this
+//   mean deficit. With no slip (mu 1) the deficit is smaller: -0.55 % at 1-3 mm against -1.84 %.
+// - Frictionless walls (mu 0) are 13-40 % ABOVE static at 7.5-10.5 mm, at 7 m/s whether started
+//   smoothly or by the hammer. There the 0.5 m/s curve flattens (15.0 -> 21.0 kN from 7 to 9 mm):
+//   homogeneous compression of the block loses stability at ~40 % strain in the slow run, and the
+//   fast runs pass through it by inertia. With friction there is no such flattening.
+// So this model cannot show Fig. 10's increase at 7 m/s: its inertia (+0.1 %) is smaller than
+// the start's slip (-0.2 to -2 %). The paper attributes the increase to inertia without numbers.
+// The test stays at the paper's claim, out of the default set.
 TEST_CASE("impact loads exceed the static load at equal displacement (Fig. 10)", "[validation][findings]") {
   const Result& stat = run("prism fast", Setup::fast(Test::compression_prism));
   const Result& hammer = run("drop_hammer", Setup::paper(Test::drop_hammer));
