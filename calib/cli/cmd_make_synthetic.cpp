@@ -21,7 +21,7 @@ struct SyntheticArgs {
   std::string out = "experiments/tyre_synthetic";
   unsigned seed = 20070201;
   double noise = 0.02;
-  int points = 41;
+  int points = specimens::kSyntheticPoints;
   std::string cords = "shared_node";
   std::vector<double> angle_tests;  // extra tension_x specimens cut at these angles (embedded cords)
 };

@@ -179,6 +179,7 @@ SpecimenKind paper_kind(specimens::Test test) {
       else if (sv == "static") st.solver = specimens::Solver::static_equilibrium;
       else throw std::invalid_argument(where + ": solver must be explicit or static");
     }
+    const bool points_given = s.contains("output_points");
     st.output_points = get_or<int>(s, "output_points", st.output_points, where);
     st.mass_damping = get_or<double>(s, "mass_damping", st.mass_damping, where);
     st.friction = get_or<double>(s, "friction", st.friction, where);
@@ -187,8 +188,16 @@ SpecimenKind paper_kind(specimens::Test test) {
     st.specimen_angle_deg = get_or<double>(s, "specimen_angle_deg", st.specimen_angle_deg, where);
     st.cord_cut_length = get_or<double>(s, "cord_cut_length", st.cord_cut_length, where);
     if (!(st.cord_cut_length >= 0.0)) throw std::invalid_argument(where + ": cord_cut_length must be >= 0 (mm)");
-    return [st, impact](const models::MaterialSet& m, const std::vector<double>& x) {
+    return [st, impact, points_given](const models::MaterialSet& m, const std::vector<double>& x) {
       specimens::Setup run = st;
+      // The simulated curve at least as finely sampled as the data (unless the settings say
+      // output_points): each output point is a bin average, and linear interpolation between
+      // bins coarser than the data misses the curvature of the loading's start. With 81 bins
+      // against the 401 points of experiments/tyre_synthetic the first points of each curve
+      // were 5-90 % off in relative terms, the residual scatter came out 2.4 % for 2 % noise,
+      // and on noise-free curves the fit moved the cord area by +0.5 % (session 7). Explicit
+      // only: for the static solver the output points are its load steps (Newton solves).
+      if (!points_given && run.solver == specimens::Solver::explicit_dynamics) run.output_points = std::max(run.output_points, static_cast<int>(x.size()));
       double xmax = 0.0;
       for (double v : x) xmax = std::max(xmax, std::abs(v));
       // Keep the set-up's own end (so a curve made with it is reproduced run for run) unless the

@@ -67,6 +67,13 @@ std::string report_markdown(const FitResult& r, const FitDefinition& def) {
   md << "Converged: " << (r.converged ? "yes" : "no") << ", " << r.iterations << " iterations, final cost " << g(r.cost, 6) << ", wall time "
      << g(r.wall_s, 4) << " s" << (r.resumed ? " (resumed from checkpoint)" : "") << ".  \n";
   md << "Rejected trial points (a simulation failed): " << r.failed_points << ".\n\n";
+  // The intervals below come from the Jacobian at the last point. Only at a least-squares point
+  // are they confidence intervals (the linearisation of [Bates & Watts 1988] ch. 2); a fit
+  // stopped on its iteration limit inside a weakly determined valley (fits/table1_angle.json:
+  // area -28 %, angle -15 %, intervals +-2.3 % / +-1.1 %) reports narrow ones around a wrong point.
+  if (!r.converged)
+    md << "**Not converged:** the intervals and standard errors below are linearised at the last point, not at a "
+          "least-squares point, so they do not bound the error (raise the optimizer's max_iterations and run again).\n\n";
   md << "## Parameters (cf. [KM07] Table 1)\n\n| parameter | value | unit | 95 % interval | std. error | bounds | fitted in |\n|---|---|---|---|---|---|---|\n";
   for (const auto& p : r.parameters.rows()) {
     md << "| " << p.name << " | " << g(p.value, 6) << " | " << p.unit << " | ";

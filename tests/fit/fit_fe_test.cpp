@@ -141,14 +141,45 @@ TEST_CASE("Treloar through the FE block agrees with the direct fit within 1 %", 
   CHECK(rel(a2, d.A2) < 0.01);
 }
 
-// --- The main job's procedure on curves without noise, and the angle fit ([validation]) -------
-// fits/table1.json on the committed experiments/tyre_synthetic (Table 1 + 2 % noise) lands A1 at
-// +1.3 % with relative residuals (session 6; +2.6 % with the absolute residuals before, whose
-// other noise seeds gave -0.4 % and +4.2 %), inside A1's +-7.5 % 95 % interval (standard error
-// 3.8 %, rho(A1, A2) -0.89): with that noise, 3 % on A1 is a draw of the noise, not a property
-// of the fit. On the curves WITHOUT noise the same definition, stages and
-// start must return the Table 1 values that made them; measured (session 6, relative residuals):
-// A1 -0.30 %, A2 +0.05 %, cord area -0.00 % (session 5, absolute: -0.41, +0.09, -0.01 %). Bound 1 %: the FE objective's own noise floor (~2e-5 of the cost
+// --- The main job itself, its procedure on curves without noise, and the angle fit ([validation]) ---
+// fits/table1.json as `calib fit` runs it, on the committed experiments/tyre_synthetic: the
+// issue's line, A1, A2 and cord area within 3 % of Table 1 from the paper's start (A1 0, A2 6.8).
+// With 401 points per curve (specimens/synthetic.hpp: kSyntheticPoints) A1's standard error is
+// ~1.3 %, so 3 % is ~2.4 standard errors of the data's noise; with the 41 points before it was
+// 3.8 % and the line a coin flip (+1.3 % on that set). The 95 % intervals are printed, not
+// asserted: each misses the truth in one realisation of the noise in twenty, and on this set the
+// cord area's does. Session 7: A1 -1.10 %, A2 +0.19 %, area -0.72 % (2.5 standard errors). The
+// cost at Table 1 exceeds the minimum by 2 dC / sigma^2 = 7.8, for 3 parameters the edge of the
+// joint 95 % region; the noise of tension_x alone averages -0.21 %, 2 standard errors of its
+// mean. ~95 s on 2 threads.
+TEST_CASE("fits/table1.json on the committed synthetic set recovers A1 A2 and cord area within 3 %", "[validation][fit][table1]") {
+  const auto dir = fit_test::temp_dir("table1_committed");
+  const std::filesystem::path src = std::filesystem::path(CALIB_SOURCE_DIR) / "fits" / "table1.json";
+  auto def = fit::load_definition(src);
+  def.output_dir = dir / "out";
+  const auto res = fit::run_fit(def, fit::default_registry(), {});
+  const auto m = specimens::table1_material();
+  REQUIRE(res.stages.size() == 4);
+  const auto& st = res.stages[2];  // all_quasi_static: the stage that frees all three
+  REQUIRE(st.name == "all_quasi_static");
+  const std::pair<const char*, double> truth[] = {{"A1", m.A1}, {"A2", m.A2}, {"cord_area", m.cord_area}};
+  for (const auto& [name, value] : truth) {
+    const double v = res.parameters.at(name).value;
+    double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo;
+    for (std::size_t i = 0; i < st.ident.names.size() && i < st.ident.ci_low.size(); ++i)
+      if (st.ident.names[i] == name) lo = st.ident.ci_low[i], hi = st.ident.ci_high[i];
+    std::printf("table1.json, committed set: %-9s %.5f (%+.2f %%), 95 %% [%.5f, %.5f]\n", name, v, 100 * (v / value - 1), lo, hi);
+    CHECK(rel(v, value) < 0.03);
+  }
+  std::printf("table1.json, committed set: %d iterations, %d rejected trial points, %.0f s\n", res.iterations, res.failed_points, res.wall_s);
+  CHECK(res.converged);
+}
+
+// On the curves without noise:
+// the same definition, stages and start must return the Table 1 values that made them; measured
+// (session 7, 401 points, the simulated curves binned as finely as the data): A1 -0.00 %, A2
+// +0.01 %, cord area +0.01 % (session 6, 41 points: -0.30, +0.05, -0.00 %; with 401 points but
+// the 81 bins of before: -0.41, +0.12, +0.53 %). Bound 1 %: the FE objective's own noise floor (~2e-5 of the cost
 // for a 1e-6 change of a parameter) and the forward-difference Jacobian leave the minimum found
 // within a few tenths of a percent along the flat A1-A2 valley.
 TEST_CASE("table1.json on noise-free synthetic curves returns Table 1 within 1 %", "[validation][fit][table1]") {
@@ -156,7 +187,7 @@ TEST_CASE("table1.json on noise-free synthetic curves returns Table 1 within 1 %
   const auto m = specimens::table1_material();
   for (specimens::Test t : specimens::synthetic_tests()) {
     specimens::Setup s = specimens::Setup::fast(t);
-    s.output_points = 41;  // as calib make-synthetic
+    s.output_points = specimens::kSyntheticPoints;  // as calib make-synthetic
     const auto r = specimens::simulate(m, s);
     const auto cols = specimens::synthetic_columns(t);
     std::ofstream(dir / (std::string(specimens::to_string(t)) + ".csv")) << specimens::curve_csv(r.curve, cols);
@@ -178,14 +209,13 @@ TEST_CASE("table1.json on noise-free synthetic curves returns Table 1 within 1 %
 }
 
 // fits/table1_angle_45.json: cord angle free with embedded cords and the 45 deg tension that
-// separates angle from area (the identifiability report of fits/table1_angle.json). Measured
-// (session 6, relative residuals, 251 s on 2 threads): angle -0.03 %, area -1.3 %, A2 -1.0 %,
-// A1 +5.7 % with its 95 % interval [0.487, 0.570] (session 5, absolute residuals: -0.01, -0.9,
-// -0.9, +6.3 %). On the same set without noise the same definition reaches angle +0.00 %, area
-// -0.02 %, A2 +0.07 %, A1 -0.37 % (session 6, stage 3 iteration 3, cost 1e-5). The issue's 3 %
-// holds for angle, area and A2; A1 is held to its own interval (the 2 % noise of the data, as
-// table1.json's A1 above).
-TEST_CASE("table1_angle_45.json recovers angle, area and A2 within 3 %, A1 within its 95 % interval", "[validation][fit][table1]") {
+// separates angle from area (the identifiability report of fits/table1_angle.json): the issue's
+// "a fits/ definition that adds that virtual test then recovers all of them", 3 % on each.
+// Measured (session 7, 401 points per curve, 2 threads, 258 s): angle +0.02 %, area -0.56 %, A2
+// +0.15 %, A1 -1.05 % (95 % interval [0.481, 0.509]). With the 41 points before (session 6) A1
+// was +5.7 %, inside its +-8 % interval: the data's noise, not the fit (on those curves without
+// noise A1 -0.37 %). A1 is also held to its own 95 % interval, as before.
+TEST_CASE("table1_angle_45.json recovers angle area A2 and A1 within 3 %", "[validation][fit][table1]") {
   const auto dir = fit_test::temp_dir("table1_angle_45");
   const std::filesystem::path src = std::filesystem::path(CALIB_SOURCE_DIR) / "fits" / "table1_angle_45.json";
   auto def = fit::load_definition(src);
@@ -205,6 +235,7 @@ TEST_CASE("table1_angle_45.json recovers angle, area and A2 within 3 %, A1 withi
   CHECK(rel(v("cord_angle_deg"), m.cord_angle_deg) < 0.03);
   CHECK(rel(v("cord_area"), m.cord_area) < 0.03);
   CHECK(rel(v("A2"), m.A2) < 0.03);
+  CHECK(rel(v("A1"), m.A1) < 0.03);
   CHECK(a1_lo < m.A1);
   CHECK(m.A1 < a1_hi);
 }

@@ -2,7 +2,7 @@
 // code as it is: the calibration tests recover Table 1 from these files, so a model change that
 // is not followed by a regeneration would make them measure the model change, not the fit
 // (session 2 found the prism curves 12 % stale after the cut-cord-end fix). Same recipe as
-// calib/cli/cmd_make_synthetic.cpp: Setup::fast, 41 points, seed 20070201 + file index, 2 %
+// calib/cli/cmd_make_synthetic.cpp: Setup::fast, kSyntheticPoints (401) points, seed 20070201 + file index, 2 %
 // multiplicative noise; compared with the committed CSV to 1e-6 of the curve's peak (the CSV
 // keeps 10 significant digits; FMA contraction differs between CPUs at ~1e-12).
 #include "specimens/specimen.hpp"
@@ -70,7 +70,7 @@ TEST_CASE("experiments/tyre_synthetic is what make-synthetic makes from the curr
   std::uint32_t seed = 20070201;
   for (Test t : synthetic_tests()) {
     Setup s = Setup::fast(t);
-    s.output_points = 41;
+    s.output_points = kSyntheticPoints;
     check_file(dir / (std::string(to_string(t)) + ".csv"), s, seed++);
   }
 }
@@ -80,7 +80,7 @@ TEST_CASE("experiments/tyre_synthetic_embedded: embedded cords and the 45 deg sp
   // tension_x_at_45 the 6th (seed + 5).
   const std::filesystem::path dir = std::filesystem::path(CALIB_SOURCE_DIR) / "experiments/tyre_synthetic_embedded";
   Setup s = Setup::fast(Test::tension_x);
-  s.output_points = 41;
+  s.output_points = kSyntheticPoints;
   s.cords = CordPlacement::embedded;
   check_file(dir / "tension_x.csv", s, 20070201);
   s.specimen_angle_deg = 45.0;
