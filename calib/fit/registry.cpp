@@ -197,7 +197,8 @@ SpecimenKind paper_kind(specimens::Test test) {
       // were 5-90 % off in relative terms, the residual scatter came out 2.4 % for 2 % noise,
       // and on noise-free curves the fit moved the cord area by +0.5 % (session 7). Explicit
       // only: for the static solver the output points are its load steps (Newton solves).
-      if (!points_given && run.solver == specimens::Solver::explicit_dynamics) run.output_points = std::max(run.output_points, static_cast<int>(x.size()));
+      if (!points_given && run.solver == specimens::Solver::explicit_dynamics)
+        run.output_points = std::max(run.output_points, static_cast<int>(x.size()));
       double xmax = 0.0;
       for (double v : x) xmax = std::max(xmax, std::abs(v));
       // Keep the set-up's own end (so a curve made with it is reproduced run for run) unless the

@@ -29,6 +29,20 @@ namespace {
 double closed_form(models::Mode m, double A1, double A2, double nu, double l) {
   return models::homogeneous_compressible(m, models::MooneyRivlin027<double>{A1, A2, nu}, l).P;
 }
+
+// fits/<file> run as `calib fit` runs it, with its outputs in a temporary folder.
+fit::FitResult run_committed_fit(const std::string& file, const std::string& tag) {
+  auto def = fit::load_definition(std::filesystem::path(CALIB_SOURCE_DIR) / "fits" / file);
+  def.output_dir = fit_test::temp_dir(tag) / "out";
+  return fit::run_fit(def, fit::default_registry(), {});
+}
+
+// A parameter's 95 % interval in a stage's identifiability analysis; NaN, NaN if it has none.
+std::pair<double, double> interval(const fit::StageResult& st, const std::string& name) {
+  for (std::size_t i = 0; i < st.ident.names.size() && i < st.ident.ci_low.size(); ++i)
+    if (st.ident.names[i] == name) return {st.ident.ci_low[i], st.ident.ci_high[i]};
+  return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+}
 }  // namespace
 
 TEST_CASE("FE homogeneous block follows the closed-form responses", "[fit][block]") {
@@ -153,11 +167,7 @@ TEST_CASE("Treloar through the FE block agrees with the direct fit within 1 %", 
 // joint 95 % region; the noise of tension_x alone averages -0.21 %, 2 standard errors of its
 // mean. ~95 s on 2 threads.
 TEST_CASE("fits/table1.json on the committed synthetic set recovers A1 A2 and cord area within 3 %", "[validation][fit][table1]") {
-  const auto dir = fit_test::temp_dir("table1_committed");
-  const std::filesystem::path src = std::filesystem::path(CALIB_SOURCE_DIR) / "fits" / "table1.json";
-  auto def = fit::load_definition(src);
-  def.output_dir = dir / "out";
-  const auto res = fit::run_fit(def, fit::default_registry(), {});
+  const auto res = run_committed_fit("table1.json", "table1_committed");
   const auto m = specimens::table1_material();
   REQUIRE(res.stages.size() == 4);
   const auto& st = res.stages[2];  // all_quasi_static: the stage that frees all three
@@ -165,9 +175,7 @@ TEST_CASE("fits/table1.json on the committed synthetic set recovers A1 A2 and co
   const std::pair<const char*, double> truth[] = {{"A1", m.A1}, {"A2", m.A2}, {"cord_area", m.cord_area}};
   for (const auto& [name, value] : truth) {
     const double v = res.parameters.at(name).value;
-    double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo;
-    for (std::size_t i = 0; i < st.ident.names.size() && i < st.ident.ci_low.size(); ++i)
-      if (st.ident.names[i] == name) lo = st.ident.ci_low[i], hi = st.ident.ci_high[i];
+    const auto [lo, hi] = interval(st, name);
     std::printf("table1.json, committed set: %-9s %.5f (%+.2f %%), 95 %% [%.5f, %.5f]\n", name, v, 100 * (v / value - 1), lo, hi);
     CHECK(rel(v, value) < 0.03);
   }
@@ -216,17 +224,10 @@ TEST_CASE("table1.json on noise-free synthetic curves returns Table 1 within 1 %
 // was +5.7 %, inside its +-8 % interval: the data's noise, not the fit (on those curves without
 // noise A1 -0.37 %). A1 is also held to its own 95 % interval, as before.
 TEST_CASE("table1_angle_45.json recovers angle area A2 and A1 within 3 %", "[validation][fit][table1]") {
-  const auto dir = fit_test::temp_dir("table1_angle_45");
-  const std::filesystem::path src = std::filesystem::path(CALIB_SOURCE_DIR) / "fits" / "table1_angle_45.json";
-  auto def = fit::load_definition(src);
-  def.output_dir = dir / "out";
-  const auto res = fit::run_fit(def, fit::default_registry(), {});
+  const auto res = run_committed_fit("table1_angle_45.json", "table1_angle_45");
   const auto m = specimens::table1_material();
   const auto v = [&](const char* n) { return res.parameters.at(n).value; };
-  const auto& st = res.stages.back();
-  double a1_lo = std::numeric_limits<double>::quiet_NaN(), a1_hi = a1_lo;
-  for (std::size_t i = 0; i < st.ident.names.size() && i < st.ident.ci_low.size(); ++i)
-    if (st.ident.names[i] == "A1") a1_lo = st.ident.ci_low[i], a1_hi = st.ident.ci_high[i];
+  const auto [a1_lo, a1_hi] = interval(res.stages.back(), "A1");
   std::printf("table1_angle_45.json: angle %.4f (%+.2f %%), area %.4f (%+.2f %%), A2 %.4f (%+.2f %%), A1 %.4f (%+.2f %%, 95 %% [%.4f, %.4f]), "
               "%d failed points, %.0f s\n",
               v("cord_angle_deg"), 100 * (v("cord_angle_deg") / m.cord_angle_deg - 1), v("cord_area"), 100 * (v("cord_area") / m.cord_area - 1),
