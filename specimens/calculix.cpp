@@ -143,6 +143,17 @@ void validate(const Deck& d) {
     if (!(c.friction >= 0 && std::isfinite(c.friction)) || (c.friction > 0 && !(c.stick_slope > 0 && std::isfinite(c.stick_slope))))
       throw DeckError("calculix deck: contact needs friction >= 0 and, with friction, a stick slope > 0");
   }
+  for (std::size_t k = 0; k < d.symmetry.size(); ++k) {
+    const SymmetryPlane& sp = d.symmetry[k];
+    const std::string name = "SYM_" + std::to_string(k + 1);
+    if (!(sp.axis >= 1 && sp.axis <= 3) || !std::isfinite(sp.coordinate) || !(sp.tolerance > 0 && std::isfinite(sp.tolerance)))
+      throw DeckError("calculix deck: symmetry plane " + std::to_string(k + 1) + " needs axis 1..3, a finite coordinate and tolerance > 0");
+    if (names.count(name)) throw DeckError("calculix deck: set name '" + name + "' is reserved for symmetry plane " + std::to_string(k + 1));
+    if (nodes_on(sp, d.coordinates).empty())
+      throw DeckError("calculix deck: symmetry plane " + std::to_string(k + 1) + " (" + "xyz"[sp.axis - 1] + " = " +
+                      std::to_string(sp.coordinate) + ") holds no node");
+    names.insert(name);
+  }
   for (const auto& s : d.reaction_output) need(s, "*NODE PRINT RF");
   for (const auto& s : d.displacement_output) need(s, "*NODE PRINT U");
   const auto& in = d.increments;
@@ -282,6 +293,32 @@ std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity&
   return out;
 }
 
+fe::NodeSet nodes_on(const SymmetryPlane& plane, const std::vector<std::array<double, 3>>& coordinates) {
+  fe::NodeSet out;
+  if (plane.axis < 1 || plane.axis > 3) return out;
+  for (std::size_t i = 0; i < coordinates.size(); ++i)
+    if (std::abs(coordinates[i][plane.axis - 1] - plane.coordinate) <= plane.tolerance) out.push_back(static_cast<fe::Index>(i));
+  return out;
+}
+
+std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity& hexes,
+                                                       const std::vector<std::array<double, 3>>& coordinates,
+                                                       const std::vector<SymmetryPlane>& symmetry) {
+  static constexpr int kFace[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
+  auto on = [&](fe::Index n, const SymmetryPlane& p) {
+    return std::abs(coordinates[static_cast<std::size_t>(n)][p.axis - 1] - p.coordinate) <= p.tolerance;
+  };
+  std::vector<std::pair<fe::Index, int>> out;
+  for (const auto& [e, f] : exterior_faces(hexes)) {
+    const auto& h = hexes[static_cast<std::size_t>(e)];
+    const bool in_plane = std::any_of(symmetry.begin(), symmetry.end(), [&](const SymmetryPlane& p) {
+      return std::all_of(std::begin(kFace[f - 1]), std::end(kFace[f - 1]), [&](int a) { return on(h[a], p); });
+    });
+    if (!in_plane) out.emplace_back(e, f);
+  }
+  return out;
+}
+
 std::string deck_text(const Deck& d) {
   validate(d);
   std::ostringstream os;
@@ -329,6 +366,10 @@ std::string deck_text(const Deck& d) {
     os << "*NSET, NSET=" << s.name << "\n";
     write_id_list(os, s.nodes);
   }
+  for (std::size_t k = 0; k < d.symmetry.size(); ++k) {
+    os << "*NSET, NSET=SYM_" << k + 1 << "\n";
+    write_id_list(os, nodes_on(d.symmetry[k], d.coordinates));
+  }
   // "*EQUATION": number of terms, then node, DOF, coefficient triples (at most four per line);
   // the first term is the dependent DOF: u_b - sum_k w_k u_k = 0.
   if (!d.ties.empty()) os << "*EQUATION\n";
@@ -359,7 +400,7 @@ std::string deck_text(const Deck& d) {
   if (d.contact) {
     const Contact& c = *d.contact;
     os << "*SURFACE, NAME=S_EXTERIOR, TYPE=ELEMENT\n";
-    for (const auto& [e, f] : exterior_faces(d.hexes)) os << e + 1 << ", S" << f << "\n";
+    for (const auto& [e, f] : exterior_faces(d.hexes, d.coordinates, d.symmetry)) os << e + 1 << ", S" << f << "\n";
     // Master faces: the top (S2) of a platen below the specimen, the bottom (S1) of one above.
     for (std::size_t k = 0; k < d.platens.size(); ++k) {
       const auto& p = d.platens[k];
@@ -384,6 +425,8 @@ std::string deck_text(const Deck& d) {
   os << "*BOUNDARY\n";
   for (const auto& f : d.fixed) os << f.nset << ", " << f.first_dof << ", " << f.last_dof << ", 0.\n";
   for (const auto& p : d.prescribed) os << p.nset << ", " << p.dof << ", " << p.dof << ", " << num(p.value) << "\n";
+  for (std::size_t k = 0; k < d.symmetry.size(); ++k)
+    os << "SYM_" << k + 1 << ", " << d.symmetry[k].axis << ", " << d.symmetry[k].axis << ", 0.\n";
   for (const auto& p : d.platens) os << p.name << ", 1, 2, 0.\n" << p.name << ", 3, 3, " << num(p.displacement) << "\n";
   for (const auto& s : d.reaction_output) os << "*NODE PRINT, NSET=" << s << ", TOTALS=ONLY\nRF\n";
   for (const auto& s : d.displacement_output) os << "*NODE PRINT, NSET=" << s << "\nU\n";

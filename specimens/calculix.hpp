@@ -160,6 +160,18 @@ struct Contact {
   double stick_slope = 1.0e4;    // lambda, N/mm^3 (> 0 when mu > 0)
 };
 
+// A plane of mirror symmetry: the model is a half, quarter or eighth of a symmetric whole (e.g.
+// the compression prism cut on its two vertical mid-planes). Every model node (hexes, springs,
+// ties: not the platens) within `tolerance` of the plane x_axis = coordinate is held in that
+// DOF, the *BOUNDARY the Abaqus/ccx symmetry conditions XSYMM / YSYMM / ZSYMM stand for, written
+// as the node set SYM_<k> (k = 1, 2, ... in order). Hex faces lying in the plane are internal
+// faces of the whole, so they are not exterior for contact (no slaves there).
+struct SymmetryPlane {
+  int axis = 1;              // the plane's normal: 1 = x, 2 = y, 3 = z
+  double coordinate = 0.0;   // mm
+  double tolerance = 1e-6;   // mm (> 0)
+};
+
 struct Deck {
   std::string heading = "calib CalculiX cross-check";
   std::vector<std::array<double, 3>> coordinates;  // node i (0-based), mm
@@ -174,6 +186,7 @@ struct Deck {
   std::vector<NamedSet> node_sets;
   std::vector<FixedDofs> fixed;
   std::vector<PrescribedDisplacement> prescribed;
+  std::vector<SymmetryPlane> symmetry;
   Increments increments;
   std::vector<std::string> reaction_output;      // sets whose summed RF is printed per increment
   std::vector<std::string> displacement_output;  // sets whose nodal U is printed per increment
@@ -182,6 +195,13 @@ struct Deck {
 // Exterior faces of a hex mesh: (element, ccx face number 1..6) for every face that belongs to
 // one hex only, in element order then face order.
 std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity& hexes);
+// The same without the faces whose four nodes lie in one of the symmetry planes (the contact
+// slave surface of a deck with `symmetry`).
+std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity& hexes,
+                                                       const std::vector<std::array<double, 3>>& coordinates,
+                                                       const std::vector<SymmetryPlane>& symmetry);
+// Nodes within the plane's tolerance, in index order.
+fe::NodeSet nodes_on(const SymmetryPlane& plane, const std::vector<std::array<double, 3>>& coordinates);
 
 // Reference coordinates of every node of a calib model, in node order.
 std::vector<std::array<double, 3>> coordinates_of(const fe::Nodes& nodes);

@@ -105,3 +105,53 @@ TEST_CASE("calib explicit vs ccx C3D8R: bonded block compressed 30 %, the two co
   std::printf("compression block: gap ratio (h/2 vs h) %.3f (first-order convergence 0.5)\n", gap[1] / gap[0]);
   CHECK(gap[1] < 0.75 * gap[0]);  // 2^-0.4 = 0.76
 }
+
+// The quarter-symmetry reduction of the prism cross-check (calculix.hpp SymmetryPlane), checked
+// inside ccx, independently of calib: a 12 x 12 x 8 mm block of 6 x 6 x 4 C3D8R hexes between
+// two rigid platens with Coulomb friction 0.778 (the prism's walls), pushed 2.4 mm (30 %),
+// against its quarter x >= 6, y >= 6 (3 x 3 x 4 hexes) with the planes x = 6 and y = 6 held in
+// their normal DOF and no slaves on them. By symmetry the quarter carries a quarter of the
+// whole's platen force at every state. Tolerance 0.5 % of peak: ccx's own equilibrium test
+// accepts a residual of 0.5 % of the mean force (*CONTROLS default R_n = 0.005).
+TEST_CASE("ccx: a quarter of a block between frictional platens carries a quarter of the whole block's force",
+          "[calculix][block]") {
+  const auto exe = ccx_or_skip();
+  if (!exe) return;
+  namespace cx = specimens::calculix;
+  fe::Nodes nodes;
+  const auto blk = fe::add_block(nodes, {.nx = 6, .ny = 6, .nz = 4, .lx = 12, .ly = 12, .lz = 8});
+  auto platen_force = [&](bool quarter) {
+    cx::Deck d;
+    d.coordinates = cx::coordinates_of(nodes);
+    d.hexes = blk.hexes;
+    cx::Platen bottom{.name = "BOTTOM", .z = 0.0, .facing = +1, .x0 = -4, .x1 = 16, .y0 = -4, .y1 = 16, .divisions = 10};
+    if (quarter) {
+      const auto q = submesh(d.coordinates, d.hexes, [](const std::array<double, 3>& c) { return c[0] > 6 && c[1] > 6; });
+      d.coordinates = q.coordinates, d.hexes = q.hexes;
+      d.symmetry = {{.axis = 1, .coordinate = 6.0}, {.axis = 2, .coordinate = 6.0}};
+      bottom.x0 = bottom.y0 = 4.0, bottom.divisions = 6;
+    }
+    d.element = cx::Element::C3D8R;
+    d.law = models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495);
+    cx::Platen top = bottom;
+    top.name = "TOP", top.z = 8.0, top.facing = -1, top.displacement = -2.4;
+    d.platens = {bottom, top};
+    d.contact = cx::Contact{.penalty = 1e5, .tension = 1e-2, .friction = 0.778, .stick_slope = 1e4};
+    d.reaction_output = {"TOP"};
+    d.increments.initial = d.increments.maximum = 0.05;
+    const cx::RunResult r = cx::run(d, {.ccx = *exe, .threads = 1});
+    Curve c;  // step time, compressive platen force of the whole block
+    for (const auto& s : r.reactions("TOP")) c.u.push_back(s.time), c.F.push_back(-(quarter ? 4.0 : 1.0) * s.value[2]);
+    std::printf("symmetry block (%s): %zu hexes, %zu increments, ccx %.1f s, force at the end %.2f N\n",
+                quarter ? "quarter" : "whole", d.hexes.size(), c.u.size(), r.wall_seconds, c.F.back());
+    return c;
+  };
+  const Curve whole = platen_force(false), quarter = platen_force(true);
+  const Comparison c = compare(whole, quarter);
+  std::printf("symmetry block: 4 x quarter vs whole: max |dF| = %.4f %% of peak %.1f N at t = %.2f (%d points)\n",
+              100 * c.max_diff_of_peak, c.peak, c.at_u, c.points);
+  CHECK(whole.u.back() == Approx(1.0));
+  CHECK(quarter.u.back() == Approx(1.0));
+  CHECK(c.points >= 15);
+  CHECK(c.max_diff_of_peak < 0.005);
+}

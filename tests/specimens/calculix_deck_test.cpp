@@ -243,6 +243,46 @@ TEST_CASE("deck: rigid platens, exterior slave surface, penalty contact with fri
   CHECK(cx::deck_text(bare).find("*SURFACE") == std::string::npos);
 }
 
+TEST_CASE("deck: symmetry planes hold their nodes in the normal DOF and are no contact slaves", "[calculix][deck]") {
+  // A 2 x 2 x 1 block [0,2] x [0,2] x [0,1] standing for the quarter x >= 0, y >= 0 of a 4 x 4 x 1
+  // block: planes x = 0 and y = 0.
+  fe::Nodes nodes;
+  const auto blk = fe::add_block(nodes, {.nx = 2, .ny = 2, .nz = 1, .lx = 2, .ly = 2, .lz = 1});
+  cx::Deck d = platen_deck();
+  d.coordinates = cx::coordinates_of(nodes);
+  d.hexes = blk.hexes;
+  d.platens[1].z = 1.0;
+  d.symmetry = {{.axis = 1, .coordinate = 0.0}, {.axis = 2, .coordinate = 0.0}};
+  const std::string t = cx::deck_text(d);
+  // The plane's nodes (1-based ids), 3 x 2 on each: calib's block numbers i + 3 (j + 3 k).
+  CHECK(cx::nodes_on(d.symmetry[0], d.coordinates) == fe::NodeSet{0, 3, 6, 9, 12, 15});
+  CHECK(lines_after(t, "*NSET, NSET=SYM_1") == std::vector<std::string>{"1,4,7,10,13,16"});
+  CHECK(lines_after(t, "*NSET, NSET=SYM_2") == std::vector<std::string>{"1,2,3,10,11,12"});
+  const auto bc = lines_after(t, "*BOUNDARY");
+  CHECK(std::count(bc.begin(), bc.end(), "SYM_1, 1, 1, 0.") == 1);
+  CHECK(std::count(bc.begin(), bc.end(), "SYM_2, 2, 2, 0.") == 1);
+  // Slaves: of the 4 hexes' 16 exterior faces the 4 in the planes are gone (S6 = 4-8-5-1 is
+  // the x = 0 face of hexes 1 and 3, S3 = 1-5-6-2 the y = 0 face of hexes 1 and 2).
+  const auto slaves = lines_after(t, "*SURFACE, NAME=S_EXTERIOR, TYPE=ELEMENT");
+  CHECK(cx::exterior_faces(d.hexes).size() == 16);
+  CHECK(slaves.size() == 12);
+  for (const char* gone : {"1, S6", "3, S6", "1, S3", "2, S3"})
+    CHECK(std::find(slaves.begin(), slaves.end(), gone) == slaves.end());
+  CHECK(std::find(slaves.begin(), slaves.end(), "2, S4") != slaves.end());  // x = 2: a free face
+  // Refused: a bad axis, a plane with no node, a user set named like a generated one.
+  auto bad = [&](auto edit) {
+    cx::Deck b = d;
+    edit(b);
+    return b;
+  };
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& b) { b.symmetry[0].axis = 0; })), cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& b) { b.symmetry[0].tolerance = 0.0; })), cx::DeckError);
+  CHECK_THROWS_WITH(cx::deck_text(bad([](cx::Deck& b) { b.symmetry[1].coordinate = 0.5; })),
+                    Catch::Contains("symmetry plane 2 (y = 0.5") && Catch::Contains("holds no node"));
+  CHECK_THROWS_WITH(cx::deck_text(bad([&](cx::Deck& b) { b.node_sets = {{"SYM_1", blk.face(fe::Face::zmax)}}; })),
+                    Catch::Contains("'SYM_1' is reserved"));
+}
+
 TEST_CASE("deck: invalid platens and contact are refused", "[calculix][deck]") {
   auto bad = [](auto edit) {
     cx::Deck d = platen_deck();

@@ -14,6 +14,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -142,6 +143,31 @@ inline std::optional<double> interpolate(const Curve& c, double u) {
     }
   }
   return std::nullopt;
+}
+
+// The hexes whose centroid satisfies `keep`, with only their nodes, renumbered in the original
+// node order: one part of a symmetric mesh (a quarter of the prism, calculix.hpp SymmetryPlane).
+struct Submesh {
+  std::vector<std::array<double, 3>> coordinates;
+  fe::HexConnectivity hexes;
+};
+template <class Keep>
+Submesh submesh(const std::vector<std::array<double, 3>>& X, const fe::HexConnectivity& hexes, Keep keep) {
+  std::vector<fe::Index> renumber(X.size(), -1);
+  Submesh out;
+  for (const auto& h : hexes) {
+    std::array<double, 3> c{0, 0, 0};
+    for (fe::Index n : h)
+      for (int k = 0; k < 3; ++k) c[k] += X[static_cast<std::size_t>(n)][k] / 8.0;
+    if (!keep(c)) continue;
+    out.hexes.push_back(h);
+    for (fe::Index n : h) renumber[static_cast<std::size_t>(n)] = 0;
+  }
+  for (std::size_t i = 0; i < X.size(); ++i)
+    if (renumber[i] == 0) renumber[i] = static_cast<fe::Index>(out.coordinates.size()), out.coordinates.push_back(X[i]);
+  for (auto& h : out.hexes)
+    for (fe::Index& n : h) n = renumber[static_cast<std::size_t>(n)];
+  return out;
 }
 
 struct Comparison {

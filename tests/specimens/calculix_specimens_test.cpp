@@ -7,7 +7,8 @@
 //     specimens::simulate() itself (Setup::fast, 10 m/s): the virtual test as the fit runs it.
 //   compression_prism, frictional: the specimen's rigid walls with friction 0.778 as two rigid
 //     platens in frictional penalty contact with the prism in ccx (calculix.hpp Platen,
-//     Contact), against specimens::simulate() itself, over the strain range ccx converges.
+//     Contact), against specimens::simulate() itself, over the strain range ccx converges; on
+//     the paper mesh and on halved elements (the Done-when case, ccx on the quarter by symmetry).
 //   compression_prism: 22.16 x 22.16 x 18 mm, 9 x 9 x 11 hexes. The specimen's rigid walls with
 //     friction 0.778 become bonded (no-slip) faces with prescribed z displacement in ccx
 //     (no contact pair needed), and calib is run on the same mesh with the same no-slip
@@ -90,7 +91,7 @@ TEST_CASE("tension_y rubber only: specimens::simulate vs ccx C3D8I within 2 % of
 // C3D8I). Not a deck error: the bonded edges make the force mesh-sensitive and calib's F-bar hex
 // is the stiffer of the two on this coarse mesh. The Done-when 2 % for the prism needs a finer
 // prism mesh (or a comparison to 20 % strain only), not a looser tolerance.
-TEST_CASE("compression_prism rubber only, bonded platens: calib vs ccx C3D8R within 2 % of peak stress to 30 %",
+TEST_CASE("compression_prism rubber only with bonded platens: calib vs ccx C3D8R within 2 % of peak stress to 30 %",
           "[calculix][specimens][validation]") {
   const auto exe = ccx_or_skip();
   if (!exe) return;
@@ -146,18 +147,37 @@ TEST_CASE("compression_prism rubber only, bonded platens: calib vs ccx C3D8R wit
 // minimum" at 61.8 % on the paper mesh, with the side faces rolling onto the platens; C3D8I
 // stops at 30.7 % and softens spuriously as in the bonded case, so it is no reference here
 // either). The comparison covers the ccx increments it reached, relative to their peak.
-// KNOWN TO FAIL on the paper mesh (measured): 4.06 % of the 206.9 MPa peak at 61.8 %, where the
-// curve is steepest (ccx above calib); calib is 4.6 % above ccx at 30 % and 7.0 % at 40 %
-// (the bonded test's 3.7 % at 28.5 % is the same F-bar vs C3D8R coarse-mesh gap). On
-// Setup::refined(2) (18 x 18 x 22 hexes, CALIB_CCX_PRISM_REFINE=2 below; ccx crawled at 58.5 % after
-// ~40 min and was stopped by hand) the two converge toward each other: 0.77 % of the
-// 147.3 MPa peak over 0-58.5 %, largest at 36.6 % (calib 3.6 % above), 3.5 % at 30 %, 0.3 %
-// at 55 %. The 2 % of peak therefore needs the finer mesh, not a looser tolerance.
+// The Done-when comparison runs on Setup::refined(2) (18 x 18 x 22 hexes of 1.23 x 1.23 x 0.82 mm),
+// calib on the whole prism, ccx on its quarter x >= lx/2, y >= ly/2 with symmetry planes on the
+// cut faces (calculix.hpp SymmetryPlane; the reduction is exact for this symmetric rubber-only
+// problem and is checked inside ccx by calculix_block_test's "quarter of a block" case, to
+// 0.0000 % of peak). The whole refined prism took ccx ~40 min to 58.5 % and then crawled; the
+// quarter takes ~11 min to 59.4 % (session 8, one thread). Measured (session 8):
+//   halved elements: 0.714 % of the 159.8 MPa peak, largest at 36.6 % strain (calib above);
+//     115 ccx increments to 59.4 %; calib 309 s (25 250 steps, KE/IE 1.5e-3), ccx 677 s;
+//     over 0-30 % alone calib is 3.5 % of that range's 21.6 MPa peak above ccx.
+//   paper mesh (9 x 9 x 11): 4.06 % of the 206.9 MPa peak at 61.8 % (ccx above calib; calib
+//     4.6 % above ccx at 30 % and 7.0 % at 40 %), the bonded test's F-bar vs C3D8R coarse-mesh
+//     gap (calib's fully integrated F-bar hex is the stiffer of the two in the barrel, and both
+//     converge toward each other: calculix_block_test's bonded block).
+// So on the paper's mesh the two element formulations differ by about 4 % of peak, and by 0.7 %
+// once the elements are halved. The paper-mesh case keeps the 2 % and is KNOWN TO FAIL (a
+// statement about the paper mesh's discretisation error, not a deck error); the halved case is
+// the Done-when check. Both are [validation]: ~16 min for the halved case on one core.
 namespace {
 
-void frictional_prism(int refine) {
+struct FrictionalPrism {
+  Comparison all, to30;
+  double ccx_reached = 0.0;  // nominal strain of ccx's last converged increment
+};
+
+// quarter: ccx solves the quarter x >= lx/2, y >= ly/2 with symmetry planes on the two cut
+// faces (calculix.hpp SymmetryPlane) and its platen force is multiplied by 4; calib solves the
+// whole mesh. Needs an even number of hexes across (refine even).
+FrictionalPrism frictional_prism(int refine, bool quarter) {
+  FrictionalPrism out;
   const auto exe = ccx_or_skip();
-  if (!exe) return;
+  if (!exe) return out;
   sp::Setup setup = sp::Setup::fast(sp::Test::compression_prism).refined(refine);
   setup.cords = sp::CordPlacement::none;
   const models::MaterialSet mat = rubber_only();
@@ -165,16 +185,28 @@ void frictional_prism(int refine) {
   REQUIRE(b.load_dof == 2);
   REQUIRE(setup.friction == 0.778);
   const double d = setup.max_strain * b.gauge_length;
+  const double xc = 0.5 * setup.lx, yc = 0.5 * setup.ly;
 
   cx::Deck deck;
   deck.coordinates = cx::coordinates_of(b.model.nodes());
   deck.hexes = b.rubber->connectivity();
+  // Platens 10 mm wider than the prism on every side (the bulge at 60 % is ~5 mm per side); the
+  // quarter's platens reach 2 mm past the symmetry planes, so that the slave nodes on the cut
+  // faces are inside the master surface, not on its edge.
+  const double m = 10.0;
+  cx::Platen bottom{.name = "BOTTOM", .z = 0.0, .facing = +1, .x0 = -m, .x1 = setup.lx + m, .y0 = -m, .y1 = setup.ly + m};
+  if (quarter) {
+    const auto q = submesh(deck.coordinates, deck.hexes, [&](const std::array<double, 3>& c) { return c[0] > xc && c[1] > yc; });
+    REQUIRE(4 * q.hexes.size() == deck.hexes.size());  // the mid-planes are element faces
+    deck.coordinates = q.coordinates;
+    deck.hexes = q.hexes;
+    deck.symmetry = {{.axis = 1, .coordinate = xc}, {.axis = 2, .coordinate = yc}};
+    bottom.x0 = xc - 2.0, bottom.y0 = yc - 2.0;
+    bottom.divisions = 8;
+  }
   deck.element = cx::Element::C3D8R;
   deck.law = models::MooneyRivlinSplit<double>::from_nu(mat.A1, mat.A2, mat.nu);
   deck.density = b.rubber->density();
-  // Platens 10 mm wider than the prism on every side (the bulge at 60 % is ~5 mm per side).
-  const double m = 10.0;
-  cx::Platen bottom{.name = "BOTTOM", .z = 0.0, .facing = +1, .x0 = -m, .x1 = setup.lx + m, .y0 = -m, .y1 = setup.ly + m};
   cx::Platen top = bottom;
   top.name = "TOP", top.z = setup.lz, top.facing = -1, top.displacement = -d;
   deck.platens = {bottom, top};
@@ -183,42 +215,53 @@ void frictional_prism(int refine) {
   deck.increments.initial = deck.increments.maximum = 0.02;
   deck.increments.minimum = 1e-6;
   deck.increments.max_increments = 2000;
-  const cx::RunResult r = cx::run(deck, {.ccx = *exe, .threads = 1, .timeout_seconds = refine > 1 ? 7200.0 : 1800.0, .accept_incomplete = true});
+  const double timeout = refine > 1 && !quarter ? 7200.0 : 1800.0;
+  const cx::RunResult r = cx::run(deck, {.ccx = *exe, .threads = 1, .timeout_seconds = timeout, .accept_incomplete = true});
+  const double parts = quarter ? 4.0 : 1.0;
   Curve ref;  // nominal strain, nominal stress (compression > 0); u(t) = d t / period
   for (const auto& s : r.reactions("TOP")) {
     ref.u.push_back(setup.max_strain * s.time / deck.increments.period);
-    ref.F.push_back(-s.value[2] / b.area0);
+    ref.F.push_back(-parts * s.value[2] / b.area0);
   }
+  REQUIRE(!ref.u.empty());
   const auto& sup = r.reactions("BOTTOM");
   CHECK(std::abs(sup.back().value[2] + r.reactions("TOP").back().value[2]) < 1e-3 * std::abs(sup.back().value[2]));
 
   const sp::Result res = sp::simulate(mat, setup);
   Curve cal{res.curve.column("strain").values, res.curve.column("stress").values};
-  const Comparison c = compare(ref, cal);
+  out.all = compare(ref, cal);
+  out.ccx_reached = ref.u.back();
   Curve to30;  // the same metric over the bonded test's range, for the record
   for (std::size_t i = 0; i < ref.u.size(); ++i)
     if (ref.u[i] <= 0.30 + 1e-9) to30.u.push_back(ref.u[i]), to30.F.push_back(ref.F[i]);
-  const Comparison c30 = compare(to30, cal);
+  out.to30 = compare(to30, cal);
   print_curves("prism friction", ref, cal);
-  std::printf("prism frictional rubber only (refined %d): calib vs ccx C3D8R: max |d sigma| = %.3f %% of peak %.4f MPa at strain %.3f "
+  const Comparison& c = out.all;
+  std::printf("prism frictional rubber only (refined %d%s): calib vs ccx C3D8R: max |d sigma| = %.3f %% of peak %.4f MPa at strain %.3f "
               "(%d points, ccx %s at strain %.3f); to 30 %%: %.3f %% of its peak %.4f MPa at %.3f; calib %ld steps %.1f s "
               "KE/IE %.2e; ccx %.1f s (%zu increments, %zu hexes)\n",
-              refine, 100 * c.max_diff_of_peak, c.peak, c.at_u, c.points, r.completed ? "completed" : "stopped",
-              ref.u.back(), 100 * c30.max_diff_of_peak, c30.peak, c30.at_u, res.stats.steps, res.stats.wall_seconds,
-              res.stats.kinetic_internal_max, r.wall_seconds, r.reactions("TOP").size(), deck.hexes.size());
+              refine, quarter ? ", ccx on the quarter by symmetry" : "", 100 * c.max_diff_of_peak, c.peak, c.at_u, c.points,
+              r.completed ? "completed" : "stopped", ref.u.back(), 100 * out.to30.max_diff_of_peak, out.to30.peak, out.to30.at_u,
+              res.stats.steps, res.stats.wall_seconds, res.stats.kinetic_internal_max, r.wall_seconds, r.reactions("TOP").size(),
+              deck.hexes.size());
   CHECK(c.points >= 15);
-  CHECK(ref.u.back() >= 0.5);  // measured: ccx converges to 61.8 % (paper mesh), 58.5 %+ (refined(2))
   CHECK(res.stats.kinetic_internal_max < 0.01);
-  CHECK(c.max_diff_of_peak < 0.02);
+  return out;
 }
 
 }  // namespace
 
-// CALIB_CCX_PRISM_REFINE=2 runs the same on Setup::refined(2) (18 x 18 x 22 hexes; ccx needs more
-// than 40 min: it reached 58.5 % in ~40 min, then crawled with increments of 2e-5 of the step).
-// Not a test case of its own: a hidden Catch test would be matched by ctest's "~[validation]".
-TEST_CASE("compression_prism rubber only, frictional platens mu 0.778: specimens::simulate vs ccx C3D8R within 2 % of peak",
+TEST_CASE("compression_prism rubber only with frictional platens mu 0.778 on the paper mesh: specimens::simulate vs ccx C3D8R within 2 % of peak",
           "[calculix][specimens][validation]") {
-  const char* r = std::getenv("CALIB_CCX_PRISM_REFINE");
-  frictional_prism(r && *r ? std::max(1, std::atoi(r)) : 1);
+  const FrictionalPrism p = frictional_prism(1, false);
+  CHECK(p.ccx_reached >= 0.5);
+  CHECK(p.all.max_diff_of_peak < 0.02);
+}
+
+TEST_CASE("compression_prism rubber only with frictional platens mu 0.778 on halved elements (ccx on the quarter by symmetry): specimens::simulate vs ccx C3D8R within 2 % of peak",
+          "[calculix][specimens][validation]") {
+  const FrictionalPrism p = frictional_prism(2, true);
+  if (p.all.points == 0) return;  // ccx not installed (skipped, see ccx_or_skip)
+  CHECK(p.ccx_reached >= 0.5);
+  CHECK(p.all.max_diff_of_peak < 0.02);
 }
