@@ -309,12 +309,13 @@ std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity&
     return std::abs(coordinates[static_cast<std::size_t>(n)][p.axis - 1] - p.coordinate) <= p.tolerance;
   };
   std::vector<std::pair<fe::Index, int>> out;
-  for (const auto& [e, f] : exterior_faces(hexes)) {
-    const auto& h = hexes[static_cast<std::size_t>(e)];
+  for (const auto& ef : exterior_faces(hexes)) {
+    const auto& h = hexes[static_cast<std::size_t>(ef.first)];
+    const int* face = kFace[ef.second - 1];  // (not a structured binding: clang 14 cannot capture those)
     const bool in_plane = std::any_of(symmetry.begin(), symmetry.end(), [&](const SymmetryPlane& p) {
-      return std::all_of(std::begin(kFace[f - 1]), std::end(kFace[f - 1]), [&](int a) { return on(h[a], p); });
+      return std::all_of(face, face + 4, [&](int a) { return on(h[a], p); });
     });
-    if (!in_plane) out.emplace_back(e, f);
+    if (!in_plane) out.push_back(ef);
   }
   return out;
 }
