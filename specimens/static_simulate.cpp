@@ -42,6 +42,14 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
   //     the prism) and follows a different stick path (2 % of peak at 75 %: the stick solution is
   //     path dependent); full Newton keeps the FD path (3.5e-5 of peak) at 41 s CPU against 81 s.
   opt.max_setup_calls = tension ? 10 : 1;
+  // Compression: the step in which a contact pass ties the side nodes that have rolled onto a
+  // wall needs many line-searched Newton iterations; every other step takes 2-14 (rubber-only
+  // cylinder, Setup::paper, 81 states: 37 iterations at 34 % strain, 82 at 37 %). Cutting the
+  // step does not help there: the difficulty is the new tie, not the load increment. With
+  // StaticOptions::max_newton_iterations at 30 the cylinder cut steps and stalled at 35.5 %;
+  // at 200 it reaches 75 % in 80 steps, none cut, 426 iterations (session 8). Tension keeps
+  // the default 30 (no walls, no ties).
+  if (!tension) opt.max_newton_iterations = 200;
   // Diagnostics (comparisons and timings from the command line, no effect unless set):
   //   CALIB_STATIC_TANGENT = exact | finite_difference   (StaticOptions::tangent)
   //   CALIB_STATIC_MSBSET  = n                           (StaticOptions::max_setup_calls)

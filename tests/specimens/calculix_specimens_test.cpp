@@ -91,7 +91,7 @@ TEST_CASE("tension_y rubber only: specimens::simulate vs ccx C3D8I within 2 % of
 // C3D8I). Not a deck error: the bonded edges make the force mesh-sensitive and calib's F-bar hex
 // is the stiffer of the two on this coarse mesh. The Done-when 2 % for the prism needs a finer
 // prism mesh (or a comparison to 20 % strain only), not a looser tolerance.
-TEST_CASE("compression_prism rubber only with bonded platens: calib vs ccx C3D8R within 2 % of peak stress to 30 %",
+TEST_CASE("prism rubber only with bonded platens: calib vs ccx C3D8R within 2 % of peak stress to 30 %",
           "[calculix][specimens][validation]") {
   const auto exe = ccx_or_skip();
   if (!exe) return;
@@ -251,14 +251,14 @@ FrictionalPrism frictional_prism(int refine, bool quarter) {
 
 }  // namespace
 
-TEST_CASE("compression_prism rubber only with frictional platens mu 0.778 on the paper mesh: specimens::simulate vs ccx C3D8R within 2 % of peak",
+TEST_CASE("prism rubber only with friction 0.778 on the paper mesh: simulate vs ccx C3D8R within 2 % of peak",
           "[calculix][specimens][validation]") {
   const FrictionalPrism p = frictional_prism(1, false);
   CHECK(p.ccx_reached >= 0.5);
   CHECK(p.all.max_diff_of_peak < 0.02);
 }
 
-TEST_CASE("compression_prism rubber only with frictional platens mu 0.778 on halved elements (ccx on the quarter by symmetry): specimens::simulate vs ccx C3D8R within 2 % of peak",
+TEST_CASE("prism rubber only with friction 0.778 on halved elements: simulate vs ccx C3D8R (quarter) within 2 % of peak",
           "[calculix][specimens][validation]") {
   const FrictionalPrism p = frictional_prism(2, true);
   if (p.all.points == 0) return;  // ccx not installed (skipped, see ccx_or_skip)

@@ -147,22 +147,17 @@ TEST_CASE("prism: stick walls (static) vs Coulomb 0.778 and no-slip explicit wal
   }
 }
 
-// KNOWN FAILURE at the time of writing: the static path does not reach the end of the rubber-only
-// cylinder: modified Newton stops at 34 % strain (KIN_MAXITER_REACHED, load step below the
-// halving limit), full Newton passes 34.6 % (37 iterations, 2 contact passes) and then stalls
-// cutting steps beyond 35.5 % (no contact change in the printed states). The prism, same
-// walls, reaches 75 %. Out of the default set until calib/fe/static is looked at.
-// Session 8 (rubber only, Setup::paper, 41 output states to 40 %, a per-step trace): every load
-// step converges in 3 iterations except those where a contact pass ties new side nodes onto a
-// wall. At 34 % the pass after the tie took 27 iterations: each full Newton step raised the
-// residual ~60x (5e-2 -> 3e+0 of F_ref) and the line search kept only a few per cent of it.
-// At 37 % the same pass hits the 30-iteration limit (KIN_MAXITER_REACHED) at dt and dt/2. The
-// tangent is not positive definite at some iterates (2 LDL^T fallbacks by 36 %). A tangent
-// predictor for the tied nodes' jump onto the wall (the load step's own predictor, applied
-// after the contact pass) changed nothing (34 -> 31 iterations at 34 %, the same failure at
-// 37 %) and was not kept. So the Newton direction itself is poor after the tie; a descent
-// method for an indefinite tangent (shifted factorisation, or pseudo-transient continuation)
-// is the next thing to try.
+// The rubber-only cylinder (Fig. 8's). It was a KNOWN FAILURE until session 8: the static path
+// stalled at 35.5 % strain cutting steps. A per-step trace showed why: every load step converges
+// in 2-14 full Newton iterations except the one where a contact pass ties side nodes that have
+// rolled onto a wall; there each full step raised the residual ~60x and the line search kept a
+// few per cent of it, so the pass needed 37 iterations at 34 % and 82 at 37 %, beyond the cap of
+// 30, and cutting the step did not help (the difficulty is the tie, not the increment). A jump
+// predictor for the tied nodes and a diagonally shifted Cholesky on indefinite tangents did not
+// change that; the compression cap of 200 iterations (static_simulate.cpp) did: 80 steps, none
+// cut, 426 iterations to 75 %. Measured (session 8): 0.73 % of the 508.7 MPa peak at 72.6 %
+// against the no-slip explicit run; static 611 s, explicit 34.8 s (loaded machine). [validation]:
+// the static run takes ~10 min.
 TEST_CASE("cylinder: the static path reaches 75 % and agrees with the no-slip explicit run", "[validation][static]") {
   const Test t = Test::compression_cylinder;
   const Result stat = run_static(t);
