@@ -273,13 +273,18 @@ std::vector<std::array<double, 3>> coordinates_of(const fe::Nodes& nodes) {
   return c;
 }
 
+// Local nodes of the faces S1..S6 of the 8-node brick (CalculiX manual, *SURFACE / figure
+// "8-node brick element"), in calib's (= ccx's) node order.
+constexpr int kBrickFace[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
+
+static bool on_plane(const std::array<double, 3>& x, const SymmetryPlane& p) {
+  return p.axis >= 1 && p.axis <= 3 && std::abs(x[p.axis - 1] - p.coordinate) <= p.tolerance;
+}
+
 std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity& hexes) {
-  // Local nodes of the faces S1..S6 of the 8-node brick (CalculiX manual, *SURFACE / figure
-  // "8-node brick element"), in calib's (= ccx's) node order.
-  static constexpr int kFace[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
   auto key = [&](std::size_t e, int f) {
     std::array<fe::Index, 4> k{};
-    for (int a = 0; a < 4; ++a) k[a] = hexes[e][kFace[f][a]];
+    for (int a = 0; a < 4; ++a) k[a] = hexes[e][kBrickFace[f][a]];
     std::sort(k.begin(), k.end());
     return k;
   };
@@ -295,23 +300,19 @@ std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity&
 
 fe::NodeSet nodes_on(const SymmetryPlane& plane, const std::vector<std::array<double, 3>>& coordinates) {
   fe::NodeSet out;
-  if (plane.axis < 1 || plane.axis > 3) return out;
   for (std::size_t i = 0; i < coordinates.size(); ++i)
-    if (std::abs(coordinates[i][plane.axis - 1] - plane.coordinate) <= plane.tolerance) out.push_back(static_cast<fe::Index>(i));
+    if (on_plane(coordinates[i], plane)) out.push_back(static_cast<fe::Index>(i));
   return out;
 }
 
 std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity& hexes,
                                                        const std::vector<std::array<double, 3>>& coordinates,
                                                        const std::vector<SymmetryPlane>& symmetry) {
-  static constexpr int kFace[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
-  auto on = [&](fe::Index n, const SymmetryPlane& p) {
-    return std::abs(coordinates[static_cast<std::size_t>(n)][p.axis - 1] - p.coordinate) <= p.tolerance;
-  };
+  auto on = [&](fe::Index n, const SymmetryPlane& p) { return on_plane(coordinates[static_cast<std::size_t>(n)], p); };
   std::vector<std::pair<fe::Index, int>> out;
   for (const auto& ef : exterior_faces(hexes)) {
     const auto& h = hexes[static_cast<std::size_t>(ef.first)];
-    const int* face = kFace[ef.second - 1];  // (not a structured binding: clang 14 cannot capture those)
+    const int* face = kBrickFace[ef.second - 1];  // (not a structured binding: clang 14 cannot capture those)
     const bool in_plane = std::any_of(symmetry.begin(), symmetry.end(), [&](const SymmetryPlane& p) {
       return std::all_of(face, face + 4, [&](int a) { return on(h[a], p); });
     });
