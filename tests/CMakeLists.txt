@@ -1,4 +1,9 @@
 # One Catch2 executable per room, each registered with ctest test by test.
+# ctest labels (from Catch tags): validation (slow physics checks: `calib-run validation`), bench
+# (timings), mpi, calculix (runs ccx) and long. A [long] test is in the default suite, but the
+# sanitizer phase (scripts/sanitize-phase) leaves it out: it takes 10 s or more in Release and over
+# a minute under ASan + UBSan, where its time is the same kernels run for many more steps. Which
+# lines only the long tests reach is measured and listed in tests/README.md.
 include(Catch)
 add_library(calib_catch_main STATIC catch_main.cpp)
 target_link_libraries(calib_catch_main PUBLIC Catch2::Catch2)

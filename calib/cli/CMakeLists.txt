@@ -1,7 +1,20 @@
 # calib/cli: the `calib` executable and its subcommands (one file each).
-add_executable(calib main.cpp cmd_fit_curve.cpp cmd_drucker.cpp cmd_export.cpp cmd_export_deck.cpp cmd_simulate.cpp cmd_make_synthetic.cpp
-                     cmd_fit.cpp cmd_scale_cords.cpp cmd_validate.cpp)
-target_link_libraries(calib PRIVATE calib_fit calib_specimen_decks calib_specimens calib_io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-                      glog::glog)  # main() quiets Ceres's logger (main.cpp); found with Ceres
-# The progress bar (progress.cpp) of simulate / fit / validate; tests/cli compiles it on its own.
-target_sources(calib PRIVATE progress.cpp)
+# The subcommands that do not depend on MPI are compiled once, as an object library shared by
+# `calib` and, with -DCALIB_MPI=ON, `calib-mpi`; main.cpp (the MPI session) and cmd_fit.cpp (the
+# MPI pool) are compiled for each (they test CALIB_HAVE_MPI, defined by calib_fit_mpi).
+add_library(calib_cli_commands OBJECT cmd_fit_curve.cpp cmd_drucker.cpp cmd_export.cpp cmd_export_deck.cpp cmd_simulate.cpp
+                                      cmd_make_synthetic.cpp cmd_scale_cords.cpp cmd_validate.cpp
+                                      progress.cpp)  # the progress bar of simulate / fit / validate; tests/cli compiles it on its own
+target_link_libraries(calib_cli_commands PUBLIC calib_fit calib_specimen_decks calib_specimens calib_io CLI11::CLI11 fmt::fmt
+                      nlohmann_json::nlohmann_json glog::glog)  # main() quiets Ceres's logger (main.cpp); found with Ceres
+
+add_executable(calib main.cpp cmd_fit.cpp)
+target_link_libraries(calib PRIVATE calib_cli_commands)
+
+# calib-mpi: `mpirun -np N calib-mpi fit DEF.json` spreads the simulations of each batch over the
+# ranks (calib/fit/mpi_pool.hpp); run without mpirun it is the serial calib.
+if(CALIB_MPI)
+  add_executable(calib_mpi main.cpp cmd_fit.cpp)
+  set_target_properties(calib_mpi PROPERTIES OUTPUT_NAME calib-mpi)
+  target_link_libraries(calib_mpi PRIVATE calib_cli_commands calib_fit_mpi)
+endif()

@@ -19,9 +19,12 @@ endif()
 # Where the simulations of a batch run (simulation_pool.hpp): here, or over MPI ranks with
 # -DCALIB_MPI=ON (mpi_pool.hpp; OpenMPI from Debian).
 target_sources(calib_fit PRIVATE simulation_pool.cpp)
+# The MPI pool is a library of its own beside calib_fit, not a variant of it: nothing else in
+# calib_fit depends on MPI, so one tree builds both the serial calib and calib-mpi (calib/cli)
+# and the MPI build costs three more objects instead of a second tree.
 if(CALIB_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  target_sources(calib_fit PRIVATE mpi_pool.cpp)
-  target_link_libraries(calib_fit PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(calib_fit PUBLIC CALIB_HAVE_MPI=1)
+  add_library(calib_fit_mpi STATIC mpi_pool.cpp)
+  target_link_libraries(calib_fit_mpi PUBLIC calib_fit MPI::MPI_CXX)
+  target_compile_definitions(calib_fit_mpi PUBLIC CALIB_HAVE_MPI=1)
 endif()

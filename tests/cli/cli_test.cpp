@@ -280,7 +280,7 @@ TEST_CASE("validate --angle outside 0 to 90 deg gives exit code 2 naming the opt
   fs::remove_all(out);
 }
 
-TEST_CASE("simulate --friction reaches the walls of a compression specimen and refuses a negative value", "[cli]") {
+TEST_CASE("simulate --friction reaches the walls of a compression specimen and refuses a negative value", "[cli][long]") {
   // --friction sets Setup::friction (the rigid walls' Coulomb coefficient, [KM07] section 5's
   // 0.778 by default). The setup echoed in --json must carry it, and a frictionless prism must be
   // softer than the paper's at 30 % (the walls no longer hold the end faces: the Fig. 8 barrel goes).

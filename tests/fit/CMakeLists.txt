@@ -16,9 +16,9 @@ set_tests_properties(fit:report_html_chromium PROPERTIES SKIP_REGULAR_EXPRESSION
 
 # MPI fits (calib/fit/mpi_pool.hpp, -DCALIB_MPI=ON): mpirun -np 2 and 3 against serial, and a
 # rank killed mid-fit then resumed (tests/fit/mpi_fit_test.sh). LABEL mpi.
-if(CALIB_MPI AND TARGET calib)
+if(CALIB_MPI AND TARGET calib_mpi)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  add_test(NAME mpi_fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_fit_test.sh $<TARGET_FILE:calib> ${MPIEXEC_EXECUTABLE}
+  add_test(NAME mpi_fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_fit_test.sh $<TARGET_FILE:calib_mpi> ${MPIEXEC_EXECUTABLE}
                                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_fit_work)
   set_tests_properties(mpi_fit PROPERTIES LABELS mpi TIMEOUT 1200)
 endif()

@@ -4,7 +4,8 @@ if(TARGET calib_specimens)
   add_executable(specimens_tests specimens_test.cpp findings_test.cpp static_vs_explicit_test.cpp synthetic_set_test.cpp)
   target_link_libraries(specimens_tests PRIVATE calib_specimens calib_catch_main)
   target_compile_definitions(specimens_tests PRIVATE CALIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(specimens_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[validation]")
+  catch_discover_tests(specimens_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[validation]~[long]")
+  catch_discover_tests(specimens_tests EXTRA_ARGS -w NoTests TEST_SPEC "[long]~[validation]" PROPERTIES LABELS long)
   catch_discover_tests(specimens_tests EXTRA_ARGS -w NoTests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
                        PROPERTIES LABELS validation)
 

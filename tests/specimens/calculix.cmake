@@ -34,7 +34,9 @@ target_link_libraries(calculix_tests PRIVATE calib_fe calib_catch_main)
 # TIMEOUT 900: the exported tension_y deck (ccx ~90 s on a loaded machine) beside calib's own
 # run, which the AddressSanitizer build of the test command's second phase makes several
 # times slower (timed out at 300 s there at load 6-10). A bound on a hung ccx, not a benchmark.
-catch_discover_tests(calculix_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[validation]" TEST_PREFIX "calculix:"
+catch_discover_tests(calculix_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[validation]~[long]" TEST_PREFIX "calculix:"
   PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 900 LABELS calculix ENVIRONMENT OMP_NUM_THREADS=1)
+catch_discover_tests(calculix_tests EXTRA_ARGS -w NoTests TEST_SPEC "[long]~[validation]" TEST_PREFIX "calculix:"
+  PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 900 LABELS "calculix;long" ENVIRONMENT OMP_NUM_THREADS=1)
 catch_discover_tests(calculix_tests EXTRA_ARGS -w NoTests TEST_SPEC "[validation]" TEST_PREFIX "calculix:"
   PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 1800 LABELS validation ENVIRONMENT OMP_NUM_THREADS=1)

@@ -70,7 +70,7 @@ TEST_CASE("calib explicit vs ccx: clamped block pulled to 100 % strain, within 2
 }
 
 TEST_CASE("calib explicit vs ccx C3D8R: bonded block compressed 30 %, the two converge to one answer",
-          "[calculix][block]") {
+          "[calculix][block][long]") {
   const auto exe = ccx_or_skip();
   if (!exe) return;
   double gap[2] = {0, 0};

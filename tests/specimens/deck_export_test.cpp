@@ -111,7 +111,7 @@ TEST_CASE("calculix_specimen_deck: cords become tension-only SPRINGA groups, emb
 }
 
 TEST_CASE("exported CalculiX tension_y deck (Table 1, shared-node cords) run by ccx: calib's curve within 2 % of peak to 110 %",
-          "[calculix][decks]") {
+          "[calculix][decks][long]") {
   if (!calib::test::ccx::ccx_or_skip()) return;
   const models::MaterialSet m;  // Table 1: A1 0.5, A2 4.2, nu 0.495, E 250, CA 3 (MAT_027 form in calib)
   const sp::Setup s = sp::Setup::fast(sp::Test::tension_y);

@@ -55,7 +55,7 @@ Setup without_cords(Setup s) {
 
 }  // namespace
 
-TEST_CASE("tension_y: the cords carry no force up to 110 % strain (§4, Fig. 5)", "[specimens][findings]") {
+TEST_CASE("tension_y: the cords carry no force up to 110 % strain (§4, Fig. 5)", "[specimens][findings][long]") {
   const Result& r = run("tension_y fast", Setup::fast(Test::tension_y));
   const auto& strain = r.curve.column("strain").values;
   const auto& F = r.curve.column("force").values;
@@ -70,7 +70,7 @@ TEST_CASE("tension_y: the cords carry no force up to 110 % strain (§4, Fig. 5)"
   CHECK(r.stats.kinetic_internal_max < 0.01);
 }
 
-TEST_CASE("tension_x is dominated by the cords (§4, Fig. 4, Fig. 6a)", "[specimens][findings]") {
+TEST_CASE("tension_x is dominated by the cords (§4, Fig. 4, Fig. 6a)", "[specimens][findings][long]") {
   const Result& with = run("tension_x fast", Setup::fast(Test::tension_x));
   const Result& rubber = run("tension_x fast no cords", without_cords(Setup::fast(Test::tension_x)));
   const double s_with = with.curve.interpolate("strain", "stress", 0.35);
@@ -104,7 +104,7 @@ TEST_CASE("tension_x: embedded cords give the shared-node curve", "[validation][
 // cut cord ends on the lateral faces pulled their full tension on single free-face nodes (see the
 // "cut cord ends" regression below): those point loads, not the F-bar element or compressed
 // cords (the law is tension-only), made the difference.
-TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)", "[specimens][findings]") {
+TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)", "[specimens][findings][long]") {
   const Result& with = run("prism fast", Setup::fast(Test::compression_prism));
   const Result& rubber = run("prism fast no cords", without_cords(Setup::fast(Test::compression_prism)));
   const double a = with.curve.interpolate("strain", "stress", 0.50);
@@ -226,7 +226,7 @@ TEST_CASE("halving the element size changes tension_y and the prism by < 2 %", "
 // ending there carried its full E A eps (~400 N) as a point load on one free-face node, the
 // face wrinkled between the cord layers and the folds snapped (KE/IE excess 3 % at 64 %, the
 // halved mesh aborted on the energy balance at 61 %). Now such segments keep their mass only.
-TEST_CASE("prism: cut cord ends carry no force, keep their mass, no energy event to 75 %", "[specimens][findings]") {
+TEST_CASE("prism: cut cord ends carry no force, keep their mass, no energy event to 75 %", "[specimens][findings][long]") {
   const auto m = table1_material();
   const Setup s = Setup::fast(Test::compression_prism);
   const Built b = build(m, s);
@@ -278,7 +278,7 @@ TEST_CASE("prism with cords, halved mesh: runs to 75 % without an energy event",
 // the last bit (forces are gathered per node in a fixed order, hex8.cpp gather_forces), and the
 // caller's OpenMP team size is restored. The compression run also checks the support column:
 // quasi-statically the support carries the platen's force (to the inertia of a 2 m/s ramp).
-TEST_CASE("one run on two threads: the same curve, support force = platen force quasi-statically", "[specimens]") {
+TEST_CASE("one run on two threads: the same curve, support force = platen force quasi-statically", "[specimens][long]") {
 #ifdef _OPENMP
   const int before = omp_get_max_threads();
 #endif

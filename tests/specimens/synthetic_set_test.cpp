@@ -65,7 +65,7 @@ void check_file(const std::filesystem::path& csv, const Setup& s, std::uint32_t 
 
 }  // namespace
 
-TEST_CASE("experiments/tyre_synthetic is what make-synthetic makes from the current code", "[specimens][synthetic]") {
+TEST_CASE("experiments/tyre_synthetic is what make-synthetic makes from the current code", "[specimens][synthetic][long]") {
   const std::filesystem::path dir = std::filesystem::path(CALIB_SOURCE_DIR) / "experiments/tyre_synthetic";
   std::uint32_t seed = 20070201;
   for (Test t : synthetic_tests()) {
@@ -75,7 +75,7 @@ TEST_CASE("experiments/tyre_synthetic is what make-synthetic makes from the curr
   }
 }
 
-TEST_CASE("experiments/tyre_synthetic_embedded: embedded cords and the 45 deg specimen are current", "[specimens][synthetic]") {
+TEST_CASE("experiments/tyre_synthetic_embedded: embedded cords and the 45 deg specimen are current", "[specimens][synthetic][long]") {
   // `calib make-synthetic --cords embedded --angle-test 45`: tension_x is the 1st file (seed + 0),
   // tension_x_at_45 the 6th (seed + 5).
   const std::filesystem::path dir = std::filesystem::path(CALIB_SOURCE_DIR) / "experiments/tyre_synthetic_embedded";
