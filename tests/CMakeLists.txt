@@ -3,7 +3,7 @@
 # (timings), mpi, calculix (runs ccx) and long. A [long] test is in the default suite, but the
 # sanitizer phase (scripts/sanitize-phase) leaves it out: it takes 10 s or more in Release and over
 # a minute under ASan + UBSan, where its time is the same kernels run for many more steps. Which
-# lines only the long tests reach is measured and listed in tests/README.md.
+# shorter tests reach the same code there is listed in tests/README.md.
 include(Catch)
 add_library(calib_catch_main STATIC catch_main.cpp)
 target_link_libraries(calib_catch_main PUBLIC Catch2::Catch2)

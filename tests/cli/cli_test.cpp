@@ -315,3 +315,79 @@ TEST_CASE("simulate --friction reaches the walls of a compression specimen and r
   CHECK(stress_at_30(js) < 0.95 * stress_at_30(jp));
   fs::remove_all(out);
 }
+
+TEST_CASE("simulate --out writes the curve CSV and its metadata with the numbers of --json", "[cli]") {
+  // calib simulate's success path (cmd_simulate.cpp: run, CSV, metadata, JSON) on the cheapest
+  // full run, the rubber-only gas gun ([KM07] section 5: 0.385 kg at 50 m/s on the prism; ~0.6 s
+  // in Release). Not labelled long, so the sanitizer phase reaches this path too (tests/README.md).
+  const fs::path out = scratch_with_params("simulate_out");
+  const std::string csv = (out / "gas_gun.csv").string();
+  const RunResult r = run_calib("simulate gas_gun --cords none --points 41 --json --params '" + (out / "P.json").string() +
+                                "' --out '" + csv + "'");
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["ok"] == true);
+  CHECK(j["test"] == "gas_gun");
+  // The CSV: a header "name [unit]" per column, then the rows, each value to 9 digits.
+  std::ifstream in(csv);
+  REQUIRE(in.good());
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) header.push_back(line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) row.push_back(std::stod(line));
+    rows.push_back(row);
+  }
+  const auto& cols = j["curve"]["columns"];
+  REQUIRE(header.size() == cols.size());
+  REQUIRE(rows.size() >= 41);
+  std::size_t load = cols.size(), disp = cols.size(), vel = cols.size();
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    const std::string name = cols[k]["name"], unit = cols[k]["unit"];
+    CHECK(header[k] == name + " [" + unit + "]");
+    REQUIRE(cols[k]["values"].size() == rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      REQUIRE(rows[i].size() == cols.size());
+      CHECK(rows[i][k] == Approx(cols[k]["values"][i].get<double>()).epsilon(1e-8).margin(1e-12));
+    }
+    if (name == "load") {
+      load = k;
+      CHECK(unit == "kN");
+    }
+    if (name == "displacement") {
+      disp = k;
+      CHECK(unit == "mm");
+    }
+    if (name == "velocity") {
+      vel = k;
+      CHECK(unit == "m/s");
+    }
+  }
+  REQUIRE(load < cols.size());
+  REQUIRE(disp < cols.size());
+  REQUIRE(vel < cols.size());
+  // The metadata beside it says what made it: a simulation, its setup and its parameters.
+  std::ifstream min(csv + ".json");
+  REQUIRE(min.good());
+  const auto meta = nlohmann::json::parse(min);
+  CHECK(meta["simulated"] == true);
+  CHECK(meta["synthetic"] == true);
+  CHECK(meta["parameters"]["A1"].get<double>() == 0.5);
+  CHECK(meta["parameters"]["A2"].get<double>() == 4.2);
+  CHECK(meta["specimen"] == j["setup"]);
+  CHECK(meta["run"]["steps"] == j["stats"]["steps"]);
+  // Work-energy of the rigid projectile, an independent check of the columns together: the work
+  // of the load on the prism (trapezoids over the CSV rows, kN mm = J) equals what the projectile
+  // lost, 0.5 x 0.385 kg x (50^2 - v_end^2). Measured -0.51 % at 41 points (-0.39 % at 101, +0.74 %
+  // at 11: the bin averages' sampling error); 2 % bounds that, a wrong column or unit is >> 2 %.
+  double work = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    work += 0.5 * (rows[i][load] + rows[i - 1][load]) * (rows[i][disp] - rows[i - 1][disp]);
+  const double v_end = rows.back()[vel];
+  CHECK(v_end < 0.5 * 50.0);  // the prism stopped most of it
+  CHECK(work == Approx(0.5 * 0.385 * (50.0 * 50.0 - v_end * v_end)).epsilon(0.02));
+  fs::remove_all(out);
+}
