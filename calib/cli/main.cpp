@@ -1,4 +1,5 @@
-// The `calib` executable: subcommands registered in command.hpp, shared flags, exit codes.
+// The `calib` executable (and, built with CALIB_HAVE_MPI, `calib-mpi`): subcommands registered in
+// command.hpp, shared flags, exit codes.
 #include "calib/cli/command.hpp"
 #include "calib/io/error.hpp"
 

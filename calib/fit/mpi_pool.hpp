@@ -1,6 +1,7 @@
-// The MPI SimulationPool (simulation_pool.hpp) and the MPI session of the `calib` executable.
-// Built only with -DCALIB_MPI=ON (OpenMPI from Debian: libopenmpi-dev, openmpi-bin); then
-// `mpirun -np N calib fit DEF.json` spreads every batch of simulations over the N ranks.
+// The MPI SimulationPool (simulation_pool.hpp) and the MPI session of the `calib-mpi` executable.
+// Built only with -DCALIB_MPI=ON (OpenMPI from Debian: libopenmpi-dev, openmpi-bin), as the
+// library calib_fit_mpi beside calib_fit; then `mpirun -np N calib-mpi fit DEF.json` spreads
+// every batch of simulations over the N ranks (the serial `calib` of the same tree never uses MPI).
 //
 // Protocol: every rank runs the whole fit (replicated driver, simulation_pool.hpp). For each
 // batch, rank r simulates the tasks assign_tasks() gives it, packs its outcomes, and one
