@@ -344,31 +344,25 @@ TEST_CASE("simulate --out writes the curve CSV and its metadata with the numbers
   const auto& cols = j["curve"]["columns"];
   REQUIRE(header.size() == cols.size());
   REQUIRE(rows.size() >= 41);
-  std::size_t load = cols.size(), disp = cols.size(), vel = cols.size();
   for (std::size_t k = 0; k < cols.size(); ++k) {
-    const std::string name = cols[k]["name"], unit = cols[k]["unit"];
-    CHECK(header[k] == name + " [" + unit + "]");
+    CHECK(header[k] == cols[k]["name"].get<std::string>() + " [" + cols[k]["unit"].get<std::string>() + "]");
     REQUIRE(cols[k]["values"].size() == rows.size());
     for (std::size_t i = 0; i < rows.size(); ++i) {
       REQUIRE(rows[i].size() == cols.size());
       CHECK(rows[i][k] == Approx(cols[k]["values"][i].get<double>()).epsilon(1e-8).margin(1e-12));
     }
-    if (name == "load") {
-      load = k;
-      CHECK(unit == "kN");
-    }
-    if (name == "displacement") {
-      disp = k;
-      CHECK(unit == "mm");
-    }
-    if (name == "velocity") {
-      vel = k;
-      CHECK(unit == "m/s");
-    }
   }
-  REQUIRE(load < cols.size());
-  REQUIRE(disp < cols.size());
-  REQUIRE(vel < cols.size());
+  // The impact's columns, by name, in the units the balance below uses.
+  auto column_of = [&](const std::string& name, const std::string& unit) {
+    for (std::size_t k = 0; k < cols.size(); ++k)
+      if (cols[k]["name"] == name) {
+        CHECK(cols[k]["unit"] == unit);
+        return k;
+      }
+    FAIL("no column " << name);
+    return cols.size();
+  };
+  const std::size_t load = column_of("load", "kN"), disp = column_of("displacement", "mm"), vel = column_of("velocity", "m/s");
   // The metadata beside it says what made it: a simulation, its setup and its parameters.
   std::ifstream min(csv + ".json");
   REQUIRE(min.good());
