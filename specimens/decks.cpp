@@ -403,4 +403,170 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
   return std::move(k.text());
 }
 
+std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const PlateImpactSetup& setup) {
+  const PlateImpactModel b = build_plate_impact(material, setup);
+  const fe::Nodes& nodes = b.model.nodes();
+  const models::J2Material plate_law = models::paper_plate_material();  // what build_plate_impact() gives the shells
+
+  // Material cards (calib/io/cards.hpp): rubber, cords and the plate's MAT_024, without *END.
+  io::CardSet cs;
+  cs.tyre = material;
+  cs.tyre.cord_layers = setup.cord_layers;
+  cs.tyre.cord_angle_deg = b.cord_angle_deg;
+  cs.rubber_density = b.reduced_density;
+  cs.cord_density = b.reduced_density;
+  cs.cords = b.cords != nullptr && b.cords->size() > 0;
+  if (cs.cords) cs.cord_element_length = b.cord_length / double(b.cords->size());
+  cs.plate = plate_law;
+  cs.title = setup.title;
+  std::string cards = io::lsdyna_keyword(cs);
+  const auto end = cards.rfind("*END");
+  if (end == std::string::npos) throw std::logic_error("lsdyna_keyword wrote no *END");
+  cards.erase(end);
+
+  Keyword k;
+  k.raw(cards);
+  const int pid_rubber = 1, pid_cord = 2, pid_plate = 3;
+  const int secid_solid = 1, secid_shell = 3, hgid_plate = 1;
+  const int nsid_ribbon = 1, nsid_slaves = 2, nsid_clamped = 3;
+  const double slsfac = 0.1 * setup.penalty_scale;  // as build_plate_impact()'s ContactOptions
+  const double a = setup.angle_deg;
+  const std::array<double, 3> v{setup.velocity * b.direction[0], setup.velocity * b.direction[1], setup.velocity * b.direction[2]};
+
+  k.kw("TITLE");
+  const std::string title = "calib " + setup.title;
+  k.raw(title.substr(0, 80) + "\n");  // *TITLE is one 80-column line
+  if (title.size() > 80) k.comment(title);
+  k.comment("the model of calib validate (specimens/plate_impact.hpp, build_plate_impact()): same nodes, elements, cords, "
+            "contact, clamping and initial velocity");
+  k.comment(fmt::format("ribbon {} g: {} hexes, {} cables ({} layers at {:.3f} deg), reduced density rho0/(1+r), r = {:.6f}; "
+                        "plate {} x {} x {} mm, {} Belytschko-Tsay shells, {} points through the thickness",
+                        setup.ribbon_mass, b.hexes.size(), b.cords ? b.cords->size() : 0u, setup.cord_layers, b.cord_angle_deg,
+                        b.volume_fraction, setup.plate_span, setup.plate_span_along_y(), setup.plate_thickness, b.quads.size(),
+                        setup.plate_nip));
+  k.comment(fmt::format("impact: {} m/s at {} deg to the plate (velocity ({:.6g}, {:.6g}, {:.6g}) mm/ms), friction {}",
+                        setup.velocity, a, v[0], v[1], v[2], setup.friction));
+  k.comment("compare with calib validate's result.json: GLSTAT sliding energy (friction included, SLNTEN = 2) = "
+            "energy_J sliding; MATSUM parts 1+2 = projectile, part 3 = plate; ELOUT of the four *DATABASE_HISTORY_SHELL "
+            "elements SG1..SG4 (lower surface = distal, x / y strain) = peak_strain; RCFORC/SLEOUT = contact");
+  k.comment("not the same in LS-DYNA, by construction: calib's shell hourglass control is the [BLT84] stiffness form "
+            "(r = 0.05), written as its nearest card *HOURGLASS IHQ 4, QM 0.05; calib adds its contact springs to the "
+            "stable step (LS-DYNA does not) and releases a slave deeper than the plate thickness");
+
+  k.kw("CONTROL_TERMINATION");
+  k.fields("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");
+  k.card(Card().r(setup.t_end));
+  k.kw("CONTROL_TIMESTEP");
+  k.fields("    DTINIT    TSSFAC      ISDO    TSLIMT     DT2MS      LCTM     ERODE     MS1ST");
+  k.card(Card().r(0.0).r(setup.tssfac).i(0));
+  k.kw("CONTROL_ENERGY");
+  k.fields("      HGEN      RWEN    SLNTEN     RYLEN");
+  k.card(Card().i(2).i(2).i(2).i(2));
+  // LS-DYNA's defaults, written out: calib's hexes use them (calib/fe/hex8.hpp BulkViscosity).
+  k.kw("CONTROL_BULK_VISCOSITY");
+  k.fields("        Q1        Q2      TYPE");
+  k.card(Card().r(fe::BulkViscosity{}.q1).r(fe::BulkViscosity{}.q2).i(1));
+  k.kw("CONTROL_CONTACT");
+  k.fields("    SLSFAC    RWPNAL    ISLCHK    SHLTHK    PENOPT    THKCHG     ORIEN    ENMASS");
+  k.card(Card().r(slsfac));
+  const double dt_out = setup.sample_dt;
+  for (const char* db : {"DATABASE_GLSTAT", "DATABASE_MATSUM", "DATABASE_SLEOUT", "DATABASE_RCFORC", "DATABASE_ELOUT"}) {
+    k.kw(db);
+    k.card(Card().r(dt_out));
+  }
+  k.kw("DATABASE_BINARY_D3PLOT");
+  k.card(Card().r(0.05));
+  k.kw("DATABASE_EXTENT_BINARY");
+  k.fields("     NEIPH     NEIPS    MAXINT    STRFLG    SIGFLG    EPSFLG    RLTFLG    ENGFLG");
+  k.card(Card().i(0).i(0).i(setup.plate_nip).i(1));
+
+  // Parts and sections.
+  k.kw("PART");
+  k.raw("ribbon rubber (Mooney-Rivlin)\n");
+  k.fields("       PID     SECID       MID     EOSID      HGID");
+  k.card(Card().i(pid_rubber).i(secid_solid).i(cs.ids.rubber_mid));
+  k.kw("SECTION_SOLID");
+  k.fields("     SECID    ELFORM       AET");
+  k.card(Card().i(secid_solid).i(2));  // fully integrated, selectively reduced ([KM07] 7.2: "fully integrated")
+  if (cs.cords) {
+    k.kw("PART");
+    k.raw("ribbon cords (tension-only cable)\n");
+    k.fields("       PID     SECID       MID");
+    k.card(Card().i(pid_cord).i(cs.ids.cord_secid).i(cs.ids.cord_mid));
+  }
+  k.kw("PART");
+  k.raw("plate (2024 aluminium, Table 2)\n");
+  k.fields("       PID     SECID       MID     EOSID      HGID");
+  k.card(Card().i(pid_plate).i(secid_shell).i(cs.ids.plate_mid).i(0).i(hgid_plate));
+  const fe::ShellOptions so{};
+  k.kw("SECTION_SHELL");
+  k.fields("     SECID    ELFORM      SHRF       NIP     PROPT   QR/IRID     ICOMP     SETYP");
+  k.card(Card().i(secid_shell).i(2).r(so.shear_factor).i(setup.plate_nip).r(1.0).r(0.0));
+  k.fields("        T1        T2        T3        T4");
+  const double t = setup.plate_thickness;
+  k.card(Card().r(t).r(t).r(t).r(t));
+  k.kw("HOURGLASS");
+  k.fields("      HGID       IHQ        QM");
+  k.card(Card().i(hgid_plate).i(4).r(so.hg_bending));
+
+  // Nodes and elements (calib node i -> id i + 1; LS-DYNA corner order = calib's; the shells'
+  // normals point to +Z, towards the ribbon).
+  k.kw("NODE");
+  k.fields("   NID               X               Y               Z      TC      RC");
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    k.card(Card().i(long(i) + 1, 8).r(nodes.X[0][i], 16).r(nodes.X[1][i], 16).r(nodes.X[2][i], 16));
+  k.kw("ELEMENT_SOLID");
+  k.fields("   EID     PID      N1      N2      N3      N4      N5      N6      N7      N8");
+  for (std::size_t e = 0; e < b.hexes.size(); ++e) {
+    Card c;
+    c.i(long(e) + 1, 8).i(pid_rubber, 8);
+    for (fe::Index n : b.hexes[e]) c.i(n + 1, 8);
+    k.card(c);
+  }
+  long next_eid = long(b.hexes.size()) + 1;
+  if (cs.cords) {
+    k.kw("ELEMENT_BEAM");
+    k.fields("   EID     PID      N1      N2");
+    for (std::size_t e = 0; e < b.cords->size(); ++e)
+      k.card(Card().i(next_eid++, 8).i(pid_cord, 8).i(b.cords->node1(e) + 1, 8).i(b.cords->node2(e) + 1, 8));
+  }
+  const long shell_eid0 = next_eid;
+  k.kw("ELEMENT_SHELL");
+  k.fields("   EID     PID      N1      N2      N3      N4");
+  for (const auto& q : b.quads) k.card(Card().i(next_eid++, 8).i(pid_plate, 8).i(q[0] + 1, 8).i(q[1] + 1, 8).i(q[2] + 1, 8).i(q[3] + 1, 8));
+
+  node_set(k, nsid_ribbon, b.ribbon_nodes, "ribbon nodes (rubber and cords): initial velocity");
+  node_set(k, nsid_slaves, b.slaves, "ribbon surface nodes: the contact's slaves");
+  node_set(k, nsid_clamped, b.clamped, "plate boundary nodes: clamped, all six DOFs ([KM07] 7.1: bolted frame, 260 x 260 mm opening)");
+  k.kw("BOUNDARY_SPC_SET");
+  k.fields("      NSID       CID      DOFX      DOFY      DOFZ     DOFRX     DOFRY     DOFRZ");
+  k.card(Card().i(nsid_clamped).i(0).i(1).i(1).i(1).i(1).i(1).i(1));
+  k.kw("INITIAL_VELOCITY");
+  k.fields("      NSID    NSIDEX     BOXID    IRIGID       ICID");
+  k.card(Card().i(nsid_ribbon));
+  k.fields("        VX        VY        VZ       VXR       VYR       VZR");
+  k.card(Card().r(v[0]).r(v[1]).r(v[2]).r(0.0).r(0.0).r(0.0));
+
+  // Ribbon surface nodes on the plate's shells, both faces (automatic contact, thickness offset),
+  // Coulomb friction FS = FD ([KM07] 7.2), penalty SLSFAC from *CONTROL_CONTACT on the master.
+  k.kw("CONTACT_AUTOMATIC_NODES_TO_SURFACE");
+  k.fields("      SSID      MSID     SSTYP     MSTYP    SBOXID    MBOXID       SPR       MPR");
+  k.card(Card().i(nsid_slaves).i(pid_plate).i(4).i(3).i(0).i(0).i(1).i(1));
+  k.fields("        FS        FD        DC        VC       VDC    PENCHK        BT        DT");
+  k.card(Card().r(setup.friction).r(setup.friction).r(0.0).r(0.0).r(0.0));
+  k.fields("       SFS       SFM       SST       MST      SFST      SFMT       FSF       VSF");
+  k.card(Card());
+
+  // Strain gauges (Fig. 12): SG1 and SG3 x strain, SG2 and SG4 y strain, distal (-Z) surface.
+  k.kw("DATABASE_HISTORY_SHELL");
+  k.comment("SG1, SG2, SG3, SG4: x, y, x, y strain at the lower (distal) surface");
+  {
+    Card c;
+    for (fe::Index g : b.gauge_elements) c.i(shell_eid0 + g);
+    k.card(c);
+  }
+  k.kw("END");
+  return std::move(k.text());
+}
+
 }  // namespace calib::specimens

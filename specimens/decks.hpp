@@ -26,6 +26,8 @@
 //     impactor mass and *INITIAL_VELOCITY_GENERATION (drop hammer, gas gun), *DATABASE_RCFORC.
 //     Embedded cords are not written for LS-DYNA (their *CONSTRAINED_BEAM_IN_SOLID card is
 //     not verified here): DeckError.
+//   The plate impact of [KM07] section 7 (and the full-scale case of section 8) as an LS-DYNA
+//   deck: lsdyna_plate_impact_deck() below.
 // Units throughout: mm, ms, g, N, MPa (models/units.hpp), stated at the top of each deck.
 //
 // Example:
@@ -37,6 +39,7 @@
 #pragma once
 
 #include "specimens/calculix.hpp"
+#include "specimens/plate_impact.hpp"
 #include "specimens/specimen.hpp"
 
 #include <string>
@@ -65,5 +68,20 @@ Curve curve_from_calculix(const calculix::RunResult& run, const models::Material
 // The LS-DYNA keyword deck of any test (see the header comment). Throws DeckError for
 // embedded cords.
 std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setup& setup);
+
+// The LS-DYNA keyword deck of the [KM07] section 7 plate impact (or of section 8's full-scale
+// case, PlateImpactSetup::full_scale()): build_plate_impact()'s model node for node and element
+// for element, so that calib validate's figures can be checked in LS-DYNA:
+//   the material cards of calib/io (MAT_027 rubber, MAT_071 cables + SECTION_BEAM ELFORM 6 at
+//   the reduced density that makes the ribbon's mass, MAT_024 with Table 2 for the plate);
+//   *ELEMENT_SOLID (ELFORM 2), *ELEMENT_BEAM, *ELEMENT_SHELL (ELFORM 2 = Belytschko-Tsay, NIP
+//   points through the thickness); the plate's boundary nodes clamped (*BOUNDARY_SPC_SET);
+//   *INITIAL_VELOCITY of the ribbon; *CONTACT_AUTOMATIC_NODES_TO_SURFACE of the ribbon's
+//   surface nodes on the plate part, FS = FD = friction, SLSFAC = 0.1 x penalty_scale;
+//   TSSFAC, end time and LS-DYNA's default bulk viscosity as calib runs them; GLSTAT (sliding
+//   energy with friction, SLNTEN 2), MATSUM, SLEOUT, RCFORC and ELOUT of the four gauge
+//   elements (*DATABASE_HISTORY_SHELL, SG1..SG4). The deck's comments name the two things
+//   that are not the same by construction (shell hourglass card, contact step control).
+std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const PlateImpactSetup& setup);
 
 }  // namespace calib::specimens

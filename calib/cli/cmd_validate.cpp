@@ -12,6 +12,10 @@
 // calib validate full-scale --params FILE: section 8's fragment (425 x 100 x 28 mm, 1.335 kg,
 // 7 cord layers, cords scaled by beta of Eq. 6 as calib scale-cords computes it) at 114 m/s and
 // 30 deg on an ASSUMED flat clamped 600 x 400 x 2 mm panel (PlateImpactSetup::full_scale()).
+//
+// Every single run also writes DIR/<case>.k, the LS-DYNA keyword deck of the same model
+// (specimens/decks.hpp lsdyna_plate_impact_deck), so that its figures can be checked in LS-DYNA;
+// --deck-only writes that deck and stops before the simulation.
 #include "calib/cli/command.hpp"
 #include "calib/cli/progress.hpp"
 #include "calib/fit/cord_scaling.hpp"
@@ -19,6 +23,7 @@
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/html.hpp"
 #include "calib/io/params.hpp"
+#include "specimens/decks.hpp"
 #include "specimens/plate_impact.hpp"
 
 #include <fmt/core.h>
@@ -52,6 +57,7 @@ struct ValidateArgs {
   int ribbon_refine = 1;
   std::string study;
   bool no_vtu = false;
+  bool deck_only = false;
 };
 
 // Process CPU seconds (the machine is shared: wall time alone says little).
@@ -124,11 +130,14 @@ Action add_validate(CLI::App& app) {
       ->check(CLI::Range(1, 4));
   app.add_option("--out", a->out, "output directory (report.md, report.html, energies.csv, strains.csv, *.svg, *.png, result.json, vtu/)");
   app.add_flag("--no-vtu", a->no_vtu, "skip the VTU frames");
+  app.add_flag("--deck-only", a->deck_only,
+               "write only DIR/<case>.k, the LS-DYNA keyword deck of this run (written with every run), and stop");
   app.footer(
       "Examples:\n  calib validate plate-impact --params fits/out/table1/params.json --out out/validate --json\n"
       "  calib validate plate-impact --params P.json --study all --out out/validate   (section 7.4, 7 runs)\n"
       "  calib validate plate-impact --params P.json --angle 60 --out out/validate-60 (30 deg to the plate normal)\n"
-      "  calib validate full-scale --params P.json --out out/validate/full-scale      (section 8)");
+      "  calib validate full-scale --params P.json --out out/validate/full-scale      (section 8)\n"
+      "  calib validate plate-impact --params P.json --deck-only --out decks        (decks/plate_impact.k for LS-DYNA)");
   return [a](const CommonFlags& flags) {
     // Options first (exit 2 before anything is read or written). !(x > 0) also refuses NaN.
     if (a->angle && !(*a->angle > 0.0 && *a->angle <= 90.0))
@@ -151,8 +160,20 @@ Action add_validate(CLI::App& app) {
     s.aim = a->aim == "over-centre" ? specimens::PlateImpactSetup::Aim::over_centre : specimens::PlateImpactSetup::Aim::trajectory;
     if (a->penalty_scale) s.penalty_scale = *a->penalty_scale;
     if (a->ribbon_refine > 1) s = s.ribbon_refined(a->ribbon_refine);
+    if (a->deck_only && !a->study.empty())
+      throw std::invalid_argument("--deck-only writes the deck of one run: it does not combine with --study");
     const std::filesystem::path dir(a->out);
     const bool talk = !flags.quiet && !flags.json;
+    // The LS-DYNA deck of this run (not of a study's runs), built before anything is simulated.
+    const std::filesystem::path deck_path = dir / (full ? "full_scale.k" : "plate_impact.k");
+    if (a->study.empty() || full) {
+      io::write_file_atomically(deck_path, specimens::lsdyna_plate_impact_deck(m, s));
+      if (a->deck_only) {
+        if (flags.json) print_json({{"ok", true}, {"case", a->which}, {"files", {deck_path.string()}}});
+        else if (!flags.quiet) fmt::print(stderr, "wrote {}\n", deck_path.string());
+        return static_cast<int>(kOk);
+      }
+    }
     if (!a->study.empty() && !full) {
       nlohmann::json all = nlohmann::json::object();
       for (const char* kind : {"velocity", "friction"}) {
@@ -241,9 +262,11 @@ Action add_validate(CLI::App& app) {
     j["ok"] = true;
     j["cpu_s"] = cpu;
     if (full) j["cord_beta"] = cs.beta, j["cord_area_mm2"] = m.cord_area;
+    j["lsdyna_deck"] = deck_path.string();
     io::write_file_atomically(dir / "result.json", j.dump(2) + "\n");
     if (flags.json) print_json(j);
-    else if (!flags.quiet) fmt::print(stderr, "\n{}\nwrote {}/report.md (+ report.html, csv, svg, png, json, vtu)\n", report, dir.string());
+    else if (!flags.quiet) fmt::print(stderr, "\n{}\nwrote {}/report.md (+ report.html, csv, svg, png, json, vtu, LS-DYNA deck {})\n", report,
+                                        dir.string(), deck_path.filename().string());
     return static_cast<int>(kOk);
   };
 }

@@ -244,6 +244,68 @@ TEST_CASE("validate runs each case in its own orientation unless --plane is give
   fs::remove_all(out);
 }
 
+TEST_CASE("validate --deck-only writes the run's LS-DYNA deck and nothing else, and refuses --study", "[cli]") {
+  // The deck is the model of the run the options describe (specimens/decks.hpp
+  // lsdyna_plate_impact_deck, checked card by card in tests/specimens/deck_export_test.cpp); here:
+  // the options reach it, full-scale gets the cords scaled by Eq. 6, and --deck-only simulates
+  // nothing (no report.md, result.json, csv or vtu beside the deck).
+  const fs::path out = scratch_with_params("validate_deck");
+  const std::string params = " --params '" + (out / "P.json").string() + "'";
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  // The data line after a keyword's first card: fixed 10-column fields.
+  auto card = [](const std::string& deck, const std::string& kw, int skip) {
+    std::istringstream in(deck.substr(deck.find("*" + kw + "\n")));
+    std::string line;
+    std::getline(in, line);
+    int n = 0;
+    while (std::getline(in, line))
+      if (line.empty() || line[0] != '$')
+        if (n++ == skip) return line;
+    return std::string();
+  };
+  auto field = [](const std::string& c, int i) { return std::stod(c.substr(std::size_t(10 * i), 10)); };
+
+  const fs::path run = out / "ribbon";
+  const RunResult r = run_calib("validate plate-impact --deck-only --velocity 95 --friction 0.6 --json" + params + " --out '" +
+                                run.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["ok"] == true);
+  REQUIRE(j["files"].size() == 1);
+  CHECK(fs::path(j["files"][0].get<std::string>()) == run / "plate_impact.k");
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(run)) ++files;
+  CHECK(files == 1);
+  const std::string deck = read(run / "plate_impact.k");
+  const std::string fr = card(deck, "CONTACT_AUTOMATIC_NODES_TO_SURFACE", 1);
+  CHECK(field(fr, 0) == Approx(0.6));
+  CHECK(field(fr, 1) == Approx(0.6));
+  const std::string v = card(deck, "INITIAL_VELOCITY", 1);
+  CHECK(std::hypot(field(v, 0), field(v, 1), field(v, 2)) == Approx(95.0).epsilon(1e-6));
+
+  // Full scale: cords scaled by beta = 28.572 / 9.365 (Eq. 6, as calib scale-cords), flat face down.
+  const fs::path fsr = out / "full";
+  REQUIRE(run_calib("validate full-scale --deck-only --quiet" + params + " --out '" + fsr.string() + "'").exit_code == 0);
+  const auto cards = calib::io::parse_lsdyna_keyword(read(fsr / "full_scale.k").substr(0, read(fsr / "full_scale.k").find("*TITLE")) + "*END\n");
+  REQUIRE(cards.cord_section);
+  CHECK(cards.cord_section->ca == Approx(3.0 * 28.572 / 9.365).epsilon(1e-6));
+
+  // Not with a study (several runs, several models): exit 2, nothing written.
+  const fs::path bad = out / "study";
+  const RunResult s = run_calib("validate plate-impact --deck-only --study all --json" + params + " --out '" + bad.string() + "'");
+  CHECK(s.exit_code == 2);
+  CHECK(s.out.empty());
+  CHECK(s.err.find("--deck-only") != std::string::npos);
+  CHECK_FALSE(fs::exists(bad));
+  fs::remove_all(out);
+}
+
 TEST_CASE("validate --angle outside 0 to 90 deg gives exit code 2 naming the option, and writes nothing", "[cli]") {
   // --angle sets PlateImpactSetup::angle_deg (between the ribbon's long axis and the plate); the
   // rule is 0 < angle <= 90. The check comes before the parameter file is read and before any

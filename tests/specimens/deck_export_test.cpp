@@ -123,6 +123,58 @@ TEST_CASE("exported CalculiX tension_y deck (Table 1, shared-node cords) run by 
   CHECK(r.diff.max_of_peak < 0.02);
 }
 
+namespace {
+
+// A keyword deck as its blocks in order: keyword (without '*') and its data lines ('$' comment
+// lines dropped; an empty line is a card of defaults, as LS-DYNA reads it), and the longest line.
+struct KeywordBlocks {
+  std::vector<std::pair<std::string, std::vector<std::string>>> blocks;
+  std::size_t longest = 0;
+  std::vector<const std::vector<std::string>*> all(const std::string& kw) const {
+    std::vector<const std::vector<std::string>*> r;
+    for (const auto& [name, lines] : blocks)
+      if (name == kw) r.push_back(&lines);
+    return r;
+  }
+  // The data lines of every block of that keyword, in order (e.g. *NODE written twice).
+  std::vector<std::string> joined(const std::string& kw) const {
+    std::vector<std::string> r;
+    for (const auto* lines : all(kw)) r.insert(r.end(), lines->begin(), lines->end());
+    return r;
+  }
+  const std::vector<std::string>& one(const std::string& kw) const {
+    const auto r = all(kw);
+    if (r.size() != 1) throw std::runtime_error("*" + kw + ": " + std::to_string(r.size()) + " blocks, expected 1");
+    return *r.front();
+  }
+};
+
+KeywordBlocks keyword_blocks(const std::string& deck) {
+  KeywordBlocks k;
+  std::istringstream in(deck);
+  std::string line;
+  while (std::getline(in, line)) {
+    k.longest = std::max(k.longest, line.size());
+    if (!line.empty() && line[0] == '$') continue;
+    if (!line.empty() && line[0] == '*') {
+      k.blocks.emplace_back(line.substr(1), std::vector<std::string>{});
+      continue;
+    }
+    if (!k.blocks.empty()) k.blocks.back().second.push_back(line);
+  }
+  return k;
+}
+
+// Field `i` (0-based) of a fixed-format card of `w`-column fields; blank = 0.
+double field(const std::string& card, int i, int w = 10) {
+  const std::size_t at = std::size_t(i * w);
+  if (at >= card.size()) return 0.0;
+  const std::string f = card.substr(at, std::size_t(w));
+  return f.find_first_not_of(' ') == std::string::npos ? 0.0 : std::stod(f);
+}
+
+}  // namespace
+
 TEST_CASE("lsdyna_specimen_deck: material cards of calib/io, build()'s mesh, the specimen's motion, fields in 80 columns",
           "[decks]") {
   const models::MaterialSet m;
@@ -143,24 +195,11 @@ TEST_CASE("lsdyna_specimen_deck: material cards of calib/io, build()'s mesh, the
     CHECK(bool(cards.cord) == (b.cords != nullptr));
 
     // Keyword blocks and their data lines.
-    std::map<std::string, std::vector<std::string>> blocks;
-    std::istringstream in(deck);
-    std::string line, current;
-    std::size_t longest = 0;
-    while (std::getline(in, line)) {
-      longest = std::max(longest, line.size());
-      if (line.empty() || line[0] == '$') continue;
-      if (line[0] == '*') {
-        current = line.substr(1);
-        blocks[current];
-        continue;
-      }
-      blocks[current].push_back(line);
-    }
-    CHECK(longest <= 80);
+    const KeywordBlocks blocks = keyword_blocks(deck);
+    CHECK(blocks.longest <= 80);
     CHECK(deck.rfind("*END\n") == deck.size() - 5);
     // *NODE: I8 + 3 E16; the specimen's nodes first, exactly (16 columns keep ~1e-12 here).
-    const auto& node_lines = blocks["NODE"];
+    const auto node_lines = blocks.joined("NODE");
     const bool platens = !sp::is_tension(t);
     CHECK(node_lines.size() == b.model.nodes().size() + (platens ? 8u : 0u));
     const auto& X = b.model.nodes().X;
@@ -171,21 +210,179 @@ TEST_CASE("lsdyna_specimen_deck: material cards of calib/io, build()'s mesh, the
       for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(std::stod(l.substr(8 + 16 * c, 16)) - X[c][i]));
     }
     CHECK(worst < 1e-9);
-    CHECK(blocks["ELEMENT_SOLID"].size() == b.rubber->size());
-    CHECK(blocks["ELEMENT_BEAM"].size() == (b.cords ? b.cords->size() : 0u));
+    CHECK(blocks.joined("ELEMENT_SOLID").size() == b.rubber->size());
+    CHECK(blocks.joined("ELEMENT_BEAM").size() == (b.cords ? b.cords->size() : 0u));
     if (!sp::is_impact(t)) {
       // The last *DEFINE_CURVE point is the prescribed displacement at the end of the test.
-      const auto& pts = blocks["DEFINE_CURVE"];
+      const auto pts = blocks.joined("DEFINE_CURVE");
       REQUIRE(pts.size() >= 2);
       const std::string& last = pts.back();
       CHECK(std::stod(last.substr(0, 20)) == Approx(b.t_end).epsilon(1e-7));
       CHECK(std::stod(last.substr(20, 20)) == Approx(b.prescribed_displacement(b.t_end)).epsilon(1e-7));
     } else {
-      CHECK(blocks.count("INITIAL_VELOCITY_GENERATION") == 1);
+      CHECK(blocks.all("INITIAL_VELOCITY_GENERATION").size() == 1);
     }
-    CHECK(blocks.count(sp::is_tension(t) ? "BOUNDARY_PRESCRIBED_MOTION_SET" : "CONTACT_AUTOMATIC_NODES_TO_SURFACE") == 1);
+    CHECK(blocks.all(sp::is_tension(t) ? "BOUNDARY_PRESCRIBED_MOTION_SET" : "CONTACT_AUTOMATIC_NODES_TO_SURFACE").size() == 1);
   }
   sp::Setup e = sp::Setup::fast(sp::Test::tension_x);
   e.cords = sp::CordPlacement::embedded;
   CHECK_THROWS_AS(sp::lsdyna_specimen_deck(m, e), cx::DeckError);
+}
+
+
+// The plate impact deck read back against build_plate_impact()'s model: every node, element and
+// set, the masses, the initial velocity, the contact and the controls. Checked for the section 7
+// ribbon and for section 8's full-scale fragment (1335 g, 114 m/s, flat face down).
+TEST_CASE("lsdyna_plate_impact_deck: build_plate_impact()'s model read back field by field, mass, velocity, contact",
+          "[decks]") {
+  models::MaterialSet m;
+  for (const bool full : {false, true}) {
+    sp::PlateImpactSetup s = full ? sp::PlateImpactSetup::full_scale() : sp::PlateImpactSetup::paper();
+    if (full) m.cord_area = 3.0 * 28.572 / 9.365;  // section 8, Eq. 6 (as the [validation] full-scale test)
+    INFO((full ? "full-scale" : "ribbon"));
+    const sp::PlateImpactModel b = sp::build_plate_impact(m, s);
+    const std::string deck = sp::lsdyna_plate_impact_deck(m, s);
+    const KeywordBlocks k = keyword_blocks(deck);
+    CHECK(k.longest <= 80);
+    CHECK(deck.rfind("*END\n") == deck.size() - 5);
+
+    // Material block: calib/io's cards, read back.
+    const auto model_start = deck.find("*TITLE");
+    REQUIRE(model_start != std::string::npos);
+    const io::LsDynaDeck cards = io::parse_lsdyna_keyword(deck.substr(0, model_start) + "*END\n", "deck");
+    REQUIRE(cards.rubber);
+    REQUIRE(cards.cord);
+    REQUIRE(cards.cord_section);
+    REQUIRE(cards.plate);
+    CHECK(cards.rubber->a == Approx(m.A1).epsilon(1e-7));
+    CHECK(cards.rubber->b == Approx(m.A2).epsilon(1e-7));
+    CHECK(cards.cord->e == Approx(m.cord_E).epsilon(1e-7));
+    CHECK(cards.cord_section->ca == Approx(m.cord_area).epsilon(1e-6));
+    const auto law = models::paper_plate_material();
+    CHECK(cards.plate->e == Approx(law.E));
+    CHECK(cards.plate->ro == Approx(law.rho));
+    REQUIRE(cards.plate->eps.size() == law.hardening.plastic_strain.size());
+    for (std::size_t i = 0; i < cards.plate->eps.size(); ++i) {
+      CHECK(cards.plate->eps[i] == Approx(law.hardening.plastic_strain[i]).margin(1e-9));
+      CHECK(cards.plate->es[i] == Approx(law.hardening.stress[i]));
+    }
+
+    // Nodes: all of the model's, in order, to 1e-9 mm.
+    const fe::Nodes& n = b.model.nodes();
+    const auto& node_lines = k.one("NODE");
+    REQUIRE(node_lines.size() == n.size());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      REQUIRE(std::stol(node_lines[i].substr(0, 8)) == long(i) + 1);
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(std::stod(node_lines[i].substr(8 + 16 * c, 16)) - n.X[c][i]));
+    }
+    CHECK(worst < 1e-9);
+
+    // Elements: the connectivity of every hex, cable and shell (ids i + 1), parts 1, 2, 3.
+    auto nodes_of = [](const std::string& l, int count) {
+      std::vector<long> r;
+      for (int q = 0; q < count; ++q) r.push_back(std::stol(l.substr(std::size_t(16 + 8 * q), 8)));
+      return r;
+    };
+    const auto& solids = k.one("ELEMENT_SOLID");
+    REQUIRE(solids.size() == b.hexes.size());
+    std::size_t wrong = 0;
+    for (std::size_t e = 0; e < b.hexes.size(); ++e) {
+      const auto ids = nodes_of(solids[e], 8);
+      for (int q = 0; q < 8; ++q) wrong += ids[std::size_t(q)] != long(b.hexes[e][std::size_t(q)]) + 1;
+      wrong += std::stol(solids[e].substr(8, 8)) != 1;
+    }
+    const auto& beams = k.one("ELEMENT_BEAM");
+    REQUIRE(beams.size() == b.cords->size());
+    for (std::size_t e = 0; e < beams.size(); ++e) {
+      const auto ids = nodes_of(beams[e], 2);
+      wrong += ids[0] != long(b.cords->node1(e)) + 1 || ids[1] != long(b.cords->node2(e)) + 1;
+      wrong += std::stol(beams[e].substr(8, 8)) != 2;
+    }
+    const auto& shells = k.one("ELEMENT_SHELL");
+    REQUIRE(shells.size() == b.quads.size());
+    const long shell_eid0 = long(b.hexes.size() + beams.size()) + 1;
+    for (std::size_t e = 0; e < shells.size(); ++e) {
+      const auto ids = nodes_of(shells[e], 4);
+      for (int q = 0; q < 4; ++q) wrong += ids[std::size_t(q)] != long(b.quads[e][std::size_t(q)]) + 1;
+      wrong += std::stol(shells[e].substr(0, 8)) != shell_eid0 + long(e);
+      wrong += std::stol(shells[e].substr(8, 8)) != 3;
+    }
+    CHECK(wrong == 0);
+
+    // Mass the deck gives the ribbon: rho V of the hexes + rho VOL of the cables = the setup's.
+    const double ribbon_mass = cards.rubber->ro * b.rubber_volume + cards.cord->ro * cards.cord_section->vol * double(beams.size());
+    CHECK(ribbon_mass == Approx(s.ribbon_mass).epsilon(2e-6));
+
+    // Node sets 1 (ribbon), 2 (contact slaves), 3 (clamped) = the model's.
+    std::map<int, std::vector<long>> sets;
+    for (const auto* lines : k.all("SET_NODE_LIST")) {
+      REQUIRE(!lines->empty());
+      auto& ids = sets[int(field(lines->front(), 0))];
+      for (std::size_t j = 1; j < lines->size(); ++j)
+        for (int f = 0; f < 8; ++f)
+          if (const double id = field((*lines)[j], f); id > 0) ids.push_back(long(id));
+    }
+    auto same = [](const std::vector<long>& ids, const fe::NodeSet& ns) {
+      if (ids.size() != ns.size()) return false;
+      for (std::size_t j = 0; j < ids.size(); ++j)
+        if (ids[j] != long(ns[j]) + 1) return false;
+      return true;
+    };
+    CHECK(same(sets[1], b.ribbon_nodes));
+    CHECK(same(sets[2], b.slaves));
+    CHECK(same(sets[3], b.clamped));
+    // The clamped set is the plate's border, and only it.
+    const double hx = 0.5 * s.plate_span, hy = 0.5 * s.plate_span_along_y();
+    std::size_t border = 0;
+    for (fe::Index i : b.plate_nodes) border += std::abs(std::abs(n.X[0][i]) - hx) < 1e-9 || std::abs(std::abs(n.X[1][i]) - hy) < 1e-9;
+    CHECK(sets[3].size() == border);
+    const auto& spc = k.one("BOUNDARY_SPC_SET");
+    REQUIRE(spc.size() == 1);
+    CHECK(field(spc[0], 0) == 3);
+    for (int f = 2; f < 8; ++f) CHECK(field(spc[0], f) == 1);
+
+    // Initial velocity of set 1: the setup's speed, at its angle to the plate, downwards.
+    const auto& iv = k.one("INITIAL_VELOCITY");
+    REQUIRE(iv.size() == 2);
+    CHECK(field(iv[0], 0) == 1);
+    const double vx = field(iv[1], 0), vy = field(iv[1], 1), vz = field(iv[1], 2);
+    const double speed = std::sqrt(vx * vx + vy * vy + vz * vz);
+    CHECK(speed == Approx(s.velocity).epsilon(1e-6));
+    CHECK(std::asin(-vz / speed) * 180.0 / 3.14159265358979 == Approx(s.angle_deg).epsilon(1e-5));
+
+    // Contact: node set 2 on part 3 (the plate), Coulomb FS = FD = friction; SLSFAC; controls.
+    const auto& ct = k.one("CONTACT_AUTOMATIC_NODES_TO_SURFACE");
+    REQUIRE(ct.size() == 3);
+    CHECK(field(ct[0], 0) == 2);
+    CHECK(field(ct[0], 1) == 3);
+    CHECK(field(ct[0], 2) == 4);
+    CHECK(field(ct[0], 3) == 3);
+    CHECK(field(ct[1], 0) == Approx(s.friction));
+    CHECK(field(ct[1], 1) == Approx(s.friction));
+    CHECK(field(k.one("CONTROL_CONTACT")[0], 0) == Approx(0.1 * s.penalty_scale));
+    CHECK(field(k.one("CONTROL_TIMESTEP")[0], 1) == Approx(s.tssfac));
+    CHECK(field(k.one("CONTROL_TERMINATION")[0], 0) == Approx(s.t_end));
+    const auto& sec = k.one("SECTION_SHELL");
+    CHECK(field(sec[0], 1) == 2);  // Belytschko-Tsay
+    CHECK(field(sec[0], 3) == s.plate_nip);
+    CHECK(field(sec[1], 0) == Approx(s.plate_thickness));
+
+    // Gauges (Fig. 12), by position: SG1 / SG2 the shells just right of the centre, below / above
+    // the X axis; SG3 / SG4 those holding the point 100.75 mm from the +X edge.
+    const auto& hs = k.one("DATABASE_HISTORY_SHELL");
+    REQUIRE(hs.size() == 1);
+    const double eps = 1e-3, x_far = hx - 100.75;
+    const std::array<std::array<double, 2>, 4> at{{{eps, -eps}, {eps, eps}, {x_far, -eps}, {x_far, eps}}};
+    for (int g = 0; g < 4; ++g) {
+      const long eid = long(field(hs[0], g));
+      REQUIRE(eid >= shell_eid0);
+      REQUIRE(std::size_t(eid - shell_eid0) < shells.size());
+      double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+      for (long id : nodes_of(shells[std::size_t(eid - shell_eid0)], 4))
+        for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], n.X[c][std::size_t(id - 1)]), hi[c] = std::max(hi[c], n.X[c][std::size_t(id - 1)]);
+      INFO("SG" << g + 1);
+      for (int c = 0; c < 2; ++c) CHECK((lo[c] < at[std::size_t(g)][std::size_t(c)] && at[std::size_t(g)][std::size_t(c)] < hi[c]));
+    }
+  }
 }
