@@ -205,6 +205,45 @@ void motion_curve(Keyword& k, int lcid, const Built& b) {
   // Beyond the last point LS-DYNA extrapolates the last segment: the constant speed goes on.
 }
 
+// The material cards of calib/io for a model whose rubber and cords both have the reduced
+// density `rho` (formulations.md 3.5), without their *END: the model follows.
+std::string material_cards(io::CardSet cs, double rho, const fe::CableSet* cords, double cord_length) {
+  cs.rubber_density = cs.cord_density = rho;
+  cs.cords = cords != nullptr && cords->size() > 0;
+  if (cs.cords) cs.cord_element_length = cord_length / double(cords->size());
+  std::string cards = io::lsdyna_keyword(cs);
+  const auto end = cards.rfind("*END");
+  if (end == std::string::npos) throw std::logic_error("lsdyna_keyword wrote no *END");
+  cards.erase(end);
+  return cards;
+}
+
+// *NODE (calib node i -> id i + 1) and the rubber's *ELEMENT_SOLID (ids 1.., LS-DYNA corner
+// order = calib's), then the cords' *ELEMENT_BEAM if any; returns the next free element id.
+long nodes_solids_cables(Keyword& k, const fe::Nodes& nodes, const fe::HexConnectivity& hexes, int pid_rubber,
+                         const fe::CableSet* cords, int pid_cord) {
+  k.kw("NODE");
+  k.fields("   NID               X               Y               Z      TC      RC");
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    k.card(Card().i(long(i) + 1, 8).r(nodes.X[0][i], 16).r(nodes.X[1][i], 16).r(nodes.X[2][i], 16));
+  k.kw("ELEMENT_SOLID");
+  k.fields("   EID     PID      N1      N2      N3      N4      N5      N6      N7      N8");
+  for (std::size_t e = 0; e < hexes.size(); ++e) {
+    Card c;
+    c.i(long(e) + 1, 8).i(pid_rubber, 8);
+    for (fe::Index n : hexes[e]) c.i(n + 1, 8);
+    k.card(c);
+  }
+  long next_eid = long(hexes.size()) + 1;
+  if (cords != nullptr && cords->size() > 0) {
+    k.kw("ELEMENT_BEAM");
+    k.fields("   EID     PID      N1      N2");
+    for (std::size_t e = 0; e < cords->size(); ++e)
+      k.card(Card().i(next_eid++, 8).i(pid_cord, 8).i(cords->node1(e) + 1, 8).i(cords->node2(e) + 1, 8));
+  }
+  return next_eid;
+}
+
 }  // namespace
 
 std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setup& setup) {
@@ -218,18 +257,9 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
   // Material cards (calib/io/cards.hpp), without their *END: the model follows.
   io::CardSet cs;
   cs.tyre = material;
-  cs.rubber_density = b.reduced_density;
-  cs.cord_density = b.reduced_density;
-  cs.cords = b.cords != nullptr;
-  if (b.cords && b.cords->size() > 0) cs.cord_element_length = b.cord_length / double(b.cords->size());
   cs.title = std::string("specimen ") + to_string(setup.test);
-  std::string cards = io::lsdyna_keyword(cs);
-  const auto end = cards.rfind("*END");
-  if (end == std::string::npos) throw std::logic_error("lsdyna_keyword wrote no *END");
-  cards.erase(end);
-
   Keyword k;
-  k.raw(cards);
+  k.raw(material_cards(cs, b.reduced_density, b.cords, b.cord_length));
   const int pid_rubber = 1, pid_cord = 2, pid_top = 3, pid_bottom = 4;
   const int secid_solid = 1, secid_shell = 10, mid_top = 10, mid_bottom = 11;
   const int lcid_motion = 1;
@@ -277,34 +307,15 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
   k.kw("SECTION_SOLID");
   k.fields("     SECID    ELFORM       AET");
   k.card(Card().i(secid_solid).i(2));
-  if (b.cords) {
+  if (b.cords && b.cords->size() > 0) {
     k.kw("PART");
     k.raw("cords (tension-only cable)\n");
     k.fields("       PID     SECID       MID");
     k.card(Card().i(pid_cord).i(cs.ids.cord_secid).i(cs.ids.cord_mid));
   }
 
-  // Nodes and elements (calib node i -> id i + 1, LS-DYNA corner order = calib's).
-  k.kw("NODE");
-  k.fields("   NID               X               Y               Z      TC      RC");
-  for (std::size_t i = 0; i < nodes.size(); ++i)
-    k.card(Card().i(long(i) + 1, 8).r(nodes.X[0][i], 16).r(nodes.X[1][i], 16).r(nodes.X[2][i], 16));
-  k.kw("ELEMENT_SOLID");
-  k.fields("   EID     PID      N1      N2      N3      N4      N5      N6      N7      N8");
-  const auto& hexes = b.rubber->connectivity();
-  for (std::size_t e = 0; e < hexes.size(); ++e) {
-    Card c;
-    c.i(long(e) + 1, 8).i(pid_rubber, 8);
-    for (fe::Index n : hexes[e]) c.i(n + 1, 8);
-    k.card(c);
-  }
-  long next_eid = long(hexes.size()) + 1;
-  if (b.cords) {
-    k.kw("ELEMENT_BEAM");
-    k.fields("   EID     PID      N1      N2");
-    for (std::size_t e = 0; e < b.cords->size(); ++e)
-      k.card(Card().i(next_eid++, 8).i(pid_cord, 8).i(b.cords->node1(e) + 1, 8).i(b.cords->node2(e) + 1, 8));
-  }
+  // Nodes and elements.
+  const long next_eid = nodes_solids_cables(k, nodes, b.rubber->connectivity(), pid_rubber, b.cords, pid_cord);
 
   if (tension) {
     node_set(k, 1, b.load_nodes, "load face (+ end): moved +u(t), force measured here");
@@ -413,19 +424,11 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   cs.tyre = material;
   cs.tyre.cord_layers = setup.cord_layers;
   cs.tyre.cord_angle_deg = b.cord_angle_deg;
-  cs.rubber_density = b.reduced_density;
-  cs.cord_density = b.reduced_density;
-  cs.cords = b.cords != nullptr && b.cords->size() > 0;
-  if (cs.cords) cs.cord_element_length = b.cord_length / double(b.cords->size());
   cs.plate = plate_law;
   cs.title = setup.title;
-  std::string cards = io::lsdyna_keyword(cs);
-  const auto end = cards.rfind("*END");
-  if (end == std::string::npos) throw std::logic_error("lsdyna_keyword wrote no *END");
-  cards.erase(end);
-
+  const bool with_cords = b.cords != nullptr && b.cords->size() > 0;
   Keyword k;
-  k.raw(cards);
+  k.raw(material_cards(cs, b.reduced_density, b.cords, b.cord_length));
   const int pid_rubber = 1, pid_cord = 2, pid_plate = 3;
   const int secid_solid = 1, secid_shell = 3, hgid_plate = 1;
   const int nsid_ribbon = 1, nsid_slaves = 2, nsid_clamped = 3;
@@ -488,7 +491,7 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   k.kw("SECTION_SOLID");
   k.fields("     SECID    ELFORM       AET");
   k.card(Card().i(secid_solid).i(2));  // fully integrated, selectively reduced ([KM07] 7.2: "fully integrated")
-  if (cs.cords) {
+  if (with_cords) {
     k.kw("PART");
     k.raw("ribbon cords (tension-only cable)\n");
     k.fields("       PID     SECID       MID");
@@ -511,25 +514,7 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
 
   // Nodes and elements (calib node i -> id i + 1; LS-DYNA corner order = calib's; the shells'
   // normals point to +Z, towards the ribbon).
-  k.kw("NODE");
-  k.fields("   NID               X               Y               Z      TC      RC");
-  for (std::size_t i = 0; i < nodes.size(); ++i)
-    k.card(Card().i(long(i) + 1, 8).r(nodes.X[0][i], 16).r(nodes.X[1][i], 16).r(nodes.X[2][i], 16));
-  k.kw("ELEMENT_SOLID");
-  k.fields("   EID     PID      N1      N2      N3      N4      N5      N6      N7      N8");
-  for (std::size_t e = 0; e < b.hexes.size(); ++e) {
-    Card c;
-    c.i(long(e) + 1, 8).i(pid_rubber, 8);
-    for (fe::Index n : b.hexes[e]) c.i(n + 1, 8);
-    k.card(c);
-  }
-  long next_eid = long(b.hexes.size()) + 1;
-  if (cs.cords) {
-    k.kw("ELEMENT_BEAM");
-    k.fields("   EID     PID      N1      N2");
-    for (std::size_t e = 0; e < b.cords->size(); ++e)
-      k.card(Card().i(next_eid++, 8).i(pid_cord, 8).i(b.cords->node1(e) + 1, 8).i(b.cords->node2(e) + 1, 8));
-  }
+  long next_eid = nodes_solids_cables(k, nodes, b.hexes, pid_rubber, b.cords, pid_cord);
   const long shell_eid0 = next_eid;
   k.kw("ELEMENT_SHELL");
   k.fields("   EID     PID      N1      N2      N3      N4");
