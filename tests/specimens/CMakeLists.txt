@@ -21,9 +21,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calculix.cmake)
 endif()
 
 # [KM07] section 7 plate impact (specimens/plate_impact.*): bookkeeping and a 0.05 ms run in the
-# default suite, the full 3.5 ms event under LABEL validation.
+# default suite, the full 3.5 ms event under LABEL validation; and the contact's slip-to-roll
+# check on the same shells (contact_rolling_test.cpp, 3 s: it needs the cylinder mesh of specimens).
 if(TARGET calib_specimens AND EXISTS ${PROJECT_SOURCE_DIR}/specimens/plate_impact.cpp)
-  add_executable(plate_impact_tests plate_impact_test.cpp plate_impact_study_test.cpp)
+  add_executable(plate_impact_tests plate_impact_test.cpp plate_impact_study_test.cpp contact_rolling_test.cpp)
   target_link_libraries(plate_impact_tests PRIVATE calib_specimens calib_catch_main)
   catch_discover_tests(plate_impact_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[validation]")
   catch_discover_tests(plate_impact_tests EXTRA_ARGS -w NoTests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
