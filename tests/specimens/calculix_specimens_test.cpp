@@ -161,7 +161,10 @@ TEST_CASE("prism rubber only with bonded platens: calib vs ccx C3D8R within 2 % 
 //     gap (calib's fully integrated F-bar hex is the stiffer of the two in the barrel, and both
 //     converge toward each other: calculix_block_test's bonded block).
 // So on the paper's mesh the two element formulations differ by about 4 % of peak, and by 0.7 %
-// once the elements are halved. The paper-mesh case keeps the 2 % and is KNOWN TO FAIL (a
+// once the elements are halved. The other ccx bricks on the paper mesh are further off, not
+// closer (session 11, one thread each): C3D8I 24.7 % of its peak to 30 % strain and its Newton
+// stops at 30.7 % (93 s); C3D8 22.8 % to 30 % (volumetric locking at nu 0.495), stopping at
+// 50.8 % (111 s). C3D8R is the ccx element that follows calib's F-bar hex here. The paper-mesh case keeps the 2 % and is KNOWN TO FAIL (a
 // statement about the paper mesh's discretisation error, not a deck error); the halved case is
 // the Done-when check. Both are [validation]: ~16 min for the halved case on one core.
 namespace {
