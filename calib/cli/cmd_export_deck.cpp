@@ -79,10 +79,14 @@ Action add_export_deck(CLI::App& app) {
   app.footer(
       "Example:\n  calib export-deck tension_y --params fits/out/table1/params.json --out decks\n"
       "  calib export-deck tension_y --params p.json --format calculix --run-ccx --json\n"
-      "  calib export-deck drop_hammer --params p.json --format lsdyna --out decks");
+      "  calib export-deck drop_hammer --params p.json --format lsdyna --out decks\n"
+      "The plate impact and full-scale decks: calib validate plate-impact|full-scale --params p.json --deck-only --out decks");
   return [a](const CommonFlags& flags) {
     namespace sp = calib::specimens;
     namespace fs = std::filesystem;
+    if (a->test == "plate-impact" || a->test == "full-scale")
+      throw std::invalid_argument("the deck of the " + a->test + " validation case is written by `calib validate " +
+                                  a->test + " --params FILE --deck-only --out DIR`, which takes that run's options");
     const sp::Test t = sp::test_from_string(a->test);
     const models::MaterialSet m = io::read_material_params(a->params);
     sp::Setup s = a->speed_mode == "paper" ? sp::Setup::paper(t) : sp::Setup::fast(t);

@@ -296,6 +296,12 @@ TEST_CASE("validate --deck-only writes the run's LS-DYNA deck and nothing else, 
   REQUIRE(cards.cord_section);
   CHECK(cards.cord_section->ca == Approx(3.0 * 28.572 / 9.365).epsilon(1e-6));
 
+  // export-deck points there instead of calling the case an unknown test.
+  const RunResult e = run_calib("export-deck plate-impact" + params + " --out '" + (out / "e").string() + "'");
+  CHECK(e.exit_code == 2);
+  CHECK(e.err.find("validate plate-impact") != std::string::npos);
+  CHECK(e.err.find("--deck-only") != std::string::npos);
+
   // Not with a study (several runs, several models): exit 2, nothing written.
   const fs::path bad = out / "study";
   const RunResult s = run_calib("validate plate-impact --deck-only --study all --json" + params + " --out '" + bad.string() + "'");
