@@ -454,7 +454,9 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
             "elements SG1..SG4 (lower surface = distal, x / y strain) = peak_strain; RCFORC/SLEOUT = contact");
   k.comment("not the same in LS-DYNA, by construction: calib's shell hourglass control is the [BLT84] stiffness form "
             "(r = 0.05), written as its nearest card *HOURGLASS IHQ 4, QM 0.05; calib adds its contact springs to the "
-            "stable step (LS-DYNA does not) and releases a slave deeper than the plate thickness");
+            "stable step (LS-DYNA does not) and releases a slave deeper than the plate thickness; calib's shells "
+            "have their own drilling stabilisation and rotary-inertia scaling (calib/fe/shell.hpp), LS-DYNA its "
+            "defaults");
 
   k.kw("CONTROL_TERMINATION");
   k.fields("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");

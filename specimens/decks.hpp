@@ -80,8 +80,9 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
 //   surface nodes on the plate part, FS = FD = friction, SLSFAC = 0.1 x penalty_scale;
 //   TSSFAC, end time and LS-DYNA's default bulk viscosity as calib runs them; GLSTAT (sliding
 //   energy with friction, SLNTEN 2), MATSUM, SLEOUT, RCFORC and ELOUT of the four gauge
-//   elements (*DATABASE_HISTORY_SHELL, SG1..SG4). The deck's comments name the two things
-//   that are not the same by construction (shell hourglass card, contact step control).
+//   elements (*DATABASE_HISTORY_SHELL, SG1..SG4). The deck's comments name what is not the
+//   same by construction (shell hourglass card, drilling and rotary inertia; contact step
+//   control and release depth).
 std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const PlateImpactSetup& setup);
 
 }  // namespace calib::specimens
