@@ -417,14 +417,16 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
 std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const PlateImpactSetup& setup) {
   const PlateImpactModel b = build_plate_impact(material, setup);
   const fe::Nodes& nodes = b.model.nodes();
-  const models::J2Material plate_law = models::paper_plate_material();  // what build_plate_impact() gives the shells
+  // The settings are read off the built model, so that the deck cannot drift from it.
+  const fe::ShellOptions& so = b.plate->options();
+  const fe::ContactOptions& co = b.contact->options();
 
   // Material cards (calib/io/cards.hpp): rubber, cords and the plate's MAT_024, without *END.
   io::CardSet cs;
   cs.tyre = material;
   cs.tyre.cord_layers = setup.cord_layers;
   cs.tyre.cord_angle_deg = b.cord_angle_deg;
-  cs.plate = plate_law;
+  cs.plate = b.plate->material();
   cs.title = setup.title;
   const bool with_cords = b.cords != nullptr && b.cords->size() > 0;
   Keyword k;
@@ -432,8 +434,6 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   const int pid_rubber = 1, pid_cord = 2, pid_plate = 3;
   const int secid_solid = 1, secid_shell = 3, hgid_plate = 1;
   const int nsid_ribbon = 1, nsid_slaves = 2, nsid_clamped = 3;
-  const double slsfac = 0.1 * setup.penalty_scale;  // as build_plate_impact()'s ContactOptions
-  const double a = setup.angle_deg;
   const std::array<double, 3> v{setup.velocity * b.direction[0], setup.velocity * b.direction[1], setup.velocity * b.direction[2]};
 
   k.kw("TITLE");
@@ -448,32 +448,34 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
                         b.volume_fraction, setup.plate_span, setup.plate_span_along_y(), setup.plate_thickness, b.quads.size(),
                         setup.plate_nip));
   k.comment(fmt::format("impact: {} m/s at {} deg to the plate (velocity ({:.6g}, {:.6g}, {:.6g}) mm/ms), friction {}",
-                        setup.velocity, a, v[0], v[1], v[2], setup.friction));
+                        setup.velocity, setup.angle_deg, v[0], v[1], v[2], co.fs));
   k.comment("compare with calib validate's result.json: GLSTAT sliding energy (friction included, SLNTEN = 2) = "
             "energy_J sliding; MATSUM parts 1+2 = projectile, part 3 = plate; ELOUT of the four *DATABASE_HISTORY_SHELL "
             "elements SG1..SG4 (lower surface = distal, x / y strain) = peak_strain; RCFORC/SLEOUT = contact");
-  k.comment("not the same in LS-DYNA, by construction: calib's shell hourglass control is the [BLT84] stiffness form "
-            "(r = 0.05), written as its nearest card *HOURGLASS IHQ 4, QM 0.05; calib adds its contact springs to the "
-            "stable step (LS-DYNA does not) and releases a slave deeper than the plate thickness; calib's shells "
-            "have their own drilling stabilisation and rotary-inertia scaling (calib/fe/shell.hpp), LS-DYNA its "
-            "defaults");
+  k.comment(fmt::format("not the same in LS-DYNA, by construction: calib's shell hourglass control is the [BLT84] stiffness form "
+                        "(r = {0}), written as its nearest card *HOURGLASS IHQ 4, QM {0}; calib adds its contact springs to the "
+                        "stable step (LS-DYNA does not) and releases a slave deeper than the plate thickness; calib's shells "
+                        "have their own drilling stabilisation and rotary-inertia scaling (calib/fe/shell.hpp), LS-DYNA its "
+                        "defaults",
+                        so.hg_bending));
 
   k.kw("CONTROL_TERMINATION");
   k.fields("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");
   k.card(Card().r(setup.t_end));
   k.kw("CONTROL_TIMESTEP");
   k.fields("    DTINIT    TSSFAC      ISDO    TSLIMT     DT2MS      LCTM     ERODE     MS1ST");
-  k.card(Card().r(0.0).r(setup.tssfac).i(0));
+  k.card(Card().r(0.0).r(setup.tssfac).i(so.isdo));
   k.kw("CONTROL_ENERGY");
   k.fields("      HGEN      RWEN    SLNTEN     RYLEN");
   k.card(Card().i(2).i(2).i(2).i(2));
-  // LS-DYNA's defaults, written out: calib's hexes use them (calib/fe/hex8.hpp BulkViscosity).
+  // The hexes' bulk viscosity (LS-DYNA's defaults unless changed: calib/fe/hex8.hpp BulkViscosity).
+  const fe::BulkViscosity bv = b.rubber->bulk_viscosity();
   k.kw("CONTROL_BULK_VISCOSITY");
   k.fields("        Q1        Q2      TYPE");
-  k.card(Card().r(fe::BulkViscosity{}.q1).r(fe::BulkViscosity{}.q2).i(1));
+  k.card(Card().r(bv.q1).r(bv.q2).i(1));
   k.kw("CONTROL_CONTACT");
   k.fields("    SLSFAC    RWPNAL    ISLCHK    SHLTHK    PENOPT    THKCHG     ORIEN    ENMASS");
-  k.card(Card().r(slsfac));
+  k.card(Card().r(co.slsfac));
   const double dt_out = setup.sample_dt;
   for (const char* db : {"DATABASE_GLSTAT", "DATABASE_MATSUM", "DATABASE_SLEOUT", "DATABASE_RCFORC", "DATABASE_ELOUT"}) {
     k.kw(db);
@@ -483,7 +485,7 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   k.card(Card().r(0.05));
   k.kw("DATABASE_EXTENT_BINARY");
   k.fields("     NEIPH     NEIPS    MAXINT    STRFLG    SIGFLG    EPSFLG    RLTFLG    ENGFLG");
-  k.card(Card().i(0).i(0).i(setup.plate_nip).i(1));
+  k.card(Card().i(0).i(0).i(so.nip).i(1));
 
   // Parts and sections.
   k.kw("PART");
@@ -503,12 +505,11 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   k.raw("plate (2024 aluminium, Table 2)\n");
   k.fields("       PID     SECID       MID     EOSID      HGID");
   k.card(Card().i(pid_plate).i(secid_shell).i(cs.ids.plate_mid).i(0).i(hgid_plate));
-  const fe::ShellOptions so{};
   k.kw("SECTION_SHELL");
   k.fields("     SECID    ELFORM      SHRF       NIP     PROPT   QR/IRID     ICOMP     SETYP");
-  k.card(Card().i(secid_shell).i(2).r(so.shear_factor).i(setup.plate_nip).r(1.0).r(0.0));
+  k.card(Card().i(secid_shell).i(2).r(so.shear_factor).i(so.nip).r(1.0).r(0.0));
   k.fields("        T1        T2        T3        T4");
-  const double t = setup.plate_thickness;
+  const double t = so.thickness;
   k.card(Card().r(t).r(t).r(t).r(t));
   k.kw("HOURGLASS");
   k.fields("      HGID       IHQ        QM");
@@ -540,7 +541,7 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   k.fields("      SSID      MSID     SSTYP     MSTYP    SBOXID    MBOXID       SPR       MPR");
   k.card(Card().i(nsid_slaves).i(pid_plate).i(4).i(3).i(0).i(0).i(1).i(1));
   k.fields("        FS        FD        DC        VC       VDC    PENCHK        BT        DT");
-  k.card(Card().r(setup.friction).r(setup.friction).r(0.0).r(0.0).r(0.0));
+  k.card(Card().r(co.fs).r(co.fd).r(co.dc).r(co.vc).r(co.vdc));
   k.fields("       SFS       SFM       SST       MST      SFST      SFMT       FSF       VSF");
   k.card(Card());
 

@@ -83,6 +83,7 @@ class NodeToSurfaceContact final : public ForceSet {
   void add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) override;
   double stable_dt(const Nodes&) const override { return opt_.limit_time_step ? spring_dt_ : 1e300; }
   std::string stable_dt_detail() const override { return "contact spring 2 sqrt(m / k)"; }
+  const ContactOptions& options() const { return opt_; }
 
   double sliding_energy() const { return e_total_; }
   double friction_energy() const { return e_fric_; }

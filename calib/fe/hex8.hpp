@@ -125,6 +125,7 @@ class HexSet final : public ForceSet {
   void set_density(double rho0) { rho0_ = rho0; }
   double density() const { return rho0_; }
   void set_bulk_viscosity(BulkViscosity bv) { bv_ = bv; }
+  BulkViscosity bulk_viscosity() const { return bv_; }
   void set_step_estimate(StepEstimate e) { step_estimate_ = e; dt_valid_ = false; global_valid_ = false; }
   void set_global_step_options(const GlobalStepOptions& o) { global_opt_ = o; global_valid_ = false; }
   // global_lanczos: the last measured ratio dt_crit / dt_element (before the safety factor) and
