@@ -3,8 +3,8 @@
 # (timings), mpi, calculix (runs ccx) and long. A [long] test is in the default suite, but the
 # sanitizer phase (scripts/sanitize-phase) leaves it out: the 11 of them are the suite's slowest
 # FE runs (5-85 s each in Release on a quiet 2-core machine, ~10x that under ASan + UBSan), whose
-# time is the same kernels run for many more steps. Which
-# shorter tests reach the same code there is listed in tests/README.md.
+# time is the same kernels run for many more steps. Which shorter tests reach the same code there
+# is listed in tests/README.md.
 include(Catch)
 add_library(calib_catch_main STATIC catch_main.cpp)
 target_link_libraries(calib_catch_main PUBLIC Catch2::Catch2)

@@ -144,6 +144,8 @@ Action add_validate(CLI::App& app) {
       throw std::invalid_argument(fmt::format(
           "--angle {} is out of range: it must satisfy 0 < angle <= 90 (degrees between the ribbon's long axis and the plate)",
           *a->angle));
+    if (a->deck_only && !a->study.empty())
+      throw std::invalid_argument("--deck-only writes the deck of one run: it does not combine with --study");
     models::MaterialSet m = io::read_material_params(a->params);
     const bool full = a->which == "full-scale";
     specimens::PlateImpactSetup s = full ? specimens::PlateImpactSetup::full_scale() : specimens::PlateImpactSetup::paper();
@@ -160,13 +162,13 @@ Action add_validate(CLI::App& app) {
     s.aim = a->aim == "over-centre" ? specimens::PlateImpactSetup::Aim::over_centre : specimens::PlateImpactSetup::Aim::trajectory;
     if (a->penalty_scale) s.penalty_scale = *a->penalty_scale;
     if (a->ribbon_refine > 1) s = s.ribbon_refined(a->ribbon_refine);
-    if (a->deck_only && !a->study.empty())
-      throw std::invalid_argument("--deck-only writes the deck of one run: it does not combine with --study");
     const std::filesystem::path dir(a->out);
     const bool talk = !flags.quiet && !flags.json;
+    // A study is section 7.4's runs of the ribbon (full-scale has none: it runs its one case).
+    const bool study_run = !a->study.empty() && !full;
     // The LS-DYNA deck of this run (not of a study's runs), built before anything is simulated.
     const std::filesystem::path deck_path = dir / (full ? "full_scale.k" : "plate_impact.k");
-    if (a->study.empty() || full) {
+    if (!study_run) {
       io::write_file_atomically(deck_path, specimens::lsdyna_plate_impact_deck(m, s));
       if (a->deck_only) {
         if (flags.json) print_json({{"ok", true}, {"case", a->which}, {"files", {deck_path.string()}}});
@@ -174,7 +176,7 @@ Action add_validate(CLI::App& app) {
         return static_cast<int>(kOk);
       }
     }
-    if (!a->study.empty() && !full) {
+    if (study_run) {
       nlohmann::json all = nlohmann::json::object();
       for (const char* kind : {"velocity", "friction"}) {
         if (a->study != "all" && a->study != kind) continue;

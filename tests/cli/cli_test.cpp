@@ -20,6 +20,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The whole text of a file ("" if it cannot be read).
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 struct RunResult {
   int exit_code;
   std::string out, err;
@@ -33,12 +41,6 @@ RunResult run_calib(const std::string& args) {
   const std::string cmd = std::string("cd '") + CALIB_SOURCE_DIR + "' && '" + CALIB_EXE + "' " + args + " > '" +
                           o.string() + "' 2> '" + e.string() + "'";
   const int status = std::system(cmd.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(o), slurp(e)};
 }
 
@@ -197,12 +199,6 @@ TEST_CASE("export writes cards that read back to the same numbers, and nothing o
   const RunResult r = run_calib("export --json --A1 0.5 --A2 4.2 --nu 0.495 --plate --out '" + out.string() + "'");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
   const auto k = calib::io::parse_lsdyna_keyword(slurp(out / "tyre.k"), "tyre.k");
   REQUIRE(k.rubber);
   CHECK(k.rubber->a == Approx(0.5).epsilon(1e-12));
@@ -251,12 +247,6 @@ TEST_CASE("validate --deck-only writes the run's LS-DYNA deck and nothing else, 
   // nothing (no report.md, result.json, csv or vtu beside the deck).
   const fs::path out = scratch_with_params("validate_deck");
   const std::string params = " --params '" + (out / "P.json").string() + "'";
-  auto read = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
   // The data line after a keyword's first card: fixed 10-column fields.
   auto card = [](const std::string& deck, const std::string& kw, int skip) {
     std::istringstream in(deck.substr(deck.find("*" + kw + "\n")));
@@ -282,7 +272,7 @@ TEST_CASE("validate --deck-only writes the run's LS-DYNA deck and nothing else, 
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(run)) ++files;
   CHECK(files == 1);
-  const std::string deck = read(run / "plate_impact.k");
+  const std::string deck = slurp(run / "plate_impact.k");
   const std::string fr = card(deck, "CONTACT_AUTOMATIC_NODES_TO_SURFACE", 1);
   CHECK(field(fr, 0) == Approx(0.6));
   CHECK(field(fr, 1) == Approx(0.6));
@@ -292,7 +282,8 @@ TEST_CASE("validate --deck-only writes the run's LS-DYNA deck and nothing else, 
   // Full scale: cords scaled by beta = 28.572 / 9.365 (Eq. 6, as calib scale-cords), flat face down.
   const fs::path fsr = out / "full";
   REQUIRE(run_calib("validate full-scale --deck-only --quiet" + params + " --out '" + fsr.string() + "'").exit_code == 0);
-  const auto cards = calib::io::parse_lsdyna_keyword(read(fsr / "full_scale.k").substr(0, read(fsr / "full_scale.k").find("*TITLE")) + "*END\n");
+  const std::string full_deck = slurp(fsr / "full_scale.k");
+  const auto cards = calib::io::parse_lsdyna_keyword(full_deck.substr(0, full_deck.find("*TITLE")) + "*END\n");
   REQUIRE(cards.cord_section);
   CHECK(cards.cord_section->ca == Approx(3.0 * 28.572 / 9.365).epsilon(1e-6));
 
@@ -336,10 +327,7 @@ TEST_CASE("validate --angle outside 0 to 90 deg gives exit code 2 naming the opt
     INFO("--angle " << good << ": " << r.err);
     REQUIRE(r.exit_code == 0);
     CHECK(nlohmann::json::parse(r.out)["angle_deg"].get<double>() == std::stod(good));
-    std::ifstream in(run / "report.md");
-    std::stringstream md;
-    md << in.rdbuf();
-    CHECK(md.str().find(std::string("at ") + good + ".0 deg to the plate") != std::string::npos);
+    CHECK(slurp(run / "report.md").find(std::string("at ") + good + ".0 deg to the plate") != std::string::npos);
   }
   // The default is 30 deg to the plate.
   const RunResult d = run_calib("validate plate-impact" + common + (out / "default").string() + "'");
