@@ -1,5 +1,6 @@
 // Tension-only cable law of LS-DYNA *MAT_CABLE_DISCRETE_BEAM (MAT_071) on *SECTION_BEAM
-// ELFORM = 6 (formulations.md 3.1). The cords of [KM07]: E = 250 MPa, CA = 3 mm^2, no F0, no OFFSET.
+// ELFORM = 6 (formulations.md 3.1). The cords of [KM07]: E = 250 MPa, CA = 3 mm^2, no F0, no
+// OFFSET.
 //
 //   L0' = L0 - OFFSET           OFFSET > 0: initial tension; OFFSET < 0: slack length
 //   dL  = L - L0'
@@ -26,10 +27,10 @@
 namespace calib::models {
 
 template <class T> struct CableLaw {
-  T E;                  // MPa (> 0) or stiffness N/mm (< 0), LS-DYNA sign convention
-  T area;               // CA, mm^2
-  T F0 = T(0.0);        // preload, N
-  T offset = T(0.0);    // OFFSET of *SECTION_BEAM, mm
+  T E;                // MPa (> 0) or stiffness N/mm (< 0), LS-DYNA sign convention
+  T area;             // CA, mm^2
+  T F0 = T(0.0);      // preload, N
+  T offset = T(0.0);  // OFFSET of *SECTION_BEAM, mm
   // Optional LCID curve: engineering strain (-) -> engineering stress (MPa); empty = linear E.
   std::vector<T> curve_strain{};
   std::vector<T> curve_stress{};
@@ -45,12 +46,16 @@ template <class T> struct CableLaw {
 
   // Throws on a card LS-DYNA would reject or that has no meaning (L0' <= 0, bad curve).
   void validate(const T& L0) const {
-    if (!(rest_length(L0) > T(0.0))) throw std::invalid_argument("CableLaw: L0 - OFFSET must be > 0");
+    if (!(rest_length(L0) > T(0.0)))
+      throw std::invalid_argument("CableLaw: L0 - OFFSET must be > 0");
     if (!(area > T(0.0)) && !(E < T(0.0))) throw std::invalid_argument("CableLaw: CA must be > 0");
-    if (curve_strain.size() != curve_stress.size()) throw std::invalid_argument("CableLaw: curve sizes differ");
-    if (tabulated() && curve_strain.size() < 2) throw std::invalid_argument("CableLaw: curve needs >= 2 points");
+    if (curve_strain.size() != curve_stress.size())
+      throw std::invalid_argument("CableLaw: curve sizes differ");
+    if (tabulated() && curve_strain.size() < 2)
+      throw std::invalid_argument("CableLaw: curve needs >= 2 points");
     for (std::size_t i = 1; i < curve_strain.size(); ++i)
-      if (!(curve_strain[i] > curve_strain[i - 1])) throw std::invalid_argument("CableLaw: curve strain not increasing");
+      if (!(curve_strain[i] > curve_strain[i - 1]))
+        throw std::invalid_argument("CableLaw: curve strain not increasing");
   }
 
   T rest_length(const T& L0) const { return L0 - offset; }
@@ -64,7 +69,8 @@ template <class T> struct CableLaw {
     if (!tabulated()) return stiffness(L0);
     T s = T(0.0);
     for (std::size_t i = 1; i < curve_strain.size(); ++i) {
-      const T slope = (curve_stress[i] - curve_stress[i - 1]) / (curve_strain[i] - curve_strain[i - 1]);
+      const T slope =
+          (curve_stress[i] - curve_stress[i - 1]) / (curve_strain[i] - curve_strain[i - 1]);
       if (slope > s) s = slope;
     }
     return area * s / rest_length(L0);

@@ -46,7 +46,8 @@ struct DruckerMatrix {
 struct DruckerCheck {
   Mode mode;
   bool tension;
-  std::optional<double> first_unstable_strain;  // nominal strain lambda - 1; none = stable in window
+  std::optional<double>
+      first_unstable_strain;  // nominal strain lambda - 1; none = stable in window
 };
 
 struct DruckerReport {
@@ -95,7 +96,9 @@ inline TraceDet mooney_rivlin_trace_det(Mode m, double c10, double c01, double l
               16.0 / l6 * (c10 * l4 + c01) * (c10 * (l6 + 2.0) + c01 * (2.0 * l8 + l2))};
     case Mode::planar:
       return {4.0 / l2 * (c10 * (l4 + l2 + 2.0) + c01 * (2.0 * l4 + l2 + 1.0)),
-              16.0 / l4 * ((c10 * c10 + c01 * c01) * (l6 + l4 + l2) + c10 * c01 * (l8 + 2.0 * l6 + 2.0 * l2 + 1.0))};
+              16.0 / l4 *
+                  ((c10 * c10 + c01 * c01) * (l6 + l4 + l2) +
+                   c10 * c01 * (l8 + 2.0 * l6 + 2.0 * l2 + 1.0))};
   }
   return {0.0, 0.0};
 }
@@ -131,7 +134,8 @@ template <class Energy> DruckerMatrix drucker_matrix(const Energy& W, Mode m, do
 // returns the unstable end of that bracket (so the returned point is itself unstable).
 // Instability confined between two grid points is not seen, exactly as in Abaqus's check.
 template <class Pred>
-std::optional<double> first_unstable_strain(const Pred& stable_at, bool tension, const DruckerWindow& w) {
+std::optional<double> first_unstable_strain(const Pred& stable_at, bool tension,
+                                            const DruckerWindow& w) {
   const double end = tension ? w.strain_max : w.strain_min;
   const double sign = tension ? 1.0 : -1.0;
   if (sign * end < 0.0) return std::nullopt;
@@ -154,7 +158,8 @@ std::optional<double> first_unstable_strain(const Pred& stable_at, bool tension,
 }
 
 namespace detail {
-template <class Pred> DruckerReport drucker_scan(const Pred& stable_at_mode, const DruckerWindow& w) {
+template <class Pred>
+DruckerReport drucker_scan(const Pred& stable_at_mode, const DruckerWindow& w) {
   DruckerReport r;
   for (Mode m : {Mode::uniaxial, Mode::equibiaxial, Mode::planar}) {
     for (bool tension : {true, false}) {
@@ -183,7 +188,8 @@ inline DruckerReport drucker_mooney_rivlin(double c10, double c01, const Drucker
   r.paper_criterion_first_unstable_strain_compression = first_unstable_strain(paper, false, w);
   return r;
 }
-inline DruckerReport drucker_mooney_rivlin(double c10, double c01, double strain_min = -0.9, double strain_max = 9.0) {
+inline DruckerReport drucker_mooney_rivlin(double c10, double c01, double strain_min = -0.9,
+                                           double strain_max = 9.0) {
   DruckerWindow w;
   w.strain_min = strain_min;
   w.strain_max = strain_max;
@@ -193,7 +199,8 @@ inline DruckerReport drucker_mooney_rivlin(double c10, double c01, double strain
 // The same six checks for any deviatoric energy by the generic route (no paper criterion:
 // that one is defined on the MR nominal curve only).
 template <class Energy> DruckerReport drucker_report(const Energy& W, const DruckerWindow& w = {}) {
-  return detail::drucker_scan([&](Mode m, double l) { return drucker_matrix(W, m, l).stable(); }, w);
+  return detail::drucker_scan([&](Mode m, double l) { return drucker_matrix(W, m, l).stable(); },
+                              w);
 }
 
 // Two-term MR deviatoric energy for the generic route, W = C10 (I1 - 3) + C01 (I2 - 3) on
@@ -226,7 +233,8 @@ inline StableCone stable_cone(const DruckerWindow& w = {}, double tol_rad = 1e-1
   auto stable = [&](double t) {
     const double c10 = std::cos(t), c01 = std::sin(t);
     return detail::drucker_scan(
-               [&](Mode m, double l) { return mooney_rivlin_trace_det(m, c10, c01, l).stable(); }, w)
+               [&](Mode m, double l) { return mooney_rivlin_trace_det(m, c10, c01, l).stable(); },
+               w)
         .stable;
   };
   auto bisect = [&](double good, double bad) {
@@ -240,7 +248,8 @@ inline StableCone stable_cone(const DruckerWindow& w = {}, double tol_rad = 1e-1
   return {bisect(0.0, -0.5 * pi), bisect(0.5 * pi, pi)};
 }
 
-inline std::pair<double, double> stable_cone_angles(double strain_min = -0.9, double strain_max = 9.0) {
+inline std::pair<double, double> stable_cone_angles(double strain_min = -0.9,
+                                                    double strain_max = 9.0) {
   DruckerWindow w;
   w.strain_min = strain_min;
   w.strain_max = strain_max;

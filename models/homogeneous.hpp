@@ -46,10 +46,14 @@ inline const char* to_string(Mode m) {
 }
 
 inline bool parse_mode(std::string_view s, Mode& m) {
-  if (s == "uniaxial") m = Mode::uniaxial;
-  else if (s == "equibiaxial" || s == "biaxial") m = Mode::equibiaxial;
-  else if (s == "planar" || s == "pure_shear" || s == "shear") m = Mode::planar;
-  else return false;
+  if (s == "uniaxial")
+    m = Mode::uniaxial;
+  else if (s == "equibiaxial" || s == "biaxial")
+    m = Mode::equibiaxial;
+  else if (s == "planar" || s == "pure_shear" || s == "shear")
+    m = Mode::planar;
+  else
+    return false;
   return true;
 }
 
@@ -81,7 +85,8 @@ template <class T> void incompressible_basis(Mode m, const T& lambda, T& phi1, T
   throw std::invalid_argument("incompressible_basis: unknown mode");
 }
 
-template <class T> T nominal_stress_incompressible(Mode m, const T& c10, const T& c01, const T& lambda) {
+template <class T>
+T nominal_stress_incompressible(Mode m, const T& c10, const T& c01, const T& lambda) {
   T phi1, phi2;
   incompressible_basis(m, lambda, phi1, phi2);
   return c10 * phi1 + c01 * phi2;
@@ -95,9 +100,7 @@ template <class T> struct HomogeneousState {
 namespace detail {
 // Scalar type of a law template instance, e.g. MooneyRivlin027<double> -> double.
 template <class Law> struct law_scalar;
-template <template <class> class L, class S> struct law_scalar<L<S>> {
-  using type = S;
-};
+template <template <class> class L, class S> struct law_scalar<L<S>> { using type = S; };
 }  // namespace detail
 
 // Homogeneous state of a compressible law with the lateral stress free:
@@ -122,10 +125,12 @@ template <template <class> class L, class S> struct law_scalar<L<S>> {
 //
 // T must be constructible from the law's scalar (a double law with a Jet lambda is fine; a Jet
 // law needs a Jet lambda: pass T(lambda)).
-template <class Law, class T> HomogeneousState<T> homogeneous_compressible(Mode m, const Law& law, const T& lambda) {
+template <class Law, class T>
+HomogeneousState<T> homogeneous_compressible(Mode m, const Law& law, const T& lambda) {
   using S = typename detail::law_scalar<Law>::type;
   static_assert(std::is_constructible_v<T, S>,
-                "homogeneous_compressible: pass lambda in the law's scalar type (e.g. T(lambda) for a Jet law)");
+                "homogeneous_compressible: pass lambda in the law's scalar type (e.g. T(lambda) "
+                "for a Jet law)");
   const auto law_t = law.template cast<T>();
 
   const double lv = value_of(lambda);
@@ -158,7 +163,8 @@ template <class Law, class T> HomogeneousState<T> homogeneous_compressible(Mode 
     const double h = 1e-6 * x;
     return (fv(x + h) - fv(x - h)) / (2.0 * h);
   };
-  const std::string where = " (mode " + std::string(to_string(m)) + ", stretch " + std::to_string(lv) + ")";
+  const std::string where =
+      " (mode " + std::string(to_string(m)) + ", stretch " + std::to_string(lv) + ")";
 
   // 1. Bracket the root on the values: the lateral stress rises with the lateral stretch
   //    (f < 0 squeezed, f > 0 stretched). The root is near the incompressible guess s0 (offset
@@ -179,7 +185,8 @@ template <class Law, class T> HomogeneousState<T> homogeneous_compressible(Mode 
       fb = fv(b);
     }
   }
-  if (!(fa <= 0.0 && fb >= 0.0)) throw std::runtime_error("homogeneous_compressible: no lateral-stress root" + where);
+  if (!(fa <= 0.0 && fb >= 0.0))
+    throw std::runtime_error("homogeneous_compressible: no lateral-stress root" + where);
 
   // 2. Safeguarded Newton on the values (bisection whenever the step leaves the bracket): plain
   //    Newton from the incompressible guess can cycle at low PR under large compression.
@@ -197,13 +204,15 @@ template <class Law, class T> HomogeneousState<T> homogeneous_compressible(Mode 
     sv = next;
     converged = step <= 4.0 * kEps * sv || (b - a) <= 4.0 * kEps * b;
   }
-  if (!converged && fv(sv) != 0.0) throw std::runtime_error("homogeneous_compressible: lateral solve did not converge" + where);
+  if (!converged && fv(sv) != 0.0)
+    throw std::runtime_error("homogeneous_compressible: lateral solve did not converge" + where);
 
   // 3. Newton steps in T from the converged value with the (value) slope there: the value moves
   //    by round-off only, and each step carries the derivative parts to within ~1e-10 of the
   //    implicit-function values; three steps reach round-off.
   const double fs = slope(sv);
-  if (!(std::abs(fs) > 0.0)) throw std::runtime_error("homogeneous_compressible: singular lateral stiffness" + where);
+  if (!(std::abs(fs) > 0.0))
+    throw std::runtime_error("homogeneous_compressible: singular lateral stiffness" + where);
   T s = T(sv);
   for (int k = 0; k < 3; ++k) s = s - lateral(s) / fs;
   // 4. Plain doubles: where the lateral stress is the difference of large terms (stretch ~9,

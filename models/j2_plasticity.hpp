@@ -66,8 +66,8 @@ struct J2Result3D {
   double eps_p = 0.0;
   Mat6<double> tangent = Mat6<double>::Zero();  // d stress_{n+1} / d deps (eng. shears), MPa;
                                                 // zero when not requested
-  double delta_eps_p = 0.0;   // effective plastic strain increment of this step
-  int iterations = 0;         // Newton (or bisection) iterations; 0 for an elastic step
+  double delta_eps_p = 0.0;                     // effective plastic strain increment of this step
+  int iterations = 0;  // Newton (or bisection) iterations; 0 for an elastic step
   bool plastic = false;
   J2State state() const { return {stress, eps_p}; }
 };
@@ -82,11 +82,11 @@ struct PlaneStressState {
 struct PlaneStressResult {
   Vec3<double> stress = Vec3<double>::Zero();
   double eps_p = 0.0;
-  double deps33 = 0.0;        // thickness strain increment, elastic + plastic
+  double deps33 = 0.0;                          // thickness strain increment, elastic + plastic
   Mat3<double> tangent = Mat3<double>::Zero();  // d stress_{n+1} / d (de11, de22, dgamma12),
                                                 // MPa; zero when not requested
   double delta_eps_p = 0.0;
-  double dgamma = 0.0;        // plastic multiplier of [SH98] / formulations.md 5.7, 1/MPa
+  double dgamma = 0.0;  // plastic multiplier of [SH98] / formulations.md 5.7, 1/MPa
   int iterations = 0;
   bool plastic = false;
   PlaneStressState state() const { return {stress, eps_p}; }
@@ -103,7 +103,8 @@ struct BilinearHardening {
 inline double von_mises(const Vec6<double>& s) {
   const double p = (s[0] + s[1] + s[2]) / 3.0;
   const double d0 = s[0] - p, d1 = s[1] - p, d2 = s[2] - p;
-  return std::sqrt(1.5 * (d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])));
+  return std::sqrt(1.5 *
+                   (d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5])));
 }
 
 // Von Mises equivalent stress under plane stress (sigma33 = sigma13 = sigma23 = 0).
@@ -119,7 +120,8 @@ class PiecewiseLinearJ2 {
 
   // MAT_024 without a curve: bilinear, Eh = E ETAN / (E - ETAN) ([LSK *MAT_024], 5.7).
   PiecewiseLinearJ2(double E, double nu, const BilinearHardening& b)
-      : PiecewiseLinearJ2(E, nu, {0.0, 1.0}, {b.sigy, b.sigy + bilinear_hardening_modulus(E, b.etan)}) {}
+      : PiecewiseLinearJ2(E, nu, {0.0, 1.0},
+                          {b.sigy, b.sigy + bilinear_hardening_modulus(E, b.etan)}) {}
 
   // Eh = E ETAN / (E - ETAN): the plastic modulus that gives slope ETAN on sigma vs total strain.
   static double bilinear_hardening_modulus(double E, double etan) {
@@ -142,7 +144,9 @@ class PiecewiseLinearJ2 {
   }
 
   // H = d sigma_y / d eps_p, right-hand slope at a kink; 0 for a one-point table.
-  double hardening_modulus(double eps_p) const { return ep_.size() == 1 ? 0.0 : slope_[segment(eps_p)]; }
+  double hardening_modulus(double eps_p) const {
+    return ep_.size() == 1 ? 0.0 : slope_[segment(eps_p)];
+  }
 
   // Both at once (one table search): returns sigma_y(eps_p), sets H.
   double yield_stress(double eps_p, double& H) const {
@@ -187,7 +191,8 @@ class PiecewiseLinearJ2 {
   //   D = K 1(x)1 + 2G (1 - 3G dp/q_tr) I_dev + 6G^2 (dp/q_tr - 1/(3G + H)) n(x)n,
   // H = hardening modulus at eps_p,n+1 (right slope; the map is only one-sided differentiable
   // where eps_p,n+1 sits exactly on a table kink).
-  J2Result3D update_3d(const J2State& st, const Vec6<double>& deps, bool want_tangent = true) const {
+  J2Result3D update_3d(const J2State& st, const Vec6<double>& deps,
+                       bool want_tangent = true) const {
     J2Result3D r;
     const Vec6<double> trial = st.stress + elastic_3d_times(deps);
     const double p = (trial[0] + trial[1] + trial[2]) / 3.0;
@@ -263,7 +268,8 @@ class PiecewiseLinearJ2 {
     PlaneStressResult r;
     const double c0 = E_ / (1.0 - nu_ * nu_);
     const Vec3<double> trial{st.stress[0] + c0 * (deps[0] + nu_ * deps[1]),
-                             st.stress[1] + c0 * (nu_ * deps[0] + deps[1]), st.stress[2] + G_ * deps[2]};
+                             st.stress[1] + c0 * (nu_ * deps[0] + deps[1]),
+                             st.stress[2] + G_ * deps[2]};
     const double sy_n = yield_stress(st.eps_p);
     const double sum_tr = trial[0] + trial[1];
     const double dif_tr = trial[1] - trial[0];
@@ -319,10 +325,11 @@ class PiecewiseLinearJ2 {
 
     if (want_tangent) {
       // Xm = (Cps^-1 + dgamma P)^-1 = Q diag(lambda_k / (1 + dgamma lambda_k p_k)) Q^T.
-      const double m1 = E_ / (1.0 - nu_) / d1;   // on (1,1,0)/sqrt2
-      const double m2 = E_ / (1.0 + nu_) / d2;   // on (1,-1,0)/sqrt2
+      const double m1 = E_ / (1.0 - nu_) / d1;  // on (1,1,0)/sqrt2
+      const double m2 = E_ / (1.0 + nu_) / d2;  // on (1,-1,0)/sqrt2
       Mat3<double> Xm;
-      Xm << 0.5 * (m1 + m2), 0.5 * (m1 - m2), 0.0, 0.5 * (m1 - m2), 0.5 * (m1 + m2), 0.0, 0.0, 0.0, G_ / d2;
+      Xm << 0.5 * (m1 + m2), 0.5 * (m1 - m2), 0.0, 0.5 * (m1 - m2), 0.5 * (m1 + m2), 0.0, 0.0, 0.0,
+          G_ / d2;
       const Vec3<double>& s = r.stress;
       const Vec3<double> n{(2.0 * s[0] - s[1]) / 3.0, (2.0 * s[1] - s[0]) / 3.0, 2.0 * s[2]};
       const Vec3<double> Xn = Xm * n;
@@ -343,16 +350,20 @@ class PiecewiseLinearJ2 {
 
   PiecewiseLinearJ2(double E, double nu, std::vector<double> ep, std::vector<double> sy)
       : E_(E), nu_(nu), ep_(std::move(ep)), sy_(std::move(sy)) {
-    if (!(E_ > 0.0) || !(nu_ > -1.0 && nu_ < 0.5)) throw std::invalid_argument("MAT_024: need E > 0, -1 < nu < 0.5");
+    if (!(E_ > 0.0) || !(nu_ > -1.0 && nu_ < 0.5))
+      throw std::invalid_argument("MAT_024: need E > 0, -1 < nu < 0.5");
     if (ep_.empty() || ep_.size() != sy_.size())
       throw std::invalid_argument("MAT_024: hardening table needs matching, non-empty columns");
-    if (ep_[0] != 0.0) throw std::invalid_argument("MAT_024: hardening table must start at eps_p = 0");
+    if (ep_[0] != 0.0)
+      throw std::invalid_argument("MAT_024: hardening table must start at eps_p = 0");
     if (!(sy_[0] > 0.0)) throw std::invalid_argument("MAT_024: initial yield stress must be > 0");
     for (std::size_t i = 0; i + 1 < ep_.size(); ++i) {
-      if (!(ep_[i + 1] > ep_[i])) throw std::invalid_argument("MAT_024: plastic strains must increase strictly");
+      if (!(ep_[i + 1] > ep_[i]))
+        throw std::invalid_argument("MAT_024: plastic strains must increase strictly");
       const double H = (sy_[i + 1] - sy_[i]) / (ep_[i + 1] - ep_[i]);
       if (!(H >= 0.0))
-        throw std::invalid_argument("MAT_024: softening segment " + std::to_string(i) + " not supported (H < 0)");
+        throw std::invalid_argument("MAT_024: softening segment " + std::to_string(i) +
+                                    " not supported (H < 0)");
       slope_.push_back(H);
     }
     G_ = E_ / (2.0 * (1.0 + nu_));
@@ -362,8 +373,12 @@ class PiecewiseLinearJ2 {
 
   Vec6<double> elastic_3d_times(const Vec6<double>& e) const {
     const double le = lambda_ * (e[0] + e[1] + e[2]);
-    return Vec6<double>{le + 2.0 * G_ * e[0], le + 2.0 * G_ * e[1], le + 2.0 * G_ * e[2],
-                        G_ * e[3], G_ * e[4], G_ * e[5]};
+    return Vec6<double>{le + 2.0 * G_ * e[0],
+                        le + 2.0 * G_ * e[1],
+                        le + 2.0 * G_ * e[2],
+                        G_ * e[3],
+                        G_ * e[4],
+                        G_ * e[5]};
   }
 
   struct Root {
@@ -385,11 +400,15 @@ class PiecewiseLinearJ2 {
       double dgn = 0.0;
       const double gn = fn(xn, dgn);
       bisect = std::abs(gn) > 0.5 * std::abs(g);
-      if (gn > 0.0) lo = xn; else hi = xn;
+      if (gn > 0.0)
+        lo = xn;
+      else
+        hi = xn;
       x = xn;
       g = gn;
       dg = dgn;
-      if (std::abs(g) <= tol || hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() * hi) return {x, it + 1};
+      if (std::abs(g) <= tol || hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() * hi)
+        return {x, it + 1};
     }
     return {x, it};  // not reached for H >= 0 (bisection alone halves the bracket each step)
   }

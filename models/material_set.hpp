@@ -30,8 +30,11 @@ struct MaterialSet {
   double cord_angle_deg = 18.43;  // to the x axis; atan(1/3) on the paper's meshes
   int cord_layers = 4;            // tensile specimens; 8 in the ribbon
 
-  // Reduced density of both parts, rho = rho0 / (1 + r), r = V_fibres / V_rubber ([KM07] section 3).
-  double reduced_density(double volume_fraction_r) const { return rho0 / (1.0 + volume_fraction_r); }
+  // Reduced density of both parts, rho = rho0 / (1 + r), r = V_fibres / V_rubber ([KM07] section
+  // 3).
+  double reduced_density(double volume_fraction_r) const {
+    return rho0 / (1.0 + volume_fraction_r);
+  }
 };
 
 // Tabulated isotropic hardening: yield stress vs effective plastic strain (LS-DYNA MAT_024
@@ -42,9 +45,9 @@ struct HardeningTable {
 };
 
 struct J2Material {
-  double E = 72.0e3;   // MPa ([KM07] section 7.2)
-  double nu = 0.33;    // assumed: not in the paper (formulations.md 10.7)
-  double rho = 2.7e-3; // g/mm^3, assumed 2700 kg/m^3: not in the paper
+  double E = 72.0e3;    // MPa ([KM07] section 7.2)
+  double nu = 0.33;     // assumed: not in the paper (formulations.md 10.7)
+  double rho = 2.7e-3;  // g/mm^3, assumed 2700 kg/m^3: not in the paper
   HardeningTable hardening;
 };
 
@@ -54,6 +57,8 @@ inline HardeningTable table2_aluminium() {
           {276.0, 315.4, 332.8, 351.1, 380.7, 462.2, 495.0}};
 }
 
-inline J2Material paper_plate_material() { return J2Material{72.0e3, 0.33, 2.7e-3, table2_aluminium()}; }
+inline J2Material paper_plate_material() {
+  return J2Material{72.0e3, 0.33, 2.7e-3, table2_aluminium()};
+}
 
 }  // namespace calib::models

@@ -34,9 +34,7 @@ template <class T> T bulk_modulus_from_nu(const T& mu0, const T& nu) {
   return T(2.0) * mu0 * (T(1.0) + nu) / (T(3.0) * (T(1.0) - T(2.0) * nu));
 }
 
-template <class T> struct Invariants {
-  T I1, I2, I3;
-};
+template <class T> struct Invariants { T I1, I2, I3; };
 
 template <class T> Invariants<T> invariants(const Mat3<T>& C) {
   const T I1 = C.trace();
@@ -54,7 +52,8 @@ template <class T> struct MooneyRivlin027 {
 
   T C() const { return T(0.5) * A + B; }
   T D() const {
-    return (A * (T(5.0) * nu - T(2.0)) + B * (T(11.0) * nu - T(5.0))) / (T(2.0) * (T(1.0) - T(2.0) * nu));
+    return (A * (T(5.0) * nu - T(2.0)) + B * (T(11.0) * nu - T(5.0))) /
+           (T(2.0) * (T(1.0) - T(2.0) * nu));
   }
   T shear_modulus() const { return models::shear_modulus(A, B); }
   T bulk_modulus() const { return bulk_modulus_from_nu(shear_modulus(), nu); }
@@ -62,7 +61,8 @@ template <class T> struct MooneyRivlin027 {
   T energy(const Mat3<T>& Cg) const {
     const auto inv = invariants(Cg);
     const T d = inv.I3 - T(1.0);
-    return A * (inv.I1 - T(3.0)) + B * (inv.I2 - T(3.0)) + C() * (T(1.0) / (inv.I3 * inv.I3) - T(1.0)) + D() * d * d;
+    return A * (inv.I1 - T(3.0)) + B * (inv.I2 - T(3.0)) +
+           C() * (T(1.0) / (inv.I3 * inv.I3) - T(1.0)) + D() * d * d;
   }
 
   // dW/dI3 and d2W/dI3^2 (the only non-constant derivatives of W in the invariants).
@@ -72,7 +72,8 @@ template <class T> struct MooneyRivlin027 {
   // S = 2 [ (W1 + I1 W2) I - W2 C + I3 W3 C^-1 ]   (formulations.md 1.3)
   Mat3<T> pk2(const Mat3<T>& Cg) const {
     const auto inv = invariants(Cg);
-    return T(2.0) * ((A + inv.I1 * B) * Mat3<T>::Identity() - B * Cg + inv.I3 * W3(inv.I3) * Cg.inverse());
+    return T(2.0) *
+           ((A + inv.I1 * B) * Mat3<T>::Identity() - B * Cg + inv.I3 * W3(inv.I3) * Cg.inverse());
   }
 
   // sigma = (2/J) [ (W1 + I1 W2) b - W2 b^2 + I3 W3 I ]
@@ -80,7 +81,8 @@ template <class T> struct MooneyRivlin027 {
     const Mat3<T> b = F * F.transpose();
     const auto inv = invariants(b);
     const T J = F.determinant();
-    return (T(2.0) / J) * ((A + inv.I1 * B) * b - B * (b * b) + inv.I3 * W3(inv.I3) * Mat3<T>::Identity());
+    return (T(2.0) / J) *
+           ((A + inv.I1 * B) * b - B * (b * b) + inv.I3 * W3(inv.I3) * Mat3<T>::Identity());
   }
 
   // Closed-form material tangent dS/dE = 4 d2W/dCdC in Voigt form (engineering shears):
@@ -99,7 +101,8 @@ template <class T> struct MooneyRivlin027 {
         const int k = kVoigtPairs[q][0], l = kVoigtPairs[q][1];
         const T sym_II = T(0.5) * (I(i, k) * I(j, l) + I(i, l) * I(j, k));
         const T sym_CC = T(0.5) * (Ci(i, k) * Ci(j, l) + Ci(i, l) * Ci(j, k));
-        D(p, q) = T(4.0) * (B * (I(i, j) * I(k, l) - sym_II) + a * Ci(i, j) * Ci(k, l) - c * sym_CC);
+        D(p, q) =
+            T(4.0) * (B * (I(i, j) * I(k, l) - sym_II) + a * Ci(i, j) * Ci(k, l) - c * sym_CC);
       }
     }
     return D;

@@ -16,7 +16,8 @@ template <class T> using Vec3 = Eigen::Matrix<T, 3, 1>;
 template <class T> using Vec6 = Eigen::Matrix<T, 6, 1>;
 template <class T> using Mat6 = Eigen::Matrix<T, 6, 6>;
 
-inline constexpr std::array<std::array<int, 2>, 6> kVoigtPairs{{{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}}};
+inline constexpr std::array<std::array<int, 2>, 6> kVoigtPairs{
+    {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}}};
 
 template <class T> Vec6<T> to_voigt_stress(const Mat3<T>& s) {
   Vec6<T> v;

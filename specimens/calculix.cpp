@@ -35,7 +35,8 @@ namespace fs = std::filesystem;
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 80 || !std::isupper(static_cast<unsigned char>(s[0]))) return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isupper(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_';
+    return std::isupper(static_cast<unsigned char>(c)) ||
+           std::isdigit(static_cast<unsigned char>(c)) || c == '_';
   });
 }
 
@@ -47,7 +48,8 @@ bool valid_name(const std::string& s) {
 // the cross-check. A real always carries a decimal point: *SPRING tells a DOF line from a data
 // line by it (manual "*SPRING"), so 1e15 is written "1.e+15" and 3 as "3.".
 constexpr int kSignificantDigits = 13;
-static_assert(kSignificantDigits + 7 <= static_cast<int>(field_width), "sign, point, E-100 and the digits fit one field");
+static_assert(kSignificantDigits + 7 <= static_cast<int>(field_width),
+              "sign, point, E-100 and the digits fit one field");
 
 std::string num(double x) {
   if (x == 0.0) return "0.";  // also -0
@@ -56,8 +58,10 @@ std::string num(double x) {
   std::string s(buf);
   if (s.find('.') == std::string::npos) {
     const auto e = s.find('e');
-    if (e == std::string::npos) s += ".";
-    else s.insert(e, ".");
+    if (e == std::string::npos)
+      s += ".";
+    else
+      s.insert(e, ".");
   }
   return s;
 }
@@ -77,112 +81,147 @@ void validate(const Deck& d) {
   for (std::size_t e = 0; e < d.hexes.size(); ++e)
     for (fe::Index n : d.hexes[e])
       if (n < 0 || n >= nn)
-        throw DeckError("calculix deck: element " + std::to_string(e) + " references node " + std::to_string(n) +
-                        " of " + std::to_string(nn));
+        throw DeckError("calculix deck: element " + std::to_string(e) + " references node " +
+                        std::to_string(n) + " of " + std::to_string(nn));
   for (const auto& c : d.coordinates)
     for (double x : c)
       if (!std::isfinite(x)) throw DeckError("calculix deck: non-finite coordinate");
   if (!(d.law.C10 + d.law.C01 > 0.0) || !(d.law.D1 > 0.0))
-    throw DeckError("calculix deck: need C10 + C01 > 0 and D1 > 0 (ccx replaces D1 = 0 by its own nu = 0.475)");
+    throw DeckError(
+        "calculix deck: need C10 + C01 > 0 and D1 > 0 (ccx replaces D1 = 0 by its own nu = 0.475)");
   if (!(d.density > 0.0)) throw DeckError("calculix deck: density must be positive");
   std::set<std::string> names;
   for (const auto& s : d.node_sets) {
-    if (!valid_name(s.name)) throw DeckError("calculix deck: set name '" + s.name + "': use [A-Z][A-Z0-9_]*");
-    if (!names.insert(s.name).second) throw DeckError("calculix deck: set '" + s.name + "' defined twice");
+    if (!valid_name(s.name))
+      throw DeckError("calculix deck: set name '" + s.name + "': use [A-Z][A-Z0-9_]*");
+    if (!names.insert(s.name).second)
+      throw DeckError("calculix deck: set '" + s.name + "' defined twice");
     if (s.nodes.empty()) throw DeckError("calculix deck: set '" + s.name + "' is empty");
     for (fe::Index n : s.nodes)
-      if (n < 0 || n >= nn) throw DeckError("calculix deck: set '" + s.name + "' has node " + std::to_string(n) + " out of range");
+      if (n < 0 || n >= nn)
+        throw DeckError("calculix deck: set '" + s.name + "' has node " + std::to_string(n) +
+                        " out of range");
   }
   auto need = [&](const std::string& n, const char* where) {
-    if (!names.count(n)) throw DeckError(std::string("calculix deck: ") + where + " uses undefined set '" + n + "'");
+    if (!names.count(n))
+      throw DeckError(std::string("calculix deck: ") + where + " uses undefined set '" + n + "'");
   };
   auto dof_ok = [](int d) { return d >= 1 && d <= 3; };
   for (const auto& f : d.fixed) {
     need(f.nset, "*BOUNDARY (fixed)");
     if (!dof_ok(f.first_dof) || !dof_ok(f.last_dof) || f.first_dof > f.last_dof)
-      throw DeckError("calculix deck: fixed DOF range " + std::to_string(f.first_dof) + ".." + std::to_string(f.last_dof));
+      throw DeckError("calculix deck: fixed DOF range " + std::to_string(f.first_dof) + ".." +
+                      std::to_string(f.last_dof));
   }
   for (const auto& p : d.prescribed) {
     need(p.nset, "*BOUNDARY (prescribed)");
     if (!dof_ok(p.dof)) throw DeckError("calculix deck: prescribed DOF " + std::to_string(p.dof));
-    if (!std::isfinite(p.value)) throw DeckError("calculix deck: non-finite prescribed displacement");
+    if (!std::isfinite(p.value))
+      throw DeckError("calculix deck: non-finite prescribed displacement");
   }
   for (const auto& g : d.springs) {
     if (!valid_name(g.elset) || names.count(g.elset))
-      throw DeckError("calculix deck: spring set name '" + g.elset + "': use [A-Z][A-Z0-9_]*, distinct from the node sets");
+      throw DeckError("calculix deck: spring set name '" + g.elset +
+                      "': use [A-Z][A-Z0-9_]*, distinct from the node sets");
     names.insert(g.elset);
     if (g.ends.empty()) throw DeckError("calculix deck: spring set '" + g.elset + "' is empty");
     if (!(g.stiffness > 0.0) || !std::isfinite(g.stiffness) || !(g.reach > 0.0))
-      throw DeckError("calculix deck: spring set '" + g.elset + "' needs stiffness > 0 and reach > 0");
+      throw DeckError("calculix deck: spring set '" + g.elset +
+                      "' needs stiffness > 0 and reach > 0");
     for (const auto& e : g.ends)
       for (fe::Index n : e)
         if (n < 0 || n >= nn)
-          throw DeckError("calculix deck: spring set '" + g.elset + "' has node " + std::to_string(n) + " out of range");
+          throw DeckError("calculix deck: spring set '" + g.elset + "' has node " +
+                          std::to_string(n) + " out of range");
   }
   std::set<fe::Index> tied;
   for (const auto& t : d.ties) {
     if (t.node < 0 || t.node >= nn || !tied.insert(t.node).second)
-      throw DeckError("calculix deck: tied node " + std::to_string(t.node) + " out of range or tied twice");
+      throw DeckError("calculix deck: tied node " + std::to_string(t.node) +
+                      " out of range or tied twice");
     double sum = 0.0;
     for (const auto& [n, w] : t.terms) {
       if (n < 0 || n >= nn || n == t.node || !std::isfinite(w))
-        throw DeckError("calculix deck: tie of node " + std::to_string(t.node) + " has a bad term (node " +
-                        std::to_string(n) + ")");
+        throw DeckError("calculix deck: tie of node " + std::to_string(t.node) +
+                        " has a bad term (node " + std::to_string(n) + ")");
       sum += w;
     }
     if (t.terms.empty() || std::abs(sum - 1.0) > 1e-9)
-      throw DeckError("calculix deck: tie of node " + std::to_string(t.node) + ": weights must sum to 1 (got " +
-                      std::to_string(sum) + ")");
+      throw DeckError("calculix deck: tie of node " + std::to_string(t.node) +
+                      ": weights must sum to 1 (got " + std::to_string(sum) + ")");
   }
   // A tied node is eliminated by its *EQUATION: it may not also carry a *BOUNDARY.
   for (const auto& s : d.node_sets)
     for (fe::Index n : s.nodes)
-      if (tied.count(n) && (std::any_of(d.fixed.begin(), d.fixed.end(), [&](const FixedDofs& f) { return f.nset == s.name; }) ||
-                            std::any_of(d.prescribed.begin(), d.prescribed.end(),
-                                        [&](const PrescribedDisplacement& p) { return p.nset == s.name; })))
-        throw DeckError("calculix deck: tied node " + std::to_string(n) + " is in constrained set '" + s.name + "'");
+      if (tied.count(n) &&
+          (std::any_of(d.fixed.begin(), d.fixed.end(),
+                       [&](const FixedDofs& f) { return f.nset == s.name; }) ||
+           std::any_of(d.prescribed.begin(), d.prescribed.end(),
+                       [&](const PrescribedDisplacement& p) { return p.nset == s.name; })))
+        throw DeckError("calculix deck: tied node " + std::to_string(n) +
+                        " is in constrained set '" + s.name + "'");
   for (const auto& p : d.platens) {
     if (!valid_name(p.name) || p.name.size() > 70 || !names.insert(p.name).second)
-      throw DeckError("calculix deck: platen name '" + p.name + "': use [A-Z][A-Z0-9_]*, distinct from the other sets");
-    if (!(p.facing == 1 || p.facing == -1)) throw DeckError("calculix deck: platen '" + p.name + "': facing must be +1 or -1");
-    if (!(std::isfinite(p.z) && std::isfinite(p.displacement) && p.x1 > p.x0 && p.y1 > p.y0 && std::isfinite(p.x1 - p.x0) &&
-          std::isfinite(p.y1 - p.y0) && p.divisions >= 1 && p.thickness > 0 && std::isfinite(p.thickness)))
-      throw DeckError("calculix deck: platen '" + p.name + "' needs x0 < x1, y0 < y1, divisions >= 1, thickness > 0, finite z");
+      throw DeckError("calculix deck: platen name '" + p.name +
+                      "': use [A-Z][A-Z0-9_]*, distinct from the other sets");
+    if (!(p.facing == 1 || p.facing == -1))
+      throw DeckError("calculix deck: platen '" + p.name + "': facing must be +1 or -1");
+    if (!(std::isfinite(p.z) && std::isfinite(p.displacement) && p.x1 > p.x0 && p.y1 > p.y0 &&
+          std::isfinite(p.x1 - p.x0) && std::isfinite(p.y1 - p.y0) && p.divisions >= 1 &&
+          p.thickness > 0 && std::isfinite(p.thickness)))
+      throw DeckError("calculix deck: platen '" + p.name +
+                      "' needs x0 < x1, y0 < y1, divisions >= 1, thickness > 0, finite z");
   }
   // The generated element sets and surfaces must not collide with a user set either.
   for (const auto& p : d.platens)
     for (const std::string& g : {"E_" + p.name, "M_" + p.name})
-      if (names.count(g)) throw DeckError("calculix deck: set name '" + g + "' is reserved for platen '" + p.name + "'");
+      if (names.count(g))
+        throw DeckError("calculix deck: set name '" + g + "' is reserved for platen '" + p.name +
+                        "'");
   if (d.contact) {
     const Contact& c = *d.contact;
-    if (d.platens.empty()) throw DeckError("calculix deck: contact needs at least one platen (the master surfaces)");
-    if (names.count("S_EXTERIOR")) throw DeckError("calculix deck: set name 'S_EXTERIOR' is reserved for the contact slave surface");
+    if (d.platens.empty())
+      throw DeckError("calculix deck: contact needs at least one platen (the master surfaces)");
+    if (names.count("S_EXTERIOR"))
+      throw DeckError(
+          "calculix deck: set name 'S_EXTERIOR' is reserved for the contact slave surface");
     if (!(c.penalty > 0 && std::isfinite(c.penalty)))
       throw DeckError("calculix deck: contact penalty slope K must be positive");
     if (c.type == Contact::Type::node_to_surface && !(c.tension > 0 && std::isfinite(c.tension)))
-      throw DeckError("calculix deck: node-to-surface contact needs a tension at large clearances > 0 (ccx replaces 0 by its own)");
-    if (!(c.friction >= 0 && std::isfinite(c.friction)) || (c.friction > 0 && !(c.stick_slope > 0 && std::isfinite(c.stick_slope))))
-      throw DeckError("calculix deck: contact needs friction >= 0 and, with friction, a stick slope > 0");
+      throw DeckError(
+          "calculix deck: node-to-surface contact needs a tension at large clearances > 0 (ccx "
+          "replaces 0 by its own)");
+    if (!(c.friction >= 0 && std::isfinite(c.friction)) ||
+        (c.friction > 0 && !(c.stick_slope > 0 && std::isfinite(c.stick_slope))))
+      throw DeckError(
+          "calculix deck: contact needs friction >= 0 and, with friction, a stick slope > 0");
   }
   for (std::size_t k = 0; k < d.symmetry.size(); ++k) {
     const SymmetryPlane& sp = d.symmetry[k];
     const std::string name = "SYM_" + std::to_string(k + 1);
-    if (!(sp.axis >= 1 && sp.axis <= 3) || !std::isfinite(sp.coordinate) || !(sp.tolerance > 0 && std::isfinite(sp.tolerance)))
-      throw DeckError("calculix deck: symmetry plane " + std::to_string(k + 1) + " needs axis 1..3, a finite coordinate and tolerance > 0");
-    if (names.count(name)) throw DeckError("calculix deck: set name '" + name + "' is reserved for symmetry plane " + std::to_string(k + 1));
+    if (!(sp.axis >= 1 && sp.axis <= 3) || !std::isfinite(sp.coordinate) ||
+        !(sp.tolerance > 0 && std::isfinite(sp.tolerance)))
+      throw DeckError("calculix deck: symmetry plane " + std::to_string(k + 1) +
+                      " needs axis 1..3, a finite coordinate and tolerance > 0");
+    if (names.count(name))
+      throw DeckError("calculix deck: set name '" + name + "' is reserved for symmetry plane " +
+                      std::to_string(k + 1));
     if (nodes_on(sp, d.coordinates).empty())
-      throw DeckError("calculix deck: symmetry plane " + std::to_string(k + 1) + " (" + "xyz"[sp.axis - 1] + " = " +
-                      std::to_string(sp.coordinate) + ") holds no node");
+      throw DeckError("calculix deck: symmetry plane " + std::to_string(k + 1) + " (" +
+                      "xyz"[sp.axis - 1] + " = " + std::to_string(sp.coordinate) +
+                      ") holds no node");
     names.insert(name);
   }
   if (names.count(kTiedRfSet))
-    throw DeckError(std::string("calculix deck: set name '") + kTiedRfSet + "' is reserved for the tied nodes' RF output");
+    throw DeckError(std::string("calculix deck: set name '") + kTiedRfSet +
+                    "' is reserved for the tied nodes' RF output");
   for (const auto& s : d.reaction_output) need(s, "*NODE PRINT RF");
   for (const auto& s : d.displacement_output) need(s, "*NODE PRINT U");
   const auto& in = d.increments;
-  if (!(in.initial > 0 && in.period > 0 && in.minimum > 0 && in.maximum >= in.initial && in.initial <= in.period &&
-        in.minimum <= in.initial && in.max_increments > 0))
-    throw DeckError("calculix deck: increments need 0 < minimum <= initial <= maximum, initial <= period");
+  if (!(in.initial > 0 && in.period > 0 && in.minimum > 0 && in.maximum >= in.initial &&
+        in.initial <= in.period && in.minimum <= in.initial && in.max_increments > 0))
+    throw DeckError(
+        "calculix deck: increments need 0 < minimum <= initial <= maximum, initial <= period");
 }
 
 // ccx's input reader takes at most 16 entries per data line for *NSET ("*NSET": "maximum 16
@@ -231,7 +270,8 @@ std::string tail(const std::string& s, std::size_t lines) {
   std::istringstream in(s);
   for (std::string l; std::getline(in, l);) v.push_back(l);
   std::string out;
-  for (std::size_t i = v.size() > lines ? v.size() - lines : 0; i < v.size(); ++i) out += v[i] + "\n";
+  for (std::size_t i = v.size() > lines ? v.size() - lines : 0; i < v.size(); ++i)
+    out += v[i] + "\n";
   return out.empty() ? std::string("(empty log)\n") : out;
 }
 
@@ -242,7 +282,9 @@ std::string read_all(const fs::path& p) {
   return ss.str();
 }
 
-bool executable(const fs::path& p) { return !p.empty() && ::access(p.c_str(), X_OK) == 0 && !fs::is_directory(p); }
+bool executable(const fs::path& p) {
+  return !p.empty() && ::access(p.c_str(), X_OK) == 0 && !fs::is_directory(p);
+}
 
 fs::path resolve(const fs::path& exe) {
   if (exe.has_parent_path()) return executable(exe) ? exe : fs::path{};
@@ -272,7 +314,8 @@ class WorkDir {
       return;
     }
     std::string tmpl = (fs::temp_directory_path() / "calib-ccx-XXXXXX").string();
-    if (!::mkdtemp(tmpl.data())) throw RunError(std::string("calculix: mkdtemp failed: ") + std::strerror(errno));
+    if (!::mkdtemp(tmpl.data()))
+      throw RunError(std::string("calculix: mkdtemp failed: ") + std::strerror(errno));
     path_ = tmpl;
   }
   ~WorkDir() {
@@ -295,7 +338,8 @@ double parse_double(std::string_view tok) {
   std::string s(tok);
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0') throw std::runtime_error("calculix dat: not a number: '" + s + "'");
+  if (end == s.c_str() || *end != '\0')
+    throw std::runtime_error("calculix dat: not a number: '" + s + "'");
   return v;
 }
 
@@ -324,13 +368,15 @@ std::string_view to_string(Element e) {
 
 std::vector<std::array<double, 3>> coordinates_of(const fe::Nodes& nodes) {
   std::vector<std::array<double, 3>> c(nodes.size());
-  for (std::size_t i = 0; i < nodes.size(); ++i) c[i] = {nodes.X[0][i], nodes.X[1][i], nodes.X[2][i]};
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    c[i] = {nodes.X[0][i], nodes.X[1][i], nodes.X[2][i]};
   return c;
 }
 
 // Local nodes of the faces S1..S6 of the 8-node brick (CalculiX manual, *SURFACE / figure
 // "8-node brick element"), in calib's (= ccx's) node order.
-constexpr int kBrickFace[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
+constexpr int kBrickFace[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1},
+                                  {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
 
 static bool on_plane(const std::array<double, 3>& x, const SymmetryPlane& p) {
   return p.axis >= 1 && p.axis <= 3 && std::abs(x[p.axis - 1] - p.coordinate) <= p.tolerance;
@@ -353,24 +399,29 @@ std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity&
   return out;
 }
 
-fe::NodeSet nodes_on(const SymmetryPlane& plane, const std::vector<std::array<double, 3>>& coordinates) {
+fe::NodeSet nodes_on(const SymmetryPlane& plane,
+                     const std::vector<std::array<double, 3>>& coordinates) {
   fe::NodeSet out;
   for (std::size_t i = 0; i < coordinates.size(); ++i)
     if (on_plane(coordinates[i], plane)) out.push_back(static_cast<fe::Index>(i));
   return out;
 }
 
-std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity& hexes,
-                                                       const std::vector<std::array<double, 3>>& coordinates,
-                                                       const std::vector<SymmetryPlane>& symmetry) {
-  auto on = [&](fe::Index n, const SymmetryPlane& p) { return on_plane(coordinates[static_cast<std::size_t>(n)], p); };
+std::vector<std::pair<fe::Index, int>> exterior_faces(
+    const fe::HexConnectivity& hexes, const std::vector<std::array<double, 3>>& coordinates,
+    const std::vector<SymmetryPlane>& symmetry) {
+  auto on = [&](fe::Index n, const SymmetryPlane& p) {
+    return on_plane(coordinates[static_cast<std::size_t>(n)], p);
+  };
   std::vector<std::pair<fe::Index, int>> out;
   for (const auto& ef : exterior_faces(hexes)) {
     const auto& h = hexes[static_cast<std::size_t>(ef.first)];
-    const int* face = kBrickFace[ef.second - 1];  // (not a structured binding: clang 14 cannot capture those)
-    const bool in_plane = std::any_of(symmetry.begin(), symmetry.end(), [&](const SymmetryPlane& p) {
-      return std::all_of(face, face + 4, [&](int a) { return on(h[a], p); });
-    });
+    const int* face =
+        kBrickFace[ef.second - 1];  // (not a structured binding: clang 14 cannot capture those)
+    const bool in_plane =
+        std::any_of(symmetry.begin(), symmetry.end(), [&](const SymmetryPlane& p) {
+          return std::all_of(face, face + 4, [&](int a) { return on(h[a], p); });
+        });
     if (!in_plane) out.push_back(ef);
   }
   return out;
@@ -380,17 +431,21 @@ std::string deck_text(const Deck& d) {
   validate(d);
   std::ostringstream os;
   os << "** " << d.heading << "\n"
-     << "** written by calib (specimens/calculix.cpp); units mm, N, MPa, g/mm^3, step time 0..period\n"
-     << "*HEADING\n" << d.heading << "\n";
+     << "** written by calib (specimens/calculix.cpp); units mm, N, MPa, g/mm^3, step time "
+        "0..period\n"
+     << "*HEADING\n"
+     << d.heading << "\n";
   double scale = 0.0;  // largest coordinate magnitude (model and platens), for clean()
   for (const auto& c : d.coordinates)
     for (double x : c) scale = std::max(scale, std::abs(x));
   for (const auto& p : d.platens)
-    scale = std::max({scale, std::abs(p.x0), std::abs(p.x1), std::abs(p.y0), std::abs(p.y1), std::abs(p.z) + p.thickness});
+    scale = std::max({scale, std::abs(p.x0), std::abs(p.x1), std::abs(p.y0), std::abs(p.y1),
+                      std::abs(p.z) + p.thickness});
   auto coord = [&](double x) { return num(clean(x, scale)); };
   os << "*NODE, NSET=NALL\n";
   for (std::size_t i = 0; i < d.coordinates.size(); ++i)
-    os << i + 1 << ", " << coord(d.coordinates[i][0]) << ", " << coord(d.coordinates[i][1]) << ", " << coord(d.coordinates[i][2]) << "\n";
+    os << i + 1 << ", " << coord(d.coordinates[i][0]) << ", " << coord(d.coordinates[i][1]) << ", "
+       << coord(d.coordinates[i][2]) << "\n";
   // Same node order as LS-DYNA / calib (see calculix.hpp header comment).
   os << "*ELEMENT, TYPE=" << to_string(d.element) << ", ELSET=EALL\n";
   for (std::size_t e = 0; e < d.hexes.size(); ++e) {
@@ -410,20 +465,24 @@ std::string deck_text(const Deck& d) {
     const int n = p.divisions;
     const double z_lo = p.facing > 0 ? p.z - p.thickness : p.z;
     const std::size_t base = next_node;
-    auto id = [&](int i, int j, int k) { return base + static_cast<std::size_t>(i + (n + 1) * (j + (n + 1) * k)); };
+    auto id = [&](int i, int j, int k) {
+      return base + static_cast<std::size_t>(i + (n + 1) * (j + (n + 1) * k));
+    };
     os << "*NODE, NSET=" << p.name << "\n";
     for (int k = 0; k <= 1; ++k)
       for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i)
-          os << id(i, j, k) << ", " << coord(p.x0 + (p.x1 - p.x0) * i / n) << ", " << coord(p.y0 + (p.y1 - p.y0) * j / n) << ", "
-             << coord(z_lo + p.thickness * k) << "\n";
+          os << id(i, j, k) << ", " << coord(p.x0 + (p.x1 - p.x0) * i / n) << ", "
+             << coord(p.y0 + (p.y1 - p.y0) * j / n) << ", " << coord(z_lo + p.thickness * k)
+             << "\n";
     next_node = id(n, n, 1) + 1;
     os << "*ELEMENT, TYPE=C3D8, ELSET=E_" << p.name << "\n";
     platen_first_element.push_back(next_id);
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)
-        os << next_id++ << ", " << id(i, j, 0) << ", " << id(i + 1, j, 0) << ", " << id(i + 1, j + 1, 0) << ", " << id(i, j + 1, 0)
-           << ", " << id(i, j, 1) << ", " << id(i + 1, j, 1) << ", " << id(i + 1, j + 1, 1) << ", " << id(i, j + 1, 1) << "\n";
+        os << next_id++ << ", " << id(i, j, 0) << ", " << id(i + 1, j, 0) << ", "
+           << id(i + 1, j + 1, 0) << ", " << id(i, j + 1, 0) << ", " << id(i, j, 1) << ", "
+           << id(i + 1, j, 1) << ", " << id(i + 1, j + 1, 1) << ", " << id(i, j + 1, 1) << "\n";
   }
   for (const auto& s : d.node_sets) {
     os << "*NSET, NSET=" << s.name << "\n";
@@ -435,9 +494,13 @@ std::string deck_text(const Deck& d) {
   }
   const fe::NodeSet tied_rf = tied_rf_nodes(d);
   if (!tied_rf.empty()) {
-    os << "** " << kTiedRfSet << ": tied nodes with hosts in a reaction set. ccx's RF of a host node leaves out the force\n"
-       << "** its *EQUATION passes on; the set's force is its RF total + sum over these nodes of (the node's weights\n"
-       << "** on the set's nodes) x (the node's RF): calib's ccx runner adds it (calculix.hpp, set_forces).\n"
+    os << "** " << kTiedRfSet
+       << ": tied nodes with hosts in a reaction set. ccx's RF of a host node leaves out the "
+          "force\n"
+       << "** its *EQUATION passes on; the set's force is its RF total + sum over these nodes of "
+          "(the node's weights\n"
+       << "** on the set's nodes) x (the node's RF): calib's ccx runner adds it (calculix.hpp, "
+          "set_forces).\n"
        << "*NSET, NSET=" << kTiedRfSet << "\n";
     write_id_list(os, tied_rf);
   }
@@ -453,14 +516,17 @@ std::string deck_text(const Deck& d) {
     for (int dof = 1; dof <= 3; ++dof) {
       os << terms.size() + 1 << "\n" << t.node + 1 << ", " << dof << ", 1.";
       for (std::size_t k = 0; k < terms.size(); ++k)
-        os << ((k + 1) % 4 == 0 ? "\n" : ", ") << terms[k].first + 1 << ", " << dof << ", " << num(-terms[k].second);
+        os << ((k + 1) % 4 == 0 ? "\n" : ", ") << terms[k].first + 1 << ", " << dof << ", "
+           << num(-terms[k].second);
       os << "\n";
     }
   }
   // "*HYPERELASTIC": MOONEY-RIVLIN data line C10, C01, D1 (split form, formulations.md 8.1).
   os << "*MATERIAL, NAME=RUBBER\n"
-     << "*DENSITY\n" << num(d.density) << "\n"
-     << "*HYPERELASTIC, MOONEY-RIVLIN\n" << num(d.law.C10) << ", " << num(d.law.C01) << ", " << num(d.law.D1) << "\n"
+     << "*DENSITY\n"
+     << num(d.density) << "\n"
+     << "*HYPERELASTIC, MOONEY-RIVLIN\n"
+     << num(d.law.C10) << ", " << num(d.law.C01) << ", " << num(d.law.D1) << "\n"
      << "*SOLID SECTION, ELSET=EALL, MATERIAL=RUBBER\n";
   // "*SPRING": for SPRINGA the second line is empty (no DOFs), then force, elongation pairs in
   // increasing elongation; ccx interpolates linearly between them.
@@ -473,38 +539,50 @@ std::string deck_text(const Deck& d) {
   }
   // Platen material: only a stiffness for the (fully prescribed) platen elements.
   if (!d.platens.empty()) os << "*MATERIAL, NAME=PLATEN\n*ELASTIC\n210000., 0.3\n";
-  for (const auto& p : d.platens) os << "*SOLID SECTION, ELSET=E_" << p.name << ", MATERIAL=PLATEN\n";
+  for (const auto& p : d.platens)
+    os << "*SOLID SECTION, ELSET=E_" << p.name << ", MATERIAL=PLATEN\n";
   if (d.contact) {
     const Contact& c = *d.contact;
     os << "*SURFACE, NAME=S_EXTERIOR, TYPE=ELEMENT\n";
-    for (const auto& [e, f] : exterior_faces(d.hexes, d.coordinates, d.symmetry)) os << e + 1 << ", S" << f << "\n";
+    for (const auto& [e, f] : exterior_faces(d.hexes, d.coordinates, d.symmetry))
+      os << e + 1 << ", S" << f << "\n";
     // Master faces: the top (S2) of a platen below the specimen, the bottom (S1) of one above.
     for (std::size_t k = 0; k < d.platens.size(); ++k) {
       const auto& p = d.platens[k];
       const std::size_t first = platen_first_element[k];
-      const std::size_t count = static_cast<std::size_t>(p.divisions) * static_cast<std::size_t>(p.divisions);
+      const std::size_t count =
+          static_cast<std::size_t>(p.divisions) * static_cast<std::size_t>(p.divisions);
       os << "*SURFACE, NAME=M_" << p.name << ", TYPE=ELEMENT\n";
-      for (std::size_t e = first; e < first + count; ++e) os << e << ", S" << (p.facing > 0 ? 2 : 1) << "\n";
+      for (std::size_t e = first; e < first + count; ++e)
+        os << e << ", S" << (p.facing > 0 ? 2 : 1) << "\n";
     }
     const bool n2s = c.type == Contact::Type::node_to_surface;
     os << "*SURFACE INTERACTION, NAME=PLATEN_CONTACT\n"
-       << "*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n" << num(c.penalty);
+       << "*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n"
+       << num(c.penalty);
     if (n2s) os << ", " << num(c.tension) << ", 0.001";
     os << "\n";
-    if (c.friction > 0) os << "*FRICTION\n" << num(c.friction) << ", " << num(c.stick_slope) << "\n";
+    if (c.friction > 0)
+      os << "*FRICTION\n" << num(c.friction) << ", " << num(c.stick_slope) << "\n";
     for (const auto& p : d.platens)
-      os << "*CONTACT PAIR, INTERACTION=PLATEN_CONTACT, TYPE=" << (n2s ? "NODE TO SURFACE" : "SURFACE TO SURFACE") << "\n"
+      os << "*CONTACT PAIR, INTERACTION=PLATEN_CONTACT, TYPE="
+         << (n2s ? "NODE TO SURFACE" : "SURFACE TO SURFACE") << "\n"
          << "S_EXTERIOR, M_" << p.name << "\n";
   }
   const auto& in = d.increments;
   os << "*STEP, NLGEOM, INC=" << in.max_increments << "\n"
-     << "*STATIC\n" << num(in.initial) << ", " << num(in.period) << ", " << num(in.minimum) << ", " << num(in.maximum) << "\n";
+     << "*STATIC\n"
+     << num(in.initial) << ", " << num(in.period) << ", " << num(in.minimum) << ", "
+     << num(in.maximum) << "\n";
   os << "*BOUNDARY\n";
-  for (const auto& f : d.fixed) os << f.nset << ", " << f.first_dof << ", " << f.last_dof << ", 0.\n";
-  for (const auto& p : d.prescribed) os << p.nset << ", " << p.dof << ", " << p.dof << ", " << num(p.value) << "\n";
+  for (const auto& f : d.fixed)
+    os << f.nset << ", " << f.first_dof << ", " << f.last_dof << ", 0.\n";
+  for (const auto& p : d.prescribed)
+    os << p.nset << ", " << p.dof << ", " << p.dof << ", " << num(p.value) << "\n";
   for (std::size_t k = 0; k < d.symmetry.size(); ++k)
     os << "SYM_" << k + 1 << ", " << d.symmetry[k].axis << ", " << d.symmetry[k].axis << ", 0.\n";
-  for (const auto& p : d.platens) os << p.name << ", 1, 2, 0.\n" << p.name << ", 3, 3, " << num(p.displacement) << "\n";
+  for (const auto& p : d.platens)
+    os << p.name << ", 1, 2, 0.\n" << p.name << ", 3, 3, " << num(p.displacement) << "\n";
   for (const auto& s : d.reaction_output) os << "*NODE PRINT, NSET=" << s << ", TOTALS=ONLY\nRF\n";
   if (!tied_rf.empty()) os << "*NODE PRINT, NSET=" << kTiedRfSet << "\nRF\n";
   for (const auto& s : d.displacement_output) os << "*NODE PRINT, NSET=" << s << "\nU\n";
@@ -522,7 +600,8 @@ DatResults parse_dat(std::string_view text) {
   std::vector<std::string_view> lines;
   for (std::size_t pos = 0; pos <= text.size();) {
     const auto nl = text.find('\n', pos);
-    lines.push_back(text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
+    lines.push_back(
+        text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
     if (nl == std::string_view::npos) break;
     pos = nl + 1;
   }
@@ -536,7 +615,8 @@ DatResults parse_dat(std::string_view text) {
       throw std::runtime_error("calculix dat: malformed header: '" + std::string(l) + "'");
     const auto name = split_ws(l.substr(fs_ + 9, at - fs_ - 9));
     const auto t = split_ws(l.substr(at + 10));
-    if (name.size() != 1 || t.size() != 1) throw std::runtime_error("calculix dat: malformed header: '" + std::string(l) + "'");
+    if (name.size() != 1 || t.size() != 1)
+      throw std::runtime_error("calculix dat: malformed header: '" + std::string(l) + "'");
     set = std::string(name[0]);
     time = parse_double(t[0]);
     return true;
@@ -548,8 +628,11 @@ DatResults parse_dat(std::string_view text) {
       std::size_t j = i + 1;
       while (j < lines.size() && split_ws(lines[j]).empty()) ++j;
       const auto tok = j < lines.size() ? split_ws(lines[j]) : std::vector<std::string_view>{};
-      if (tok.size() != 3) throw std::runtime_error("calculix dat: expected 3 totals after '" + std::string(lines[i]) + "'");
-      out.reactions[set].push_back({time, {parse_double(tok[0]), parse_double(tok[1]), parse_double(tok[2])}});
+      if (tok.size() != 3)
+        throw std::runtime_error("calculix dat: expected 3 totals after '" + std::string(lines[i]) +
+                                 "'");
+      out.reactions[set].push_back(
+          {time, {parse_double(tok[0]), parse_double(tok[1]), parse_double(tok[2])}});
       i = j;
     } else {
       const bool u = header(lines[i], "displacements (vx,vy,vz)", set, time);
@@ -561,7 +644,8 @@ DatResults parse_dat(std::string_view text) {
         const auto tok = split_ws(lines[j]);
         if (tok.size() != 4) break;
         const int node = static_cast<int>(parse_double(tok[0]));
-        per_node[node].push_back({time, {parse_double(tok[1]), parse_double(tok[2]), parse_double(tok[3])}});
+        per_node[node].push_back(
+            {time, {parse_double(tok[1]), parse_double(tok[2]), parse_double(tok[3])}});
       }
       i = j - 1;
     }
@@ -569,7 +653,8 @@ DatResults parse_dat(std::string_view text) {
   return out;
 }
 
-std::map<std::string, std::vector<VectorSample>> set_forces(const Deck& deck, const DatResults& dat) {
+std::map<std::string, std::vector<VectorSample>> set_forces(const Deck& deck,
+                                                            const DatResults& dat) {
   std::map<std::string, std::vector<VectorSample>> out;
   const auto corrections = tie_corrections(deck);
   for (std::size_t k = 0; k < deck.reaction_output.size(); ++k) {
@@ -584,12 +669,15 @@ std::map<std::string, std::vector<VectorSample>> set_forces(const Deck& deck, co
       if (blk != dat.forces.end())
         if (const auto n = blk->second.find(id); n != blk->second.end()) rf = &n->second;
       if (!rf || rf->size() != total.size())
-        throw RunError("calculix: set " + name + ": the RF of tied node " + std::to_string(id) + " (set " + kTiedRfSet +
-                       ") is missing or has another number of increments than the set's totals in job.dat");
+        throw RunError(
+            "calculix: set " + name + ": the RF of tied node " + std::to_string(id) + " (set " +
+            kTiedRfSet +
+            ") is missing or has another number of increments than the set's totals in job.dat");
       for (std::size_t i = 0; i < total.size(); ++i) {
         if (std::abs((*rf)[i].time - total[i].time) > 1e-9 * std::max(1.0, std::abs(total[i].time)))
-          throw RunError("calculix: set " + name + ": RF of tied node " + std::to_string(id) + " at time " +
-                         std::to_string((*rf)[i].time) + " beside totals at " + std::to_string(total[i].time));
+          throw RunError("calculix: set " + name + ": RF of tied node " + std::to_string(id) +
+                         " at time " + std::to_string((*rf)[i].time) + " beside totals at " +
+                         std::to_string(total[i].time));
         for (int d = 0; d < 3; ++d) total[i].value[d] += c * (*rf)[i].value[d];
       }
     }
@@ -600,7 +688,8 @@ std::map<std::string, std::vector<VectorSample>> set_forces(const Deck& deck, co
 
 const std::vector<VectorSample>& RunResult::reactions(const std::string& set) const {
   const auto it = totals.find(set);
-  if (it == totals.end()) throw RunError("calculix: no reaction totals for set '" + set + "' in job.dat");
+  if (it == totals.end())
+    throw RunError("calculix: no reaction totals for set '" + set + "' in job.dat");
   return it->second;
 }
 
@@ -619,8 +708,9 @@ RunResult run(const Deck& deck, const RunOptions& opt) {
   const std::string text = deck_text(deck);
   const fs::path exe = resolve(opt.ccx);
   if (exe.empty())
-    throw RunError("calculix: executable '" + opt.ccx.string() +
-                   "' not found or not executable (Debian: apt-get install calculix-ccx; or set CALIB_CCX)");
+    throw RunError(
+        "calculix: executable '" + opt.ccx.string() +
+        "' not found or not executable (Debian: apt-get install calculix-ccx; or set CALIB_CCX)");
   WorkDir dir(opt.keep_dir);
   io::write_file_atomically(dir.path() / "job.inp", text);
   const fs::path log_path = dir.path() / "job.log";
@@ -661,7 +751,8 @@ RunResult run(const Deck& deck, const RunOptions& opt) {
   for (;;) {
     const pid_t r = ::waitpid(pid, &status, WNOHANG);
     if (r == pid) break;
-    if (r < 0 && errno != EINTR) throw RunError(std::string("calculix: waitpid failed: ") + std::strerror(errno));
+    if (r < 0 && errno != EINTR)
+      throw RunError(std::string("calculix: waitpid failed: ") + std::strerror(errno));
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!timed_out && el > opt.timeout_seconds) {
       ::kill(-pid, SIGKILL);  // the child's own process group only
@@ -673,8 +764,9 @@ RunResult run(const Deck& deck, const RunOptions& opt) {
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.log = read_all(log_path);
   auto fail = [&](const std::string& why) {
-    throw RunError("calculix: " + why + " (dir " + dir.path().string() + (opt.keep_dir.empty() ? ", removed" : "") +
-                   "); tail of the ccx log:\n" + tail(res.log, 25));
+    throw RunError("calculix: " + why + " (dir " + dir.path().string() +
+                   (opt.keep_dir.empty() ? ", removed" : "") + "); tail of the ccx log:\n" +
+                   tail(res.log, 25));
   };
   if (timed_out) fail("ccx killed after " + std::to_string(opt.timeout_seconds) + " s");
   if (!WIFEXITED(status)) fail("ccx terminated by signal " + std::to_string(WTERMSIG(status)));
@@ -682,8 +774,10 @@ RunResult run(const Deck& deck, const RunOptions& opt) {
   // ccx 2.20 may exit 0 after "*ERROR ... CalculiX stops": check the log too. With
   // accept_incomplete such an error is reported as completed = false once the totals are read.
   std::string error;
-  if (WEXITSTATUS(status) != 0) error = "ccx exited with status " + std::to_string(WEXITSTATUS(status));
-  else if (res.log.find("*ERROR") != std::string::npos) error = "ccx reported *ERROR";
+  if (WEXITSTATUS(status) != 0)
+    error = "ccx exited with status " + std::to_string(WEXITSTATUS(status));
+  else if (res.log.find("*ERROR") != std::string::npos)
+    error = "ccx reported *ERROR";
   if (!error.empty() && !opt.accept_incomplete) fail(error);
   const fs::path dat = dir.path() / "job.dat";
   if (!fs::exists(dat)) fail(error.empty() ? "no job.dat written" : error + ", no job.dat written");
@@ -703,10 +797,11 @@ RunResult run(const Deck& deck, const RunOptions& opt) {
   } catch (const RunError& e) {
     fail(e.what());
   }
-  const bool short_step = !deck.reaction_output.empty() && res.final_time < deck.increments.period * (1.0 - 1e-9);
+  const bool short_step =
+      !deck.reaction_output.empty() && res.final_time < deck.increments.period * (1.0 - 1e-9);
   if (short_step || !error.empty()) {
-    const std::string why = short_step ? "step stopped at time " + std::to_string(res.final_time) + " of " +
-                                             std::to_string(deck.increments.period)
+    const std::string why = short_step ? "step stopped at time " + std::to_string(res.final_time) +
+                                             " of " + std::to_string(deck.increments.period)
                                        : error;
     if (!opt.accept_incomplete) fail(why);
     res.completed = false;

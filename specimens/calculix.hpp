@@ -134,11 +134,11 @@ struct Increments {
 // in tension, exactly zero when slack, within +-reach of elongation. All springs of one group
 // share one K (write one group per distinct K).
 struct SpringGroup {
-  std::string elset;                              // [A-Z][A-Z0-9_]* like the node sets
-  std::vector<std::array<fe::Index, 2>> ends;     // calib (0-based) node pairs
-  double stiffness = 0.0;                         // K, N/mm (> 0)
-  bool tension_only = true;                       // false: linear in compression too
-  double reach = 1.0e3;                           // mm of elongation the table covers
+  std::string elset;                           // [A-Z][A-Z0-9_]* like the node sets
+  std::vector<std::array<fe::Index, 2>> ends;  // calib (0-based) node pairs
+  double stiffness = 0.0;                      // K, N/mm (> 0)
+  bool tension_only = true;                    // false: linear in compression too
+  double reach = 1.0e3;                        // mm of elongation the table covers
 };
 
 // A node that moves with an interpolation of others, u_node = sum_k w_k u_{n_k} in x, y and z
@@ -157,13 +157,13 @@ struct LinearTie {
 // in z (ramped over the step) and held in x and y. Its nodes form the node set `name` (usable
 // in reaction_output), its elements the set E_<name>, its master surface M_<name>.
 struct Platen {
-  std::string name;             // [A-Z][A-Z0-9_]*, distinct from the other sets
-  double z = 0.0;               // mm
-  int facing = +1;              // +1 or -1
+  std::string name;                               // [A-Z][A-Z0-9_]*, distinct from the other sets
+  double z = 0.0;                                 // mm
+  int facing = +1;                                // +1 or -1
   double x0 = 0.0, x1 = 0.0, y0 = 0.0, y1 = 0.0;  // mm, x0 < x1, y0 < y1
-  int divisions = 12;           // per side (>= 1)
-  double thickness = 1.0;       // mm (> 0)
-  double displacement = 0.0;    // mm along z at the end of the step
+  int divisions = 12;                             // per side (>= 1)
+  double thickness = 1.0;                         // mm (> 0)
+  double displacement = 0.0;                      // mm along z at the end of the step
 };
 
 // Contact of every exterior hex face (slave) with every platen (master), one *CONTACT PAIR
@@ -171,10 +171,10 @@ struct Platen {
 struct Contact {
   enum class Type { node_to_surface, surface_to_surface };
   Type type = Type::node_to_surface;
-  double penalty = 1.0e5;        // K, N/mm^3: penetration = pressure / K
-  double tension = 1.0e-2;       // sigma_inf, MPa (node-to-surface only, > 0)
-  double friction = 0.0;         // mu (0: no *FRICTION card, frictionless)
-  double stick_slope = 1.0e4;    // lambda, N/mm^3 (> 0 when mu > 0)
+  double penalty = 1.0e5;      // K, N/mm^3: penetration = pressure / K
+  double tension = 1.0e-2;     // sigma_inf, MPa (node-to-surface only, > 0)
+  double friction = 0.0;       // mu (0: no *FRICTION card, frictionless)
+  double stick_slope = 1.0e4;  // lambda, N/mm^3 (> 0 when mu > 0)
 };
 
 // A plane of mirror symmetry: the model is a half, quarter or eighth of a symmetric whole (e.g.
@@ -184,22 +184,22 @@ struct Contact {
 // as the node set SYM_<k> (k = 1, 2, ... in order). Hex faces lying in the plane are internal
 // faces of the whole, so they are not exterior for contact (no slaves there).
 struct SymmetryPlane {
-  int axis = 1;              // the plane's normal: 1 = x, 2 = y, 3 = z
-  double coordinate = 0.0;   // mm
-  double tolerance = 1e-6;   // mm (> 0)
+  int axis = 1;             // the plane's normal: 1 = x, 2 = y, 3 = z
+  double coordinate = 0.0;  // mm
+  double tolerance = 1e-6;  // mm (> 0)
 };
 
 struct Deck {
   std::string heading = "calib CalculiX cross-check";
   std::vector<std::array<double, 3>> coordinates;  // node i (0-based), mm
-  fe::HexConnectivity hexes;                        // LS-DYNA node order (== ccx C3D8 order)
+  fe::HexConnectivity hexes;                       // LS-DYNA node order (== ccx C3D8 order)
   Element element = Element::C3D8I;
   models::MooneyRivlinSplit<double> law{0.5, 4.2, 2.1348e-3};  // C10, C01 MPa; D1 1/MPa
-  double density = 1.02e-3;                                     // g/mm^3 (inert in *STATIC)
+  double density = 1.02e-3;                                    // g/mm^3 (inert in *STATIC)
   std::vector<SpringGroup> springs;  // element ids follow the hexes, in group order
   std::vector<LinearTie> ties;
-  std::vector<Platen> platens;       // node and element ids follow the hexes and springs
-  std::optional<Contact> contact;    // needs at least one platen
+  std::vector<Platen> platens;     // node and element ids follow the hexes and springs
+  std::optional<Contact> contact;  // needs at least one platen
   std::vector<NamedSet> node_sets;
   std::vector<FixedDofs> fixed;
   std::vector<PrescribedDisplacement> prescribed;
@@ -214,11 +214,12 @@ struct Deck {
 std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity& hexes);
 // The same without the faces whose four nodes lie in one of the symmetry planes (the contact
 // slave surface of a deck with `symmetry`).
-std::vector<std::pair<fe::Index, int>> exterior_faces(const fe::HexConnectivity& hexes,
-                                                       const std::vector<std::array<double, 3>>& coordinates,
-                                                       const std::vector<SymmetryPlane>& symmetry);
+std::vector<std::pair<fe::Index, int>> exterior_faces(
+    const fe::HexConnectivity& hexes, const std::vector<std::array<double, 3>>& coordinates,
+    const std::vector<SymmetryPlane>& symmetry);
 // Nodes within the plane's tolerance, in index order.
-fe::NodeSet nodes_on(const SymmetryPlane& plane, const std::vector<std::array<double, 3>>& coordinates);
+fe::NodeSet nodes_on(const SymmetryPlane& plane,
+                     const std::vector<std::array<double, 3>>& coordinates);
 
 // Reference coordinates of every node of a calib model, in node order.
 std::vector<std::array<double, 3>> coordinates_of(const fe::Nodes& nodes);
@@ -238,14 +239,15 @@ void write_deck(const std::filesystem::path& file, const Deck& deck);
 // --- results -----------------------------------------------------------------------------
 
 struct VectorSample {
-  double time = 0.0;                  // step time of the converged increment
-  std::array<double, 3> value{};      // RF total (N) or, for displacements, per-node U (mm)
+  double time = 0.0;              // step time of the converged increment
+  std::array<double, 3> value{};  // RF total (N) or, for displacements, per-node U (mm)
 };
 
 struct DatResults {
   // "total force ... for set NAME": one sample per converged increment, in time order.
   std::map<std::string, std::vector<VectorSample>> reactions;
-  // "forces (fx,fy,fz) for set NAME" (*NODE PRINT RF without TOTALS): [set][ccx node id] -> samples.
+  // "forces (fx,fy,fz) for set NAME" (*NODE PRINT RF without TOTALS): [set][ccx node id] ->
+  // samples.
   std::map<std::string, std::map<int, std::vector<VectorSample>>> forces;
   // "displacements ... for set NAME": [set][ccx node id] -> samples.
   std::map<std::string, std::map<int, std::vector<VectorSample>>> displacements;
@@ -256,10 +258,10 @@ struct DatResults {
 DatResults parse_dat(std::string_view text);
 
 struct RunOptions {
-  std::filesystem::path ccx = "ccx";   // executable (a bare name is searched on PATH)
-  int threads = 2;                     // OMP_NUM_THREADS for ccx (stiffness + solver threads)
-  double timeout_seconds = 600.0;      // ccx is killed after this
-  std::filesystem::path keep_dir{};    // if set: run here and keep every file (debugging)
+  std::filesystem::path ccx = "ccx";  // executable (a bare name is searched on PATH)
+  int threads = 2;                    // OMP_NUM_THREADS for ccx (stiffness + solver threads)
+  double timeout_seconds = 600.0;     // ccx is killed after this
+  std::filesystem::path keep_dir{};   // if set: run here and keep every file (debugging)
   // Contact runs may stop early ("increment size smaller than minimum", "too many cutbacks"):
   // with accept_incomplete, a run that exits with an error but has written reaction totals
   // returns them with completed = false (final_time < period) instead of throwing.
@@ -271,15 +273,16 @@ struct RunOptions {
 // in the set) times the tied node's RF (set TIED_RF), i.e. what the set's nodes carry once the
 // *EQUATION forces are put back (see the header comment). Without ties touching a set, its
 // RF total unchanged. Throws RunError if a needed RF block is missing or its times differ.
-std::map<std::string, std::vector<VectorSample>> set_forces(const Deck& deck, const DatResults& dat);
+std::map<std::string, std::vector<VectorSample>> set_forces(const Deck& deck,
+                                                            const DatResults& dat);
 
 struct RunResult {
-  DatResults dat;                      // job.dat as printed
+  DatResults dat;                                           // job.dat as printed
   std::map<std::string, std::vector<VectorSample>> totals;  // set_forces(deck, dat)
-  std::string log;                     // ccx stdout + stderr
-  double wall_seconds = 0.0;           // ccx process wall time
-  double final_time = 0.0;             // last converged step time
-  bool completed = true;               // false: stopped early (accept_incomplete only)
+  std::string log;                                          // ccx stdout + stderr
+  double wall_seconds = 0.0;                                // ccx process wall time
+  double final_time = 0.0;                                  // last converged step time
+  bool completed = true;  // false: stopped early (accept_incomplete only)
   // totals of the set (the usual use): ccx's RF total with the ties' forces put back.
   const std::vector<VectorSample>& reactions(const std::string& set) const;
 };

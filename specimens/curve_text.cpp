@@ -17,7 +17,8 @@ std::vector<const Column*> pick(const Curve& c, const std::vector<std::string>& 
   return cols;
 }
 bool reader_knows(std::string_view q) {
-  constexpr std::array<std::string_view, 6> known{"stretch", "strain", "stress", "force", "displacement", "time"};
+  constexpr std::array<std::string_view, 6> known{"stretch", "strain",       "stress",
+                                                  "force",   "displacement", "time"};
   return std::find(known.begin(), known.end(), q) != known.end();
 }
 }  // namespace
@@ -25,7 +26,8 @@ bool reader_knows(std::string_view q) {
 std::string curve_csv(const Curve& c, const std::vector<std::string>& only) {
   const auto cols = pick(c, only);
   std::string s;
-  for (std::size_t k = 0; k < cols.size(); ++k) s += (k ? "," : "") + cols[k]->name + " [" + cols[k]->unit + "]";
+  for (std::size_t k = 0; k < cols.size(); ++k)
+    s += (k ? "," : "") + cols[k]->name + " [" + cols[k]->unit + "]";
   s += "\n";
   char buf[64];
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -51,7 +53,10 @@ nlohmann::json curve_columns_json(const Curve& c, const std::vector<std::string>
 nlohmann::json curve_json(const Curve& c) {
   nlohmann::json cols = nlohmann::json::array();
   for (const auto& col : c.columns)
-    cols.push_back({{"name", col.name}, {"quantity", col.quantity}, {"unit", col.unit}, {"values", col.values}});
+    cols.push_back({{"name", col.name},
+                    {"quantity", col.quantity},
+                    {"unit", col.unit},
+                    {"values", col.values}});
   return {{"columns", cols}};
 }
 
@@ -84,24 +89,25 @@ nlohmann::json stats_json(const RunStats& s) {
 }
 
 nlohmann::json setup_json(const Setup& s) {
-  nlohmann::json j{{"test", to_string(s.test)},
-                   {"dimensions_mm", {s.lx, s.ly, s.lz}},
-                   {"elements", {s.nx, s.ny, s.nz}},
-                   {"cords", to_string(s.cords)},
-                   {"cord_layers", s.cord_layers},
-                   {"cord_k", s.cord_k},
-                   {"cord_stride", s.cord_stride},
-                   {"specimen_angle_deg", s.specimen_angle_deg},
-                   {"cord_cut_length_mm", s.cord_cut_length},
-                   {"speed_m_per_s", s.speed},
-                   {"ramp_time_ms", s.ramp_time},
-                   {"friction", s.friction},
-                   {"solver", s.solver == Solver::explicit_dynamics ? "explicit" : "static"},
-                   {"tssfac", s.tssfac},
-                   {"step_estimate", s.step_estimate == fe::StepEstimate::global_lanczos ? "global_lanczos"
-                                     : s.step_estimate == fe::StepEstimate::lsdyna_face  ? "lsdyna_face"
-                                                                                         : "element_bound"},
-                   {"mass_damping_per_ms", s.mass_damping}};
+  nlohmann::json j{
+      {"test", to_string(s.test)},
+      {"dimensions_mm", {s.lx, s.ly, s.lz}},
+      {"elements", {s.nx, s.ny, s.nz}},
+      {"cords", to_string(s.cords)},
+      {"cord_layers", s.cord_layers},
+      {"cord_k", s.cord_k},
+      {"cord_stride", s.cord_stride},
+      {"specimen_angle_deg", s.specimen_angle_deg},
+      {"cord_cut_length_mm", s.cord_cut_length},
+      {"speed_m_per_s", s.speed},
+      {"ramp_time_ms", s.ramp_time},
+      {"friction", s.friction},
+      {"solver", s.solver == Solver::explicit_dynamics ? "explicit" : "static"},
+      {"tssfac", s.tssfac},
+      {"step_estimate", s.step_estimate == fe::StepEstimate::global_lanczos ? "global_lanczos"
+                        : s.step_estimate == fe::StepEstimate::lsdyna_face  ? "lsdyna_face"
+                                                                            : "element_bound"},
+      {"mass_damping_per_ms", s.mass_damping}};
   if (is_impact(s.test)) {
     j["impactor_mass_g"] = s.impactor_mass;
     j["max_displacement_mm"] = s.max_displacement;

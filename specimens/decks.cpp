@@ -28,7 +28,9 @@ namespace cx = calculix;
 std::vector<cx::SpringGroup> springs_of(const fe::CableSet& cords, const std::string& prefix) {
   const auto& law = cords.law();
   if (law.tabulated() || !(law.E > 0.0) || law.F0 != 0.0)
-    throw cx::DeckError("calculix specimen deck: only the linear tension-only cord (E > 0, no curve, no preload) is written");
+    throw cx::DeckError(
+        "calculix specimen deck: only the linear tension-only cord (E > 0, no curve, no preload) "
+        "is written");
   std::map<long long, cx::SpringGroup> by_k;
   for (std::size_t e = 0; e < cords.size(); ++e) {
     const double K = law.stiffness(cords.reference_length(e));
@@ -47,19 +49,22 @@ std::vector<cx::SpringGroup> springs_of(const fe::CableSet& cords, const std::st
 
 }  // namespace
 
-cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup& setup, const CalculixDeckOptions& o) {
+cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup& setup,
+                                const CalculixDeckOptions& o) {
   if (is_impact(setup.test))
-    throw cx::DeckError(std::string("calculix specimen deck: ") + to_string(setup.test) +
-                        " is an impact (explicit dynamics); only the quasi-static tests are written for CalculiX, "
-                        "use the LS-DYNA deck");
+    throw cx::DeckError(
+        std::string("calculix specimen deck: ") + to_string(setup.test) +
+        " is an impact (explicit dynamics); only the quasi-static tests are written for CalculiX, "
+        "use the LS-DYNA deck");
   if (!(o.increment > 0.0 && o.increment <= 1.0))
     throw std::invalid_argument("calculix specimen deck: increment must lie in (0, 1]");
   const Built b = build(material, setup);
   const fe::Nodes& nodes = b.model.nodes();
 
   cx::Deck d;
-  d.heading = fmt::format("calib {} specimen, A1 {} A2 {} nu {} MPa, cords {}", to_string(setup.test), material.A1, material.A2,
-                          material.nu, to_string(setup.cords));
+  d.heading =
+      fmt::format("calib {} specimen, A1 {} A2 {} nu {} MPa, cords {}", to_string(setup.test),
+                  material.A1, material.A2, material.nu, to_string(setup.cords));
   d.coordinates = cx::coordinates_of(nodes);
   d.hexes = b.rubber->connectivity();
   d.element = o.element;
@@ -103,13 +108,19 @@ cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup
     cx0 /= double(b.support_nodes.size()), cy0 /= double(b.support_nodes.size());
     fe::Index a = b.support_nodes.front();
     for (fe::Index n : b.support_nodes)
-      if (std::hypot(nodes.X[0][n] - cx0, nodes.X[1][n] - cy0) < std::hypot(nodes.X[0][a] - cx0, nodes.X[1][a] - cy0)) a = n;
+      if (std::hypot(nodes.X[0][n] - cx0, nodes.X[1][n] - cy0) <
+          std::hypot(nodes.X[0][a] - cx0, nodes.X[1][a] - cy0))
+        a = n;
     std::optional<fe::Index> far;
     for (fe::Index n : b.support_nodes)
-      if (n != a && std::abs(nodes.X[1][n] - nodes.X[1][a]) < 1e-9 * (1.0 + std::abs(nodes.X[1][a])) &&
-          (!far || std::abs(nodes.X[0][n] - nodes.X[0][a]) > std::abs(nodes.X[0][*far] - nodes.X[0][a])))
+      if (n != a &&
+          std::abs(nodes.X[1][n] - nodes.X[1][a]) < 1e-9 * (1.0 + std::abs(nodes.X[1][a])) &&
+          (!far ||
+           std::abs(nodes.X[0][n] - nodes.X[0][a]) > std::abs(nodes.X[0][*far] - nodes.X[0][a])))
         far = n;
-    if (!far) throw cx::DeckError("calculix specimen deck: no second support node on the centre node's line");
+    if (!far)
+      throw cx::DeckError(
+          "calculix specimen deck: no second support node on the centre node's line");
     d.node_sets.push_back({"PIN_XY", {a}});
     d.node_sets.push_back({"PIN_Y", {*far}});
     d.fixed.push_back({"PIN_XY", 1, 2});
@@ -124,7 +135,8 @@ cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup
   return d;
 }
 
-Curve curve_from_calculix(const cx::RunResult& run, const models::MaterialSet& material, const Setup& setup) {
+Curve curve_from_calculix(const cx::RunResult& run, const models::MaterialSet& material,
+                          const Setup& setup) {
   const Built b = build(material, setup);
   const int d = b.load_dof;
   // Tension pulls the LOAD face along +load (RF > 0); compression pushes it down (RF_z < 0).
@@ -136,7 +148,9 @@ Curve curve_from_calculix(const cx::RunResult& run, const models::MaterialSet& m
     stress.push_back(force.back() / b.area0);
   }
   Curve c;
-  c.columns = {{"strain", "strain", "-", strain}, {"stress", "stress", "MPa", stress}, {"force", "force", "N", force}};
+  c.columns = {{"strain", "strain", "-", strain},
+               {"stress", "stress", "MPa", stress},
+               {"force", "force", "N", force}};
   return c;
 }
 
@@ -148,9 +162,18 @@ namespace {
 // Fixed-width card writer: each field right-justified in its width (LS-DYNA fixed format).
 class Card {
  public:
-  Card& i(long long v, int w = 10) { s_ += io::format_int(v, w); return *this; }
-  Card& r(double v, int w = 10) { s_ += io::format_real(v, w); return *this; }
-  Card& blank(int w = 10) { s_ += std::string(std::size_t(w), ' '); return *this; }
+  Card& i(long long v, int w = 10) {
+    s_ += io::format_int(v, w);
+    return *this;
+  }
+  Card& r(double v, int w = 10) {
+    s_ += io::format_real(v, w);
+    return *this;
+  }
+  Card& blank(int w = 10) {
+    s_ += std::string(std::size_t(w), ' ');
+    return *this;
+  }
   std::string str() const {
     std::string t = s_;
     while (!t.empty() && t.back() == ' ') t.pop_back();
@@ -196,7 +219,8 @@ struct Box {
 Box bounds(const fe::Nodes& n) {
   Box b;
   for (std::size_t i = 0; i < n.size(); ++i)
-    for (int c = 0; c < 3; ++c) b.lo[c] = std::min(b.lo[c], n.X[c][i]), b.hi[c] = std::max(b.hi[c], n.X[c][i]);
+    for (int c = 0; c < 3; ++c)
+      b.lo[c] = std::min(b.lo[c], n.X[c][i]), b.hi[c] = std::max(b.hi[c], n.X[c][i]);
   return b;
 }
 
@@ -215,7 +239,9 @@ void node_set(Keyword& k, int sid, const fe::NodeSet& nodes, const std::string& 
 // Displacement history of the loaded face (or platen) as *DEFINE_CURVE points: dense over the
 // smooth ramp, then the constant-speed part is linear (two points suffice).
 void motion_curve(Keyword& k, int lcid, const Built& b) {
-  k.comment("loaded-face displacement (mm) vs time (ms): the specimen's smooth ramp, then constant speed");
+  k.comment(
+      "loaded-face displacement (mm) vs time (ms): the specimen's smooth ramp, then constant "
+      "speed");
   k.kw("DEFINE_CURVE");
   k.fields("      LCID      SIDR       SFA       SFO      OFFA      OFFO    DATTYP");
   k.card(Card().i(lcid).i(0).r(1.0).r(1.0).r(0.0).r(0.0).i(0));
@@ -232,7 +258,8 @@ void motion_curve(Keyword& k, int lcid, const Built& b) {
 
 // The material cards of calib/io for a model whose rubber and cords both have the reduced
 // density `rho` (formulations.md 3.5), without their *END: the model follows.
-std::string material_cards(io::CardSet cs, double rho, const fe::CableSet* cords, double cord_length) {
+std::string material_cards(io::CardSet cs, double rho, const fe::CableSet* cords,
+                           double cord_length) {
   cs.rubber_density = cs.cord_density = rho;
   cs.cords = cords != nullptr && cords->size() > 0;
   if (cs.cords) cs.cord_element_length = cord_length / double(cords->size());
@@ -245,8 +272,8 @@ std::string material_cards(io::CardSet cs, double rho, const fe::CableSet* cords
 
 // *NODE (calib node i -> id i + 1) and the rubber's *ELEMENT_SOLID (ids 1.., LS-DYNA corner
 // order = calib's), then the cords' *ELEMENT_BEAM if any; returns the next free element id.
-long nodes_solids_cables(Keyword& k, const fe::Nodes& nodes, const fe::HexConnectivity& hexes, int pid_rubber,
-                         const fe::CableSet* cords, int pid_cord) {
+long nodes_solids_cables(Keyword& k, const fe::Nodes& nodes, const fe::HexConnectivity& hexes,
+                         int pid_rubber, const fe::CableSet* cords, int pid_cord) {
   k.kw("NODE");
   k.fields("   NID               X               Y               Z      TC      RC");
   for (std::size_t i = 0; i < nodes.size(); ++i)
@@ -264,7 +291,11 @@ long nodes_solids_cables(Keyword& k, const fe::Nodes& nodes, const fe::HexConnec
     k.kw("ELEMENT_BEAM");
     k.fields("   EID     PID      N1      N2");
     for (std::size_t e = 0; e < cords->size(); ++e)
-      k.card(Card().i(next_eid++, 8).i(pid_cord, 8).i(cords->node1(e) + 1, 8).i(cords->node2(e) + 1, 8));
+      k.card(Card()
+                 .i(next_eid++, 8)
+                 .i(pid_cord, 8)
+                 .i(cords->node1(e) + 1, 8)
+                 .i(cords->node2(e) + 1, 8));
   }
   return next_eid;
 }
@@ -273,8 +304,10 @@ long nodes_solids_cables(Keyword& k, const fe::Nodes& nodes, const fe::HexConnec
 
 std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setup& setup) {
   if (setup.cords == CordPlacement::embedded)
-    throw cx::DeckError("lsdyna specimen deck: embedded cords are not written for LS-DYNA (use --cords shared_node, "
-                        "or the CalculiX deck, which ties embedded cord nodes by *EQUATION)");
+    throw cx::DeckError(
+        "lsdyna specimen deck: embedded cords are not written for LS-DYNA (use --cords "
+        "shared_node, "
+        "or the CalculiX deck, which ties embedded cord nodes by *EQUATION)");
   const Built b = build(material, setup);
   const fe::Nodes& nodes = b.model.nodes();
   const bool impact = is_impact(setup.test), tension = is_tension(setup.test);
@@ -292,19 +325,28 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
   const double dt_out = t_end / std::max(1, setup.output_points - 1);
 
   k.kw("TITLE");
-  k.raw(fmt::format("calib {} specimen ({} cords)\n", to_string(setup.test), to_string(setup.cords)));
-  k.comment(fmt::format("same mesh, cords, loading and measurement as calib simulate {} (specimens/specimen.hpp)",
-                        to_string(setup.test)));
-  k.comment(fmt::format("reduced density rho0/(1+r), r = {:.6f} ([KM07] section 3); cord angle {:.3f} deg",
-                        b.volume_fraction, b.cord_angle_deg));
+  k.raw(
+      fmt::format("calib {} specimen ({} cords)\n", to_string(setup.test), to_string(setup.cords)));
+  k.comment(fmt::format(
+      "same mesh, cords, loading and measurement as calib simulate {} (specimens/specimen.hpp)",
+      to_string(setup.test)));
+  k.comment(fmt::format(
+      "reduced density rho0/(1+r), r = {:.6f} ([KM07] section 3); cord angle {:.3f} deg",
+      b.volume_fraction, b.cord_angle_deg));
   if (tension)
-    k.comment(fmt::format("measured: nominal stress = load-face force (NODFOR group 1) / {:.6g} mm^2, strain = 2 u / {:.6g} mm",
-                          b.area0, b.gauge_length));
+    k.comment(
+        fmt::format("measured: nominal stress = load-face force (NODFOR group 1) / {:.6g} mm^2, "
+                    "strain = 2 u / {:.6g} mm",
+                    b.area0, b.gauge_length));
   else
-    k.comment(fmt::format("measured: platen force (RCFORC, contact with part {}) / {:.6g} mm^2 vs platen travel / {:.6g} mm",
-                          pid_top, b.area0, b.gauge_length));
+    k.comment(
+        fmt::format("measured: platen force (RCFORC, contact with part {}) / {:.6g} mm^2 vs platen "
+                    "travel / {:.6g} mm",
+                    pid_top, b.area0, b.gauge_length));
   if (!tension && b.cords)
-    k.comment("the traction-free cut cord ends of the compression specimen (no force in calib) are not written");
+    k.comment(
+        "the traction-free cut cord ends of the compression specimen (no force in calib) are not "
+        "written");
 
   k.kw("CONTROL_TERMINATION");
   k.fields("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");
@@ -340,7 +382,8 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
   }
 
   // Nodes and elements.
-  const long next_eid = nodes_solids_cables(k, nodes, b.rubber->connectivity(), pid_rubber, b.cords, pid_cord);
+  const long next_eid =
+      nodes_solids_cables(k, nodes, b.rubber->connectivity(), pid_rubber, b.cords, pid_cord);
 
   if (tension) {
     node_set(k, 1, b.load_nodes, "load face (+ end): moved +u(t), force measured here");
@@ -368,7 +411,8 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
     const Box box = bounds(nodes);
     const double t = 1.0;
     const double cx0 = 0.5 * (box.lo[0] + box.hi[0]), cy0 = 0.5 * (box.lo[1] + box.hi[1]);
-    const double half = std::max(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1]);  // platens twice the specimen
+    const double half =
+        std::max(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1]);  // platens twice the specimen
     const double area = 4.0 * half * half;
     const long n0 = long(nodes.size());
     const double z_top = box.hi[2] + 0.5 * t, z_bottom = box.lo[2] - 0.5 * t;
@@ -378,12 +422,19 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
       const double z = p == 0 ? z_top : z_bottom;
       const double xs[4] = {cx0 - half, cx0 + half, cx0 + half, cx0 - half};
       const double ys[4] = {cy0 - half, cy0 - half, cy0 + half, cy0 + half};
-      for (int q = 0; q < 4; ++q) k.card(Card().i(n0 + 4 * p + q + 1, 8).r(xs[q], 16).r(ys[q], 16).r(z, 16));
+      for (int q = 0; q < 4; ++q)
+        k.card(Card().i(n0 + 4 * p + q + 1, 8).r(xs[q], 16).r(ys[q], 16).r(z, 16));
     }
     k.kw("ELEMENT_SHELL");
     k.fields("   EID     PID      N1      N2      N3      N4");
     k.card(Card().i(next_eid, 8).i(pid_top, 8).i(n0 + 1, 8).i(n0 + 2, 8).i(n0 + 3, 8).i(n0 + 4, 8));
-    k.card(Card().i(next_eid + 1, 8).i(pid_bottom, 8).i(n0 + 5, 8).i(n0 + 6, 8).i(n0 + 7, 8).i(n0 + 8, 8));
+    k.card(Card()
+               .i(next_eid + 1, 8)
+               .i(pid_bottom, 8)
+               .i(n0 + 5, 8)
+               .i(n0 + 6, 8)
+               .i(n0 + 7, 8)
+               .i(n0 + 8, 8));
     k.kw("SECTION_SHELL");
     k.fields("     SECID    ELFORM      SHRF       NIP");
     k.card(Card().i(secid_shell).i(2).r(1.0).i(2));
@@ -397,7 +448,8 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
       const bool top = p == 0;
       const double ro = top && impact ? setup.impactor_mass / (area * t) : steel_rho;
       k.kw("MAT_RIGID");
-      k.comment(top ? (impact ? fmt::format("impactor platen: {} g", setup.impactor_mass) : std::string("loading platen"))
+      k.comment(top ? (impact ? fmt::format("impactor platen: {} g", setup.impactor_mass)
+                              : std::string("loading platen"))
                     : std::string("support platen (fixed)"));
       k.fields("       MID        RO         E        PR         N    COUPLE         M     ALIAS");
       k.card(Card().i(top ? mid_top : mid_bottom).r(ro).r(steel_e).r(0.3));
@@ -439,7 +491,8 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
   return std::move(k.text());
 }
 
-std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const PlateImpactSetup& setup) {
+std::string lsdyna_plate_impact_deck(const models::MaterialSet& material,
+                                     const PlateImpactSetup& setup) {
   const PlateImpactModel b = build_plate_impact(material, setup);
   const fe::Nodes& nodes = b.model.nodes();
   // The settings are read off the built model, so that the deck cannot drift from it.
@@ -459,30 +512,46 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   const int pid_rubber = 1, pid_cord = 2, pid_plate = 3;
   const int secid_solid = 1, secid_shell = 3, hgid_plate = 1;
   const int nsid_ribbon = 1, nsid_slaves = 2, nsid_clamped = 3;
-  const std::array<double, 3> v{setup.velocity * b.direction[0], setup.velocity * b.direction[1], setup.velocity * b.direction[2]};
+  const std::array<double, 3> v{setup.velocity * b.direction[0], setup.velocity * b.direction[1],
+                                setup.velocity * b.direction[2]};
 
   k.kw("TITLE");
   const std::string title = "calib " + setup.title;
   k.raw(title.substr(0, 80) + "\n");  // *TITLE is one 80-column line
   if (title.size() > 80) k.comment(title);
-  k.comment("the model of calib validate (specimens/plate_impact.hpp, build_plate_impact()): same nodes, elements, cords, "
-            "contact, clamping and initial velocity");
-  k.comment(fmt::format("ribbon {} g: {} hexes, {} cables ({} layers at {:.3f} deg), reduced density rho0/(1+r), r = {:.6f}; "
-                        "plate {} x {} x {} mm, {} Belytschko-Tsay shells, {} points through the thickness",
-                        setup.ribbon_mass, b.hexes.size(), b.cords ? b.cords->size() : 0u, setup.cord_layers, b.cord_angle_deg,
-                        b.volume_fraction, setup.plate_span, setup.plate_span_along_y(), setup.plate_thickness, b.quads.size(),
-                        setup.plate_nip));
-  k.comment(fmt::format("impact: {} m/s at {} deg to the plate (velocity ({:.6g}, {:.6g}, {:.6g}) mm/ms), friction {}",
-                        setup.velocity, setup.angle_deg, v[0], v[1], v[2], co.fs));
-  k.comment("compare with calib validate's result.json: GLSTAT sliding energy (friction included, SLNTEN = 2) = "
-            "energy_J sliding; MATSUM parts 1+2 = projectile, part 3 = plate; ELOUT of the four *DATABASE_HISTORY_SHELL "
-            "elements SG1..SG4 (lower surface = distal, x / y strain) = peak_strain; RCFORC/SLEOUT = contact");
-  k.comment(fmt::format("not the same in LS-DYNA, by construction: calib's shell hourglass control is the [BLT84] stiffness form "
-                        "(r = {0}), written as its nearest card *HOURGLASS IHQ 4, QM {0}; calib adds its contact springs to the "
-                        "stable step (LS-DYNA does not) and releases a slave deeper than the plate thickness; calib's shells "
-                        "have their own drilling stabilisation and rotary-inertia scaling (calib/fe/shell.hpp), LS-DYNA its "
-                        "defaults",
-                        so.hg_bending));
+  k.comment(
+      "the model of calib validate (specimens/plate_impact.hpp, build_plate_impact()): same nodes, "
+      "elements, cords, "
+      "contact, clamping and initial velocity");
+  k.comment(fmt::format(
+      "ribbon {} g: {} hexes, {} cables ({} layers at {:.3f} deg), reduced density rho0/(1+r), r = "
+      "{:.6f}; "
+      "plate {} x {} x {} mm, {} Belytschko-Tsay shells, {} points through the thickness",
+      setup.ribbon_mass, b.hexes.size(), b.cords ? b.cords->size() : 0u, setup.cord_layers,
+      b.cord_angle_deg, b.volume_fraction, setup.plate_span, setup.plate_span_along_y(),
+      setup.plate_thickness, b.quads.size(), setup.plate_nip));
+  k.comment(
+      fmt::format("impact: {} m/s at {} deg to the plate (velocity ({:.6g}, {:.6g}, {:.6g}) "
+                  "mm/ms), friction {}",
+                  setup.velocity, setup.angle_deg, v[0], v[1], v[2], co.fs));
+  k.comment(
+      "compare with calib validate's result.json: GLSTAT sliding energy (friction included, SLNTEN "
+      "= 2) = "
+      "energy_J sliding; MATSUM parts 1+2 = projectile, part 3 = plate; ELOUT of the four "
+      "*DATABASE_HISTORY_SHELL "
+      "elements SG1..SG4 (lower surface = distal, x / y strain) = peak_strain; RCFORC/SLEOUT = "
+      "contact");
+  k.comment(
+      fmt::format("not the same in LS-DYNA, by construction: calib's shell hourglass control is "
+                  "the [BLT84] stiffness form "
+                  "(r = {0}), written as its nearest card *HOURGLASS IHQ 4, QM {0}; calib adds its "
+                  "contact springs to the "
+                  "stable step (LS-DYNA does not) and releases a slave deeper than the plate "
+                  "thickness; calib's shells "
+                  "have their own drilling stabilisation and rotary-inertia scaling "
+                  "(calib/fe/shell.hpp), LS-DYNA its "
+                  "defaults",
+                  so.hg_bending));
 
   k.kw("CONTROL_TERMINATION");
   k.fields("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");
@@ -502,7 +571,8 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   k.fields("    SLSFAC    RWPNAL    ISLCHK    SHLTHK    PENOPT    THKCHG     ORIEN    ENMASS");
   k.card(Card().r(co.slsfac));
   const double dt_out = setup.sample_dt;
-  for (const char* db : {"DATABASE_GLSTAT", "DATABASE_MATSUM", "DATABASE_SLEOUT", "DATABASE_RCFORC", "DATABASE_ELOUT"}) {
+  for (const char* db : {"DATABASE_GLSTAT", "DATABASE_MATSUM", "DATABASE_SLEOUT", "DATABASE_RCFORC",
+                         "DATABASE_ELOUT"}) {
     k.kw(db);
     k.card(Card().r(dt_out));
   }
@@ -519,7 +589,9 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   k.card(Card().i(pid_rubber).i(secid_solid).i(cs.ids.rubber_mid));
   k.kw("SECTION_SOLID");
   k.fields("     SECID    ELFORM       AET");
-  k.card(Card().i(secid_solid).i(2));  // fully integrated, selectively reduced ([KM07] 7.2: "fully integrated")
+  k.card(Card()
+             .i(secid_solid)
+             .i(2));  // fully integrated, selectively reduced ([KM07] 7.2: "fully integrated")
   if (with_cords) {
     k.kw("PART");
     k.raw("ribbon cords (tension-only cable)\n");
@@ -546,11 +618,20 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const 
   const long shell_eid0 = next_eid;
   k.kw("ELEMENT_SHELL");
   k.fields("   EID     PID      N1      N2      N3      N4");
-  for (const auto& q : b.quads) k.card(Card().i(next_eid++, 8).i(pid_plate, 8).i(q[0] + 1, 8).i(q[1] + 1, 8).i(q[2] + 1, 8).i(q[3] + 1, 8));
+  for (const auto& q : b.quads)
+    k.card(Card()
+               .i(next_eid++, 8)
+               .i(pid_plate, 8)
+               .i(q[0] + 1, 8)
+               .i(q[1] + 1, 8)
+               .i(q[2] + 1, 8)
+               .i(q[3] + 1, 8));
 
   node_set(k, nsid_ribbon, b.ribbon_nodes, "ribbon nodes (rubber and cords): initial velocity");
   node_set(k, nsid_slaves, b.slaves, "ribbon surface nodes: the contact's slaves");
-  node_set(k, nsid_clamped, b.clamped, "plate boundary nodes: clamped, all six DOFs ([KM07] 7.1: bolted frame, 260 x 260 mm opening)");
+  node_set(k, nsid_clamped, b.clamped,
+           "plate boundary nodes: clamped, all six DOFs ([KM07] 7.1: bolted frame, 260 x 260 mm "
+           "opening)");
   k.kw("BOUNDARY_SPC_SET");
   k.fields("      NSID       CID      DOFX      DOFY      DOFZ     DOFRX     DOFRY     DOFRZ");
   k.card(Card().i(nsid_clamped).i(0).i(1).i(1).i(1).i(1).i(1).i(1));

@@ -37,7 +37,8 @@
 //   auto deck = calib::specimens::calculix_specimen_deck(material, setup);
 //   calib::specimens::calculix::write_deck("tension_y.inp", deck);       // or calculix::run(deck)
 //   auto curve = calib::specimens::curve_from_calculix(run_result, setup, material);
-//   calib::io::write_file_atomically("tension_y.k", calib::specimens::lsdyna_specimen_deck(material, setup));
+//   calib::io::write_file_atomically("tension_y.k",
+//   calib::specimens::lsdyna_specimen_deck(material, setup));
 #pragma once
 
 #include "specimens/calculix.hpp"
@@ -65,7 +66,8 @@ calculix::Deck calculix_specimen_deck(const models::MaterialSet& material, const
 // What the laboratory measures, from a ccx run of calculix_specimen_deck(): the columns
 // strain (-), stress (MPa, nominal, positive in tension and in compression as specimens'
 // curves), force (N) of the LOAD set's reaction along the load, one row per increment.
-Curve curve_from_calculix(const calculix::RunResult& run, const models::MaterialSet& material, const Setup& setup);
+Curve curve_from_calculix(const calculix::RunResult& run, const models::MaterialSet& material,
+                          const Setup& setup);
 
 // The LS-DYNA keyword deck of any test (see the header comment). Throws DeckError for
 // embedded cords.
@@ -85,6 +87,7 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
 //   elements (*DATABASE_HISTORY_SHELL, SG1..SG4). The deck's comments name what is not the
 //   same by construction (shell hourglass card, drilling and rotary inertia; contact step
 //   control and release depth).
-std::string lsdyna_plate_impact_deck(const models::MaterialSet& material, const PlateImpactSetup& setup);
+std::string lsdyna_plate_impact_deck(const models::MaterialSet& material,
+                                     const PlateImpactSetup& setup);
 
 }  // namespace calib::specimens

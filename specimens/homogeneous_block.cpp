@@ -25,16 +25,20 @@ BlockResult simulate_homogeneous_block(const models::MaterialSet& m, const Block
   using namespace calib::fe;
   if (!(s.stretch_end > 0.0) || std::abs(s.stretch_end - 1.0) < 1e-6)
     throw std::invalid_argument("homogeneous block: stretch_end must be > 0 and != 1");
-  if (s.cells < 1 || !(s.length > 0.0) || !(s.transits >= 5.0) || !(s.ramp_fraction > 0.0 && s.ramp_fraction < 1.0) ||
-      s.output_points < 2)
-    throw std::invalid_argument("homogeneous block: need cells >= 1, length > 0, transits >= 5, 0 < ramp_fraction < 1, output_points >= 2");
+  if (s.cells < 1 || !(s.length > 0.0) || !(s.transits >= 5.0) ||
+      !(s.ramp_fraction > 0.0 && s.ramp_fraction < 1.0) || s.output_points < 2)
+    throw std::invalid_argument(
+        "homogeneous block: need cells >= 1, length > 0, transits >= 5, 0 < ramp_fraction < 1, "
+        "output_points >= 2");
   const auto t0 = std::chrono::steady_clock::now();
   const double L = s.length;
   Model model;
-  auto blk = add_block(model.nodes(), {.nx = s.cells, .ny = s.cells, .nz = s.cells, .lx = L, .ly = L, .lz = L});
-  const RubberLaw law = m.form == models::RubberForm::mat027
-                            ? RubberLaw(models::MooneyRivlin027<double>{m.A1, m.A2, m.nu})
-                            : RubberLaw(models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu));
+  auto blk = add_block(model.nodes(),
+                       {.nx = s.cells, .ny = s.cells, .nz = s.cells, .lx = L, .ly = L, .lz = L});
+  const RubberLaw law =
+      m.form == models::RubberForm::mat027
+          ? RubberLaw(models::MooneyRivlin027<double>{m.A1, m.A2, m.nu})
+          : RubberLaw(models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu));
   model.add_hexes("block", blk.hexes, law, m.rho0);
   model.bc().fix(blk.face(Face::xmin), kDofX);
   model.bc().fix(blk.face(Face::ymin), kDofY);
@@ -50,7 +54,8 @@ BlockResult simulate_homogeneous_block(const models::MaterialSet& m, const Block
   const double v = u_end / (t_run - 0.5 * t_ramp);
   const NodeSet xmax = blk.face(Face::xmax);
   model.bc().prescribe_velocity(xmax, 0, smooth_ramp(v, t_ramp));
-  if (s.mode == models::Mode::equibiaxial) model.bc().prescribe_velocity(blk.face(Face::ymax), 1, smooth_ramp(v, t_ramp));
+  if (s.mode == models::Mode::equibiaxial)
+    model.bc().prescribe_velocity(blk.face(Face::ymax), 1, smooth_ramp(v, t_ramp));
   if (s.mode == models::Mode::planar) model.bc().fix(blk.face(Face::ymax), kDofY);
 
   const NodeSet xmin = blk.face(Face::xmin);
@@ -63,17 +68,20 @@ BlockResult simulate_homogeneous_block(const models::MaterialSet& m, const Block
     r.stretch.push_back(lam);
     r.stress.push_back(-mm.reaction(xmin)[0] / area);
     const auto& e = mm.energies();
-    if (mm.output_time() > t_ramp && e.internal > 0.0) r.kinetic_internal_max = std::max(r.kinetic_internal_max, e.kinetic / e.internal);
+    if (mm.output_time() > t_ramp && e.internal > 0.0)
+      r.kinetic_internal_max = std::max(r.kinetic_internal_max, e.kinetic / e.internal);
   });
   // Reference state first, then sort by stretch (compression runs record decreasing stretch).
   r.stretch.push_back(1.0);
   r.stress.push_back(0.0);
   std::vector<std::size_t> idx(r.stretch.size());
   std::iota(idx.begin(), idx.end(), std::size_t{0});
-  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return r.stretch[a] < r.stretch[b]; });
+  std::sort(idx.begin(), idx.end(),
+            [&](std::size_t a, std::size_t b) { return r.stretch[a] < r.stretch[b]; });
   BlockResult out;
   for (std::size_t i : idx) {
-    if (!out.stretch.empty() && !(r.stretch[i] > out.stretch.back())) continue;  // strictly increasing
+    if (!out.stretch.empty() && !(r.stretch[i] > out.stretch.back()))
+      continue;  // strictly increasing
     out.stretch.push_back(r.stretch[i]);
     out.stress.push_back(r.stress[i]);
   }

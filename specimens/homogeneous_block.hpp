@@ -33,12 +33,12 @@ namespace calib::specimens {
 
 struct BlockSetup {
   models::Mode mode = models::Mode::uniaxial;
-  double stretch_end = 2.0;   // > 1 tension, < 1 compression (uniaxial/planar/equibiaxial alike)
-  double length = 1.0;        // mm, edge of the cube
-  int cells = 1;              // per edge
-  double transits = 100.0;    // run time in shear-wave transits
-  double ramp_fraction = 0.1; // of the run time, smooth velocity ramp
-  int output_points = 60;     // curve samples over the run
+  double stretch_end = 2.0;    // > 1 tension, < 1 compression (uniaxial/planar/equibiaxial alike)
+  double length = 1.0;         // mm, edge of the cube
+  int cells = 1;               // per edge
+  double transits = 100.0;     // run time in shear-wave transits
+  double ramp_fraction = 0.1;  // of the run time, smooth velocity ramp
+  int output_points = 60;      // curve samples over the run
 };
 
 struct BlockResult {
@@ -53,6 +53,7 @@ struct BlockResult {
 
 // Throws std::invalid_argument for a bad setup (stretch_end <= 0 or == 1, cells < 1, ...) and
 // fe::SimulationFailure when the run fails (element inversion, non-finite state).
-BlockResult simulate_homogeneous_block(const models::MaterialSet& material, const BlockSetup& setup);
+BlockResult simulate_homogeneous_block(const models::MaterialSet& material,
+                                       const BlockSetup& setup);
 
 }  // namespace calib::specimens

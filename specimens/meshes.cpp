@@ -9,8 +9,10 @@
 
 namespace calib::specimens {
 
-CylinderMesh add_cylinder(fe::Nodes& nodes, double radius, double height, int nc, int nr, int nz, double square_ratio) {
-  if (nc < 1 || nr < 1 || nz < 1 || !(radius > 0) || !(height > 0) || !(square_ratio > 0 && square_ratio < 0.75))
+CylinderMesh add_cylinder(fe::Nodes& nodes, double radius, double height, int nc, int nr, int nz,
+                          double square_ratio) {
+  if (nc < 1 || nr < 1 || nz < 1 || !(radius > 0) || !(height > 0) ||
+      !(square_ratio > 0 && square_ratio < 0.75))
     throw std::invalid_argument("add_cylinder: bad dimensions or cell counts");
   // 2-D nodes, merged where patches meet (quantised coordinates as the key).
   std::vector<std::array<double, 2>> p2;
@@ -29,11 +31,12 @@ CylinderMesh add_cylinder(fe::Nodes& nodes, double radius, double height, int nc
   {
     std::vector<int> id((nc + 1) * (nc + 1));
     for (int j = 0; j <= nc; ++j)
-      for (int i = 0; i <= nc; ++i) id[i + (nc + 1) * j] = node2(-a + 2 * a * i / nc, -a + 2 * a * j / nc);
+      for (int i = 0; i <= nc; ++i)
+        id[i + (nc + 1) * j] = node2(-a + 2 * a * i / nc, -a + 2 * a * j / nc);
     for (int j = 0; j < nc; ++j)
       for (int i = 0; i < nc; ++i)
-        quads.push_back({id[i + (nc + 1) * j], id[i + 1 + (nc + 1) * j], id[i + 1 + (nc + 1) * (j + 1)],
-                         id[i + (nc + 1) * (j + 1)]});
+        quads.push_back({id[i + (nc + 1) * j], id[i + 1 + (nc + 1) * j],
+                         id[i + 1 + (nc + 1) * (j + 1)], id[i + (nc + 1) * (j + 1)]});
   }
   // Ring patches: side s of the square (rotated by s * 90 deg) blended into the arc
   // phi in [-45, 45] deg + s * 90 deg, linearly in the radial index.
@@ -52,8 +55,8 @@ CylinderMesh add_cylinder(fe::Nodes& nodes, double radius, double height, int nc
       }
     for (int w = 0; w < nr; ++w)
       for (int u = 0; u < nc; ++u)
-        quads.push_back({id[u + (nc + 1) * w], id[u + (nc + 1) * (w + 1)], id[u + 1 + (nc + 1) * (w + 1)],
-                         id[u + 1 + (nc + 1) * w]});
+        quads.push_back({id[u + (nc + 1) * w], id[u + (nc + 1) * (w + 1)],
+                         id[u + 1 + (nc + 1) * (w + 1)], id[u + 1 + (nc + 1) * w]});
   }
   // Counter-clockwise seen from +z (LS-DYNA order, bottom face first).
   CylinderMesh mesh;

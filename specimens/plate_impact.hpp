@@ -80,7 +80,7 @@ struct PlateImpactSetup {
   double velocity = 135.0;  // m/s = mm/ms
   double angle_deg = 30.0;  // between the ribbon's long axis (= velocity) and the plate
   ImpactPlane plane = ImpactPlane::width;
-  double gap = 0.2;         // mm, lowest ribbon node above the plate's upper face at t = 0
+  double gap = 0.2;  // mm, lowest ribbon node above the plate's upper face at t = 0
   // Where "the plate centre coincides with the centre of the ribbon" (section 7.1) holds:
   // trajectory - the ribbon centroid's line of flight passes through the plate centre (a gun
   // aimed at the centre; first contact then ~15 mm before it); over_centre - the centroid starts
@@ -93,9 +93,9 @@ struct PlateImpactSetup {
   double penalty_scale = 2.0;
   bool contact_limits_step = true;
   // Run.
-  double tssfac = 0.45;     // formulations.md 6.3, open point 10.2
-  double t_end = 3.5;       // ms (Fig. 16)
-  double sample_dt = 0.002; // ms between history samples
+  double tssfac = 0.45;      // formulations.md 6.3, open point 10.2
+  double t_end = 3.5;        // ms (Fig. 16)
+  double sample_dt = 0.002;  // ms between history samples
   std::vector<double> vtu_times{0.0, 0.3, 0.6, 0.68, 0.8, 1.16, 2.0, 3.5};  // ms (Figs. 14, 15)
 
   std::string title = "tyre ribbon on a clamped 2024 aluminium plate ([KM07] section 7)";
@@ -112,7 +112,9 @@ struct PlateImpactSetup {
   // into n x as many cables; cord angle atan(dy / (k dx)) and total mass unchanged.
   PlateImpactSetup ribbon_refined(int n) const;
   double plate_span_along_y() const { return plate_span_y > 0 ? plate_span_y : plate_span; }
-  int plate_elements_along_y() const { return plate_elements_y > 0 ? plate_elements_y : plate_elements; }
+  int plate_elements_along_y() const {
+    return plate_elements_y > 0 ? plate_elements_y : plate_elements;
+  }
 };
 
 // The built model. Observers point into `model` (sets live on the heap: moving is fine).
@@ -125,37 +127,41 @@ struct PlateImpactModel {
   fe::ShellRotations* plate_rotations = nullptr;
   fe::NodeToSurfaceContact* contact = nullptr;
   fe::NodeSet ribbon_nodes, plate_nodes, clamped, slaves;
-  fe::NodeSet ribbon_front, ribbon_back;  // x' = max (leading) and x' = min end faces: the ribbon's pitch
+  fe::NodeSet ribbon_front,
+      ribbon_back;  // x' = max (leading) and x' = min end faces: the ribbon's pitch
   fe::HexConnectivity hexes;
   fe::QuadConnectivity quads;
-  std::array<fe::Index, 4> gauge_elements{};  // SG1..SG4
+  std::array<fe::Index, 4> gauge_elements{};       // SG1..SG4
   std::array<int, 4> gauge_component{0, 1, 0, 1};  // x, y, x, y
-  std::array<double, 3> direction{};          // unit velocity of the ribbon
+  std::array<double, 3> direction{};               // unit velocity of the ribbon
   double rubber_volume = 0.0, cord_length = 0.0, volume_fraction = 0.0, reduced_density = 0.0;
   double cord_angle_deg = 0.0;
   double ribbon_mass = 0.0, plate_mass = 0.0, kinetic_energy0 = 0.0;  // g, g, mJ
   int cord_count = 0;
 };
 
-PlateImpactModel build_plate_impact(const models::MaterialSet& material, const PlateImpactSetup& setup);
+PlateImpactModel build_plate_impact(const models::MaterialSet& material,
+                                    const PlateImpactSetup& setup);
 
 // Histories sampled every sample_dt (mJ for energies), t^n pairing as fe::Model documents.
 struct PlateImpactHistory {
-  std::vector<double> t;                                       // ms
-  std::vector<double> ke_ribbon, ke_plate, ke_plate_rot;       // plate KE incl. rotational
-  std::vector<double> ie_ribbon, ie_plate;                     // deformation (rubber + cords incl. bulk viscosity; shells)
-  std::vector<double> sliding, friction, hourglass, total, balance;  // total = kinetic + internal + hg + contact
-  std::vector<double> contact_force;                           // N, |sum of contact forces on the ribbon|
-  std::vector<int> active;                                     // contact nodes
-  std::vector<double> penetration;                             // mm, largest current over the slaves
-  std::array<std::vector<double>, 4> sg;                       // SG1..SG4 distal total strain
-  std::vector<double> pitch_deg;                               // ribbon long axis (back -> front) to the plate, + = nose down
+  std::vector<double> t;                                  // ms
+  std::vector<double> ke_ribbon, ke_plate, ke_plate_rot;  // plate KE incl. rotational
+  std::vector<double> ie_ribbon,
+      ie_plate;  // deformation (rubber + cords incl. bulk viscosity; shells)
+  std::vector<double> sliding, friction, hourglass, total,
+      balance;                            // total = kinetic + internal + hg + contact
+  std::vector<double> contact_force;      // N, |sum of contact forces on the ribbon|
+  std::vector<int> active;                // contact nodes
+  std::vector<double> penetration;        // mm, largest current over the slaves
+  std::array<std::vector<double>, 4> sg;  // SG1..SG4 distal total strain
+  std::vector<double> pitch_deg;  // ribbon long axis (back -> front) to the plate, + = nose down
 };
 
 // One contact phase (a force interval): where it happened and what it did.
 struct ContactPhase {
-  double start = 0, end = 0;            // ms, absolute
-  std::array<double, 2> centre{};       // penetration-weighted mean slave position (X, Y), mm
+  double start = 0, end = 0;       // ms, absolute
+  std::array<double, 2> centre{};  // penetration-weighted mean slave position (X, Y), mm
   double max_plastic_distal = 0, max_plastic_near = 0;  // residual, elements nearest to this phase
   // Friction state over the phase (fe::NodeToSurfaceContact's split of the contact force, every
   // step): |integral of the normal / tangential force on the ribbon| (N ms), the friction work
@@ -171,18 +177,19 @@ struct ContactPhase {
 struct PlateImpactResult {
   PlateImpactSetup setup;
   // Model bookkeeping.
-  double ribbon_mass = 0, plate_mass = 0, kinetic_energy0 = 0, reduced_density = 0, volume_fraction = 0;
+  double ribbon_mass = 0, plate_mass = 0, kinetic_energy0 = 0, reduced_density = 0,
+         volume_fraction = 0;
   double cord_angle_deg = 0;
   std::size_t hexes = 0, cables = 0, shells = 0, nodes = 0, slaves = 0;
   // Run.
   long steps = 0;
   double wall_seconds = 0, dt_first = 0, dt_smallest = 0;
-  double energy_error = 0;       // max over the samples of |balance| / largest energy
+  double energy_error = 0;  // max over the samples of |balance| / largest energy
   double energy_error_end = 0;
   double max_penetration = 0, max_penetration_ratio = 0;  // mm, / plate thickness
   double max_penetration_time = 0;                        // ms, absolute
   std::array<double, 3> max_penetration_at{};             // slave node position then (mm)
-  double first_contact = 0;      // ms (absolute; intervals are reported relative to it too)
+  double first_contact = 0;  // ms (absolute; intervals are reported relative to it too)
   // ms, absolute. Any slave in contact, separations < 0.02 ms merged, then blips < 0.02 ms
   // dropped (single nodes touching); and the same for the contact force, averaged over 0.02 ms
   // windows, above 10 % of its largest window mean (the sliding contacts of section 7.3; the
@@ -190,20 +197,23 @@ struct PlateImpactResult {
   std::vector<std::pair<double, double>> contact_intervals, force_intervals;
   double peak_contact_force = 0;  // N, largest 0.02 ms window mean
   // Energies (mJ): at the end and the peak over the run.
-  double ke_ribbon_end = 0, ke_plate_peak = 0, ie_ribbon_peak = 0, ie_ribbon_end = 0, ie_plate_peak = 0,
-         ie_plate_end = 0, sliding_end = 0, friction_end = 0, hourglass_end = 0, bulk_viscosity_end = 0;
-  std::array<double, 4> peak_strain{};   // largest |strain| with its sign
-  std::array<double, 4> peak_time{};     // ms
+  double ke_ribbon_end = 0, ke_plate_peak = 0, ie_ribbon_peak = 0, ie_ribbon_end = 0,
+         ie_plate_peak = 0, ie_plate_end = 0, sliding_end = 0, friction_end = 0, hourglass_end = 0,
+         bulk_viscosity_end = 0;
+  std::array<double, 4> peak_strain{};  // largest |strain| with its sign
+  std::array<double, 4> peak_time{};    // ms
   double max_plastic_distal = 0, max_plastic_near = 0;
   std::array<double, 2> max_plastic_distal_at{}, max_plastic_near_at{};  // element centre (X, Y)
   double max_plastic_distal_secondary = 0;  // distal max outside 30 mm of the primary maximum
   // Measurements for the paper comparison (report.md "Differences over 20 %").
-  std::vector<ContactPhase> phases;         // one per force interval; elements go to the nearest centre
-  double normal_end = 0;                    // sliding_end - friction_end: penalty-spring part, mJ
-  double ke_plate_end = 0, ke_plate_rot_peak = 0, ke_plate_at_loss = 0, ke_plate_mean_after = 0;  // mJ
+  std::vector<ContactPhase> phases;  // one per force interval; elements go to the nearest centre
+  double normal_end = 0;             // sliding_end - friction_end: penalty-spring part, mJ
+  double ke_plate_end = 0, ke_plate_rot_peak = 0, ke_plate_at_loss = 0,
+         ke_plate_mean_after = 0;                       // mJ
   double ie_plate_at_ke_peak = 0, t_ke_plate_peak = 0;  // mJ, ms (absolute)
-  double ke_ribbon_at_loss = 0;             // mJ, at the end of the last force interval
-  std::array<double, 3> impulse{};          // N ms = g m/s: time integral of the contact force on the ribbon
+  double ke_ribbon_at_loss = 0;                         // mJ, at the end of the last force interval
+  std::array<double, 3>
+      impulse{};  // N ms = g m/s: time integral of the contact force on the ribbon
   std::array<double, 3> ribbon_velocity_end{};  // m/s, centre of mass
   double pitch0_deg = 0, pitch_at_loss_deg = 0, pitch_end_deg = 0;
   // Slave-cycles caught by the contact's convex-edge gap fallback (fe::NodeToSurfaceContact::
@@ -215,19 +225,21 @@ struct PlateImpactResult {
 };
 
 struct PlateImpactRunOptions {
-  std::optional<std::filesystem::path> vtu_dir;  // ribbon_*.vtu + plate_*.vtu + .pvd
+  std::optional<std::filesystem::path> vtu_dir;        // ribbon_*.vtu + plate_*.vtu + .pvd
   std::function<void(double t, long steps)> progress;  // every ~0.1 ms
 };
 
 // Builds and runs the event; throws fe::SimulationFailure when a check fails.
-PlateImpactResult run_plate_impact(const models::MaterialSet& material, const PlateImpactSetup& setup,
+PlateImpactResult run_plate_impact(const models::MaterialSet& material,
+                                   const PlateImpactSetup& setup,
                                    const PlateImpactRunOptions& options = {});
 
 // The paper's numbers (formulations.md table 9) and ours, as text.
-std::string plate_impact_energy_csv(const PlateImpactResult& r);   // J
+std::string plate_impact_energy_csv(const PlateImpactResult& r);  // J
 std::string plate_impact_strain_csv(const PlateImpactResult& r);
-std::string plate_impact_report(const PlateImpactResult& r);       // markdown
-// contact_intervals_ms (from first contact), energy_J, peak_strain, max_plastic_strain_*, energy_error, wall_s ...
+std::string plate_impact_report(const PlateImpactResult& r);  // markdown
+// contact_intervals_ms (from first contact), energy_J, peak_strain, max_plastic_strain_*,
+// energy_error, wall_s ...
 nlohmann::json plate_impact_json(const PlateImpactResult& r);
 
 // Section 7.4 studies: velocity (55, 75, 95, 135 m/s at mu 0.778) and friction (0.6, 0.778, 0.95

@@ -49,11 +49,12 @@ const char* to_string(CordPlacement c) {
 Test test_from_string(const std::string& s0) {
   std::string s = s0;
   std::replace(s.begin(), s.end(), '-', '_');
-  for (Test t : {Test::tension_x, Test::tension_y, Test::compression_prism, Test::compression_cylinder, Test::drop_hammer,
-                 Test::gas_gun})
+  for (Test t : {Test::tension_x, Test::tension_y, Test::compression_prism,
+                 Test::compression_cylinder, Test::drop_hammer, Test::gas_gun})
     if (s == to_string(t)) return t;
-  throw std::invalid_argument("unknown test '" + s0 +
-                              "' (tension_x, tension_y, compression_prism, compression_cylinder, drop_hammer, gas_gun)");
+  throw std::invalid_argument(
+      "unknown test '" + s0 +
+      "' (tension_x, tension_y, compression_prism, compression_cylinder, drop_hammer, gas_gun)");
 }
 
 CordPlacement placement_from_string(const std::string& s0) {
@@ -84,8 +85,10 @@ void QuasiStaticVerdict::lose(QuasiStaticLoss why, double strain, std::string wh
   detail = std::move(what);
 }
 
-QuasiStaticVerdict judge_quasi_static(const std::vector<double>& strain, const std::vector<double>& stress,
-                                      const std::vector<double>& ke_ie, double max_strain, const QuasiStaticLimits& limits) {
+QuasiStaticVerdict judge_quasi_static(const std::vector<double>& strain,
+                                      const std::vector<double>& stress,
+                                      const std::vector<double>& ke_ie, double max_strain,
+                                      const QuasiStaticLimits& limits) {
   QuasiStaticVerdict v;
   const auto pct = [](double x) {
     char b[32];
@@ -104,17 +107,19 @@ QuasiStaticVerdict judge_quasi_static(const std::vector<double>& strain, const s
   // before it): contact chatter of the frictional prism, a bin that catches side nodes folding
   // onto a platen, dips by ~1 % and is back above the peak at the next point.
   const auto sustained = [&](std::size_t i, double pk) {
-    for (std::size_t j = i + 1; j < n && j <= i + static_cast<std::size_t>(limits.load_drop_points); ++j)
+    for (std::size_t j = i + 1; j < n && j <= i + static_cast<std::size_t>(limits.load_drop_points);
+         ++j)
       if (stress[j] >= pk) return false;
     return true;
   };
   for (std::size_t i = 0; i < n; ++i) {
     const bool rising = i > 0 && strain[i] > strain[i - 1];
-    if (rising && strain[i] >= limits.load_drop_from * max_strain && stress[i] < (1.0 - limits.load_drop) * peak &&
-        sustained(i, peak)) {
+    if (rising && strain[i] >= limits.load_drop_from * max_strain &&
+        stress[i] < (1.0 - limits.load_drop) * peak && sustained(i, peak)) {
       v.lose(QuasiStaticLoss::load_drop, strain[i],
-             "nominal stress " + pct(stress[i]) + " MPa fell " + pct(100.0 * (1.0 - stress[i] / peak)) + " % below its peak " +
-                 pct(peak) + " MPa (limit " + pct(100.0 * limits.load_drop) + " %)");
+             "nominal stress " + pct(stress[i]) + " MPa fell " +
+                 pct(100.0 * (1.0 - stress[i] / peak)) + " % below its peak " + pct(peak) +
+                 " MPa (limit " + pct(100.0 * limits.load_drop) + " %)");
       break;
     }
     peak = std::max(peak, stress[i]);
@@ -133,8 +138,7 @@ Setup Setup::paper(Test t) {
   s.test = t;
   const double side = 12.5 * std::sqrt(std::numbers::pi);  // c = R sqrt(pi), §3
   switch (t) {
-    case Test::tension_x:
-      break;  // the defaults of the struct
+    case Test::tension_x: break;  // the defaults of the struct
     case Test::tension_y:
       s.lx = 20.0, s.ly = 75.0, s.nx = 9, s.ny = 33;
       s.max_strain = 1.10;  // §4: the y test ends at 110 %
@@ -209,7 +213,8 @@ double Curve::interpolate(const std::string& xname, const std::string& yname, do
 namespace {
 
 fe::RubberLaw rubber_law(const models::MaterialSet& m) {
-  if (m.form == models::RubberForm::split) return models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu);
+  if (m.form == models::RubberForm::split)
+    return models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu);
   return models::MooneyRivlin027<double>{m.A1, m.A2, m.nu};
 }
 
@@ -217,7 +222,8 @@ fe::RubberLaw rubber_law(const models::MaterialSet& m) {
 double ramp_displacement(double v, double tr, double t) {
   if (t <= 0) return 0.0;
   if (!(tr > 0)) return v * t;
-  if (t < tr) return v * (0.5 * t - tr / (2 * std::numbers::pi) * std::sin(std::numbers::pi * t / tr));
+  if (t < tr)
+    return v * (0.5 * t - tr / (2 * std::numbers::pi) * std::sin(std::numbers::pi * t / tr));
   return v * (t - 0.5 * tr);
 }
 
@@ -243,18 +249,22 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   if (!(s.lx > 0 && s.ly > 0 && s.lz > 0) || s.nx < 1 || s.ny < 1 || s.nz < 1)
     throw std::invalid_argument("specimen: dimensions and element counts must be positive");
   if (!(s.speed > 0)) throw std::invalid_argument("specimen: speed must be > 0");
-  if (!(s.tssfac > 0 && s.tssfac <= 1)) throw std::invalid_argument("specimen: tssfac must lie in (0, 1]");
+  if (!(s.tssfac > 0 && s.tssfac <= 1))
+    throw std::invalid_argument("specimen: tssfac must lie in (0, 1]");
   if (s.output_points < 2) throw std::invalid_argument("specimen: output_points must be >= 2");
   if (!(material.A1 + material.A2 > 0) || !(material.nu > -1 && material.nu < 0.5))
     throw std::invalid_argument("specimen: rubber needs A1 + A2 > 0 and -1 < nu < 0.5");
-  const bool with_cords = s.cords != CordPlacement::none && s.cord_layers > 0 && s.test != Test::compression_cylinder;
+  const bool with_cords =
+      s.cords != CordPlacement::none && s.cord_layers > 0 && s.test != Test::compression_cylinder;
   if (with_cords && !(material.cord_E > 0 && material.cord_area > 0))
     throw std::invalid_argument("specimen: cords need cord_E > 0 and cord_area > 0");
   if (s.specimen_angle_deg != 0.0 && !(with_cords && s.cords == CordPlacement::embedded))
-    throw std::invalid_argument("specimen: specimen_angle_deg needs embedded cords (shared-node cords follow the mesh)");
+    throw std::invalid_argument(
+        "specimen: specimen_angle_deg needs embedded cords (shared-node cords follow the mesh)");
   if (!(std::abs(s.specimen_angle_deg) <= 90.0))
     throw std::invalid_argument("specimen: specimen_angle_deg must lie in [-90, 90]");
-  if (!(s.cord_cut_length >= 0.0)) throw std::invalid_argument("specimen: cord_cut_length must be >= 0 (mm)");
+  if (!(s.cord_cut_length >= 0.0))
+    throw std::invalid_argument("specimen: cord_cut_length must be >= 0 (mm)");
 
   fe::ModelOptions mo;
   mo.tssfac = s.tssfac;
@@ -274,17 +284,21 @@ Built build(const models::MaterialSet& material, const Setup& s) {
     // Nominal stress on the true circle's area, as the laboratory divides by pi D^2 / 4.
     b.area0 = std::numbers::pi * cyl.radius * cyl.radius;
   } else {
-    blk = fe::add_block(nodes, {.nx = s.nx, .ny = s.ny, .nz = s.nz, .lx = s.lx, .ly = s.ly, .lz = s.lz});
+    blk = fe::add_block(nodes,
+                        {.nx = s.nx, .ny = s.ny, .nz = s.nz, .lx = s.lx, .ly = s.ly, .lz = s.lz});
     hexes = blk.hexes;
     dx = s.lx / s.nx, dy = s.ly / s.ny;
     if (s.test == Test::tension_x) {
-      b.load_nodes = blk.face(fe::Face::xmax), b.support_nodes = blk.face(fe::Face::xmin), b.load_dof = 0;
+      b.load_nodes = blk.face(fe::Face::xmax), b.support_nodes = blk.face(fe::Face::xmin),
+      b.load_dof = 0;
       b.area0 = s.ly * s.lz;
     } else if (s.test == Test::tension_y) {
-      b.load_nodes = blk.face(fe::Face::ymax), b.support_nodes = blk.face(fe::Face::ymin), b.load_dof = 1;
+      b.load_nodes = blk.face(fe::Face::ymax), b.support_nodes = blk.face(fe::Face::ymin),
+      b.load_dof = 1;
       b.area0 = s.lx * s.lz;
     } else {
-      b.load_nodes = blk.face(fe::Face::zmax), b.support_nodes = blk.face(fe::Face::zmin), b.load_dof = 2;
+      b.load_nodes = blk.face(fe::Face::zmax), b.support_nodes = blk.face(fe::Face::zmin),
+      b.load_dof = 2;
       b.area0 = s.lx * s.ly;
     }
   }
@@ -315,12 +329,13 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   // halved, <= 2.5 mm embedded): on the halved mesh and with embedded cords the cords then
   // pulled on nodes 2-4 mm from the free face and the prism inverted an element at 66-70 %
   // strain (findings_test.cpp). With the length fixed: the halved prism with cords
-  // runs to 75 % and changes by 1.14 % of peak (findings_test.cpp), embedded and shared-node prisms agree within
-  // 1.9 % of peak, and the paper's shared-node prism is unchanged to the last bit.
+  // runs to 75 % and changes by 1.14 % of peak (findings_test.cpp), embedded and shared-node prisms
+  // agree within 1.9 % of peak, and the paper's shared-node prism is unchanged to the last bit.
   // Distance along the (straight) cord from the segment's midpoint to the nearer lateral face
   // it runs into, either way.
   auto along_cord_to_face = [&](fe::Index a, fe::Index c) {
-    const double mx = 0.5 * (nodes.X[0][a] + nodes.X[0][c]), my = 0.5 * (nodes.X[1][a] + nodes.X[1][c]);
+    const double mx = 0.5 * (nodes.X[0][a] + nodes.X[0][c]),
+                 my = 0.5 * (nodes.X[1][a] + nodes.X[1][c]);
     const double dx_ = nodes.X[0][c] - nodes.X[0][a], dy_ = nodes.X[1][c] - nodes.X[1][a];
     const double len = std::hypot(dx_, dy_);
     const double ux = std::abs(dx_) / len, uy = std::abs(dy_) / len;
@@ -339,8 +354,9 @@ Built build(const models::MaterialSet& material, const Setup& s) {
       // Cords at node planes nearest to equal z spacing, along (i, j) -> (i + k, j + 1).
       fe::CableSet probe("probe", cord_law, 1.0);
       for (int kl : layer_planes(s.nz, s.cord_layers))
-        fe::add_diagonal_cords(probe, nodes, {.ni = s.nx + 1, .nj = s.ny + 1, .k = s.cord_k, .stride = s.cord_stride},
-                               [&](int i, int j) { return blk.node(i, j, kl); });
+        fe::add_diagonal_cords(
+            probe, nodes, {.ni = s.nx + 1, .nj = s.ny + 1, .k = s.cord_k, .stride = s.cord_stride},
+            [&](int i, int j) { return blk.node(i, j, kl); });
       // Compression specimens are cut from the tyre, so each cord ends on a free lateral face,
       // where its tension must vanish (traction-free end; the load enters the cord by shear over
       // the shear-lag length, [KM07] §8: "the cords are attached only in the common nodes").
@@ -372,8 +388,13 @@ Built build(const models::MaterialSet& material, const Setup& s) {
       fe::CableSet probe("probe", cord_law, 1.0);
       const fe::StraightCords sc = fe::make_straight_cords(
           nodes, probe,
-          {.lo = {0.0, 0.0, 0.0}, .hi = {s.lx, s.ly, s.lz}, .angle = (material.cord_angle_deg - s.specimen_angle_deg) * std::numbers::pi / 180.0,
-           .spacing = spacing, .phase = 0.0, .z = z, .node_spacing = std::min(dx, dy)});
+          {.lo = {0.0, 0.0, 0.0},
+           .hi = {s.lx, s.ly, s.lz},
+           .angle = (material.cord_angle_deg - s.specimen_angle_deg) * std::numbers::pi / 180.0,
+           .spacing = spacing,
+           .phase = 0.0,
+           .z = z,
+           .node_spacing = std::min(dx, dy)});
       // Embedded cords are cut by the lateral faces too: their end segments (ending on a face)
       // carry no force in the compression specimens, as the shared-node ones (measured without
       // it: the embedded prism 15 % stiffer than the shared-node one at 5-60 % strain, the
@@ -426,26 +447,32 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   if (is_tension(s.test)) {
     // §4: both ends pulled at constant speed, displacements perpendicular to tension fixed.
     b.ramp_time = s.ramp_time > 0 ? s.ramp_time : (s.speed > 1.0 ? 4.0 : 1.0) * b.transit_time;
-    const unsigned lateral = s.test == Test::tension_x ? (fe::kDofY | fe::kDofZ) : (fe::kDofX | fe::kDofZ);
-    b.model.bc().prescribe_velocity(b.load_nodes, b.load_dof, fe::smooth_ramp(s.speed, b.ramp_time));
-    b.model.bc().prescribe_velocity(b.support_nodes, b.load_dof, fe::smooth_ramp(-s.speed, b.ramp_time));
+    const unsigned lateral =
+        s.test == Test::tension_x ? (fe::kDofY | fe::kDofZ) : (fe::kDofX | fe::kDofZ);
+    b.model.bc().prescribe_velocity(b.load_nodes, b.load_dof,
+                                    fe::smooth_ramp(s.speed, b.ramp_time));
+    b.model.bc().prescribe_velocity(b.support_nodes, b.load_dof,
+                                    fe::smooth_ramp(-s.speed, b.ramp_time));
     b.model.bc().fix(b.load_nodes, lateral);
     b.model.bc().fix(b.support_nodes, lateral);
     const double per_end = 0.5 * s.max_strain * b.gauge_length;
-    b.t_end = per_end >= 0.5 * s.speed * b.ramp_time ? per_end / s.speed + 0.5 * b.ramp_time : b.ramp_time;
+    b.t_end = per_end >= 0.5 * s.speed * b.ramp_time ? per_end / s.speed + 0.5 * b.ramp_time
+                                                     : b.ramp_time;
   } else {
     // §5: rigid walls with the measured static friction 0.778 on both faces; every solid node
     // is a slave so that a bulging side that folds onto a platen is caught too.
     fe::RigidWall::Options bottom;
     bottom.point = {0, 0, 0}, bottom.normal = {0, 0, 1}, bottom.friction = s.friction;
-    b.bottom_wall = &b.model.add_constraint(std::make_unique<fe::RigidWall>("support", bottom, solid_nodes));
+    b.bottom_wall =
+        &b.model.add_constraint(std::make_unique<fe::RigidWall>("support", bottom, solid_nodes));
     fe::RigidWall::Options top;
     top.point = {0, 0, s.lz}, top.normal = {0, 0, -1}, top.friction = s.friction;
     if (is_impact(s.test)) {
       top.motion = fe::RigidWall::Motion::free_mass;
       top.mass = s.impactor_mass;
       top.velocity = s.speed;
-      b.t_end = 4.0 * s.max_displacement / s.speed + 10.0 * b.transit_time;  // stopped earlier by simulate()
+      b.t_end = 4.0 * s.max_displacement / s.speed +
+                10.0 * b.transit_time;  // stopped earlier by simulate()
     } else {
       b.ramp_time = s.ramp_time > 0 ? s.ramp_time : (s.speed > 1.0 ? 4.0 : 1.0) * b.transit_time;
       top.motion = fe::RigidWall::Motion::prescribed_velocity;
@@ -454,7 +481,8 @@ Built build(const models::MaterialSet& material, const Setup& s) {
       const double d = s.max_strain * b.gauge_length;
       b.t_end = d >= 0.5 * s.speed * b.ramp_time ? d / s.speed + 0.5 * b.ramp_time : b.ramp_time;
     }
-    b.top_wall = &b.model.add_constraint(std::make_unique<fe::RigidWall>("platen", top, solid_nodes));
+    b.top_wall =
+        &b.model.add_constraint(std::make_unique<fe::RigidWall>("platen", top, solid_nodes));
   }
   // Embedded-node kinematics after the walls (calib/fe/embedded.hpp).
   if (s.cords == CordPlacement::embedded && b.cords) {
@@ -484,7 +512,8 @@ double cord_section_force(const Built& b) {
     const fe::Index a = c.node1(e), bb = c.node2(e);
     const double Xa = n.X[d][a], Xb = n.X[d][bb];
     if ((Xa - mid) * (Xb - mid) > 0 || Xa == Xb) continue;
-    if (std::max(Xa, Xb) == mid) continue;  // a cable ending on the plane is counted once, by its neighbour
+    if (std::max(Xa, Xb) == mid)
+      continue;  // a cable ending on the plane is counted once, by its neighbour
     const double L = c.length(e);
     if (!(L > 0)) continue;
     const double comp = std::abs(n.x[d][bb] - n.x[d][a]) / L;
@@ -521,13 +550,14 @@ double excess_kinetic_energy(const Built& b, double v_end) {
 // support fixed), and the axial force varies along the specimen as the momentum balance of a
 // uniformly driven bar requires: N(X) = F_driven - integral_X^L rho A a phi ds. The nominal
 // strain is the elongation over L, i.e. the mean strain, so the quasi-static force that goes
-// with it is the mean force: (1/L) integral_0^L N dX = F_driven - a integral_0^L rho A phi(s) s / L ds
-// (order of integration swapped). This is Rayleigh's effective mass of a spring with
-// distributed mass (The Theory of Sound, vol. 1; the "m/3 of the spring" of textbook vibration):
-// if every point moves with the static (here affine) shape, the distributed mass acts as a
-// lumped mass at the driven end, weighted by that shape. Continuous bar: m/6 in tension (integral of (2u - 1) u over [0, 1] = 1/6),
-// m/3 in compression (integral of u^2 = 1/3). Here from the model's lumped nodal masses (rubber
-// and cords, embedded cord masses already moved to their host nodes by initialize()):
+// with it is the mean force: (1/L) integral_0^L N dX = F_driven - a integral_0^L rho A phi(s) s / L
+// ds (order of integration swapped). This is Rayleigh's effective mass of a spring with distributed
+// mass (The Theory of Sound, vol. 1; the "m/3 of the spring" of textbook vibration): if every point
+// moves with the static (here affine) shape, the distributed mass acts as a lumped mass at the
+// driven end, weighted by that shape. Continuous bar: m/6 in tension (integral of (2u - 1) u over
+// [0, 1] = 1/6), m/3 in compression (integral of u^2 = 1/3). Here from the model's lumped nodal
+// masses (rubber and cords, embedded cord masses already moved to their host nodes by
+// initialize()):
 //   m_eff = sum_i m_i phi(X_i) X_i / L,  F_quasi-static = F_driven - m_eff a(t),
 // the driven-end nodes (X = L, phi = 1) entering with their full mass, since the reaction or
 // wall force includes their own m a. First order (long-wavelength): exact for the affine field,
@@ -549,7 +579,8 @@ double affine_effective_mass(const Built& b) {
   return m_eff;
 }
 
-void write_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn, double t) {
+void write_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn,
+                 double t) {
   fe::VtuFrame frame(b.model.nodes());
   frame.add_hexes(conn);
   const auto sig = b.rubber->element_cauchy(b.model.nodes());
@@ -571,7 +602,8 @@ std::vector<fe::Index> flat_connectivity(const fe::HexConnectivity& hexes) {
 
 namespace detail {  // for the static path (static_simulate.hpp): one definition of each measurement
 double cord_mid_section_force(const Built& b) { return cord_section_force(b); }
-void write_vtu_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn, double t) {
+void write_vtu_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn,
+                     double t) {
   write_frame(series, b, conn, t);
 }
 }  // namespace detail
@@ -583,14 +615,19 @@ namespace {
 // stress leaves it has bifurcated (docs/prism-bifurcation.md). Judged from the same start as the
 // load drop; a law without a homogeneous state there (a MAT_027 volumetric term that is not
 // convex, homogeneous.hpp) is not judged.
-void judge_homogeneous_path(const models::MaterialSet& m, const Setup& setup, const std::vector<double>& strain,
-                            const std::vector<double>& stress, QuasiStaticVerdict& verdict) {
+void judge_homogeneous_path(const models::MaterialSet& m, const Setup& setup,
+                            const std::vector<double>& strain, const std::vector<double>& stress,
+                            QuasiStaticVerdict& verdict) {
   const QuasiStaticLimits lim;
   auto closed = [&](double e) {
     if (m.form == models::RubberForm::split)
-      return -models::homogeneous_compressible(models::Mode::uniaxial,
-                                               models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu), 1.0 - e).P;
-    return -models::homogeneous_compressible(models::Mode::uniaxial, models::MooneyRivlin027<double>{m.A1, m.A2, m.nu}, 1.0 - e).P;
+      return -models::homogeneous_compressible(
+                  models::Mode::uniaxial,
+                  models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu), 1.0 - e)
+                  .P;
+    return -models::homogeneous_compressible(
+                models::Mode::uniaxial, models::MooneyRivlin027<double>{m.A1, m.A2, m.nu}, 1.0 - e)
+                .P;
   };
   try {
     for (std::size_t i = 0; i < strain.size(); ++i) {
@@ -599,24 +636,27 @@ void judge_homogeneous_path(const models::MaterialSet& m, const Setup& setup, co
       const double d = stress[i] / ref - 1.0;
       if (std::abs(d) > lim.homogeneous_path) {
         char what[200];
-        std::snprintf(what, sizeof what, "nominal stress %.4g MPa is %+.1f %% off the homogeneous closed form %.4g MPa (limit %.0f %%)",
+        std::snprintf(what, sizeof what,
+                      "nominal stress %.4g MPa is %+.1f %% off the homogeneous closed form %.4g "
+                      "MPa (limit %.0f %%)",
                       stress[i], 100 * d, ref, 100 * lim.homogeneous_path);
         verdict.lose(QuasiStaticLoss::left_homogeneous_path, strain[i], what);
         return;
       }
     }
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
 }
 
 }  // namespace
 
-Result simulate(const models::MaterialSet& material, const Setup& setup, const SimulateOptions& options) {
+Result simulate(const models::MaterialSet& material, const Setup& setup,
+                const SimulateOptions& options) {
   if (setup.solver == Solver::static_equilibrium) {
 #ifdef CALIB_HAVE_FE_STATIC
     return detail::simulate_static(material, setup, options);  // static_simulate.cpp
 #else
-    throw std::invalid_argument("specimens::simulate: this build has no calib/fe/static (static-equilibrium path)");
+    throw std::invalid_argument(
+        "specimens::simulate: this build has no calib/fe/static (static-equilibrium path)");
 #endif
   }
   if (options.threads < 0) throw std::invalid_argument("specimens::simulate: threads must be >= 0");
@@ -644,7 +684,8 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
   } team(options.threads);
   if (options.threads > 1) b.rubber->set_min_parallel_batches(1);
   model.initialize();
-  const double build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double build_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const bool impact = is_impact(setup.test);
   const bool tension = is_tension(setup.test);
@@ -656,7 +697,8 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
   // would need for max_displacement / (points - 1) at its initial speed (impacts).
   const int np = setup.output_points;
   const double bin = impact ? setup.max_displacement / setup.speed / (np - 1) : b.t_end / (np - 1);
-  std::vector<double> c_time{0.0}, c_disp{0.0}, c_force{0.0}, c_cord{0.0}, c_vel, c_ke{0.0}, c_support{0.0};
+  std::vector<double> c_time{0.0}, c_disp{0.0}, c_force{0.0}, c_cord{0.0}, c_vel, c_ke{0.0},
+      c_support{0.0};
   // Per output point the largest excess KE / IE sampled in its bin (the verdict's criterion:
   // c_ke keeps the bin's last sample, a spike inside a bin must still trip it).
   std::vector<double> c_ke_max{0.0};
@@ -666,10 +708,12 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
   double ke_ie_max = 0, ke_ie_raw_max = 0, last_ke_ie = 0, cord_share = 0, cord_force_max = 0;
   bool share_taken = false;
   const double share_disp = setup.cord_share_strain * b.gauge_length;
-  const std::vector<fe::Index> conn = (options.vtu_dir ? flat_connectivity(b.rubber->connectivity()) : std::vector<fe::Index>{});
+  const std::vector<fe::Index> conn =
+      (options.vtu_dir ? flat_connectivity(b.rubber->connectivity()) : std::vector<fe::Index>{});
   std::optional<fe::PvdSeries> series;
   if (options.vtu_dir) series.emplace(*options.vtu_dir, to_string(setup.test));
-  const double frame_dt = (impact ? setup.max_displacement / setup.speed * 1.5 : b.t_end) / std::max(1, options.vtu_frames - 1);
+  const double frame_dt = (impact ? setup.max_displacement / setup.speed * 1.5 : b.t_end) /
+                          std::max(1, options.vtu_frames - 1);
   double next_frame = 0.0;
 
   // One output point: the time-weighted means of the bin just ended.
@@ -707,13 +751,15 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
       vel = b.top_wall->velocity();
       vel_load = vel;
     }
-    if (!impact) force -= ramp_mass * ramp_acceleration(setup.speed, b.ramp_time, t);  // g mm/ms^2 = N
+    if (!impact)
+      force -= ramp_mass * ramp_acceleration(setup.speed, b.ramp_time, t);  // g mm/ms^2 = N
     const double cord = tension ? cord_section_force(b) : 0.0;
     if (b.cords)
       for (double F : b.cords->forces()) cord_force_max = std::max(cord_force_max, F);
     // Kinetic / internal after 10 % of the loading (quasi-static check).
     const auto& E = m.energies();
-    if (!impact && disp > 0.1 * setup.max_strain * b.gauge_length && E.internal > 0 && m.steps() % 10 == 0) {
+    if (!impact && disp > 0.1 * setup.max_strain * b.gauge_length && E.internal > 0 &&
+        m.steps() % 10 == 0) {
       ke_ie_raw_max = std::max(ke_ie_raw_max, E.kinetic / E.internal);
       last_ke_ie = excess_kinetic_energy(b, vel_load) / E.internal;
       ke_ie_max = std::max(ke_ie_max, last_ke_ie);
@@ -723,7 +769,8 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
       share_taken = true;
       cord_share = force != 0 ? cord / force : 0.0;
     }
-    acc_t += t * dt, acc_d += disp * dt, acc_f += force * dt, acc_c += cord * dt, acc_v += vel * dt, acc_s += support * dt, acc_time += dt;
+    acc_t += t * dt, acc_d += disp * dt, acc_f += force * dt, acc_c += cord * dt, acc_v += vel * dt,
+        acc_s += support * dt, acc_time += dt;
     const double t_next = bin * static_cast<double>(c_time.size());
     if (t >= t_next - 1e-12 * bin) close_bin();
     if (series && m.time() >= next_frame) {
@@ -739,7 +786,8 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
   Result r;
   if (impact) {
     std::vector<double> load(c_force.size()), support_load(c_support.size());
-    for (std::size_t i = 0; i < load.size(); ++i) load[i] = c_force[i] / 1e3, support_load[i] = c_support[i] / 1e3;
+    for (std::size_t i = 0; i < load.size(); ++i)
+      load[i] = c_force[i] / 1e3, support_load[i] = c_support[i] / 1e3;
     r.curve.columns = {{"displacement", "displacement", "mm", c_disp},
                        {"load", "force", "kN", load},
                        {"time", "time", "ms", c_time},
@@ -756,11 +804,14 @@ Result simulate(const models::MaterialSet& material, const Setup& setup, const S
                        {"force", "force", "N", c_force},
                        {"displacement", "displacement", "mm", c_disp},
                        {"time", "time", "ms", c_time}};
-    if (tension) r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
-    else r.curve.columns.push_back({"support_force", "force", "N", c_support});
+    if (tension)
+      r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
+    else
+      r.curve.columns.push_back({"support_force", "force", "N", c_support});
     r.curve.columns.push_back({"kinetic_internal", "ratio", "-", c_ke});
     r.stats.verdict = judge_quasi_static(strain, stress, c_ke_max, setup.max_strain);
-    if (!tension && setup.friction == 0.0 && !b.cords) judge_homogeneous_path(material, setup, strain, stress, r.stats.verdict);
+    if (!tension && setup.friction == 0.0 && !b.cords)
+      judge_homogeneous_path(material, setup, strain, stress, r.stats.verdict);
   }
   RunStats& st = r.stats;
   st.steps = rs.steps;

@@ -5,8 +5,8 @@
 //   tension_x            75 x 20 x 10 mm, 33 x 9 x 6 hexes (2.273 x 2.222 x 1.667 mm: 75/33,
 //                        20/9, 10/6 — the paper's "2.22 x 2.27 x 1.67" read as y x x x z, which
 //                        makes the shared-node cord angle atan(2.222 / (3 * 2.273)) = 18.05 deg,
-//                        Table 1's "~18 deg"), 4 cord layers; both ends pulled at +-v in x with y, z
-//                        fixed on the end faces (§4); nominal stress = end reaction / 200 mm^2,
+//                        Table 1's "~18 deg"), 4 cord layers; both ends pulled at +-v in x with y,
+//                        z fixed on the end faces (§4); nominal stress = end reaction / 200 mm^2,
 //                        nominal strain = elongation / 75 mm, to 40 %.
 //   tension_y            20 x 75 x 10 mm, 9 x 33 x 6 hexes (2.222 x 2.273 x 1.667), same cords
 //                        (still at ~18 deg to x: atan(2.273 / (3 * 2.222)) = 18.83 deg), to 110 %.
@@ -64,7 +64,14 @@
 
 namespace calib::specimens {
 
-enum class Test { tension_x, tension_y, compression_prism, compression_cylinder, drop_hammer, gas_gun };
+enum class Test {
+  tension_x,
+  tension_y,
+  compression_prism,
+  compression_cylinder,
+  drop_hammer,
+  gas_gun
+};
 enum class CordPlacement { none, shared_node, embedded };
 enum class Solver { explicit_dynamics, static_equilibrium };
 
@@ -85,8 +92,9 @@ struct Setup {
   // Cords.
   CordPlacement cords = CordPlacement::shared_node;
   int cord_layers = 4;
-  int cord_k = 3;       // shared_node: cells along x per cell along y
-  int cord_stride = 3;  // shared_node: keep every stride-th diagonal line (spacing = stride cells / k)
+  int cord_k = 3;  // shared_node: cells along x per cell along y
+  int cord_stride =
+      3;  // shared_node: keep every stride-th diagonal line (spacing = stride cells / k)
   // Embedded cords only: the specimen's x axis is cut at this angle (deg, counter-clockwise)
   // from the tyre direction that MaterialSet::cord_angle_deg is measured from, so the cords lie
   // at cord_angle_deg - specimen_angle_deg in specimen axes. Tension at another in-plane angle
@@ -107,11 +115,11 @@ struct Setup {
   // or of the platen (compression), mm/ms = m/s, reached by a smooth ramp of ramp_time ms.
   // Impacts: speed = impactor initial velocity, impactor_mass in g.
   double speed = 0.5;
-  double ramp_time = 0.0;  // ms; 0 -> one wave transit time (computed)
-  double max_strain = 0.40;          // quasi-static: nominal strain at the end of the run
-  double max_displacement = 14.0;    // impacts: stop at this impactor displacement (mm)
-  double impactor_mass = 12.0e3;     // g
-  double friction = 0.778;           // walls ([KM07] §5)
+  double ramp_time = 0.0;          // ms; 0 -> one wave transit time (computed)
+  double max_strain = 0.40;        // quasi-static: nominal strain at the end of the run
+  double max_displacement = 14.0;  // impacts: stop at this impactor displacement (mm)
+  double impactor_mass = 12.0e3;   // g
+  double friction = 0.778;         // walls ([KM07] §5)
   Solver solver = Solver::explicit_dynamics;
   // Explicit controls.
   double tssfac = 0.9;
@@ -121,8 +129,8 @@ struct Setup {
   // critical step: 1.3-1.8x fewer steps than the Flanagan-Belytschko element bound on these
   // meshes for the same curve (tests/specimens). element_bound is the conservative fallback.
   fe::StepEstimate step_estimate = fe::StepEstimate::global_lanczos;
-  double mass_damping = 0.0;   // 1/ms (fe::ModelOptions::mass_damping); reaction then includes it
-  int output_points = 81;      // curve points over the loading
+  double mass_damping = 0.0;  // 1/ms (fe::ModelOptions::mass_damping); reaction then includes it
+  int output_points = 81;     // curve points over the loading
   double cord_share_strain = 0.35;  // strain at which RunStats::cord_force_share is sampled
 
   // The paper's set-up: 0.5 m/s constant speed (§4), impacts as §5.
@@ -134,7 +142,8 @@ struct Setup {
   // cells; same layers and area; cord_cut_length is a length and stays). Note for shared-node
   // cords: [KM07] §8 (Eq. 6) instead changes the cords with the mesh (more, thinner layers);
   // tried for the halved prism with cords (before cord_cut_length), it inverted an element at
-  // 66 % strain (6.11 ms), where these same cords then did at 70 % (6.47 ms); these now run to 75 %.
+  // 66 % strain (6.11 ms), where these same cords then did at 70 % (6.47 ms); these now run to 75
+  // %.
   Setup refined(int factor) const;
 };
 
@@ -158,11 +167,13 @@ enum class QuasiStaticLoss {
   kinetic_energy,      // excess KE / IE above QuasiStaticLimits::kinetic_internal
   load_drop,           // nominal stress fell while the strain rose (the homogeneous response rises)
   newton_failure,      // static path: a load step could not be converged (the curve ends there)
-  tangent_indefinite,  // static path: the tangent lost positive definiteness (set by calib/fe/static's check)
+  tangent_indefinite,  // static path: the tangent lost positive definiteness (set by
+                       // calib/fe/static's check)
   // A rubber-only specimen between frictionless walls, whose fundamental state is homogeneous:
   // the nominal stress left the homogeneous closed form (models/homogeneous.hpp) by more than
   // QuasiStaticLimits::homogeneous_path, i.e. the run follows a bifurcated branch
-  // (docs/prism-bifurcation.md), which can rise and stay slow, so that neither criterion above sees it.
+  // (docs/prism-bifurcation.md), which can rise and stay slow, so that neither criterion above sees
+  // it.
   left_homogeneous_path,
 };
 const char* to_string(QuasiStaticLoss l);
@@ -170,8 +181,9 @@ const char* to_string(QuasiStaticLoss l);
 struct QuasiStaticVerdict {
   bool quasi_static = true;
   QuasiStaticLoss reason = QuasiStaticLoss::none;
-  double lost_at_strain = 0.0;  // nominal strain of the first output point at which the criterion trips
-  std::string detail;           // the measured value against its limit, human-readable
+  double lost_at_strain =
+      0.0;             // nominal strain of the first output point at which the criterion trips
+  std::string detail;  // the measured value against its limit, human-readable
   // Records a loss at `strain` unless an earlier one (smaller strain) is already recorded: the
   // verdict names the first criterion that trips along the loading.
   void lose(QuasiStaticLoss why, double strain, std::string what);
@@ -190,11 +202,11 @@ struct QuasiStaticVerdict {
 //   load_drop 0.02: the nominal stress at a point below (1 - 0.02) x the largest one before it,
 //     from load_drop_from x max strain on, and not back at that peak within the next
 //     load_drop_points points. Measured noise: Setup::fast curves of the four tests never fall
-//     below their running peak at 81 points; the frictional prism at A1 0, A2 6.8 (fits/table1.json's
-//     start) sampled at 401 points dips 1.06 % at 61 % strain (side nodes folding onto the platen)
-//     and is above the peak again at the next point. The frictionless prism of the dynamic case
-//     above falls 21 % and stays down. Every quasi-static test here has a homogeneous
-//     response that rises monotonically with strain (Mooney-Rivlin with Drucker-stable
+//     below their running peak at 81 points; the frictional prism at A1 0, A2 6.8
+//     (fits/table1.json's start) sampled at 401 points dips 1.06 % at 61 % strain (side nodes
+//     folding onto the platen) and is above the peak again at the next point. The frictionless
+//     prism of the dynamic case above falls 21 % and stays down. Every quasi-static test here has a
+//     homogeneous response that rises monotonically with strain (Mooney-Rivlin with Drucker-stable
 //     constants, tension-only cords), so a sustained fall is the specimen giving way (buckling,
 //     a bifurcated or inertial state), not the material. Against the running maximum, not the
 //     previous point: a bin-to-bin wiggle of an explicit curve (time-averaged bins, ~1e-4 of the
@@ -206,43 +218,46 @@ struct QuasiStaticLimits {
   int load_drop_points = 2;      // a fall must last this many more output points (or to the end)
   // |stress / closed form - 1| beyond which a frictionless rubber-only compression run has left
   // its homogeneous path (judged from load_drop_from x max strain on). On the path the explicit
-  // prism and cylinder agree with the closed form to 0.12 % and 0.6 % (docs/verification-matrix.md);
-  // past the bifurcation they fall 10-40 % below it.
+  // prism and cylinder agree with the closed form to 0.12 % and 0.6 %
+  // (docs/verification-matrix.md); past the bifurcation they fall 10-40 % below it.
   double homogeneous_path = 0.02;
 };
 
 // The verdict of a quasi-static curve (columns strain, stress and, for the KE criterion,
 // `ke_ie`: per output point the largest excess KE / IE sampled in its bin; empty = not judged).
-QuasiStaticVerdict judge_quasi_static(const std::vector<double>& strain, const std::vector<double>& stress,
-                                      const std::vector<double>& ke_ie, double max_strain, const QuasiStaticLimits& limits = {});
+QuasiStaticVerdict judge_quasi_static(const std::vector<double>& strain,
+                                      const std::vector<double>& stress,
+                                      const std::vector<double>& ke_ie, double max_strain,
+                                      const QuasiStaticLimits& limits = {});
 
 struct RunStats {
   Solver solver = Solver::explicit_dynamics;
-  long steps = 0;                   // explicit: time steps; static: converged load steps
+  long steps = 0;  // explicit: time steps; static: converged load steps
   // Static path only (calib/fe/static): KINSOL Newton iterations, load steps cut and retried,
   // FD tangent assemblies.
   long newton_iterations = 0, step_cuts = 0, tangent_assemblies = 0;
-  double wall_seconds = 0.0;        // run only
-  double build_seconds = 0.0;       // mesh + model
-  double t_end = 0.0;               // ms
+  double wall_seconds = 0.0;                 // run only
+  double build_seconds = 0.0;                // mesh + model
+  double t_end = 0.0;                        // ms
   double dt_first = 0.0, dt_smallest = 0.0;  // ms
-  double energy_error = 0.0;        // |balance error| / largest energy (fe::EnergyReport)
+  double energy_error = 0.0;                 // |balance error| / largest energy (fe::EnergyReport)
   // Quasi-static check, max over the loading after 10 % of max strain: the kinetic energy of
   // the velocity minus the affine field of the prescribed motion (the ends of a tension
   // specimen move at +-v, so 1/2 M v^2 / 3 is there even in a perfectly quasi-static pull and
   // is no inertia effect), over the internal energy. Raw KE / IE alongside.
   double kinetic_internal_max = 0.0;
   double kinetic_internal_raw_max = 0.0;
-  double cord_force_share = 0.0;    // cord part of the mid-section force at cord_share_strain (tension)
-  double cord_force_max = 0.0;      // N, largest single-cable force over the run
-  double volume_fraction = 0.0;     // r = V_fibres / V_rubber of the cords built
-  double reduced_density = 0.0;     // g/mm^3, rho0 / (1 + r)
-  double cord_angle_deg = 0.0;      // of the cords built (0 without cords)
+  double cord_force_share =
+      0.0;                      // cord part of the mid-section force at cord_share_strain (tension)
+  double cord_force_max = 0.0;  // N, largest single-cable force over the run
+  double volume_fraction = 0.0;  // r = V_fibres / V_rubber of the cords built
+  double reduced_density = 0.0;  // g/mm^3, rho0 / (1 + r)
+  double cord_angle_deg = 0.0;   // of the cords built (0 without cords)
   std::size_t hexes = 0, cables = 0, nodes = 0;
-  double cord_length = 0.0;         // mm, sum of L0
-  double rubber_volume = 0.0;       // mm^3
-  double area0 = 0.0;               // mm^2, the nominal-stress area
-  double gauge_length = 0.0;        // mm
+  double cord_length = 0.0;    // mm, sum of L0
+  double rubber_volume = 0.0;  // mm^3
+  double area0 = 0.0;          // mm^2, the nominal-stress area
+  double gauge_length = 0.0;   // mm
   // Quasi-static tests: whether the curve is a quasi-static one, and from which strain not.
   QuasiStaticVerdict verdict;
 };
@@ -260,19 +275,19 @@ struct Built {
   fe::Model model;
   Setup setup;
   fe::HexSet* rubber = nullptr;
-  fe::CableSet* cords = nullptr;          // nullptr without cords
-  fe::RigidWall* top_wall = nullptr;      // compression: platen / impactor; tension: nullptr
-  fe::RigidWall* bottom_wall = nullptr;   // compression: fixed support
-  fe::NodeSet load_nodes;                 // tension: +end face (reaction measured here); compression: top face
-  fe::NodeSet support_nodes;              // tension: -end face; compression: bottom face
-  int load_dof = 0;                       // 0 = x, 1 = y, 2 = z
-  double gauge_length = 0.0, area0 = 0.0; // mm, mm^2
-  double t_end = 0.0;                     // ms (quasi-static: time to reach max_strain)
-  double ramp_time = 0.0;                 // ms actually used
-  double transit_time = 0.0;              // ms, length / bar-wave speed
+  fe::CableSet* cords = nullptr;         // nullptr without cords
+  fe::RigidWall* top_wall = nullptr;     // compression: platen / impactor; tension: nullptr
+  fe::RigidWall* bottom_wall = nullptr;  // compression: fixed support
+  fe::NodeSet load_nodes;     // tension: +end face (reaction measured here); compression: top face
+  fe::NodeSet support_nodes;  // tension: -end face; compression: bottom face
+  int load_dof = 0;           // 0 = x, 1 = y, 2 = z
+  double gauge_length = 0.0, area0 = 0.0;  // mm, mm^2
+  double t_end = 0.0;                      // ms (quasi-static: time to reach max_strain)
+  double ramp_time = 0.0;                  // ms actually used
+  double transit_time = 0.0;               // ms, length / bar-wave speed
   double volume_fraction = 0.0, reduced_density = 0.0, cord_angle_deg = 0.0, cord_length = 0.0;
   double rubber_volume = 0.0;
-  std::vector<fe::Index> cord_nodes;      // embedded placement: the dependent nodes
+  std::vector<fe::Index> cord_nodes;  // embedded placement: the dependent nodes
   // Loading displacement (mm, >= 0) of the prescribed motion at model time t (ms), each end.
   double prescribed_displacement(double t) const;
 };
@@ -301,6 +316,7 @@ struct SimulateOptions {
 // std::invalid_argument for a Setup that makes no sense. Setup::solver = static_equilibrium
 // solves the same model's equilibrium path (calib/fe/static; quasi-static tests only, walls
 // in stick contact), same curve columns and definitions, at the same strains.
-Result simulate(const models::MaterialSet& material, const Setup& setup, const SimulateOptions& options = {});
+Result simulate(const models::MaterialSet& material, const Setup& setup,
+                const SimulateOptions& options = {});
 
 }  // namespace calib::specimens

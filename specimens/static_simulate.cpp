@@ -14,15 +14,19 @@
 
 namespace calib::specimens::detail {
 
-Result simulate_static(const models::MaterialSet& material, const Setup& setup, const SimulateOptions& options) {
+Result simulate_static(const models::MaterialSet& material, const Setup& setup,
+                       const SimulateOptions& options) {
   if (is_impact(setup.test))
     throw std::invalid_argument(std::string("specimens::simulate: ") + to_string(setup.test) +
-                                " is an impact (a free-mass wall): the static path has no inertia; use the explicit solver");
+                                " is an impact (a free-mass wall): the static path has no inertia; "
+                                "use the explicit solver");
   const auto t0 = std::chrono::steady_clock::now();
   Built b = build(material, setup);
   fe::Model& model = b.model;
-  // (fe::StaticSystem calls Model::initialize() itself: in wall_seconds here, in build_seconds explicitly.)
-  const double build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // (fe::StaticSystem calls Model::initialize() itself: in wall_seconds here, in build_seconds
+  // explicitly.)
+  const double build_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const bool tension = is_tension(setup.test);
   const int np = setup.output_points;
@@ -59,20 +63,27 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
   //   CALIB_STATIC_STATS   = 1   prints the StaticStats time split to stderr (2: and every step)
   if (const char* e = std::getenv("CALIB_STATIC_TANGENT")) {
     const std::string v = e;
-    if (v == "finite_difference" || v == "fd") opt.tangent = fe::StaticTangent::finite_difference;
-    else if (v == "exact") opt.tangent = fe::StaticTangent::exact;
-    else throw std::invalid_argument("CALIB_STATIC_TANGENT must be exact or finite_difference, not '" + v + "'");
+    if (v == "finite_difference" || v == "fd")
+      opt.tangent = fe::StaticTangent::finite_difference;
+    else if (v == "exact")
+      opt.tangent = fe::StaticTangent::exact;
+    else
+      throw std::invalid_argument("CALIB_STATIC_TANGENT must be exact or finite_difference, not '" +
+                                  v + "'");
   }
-  if (const char* e = std::getenv("CALIB_STATIC_MSBSET")) opt.max_setup_calls = std::max(1, std::atoi(e));
+  if (const char* e = std::getenv("CALIB_STATIC_MSBSET"))
+    opt.max_setup_calls = std::max(1, std::atoi(e));
   if (const char* e = std::getenv("CALIB_STATIC_RESMON")) opt.residual_monitor = std::atof(e);
-  if (const char* e = std::getenv("CALIB_STATIC_SETUP_EACH_STEP")) opt.setup_each_step = std::atoi(e) != 0;
+  if (const char* e = std::getenv("CALIB_STATIC_SETUP_EACH_STEP"))
+    opt.setup_each_step = std::atoi(e) != 0;
 
   std::vector<double> c_time, c_disp, c_force, c_cord, c_support;
   double cord_share = 0, cord_force_max = 0;
   bool share_taken = false;
   const double share_disp = setup.cord_share_strain * b.gauge_length;
   double prev_disp = 0, prev_force = 0, prev_cord = 0;
-  const std::vector<fe::Index> conn = options.vtu_dir ? flat_connectivity(b.rubber->connectivity()) : std::vector<fe::Index>{};
+  const std::vector<fe::Index> conn =
+      options.vtu_dir ? flat_connectivity(b.rubber->connectivity()) : std::vector<fe::Index>{};
   std::optional<fe::PvdSeries> series;
   if (options.vtu_dir) series.emplace(*options.vtu_dir, to_string(setup.test));
   const double frame_dt = b.t_end / std::max(1, options.vtu_frames - 1);
@@ -86,7 +97,9 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
   auto measure = [&](fe::Model&, const fe::StaticState& s) {
     const double t = s.time();
     if (s.positive_definite && !*s.positive_definite && !indefinite_at)
-      indefinite_at = (tension ? 2.0 * b.prescribed_displacement(t) : b.prescribed_displacement(t)) / b.gauge_length;
+      indefinite_at =
+          (tension ? 2.0 * b.prescribed_displacement(t) : b.prescribed_displacement(t)) /
+          b.gauge_length;
     // Same definitions as the explicit run (specimen.cpp simulate()): tension = elongation (both
     // ends move) and the reaction at the +end face along the load; compression = platen travel
     // and the normal force on the platen.
@@ -101,7 +114,8 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
       // takes the first step past it, which is the same point within its dt).
       share_taken = true;
       const double w = disp > prev_disp ? (share_disp - prev_disp) / (disp - prev_disp) : 1.0;
-      const double Fi = prev_force + w * (force - prev_force), Ci = prev_cord + w * (cord - prev_cord);
+      const double Fi = prev_force + w * (force - prev_force),
+                   Ci = prev_cord + w * (cord - prev_cord);
       cord_share = Fi != 0 ? Ci / Fi : 0.0;
     }
     prev_disp = disp, prev_force = force, prev_cord = cord;
@@ -128,19 +142,24 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
     newton_failure = f;
   }
   if (std::getenv("CALIB_STATIC_STATS"))
-    std::fprintf(stderr,
-                 "[static] %s: tangent %s, msbset %d: %d steps (%d cut), %d Newton, %d tangents (%d residuals inside), "
-                 "%d factorisations (%d LDLT), %d residuals; wall %.2f s = tangent %.2f + symbolic %.2f + numeric %.2f + solve %.2f + "
-                 "residual %.2f (FD residuals included in both) + other; %ld free / %ld constrained DOFs\n",
-                 to_string(setup.test), opt.tangent == fe::StaticTangent::exact ? "exact" : "finite_difference",
-                 opt.max_setup_calls, ss.steps, ss.failed_steps, ss.newton_iterations, ss.tangent_assemblies,
-                 ss.tangent_residual_evaluations, ss.factorizations, ss.ldlt_factorizations, ss.residual_evaluations, ss.wall_seconds,
-                 ss.tangent_seconds, ss.symbolic_seconds, ss.numeric_seconds, ss.solve_seconds, ss.residual_seconds,
-                 ss.free_dofs, ss.constrained_dofs);
+    std::fprintf(
+        stderr,
+        "[static] %s: tangent %s, msbset %d: %d steps (%d cut), %d Newton, %d tangents (%d "
+        "residuals inside), "
+        "%d factorisations (%d LDLT), %d residuals; wall %.2f s = tangent %.2f + symbolic %.2f + "
+        "numeric %.2f + solve %.2f + "
+        "residual %.2f (FD residuals included in both) + other; %ld free / %ld constrained DOFs\n",
+        to_string(setup.test),
+        opt.tangent == fe::StaticTangent::exact ? "exact" : "finite_difference",
+        opt.max_setup_calls, ss.steps, ss.failed_steps, ss.newton_iterations, ss.tangent_assemblies,
+        ss.tangent_residual_evaluations, ss.factorizations, ss.ldlt_factorizations,
+        ss.residual_evaluations, ss.wall_seconds, ss.tangent_seconds, ss.symbolic_seconds,
+        ss.numeric_seconds, ss.solve_seconds, ss.residual_seconds, ss.free_dofs,
+        ss.constrained_dofs);
   if (const char* e = std::getenv("CALIB_STATIC_STATS"); e && std::string(e) == "2")
     for (const auto& si : ss.step_info) {
-      std::fprintf(stderr, "  t %.4f: %d it, %d setups, %d passes:", si.t, si.newton_iterations, si.tangent_setups,
-                   si.contact_passes);
+      std::fprintf(stderr, "  t %.4f: %d it, %d setups, %d passes:", si.t, si.newton_iterations,
+                   si.tangent_setups, si.contact_passes);
       for (double rr : si.residual_history) std::fprintf(stderr, " %.0e", rr);
       std::fprintf(stderr, "\n");
     }
@@ -156,25 +175,32 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup, 
                      {"force", "force", "N", c_force},
                      {"displacement", "displacement", "mm", c_disp},
                      {"time", "time", "ms", c_time}};
-  if (tension) r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
-  else r.curve.columns.push_back({"support_force", "force", "N", c_support});
+  if (tension)
+    r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
+  else
+    r.curve.columns.push_back({"support_force", "force", "N", c_support});
   // No inertia on the static path: the quasi-static check column is identically 0.
-  r.curve.columns.push_back({"kinetic_internal", "ratio", "-", std::vector<double>(c_time.size(), 0.0)});
+  r.curve.columns.push_back(
+      {"kinetic_internal", "ratio", "-", std::vector<double>(c_time.size(), 0.0)});
 
   RunStats& st = r.stats;
   st.verdict = judge_quasi_static(strain, stress, {}, setup.max_strain);
   if (newton_failure) {
     // The first output point the path did not reach (output points at k * output_dt).
-    const double t_fail = std::min(b.t_end, (std::floor(c_time.back() / opt.output_dt + 1e-9) + 1.0) * opt.output_dt);
-    const double d_fail = tension ? 2.0 * b.prescribed_displacement(t_fail) : b.prescribed_displacement(t_fail);
-    st.verdict.lose(QuasiStaticLoss::newton_failure, d_fail / b.gauge_length, newton_failure->what());
+    const double t_fail =
+        std::min(b.t_end, (std::floor(c_time.back() / opt.output_dt + 1e-9) + 1.0) * opt.output_dt);
+    const double d_fail =
+        tension ? 2.0 * b.prescribed_displacement(t_fail) : b.prescribed_displacement(t_fail);
+    st.verdict.lose(QuasiStaticLoss::newton_failure, d_fail / b.gauge_length,
+                    newton_failure->what());
   }
   // A tangent that is no longer positive definite: past a bifurcation or limit point the path
   // goes on as an unstable equilibrium (the fundamental path an implicit peer follows), which a
   // real specimen leaves.
   if (indefinite_at)
     st.verdict.lose(QuasiStaticLoss::tangent_indefinite, *indefinite_at,
-                    "the tangent stiffness of the free DOFs is not positive definite: the equilibrium path has passed a "
+                    "the tangent stiffness of the free DOFs is not positive definite: the "
+                    "equilibrium path has passed a "
                     "bifurcation or limit point (the states past it are unstable)");
   st.solver = Solver::static_equilibrium;
   st.steps = newton_failure ? static_cast<long>(c_time.size()) - 1 : ss.steps;

@@ -1,5 +1,6 @@
-// The static-equilibrium path of the virtual laboratory (Setup::solver == Solver::static_equilibrium):
-// specimens::simulate() dispatches here. Internal to specimens/ (not part of the public API).
+// The static-equilibrium path of the virtual laboratory (Setup::solver ==
+// Solver::static_equilibrium): specimens::simulate() dispatches here. Internal to specimens/ (not
+// part of the public API).
 //
 // The model is specimens::build()'s, unchanged; calib/fe/static (static_solver.hpp) solves it as
 // a sequence of equilibrium states along the same prescribed motion: every prescribed-velocity
@@ -20,9 +21,11 @@ namespace calib::specimens::detail {
 
 // Defined in specimen.cpp (shared by both solvers, so that the curves have one definition).
 double cord_mid_section_force(const Built& b);
-void write_vtu_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn, double t);
+void write_vtu_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn,
+                     double t);
 
 // Quasi-static tests only (impacts are dynamic: std::invalid_argument).
-Result simulate_static(const models::MaterialSet& material, const Setup& setup, const SimulateOptions& options);
+Result simulate_static(const models::MaterialSet& material, const Setup& setup,
+                       const SimulateOptions& options);
 
 }  // namespace calib::specimens::detail

@@ -8,13 +8,15 @@
 namespace calib::specimens {
 
 std::vector<Test> synthetic_tests() {
-  return {Test::tension_x, Test::tension_y, Test::compression_prism, Test::drop_hammer, Test::gas_gun};
+  return {Test::tension_x, Test::tension_y, Test::compression_prism, Test::drop_hammer,
+          Test::gas_gun};
 }
 
 std::string measured_column(Test t) { return is_impact(t) ? "load" : "stress"; }
 
 std::vector<std::string> synthetic_columns(Test t) {
-  return is_impact(t) ? std::vector<std::string>{"displacement", "load", "time"} : std::vector<std::string>{"strain", "stress", "time"};
+  return is_impact(t) ? std::vector<std::string>{"displacement", "load", "time"}
+                      : std::vector<std::string>{"strain", "stress", "time"};
 }
 
 models::MaterialSet table1_material() {
@@ -26,7 +28,8 @@ models::MaterialSet table1_material() {
   return m;
 }
 
-void add_multiplicative_noise(Curve& c, const std::string& column, double sigma, std::uint32_t seed) {
+void add_multiplicative_noise(Curve& c, const std::string& column, double sigma,
+                              std::uint32_t seed) {
   std::vector<double>* y = nullptr;
   for (auto& col : c.columns)
     if (col.name == column) y = &col.values;
@@ -34,7 +37,8 @@ void add_multiplicative_noise(Curve& c, const std::string& column, double sigma,
   std::mt19937 gen(seed);
   auto uniform = [&] { return (static_cast<double>(gen()) + 0.5) / 4294967296.0; };  // (0, 1)
   for (std::size_t i = 1; i < y->size(); ++i) {
-    const double z = std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * std::numbers::pi * uniform());
+    const double z =
+        std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * std::numbers::pi * uniform());
     (*y)[i] *= 1.0 + sigma * z;
   }
 }

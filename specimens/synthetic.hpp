@@ -33,6 +33,7 @@ models::MaterialSet table1_material();
 // standard) through Box-Muller (our own, because std::normal_distribution is not specified
 // bit-for-bit across library versions); the first point (zero load) is left as is.
 // Deterministic for a given seed on every platform.
-void add_multiplicative_noise(Curve& c, const std::string& column, double sigma, std::uint32_t seed);
+void add_multiplicative_noise(Curve& c, const std::string& column, double sigma,
+                              std::uint32_t seed);
 
 }  // namespace calib::specimens

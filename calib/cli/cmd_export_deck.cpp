@@ -60,33 +60,47 @@ CurveDiff compare(const specimens::Curve& calib_curve, const specimens::Curve& c
 
 Action add_export_deck(CLI::App& app) {
   auto a = std::make_shared<ExportDeckArgs>();
-  app.add_option("test", a->test, "tension_x | tension_y | compression_prism | compression_cylinder | drop_hammer | gas_gun")
+  app.add_option(
+         "test", a->test,
+         "tension_x | tension_y | compression_prism | compression_cylinder | drop_hammer | gas_gun")
       ->required();
-  app.add_option("--params", a->params, "material JSON (params.json of calib fit): A1, A2, nu, cord_E, cord_area, ...")
+  app.add_option("--params", a->params,
+                 "material JSON (params.json of calib fit): A1, A2, nu, cord_E, cord_area, ...")
       ->required();
   app.add_option("--out", a->out, "output directory (default .)");
   app.add_option("--name", a->name, "file stem (default: the test name)");
-  const CLI::Option* format = add_format_option(app, a->formats, {"lsdyna", "calculix"},
-                                                "lsdyna (<name>.k) and/or calculix (<name>.inp); default both, impacts lsdyna only");
-  app.add_option("--cords", a->cords, "cord placement: shared_node (paper) | embedded (CalculiX only) | none");
-  app.add_option("--loading", a->speed_mode, "LS-DYNA loading: fast (smooth ramp, what calib runs) | paper (0.5 m/s)")
+  const CLI::Option* format = add_format_option(
+      app, a->formats, {"lsdyna", "calculix"},
+      "lsdyna (<name>.k) and/or calculix (<name>.inp); default both, impacts lsdyna only");
+  app.add_option("--cords", a->cords,
+                 "cord placement: shared_node (paper) | embedded (CalculiX only) | none");
+  app.add_option("--loading", a->speed_mode,
+                 "LS-DYNA loading: fast (smooth ramp, what calib runs) | paper (0.5 m/s)")
       ->check(CLI::IsMember({"fast", "paper"}));
-  app.add_option("--specimen-angle", a->specimen_angle, "embedded cords: specimen cut at this angle (deg) to the tyre direction");
-  app.add_option("--max-strain", a->max_strain, "quasi-static tests: nominal strain at the end of the loading");
-  app.add_option("--refine", a->refine, "divide every element size by this factor")->check(CLI::PositiveNumber);
-  app.add_flag("--run-ccx", a->run_ccx, "run the CalculiX deck with ccx here, write <name>_ccx.csv, compare with calib simulate");
-  app.add_option("--ccx-threads", a->ccx_threads, "OMP threads for ccx")->check(CLI::PositiveNumber);
+  app.add_option("--specimen-angle", a->specimen_angle,
+                 "embedded cords: specimen cut at this angle (deg) to the tyre direction");
+  app.add_option("--max-strain", a->max_strain,
+                 "quasi-static tests: nominal strain at the end of the loading");
+  app.add_option("--refine", a->refine, "divide every element size by this factor")
+      ->check(CLI::PositiveNumber);
+  app.add_flag(
+      "--run-ccx", a->run_ccx,
+      "run the CalculiX deck with ccx here, write <name>_ccx.csv, compare with calib simulate");
+  app.add_option("--ccx-threads", a->ccx_threads, "OMP threads for ccx")
+      ->check(CLI::PositiveNumber);
   app.footer(
       "Example:\n  calib export-deck tension_y --params fits/out/table1/params.json --out decks\n"
       "  calib export-deck tension_y --params p.json --format calculix --run-ccx --json\n"
       "  calib export-deck drop_hammer --params p.json --format lsdyna --out decks\n"
-      "The plate impact and full-scale decks: calib validate plate-impact|full-scale --params p.json --deck-only --out decks");
+      "The plate impact and full-scale decks: calib validate plate-impact|full-scale --params "
+      "p.json --deck-only --out decks");
   return [a, format](const CommonFlags& flags) {
     namespace sp = calib::specimens;
     namespace fs = std::filesystem;
     if (a->test == "plate-impact" || a->test == "full-scale")
-      throw std::invalid_argument("the deck of the " + a->test + " validation case is written by `calib validate " +
-                                  a->test + " --params FILE --deck-only --out DIR`, which takes that run's options");
+      throw std::invalid_argument(
+          "the deck of the " + a->test + " validation case is written by `calib validate " +
+          a->test + " --params FILE --deck-only --out DIR`, which takes that run's options");
     const sp::Test t = sp::test_from_string(a->test);
     const models::MaterialSet m = io::read_material_params(a->params);
     sp::Setup s = a->speed_mode == "paper" ? sp::Setup::paper(t) : sp::Setup::fast(t);
@@ -98,20 +112,25 @@ Action add_export_deck(CLI::App& app) {
     }
     if (a->refine > 1) s = s.refined(a->refine);
     const std::string stem = a->name.empty() ? std::string(sp::to_string(t)) : a->name;
-    if (stem.find('/') != std::string::npos) throw std::invalid_argument("--name must be a file stem without '/'");
+    if (stem.find('/') != std::string::npos)
+      throw std::invalid_argument("--name must be a file stem without '/'");
     const bool want_dyna = std::count(a->formats.begin(), a->formats.end(), "lsdyna") > 0;
     bool want_ccx = std::count(a->formats.begin(), a->formats.end(), "calculix") > 0;
     if (sp::is_impact(t) && want_ccx) {
-      if (format->count() == 0 && !a->run_ccx) want_ccx = false;  // the default: impacts get LS-DYNA only
-      else throw std::invalid_argument(std::string(sp::to_string(t)) + " is an impact: CalculiX decks are written for the "
-                                       "quasi-static tests only (use --format lsdyna)");
+      if (format->count() == 0 && !a->run_ccx)
+        want_ccx = false;  // the default: impacts get LS-DYNA only
+      else
+        throw std::invalid_argument(std::string(sp::to_string(t)) +
+                                    " is an impact: CalculiX decks are written for the "
+                                    "quasi-static tests only (use --format lsdyna)");
     }
     if (a->run_ccx && !want_ccx) throw std::invalid_argument("--run-ccx needs --format calculix");
 
     // Build every text before writing any file: a rejected set-up leaves nothing behind.
     std::vector<std::pair<fs::path, std::string>> files;
     std::optional<sp::calculix::Deck> deck;
-    if (want_dyna) files.emplace_back(fs::path(a->out) / (stem + ".k"), sp::lsdyna_specimen_deck(m, s));
+    if (want_dyna)
+      files.emplace_back(fs::path(a->out) / (stem + ".k"), sp::lsdyna_specimen_deck(m, s));
     if (want_ccx) {
       deck = sp::calculix_specimen_deck(m, s);
       files.emplace_back(fs::path(a->out) / (stem + ".inp"), sp::calculix::deck_text(*deck));
@@ -125,8 +144,11 @@ Action add_export_deck(CLI::App& app) {
     if (deck) {
       std::size_t springs = 0;
       for (const auto& g : deck->springs) springs += g.ends.size();
-      j["calculix"] = {{"nodes", deck->coordinates.size()}, {"hexes", deck->hexes.size()}, {"springs", springs},
-                       {"spring_groups", deck->springs.size()}, {"ties", deck->ties.size()},
+      j["calculix"] = {{"nodes", deck->coordinates.size()},
+                       {"hexes", deck->hexes.size()},
+                       {"springs", springs},
+                       {"spring_groups", deck->springs.size()},
+                       {"ties", deck->ties.size()},
                        {"element", std::string(sp::calculix::to_string(deck->element))}};
     }
     if (!flags.quiet && !flags.json)
@@ -135,26 +157,35 @@ Action add_export_deck(CLI::App& app) {
     int code = kOk;
     if (a->run_ccx) {
       const auto exe = sp::calculix::find_ccx();
-      if (!exe) throw std::invalid_argument("--run-ccx: ccx not found (install calculix-ccx or set CALIB_CCX)");
-      if (!flags.quiet && !flags.json) fmt::print(stderr, "running ccx on {} ...\n", files.back().first.string());
+      if (!exe)
+        throw std::invalid_argument(
+            "--run-ccx: ccx not found (install calculix-ccx or set CALIB_CCX)");
+      if (!flags.quiet && !flags.json)
+        fmt::print(stderr, "running ccx on {} ...\n", files.back().first.string());
       nlohmann::json cj;
       try {
-        const sp::calculix::RunResult r = sp::calculix::run(*deck, {.ccx = *exe, .threads = a->ccx_threads});
+        const sp::calculix::RunResult r =
+            sp::calculix::run(*deck, {.ccx = *exe, .threads = a->ccx_threads});
         const sp::Curve ccx_curve = sp::curve_from_calculix(r, m, s);
         const fs::path csv = fs::path(a->out) / (stem + "_ccx.csv");
         io::write_file_atomically(csv, sp::curve_csv(ccx_curve));
         names.push_back(csv.string());
         const sp::Result own = sp::simulate(m, s);
         const CurveDiff d = compare(own.curve, ccx_curve);
-        cj = {{"wall_s", r.wall_seconds},         {"final_strain", s.max_strain * r.final_time},
-              {"increments", ccx_curve.size() - 1}, {"max_diff_of_peak", d.max_of_peak},
-              {"at_strain", d.at_strain},         {"peak_stress", d.peak},
+        cj = {{"wall_s", r.wall_seconds},
+              {"final_strain", s.max_strain * r.final_time},
+              {"increments", ccx_curve.size() - 1},
+              {"max_diff_of_peak", d.max_of_peak},
+              {"at_strain", d.at_strain},
+              {"peak_stress", d.peak},
               {"points", d.points}};
         if (!flags.quiet && !flags.json)
-          fmt::print(stderr, "ccx: {:.1f} s, {} increments to strain {:.3f}; calib vs ccx: max |d sigma| {:.2f} % of peak "
+          fmt::print(stderr,
+                     "ccx: {:.1f} s, {} increments to strain {:.3f}; calib vs ccx: max |d sigma| "
+                     "{:.2f} % of peak "
                      "{:.4g} MPa at strain {:.3f}; wrote {}\n",
-                     r.wall_seconds, ccx_curve.size() - 1, s.max_strain * r.final_time, 100 * d.max_of_peak, d.peak,
-                     d.at_strain, csv.string());
+                     r.wall_seconds, ccx_curve.size() - 1, s.max_strain * r.final_time,
+                     100 * d.max_of_peak, d.peak, d.at_strain, csv.string());
       } catch (const sp::calculix::RunError& e) {
         cj = {{"error", e.what()}};
         if (!flags.json) fmt::print(stderr, "ccx failed: {}\n", e.what());

@@ -1,6 +1,7 @@
-// calib fit DEF [--resume] [--out DIR] [--threads N]: run a fit definition (calib/fit/definition.hpp,
-// fits/README.md) through the FE specimens, one progress line per iteration on stderr, outputs in
-// the definition's output folder (params.json, report.md, SVG plots, LS-DYNA / Abaqus cards).
+// calib fit DEF [--resume] [--out DIR] [--threads N]: run a fit definition
+// (calib/fit/definition.hpp, fits/README.md) through the FE specimens, one progress line per
+// iteration on stderr, outputs in the definition's output folder (params.json, report.md, SVG
+// plots, LS-DYNA / Abaqus cards).
 #include "calib/cli/command.hpp"
 #include "calib/cli/progress.hpp"
 #include "calib/fit/calibrate.hpp"
@@ -19,7 +20,6 @@
 
 namespace calib::cli {
 
-
 namespace {
 struct FitArgs {
   std::string definition;
@@ -37,7 +37,8 @@ Action add_fit(CLI::App& app) {
   app.add_option("--threads", a->threads, "OpenMP threads for the simulations (0 = default)");
   app.footer(
       "Example:\n  calib fit fits/table1.json\n"
-      "  calib fit fits/table1.json --resume          # continue from fits/out/table1/checkpoint.json\n"
+      "  calib fit fits/table1.json --resume          # continue from "
+      "fits/out/table1/checkpoint.json\n"
       "  calib fit fits/table1.json --out /tmp/t1 --json --quiet");
   return [a](const CommonFlags& flags) {
     // Everything in the definition (schema, bounds, specimen names and settings, the curves it
@@ -55,7 +56,8 @@ Action add_fit(CLI::App& app) {
       }
     };
     fit::FitDefinition def = checked([&] { return fit::load_definition(a->definition); });
-    const auto prepared = checked([&] { return fit::prepare_stages(def, fit::default_registry()); });
+    const auto prepared =
+        checked([&] { return fit::prepare_stages(def, fit::default_registry()); });
     if (a->threads > 0) {
       def.optimizer.threads = a->threads;
       for (auto& s : def.stages) s.optimizer.threads = a->threads;
@@ -76,7 +78,8 @@ Action add_fit(CLI::App& app) {
     ro.checkpoint = rank == 0;
     ro.progress = shown.quiet ? nullptr : &std::cerr;
     if (rank == 0 && ranks > 1 && !shown.quiet)
-      std::cerr << fmt::format("calib fit {}: simulations spread over {} MPI ranks\n", def.name, ranks);
+      std::cerr << fmt::format("calib fit {}: simulations spread over {} MPI ranks\n", def.name,
+                               ranks);
     // On a terminal: a bar over the iteration budget, the per-iteration lines printed above it.
     ProgressBar bar(progress_wanted(shown), "fit " + def.name, /*eta_bound=*/true);
     std::optional<BarLineStream> lines;
@@ -85,7 +88,8 @@ Action add_fit(CLI::App& app) {
       ro.progress = &*lines;
       ro.on_progress = [&bar](double f) { bar.update(f); };
     }
-    const std::filesystem::path out = a->out.empty() ? def.output_dir : std::filesystem::path(a->out);
+    const std::filesystem::path out =
+        a->out.empty() ? def.output_dir : std::filesystem::path(a->out);
     ro.output_dir = out;
     std::optional<fit::FitResult> result;
     try {
@@ -118,14 +122,19 @@ Action add_fit(CLI::App& app) {
     if (rank != 0) return r.converged ? kOk : kNotConverged;
     const auto files = fit::write_outputs(r, def, out);
     if (!flags.quiet) {
-      std::cerr << fmt::format("calib fit {}: {} in {} iterations, cost {:.6g}, {:.1f} s, {} rejected trial points\n", r.name,
-                               r.converged ? "converged" : "NOT converged", r.iterations, r.cost, r.wall_s, r.failed_points);
-      for (const auto& p : r.parameters.rows()) std::cerr << fmt::format("  {:<15} {:.6g} {}\n", p.name, p.value, p.unit);
+      std::cerr << fmt::format(
+          "calib fit {}: {} in {} iterations, cost {:.6g}, {:.1f} s, {} rejected trial points\n",
+          r.name, r.converged ? "converged" : "NOT converged", r.iterations, r.cost, r.wall_s,
+          r.failed_points);
+      for (const auto& p : r.parameters.rows())
+        std::cerr << fmt::format("  {:<15} {:.6g} {}\n", p.name, p.value, p.unit);
       for (const auto& s : r.stages) {
-        for (const auto& q : s.quasi_static) std::cerr << "  [" << s.name << "] quasi-static guard: " << q.text() << "\n";
+        for (const auto& q : s.quasi_static)
+          std::cerr << "  [" << s.name << "] quasi-static guard: " << q.text() << "\n";
         for (const auto& f : s.ident.flags) std::cerr << "  [" << s.name << "] " << f << "\n";
       }
-      std::cerr << "  Drucker: " << (r.drucker.stable ? "stable" : "UNSTABLE") << "\n  wrote " << files.size() << " files to " << out.string() << "\n";
+      std::cerr << "  Drucker: " << (r.drucker.stable ? "stable" : "UNSTABLE") << "\n  wrote "
+                << files.size() << " files to " << out.string() << "\n";
     }
     if (flags.json) {
       nlohmann::json j = fit::result_json(r);

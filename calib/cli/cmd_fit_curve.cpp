@@ -33,28 +33,33 @@ struct FitCurveArgs {
 
 // The i-th value of a per-curve option given 0 times (default), once (for all) or per curve.
 template <class T>
-T per_curve(const std::vector<T>& v, std::size_t i, std::size_t n, const T& fallback, const char* name) {
+T per_curve(const std::vector<T>& v, std::size_t i, std::size_t n, const T& fallback,
+            const char* name) {
   if (v.empty()) return fallback;
   if (v.size() == 1) return v[0];
   if (v.size() != n)
-    throw std::invalid_argument(fmt::format("{} given {} times for {} CSV files: give it once or once per file", name,
-                                            v.size(), n));
+    throw std::invalid_argument(fmt::format(
+        "{} given {} times for {} CSV files: give it once or once per file", name, v.size(), n));
   return v[i];
 }
 
 int run(const FitCurveArgs& a, const CommonFlags& flags) {
   using models::Mode;
   fit::CurveFitOptions opt;
-  if (a.method == "lsdyna") opt.method = fit::CurveFitOptions::Method::lsdyna;
-  else if (a.method != "ceres") throw std::invalid_argument("--method must be lsdyna or ceres, not '" + a.method + "'");
+  if (a.method == "lsdyna")
+    opt.method = fit::CurveFitOptions::Method::lsdyna;
+  else if (a.method != "ceres")
+    throw std::invalid_argument("--method must be lsdyna or ceres, not '" + a.method + "'");
   opt.nu = a.nu;
   opt.stable = a.stable;
   opt.relative = a.relative;
-  if (a.nu && !(*a.nu > -1.0 && *a.nu < 0.5)) throw std::invalid_argument("--nu must lie in (-1, 0.5)");
+  if (a.nu && !(*a.nu > -1.0 && *a.nu < 0.5))
+    throw std::invalid_argument("--nu must lie in (-1, 0.5)");
   if (a.nonneg) opt.lower[0] = opt.lower[1] = 0.0;
   auto bounds = [&](const std::vector<double>& b, int k, const char* name) {
     if (b.empty()) return;
-    if (b.size() != 2) throw std::invalid_argument(fmt::format("{} takes two values: lower,upper", name));
+    if (b.size() != 2)
+      throw std::invalid_argument(fmt::format("{} takes two values: lower,upper", name));
     opt.lower[k] = b[0];
     opt.upper[k] = b[1];
   };
@@ -74,29 +79,38 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
     std::string mode_name = per_curve<std::string>(a.modes, i, n, "", "--mode");
     if (!mode_name.empty()) ns.mode = mode_name;
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    if (const double g = per_curve<double>(a.gauge_lengths, i, n, nan, "--gauge-length"); !std::isnan(g)) ns.gauge_length_mm = g;
-    if (const double ar = per_curve<double>(a.areas, i, n, nan, "--area"); !std::isnan(ar)) ns.area_mm2 = ar;
+    if (const double g = per_curve<double>(a.gauge_lengths, i, n, nan, "--gauge-length");
+        !std::isnan(g))
+      ns.gauge_length_mm = g;
+    if (const double ar = per_curve<double>(a.areas, i, n, nan, "--area"); !std::isnan(ar))
+      ns.area_mm2 = ar;
     // Test-machine files (force-displacement, true stress-strain) become nominal here.
     const io::Curve c = io::read_nominal_curve(a.csv[i], ns);
     fit::CurveData d;
     d.label = a.csv[i];
     // read_nominal_curve has checked that a metadata "mode" is a string.
     if (mode_name.empty()) mode_name = c.meta.value("mode", std::string("uniaxial"));
-    // make-synthetic and lab metadata say which way the uniaxial test went; the fit mode is uniaxial.
-    const std::string fit_mode = io::is_uniaxial_mode(mode_name) ? std::string("uniaxial") : mode_name;
+    // make-synthetic and lab metadata say which way the uniaxial test went; the fit mode is
+    // uniaxial.
+    const std::string fit_mode =
+        io::is_uniaxial_mode(mode_name) ? std::string("uniaxial") : mode_name;
     if (!models::parse_mode(fit_mode, d.mode)) {
-      const std::string where = a.modes.empty() ? (c.meta_path.empty() ? a.csv[i] : c.meta_path + ": /mode") : a.csv[i] + ": --mode";
-      throw std::invalid_argument(where + ": mode '" + mode_name +
-                                  "' is not uniaxial (uniaxial_tension, uniaxial_compression), equibiaxial or planar");
+      const std::string where = a.modes.empty()
+                                    ? (c.meta_path.empty() ? a.csv[i] : c.meta_path + ": /mode")
+                                    : a.csv[i] + ": --mode";
+      throw std::invalid_argument(
+          where + ": mode '" + mode_name +
+          "' is not uniaxial (uniaxial_tension, uniaxial_compression), equibiaxial or planar");
     }
     d.weight = per_curve<double>(a.weights, i, n, 1.0, "--weight");
     if (!(d.weight > 0.0)) throw std::invalid_argument(a.csv[i] + ": --weight must be positive");
     const std::vector<double> lambda = c.stretch();
     for (std::size_t k = 0; k < lambda.size(); ++k) {
       if (lambda[k] <= 0.0)
-        throw io::InputError(a.csv[i], k < c.lines.size() ? c.lines[k] : 0, io::column_field(c.x_name, c.x_column),
-                             io::InputRule::bad_conversion,
-                             fmt::format("stretch {} is not positive (nominal strain <= -100 %)", lambda[k]));
+        throw io::InputError(
+            a.csv[i], k < c.lines.size() ? c.lines[k] : 0, io::column_field(c.x_name, c.x_column),
+            io::InputRule::bad_conversion,
+            fmt::format("stretch {} is not positive (nominal strain <= -100 %)", lambda[k]));
       if (lambda[k] > a.max_stretch || lambda[k] < a.min_stretch) continue;
       d.stretch.push_back(lambda[k]);
       d.stress.push_back(c.y[k]);
@@ -118,7 +132,8 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
   nlohmann::json r2 = nlohmann::json::object(), per = nlohmann::json::array();
   for (std::size_t i = 0; i < curves.size(); ++i) {
     std::string key = models::to_string(curves[i].mode);
-    for (int dup = 2; r2.contains(key); ++dup) key = fmt::format("{}#{}", models::to_string(curves[i].mode), dup);
+    for (int dup = 2; r2.contains(key); ++dup)
+      key = fmt::format("{}#{}", models::to_string(curves[i].mode), dup);
     r2[key] = r.r2[i];
     per.push_back({{"file", curves[i].label},
                    {"mode", models::to_string(curves[i].mode)},
@@ -143,16 +158,17 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
   if (flags.json) {
     print_json(j);
   } else if (!flags.quiet) {
-    fmt::print("fit-curve ({}, {}): A1 = {:.6g} MPa, A2 = {:.6g} MPa  (mu0 = {:.6g} MPa)\n", a.method,
-               j["formulation"].get<std::string>(), r.A1, r.A2, 2.0 * (r.A1 + r.A2));
+    fmt::print("fit-curve ({}, {}): A1 = {:.6g} MPa, A2 = {:.6g} MPa  (mu0 = {:.6g} MPa)\n",
+               a.method, j["formulation"].get<std::string>(), r.A1, r.A2, 2.0 * (r.A1 + r.A2));
     for (std::size_t i = 0; i < curves.size(); ++i)
-      fmt::print("  {:<12} {:<40} {:3d} points, stretch {:.3g}..{:.3g}: R^2 = {:.5f}, rms = {:.4g} MPa\n",
-                 models::to_string(curves[i].mode), curves[i].label, curves[i].stretch.size(),
-                 curves[i].stretch.front(), curves[i].stretch.back(), r.r2[i], r.rms[i]);
+      fmt::print(
+          "  {:<12} {:<40} {:3d} points, stretch {:.3g}..{:.3g}: R^2 = {:.5f}, rms = {:.4g} MPa\n",
+          models::to_string(curves[i].mode), curves[i].label, curves[i].stretch.size(),
+          curves[i].stretch.front(), curves[i].stretch.back(), r.r2[i], r.rms[i]);
     for (std::size_t i = 0; i < curves.size(); ++i)
       for (const auto& cv : conversions[i])
-        fmt::print("  {}: {} -> {}: {}\n", curves[i].label, cv.value("column", std::string()), cv.value("to", std::string()),
-                   cv.value("rule", std::string()));
+        fmt::print("  {}: {} -> {}: {}\n", curves[i].label, cv.value("column", std::string()),
+                   cv.value("to", std::string()), cv.value("rule", std::string()));
     print_drucker_text(dr);
     if (!a.out.empty()) fmt::print("  written: {}\n", a.out);
   }
@@ -164,32 +180,40 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
 Action add_fit_curve(CLI::App& app) {
   auto a = std::make_shared<FitCurveArgs>();
   app.add_option("csv", a->csv,
-                 "curve files: stretch, nominal or true strain, or displacement; nominal or true stress, or force "
+                 "curve files: stretch, nominal or true strain, or displacement; nominal or true "
+                 "stress, or force "
                  "(README: Input curves: accepted forms)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--mode", a->modes, "uniaxial|equibiaxial|planar, once for all files or once per file (default: the "
-                                      "metadata's mode, else uniaxial)")
+  app.add_option("--mode", a->modes,
+                 "uniaxial|equibiaxial|planar, once for all files or once per file (default: the "
+                 "metadata's mode, else uniaxial)")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  app.add_option("--method", a->method, "lsdyna: LS-DYNA's linear least squares (uniaxial); ceres: joint fit (default)");
+  app.add_option("--method", a->method,
+                 "lsdyna: LS-DYNA's linear least squares (uniaxial); ceres: joint fit (default)");
   app.add_option("--weight", a->weights, "residual weight, once for all files or once per file")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--gauge-length", a->gauge_lengths,
-                 "gauge length L0 (mm) for a displacement column, once for all files or once per file (default: the "
+                 "gauge length L0 (mm) for a displacement column, once for all files or once per "
+                 "file (default: the "
                  "metadata's specimen.gauge_length_mm)")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->check(CLI::PositiveNumber);
   app.add_option("--area", a->areas,
-                 "initial cross-section A0 (mm^2) for a force column, once for all files or once per file (default: the "
+                 "initial cross-section A0 (mm^2) for a force column, once for all files or once "
+                 "per file (default: the "
                  "metadata's specimen.area_mm2)")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->check(CLI::PositiveNumber);
-  app.add_option("--nu", a->nu, "fit the compressible MAT_027 responses at this Poisson ratio (default: incompressible)");
-  app.add_flag("--stable", a->stable, "constrain A1, A2 to Drucker-stable constants (stable for nominal strain -0.9..9)");
+  app.add_option(
+      "--nu", a->nu,
+      "fit the compressible MAT_027 responses at this Poisson ratio (default: incompressible)");
+  app.add_flag("--stable", a->stable,
+               "constrain A1, A2 to Drucker-stable constants (stable for nominal strain -0.9..9)");
   app.add_flag("--nonneg", a->nonneg, "bounds A1 >= 0, A2 >= 0");
   app.add_option("--A1-bounds", a->a1_bounds, "lower,upper bound of A1 (MPa)")->delimiter(',');
   app.add_option("--A2-bounds", a->a2_bounds, "lower,upper bound of A2 (MPa)")->delimiter(',');
@@ -202,7 +226,8 @@ Action add_fit_curve(CLI::App& app) {
       "Example:\n  calib fit-curve --method lsdyna experiments/treloar/uniaxial.csv\n"
       "  calib fit-curve --mode uniaxial experiments/treloar/uniaxial.csv --mode equibiaxial "
       "experiments/treloar/equibiaxial.csv --json\n"
-      "  calib fit-curve --gauge-length 75 --area 200 lab/force_displacement.csv   (README: Input curves)");
+      "  calib fit-curve --gauge-length 75 --area 200 lab/force_displacement.csv   (README: Input "
+      "curves)");
   return [a](const CommonFlags& f) { return run(*a, f); };
 }
 

@@ -70,32 +70,36 @@ std::vector<double> scaled(const std::vector<double>& v, double f) {
 }
 
 // Writes the plots (.svg and .png each) and returns them as report.html's figures.
-std::vector<io::HtmlFigure> write_plots(const specimens::PlateImpactResult& r, const std::filesystem::path& dir) {
+std::vector<io::HtmlFigure> write_plots(const specimens::PlateImpactResult& r,
+                                        const std::filesystem::path& dir) {
   const auto& H = r.history;
   std::vector<double> t(H.t.size());
   for (std::size_t k = 0; k < t.size(); ++k) t[k] = H.t[k] - r.first_contact;
   std::vector<fit::WrittenPlot> plots;
-  plots.push_back(fit::write_plot_files(
-      dir / "energies",
-      {.title = "Energy partition (cf. [KM07] Fig. 16)", .xlabel = "time from first contact [ms]", .ylabel = "energy [J]"},
-                    {{"projectile KE", t, scaled(H.ke_ribbon, 1e-3)},
-                     {"plate KE (incl. rotary)", t, scaled(H.ke_plate, 1e-3)},
-                     {"projectile deformation", t, scaled(H.ie_ribbon, 1e-3)},
-                     {"plate deformation", t, scaled(H.ie_plate, 1e-3)},
-                     {"sliding", t, scaled(H.sliding, 1e-3)},
-                     {"hourglass", t, scaled(H.hourglass, 1e-3)},
-                     {"total", t, scaled(H.total, 1e-3)}}));
-  plots.push_back(fit::write_plot_files(
-      dir / "strains",
-      {.title = "Distal gauge strains (cf. [KM07] Fig. 17b)", .xlabel = "time from first contact [ms]", .ylabel = "strain"},
-                    {{"SG1 (x, centre)", t, H.sg[0]},
-                     {"SG2 (y, centre)", t, H.sg[1]},
-                     {"SG3 (x, 100.75 mm from edge)", t, H.sg[2]},
-                     {"SG4 (y, 100.75 mm from edge)", t, H.sg[3]}}));
-  plots.push_back(fit::write_plot_files(
-      dir / "contact_force",
-      {.title = "Total contact force on the ribbon", .xlabel = "time from first contact [ms]", .ylabel = "force [N]"},
-                    {{"|sum of contact forces|", t, H.contact_force}}));
+  plots.push_back(fit::write_plot_files(dir / "energies",
+                                        {.title = "Energy partition (cf. [KM07] Fig. 16)",
+                                         .xlabel = "time from first contact [ms]",
+                                         .ylabel = "energy [J]"},
+                                        {{"projectile KE", t, scaled(H.ke_ribbon, 1e-3)},
+                                         {"plate KE (incl. rotary)", t, scaled(H.ke_plate, 1e-3)},
+                                         {"projectile deformation", t, scaled(H.ie_ribbon, 1e-3)},
+                                         {"plate deformation", t, scaled(H.ie_plate, 1e-3)},
+                                         {"sliding", t, scaled(H.sliding, 1e-3)},
+                                         {"hourglass", t, scaled(H.hourglass, 1e-3)},
+                                         {"total", t, scaled(H.total, 1e-3)}}));
+  plots.push_back(fit::write_plot_files(dir / "strains",
+                                        {.title = "Distal gauge strains (cf. [KM07] Fig. 17b)",
+                                         .xlabel = "time from first contact [ms]",
+                                         .ylabel = "strain"},
+                                        {{"SG1 (x, centre)", t, H.sg[0]},
+                                         {"SG2 (y, centre)", t, H.sg[1]},
+                                         {"SG3 (x, 100.75 mm from edge)", t, H.sg[2]},
+                                         {"SG4 (y, 100.75 mm from edge)", t, H.sg[3]}}));
+  plots.push_back(fit::write_plot_files(dir / "contact_force",
+                                        {.title = "Total contact force on the ribbon",
+                                         .xlabel = "time from first contact [ms]",
+                                         .ylabel = "force [N]"},
+                                        {{"|sum of contact forces|", t, H.contact_force}}));
   std::vector<io::HtmlFigure> figures;
   for (const auto& p : plots) figures.push_back(fit::html_figure(p));
   return figures;
@@ -105,50 +109,75 @@ std::vector<io::HtmlFigure> write_plots(const specimens::PlateImpactResult& r, c
 
 Action add_validate(CLI::App& app) {
   auto a = std::make_shared<ValidateArgs>();
-  app.add_option("case", a->which, "validation case: plate-impact ([KM07] section 7) | full-scale (section 8, assumed flat panel)")
+  app.add_option("case", a->which,
+                 "validation case: plate-impact ([KM07] section 7) | full-scale (section 8, "
+                 "assumed flat panel)")
       ->required()
       ->check(CLI::IsMember({"plate-impact", "full-scale"}));
-  app.add_option("--study", a->study, "plate-impact: run the section 7.4 study instead: velocity | friction | all")
+  app.add_option("--study", a->study,
+                 "plate-impact: run the section 7.4 study instead: velocity | friction | all")
       ->check(CLI::IsMember({"velocity", "friction", "all"}));
-  app.add_option("--params", a->params, "material JSON (calib fit's params.json): A1, A2, nu, cord_E, cord_area")->required();
-  app.add_option("--velocity", a->velocity, "impact velocity, m/s (paper: 135; also 95, 75, 55 in section 7.4.1)");
-  app.add_option("--angle", a->angle,
-                 "impact angle between the ribbon's long axis (= velocity) and the plate, deg, 0 < angle <= 90 (default 30: "
-                 "[KM07]'s (0, 0, 30 deg) read as 30 deg to the plate; 60 = 30 deg to the plate normal)");
-  app.add_option("--friction", a->friction, "Coulomb friction coefficient (paper: 0.778; 0.6 and 0.95 in section 7.4.2)");
-  app.add_option("--tssfac", a->tssfac, "time-step scale factor (default 0.45 = half LS-DYNA's 0.9, section 7.2)");
+  app.add_option("--params", a->params,
+                 "material JSON (calib fit's params.json): A1, A2, nu, cord_E, cord_area")
+      ->required();
+  app.add_option("--velocity", a->velocity,
+                 "impact velocity, m/s (paper: 135; also 95, 75, 55 in section 7.4.1)");
+  app.add_option(
+      "--angle", a->angle,
+      "impact angle between the ribbon's long axis (= velocity) and the plate, deg, 0 < angle <= "
+      "90 (default 30: "
+      "[KM07]'s (0, 0, 30 deg) read as 30 deg to the plate; 60 = 30 deg to the plate normal)");
+  app.add_option("--friction", a->friction,
+                 "Coulomb friction coefficient (paper: 0.778; 0.6 and 0.95 in section 7.4.2)");
+  app.add_option("--tssfac", a->tssfac,
+                 "time-step scale factor (default 0.45 = half LS-DYNA's 0.9, section 7.2)");
   app.add_option("--t-end", a->t_end, "end time, ms (default 3.5, Fig. 16)");
   app.add_option("--plane", a->plane,
-                 "ribbon axis in the plane of incidence besides the long one: width | depth (default: plate-impact width, "
+                 "ribbon axis in the plane of incidence besides the long one: width | depth "
+                 "(default: plate-impact width, "
                  "full-scale depth = flat face down)")
       ->check(CLI::IsMember({"width", "depth"}));
-  app.add_option("--aim", a->aim, "trajectory (centroid's flight line through the plate centre, default) | over-centre")
+  app.add_option(
+         "--aim", a->aim,
+         "trajectory (centroid's flight line through the plate centre, default) | over-centre")
       ->check(CLI::IsMember({"trajectory", "over-centre"}));
-  app.add_option("--penalty-scale", a->penalty_scale, "contact penalty factor on SLSFAC 0.1 (default: the model's)");
+  app.add_option("--penalty-scale", a->penalty_scale,
+                 "contact penalty factor on SLSFAC 0.1 (default: the model's)");
   app.add_option("--ribbon-refine", a->ribbon_refine,
-                 "plate-impact: n x finer ribbon hexes along each axis, same cord lines (mesh sensitivity; default 1 = Fig. 11)")
+                 "plate-impact: n x finer ribbon hexes along each axis, same cord lines (mesh "
+                 "sensitivity; default 1 = Fig. 11)")
       ->check(CLI::Range(1, 4));
-  app.add_option("--out", a->out, "output directory (report.md, report.html, energies.csv, strains.csv, *.svg, *.png, result.json, vtu/)");
+  app.add_option("--out", a->out,
+                 "output directory (report.md, report.html, energies.csv, strains.csv, *.svg, "
+                 "*.png, result.json, vtu/)");
   app.add_flag("--no-vtu", a->no_vtu, "skip the VTU frames");
   app.add_flag("--deck-only", a->deck_only,
-               "write only DIR/<case>.k, the LS-DYNA keyword deck of this run (written with every run), and stop");
+               "write only DIR/<case>.k, the LS-DYNA keyword deck of this run (written with every "
+               "run), and stop");
   app.footer(
-      "Examples:\n  calib validate plate-impact --params fits/out/table1/params.json --out out/validate --json\n"
-      "  calib validate plate-impact --params P.json --study all --out out/validate   (section 7.4, 7 runs)\n"
-      "  calib validate plate-impact --params P.json --angle 60 --out out/validate-60 (30 deg to the plate normal)\n"
+      "Examples:\n  calib validate plate-impact --params fits/out/table1/params.json --out "
+      "out/validate --json\n"
+      "  calib validate plate-impact --params P.json --study all --out out/validate   (section "
+      "7.4, 7 runs)\n"
+      "  calib validate plate-impact --params P.json --angle 60 --out out/validate-60 (30 deg to "
+      "the plate normal)\n"
       "  calib validate full-scale --params P.json --out out/validate/full-scale      (section 8)\n"
-      "  calib validate plate-impact --params P.json --deck-only --out decks        (decks/plate_impact.k for LS-DYNA)");
+      "  calib validate plate-impact --params P.json --deck-only --out decks        "
+      "(decks/plate_impact.k for LS-DYNA)");
   return [a](const CommonFlags& flags) {
     // Options first (exit 2 before anything is read or written). !(x > 0) also refuses NaN.
     if (a->angle && !(*a->angle > 0.0 && *a->angle <= 90.0))
-      throw std::invalid_argument(fmt::format(
-          "--angle {} is out of range: it must satisfy 0 < angle <= 90 (degrees between the ribbon's long axis and the plate)",
-          *a->angle));
+      throw std::invalid_argument(
+          fmt::format("--angle {} is out of range: it must satisfy 0 < angle <= 90 (degrees "
+                      "between the ribbon's long axis and the plate)",
+                      *a->angle));
     if (a->deck_only && !a->study.empty())
-      throw std::invalid_argument("--deck-only writes the deck of one run: it does not combine with --study");
+      throw std::invalid_argument(
+          "--deck-only writes the deck of one run: it does not combine with --study");
     models::MaterialSet m = io::read_material_params(a->params);
     const bool full = a->which == "full-scale";
-    specimens::PlateImpactSetup s = full ? specimens::PlateImpactSetup::full_scale() : specimens::PlateImpactSetup::paper();
+    specimens::PlateImpactSetup s =
+        full ? specimens::PlateImpactSetup::full_scale() : specimens::PlateImpactSetup::paper();
     // Section 8, Eq. 6: the coarse mesh's cords carry beta times the fine cord area, E unchanged.
     const fit::CordScaling cs = fit::scale_cords(9.365, 28.572, m.cord_area, m.cord_E);
     if (full) m.cord_area = cs.area_coarse;
@@ -158,8 +187,11 @@ Action add_validate(CLI::App& app) {
     if (a->angle) s.angle_deg = *a->angle;
     if (a->tssfac) s.tssfac = *a->tssfac;
     if (a->t_end) s.t_end = *a->t_end;
-    if (a->plane) s.plane = *a->plane == "depth" ? specimens::ImpactPlane::depth : specimens::ImpactPlane::width;
-    s.aim = a->aim == "over-centre" ? specimens::PlateImpactSetup::Aim::over_centre : specimens::PlateImpactSetup::Aim::trajectory;
+    if (a->plane)
+      s.plane =
+          *a->plane == "depth" ? specimens::ImpactPlane::depth : specimens::ImpactPlane::width;
+    s.aim = a->aim == "over-centre" ? specimens::PlateImpactSetup::Aim::over_centre
+                                    : specimens::PlateImpactSetup::Aim::trajectory;
     if (a->penalty_scale) s.penalty_scale = *a->penalty_scale;
     if (a->ribbon_refine > 1) s = s.ribbon_refined(a->ribbon_refine);
     const std::filesystem::path dir(a->out);
@@ -171,8 +203,10 @@ Action add_validate(CLI::App& app) {
     if (!study_run) {
       io::write_file_atomically(deck_path, specimens::lsdyna_plate_impact_deck(m, s));
       if (a->deck_only) {
-        if (flags.json) print_json({{"ok", true}, {"case", a->which}, {"files", {deck_path.string()}}});
-        else if (!flags.quiet) fmt::print(stderr, "wrote {}\n", deck_path.string());
+        if (flags.json)
+          print_json({{"ok", true}, {"case", a->which}, {"files", {deck_path.string()}}});
+        else if (!flags.quiet)
+          fmt::print(stderr, "wrote {}\n", deck_path.string());
         return static_cast<int>(kOk);
       }
     }
@@ -180,7 +214,8 @@ Action add_validate(CLI::App& app) {
       nlohmann::json all = nlohmann::json::object();
       for (const char* kind : {"velocity", "friction"}) {
         if (a->study != "all" && a->study != kind) continue;
-        const auto study = std::string(kind) == "velocity" ? specimens::Study::velocity : specimens::Study::friction;
+        const auto study = std::string(kind) == "velocity" ? specimens::Study::velocity
+                                                           : specimens::Study::friction;
         const std::filesystem::path sdir = dir / fmt::format("study_{}", kind);
         std::vector<specimens::PlateImpactResult> runs;
         std::vector<double> cpu;
@@ -191,7 +226,9 @@ Action add_validate(CLI::App& app) {
         for (std::size_t k = 0; k < setups.size(); ++k) {
           const auto& su = setups[k];
           const std::string label = fmt::format("v{:03.0f}_mu{:.3f}", su.velocity, su.friction);
-          if (talk) bar.print_line(fmt::format("validate plate-impact --study {}: {} m/s, mu {} ...", kind, su.velocity, su.friction));
+          if (talk)
+            bar.print_line(fmt::format("validate plate-impact --study {}: {} m/s, mu {} ...", kind,
+                                       su.velocity, su.friction));
           specimens::PlateImpactRunOptions sopt;
           if (bar.enabled())
             sopt.progress = [&bar, k, n = setups.size(), t_end = su.t_end](double t, long) {
@@ -203,17 +240,22 @@ Action add_validate(CLI::App& app) {
           } catch (const fe::SimulationFailure& e) {
             // A failed run (e.g. the energy-balance check) is a result of the study: keep going
             // and list it under the table rather than lose the other runs.
-            failed.push_back(fmt::format("- {} m/s, mu {}: {} (at {:.3f} ms, {})", su.velocity, su.friction, e.what(), e.time(), e.where()));
+            failed.push_back(fmt::format("- {} m/s, mu {}: {} (at {:.3f} ms, {})", su.velocity,
+                                         su.friction, e.what(), e.time(), e.where()));
             if (talk) bar.print_line(fmt::format("  failed: {}", e.what()));
             continue;
           }
           cpu.push_back(cpu_now() - c0);
-          io::write_file_atomically(sdir / label / "report.md", specimens::plate_impact_report(runs.back()));
-          io::write_file_atomically(sdir / label / "energies.csv", specimens::plate_impact_energy_csv(runs.back()));
+          io::write_file_atomically(sdir / label / "report.md",
+                                    specimens::plate_impact_report(runs.back()));
+          io::write_file_atomically(sdir / label / "energies.csv",
+                                    specimens::plate_impact_energy_csv(runs.back()));
           nlohmann::json rj = specimens::plate_impact_json(runs.back());
           rj["cpu_s"] = cpu.back();
           io::write_file_atomically(sdir / label / "result.json", rj.dump(2) + "\n");
-          if (talk) bar.print_line(fmt::format("  wall {:.1f} s, CPU {:.1f} s", runs.back().wall_seconds, cpu.back()));
+          if (talk)
+            bar.print_line(
+                fmt::format("  wall {:.1f} s, CPU {:.1f} s", runs.back().wall_seconds, cpu.back()));
         }
         bar.finish();
         std::string md = specimens::plate_impact_study_md(study, runs, cpu);
@@ -222,7 +264,9 @@ Action add_validate(CLI::App& app) {
           for (const auto& f : failed) md += f + "\n";
         }
         io::write_file_atomically(sdir / "study.md", md);
-        io::write_file_atomically(sdir / "study.html", io::html_report(fmt::format("Validation study: {}", kind), md, {}));
+        io::write_file_atomically(
+            sdir / "study.html",
+            io::html_report(fmt::format("Validation study: {}", kind), md, {}));
         nlohmann::json sj = specimens::plate_impact_study_json(study, runs);
         for (std::size_t k = 0; k < cpu.size(); ++k) sj["runs"][k]["cpu_s"] = cpu[k];
         io::write_file_atomically(sdir / "study.json", sj.dump(2) + "\n");
@@ -237,11 +281,13 @@ Action add_validate(CLI::App& app) {
     specimens::PlateImpactRunOptions opt;
     if (!a->no_vtu) opt.vtu_dir = dir / "vtu";
     if (talk)
-      fmt::print(stderr, "validate {}: {} m/s at {} deg to the plate, mu {}, TSSFAC {}, {} ms ...\n", a->which, s.velocity, s.angle_deg, s.friction,
-                 s.tssfac, s.t_end);
+      fmt::print(stderr,
+                 "validate {}: {} m/s at {} deg to the plate, mu {}, TSSFAC {}, {} ms ...\n",
+                 a->which, s.velocity, s.angle_deg, s.friction, s.tssfac, s.t_end);
     // On a terminal only (the former "t = .. ms\r" line went into logs and pipes as well).
     ProgressBar bar(progress_wanted(flags), "validate " + a->which);
-    if (bar.enabled()) opt.progress = [&bar, t_end = s.t_end](double t, long) { bar.update(t / t_end); };
+    if (bar.enabled())
+      opt.progress = [&bar, t_end = s.t_end](double t, long) { bar.update(t / t_end); };
     specimens::PlateImpactResult r;
     const double c0 = cpu_now();
     try {
@@ -249,26 +295,36 @@ Action add_validate(CLI::App& app) {
       bar.finish();
     } catch (const fe::SimulationFailure& e) {
       bar.abort();
-      if (flags.json) print_json({{"ok", false}, {"error", e.what()}, {"where", e.where()}, {"time_ms", e.time()}});
-      else fmt::print(stderr, "validate plate-impact: simulation failed: {}\n", e.what());
+      if (flags.json)
+        print_json(
+            {{"ok", false}, {"error", e.what()}, {"where", e.where()}, {"time_ms", e.time()}});
+      else
+        fmt::print(stderr, "validate plate-impact: simulation failed: {}\n", e.what());
       return static_cast<int>(kNotConverged);
     }
     const double cpu = cpu_now() - c0;
-    const std::string report = full ? specimens::full_scale_report(r, cs.beta, cpu) : specimens::plate_impact_report(r);
+    const std::string report =
+        full ? specimens::full_scale_report(r, cs.beta, cpu) : specimens::plate_impact_report(r);
     io::write_file_atomically(dir / "report.md", report);
     io::write_file_atomically(dir / "energies.csv", specimens::plate_impact_energy_csv(r));
     io::write_file_atomically(dir / "strains.csv", specimens::plate_impact_strain_csv(r));
-    io::write_file_atomically(dir / "report.html", io::html_report(full ? "Validation: full-scale fragment" : "Validation: plate impact",
-                                                                   report, write_plots(r, dir)));
+    io::write_file_atomically(
+        dir / "report.html",
+        io::html_report(full ? "Validation: full-scale fragment" : "Validation: plate impact",
+                        report, write_plots(r, dir)));
     nlohmann::json j = specimens::plate_impact_json(r);
     j["ok"] = true;
     j["cpu_s"] = cpu;
     if (full) j["cord_beta"] = cs.beta, j["cord_area_mm2"] = m.cord_area;
     j["lsdyna_deck"] = deck_path.string();
     io::write_file_atomically(dir / "result.json", j.dump(2) + "\n");
-    if (flags.json) print_json(j);
-    else if (!flags.quiet) fmt::print(stderr, "\n{}\nwrote {}/report.md (+ report.html, csv, svg, png, json, vtu, LS-DYNA deck {})\n", report,
-                                        dir.string(), deck_path.filename().string());
+    if (flags.json)
+      print_json(j);
+    else if (!flags.quiet)
+      fmt::print(
+          stderr,
+          "\n{}\nwrote {}/report.md (+ report.html, csv, svg, png, json, vtu, LS-DYNA deck {})\n",
+          report, dir.string(), deck_path.filename().string());
     return static_cast<int>(kOk);
   };
 }

@@ -36,16 +36,19 @@ inline void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std:
 // CLI11 stops with a message naming --format and the entry: exit 2), one value per occurrence
 // so that a positional argument after it is not taken for a format. Duplicates are dropped,
 // first occurrence kept. Returns the option (its count() tells a given --format from the default).
-inline CLI::Option* add_format_option(CLI::App& app, std::vector<std::string>& formats, std::vector<std::string> allowed,
+inline CLI::Option* add_format_option(CLI::App& app, std::vector<std::string>& formats,
+                                      std::vector<std::string> allowed,
                                       const std::string& description) {
-  return app.add_option_function<std::vector<std::string>>(
-                "--format",
-                [&formats](const std::vector<std::string>& given) {
-                  formats.clear();
-                  for (const auto& f : given)
-                    if (std::find(formats.begin(), formats.end(), f) == formats.end()) formats.push_back(f);
-                },
-                description + " (comma list or repeated)")
+  return app
+      .add_option_function<std::vector<std::string>>(
+          "--format",
+          [&formats](const std::vector<std::string>& given) {
+            formats.clear();
+            for (const auto& f : given)
+              if (std::find(formats.begin(), formats.end(), f) == formats.end())
+                formats.push_back(f);
+          },
+          description + " (comma list or repeated)")
       ->delimiter(',')
       ->expected(1)
       ->allow_extra_args(false)

@@ -19,7 +19,7 @@ namespace {
 // Runs the subcommand; `threw` tells whether it ended in an exception (a normal "did not
 // converge" result is exit code 1 without one).
 int run(int argc, char** argv, bool& threw);
-}
+}  // namespace
 
 int main(int argc, char** argv) {
   // Ceres logs through glog: a failed evaluation printed "Terminating: Residual and Jacobian
@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   bool threw = false;
   const int rc = run(argc, argv, threw);
   if (threw && mpi.size() > 1) {
-    std::cerr << "calib: rank " << mpi.rank() << " of " << mpi.size() << " stops the MPI job (exit code " << rc << ")\n";
+    std::cerr << "calib: rank " << mpi.rank() << " of " << mpi.size()
+              << " stops the MPI job (exit code " << rc << ")\n";
     MPI_Abort(MPI_COMM_WORLD, rc);
   }
   return rc;
@@ -64,17 +65,25 @@ int run(int argc, char** argv, bool& threw) {
     sub->add_flag("--quiet,-q", flags.quiet, "no progress or report text on stderr");
     entries.push_back({sub, add(*sub)});
   };
-  reg("fit-curve", "fit Mooney-Rivlin A1, A2 directly to homogeneous stress-stretch curves", add_fit_curve);
-  reg("drucker", "Drucker stability of Mooney-Rivlin constants in the six Abaqus modes", add_drucker);
+  reg("fit-curve", "fit Mooney-Rivlin A1, A2 directly to homogeneous stress-stretch curves",
+      add_fit_curve);
+  reg("drucker", "Drucker stability of Mooney-Rivlin constants in the six Abaqus modes",
+      add_drucker);
   reg("export", "write LS-DYNA keyword and Abaqus/CalculiX material cards", add_export);
-  reg("export-deck", "write a virtual test as a runnable LS-DYNA / CalculiX deck with the calibrated material",
+  reg("export-deck",
+      "write a virtual test as a runnable LS-DYNA / CalculiX deck with the calibrated material",
       add_export_deck);
-  reg("fit", "calibrate A1, A2 and the cords against FE models of the tests (fit definition JSON)", add_fit);
-  reg("scale-cords", "coarse-mesh cord scaling of [KM07] Eq. 6: beta, scaled cord area and diameter",
+  reg("fit", "calibrate A1, A2 and the cords against FE models of the tests (fit definition JSON)",
+      add_fit);
+  reg("scale-cords",
+      "coarse-mesh cord scaling of [KM07] Eq. 6: beta, scaled cord area and diameter",
       add_scale_cords);
-  reg("validate", "the paper's validation: tyre ribbon on a clamped aluminium plate, side by side", add_validate);
-  reg("simulate", "run one of the paper's virtual tests and write the curve it measures", add_simulate);
-  reg("make-synthetic", "regenerate experiments/tyre_synthetic/ from Table 1 (synthetic, seeded noise)",
+  reg("validate", "the paper's validation: tyre ribbon on a clamped aluminium plate, side by side",
+      add_validate);
+  reg("simulate", "run one of the paper's virtual tests and write the curve it measures",
+      add_simulate);
+  reg("make-synthetic",
+      "regenerate experiments/tyre_synthetic/ from Table 1 (synthetic, seeded noise)",
       add_make_synthetic);
 
   try {

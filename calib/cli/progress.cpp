@@ -29,13 +29,16 @@ std::optional<double> eta_seconds(double fraction, double elapsed_s) {
   return elapsed_s * (1.0 - f) / f;
 }
 
-std::string format_progress(double fraction, double elapsed_s, std::string_view label, bool eta_bound, int bar_width, int columns) {
+std::string format_progress(double fraction, double elapsed_s, std::string_view label,
+                            bool eta_bound, int bar_width, int columns) {
   const double f = std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 0.0;
   const int filled = static_cast<int>(std::floor(f * bar_width + 1e-9));
   std::string s = "[" + std::string(filled, '#') + std::string(bar_width - filled, '.') + "]";
   s += fmt::format(" {:3.0f} %  {:.1f} s elapsed", std::floor(100 * f + 1e-9), elapsed_s);
-  if (const auto eta = eta_seconds(f, elapsed_s)) s += fmt::format(", ETA {}{:.1f} s", eta_bound ? "<= " : "", *eta);
-  else s += ", ETA --";
+  if (const auto eta = eta_seconds(f, elapsed_s))
+    s += fmt::format(", ETA {}{:.1f} s", eta_bound ? "<= " : "", *eta);
+  else
+    s += ", ETA --";
   if (!label.empty()) {
     // Cut the label (not the numbers) to fit; leave the last column free so no terminal wraps.
     const int room = columns - 1 - static_cast<int>(s.size()) - 2;
@@ -44,14 +47,28 @@ std::string format_progress(double fraction, double elapsed_s, std::string_view 
   return s;
 }
 
-bool progress_wanted(const CommonFlags& flags) { return !flags.quiet && !flags.json && ::isatty(::fileno(stderr)) == 1; }
+bool progress_wanted(const CommonFlags& flags) {
+  return !flags.quiet && !flags.json && ::isatty(::fileno(stderr)) == 1;
+}
 
 ProgressBar::ProgressBar(bool enabled, std::string label, bool eta_bound, std::FILE* out)
-    : enabled_(enabled), eta_bound_(eta_bound), label_(std::move(label)), out_(out), start_(Clock::now()), last_draw_(start_) {}
+    : enabled_(enabled),
+      eta_bound_(eta_bound),
+      label_(std::move(label)),
+      out_(out),
+      start_(Clock::now()),
+      last_draw_(start_) {}
 
 ProgressBar::ProgressBar(ProgressBar&& o) noexcept
-    : enabled_(o.enabled_), drawn_(o.drawn_), eta_bound_(o.eta_bound_), label_(std::move(o.label_)), out_(o.out_), start_(o.start_),
-      last_draw_(o.last_draw_), fraction_(o.fraction_), drawn_fraction_(o.drawn_fraction_) {
+    : enabled_(o.enabled_),
+      drawn_(o.drawn_),
+      eta_bound_(o.eta_bound_),
+      label_(std::move(o.label_)),
+      out_(o.out_),
+      start_(o.start_),
+      last_draw_(o.last_draw_),
+      fraction_(o.fraction_),
+      drawn_fraction_(o.drawn_fraction_) {
   o.enabled_ = o.drawn_ = false;
 }
 
@@ -61,7 +78,8 @@ ProgressBar::~ProgressBar() {
 
 void ProgressBar::draw(double fraction) {
   const auto now = Clock::now();
-  const std::string line = format_progress(fraction, seconds(now - start_), label_, eta_bound_, 20, terminal_columns(out_));
+  const std::string line = format_progress(fraction, seconds(now - start_), label_, eta_bound_, 20,
+                                           terminal_columns(out_));
   // "\r" back to the line start, the bar, then erase whatever a longer previous line left.
   std::fprintf(out_, "\r%s\033[K", line.c_str());
   std::fflush(out_);
@@ -76,7 +94,8 @@ void ProgressBar::update(double fraction) {
   const auto now = Clock::now();
   // At most ~10 draws a second, except that a step of 1 % or more is shown at once (the fit
   // reports once per iteration, right after its iteration line redrew the bar).
-  const bool throttled = drawn_ && seconds(now - last_draw_) < kRedrawSeconds && fraction - drawn_fraction_ < 0.01;
+  const bool throttled =
+      drawn_ && seconds(now - last_draw_) < kRedrawSeconds && fraction - drawn_fraction_ < 0.01;
   if (seconds(now - start_) < kFirstDrawSeconds || throttled) return;
   draw(fraction);
 }

@@ -34,8 +34,8 @@ std::optional<double> eta_seconds(double fraction, double elapsed_s);
 // The bar's text without "\r": fraction clamped to [0, 1], `bar_width` cells, the label cut so
 // the line fits `columns` characters (a wrapped line cannot be redrawn in place). `eta_bound`
 // prints "ETA <=" (the fit: a fraction of the iteration budget, it usually converges earlier).
-std::string format_progress(double fraction, double elapsed_s, std::string_view label, bool eta_bound = false, int bar_width = 20,
-                            int columns = 100);
+std::string format_progress(double fraction, double elapsed_s, std::string_view label,
+                            bool eta_bound = false, int bar_width = 20, int columns = 100);
 
 // stderr is a terminal, and not --quiet / --json.
 bool progress_wanted(const CommonFlags& flags);
@@ -48,12 +48,13 @@ class ProgressBar {
   ProgressBar& operator=(ProgressBar&&) = delete;
   ProgressBar(const ProgressBar&) = delete;
   ProgressBar& operator=(const ProgressBar&) = delete;
-  ~ProgressBar();  // ends a drawn, unfinished bar's line (e.g. on an exception) so text after it starts clean
+  ~ProgressBar();  // ends a drawn, unfinished bar's line (e.g. on an exception) so text after it
+                   // starts clean
 
-  void update(double fraction);         // throttled: draws when ~0.1 s passed since the last draw
-  void set_label(std::string label);    // takes effect at the next draw
-  void finish();                        // draws 100 % and the newline (if the bar was ever drawn)
-  void abort();                         // the run failed: ends the line where the bar stands
+  void update(double fraction);       // throttled: draws when ~0.1 s passed since the last draw
+  void set_label(std::string label);  // takes effect at the next draw
+  void finish();                      // draws 100 % and the newline (if the bar was ever drawn)
+  void abort();                       // the run failed: ends the line where the bar stands
   // Writes a whole line of other text (e.g. the fit's per-iteration line) above the bar: erases
   // the bar, writes the line, redraws the bar under it.
   void print_line(std::string_view line);

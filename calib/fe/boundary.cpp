@@ -23,7 +23,9 @@ VelocityHistory smooth_pulse(double v_peak, double tau) {
   };
 }
 
-void BoundaryConditions::fix(const NodeSet& nodes, unsigned dofs) { fixed_.push_back({nodes, dofs & kDofAll}); }
+void BoundaryConditions::fix(const NodeSet& nodes, unsigned dofs) {
+  fixed_.push_back({nodes, dofs & kDofAll});
+}
 
 int BoundaryConditions::prescribe_velocity(const NodeSet& nodes, int dof, VelocityHistory v) {
   if (dof < 0 || dof > 2) throw std::invalid_argument("prescribe_velocity: dof must be 0, 1 or 2");
@@ -39,7 +41,8 @@ void BoundaryConditions::symmetry_plane(const NodeSet& nodes, const std::array<d
 
 // R accumulates m (v_after - v_before) / dt_avg for every change made here, so a DOF touched by
 // several conditions gets the total change (its reaction is what the last condition needed).
-void BoundaryConditions::apply(Nodes& nodes, double t_mid, double dt_avg, std::array<std::vector<double>, 3>& R) const {
+void BoundaryConditions::apply(Nodes& nodes, double t_mid, double dt_avg,
+                               std::array<std::vector<double>, 3>& R) const {
   const double inv_dt = dt_avg > 0 ? 1.0 / dt_avg : 0.0;
   for (const auto& p : prescribed_) {
     const double v = p.v(t_mid);
@@ -67,7 +70,8 @@ void BoundaryConditions::apply(Nodes& nodes, double t_mid, double dt_avg, std::a
     }
 }
 
-void BoundaryConditions::constrained_mask(std::size_t n, std::array<std::vector<unsigned char>, 3>& mask) const {
+void BoundaryConditions::constrained_mask(std::size_t n,
+                                          std::array<std::vector<unsigned char>, 3>& mask) const {
   for (auto& m : mask) m.assign(n, 0);
   for (const auto& p : prescribed_)
     for (Index i : p.nodes) mask[p.dof][i] = 1;

@@ -7,7 +7,8 @@
 //
 // Example:
 //   bc.fix(blk.face(Face::xmin), kDofX);
-//   bc.prescribe_velocity(blk.face(Face::xmax), 0, smooth_ramp(0.5, 0.2));  // 0.5 mm/ms after 0.2 ms
+//   bc.prescribe_velocity(blk.face(Face::xmax), 0, smooth_ramp(0.5, 0.2));  // 0.5 mm/ms after 0.2
+//   ms
 #pragma once
 
 #include "calib/fe/mesh.hpp"
@@ -39,15 +40,26 @@ class BoundaryConditions {
 
   // Overwrites constrained components of nodes.v (which hold v_free on entry) for the step
   // centred at t_mid, and writes the reaction into R (3 x n, zero elsewhere).
-  void apply(Nodes& nodes, double t_mid, double dt_avg, std::array<std::vector<double>, 3>& R) const;
+  void apply(Nodes& nodes, double t_mid, double dt_avg,
+             std::array<std::vector<double>, 3>& R) const;
   // 1 where any condition constrains the DOF (masks damping, checks), per component.
   void constrained_mask(std::size_t n, std::array<std::vector<unsigned char>, 3>& mask) const;
   bool empty() const { return fixed_.empty() && prescribed_.empty() && planes_.empty(); }
 
  private:
-  struct Fixed { NodeSet nodes; unsigned dofs; };
-  struct Prescribed { NodeSet nodes; int dof; VelocityHistory v; };
-  struct Plane { NodeSet nodes; std::array<double, 3> n; };
+  struct Fixed {
+    NodeSet nodes;
+    unsigned dofs;
+  };
+  struct Prescribed {
+    NodeSet nodes;
+    int dof;
+    VelocityHistory v;
+  };
+  struct Plane {
+    NodeSet nodes;
+    std::array<double, 3> n;
+  };
   std::vector<Fixed> fixed_;
   std::vector<Prescribed> prescribed_;
   std::vector<Plane> planes_;

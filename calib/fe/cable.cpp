@@ -19,7 +19,8 @@ CableSet::CableSet(std::string name, models::CableLaw<double> law, double densit
 
 Index CableSet::add(const Nodes& nodes, Index n1, Index n2) {
   const auto n = static_cast<Index>(nodes.size());
-  if (n1 < 0 || n2 < 0 || n1 >= n || n2 >= n || n1 == n2) throw std::invalid_argument("CableSet::add: bad node ids");
+  if (n1 < 0 || n2 < 0 || n1 >= n || n2 >= n || n1 == n2)
+    throw std::invalid_argument("CableSet::add: bad node ids");
   const double L0 = distance(nodes.X, n1, n2);
   law_.validate(L0);
   n1_.push_back(n1);

@@ -18,8 +18,9 @@
 //
 // Example (cords of a tension specimen, shared nodes):
 //   CableSet cords("cords", {250.0, 3.0}, rho);              // E, CA; density g/mm^3
-//   add_diagonal_cords(cords, nodes, {.ni = 31, .nj = 9, .k = 3}, [&](int i, int j) { return id(i, j, layer); });
-//   model.add(cords) ...;  cords.force(e), cords.force_on_nodes(nodes, right_face, 0)
+//   add_diagonal_cords(cords, nodes, {.ni = 31, .nj = 9, .k = 3}, [&](int i, int j) { return id(i,
+//   j, layer); }); model.add(cords) ...;  cords.force(e), cords.force_on_nodes(nodes, right_face,
+//   0)
 #pragma once
 
 #include "calib/fe/nodes.hpp"
@@ -56,8 +57,10 @@ class CableSet final : public ForceSet {
   double reference_length(std::size_t e) const { return L0_[e]; }
   double length(std::size_t e) const { return L_[e]; }
   double force(std::size_t e) const { return F_[e]; }
-  double strain(std::size_t e) const { return L_[e] / law_.rest_length(L0_[e]) - 1.0; }  // engineering, on L0'
-  double stress(std::size_t e) const { return F_[e] / law_.area; }                         // engineering, MPa
+  double strain(std::size_t e) const {
+    return L_[e] / law_.rest_length(L0_[e]) - 1.0;
+  }                                                                 // engineering, on L0'
+  double stress(std::size_t e) const { return F_[e] / law_.area; }  // engineering, MPa
   std::span<const double> forces() const { return F_; }
   std::span<const Index> nodes1() const { return n1_; }
   std::span<const Index> nodes2() const { return n2_; }
@@ -122,7 +125,8 @@ inline double diagonal_cord_angle(double dx, double dy, int k) { return std::ata
 
 // node_of(i, j) -> Index of the grid node (i, j) in the chosen layer. Returns cables added.
 template <class NodeOf>
-std::size_t add_diagonal_cords(CableSet& cables, const Nodes& nodes, const DiagonalCordGrid& g, NodeOf node_of) {
+std::size_t add_diagonal_cords(CableSet& cables, const Nodes& nodes, const DiagonalCordGrid& g,
+                               NodeOf node_of) {
   std::size_t added = 0;
   const int s = g.mirror ? -1 : 1;
   for (int j = 0; j + 1 < g.nj; ++j) {

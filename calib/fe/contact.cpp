@@ -17,7 +17,9 @@ MasterSurface shell_master_surface(const ShellSet& shells) {
 
 namespace {
 
-inline double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double dot3(const double* a, const double* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 double quad_area(const Nodes& nodes, const Quad& q) {
   double a[3], b[3];
@@ -25,7 +27,8 @@ double quad_area(const Nodes& nodes, const Quad& q) {
     a[d] = nodes.x[d][q[2]] - nodes.x[d][q[0]];
     b[d] = nodes.x[d][q[3]] - nodes.x[d][q[1]];
   }
-  const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                       a[0] * b[1] - a[1] * b[0]};
   return 0.5 * std::sqrt(dot3(c, c));
 }
 
@@ -85,7 +88,8 @@ Projection evaluate(const double X[4][3], double xi, double eta) {
       teta[d] += 0.25 * sy[I] * (1 + sx[I] * xi) * X[I][d];
     }
   }
-  double n[3] = {txi[1] * teta[2] - txi[2] * teta[1], txi[2] * teta[0] - txi[0] * teta[2], txi[0] * teta[1] - txi[1] * teta[0]};
+  double n[3] = {txi[1] * teta[2] - txi[2] * teta[1], txi[2] * teta[0] - txi[0] * teta[2],
+                 txi[0] * teta[1] - txi[1] * teta[0]};
   const double ln = std::sqrt(dot3(n, n));
   if (ln > 0)
     for (int d = 0; d < 3; ++d) P.n[d] = n[d] / ln;
@@ -102,9 +106,11 @@ inline long long cell_key(long long i, long long j, long long k) {
 
 }  // namespace
 
-std::vector<double> solid_face_stiffness(const Nodes& nodes, const NodeSet& slaves, const QuadConnectivity& faces,
+std::vector<double> solid_face_stiffness(const Nodes& nodes, const NodeSet& slaves,
+                                         const QuadConnectivity& faces,
                                          const std::vector<double>& face_volume, double K) {
-  if (faces.size() != face_volume.size()) throw std::invalid_argument("solid_face_stiffness: one volume per face");
+  if (faces.size() != face_volume.size())
+    throw std::invalid_argument("solid_face_stiffness: one volume per face");
   std::vector<double> k(slaves.size(), 0.0);
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const double A = quad_area(nodes, faces[f]);
@@ -120,14 +126,22 @@ std::vector<double> solid_face_stiffness(const Nodes& nodes, const NodeSet& slav
   return k;
 }
 
-NodeToSurfaceContact::NodeToSurfaceContact(std::string name, NodeSet slaves, std::vector<double> slave_stiffness,
+NodeToSurfaceContact::NodeToSurfaceContact(std::string name, NodeSet slaves,
+                                           std::vector<double> slave_stiffness,
                                            MasterSurface master, ContactOptions options)
-    : name_(std::move(name)), slaves_(std::move(slaves)), ks_(std::move(slave_stiffness)), master_(std::move(master)), opt_(options) {
-  if (!std::is_sorted(slaves_.begin(), slaves_.end())) throw std::invalid_argument("NodeToSurfaceContact: slaves must be sorted");
-  if (!ks_.empty() && ks_.size() != slaves_.size()) throw std::invalid_argument("NodeToSurfaceContact: one slave stiffness per slave");
+    : name_(std::move(name)),
+      slaves_(std::move(slaves)),
+      ks_(std::move(slave_stiffness)),
+      master_(std::move(master)),
+      opt_(options) {
+  if (!std::is_sorted(slaves_.begin(), slaves_.end()))
+    throw std::invalid_argument("NodeToSurfaceContact: slaves must be sorted");
+  if (!ks_.empty() && ks_.size() != slaves_.size())
+    throw std::invalid_argument("NodeToSurfaceContact: one slave stiffness per slave");
   if (master_.thickness.size() != master_.segments.size())
     throw std::invalid_argument("NodeToSurfaceContact: one thickness per master segment");
-  if (opt_.soft != 0 && opt_.soft != 1) throw std::invalid_argument("NodeToSurfaceContact: SOFT 0 or 1");
+  if (opt_.soft != 0 && opt_.soft != 1)
+    throw std::invalid_argument("NodeToSurfaceContact: SOFT 0 or 1");
   state_.assign(slaves_.size(), {});
   master_nodes_ = nodes_of(master_.segments);
   touched_ = merge(slaves_, master_nodes_);
@@ -142,7 +156,8 @@ NodeToSurfaceContact::NodeToSurfaceContact(std::string name, NodeSet slaves, std
   std::sort(edges.begin(), edges.end());
   interior_edge_.assign(4 * master_.segments.size(), 0);
   for (std::size_t k = 0; k < edges.size(); ++k) {
-    const bool shared = (k > 0 && edges[k - 1].first == edges[k].first) || (k + 1 < edges.size() && edges[k + 1].first == edges[k].first);
+    const bool shared = (k > 0 && edges[k - 1].first == edges[k].first) ||
+                        (k + 1 < edges.size() && edges[k + 1].first == edges[k].first);
     if (shared) interior_edge_[static_cast<std::size_t>(edges[k].second)] = 1;
   }
 }
@@ -168,7 +183,8 @@ void NodeToSurfaceContact::build_grid(const Nodes& nodes, double h, double pre, 
   ++grid_builds_;
   for (int d = 0; d < 3; ++d) {
     grid_x_[d].resize(master_nodes_.size());
-    for (std::size_t k = 0; k < master_nodes_.size(); ++k) grid_x_[d][k] = nodes.x[d][master_nodes_[k]];
+    for (std::size_t k = 0; k < master_nodes_.size(); ++k)
+      grid_x_[d][k] = nodes.x[d][master_nodes_[k]];
   }
   cells_.resize(ns);
   long long cmin[3] = {0, 0, 0}, cmax[3] = {-1, -1, -1};
@@ -197,7 +213,8 @@ void NodeToSurfaceContact::build_grid(const Nodes& nodes, double h, double pre, 
     const auto nc = static_cast<std::size_t>(ncell);
     cell_ptr_.assign(nc + 1, 0);
     auto cid = [&](long long i, long long j, long long k) {
-      return static_cast<std::size_t>(((k - glo_[2]) * gn_[1] + (j - glo_[1])) * gn_[0] + (i - glo_[0]));
+      return static_cast<std::size_t>(((k - glo_[2]) * gn_[1] + (j - glo_[1])) * gn_[0] +
+                                      (i - glo_[0]));
     };
     for (std::size_t s = 0; s < ns; ++s) {
       const auto& c = cells_[s];
@@ -212,7 +229,8 @@ void NodeToSurfaceContact::build_grid(const Nodes& nodes, double h, double pre, 
       const auto& c = cells_[s];
       for (long long k = c[2]; k <= c[5]; ++k)
         for (long long j = c[1]; j <= c[4]; ++j)
-          for (long long i = c[0]; i <= c[3]; ++i) cell_seg_[static_cast<std::size_t>(cell_ptr_[cid(i, j, k)]++)] = static_cast<int>(s);
+          for (long long i = c[0]; i <= c[3]; ++i)
+            cell_seg_[static_cast<std::size_t>(cell_ptr_[cid(i, j, k)]++)] = static_cast<int>(s);
     }
     for (std::size_t c = nc; c > 0; --c) cell_ptr_[c] = cell_ptr_[c - 1];
     cell_ptr_[0] = 0;
@@ -222,7 +240,8 @@ void NodeToSurfaceContact::build_grid(const Nodes& nodes, double h, double pre, 
       const auto& c = cells_[s];
       for (long long i = c[0]; i <= c[3]; ++i)
         for (long long j = c[1]; j <= c[4]; ++j)
-          for (long long k = c[2]; k <= c[5]; ++k) grid_.push_back({cell_key(i, j, k), static_cast<int>(s)});
+          for (long long k = c[2]; k <= c[5]; ++k)
+            grid_.push_back({cell_key(i, j, k), static_cast<int>(s)});
     }
     std::sort(grid_.begin(), grid_.end());
     cell_seg_.resize(grid_.size());
@@ -259,7 +278,8 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     km_[s] = opt_.slsfac * opt_.sfm * master_.bulk_modulus * A / std::sqrt(std::max(d13, d24));
     for (int d = 0; d < 3; ++d) h = std::max(h, b[3 + d] - b[d]);
     const double tm = opt_.ignore_thickness ? 0.0 : master_.thickness[s];
-    const double rel = opt_.release_depth > 0 ? opt_.release_depth : (tm > 0 ? tm : 0.5 * std::sqrt(A));
+    const double rel =
+        opt_.release_depth > 0 ? opt_.release_depth : (tm > 0 ? tm : 0.5 * std::sqrt(A));
     reach = std::max(reach, 0.5 * tm + rel);
   }
   // Search grid (7.1 step 1): each segment box inflated by pre + skin goes into every cell it
@@ -281,7 +301,8 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
       const double* x = nodes.x[d].data();
       const double* x0 = grid_x_[d].data();
       double m = 0.0;
-      for (std::size_t k = 0; k < master_nodes_.size(); ++k) m = std::max(m, std::abs(x[master_nodes_[k]] - x0[k]));
+      for (std::size_t k = 0; k < master_nodes_.size(); ++k)
+        m = std::max(m, std::abs(x[master_nodes_[k]] - x0[k]));
       rebuild = m > grid_skin_;
     }
   if (rebuild) build_grid(nodes, h, pre, 0.5 * reach);
@@ -294,12 +315,14 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     if (dense_) {
       for (int d = 0; d < 3; ++d)
         if (ijk[d] < glo_[d] || ijk[d] >= glo_[d] + gn_[d]) return;
-      const auto c = static_cast<std::size_t>(((ijk[2] - glo_[2]) * gn_[1] + (ijk[1] - glo_[1])) * gn_[0] + (ijk[0] - glo_[0]));
+      const auto c = static_cast<std::size_t>(
+          ((ijk[2] - glo_[2]) * gn_[1] + (ijk[1] - glo_[1])) * gn_[0] + (ijk[0] - glo_[0]));
       first = cell_seg_.data() + cell_ptr_[c];
       last = cell_seg_.data() + cell_ptr_[c + 1];
       return;
     }
-    auto range = std::equal_range(grid_.begin(), grid_.end(), std::pair<long long, int>{cell_key(ijk[0], ijk[1], ijk[2]), -1},
+    auto range = std::equal_range(grid_.begin(), grid_.end(),
+                                  std::pair<long long, int>{cell_key(ijk[0], ijk[1], ijk[2]), -1},
                                   [](const auto& a, const auto& b) { return a.first < b.first; });
     first = cell_seg_.data() + (range.first - grid_.begin());
     last = cell_seg_.data() + (range.second - grid_.begin());
@@ -335,8 +358,8 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
       // is then re-taken when it comes within reach, at least reach - t/2 before touching, far
       // more than one cycle's motion). Most cell candidates fail it (cells are > 2 pre wide).
       const auto& bx = box_[s];
-      if (xs[0] < bx[0] - pre || xs[0] > bx[3] + pre || xs[1] < bx[1] - pre || xs[1] > bx[4] + pre || xs[2] < bx[2] - pre ||
-          xs[2] > bx[5] + pre)
+      if (xs[0] < bx[0] - pre || xs[0] > bx[3] + pre || xs[1] < bx[1] - pre ||
+          xs[1] > bx[4] + pre || xs[2] < bx[2] - pre || xs[2] > bx[5] + pre)
         continue;
       double X[4][3];
       for (int I = 0; I < 4; ++I)
@@ -352,8 +375,9 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
         // interior edges.
         const double ex = std::max(std::abs(P.xi), std::abs(P.eta)) - 1.0;
         const std::size_t e0 = 4 * static_cast<std::size_t>(s);
-        const bool across_interior = (P.eta >= -1.0 || interior_edge_[e0 + 0]) && (P.xi <= 1.0 || interior_edge_[e0 + 1]) &&
-                                     (P.eta <= 1.0 || interior_edge_[e0 + 2]) && (P.xi >= -1.0 || interior_edge_[e0 + 3]);
+        const bool across_interior =
+            (P.eta >= -1.0 || interior_edge_[e0 + 0]) && (P.xi <= 1.0 || interior_edge_[e0 + 1]) &&
+            (P.eta <= 1.0 || interior_edge_[e0 + 2]) && (P.xi >= -1.0 || interior_edge_[e0 + 3]);
         if (across_interior && ex < gap_excess) {
           gap_excess = ex;
           gap = s;
@@ -388,7 +412,10 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     const double r[3] = {xs[0] - P.p[0], xs[1] - P.p[1], xs[2] - P.p[2]};
     const double dist = dot3(r, P.n);
     const double tm = opt_.ignore_thickness ? 0.0 : master_.thickness[best];
-    const double rel = opt_.release_depth > 0 ? opt_.release_depth : (tm > 0 ? tm : 0.5 * std::sqrt(quad_area(nodes, master_.segments[best])));
+    const double rel =
+        opt_.release_depth > 0
+            ? opt_.release_depth
+            : (tm > 0 ? tm : 0.5 * std::sqrt(quad_area(nodes, master_.segments[best])));
     if (S.side == 0) S.side = dist >= 0 ? 1 : -1;
     const double g = S.side * dist - 0.5 * tm;
     if (g >= 0.0) {
@@ -410,8 +437,10 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     const bool have_slave = !ks_.empty() && ks_[k] > 0;
     const double kslave = have_slave ? opt_.slsfac * opt_.sfs * ks_[k] : 0.0;
     if (have_slave) {
-      if (opt_.side == PenaltySide::slave) kk = kslave;
-      else if (opt_.side == PenaltySide::min) kk = std::min(kk, kslave);
+      if (opt_.side == PenaltySide::slave)
+        kk = kslave;
+      else if (opt_.side == PenaltySide::min)
+        kk = std::min(kk, kslave);
     }
     double mm = 0.0;
     for (int I = 0; I < 4; ++I) mm += P.N[I] * nodes.m[master_.segments[best][I]];
@@ -429,7 +458,8 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
       for (int I = 0; I < 4; ++I) vrel[d] -= P.N[I] * nodes.v[d][master_.segments[best][I]];
     }
     const double vn = dot3(vrel, nn);
-    if (opt_.vdc > 0) fn_total = std::max(0.0, fn - 0.01 * opt_.vdc * 2.0 * std::sqrt(kk * mstar) * vn);
+    if (opt_.vdc > 0)
+      fn_total = std::max(0.0, fn - 0.01 * opt_.vdc * 2.0 * std::sqrt(kk * mstar) * vn);
     double vt[3] = {vrel[0] - vn * nn[0], vrel[1] - vn * nn[1], vrel[2] - vn * nn[2]};
     const double vtm = std::sqrt(dot3(vt, vt));
     double ft[3] = {0, 0, 0};

@@ -46,54 +46,61 @@ namespace calib::fe {
 enum class PenaltySide { master, slave, min };
 
 struct ContactOptions {
-  double slsfac = 0.1;        // *CONTROL_CONTACT SLSFAC
+  double slsfac = 0.1;  // *CONTROL_CONTACT SLSFAC
   double sfs = 1.0, sfm = 1.0;
   PenaltySide side = PenaltySide::min;
-  int soft = 0;               // 0 or 1
+  int soft = 0;  // 0 or 1
   double sofscl = 0.1;
   double fs = 0.0, fd = 0.0, dc = 0.0, vc = 0.0;  // friction, card 2 (Coulomb: FS = FD, DC = 0)
-  double vdc = 0.0;           // normal viscous damping, % of critical 2 sqrt(k m*) (card 2 VDC)
+  double vdc = 0.0;  // normal viscous damping, % of critical 2 sqrt(k m*) (card 2 VDC)
   bool ignore_thickness = false;
-  double release_depth = 0.0;   // mm; 0: the master thickness (or half a segment size when thickness ignored)
-  bool limit_time_step = false; // include 2 sqrt(m_s / k) of the active springs in stable_dt (6.3)
+  double release_depth =
+      0.0;  // mm; 0: the master thickness (or half a segment size when thickness ignored)
+  bool limit_time_step = false;  // include 2 sqrt(m_s / k) of the active springs in stable_dt (6.3)
 };
 
 struct MasterSurface {
-  QuadConnectivity segments;     // counter-clockwise from the +normal side
-  std::vector<double> thickness; // per segment, mm
-  double bulk_modulus = 0.0;     // MPa, of the master material (for k_m)
+  QuadConnectivity segments;      // counter-clockwise from the +normal side
+  std::vector<double> thickness;  // per segment, mm
+  double bulk_modulus = 0.0;      // MPa, of the master material (for k_m)
 };
 
 // The mid-surface segments of a shell set, its thickness and bulk modulus E / (3 (1 - 2 nu)).
 MasterSurface shell_master_surface(const ShellSet& shells);
 // Slave nodal stiffness base K A^2 / V of the solid face carrying each node (7.2), the largest
 // over the faces listed (faces: quads of hex faces with the volume of their hex).
-std::vector<double> solid_face_stiffness(const Nodes& nodes, const NodeSet& slaves, const QuadConnectivity& faces,
-                                         const std::vector<double>& face_volume, double bulk_modulus);
+std::vector<double> solid_face_stiffness(const Nodes& nodes, const NodeSet& slaves,
+                                         const QuadConnectivity& faces,
+                                         const std::vector<double>& face_volume,
+                                         double bulk_modulus);
 
 class NodeToSurfaceContact final : public ForceSet {
  public:
   // slave_stiffness: per slave node (same order as `slaves`) the base k_node before SLSFAC SFS;
   // empty = not available (then the master stiffness is used whatever PenaltySide says).
-  NodeToSurfaceContact(std::string name, NodeSet slaves, std::vector<double> slave_stiffness, MasterSurface master,
-                       ContactOptions options);
+  NodeToSurfaceContact(std::string name, NodeSet slaves, std::vector<double> slave_stiffness,
+                       MasterSurface master, ContactOptions options);
 
   std::string name() const override { return name_; }
   void add_mass(std::vector<double>&) const override {}
   void add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) override;
-  double stable_dt(const Nodes&) const override { return opt_.limit_time_step ? spring_dt_ : 1e300; }
+  double stable_dt(const Nodes&) const override {
+    return opt_.limit_time_step ? spring_dt_ : 1e300;
+  }
   std::string stable_dt_detail() const override { return "contact spring 2 sqrt(m / k)"; }
   const ContactOptions& options() const { return opt_; }
 
   double sliding_energy() const { return e_total_; }
   double friction_energy() const { return e_fric_; }
   double normal_energy() const { return e_total_ - e_fric_; }
-  double max_penetration() const { return max_pen_; }           // mm, over the run
+  double max_penetration() const { return max_pen_; }              // mm, over the run
   double max_penetration_ratio() const { return max_pen_ratio_; }  // penetration / master thickness
   double penetration(std::size_t k) const { return state_[k].pen; }  // current, slave k (0 if none)
   int active() const { return active_; }
-  std::array<double, 3> slave_force() const { return fsum_; }   // total contact force on the slaves, N
-  double spring_dt() const { return spring_dt_; }              // smallest 2 sqrt(m / k) this cycle
+  std::array<double, 3> slave_force() const {
+    return fsum_;
+  }                                                // total contact force on the slaves, N
+  double spring_dt() const { return spring_dt_; }  // smallest 2 sqrt(m / k) this cycle
   const NodeSet& slaves() const { return slaves_; }
   // This cycle's split of slave_force() (N): the normal (penalty + VDC) and the tangential
   // (friction) parts, and the friction state of the active slaves: the normal force carried by
@@ -134,19 +141,20 @@ class NodeToSurfaceContact final : public ForceSet {
   void build_grid(const Nodes& nodes, double h, double pre, double skin);
 
   // Search grid (rebuilt into these buffers when the skin is used up; see add_forces).
-  std::vector<std::array<double, 6>> box_;           // per segment, current: min xyz, max xyz
-  NodeSet master_nodes_;                             // nodes of the segments
-  std::array<std::vector<double>, 3> grid_x_;        // their positions at the last build
+  std::vector<std::array<double, 6>> box_;     // per segment, current: min xyz, max xyz
+  NodeSet master_nodes_;                       // nodes of the segments
+  std::array<std::vector<double>, 3> grid_x_;  // their positions at the last build
   double grid_cell_ = 0.0, grid_pre_ = 0.0, grid_skin_ = 0.0;
   bool grid_valid_ = false;
   long grid_builds_ = 0, gap_contacts_ = 0;
-  std::vector<char> interior_edge_;                  // per segment edge (4 s + e): shared with another segment
-  std::vector<std::array<long long, 6>> cells_;      // per segment: lo ijk, hi ijk of the inflated box
+  std::vector<char> interior_edge_;  // per segment edge (4 s + e): shared with another segment
+  std::vector<std::array<long long, 6>> cells_;  // per segment: lo ijk, hi ijk of the inflated box
   long long glo_[3] = {0, 0, 0}, gn_[3] = {0, 0, 0};  // dense grid: first cell, cells per axis
   bool dense_ = true;
-  std::vector<int> cell_ptr_, cell_seg_;             // dense: CSR cell -> segments (ascending)
-  std::vector<std::pair<long long, int>> grid_;      // fallback: sorted (cell key, segment)
-  double e_total_ = 0.0, e_fric_ = 0.0, max_pen_ = 0.0, max_pen_ratio_ = 0.0, dt0_ = 0.0, spring_dt_ = 1e300;
+  std::vector<int> cell_ptr_, cell_seg_;         // dense: CSR cell -> segments (ascending)
+  std::vector<std::pair<long long, int>> grid_;  // fallback: sorted (cell key, segment)
+  double e_total_ = 0.0, e_fric_ = 0.0, max_pen_ = 0.0, max_pen_ratio_ = 0.0, dt0_ = 0.0,
+         spring_dt_ = 1e300;
   int active_ = 0;
   std::array<double, 3> fsum_{0, 0, 0}, fnsum_{0, 0, 0}, ftsum_{0, 0, 0};
   double fn_stick_ = 0.0, fn_all_ = 0.0, slip_w_ = 0.0;

@@ -38,21 +38,25 @@ struct BucketGrid {
 std::array<double, 8> hex_shape(const std::array<double, 3>& xi) {
   std::array<double, 8> N{};
   for (int I = 0; I < 8; ++I)
-    N[I] = 0.125 * (1 + kCorner[I][0] * xi[0]) * (1 + kCorner[I][1] * xi[1]) * (1 + kCorner[I][2] * xi[2]);
+    N[I] = 0.125 * (1 + kCorner[I][0] * xi[0]) * (1 + kCorner[I][1] * xi[1]) *
+           (1 + kCorner[I][2] * xi[2]);
   return N;
 }
 
 std::array<std::array<double, 3>, 8> hex_shape_derivatives(const std::array<double, 3>& xi) {
   std::array<std::array<double, 3>, 8> dN{};
   for (int I = 0; I < 8; ++I) {
-    const double a = 1 + kCorner[I][0] * xi[0], b = 1 + kCorner[I][1] * xi[1], c = 1 + kCorner[I][2] * xi[2];
-    dN[I] = {0.125 * kCorner[I][0] * b * c, 0.125 * kCorner[I][1] * a * c, 0.125 * kCorner[I][2] * a * b};
+    const double a = 1 + kCorner[I][0] * xi[0], b = 1 + kCorner[I][1] * xi[1],
+                 c = 1 + kCorner[I][2] * xi[2];
+    dN[I] = {0.125 * kCorner[I][0] * b * c, 0.125 * kCorner[I][1] * a * c,
+             0.125 * kCorner[I][2] * a * b};
   }
   return dN;
 }
 
-bool trilinear_natural_coordinates(const std::array<std::array<double, 3>, 8>& Xc, const std::array<double, 3>& p,
-                             std::array<double, 3>& xi, int max_iterations) {
+bool trilinear_natural_coordinates(const std::array<std::array<double, 3>, 8>& Xc,
+                                   const std::array<double, 3>& p, std::array<double, 3>& xi,
+                                   int max_iterations) {
   // Scales for the residual test: the longest bounding-box edge, and the largest coordinate
   // magnitude, because r = p - sum N_I X_I cannot fall below the round-off of the coordinates
   // themselves (~8 eps max|X|): a 1 mm element 73 mm from the origin has a floor of ~1e-13 mm,
@@ -61,7 +65,9 @@ bool trilinear_natural_coordinates(const std::array<std::array<double, 3>, 8>& X
   double size = 0.0, magnitude = std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
   for (int d = 0; d < 3; ++d) {
     double mn = Xc[0][d], mx = Xc[0][d];
-    for (const auto& X : Xc) mn = std::min(mn, X[d]), mx = std::max(mx, X[d]), magnitude = std::max(magnitude, std::abs(X[d]));
+    for (const auto& X : Xc)
+      mn = std::min(mn, X[d]), mx = std::max(mx, X[d]),
+      magnitude = std::max(magnitude, std::abs(X[d]));
     size = std::max(size, mx - mn);
   }
   if (!(size > 0.0)) return false;
@@ -95,7 +101,8 @@ EmbeddedCords::EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn
 
 EmbeddedCords::EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn,
                              std::span<const Index> embedded_nodes, Options options) {
-  if (hex_conn.size() % 8 != 0) throw std::invalid_argument("EmbeddedCords: hex connectivity is not 8 per hex");
+  if (hex_conn.size() % 8 != 0)
+    throw std::invalid_argument("EmbeddedCords: hex connectivity is not 8 per hex");
   const std::size_t nhex = hex_conn.size() / 8;
   const auto nn = static_cast<Index>(nodes.size());
   slot_.assign(nodes.size(), -1);
@@ -104,7 +111,8 @@ EmbeddedCords::EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn
     if (id < 0 || id >= nn) throw std::invalid_argument("EmbeddedCords: hex node id out of range");
     is_hex_node[id] = 1;
   }
-  if (nhex == 0 && !embedded_nodes.empty()) throw std::runtime_error("EmbeddedCords: no host hexes");
+  if (nhex == 0 && !embedded_nodes.empty())
+    throw std::runtime_error("EmbeddedCords: no host hexes");
 
   // Bucket grid: cell size = the mean hex bounding-box edge (a handful of hexes per cell).
   std::vector<std::array<double, 6>> box(nhex);
@@ -145,15 +153,20 @@ EmbeddedCords::EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn
     }
     for (int k = a[2]; k <= b[2]; ++k)
       for (int j = a[1]; j <= b[1]; ++j)
-        for (int i = a[0]; i <= b[0]; ++i) g.cells[g.cell_index(i, j, k)].push_back(static_cast<Index>(e));
+        for (int i = a[0]; i <= b[0]; ++i)
+          g.cells[g.cell_index(i, j, k)].push_back(static_cast<Index>(e));
   }
 
   for (Index id : embedded_nodes) {
-    if (id < 0 || id >= nn) throw std::invalid_argument("EmbeddedCords: embedded node id out of range");
-    if (is_hex_node[id]) throw std::invalid_argument("EmbeddedCords: node " + std::to_string(id) + " is a hex node");
-    if (slot_[id] >= 0) throw std::invalid_argument("EmbeddedCords: node " + std::to_string(id) + " listed twice");
+    if (id < 0 || id >= nn)
+      throw std::invalid_argument("EmbeddedCords: embedded node id out of range");
+    if (is_hex_node[id])
+      throw std::invalid_argument("EmbeddedCords: node " + std::to_string(id) + " is a hex node");
+    if (slot_[id] >= 0)
+      throw std::invalid_argument("EmbeddedCords: node " + std::to_string(id) + " listed twice");
     const std::array<double, 3> p{nodes.X[0][id], nodes.X[1][id], nodes.X[2][id]};
-    const auto& cell = g.cells[g.cell_index(g.clampi(p[0], 0), g.clampi(p[1], 1), g.clampi(p[2], 2))];
+    const auto& cell =
+        g.cells[g.cell_index(g.clampi(p[0], 0), g.clampi(p[1], 1), g.clampi(p[2], 2))];
     Index best = -1;
     double best_norm = 1e300;
     std::array<double, 3> best_xi{};
@@ -181,7 +194,8 @@ EmbeddedCords::EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn
     }
     if (best < 0) {
       std::ostringstream msg;
-      msg << "EmbeddedCords: node " << id << " at (" << p[0] << ", " << p[1] << ", " << p[2] << ") mm lies in no hex";
+      msg << "EmbeddedCords: node " << id << " at (" << p[0] << ", " << p[1] << ", " << p[2]
+          << ") mm lies in no hex";
       throw std::runtime_error(msg.str());
     }
     slot_[id] = static_cast<Index>(node_.size());
@@ -223,7 +237,8 @@ void EmbeddedCords::transfer_forces(Nodes& nodes) const {
   }
 }
 
-void EmbeddedCords::constrain_velocity(Nodes& nodes, double /*t*/, double /*dt*/, EnergyIncrement& /*de*/) {
+void EmbeddedCords::constrain_velocity(Nodes& nodes, double /*t*/, double /*dt*/,
+                                       EnergyIncrement& /*de*/) {
   // 3.4 step 3; a holonomic constraint with consistent transfer does no work (step 4).
   interpolate_velocity(nodes);
 }
@@ -289,7 +304,8 @@ double EmbeddedCords::stable_dt(const Nodes& nodes) const {
 }
 
 StraightCords make_straight_cords(Nodes& nodes, CableSet& cables, const StraightCordLayout& L) {
-  if (!(L.spacing > 0.0) || !(L.node_spacing > 0.0)) throw std::invalid_argument("make_straight_cords: spacings must be > 0");
+  if (!(L.spacing > 0.0) || !(L.node_spacing > 0.0))
+    throw std::invalid_argument("make_straight_cords: spacings must be > 0");
   StraightCords out;
   out.first_cable = cables.size();
   const double c = std::cos(L.angle), s = std::sin(L.angle);
@@ -307,7 +323,8 @@ StraightCords make_straight_cords(Nodes& nodes, CableSet& cables, const Straight
   const long mlo = static_cast<long>(std::ceil((rmin - r0) / L.spacing));
   const long mhi = static_cast<long>(std::floor((rmax - r0) / L.spacing));
   for (double z : L.z) {
-    if (z < L.lo[2] - eps || z > L.hi[2] + eps) throw std::invalid_argument("make_straight_cords: z outside the box");
+    if (z < L.lo[2] - eps || z > L.hi[2] + eps)
+      throw std::invalid_argument("make_straight_cords: z outside the box");
     for (long m = mlo; m <= mhi; ++m) {
       const double r = r0 + static_cast<double>(m) * L.spacing;
       // Point on the line nearest the origin, then clip p0 + u t to the rectangle (Liang-Barsky).

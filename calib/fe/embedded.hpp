@@ -19,7 +19,8 @@
 //
 // Example:
 //   auto cords = make_straight_cords(nodes, cable_set, {.lo = {0,0,0}, .hi = {75,25,3.3},
-//                                     .angle = 0.3217, .spacing = 2.5, .z = {0.4, 1.2}, .node_spacing = 1.0});
+//                                     .angle = 0.3217, .spacing = 2.5, .z = {0.4, 1.2},
+//                                     .node_spacing = 1.0});
 //   EmbeddedCords tie(nodes, hex_conn, cords.nodes);
 //   tie.couple(cable_set);   // stable step of the cables from host masses (3.4 step 5)
 #pragma once
@@ -41,8 +42,9 @@ std::array<std::array<double, 3>, 8> hex_shape_derivatives(const std::array<doub
 // Natural coordinates of point p in the hex with corner coordinates Xc (Newton on
 // x(xi) = sum N_I(xi) X_I from xi = 0). Returns false if Newton fails to converge;
 // inside-ness (|xi_i| <= 1 + tol) is the caller's test.
-bool trilinear_natural_coordinates(const std::array<std::array<double, 3>, 8>& Xc, const std::array<double, 3>& p,
-                             std::array<double, 3>& xi, int max_iterations = 50);
+bool trilinear_natural_coordinates(const std::array<std::array<double, 3>, 8>& Xc,
+                                   const std::array<double, 3>& p, std::array<double, 3>& xi,
+                                   int max_iterations = 50);
 
 class EmbeddedCords final : public Constraint {
  public:
@@ -53,11 +55,12 @@ class EmbeddedCords final : public Constraint {
   // Finds the host hex of each embedded node in the reference configuration nodes.X.
   // hex_conn: 8 ids per hex. Throws std::runtime_error naming the first node that lies in no
   // hex, and std::invalid_argument if an embedded node is itself a hex node.
-  EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn, std::span<const Index> embedded_nodes,
-                Options options);
+  EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn,
+                std::span<const Index> embedded_nodes, Options options);
   // Same with default Options (GCC rejects "Options options = {}" for a nested struct with
   // member initialisers inside its enclosing class).
-  EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn, std::span<const Index> embedded_nodes);
+  EmbeddedCords(const Nodes& nodes, std::span<const Index> hex_conn,
+                std::span<const Index> embedded_nodes);
 
   // Copies end nodes and largest stiffness of every cable with at least one embedded end, so
   // stable_dt() can give their step from the host masses. Call once per cable set.

@@ -14,8 +14,8 @@
 //
 // Layout: elements in batches of kBatch lanes, every per-element quantity an array over lanes,
 // every lane loop innermost-vectorisable (GCC ivdep; `omp simd` made GCC 12 keep the local
-// arrays as simd arrays and give up), no branches inside except selects; the rare lane that needs an
-// exact cube root outside [0.5, 2] or has J <= 0 is handled after the loop (OpenRadioss habit:
+// arrays as simd arrays and give up), no branches inside except selects; the rare lane that needs
+// an exact cube root outside [0.5, 2] or has J <= 0 is handled after the loop (OpenRadioss habit:
 // the rare case goes through an index list, not a branch in the hot loop).
 #include "calib/fe/hex8.hpp"
 #include "calib/fe/hex8_gauss.hpp"
@@ -40,7 +40,8 @@ using hex8_detail::kGauss;
 using hex8_detail::kSign;
 using hex8_detail::ShapeTable;
 // Faces in LS-DYNA order (for the characteristic length L = V / A_max, formulations.md 6.3).
-constexpr int kFace[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+constexpr int kFace[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                             {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
 constexpr const ShapeTable& kT = hex8_detail::kShapeTable;
 
 // Sum factorisation (tensor-product structure of the trilinear hex at 2x2x2 Gauss points).
@@ -59,7 +60,8 @@ constexpr SfTables make_sf() {
   SfTables t{};
   for (int j = 0; j < 3; ++j)
     for (int a = 0; a < 8; ++a) {
-      const int sj = (kSign[a][j] + 1) / 2, sA = (kSign[a][kOther[j][0]] + 1) / 2, sB = (kSign[a][kOther[j][1]] + 1) / 2;
+      const int sj = (kSign[a][j] + 1) / 2, sA = (kSign[a][kOther[j][0]] + 1) / 2,
+                sB = (kSign[a][kOther[j][1]] + 1) / 2;
       t.node[j][sj][sA * 2 + sB] = a;
       t.pair[j][a] = sA * 2 + sB;  // Gauss points use the same sign table
     }
@@ -147,7 +149,8 @@ struct SplitKernel {
     const double I1 = c[0] + c[1] + c[2];
     const double k1 = 2.0 * (C10 + C01 * t23 * I1);
     const double k2 = -2.0 * C01 * t23;
-    const double CC = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + 2.0 * (c[3] * c[3] + c[4] * c[4] + c[5] * c[5]);
+    const double CC =
+        c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + 2.0 * (c[3] * c[3] + c[4] * c[4] + c[5] * c[5]);
     const double SbC = k1 * I1 + k2 * CC;
     const double ka = (e[1] - t23 * SbC / 3.0) * e[2];
     for (int i = 0; i < 3; ++i) S[i] = t23 * (k1 + k2 * c[i]) + ka * ad[i];
@@ -156,13 +159,13 @@ struct SplitKernel {
 };
 
 inline double det3(const double F[9]) {
-  return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) + F[2] * (F[3] * F[7] - F[4] * F[6]);
+  return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
+         F[2] * (F[3] * F[7] - F[4] * F[6]);
 }
 
 // Per-thread scratch of one batch of NL active lanes (about 50 kB for NL = kBatch = 32; lives on
 // the stack). Lane strides of the set's own arrays (ref_, conn_, fe_) stay kBatch for any NL.
-template <int NL>
-struct alignas(64) Scratch {
+template <int NL> struct alignas(64) Scratch {
   double x[8][3][NL];
   double v[8][3][NL];
   double F[8][9][NL];
@@ -185,12 +188,14 @@ constexpr int kRefPerBatch = 8 * kRefPerGp * NB;
 std::array<double, 8> hex_shape_functions(const std::array<double, 3>& xi) {
   std::array<double, 8> N;
   for (int a = 0; a < 8; ++a)
-    N[a] = 0.125 * (1 + kSign[a][0] * xi[0]) * (1 + kSign[a][1] * xi[1]) * (1 + kSign[a][2] * xi[2]);
+    N[a] =
+        0.125 * (1 + kSign[a][0] * xi[0]) * (1 + kSign[a][1] * xi[1]) * (1 + kSign[a][2] * xi[2]);
   return N;
 }
 
 std::optional<std::array<double, 3>> hex_natural_coordinates(const Nodes& nodes, const Hex& h,
-                                                             const std::array<double, 3>& p, bool current) {
+                                                             const std::array<double, 3>& p,
+                                                             bool current) {
   const auto& c = current ? nodes.x : nodes.X;
   std::array<double, 3> xi{0, 0, 0};
   for (int it = 0; it < 50; ++it) {
@@ -206,7 +211,8 @@ std::optional<std::array<double, 3>> hex_natural_coordinates(const Nodes& nodes,
         for (int j = 0; j < 3; ++j) Jm[i][j] += c[i][h[a]] * dN[j];
       }
     }
-    const double Jf[9] = {Jm[0][0], Jm[0][1], Jm[0][2], Jm[1][0], Jm[1][1], Jm[1][2], Jm[2][0], Jm[2][1], Jm[2][2]};
+    const double Jf[9] = {Jm[0][0], Jm[0][1], Jm[0][2], Jm[1][0], Jm[1][1],
+                          Jm[1][2], Jm[2][0], Jm[2][1], Jm[2][2]};
     const double det = det3(Jf);
     if (!(std::abs(det) > 0)) return std::nullopt;
     // xi -= J^-1 r (Cramer)
@@ -227,9 +233,13 @@ std::optional<std::array<double, 3>> hex_natural_coordinates(const Nodes& nodes,
   return std::nullopt;
 }
 
-HexSet::HexSet(std::string name, const Nodes& nodes, HexConnectivity hexes, RubberLaw law, double rho0,
-               BulkViscosity bulk_viscosity)
-    : name_(std::move(name)), hexes_(std::move(hexes)), law_(law), rho0_(rho0), bv_(bulk_viscosity) {
+HexSet::HexSet(std::string name, const Nodes& nodes, HexConnectivity hexes, RubberLaw law,
+               double rho0, BulkViscosity bulk_viscosity)
+    : name_(std::move(name)),
+      hexes_(std::move(hexes)),
+      law_(law),
+      rho0_(rho0),
+      bv_(bulk_viscosity) {
   const std::size_t ne = hexes_.size();
   nbatch_ = (ne + NB - 1) / NB;
   const std::size_t padded = nbatch_ * NB;
@@ -243,8 +253,9 @@ HexSet::HexSet(std::string name, const Nodes& nodes, HexConnectivity hexes, Rubb
   for (std::size_t e = 0; e < ne; ++e)
     for (int a = 0; a < 8; ++a)
       if (hexes_[e][a] < 0 || static_cast<std::size_t>(hexes_[e][a]) >= nodes.size())
-        throw SimulationFailure(SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e), 0.0,
-                                "HexSet " + name_ + ": element " + std::to_string(e) + " references a missing node");
+        throw SimulationFailure(
+            SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e), 0.0,
+            "HexSet " + name_ + ": element " + std::to_string(e) + " references a missing node");
 
   // Reference data: computed once, total Lagrangian (see the header).
   for (std::size_t ep = 0; ep < padded; ++ep) {
@@ -259,15 +270,17 @@ HexSet::HexSet(std::string name, const Nodes& nodes, HexConnectivity hexes, Rubb
           for (int j = 0; j < 3; ++j) Jm[3 * i + j] += nodes.X[i][hexes_[e][a]] * kT.dN[q][a][j];
       const double det = det3(Jm);
       if (!(det > 0))
-        throw SimulationFailure(SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e), 0.0,
-                                "HexSet " + name_ + ": element " + std::to_string(e) +
-                                    " has a non-positive reference Jacobian (node order or inverted element)");
+        throw SimulationFailure(
+            SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e), 0.0,
+            "HexSet " + name_ + ": element " + std::to_string(e) +
+                " has a non-positive reference Jacobian (node order or inverted element)");
       // inverse = adj / det; adj_ij = cof_ji
-      const double inv[9] = {(Jm[4] * Jm[8] - Jm[5] * Jm[7]) / det, (Jm[2] * Jm[7] - Jm[1] * Jm[8]) / det,
-                             (Jm[1] * Jm[5] - Jm[2] * Jm[4]) / det, (Jm[5] * Jm[6] - Jm[3] * Jm[8]) / det,
-                             (Jm[0] * Jm[8] - Jm[2] * Jm[6]) / det, (Jm[2] * Jm[3] - Jm[0] * Jm[5]) / det,
-                             (Jm[3] * Jm[7] - Jm[4] * Jm[6]) / det, (Jm[1] * Jm[6] - Jm[0] * Jm[7]) / det,
-                             (Jm[0] * Jm[4] - Jm[1] * Jm[3]) / det};
+      const double inv[9] = {
+          (Jm[4] * Jm[8] - Jm[5] * Jm[7]) / det, (Jm[2] * Jm[7] - Jm[1] * Jm[8]) / det,
+          (Jm[1] * Jm[5] - Jm[2] * Jm[4]) / det, (Jm[5] * Jm[6] - Jm[3] * Jm[8]) / det,
+          (Jm[0] * Jm[8] - Jm[2] * Jm[6]) / det, (Jm[2] * Jm[3] - Jm[0] * Jm[5]) / det,
+          (Jm[3] * Jm[7] - Jm[4] * Jm[6]) / det, (Jm[1] * Jm[6] - Jm[0] * Jm[7]) / det,
+          (Jm[0] * Jm[4] - Jm[1] * Jm[3]) / det};
       double* r = &ref_[b * kRefPerBatch + q * kRefPerGp * NB];
       for (int k = 0; k < 9; ++k) r[k * NB + l] = inv[k];
       r[9 * NB + l] = det;  // Gauss weight 1
@@ -289,7 +302,8 @@ HexSet::HexSet(std::string name, const Nodes& nodes, HexConnectivity hexes, Rubb
   std::vector<Index> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
   for (std::size_t e = 0; e < ne; ++e) {
     const std::size_t b = e / NB, l = e % NB;
-    for (int a = 0; a < 8; ++a) inc_slot_[fill[local[hexes_[e][a]]]++] = static_cast<Index>((b * 24 + a * 3) * NB + l);
+    for (int a = 0; a < 8; ++a)
+      inc_slot_[fill[local[hexes_[e][a]]]++] = static_cast<Index>((b * 24 + a * 3) * NB + l);
   }
   for (int d = 0; d < 3; ++d) {
     f_now_[d].assign(nn, 0.0);
@@ -345,7 +359,7 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
           for (int l = 0; l < NL; ++l) s.v[a][d][l] = vd[cn[a * NB + l]];
         }
 
-    // Pass 0: F and J at the Gauss points, current volume.
+        // Pass 0: F and J at the Gauss points, current volume.
 #pragma GCC ivdep
     for (int l = 0; l < NL; ++l) {
       s.psum[l] = 0.0;
@@ -357,7 +371,8 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
 #pragma GCC ivdep
         for (int l = 0; l < NL; ++l) {
           double e[4], o[4];
-          for (int k = 0; k < 4; ++k) e[k] = 0.5 * (s.x[kSf.node[j][1][k]][i][l] - s.x[kSf.node[j][0][k]][i][l]);
+          for (int k = 0; k < 4; ++k)
+            e[k] = 0.5 * (s.x[kSf.node[j][1][k]][i][l] - s.x[kSf.node[j][0][k]][i][l]);
           interp4(e, o);
           for (int k = 0; k < 4; ++k) s.X[j][i][k][l] = o[k];
         }
@@ -375,7 +390,8 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
         double F[9];
         for (int i = 0; i < 3; ++i)
           for (int k = 0; k < 3; ++k)
-            F[3 * i + k] = Jx[3 * i] * r[k * NB + l] + Jx[3 * i + 1] * r[(3 + k) * NB + l] + Jx[3 * i + 2] * r[(6 + k) * NB + l];
+            F[3 * i + k] = Jx[3 * i] * r[k * NB + l] + Jx[3 * i + 1] * r[(3 + k) * NB + l] +
+                           Jx[3 * i + 2] * r[(6 + k) * NB + l];
         for (int k = 0; k < 9; ++k) s.F[q][k][l] = F[k];
         const double J = det3(F);
         s.J[q][l] = J;
@@ -451,24 +467,29 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
         const double e[3] = {s.e[0][l], s.e[1][l], s.e[2][l]};
         double S[6];
         law.pk2(c, e, S);
-        const double sc = S[0] * c[0] + S[1] * c[1] + S[2] * c[2] + 2.0 * (S[3] * c[3] + S[4] * c[4] + S[5] * c[5]);
+        const double sc = S[0] * c[0] + S[1] * c[1] + S[2] * c[2] +
+                          2.0 * (S[3] * c[3] + S[4] * c[4] + S[5] * c[5]);
         const double wd = r[9 * NB + l];
         s.psum[l] += wd * sc;
         // cofactor of F (= J F^-T)
-        const double cf[9] = {F[4] * F[8] - F[5] * F[7], F[5] * F[6] - F[3] * F[8], F[3] * F[7] - F[4] * F[6],
-                              F[2] * F[7] - F[1] * F[8], F[0] * F[8] - F[2] * F[6], F[1] * F[6] - F[0] * F[7],
-                              F[1] * F[5] - F[2] * F[4], F[2] * F[3] - F[0] * F[5], F[0] * F[4] - F[1] * F[3]};
+        const double cf[9] = {
+            F[4] * F[8] - F[5] * F[7], F[5] * F[6] - F[3] * F[8], F[3] * F[7] - F[4] * F[6],
+            F[2] * F[7] - F[1] * F[8], F[0] * F[8] - F[2] * F[6], F[1] * F[6] - F[0] * F[7],
+            F[1] * F[5] - F[2] * F[4], F[2] * F[3] - F[0] * F[5], F[0] * F[4] - F[1] * F[3]};
         const double Sm[9] = {S[0], S[3], S[5], S[3], S[1], S[4], S[5], S[4], S[2]};
         const double kc = sc / (3.0 * J);
         double Pa[9];
         for (int i = 0; i < 3; ++i)
           for (int k = 0; k < 3; ++k)
-            Pa[3 * i + k] = al2 * (F[3 * i] * Sm[k] + F[3 * i + 1] * Sm[3 + k] + F[3 * i + 2] * Sm[6 + k]) - kc * cf[3 * i + k];
+            Pa[3 * i + k] =
+                al2 * (F[3 * i] * Sm[k] + F[3 * i + 1] * Sm[3 + k] + F[3 * i + 2] * Sm[6 + k]) -
+                kc * cf[3 * i + k];
         // G = w detJ0 P J0^-T  (so that f_a,i = sum_j G_ij dN_a/dxi_j)
         double Ga[9], Gv[9];
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) {
-            const double r0 = r[(3 * j) * NB + l], r1 = r[(3 * j + 1) * NB + l], r2 = r[(3 * j + 2) * NB + l];
+            const double r0 = r[(3 * j) * NB + l], r1 = r[(3 * j + 1) * NB + l],
+                         r2 = r[(3 * j + 2) * NB + l];
             Ga[3 * i + j] = wd * (Pa[3 * i] * r0 + Pa[3 * i + 1] * r1 + Pa[3 * i + 2] * r2);
             Gv[3 * i + j] = wd * (cf[3 * i] * r0 + cf[3 * i + 1] * r1 + cf[3 * i + 2] * r2);
           }
@@ -513,9 +534,12 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
 #pragma GCC ivdep
       for (int l = 0; l < NL; ++l) {
         // quad area = |d1 x d2| / 2 with the diagonals d1, d2
-        const double d1x = s.x[n2][0][l] - s.x[n0][0][l], d1y = s.x[n2][1][l] - s.x[n0][1][l], d1z = s.x[n2][2][l] - s.x[n0][2][l];
-        const double d2x = s.x[n3][0][l] - s.x[n1][0][l], d2y = s.x[n3][1][l] - s.x[n1][1][l], d2z = s.x[n3][2][l] - s.x[n1][2][l];
-        const double cx = d1y * d2z - d1z * d2y, cy = d1z * d2x - d1x * d2z, cz = d1x * d2y - d1y * d2x;
+        const double d1x = s.x[n2][0][l] - s.x[n0][0][l], d1y = s.x[n2][1][l] - s.x[n0][1][l],
+                     d1z = s.x[n2][2][l] - s.x[n0][2][l];
+        const double d2x = s.x[n3][0][l] - s.x[n1][0][l], d2y = s.x[n3][1][l] - s.x[n1][1][l],
+                     d2z = s.x[n3][2][l] - s.x[n1][2][l];
+        const double cx = d1y * d2z - d1z * d2y, cy = d1z * d2x - d1x * d2z,
+                     cz = d1x * d2y - d1y * d2x;
         const double a2 = 0.25 * (cx * cx + cy * cy + cz * cz);
         amax2[l] = a2 > amax2[l] ? a2 : amax2[l];
       }
@@ -551,14 +575,17 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i)
 #pragma GCC ivdep
-        for (int l = 0; l < NL; ++l) fe[(a * 3 + i) * NB + l] = s.fa[a][i][l] + pm[l] * s.fv[a][i][l];
+        for (int l = 0; l < NL; ++l)
+          fe[(a * 3 + i) * NB + l] = s.fa[a][i][l] + pm[l] * s.fv[a][i][l];
   };
   // Small sets run serially: a fork/join costs more than a few batches (results are the same),
   // and on this shared 2-core machine a barrier waits for a descheduled thread (measured: the
   // 1782-hex tension_x specimen at 2 threads under load 7 cost 3.2 ms CPU / 10 ms wall per step
   // against 0.34 ms CPU single-threaded). See HexSet::kMinParallelBatches.
-  const std::size_t nfull = ne % NB != 0 && ne % NB <= static_cast<std::size_t>(kTail) ? nbatch_ - 1 : nbatch_;
-#pragma omp parallel for schedule(static) if (nfull >= static_cast<std::size_t>(min_parallel_batches_))
+  const std::size_t nfull =
+      ne % NB != 0 && ne % NB <= static_cast<std::size_t>(kTail) ? nbatch_ - 1 : nbatch_;
+#pragma omp parallel for schedule(static) if (nfull >= \
+                                              static_cast <std::size_t>(min_parallel_batches_))
   for (std::size_t b = 0; b < nfull; ++b) batch.template operator()<NB>(b);
   if (nfull < nbatch_) batch.template operator()<kTail>(nfull);
 
@@ -567,13 +594,15 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     msg << "HexSet " << name_ << ": element " << bad_elem << " (nodes";
     for (Index g : hexes_[bad_elem]) msg << ' ' << g;
     msg << ") has a non-positive Jacobian at a Gauss point at t = " << t << " ms";
-    throw SimulationFailure(SimulationFailure::Kind::negative_jacobian, name_, bad_elem, t, msg.str());
+    throw SimulationFailure(SimulationFailure::Kind::negative_jacobian, name_, bad_elem, t,
+                            msg.str());
   }
 }
 
 void HexSet::gather_forces() {
   const std::size_t nn = node_list_.size();
-#pragma omp parallel for schedule(static) if (nn >= static_cast<std::size_t>(min_parallel_batches_) * NB)
+#pragma omp parallel for schedule( \
+    static) if (nn >= static_cast <std::size_t>(min_parallel_batches_) * NB)
   for (std::size_t i = 0; i < nn; ++i) {
     double f0 = 0, f1 = 0, f2 = 0;
     for (Index k = inc_ptr_[i]; k < inc_ptr_[i + 1]; ++k) {
@@ -595,11 +624,13 @@ void HexSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) 
   // the kernel's buffers). Triggers: first call, age, or the element bound (previous step)
   // moved by more than `retrigger` since the last run.
   if (step_estimate_ == StepEstimate::global_lanczos) {
-    const bool moved = global_valid_ && dt_valid_ && global_dt_ref_ > 0 &&
-                       std::abs(dt_min_ / global_ratio_ - global_dt_ref_) > global_opt_.retrigger * global_dt_ref_;
+    const bool moved =
+        global_valid_ && dt_valid_ && global_dt_ref_ > 0 &&
+        std::abs(dt_min_ / global_ratio_ - global_dt_ref_) > global_opt_.retrigger * global_dt_ref_;
     if (!global_valid_ || global_age_ >= global_opt_.refresh_steps || moved) {
       double elem = 0.0;
-      const double crit = lanczos_critical_step(nodes, elem, global_opt_.max_iterations, global_opt_.tolerance);
+      const double crit =
+          lanczos_critical_step(nodes, elem, global_opt_.max_iterations, global_opt_.tolerance);
       global_ratio_raw_ = crit / elem;
       global_ratio_ = std::max(1.0, global_opt_.safety * global_ratio_raw_);
       global_valid_ = true;
@@ -658,7 +689,8 @@ void HexSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) 
 
 // Largest eigenvalue of the symmetric tridiagonal (a, b) (b[k] couples k and k+1) by Sturm
 // bisection (Golub & Van Loan 8.4.1): robust, no eigenvectors needed.
-static double tridiagonal_max_eigenvalue(const std::vector<double>& a, const std::vector<double>& b) {
+static double tridiagonal_max_eigenvalue(const std::vector<double>& a,
+                                         const std::vector<double>& b) {
   const std::size_t n = a.size();
   double lo = a[0], hi = a[0];
   for (std::size_t k = 0; k < n; ++k) {  // Gershgorin interval
@@ -678,7 +710,10 @@ static double tridiagonal_max_eigenvalue(const std::vector<double>& a, const std
   };
   for (int it = 0; it < 200 && hi - lo > 1e-14 * std::max(std::abs(hi), std::abs(lo)); ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (count_above(mid) >= 1) lo = mid; else hi = mid;
+    if (count_above(mid) >= 1)
+      lo = mid;
+    else
+      hi = mid;
   }
   return hi;
 }
@@ -688,7 +723,8 @@ static double tridiagonal_max_eigenvalue(const std::vector<double>& a, const std
 // of the smallest element size). The largest Ritz value converges from below to omega_max^2
 // (Kaniel-Paige), so the step it gives is >= the true critical step: GlobalStepOptions::safety
 // covers that and the change of state until the next refresh.
-double HexSet::lanczos_critical_step(const Nodes& nodes, double& element_min, int max_iterations, double tolerance) {
+double HexSet::lanczos_critical_step(const Nodes& nodes, double& element_min, int max_iterations,
+                                     double tolerance) {
   const std::size_t nn = node_list_.size(), ne = hexes_.size(), n = 3 * nn;
   std::vector<double> mass(nodes.size(), 0.0);
   add_mass(mass);
@@ -716,7 +752,8 @@ double HexSet::lanczos_critical_step(const Nodes& nodes, double& element_min, in
   std::vector<double> f0(n), f1(n);
   eval(f0);
   element_min = std::numeric_limits<double>::infinity();
-  for (std::size_t e = 0; e < ne; ++e) element_min = std::min(element_min, dt_elem_[e]);  // L / c (no q)
+  for (std::size_t e = 0; e < ne; ++e)
+    element_min = std::min(element_min, dt_elem_[e]);  // L / c (no q)
 
   const int kmax = std::max(2, std::min<int>(max_iterations, static_cast<int>(n)));
   std::vector<std::vector<double>> Q;
@@ -740,7 +777,8 @@ double HexSet::lanczos_critical_step(const Nodes& nodes, double& element_min, in
       for (int d = 0; d < 3; ++d) umax = std::max(umax, std::abs(q[3 * i + d] * rsm[i]));
     const double eps = 1e-6 * h / umax;
     for (std::size_t i = 0; i < nn; ++i)
-      for (int d = 0; d < 3; ++d) probe.x[d][node_list_[i]] = nodes.x[d][node_list_[i]] + eps * q[3 * i + d] * rsm[i];
+      for (int d = 0; d < 3; ++d)
+        probe.x[d][node_list_[i]] = nodes.x[d][node_list_[i]] + eps * q[3 * i + d] * rsm[i];
     eval(f1);
     for (std::size_t i = 0; i < nn; ++i)
       for (int d = 0; d < 3; ++d) w[3 * i + d] = rsm[i] * (f1[3 * i + d] - f0[3 * i + d]) / eps;
@@ -777,12 +815,15 @@ static std::array<std::array<double, 3>, 8> volume_gradient(const Nodes& nodes, 
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) Jx[3 * i + j] += nodes.x[i][h[a]] * kT.dN[q][a][j];
     // d det(Jx) / d x_a,i = sum_j cof(Jx)_ij dN_a/dxi_j
-    const double cf[9] = {Jx[4] * Jx[8] - Jx[5] * Jx[7], Jx[5] * Jx[6] - Jx[3] * Jx[8], Jx[3] * Jx[7] - Jx[4] * Jx[6],
-                          Jx[2] * Jx[7] - Jx[1] * Jx[8], Jx[0] * Jx[8] - Jx[2] * Jx[6], Jx[1] * Jx[6] - Jx[0] * Jx[7],
-                          Jx[1] * Jx[5] - Jx[2] * Jx[4], Jx[2] * Jx[3] - Jx[0] * Jx[5], Jx[0] * Jx[4] - Jx[1] * Jx[3]};
+    const double cf[9] = {Jx[4] * Jx[8] - Jx[5] * Jx[7], Jx[5] * Jx[6] - Jx[3] * Jx[8],
+                          Jx[3] * Jx[7] - Jx[4] * Jx[6], Jx[2] * Jx[7] - Jx[1] * Jx[8],
+                          Jx[0] * Jx[8] - Jx[2] * Jx[6], Jx[1] * Jx[6] - Jx[0] * Jx[7],
+                          Jx[1] * Jx[5] - Jx[2] * Jx[4], Jx[2] * Jx[3] - Jx[0] * Jx[5],
+                          Jx[0] * Jx[4] - Jx[1] * Jx[3]};
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i)
-        b[a][i] += cf[3 * i] * kT.dN[q][a][0] + cf[3 * i + 1] * kT.dN[q][a][1] + cf[3 * i + 2] * kT.dN[q][a][2];
+        b[a][i] += cf[3 * i] * kT.dN[q][a][0] + cf[3 * i + 1] * kT.dN[q][a][1] +
+                   cf[3 * i + 2] * kT.dN[q][a][2];
   }
   return b;
 }
@@ -790,7 +831,8 @@ static std::array<std::array<double, 3>, 8> volume_gradient(const Nodes& nodes, 
 double HexSet::stable_dt(const Nodes& nodes) const {
   if (dt_valid_) return dt_min_;
   // Before the first force evaluation: same formula without bulk viscosity (rates unknown).
-  const double M = std::visit([](const auto& m) { return m.bulk_modulus() + 4.0 / 3.0 * m.shear_modulus(); }, law_);
+  const double M = std::visit(
+      [](const auto& m) { return m.bulk_modulus() + 4.0 / 3.0 * m.shear_modulus(); }, law_);
   double dtm = std::numeric_limits<double>::infinity();
   for (std::size_t e = 0; e < hexes_.size(); ++e) {
     const Hex& h = hexes_[e];
@@ -802,13 +844,15 @@ double HexSet::stable_dt(const Nodes& nodes) const {
         d1[i] = nodes.x[i][h[f[2]]] - nodes.x[i][h[f[0]]];
         d2[i] = nodes.x[i][h[f[3]]] - nodes.x[i][h[f[1]]];
       }
-      const double cx = d1[1] * d2[2] - d1[2] * d2[1], cy = d1[2] * d2[0] - d1[0] * d2[2], cz = d1[0] * d2[1] - d1[1] * d2[0];
+      const double cx = d1[1] * d2[2] - d1[2] * d2[1], cy = d1[2] * d2[0] - d1[0] * d2[2],
+                   cz = d1[0] * d2[1] - d1[1] * d2[0];
       amax2 = std::max(amax2, 0.25 * (cx * cx + cy * cy + cz * cz));
     }
     const double th = vol / vol0_[e];
     const double c = std::sqrt(M * th / rho0_);
     double L = vol / std::sqrt(amax2);
-    if (step_estimate_ != StepEstimate::lsdyna_face) {  // global_lanczos: element bound until the first run
+    if (step_estimate_ !=
+        StepEstimate::lsdyna_face) {  // global_lanczos: element bound until the first run
       double bb = 0.0;
       const auto b = volume_gradient(nodes, h);
       for (const auto& ba : b) bb += ba[0] * ba[0] + ba[1] * ba[1] + ba[2] * ba[2];
@@ -821,7 +865,8 @@ double HexSet::stable_dt(const Nodes& nodes) const {
 
 std::string HexSet::stable_dt_detail() const {
   if (!dt_valid_ || dt_elem_min_ < 0) return {};
-  return "HexSet " + name_ + " element " + std::to_string(dt_elem_min_) + " (dt_e = " + std::to_string(dt_min_) + " ms)";
+  return "HexSet " + name_ + " element " + std::to_string(dt_elem_min_) +
+         " (dt_e = " + std::to_string(dt_min_) + " ms)";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -835,8 +880,7 @@ struct GpKin {
 };
 }  // namespace
 
-template <class Fn>
-static void for_each_gp(const Nodes& nodes, const Hex& h, Fn&& fn) {
+template <class Fn> static void for_each_gp(const Nodes& nodes, const Hex& h, Fn&& fn) {
   GpKin g[8];
   double vol = 0.0, V0 = 0.0;
   for (int q = 0; q < 8; ++q) {
@@ -894,7 +938,11 @@ void HexSet::internal_forces(const Nodes& nodes, std::array<std::vector<double>,
   for (const Hex& h : hexes_) {
     GpKin gs[8];
     double th = 0, vol = 0, psum = 0;
-    for_each_gp(nodes, h, [&](int q, const GpKin& g, double theta, double v) { gs[q] = g; th = theta; vol = v; });
+    for_each_gp(nodes, h, [&](int q, const GpKin& g, double theta, double v) {
+      gs[q] = g;
+      th = theta;
+      vol = v;
+    });
     Mat3<double> Pa[8], cf[8];
     for (int q = 0; q < 8; ++q) {
       const double al2 = std::pow(th / gs[q].J, 2.0 / 3.0);

@@ -28,8 +28,8 @@
 //
 // Example:
 //   calib::fe::Nodes nodes;
-//   auto blk = calib::fe::add_block(nodes, {.nx = 4, .ny = 4, .nz = 4, .lx = 10, .ly = 10, .lz = 10});
-//   calib::fe::HexSet rubber("rubber", nodes, blk.hexes,
+//   auto blk = calib::fe::add_block(nodes, {.nx = 4, .ny = 4, .nz = 4, .lx = 10, .ly = 10, .lz =
+//   10}); calib::fe::HexSet rubber("rubber", nodes, blk.hexes,
 //                            calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495}, 1.02e-3);
 #pragma once
 
@@ -80,11 +80,11 @@ struct BulkViscosity {
 enum class StepEstimate { element_bound, lsdyna_face, global_lanczos };
 
 struct GlobalStepOptions {
-  int refresh_steps = 500;   // force evaluations between two Lanczos runs
-  int max_iterations = 60;   // Lanczos steps (each one kernel evaluation)
-  double tolerance = 1e-4;   // stop when the largest Ritz value moves less than this (relative)
-  double safety = 0.95;      // on dt_crit / dt_element (the Ritz value is a lower bound on omega^2)
-  double retrigger = 0.05;   // re-run when min dt_element moved by this fraction since the last run
+  int refresh_steps = 500;  // force evaluations between two Lanczos runs
+  int max_iterations = 60;  // Lanczos steps (each one kernel evaluation)
+  double tolerance = 1e-4;  // stop when the largest Ritz value moves less than this (relative)
+  double safety = 0.95;     // on dt_crit / dt_element (the Ritz value is a lower bound on omega^2)
+  double retrigger = 0.05;  // re-run when min dt_element moved by this fraction since the last run
 };
 
 // Trilinear shape functions at natural coordinates (formulations.md 4.1), LS-DYNA node order.
@@ -99,7 +99,7 @@ std::optional<std::array<double, 3>> hex_natural_coordinates(const Nodes& nodes,
 class HexSet final : public ForceSet {
  public:
   static constexpr int kBatch = 32;  // elements per SoA batch (a few AVX registers per quantity)
-  static constexpr int kTail = 8;    // lanes run for a last batch of <= kTail elements (1-hex models)
+  static constexpr int kTail = 8;  // lanes run for a last batch of <= kTail elements (1-hex models)
   // Default of set_min_parallel_batches(): OpenMP only from 128 batches (4096 elements). Below
   // that a step is < 1 ms and the fork/join + barrier, which on a loaded machine waits for a
   // descheduled thread, costs more than it saves; the fit parallelises over runs instead
@@ -113,9 +113,9 @@ class HexSet final : public ForceSet {
 
   // ForceSet
   std::string name() const override { return name_; }
-  void add_mass(std::vector<double>& m) const override;                 // rho0 V0 / 8 per node
+  void add_mass(std::vector<double>& m) const override;  // rho0 V0 / 8 per node
   void add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) override;
-  double stable_dt(const Nodes& nodes) const override;                   // from the last add_forces scan
+  double stable_dt(const Nodes& nodes) const override;  // from the last add_forces scan
   std::string stable_dt_detail() const override;
 
   // Parameter updates between runs (the fit loop re-uses the mesh). Mass changes with rho0:
@@ -126,8 +126,15 @@ class HexSet final : public ForceSet {
   double density() const { return rho0_; }
   void set_bulk_viscosity(BulkViscosity bv) { bv_ = bv; }
   BulkViscosity bulk_viscosity() const { return bv_; }
-  void set_step_estimate(StepEstimate e) { step_estimate_ = e; dt_valid_ = false; global_valid_ = false; }
-  void set_global_step_options(const GlobalStepOptions& o) { global_opt_ = o; global_valid_ = false; }
+  void set_step_estimate(StepEstimate e) {
+    step_estimate_ = e;
+    dt_valid_ = false;
+    global_valid_ = false;
+  }
+  void set_global_step_options(const GlobalStepOptions& o) {
+    global_opt_ = o;
+    global_valid_ = false;
+  }
   // global_lanczos: the last measured ratio dt_crit / dt_element (before the safety factor) and
   // how many Lanczos runs / kernel evaluations they took.
   double global_step_ratio() const { return global_ratio_raw_; }
@@ -148,13 +155,13 @@ class HexSet final : public ForceSet {
   std::size_t size() const { return hexes_.size(); }
   const HexConnectivity& connectivity() const { return hexes_; }
   const NodeSet& node_list() const { return node_list_; }  // global ids of the set's nodes
-  double reference_volume() const;                          // sum of V0
-  double bulk_viscosity_work() const { return bv_work_; }   // mJ, dissipated so far
+  double reference_volume() const;                         // sum of V0
+  double bulk_viscosity_work() const { return bv_work_; }  // mJ, dissipated so far
 
   // --- Output and checks; not in the hot path. ------------------------------------------
   // Gauss-point average of the Cauchy stress per element, Voigt (11, 22, 33, 12, 23, 13), MPa.
   std::vector<std::array<double, 6>> element_cauchy(const Nodes& nodes) const;
-  std::vector<double> element_volume_ratio(const Nodes& nodes) const;   // theta = v / V0
+  std::vector<double> element_volume_ratio(const Nodes& nodes) const;  // theta = v / V0
   // Stored energy sum_g w detJ0 W(C_bar_g) evaluated with the law's own energy() (Eigen path
   // of models/), i.e. independently of the force kernel: the reference for energy tests.
   double strain_energy(const Nodes& nodes) const;
@@ -180,21 +187,21 @@ class HexSet final : public ForceSet {
 
   // Reference data per batch, SoA: [batch][quantity][lane]. Padding lanes repeat the last
   // element and are never scattered.
-  std::vector<double> ref_;          // per batch: 8 GP x (9 J0^-1 + 1 w detJ0) x kBatch
-  std::vector<double> vol0_;         // V0 per element (padded)
-  std::vector<Index> conn_;          // per batch: 8 x kBatch local node ids (padded)
+  std::vector<double> ref_;   // per batch: 8 GP x (9 J0^-1 + 1 w detJ0) x kBatch
+  std::vector<double> vol0_;  // V0 per element (padded)
+  std::vector<Index> conn_;   // per batch: 8 x kBatch local node ids (padded)
   std::size_t nbatch_ = 0;
 
   // Per-element forces and node-wise gather (deterministic assembly).
-  std::vector<double> fe_;           // per batch: 24 x kBatch (internal force incl. bulk viscosity)
-  NodeSet node_list_;                // local node -> global node
+  std::vector<double> fe_;  // per batch: 24 x kBatch (internal force incl. bulk viscosity)
+  NodeSet node_list_;       // local node -> global node
   std::vector<Index> inc_ptr_, inc_slot_;  // CSR: local node -> slots in fe_ (batch, a, lane)
   std::array<std::vector<double>, 3> f_now_, f_prev_;  // set's internal force per local node
   bool have_prev_ = false;
 
   // Time step scan results (from add_forces at the current configuration).
-  std::vector<double> dt_elem_;      // per element (padded)
-  std::vector<double> bv_power_;     // per element: q * (-eps_kk) * v, >= 0
+  std::vector<double> dt_elem_;   // per element (padded)
+  std::vector<double> bv_power_;  // per element: q * (-eps_kk) * v, >= 0
   double dt_min_ = 0.0;
   Index dt_elem_min_ = -1;
   bool dt_valid_ = false;

@@ -24,7 +24,8 @@
 //   MAT_027:  tau = 2 [(A + I1 B) b - B b^2 + I3 W3 I],  I3 = theta^2 (det b = theta^2 exactly)
 //             c   = 4 [B (b (x) b - b (.) b) + I3 (W3 + I3 W33) I (x) I - I3 W3 II]
 //             (the push-forward of formulations.md 1.3: C^-1 -> I, I -> b, II -> b (.) b)
-//   split:    tau = theta p I + dev tau~,  tau~ = 2 [(C10 + C01 I1~) b~ - C01 b~^2],  b~ = theta^-2/3 b
+//   split:    tau = theta p I + dev tau~,  tau~ = 2 [(C10 + C01 I1~) b~ - C01 b~^2],  b~ =
+//   theta^-2/3 b
 //             c   = theta [p~ I (x) I - 2 p II] + PP : c~ : PP + (2/3) tr(tau~) PP
 //                   - (2/3) (I (x) dev tau~ + dev tau~ (x) I),  c~ = 4 C01 [b~ (x) b~ - b~ (.) b~]
 //             p = 2 (theta - 1) / D1, p~ = p + theta dp/dtheta = 2 (2 theta - 1) / D1,
@@ -56,14 +57,16 @@ constexpr double kOne[6] = {1, 1, 1, 0, 0, 0};  // I in Voigt (tensor components
 using Tan = double[6][6];
 
 inline double det3(const double F[9]) {
-  return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) + F[2] * (F[3] * F[7] - F[4] * F[6]);
+  return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
+         F[2] * (F[3] * F[7] - F[4] * F[6]);
 }
 
 // (a a)_ij for symmetric a in Voigt.
 inline void sym_square(const double a[6], double out[6]) {
   for (int p = 0; p < 6; ++p) {
     const int i = kPair[p][0], j = kPair[p][1];
-    out[p] = a[kVoigt[i][0]] * a[kVoigt[0][j]] + a[kVoigt[i][1]] * a[kVoigt[1][j]] + a[kVoigt[i][2]] * a[kVoigt[2][j]];
+    out[p] = a[kVoigt[i][0]] * a[kVoigt[0][j]] + a[kVoigt[i][1]] * a[kVoigt[1][j]] +
+             a[kVoigt[i][2]] * a[kVoigt[2][j]];
   }
 }
 // D += c A (x) B
@@ -91,13 +94,15 @@ inline void deviatoric_projection(Tan& X) {
     }
   const double t = r[0] + r[1] + r[2];
   for (int p = 0; p < 6; ++p)
-    for (int q = 0; q < 6; ++q) X[p][q] += -kOne[p] * r[q] / 3.0 - c[p] * kOne[q] / 3.0 + t * kOne[p] * kOne[q] / 9.0;
+    for (int q = 0; q < 6; ++q)
+      X[p][q] += -kOne[p] * r[q] / 3.0 - c[p] * kOne[q] / 3.0 + t * kOne[p] * kOne[q] / 9.0;
 }
 
 // Kirchhoff stress and spatial tangent of MAT_027 at F_bar (b = F_bar F_bar^T, det b = theta^2).
 struct Mr027Tangent {
   double A, B, Cc, Dd;
-  explicit Mr027Tangent(const models::MooneyRivlin027<double>& m) : A(m.A), B(m.B), Cc(m.C()), Dd(m.D()) {}
+  explicit Mr027Tangent(const models::MooneyRivlin027<double>& m)
+      : A(m.A), B(m.B), Cc(m.C()), Dd(m.D()) {}
   void eval(const double b[6], double theta, double tau[6], Tan& D) const {
     const double I3 = theta * theta;
     const double W3 = -2.0 * Cc / (I3 * I3 * I3) + 2.0 * Dd * (I3 - 1.0);
@@ -105,7 +110,8 @@ struct Mr027Tangent {
     const double I1 = b[0] + b[1] + b[2];
     double bb[6];
     sym_square(b, bb);
-    for (int p = 0; p < 6; ++p) tau[p] = 2.0 * ((A + I1 * B) * b[p] - B * bb[p] + I3 * W3 * kOne[p]);
+    for (int p = 0; p < 6; ++p)
+      tau[p] = 2.0 * ((A + I1 * B) * b[p] - B * bb[p] + I3 * W3 * kOne[p]);
     for (auto& row : D)
       for (double& v : row) v = 0.0;
     add_outer(D, 4.0 * B, b, b);
@@ -118,7 +124,8 @@ struct Mr027Tangent {
 // Same for the split form at F_bar (volume ratio theta).
 struct SplitTangent {
   double C10, C01, invD1;
-  explicit SplitTangent(const models::MooneyRivlinSplit<double>& m) : C10(m.C10), C01(m.C01), invD1(1.0 / m.D1) {}
+  explicit SplitTangent(const models::MooneyRivlinSplit<double>& m)
+      : C10(m.C10), C01(m.C01), invD1(1.0 / m.D1) {}
   void eval(const double b[6], double theta, double tau[6], Tan& D) const {
     const double c3 = std::cbrt(theta);
     const double t23 = 1.0 / (c3 * c3);
@@ -147,7 +154,8 @@ struct SplitTangent {
 };
 
 template <class Law>
-bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, double* K, double* f) {
+bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, double* K,
+                       double* f) {
   double w[8], Jq[8], Fq[8][9], g[8][8][3];
   double vol = 0.0, V0 = 0.0;
   for (int q = 0; q < 8; ++q) {
@@ -161,25 +169,29 @@ bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, d
     const double det0 = det3(J0);
     if (!(det0 > 0)) return false;
     // J0^-1 = adj / det, as HexSet's reference data (hex8.cpp), so F is the kernel's F.
-    const double inv[9] = {(J0[4] * J0[8] - J0[5] * J0[7]) / det0, (J0[2] * J0[7] - J0[1] * J0[8]) / det0,
-                           (J0[1] * J0[5] - J0[2] * J0[4]) / det0, (J0[5] * J0[6] - J0[3] * J0[8]) / det0,
-                           (J0[0] * J0[8] - J0[2] * J0[6]) / det0, (J0[2] * J0[3] - J0[0] * J0[5]) / det0,
-                           (J0[3] * J0[7] - J0[4] * J0[6]) / det0, (J0[1] * J0[6] - J0[0] * J0[7]) / det0,
-                           (J0[0] * J0[4] - J0[1] * J0[3]) / det0};
+    const double inv[9] = {
+        (J0[4] * J0[8] - J0[5] * J0[7]) / det0, (J0[2] * J0[7] - J0[1] * J0[8]) / det0,
+        (J0[1] * J0[5] - J0[2] * J0[4]) / det0, (J0[5] * J0[6] - J0[3] * J0[8]) / det0,
+        (J0[0] * J0[8] - J0[2] * J0[6]) / det0, (J0[2] * J0[3] - J0[0] * J0[5]) / det0,
+        (J0[3] * J0[7] - J0[4] * J0[6]) / det0, (J0[1] * J0[6] - J0[0] * J0[7]) / det0,
+        (J0[0] * J0[4] - J0[1] * J0[3]) / det0};
     double* F = Fq[q];
     for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) F[3 * i + k] = Jx[3 * i] * inv[k] + Jx[3 * i + 1] * inv[3 + k] + Jx[3 * i + 2] * inv[6 + k];
+      for (int k = 0; k < 3; ++k)
+        F[3 * i + k] = Jx[3 * i] * inv[k] + Jx[3 * i + 1] * inv[3 + k] + Jx[3 * i + 2] * inv[6 + k];
     const double J = det3(F);
     if (!(J > 0)) return false;
     // F^-T = cof(F) / J
-    const double cf[9] = {F[4] * F[8] - F[5] * F[7], F[5] * F[6] - F[3] * F[8], F[3] * F[7] - F[4] * F[6],
-                          F[2] * F[7] - F[1] * F[8], F[0] * F[8] - F[2] * F[6], F[1] * F[6] - F[0] * F[7],
-                          F[1] * F[5] - F[2] * F[4], F[2] * F[3] - F[0] * F[5], F[0] * F[4] - F[1] * F[3]};
+    const double cf[9] = {
+        F[4] * F[8] - F[5] * F[7], F[5] * F[6] - F[3] * F[8], F[3] * F[7] - F[4] * F[6],
+        F[2] * F[7] - F[1] * F[8], F[0] * F[8] - F[2] * F[6], F[1] * F[6] - F[0] * F[7],
+        F[1] * F[5] - F[2] * F[4], F[2] * F[3] - F[0] * F[5], F[0] * F[4] - F[1] * F[3]};
     for (int a = 0; a < 8; ++a) {
       double G0[3];  // grad0 N_a = J0^-T dN_a
       for (int j = 0; j < 3; ++j)
         G0[j] = inv[j] * kT.dN[q][a][0] + inv[3 + j] * kT.dN[q][a][1] + inv[6 + j] * kT.dN[q][a][2];
-      for (int i = 0; i < 3; ++i) g[q][a][i] = (cf[3 * i] * G0[0] + cf[3 * i + 1] * G0[1] + cf[3 * i + 2] * G0[2]) / J;
+      for (int i = 0; i < 3; ++i)
+        g[q][a][i] = (cf[3 * i] * G0[0] + cf[3 * i + 1] * G0[1] + cf[3 * i + 2] * G0[2]) / J;
     }
     w[q] = det0;
     Jq[q] = J;
@@ -197,7 +209,8 @@ bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, d
     double b[6];
     for (int p = 0; p < 6; ++p) {
       const int i = kPair[p][0], j = kPair[p][1];
-      b[p] = al2 * (F[3 * i] * F[3 * j] + F[3 * i + 1] * F[3 * j + 1] + F[3 * i + 2] * F[3 * j + 2]);
+      b[p] =
+          al2 * (F[3 * i] * F[3 * j] + F[3 * i + 1] * F[3 * j + 1] + F[3 * i + 2] * F[3 * j + 2]);
     }
     law.eval(b, theta, tau[q], D[q]);
     s[q] = tau[q][0] + tau[q][1] + tau[q][2];
@@ -216,7 +229,8 @@ bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, d
       for (int a = 0; a < 8; ++a)
         for (int i = 0; i < 3; ++i) {
           const double* ga = g[q][a];
-          const double tg = tau[q][kVoigt[i][0]] * ga[0] + tau[q][kVoigt[i][1]] * ga[1] + tau[q][kVoigt[i][2]] * ga[2];
+          const double tg = tau[q][kVoigt[i][0]] * ga[0] + tau[q][kVoigt[i][1]] * ga[1] +
+                            tau[q][kVoigt[i][2]] * ga[2];
           f[3 * a + i] += w[q] * (tg + (pbar * Jq[q] - s[q] / 3.0) * ga[i]);
         }
   }
@@ -237,8 +251,9 @@ bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, d
     double Q[6][6], q6[6];
     for (int p = 0; p < 6; ++p) {
       for (int k = 0; k < 6; ++k)
-        Q[p][k] = Dq[p][k] - kOne[p] * r1[k] / 3.0 - c1[p] * kOne[k] / 3.0 + t * kOne[p] * kOne[k] / 9.0 -
-                  2.0 / 3.0 * (tq[p] * kOne[k] + kOne[p] * tq[k]) + 2.0 * sq / 9.0 * kOne[p] * kOne[k];
+        Q[p][k] = Dq[p][k] - kOne[p] * r1[k] / 3.0 - c1[p] * kOne[k] / 3.0 +
+                  t * kOne[p] * kOne[k] / 9.0 - 2.0 / 3.0 * (tq[p] * kOne[k] + kOne[p] * tq[k]) +
+                  2.0 * sq / 9.0 * kOne[p] * kOne[k];
       q6[p] = (c1[p] - kOne[p] * t / 3.0) / 3.0 + 2.0 / 3.0 * tq[p] - 2.0 * sq / 9.0 * kOne[p];
     }
     const double q77 = t / 9.0 + 2.0 * sq / 9.0;
@@ -262,14 +277,15 @@ bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, d
       for (int i = 0; i < 3; ++i) {
         double* Kr = K + (3 * an + i) * 24;
         const int p0 = kEpsPos[i][0], p1 = kEpsPos[i][1], p2 = kEpsPos[i][2];
-        const double v0 = wq * ga[kEpsComp[i][0]], v1 = wq * ga[kEpsComp[i][1]], v2 = wq * ga[kEpsComp[i][2]];
+        const double v0 = wq * ga[kEpsComp[i][0]], v1 = wq * ga[kEpsComp[i][1]],
+                     v2 = wq * ga[kEpsComp[i][2]];
         for (int bn = 0; bn < 8; ++bn) {
           const double* gb = g[q][bn];
           const double geo = wq * (ga[0] * tg[bn][0] + ga[1] * tg[bn][1] + ga[2] * tg[bn][2]);
           for (int j = 0; j < 3; ++j) {
             const int c = 3 * bn + j;
-            Kr[c] += v0 * QB[c][p0] + v1 * QB[c][p1] + v2 * QB[c][p2] + (i == j ? geo : 0.0) + cA * ga[j] * gb[i] +
-                     cB * ga[i] * gb[j];
+            Kr[c] += v0 * QB[c][p0] + v1 * QB[c][p1] + v2 * QB[c][p2] + (i == j ? geo : 0.0) +
+                     cA * ga[j] * gb[i] + cB * ga[i] * gb[j];
           }
         }
       }
@@ -283,8 +299,7 @@ bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, d
   return true;
 }
 
-template <class Fn>
-decltype(auto) with_law(const RubberLaw& law, Fn&& fn) {
+template <class Fn> decltype(auto) with_law(const RubberLaw& law, Fn&& fn) {
   return std::visit(
       [&](const auto& mlaw) {
         using M = std::decay_t<decltype(mlaw)>;
@@ -298,12 +313,16 @@ decltype(auto) with_law(const RubberLaw& law, Fn&& fn) {
 
 }  // namespace
 
-bool hex_element_stiffness(const RubberLaw& law, const HexCoords& X, const HexCoords& x, HexMatrix& K, HexVector* f) {
-  return with_law(law, [&](const auto& lk) { return element_stiffness(lk, X, x, K.data(), f ? f->data() : nullptr); });
+bool hex_element_stiffness(const RubberLaw& law, const HexCoords& X, const HexCoords& x,
+                           HexMatrix& K, HexVector* f) {
+  return with_law(law, [&](const auto& lk) {
+    return element_stiffness(lk, X, x, K.data(), f ? f->data() : nullptr);
+  });
 }
 
 bool for_each_hex_stiffness(const HexSet& set, const Nodes& nodes,
-                            const std::function<void(std::size_t, const HexMatrix&)>& sink, std::size_t* bad_element) {
+                            const std::function<void(std::size_t, const HexMatrix&)>& sink,
+                            std::size_t* bad_element) {
   return with_law(set.law(), [&](const auto& lk) {
     HexCoords X, x;
     HexMatrix K;

@@ -13,7 +13,8 @@
 //   dPi  = sum_g w tau_bar : h_bar                       (tau_bar = F_bar S F_bar^T, Kirchhoff)
 //   for two variations (h1, beta1), (h2, beta2) of the nodal positions,
 //   ddPi = sum_g w [ sym h_bar1 : c : sym h_bar2 + tau_bar : (h2^T h1)
-//                    + 2 (beta2 tau_bar : h1 + beta1 tau_bar : h2 + s beta1 beta2) + (s/3) tr(h1 h2) ]
+//                    + 2 (beta2 tau_bar : h1 + beta1 tau_bar : h2 + s beta1 beta2) + (s/3) tr(h1
+//                    h2) ]
 //          + p_bar (d2v - v m1 m2),   d2v = sum_g w J [tr h1 tr h2 - tr(h1 h2)],
 // with c the Kirchhoff spatial tangent of the law at F_bar (push-forward of 4 d2W/dCdC),
 // s = tr tau_bar and p_bar = sum_g w s / (3 v). The bilinear forms are written out in
@@ -37,7 +38,7 @@
 namespace calib::fe {
 
 using HexCoords = std::array<std::array<double, 3>, 8>;  // [node a][component i], LS-DYNA order
-using HexMatrix = std::array<double, 24 * 24>;            // row-major, row/column 3 a + i
+using HexMatrix = std::array<double, 24 * 24>;           // row-major, row/column 3 a + i
 using HexVector = std::array<double, 24>;
 
 // K[(3a + i) * 24 + 3b + j] = d f_int,ai / d x_bj of one element with reference coordinates X
@@ -45,8 +46,8 @@ using HexVector = std::array<double, 24>;
 // internal-force vector, i.e. what HexSet::add_forces subtracts from nodes.f). Optionally also
 // its internal force f (no bulk viscosity). Returns false if a Gauss-point Jacobian is not
 // positive (K is then unspecified).
-bool hex_element_stiffness(const RubberLaw& law, const HexCoords& X, const HexCoords& x, HexMatrix& K,
-                           HexVector* f = nullptr);
+bool hex_element_stiffness(const RubberLaw& law, const HexCoords& X, const HexCoords& x,
+                           HexMatrix& K, HexVector* f = nullptr);
 
 // Element stiffnesses of every element of `set` at nodes.x (reference geometry from nodes.X),
 // handed to sink(element index, K) in element order. Returns false at the first element with a

@@ -42,7 +42,8 @@ NodeSet Block::interior_nodes() const {
 }
 
 Block add_block(Nodes& nodes, const BlockSpec& spec) {
-  if (spec.nx < 1 || spec.ny < 1 || spec.nz < 1 || !(spec.lx > 0) || !(spec.ly > 0) || !(spec.lz > 0))
+  if (spec.nx < 1 || spec.ny < 1 || spec.nz < 1 || !(spec.lx > 0) || !(spec.ly > 0) ||
+      !(spec.lz > 0))
     throw std::invalid_argument("add_block: need nx, ny, nz >= 1 and positive lengths");
   Block b;
   b.spec = spec;
@@ -58,7 +59,8 @@ Block add_block(Nodes& nodes, const BlockSpec& spec) {
       for (int i = 0; i < spec.nx; ++i) {
         Hex h;
         for (int a = 0; a < 8; ++a)
-          h[a] = b.node(i + (kSign[a][0] + 1) / 2, j + (kSign[a][1] + 1) / 2, k + (kSign[a][2] + 1) / 2);
+          h[a] = b.node(i + (kSign[a][0] + 1) / 2, j + (kSign[a][1] + 1) / 2,
+                        k + (kSign[a][2] + 1) / 2);
         b.hexes.push_back(h);
       }
   return b;
@@ -68,7 +70,9 @@ void distort(Nodes& nodes, const NodeSet& which, double amplitude, std::uint32_t
   std::mt19937 gen(seed);
   // Explicit arithmetic instead of uniform_real_distribution: the same numbers on every
   // standard library, so a distorted test mesh is reproducible everywhere.
-  auto uniform = [&] { return amplitude * (2.0 * (static_cast<double>(gen()) / 4294967295.0) - 1.0); };
+  auto uniform = [&] {
+    return amplitude * (2.0 * (static_cast<double>(gen()) / 4294967295.0) - 1.0);
+  };
   for (Index n : which)
     for (int d = 0; d < 3; ++d) {
       const double du = uniform();
@@ -126,7 +130,8 @@ double hex_volume(const Nodes& nodes, const Hex& h, bool current) {
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) J[i][j] += c[i][h[a]] * dN[j];
     }
-    vol += J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+    vol += J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+           J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
            J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
   }
   return vol;  // weights are 1 for the 2-point rule

@@ -7,8 +7,10 @@
 
 namespace calib::fe {
 
-HexSet& Model::add_hexes(std::string name, HexConnectivity hexes, RubberLaw law, double rho0, BulkViscosity bv) {
-  return add_set(std::make_unique<HexSet>(std::move(name), nodes_, std::move(hexes), law, rho0, bv));
+HexSet& Model::add_hexes(std::string name, HexConnectivity hexes, RubberLaw law, double rho0,
+                         BulkViscosity bv) {
+  return add_set(
+      std::make_unique<HexSet>(std::move(name), nodes_, std::move(hexes), law, rho0, bv));
 }
 
 void Model::set_initial_velocity(const NodeSet& nodes, const std::array<double, 3>& v) {
@@ -74,9 +76,10 @@ double Model::step(double dt_cap) {
     for (int d = 0; d < 3; ++d)
       if (!std::isfinite(f[d][i])) {
         std::ostringstream msg;
-        msg << "non-finite force at node " << i << " (component " << d << ", f = " << f[d][i] << ") at t = " << t_
-            << " ms";
-        throw SimulationFailure(SimulationFailure::Kind::not_finite, "nodes", static_cast<std::int64_t>(i), t_, msg.str());
+        msg << "non-finite force at node " << i << " (component " << d << ", f = " << f[d][i]
+            << ") at t = " << t_ << " ms";
+        throw SimulationFailure(SimulationFailure::Kind::not_finite, "nodes",
+                                static_cast<std::int64_t>(i), t_, msg.str());
       }
 
   // 3. step and velocity update. The name of the controlling set / constraint is only built
@@ -108,15 +111,17 @@ double Model::step(double dt_cap) {
   if (!(dt_new > 0) || !std::isfinite(dt_new)) {
     const std::string w = who();
     throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, w, -1, t_,
-                            "time step " + std::to_string(dt_new) + " ms is not positive and finite at t = " +
-                                std::to_string(t_) + " ms (" + w + ")");
+                            "time step " + std::to_string(dt_new) +
+                                " ms is not positive and finite at t = " + std::to_string(t_) +
+                                " ms (" + w + ")");
   }
   if (nsteps_ == 0) dt_first_ = dt_new;
   if (dt_new < opt_.dt_min || dt_new < opt_.dt_min_ratio * dt_first_) {
     const std::string w = who();
     std::ostringstream msg;
     msg << "time step " << dt_new << " ms fell below the limit (dt_min " << opt_.dt_min << " ms, "
-        << opt_.dt_min_ratio << " x first step " << dt_first_ << " ms) at t = " << t_ << " ms; controlled by " << w;
+        << opt_.dt_min_ratio << " x first step " << dt_first_ << " ms) at t = " << t_
+        << " ms; controlled by " << w;
     throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, w, -1, t_, msg.str());
   }
   const double dt_stable = dt_new;
@@ -176,9 +181,11 @@ double Model::step(double dt_cap) {
   energy_.contact += dE_contact;
   energy_.external += dE_ext + w_reac;
   energy_.damping += w_damp;
-  energy_.scale = std::max({energy_.scale, std::abs(ek) + std::abs(energy_.internal) + std::abs(energy_.hourglass) +
-                                               std::abs(energy_.contact) + std::abs(energy_.damping),
-                            std::abs(energy_.external)});
+  energy_.scale =
+      std::max({energy_.scale,
+                std::abs(ek) + std::abs(energy_.internal) + std::abs(energy_.hourglass) +
+                    std::abs(energy_.contact) + std::abs(energy_.damping),
+                std::abs(energy_.external)});
   std::swap(R_prev_, R_);
   std::swap(fd_prev_, fd_);
 
@@ -205,15 +212,19 @@ void Model::check_state() const {
       if (!std::isfinite(nodes_.v[d][i]) || !std::isfinite(nodes_.x[d][i])) {
         std::ostringstream msg;
         msg << "non-finite state at node " << i << " (component " << d << ", v = " << nodes_.v[d][i]
-            << ", x = " << nodes_.x[d][i] << ", f = " << f_last_[d][i] << ") at t = " << t_ << " ms";
-        throw SimulationFailure(SimulationFailure::Kind::not_finite, "nodes", static_cast<std::int64_t>(i), t_, msg.str());
+            << ", x = " << nodes_.x[d][i] << ", f = " << f_last_[d][i] << ") at t = " << t_
+            << " ms";
+        throw SimulationFailure(SimulationFailure::Kind::not_finite, "nodes",
+                                static_cast<std::int64_t>(i), t_, msg.str());
       }
-  if (opt_.energy_error_limit > 0 && nsteps_ >= opt_.energy_check_start && energy_.scale > opt_.energy_check_floor &&
+  if (opt_.energy_error_limit > 0 && nsteps_ >= opt_.energy_check_start &&
+      energy_.scale > opt_.energy_check_floor &&
       energy_.relative_error() > opt_.energy_error_limit) {
     std::ostringstream msg;
-    msg << "energy balance error " << energy_.balance_error() << " mJ (" << 100 * energy_.relative_error()
-        << " % of " << energy_.scale << " mJ, limit " << 100 * opt_.energy_error_limit << " %) at t = " << t_
-        << " ms: kinetic " << energy_.kinetic << ", internal " << energy_.internal << ", external " << energy_.external
+    msg << "energy balance error " << energy_.balance_error() << " mJ ("
+        << 100 * energy_.relative_error() << " % of " << energy_.scale << " mJ, limit "
+        << 100 * opt_.energy_error_limit << " %) at t = " << t_ << " ms: kinetic "
+        << energy_.kinetic << ", internal " << energy_.internal << ", external " << energy_.external
         << ", contact " << energy_.contact << ", damping " << energy_.damping;
     throw SimulationFailure(SimulationFailure::Kind::energy_balance, "model", -1, t_, msg.str());
   }

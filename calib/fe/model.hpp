@@ -17,8 +17,8 @@
 // Example (quasi-static uniaxial tension of a block, symmetric on three faces):
 //   Model model;
 //   auto blk = add_block(model.nodes(), {.nx = 4, .ny = 2, .nz = 2, .lx = 4, .ly = 2, .lz = 2});
-//   model.add_hexes("rubber", blk.hexes, models::MooneyRivlin027<double>{0.5, 4.2, 0.495}, 1.02e-3);
-//   model.bc().fix(blk.face(Face::xmin), kDofX);
+//   model.add_hexes("rubber", blk.hexes, models::MooneyRivlin027<double>{0.5, 4.2,
+//   0.495}, 1.02e-3); model.bc().fix(blk.face(Face::xmin), kDofX);
 //   model.bc().fix(blk.face(Face::ymin), kDofY);
 //   model.bc().fix(blk.face(Face::zmin), kDofZ);
 //   model.bc().prescribe_velocity(blk.face(Face::xmax), 0, smooth_ramp(1.0, 0.2));
@@ -44,11 +44,11 @@
 namespace calib::fe {
 
 struct ModelOptions {
-  double tssfac = 0.9;          // LS-DYNA default; the paper ran at half the default (6.3)
+  double tssfac = 0.9;  // LS-DYNA default; the paper ran at half the default (6.3)
   double dt_max = std::numeric_limits<double>::infinity();  // ms
-  double dt_min = 0.0;          // ms; abort below (absolute)
-  double dt_min_ratio = 1e-2;   // abort when dt < ratio * first step (element collapsing)
-  double mass_damping = 0.0;    // 1/ms, mass-proportional (quasi-static runs only)
+  double dt_min = 0.0;                                      // ms; abort below (absolute)
+  double dt_min_ratio = 1e-2;        // abort when dt < ratio * first step (element collapsing)
+  double mass_damping = 0.0;         // 1/ms, mass-proportional (quasi-static runs only)
   double energy_error_limit = 0.05;  // abort when |balance error| / scale exceeds this; <= 0 off
   double energy_check_floor = 0.0;   // mJ; no balance check while the scale is below this
   long energy_check_start = 100;     // steps; the startup (v^(-1/2) = v^0) error is O(dt / t)
@@ -65,10 +65,10 @@ struct Output {
 
 struct RunStats {
   long steps = 0;
-  double t_end = 0.0;           // ms reached
+  double t_end = 0.0;  // ms reached
   double wall_seconds = 0.0;
   double dt_first = 0.0, dt_last = 0.0, dt_smallest = 0.0;  // ms
-  double energy_error = 0.0;    // relative_error() at the end
+  double energy_error = 0.0;                                // relative_error() at the end
   double energy_ratio = 1.0;
 };
 
@@ -124,8 +124,10 @@ class Model {
   // position_at_output(). Curves must pair forces with those positions, not with x.
   double time() const { return t_; }
   double output_time() const { return t_ - dt_; }
-  double position_at_output(Index node, int d) const { return nodes_.x[d][node] - nodes_.v[d][node] * dt_; }
-  double dt() const { return dt_; }              // last step taken (dt^(n-1/2) after step())
+  double position_at_output(Index node, int d) const {
+    return nodes_.x[d][node] - nodes_.v[d][node] * dt_;
+  }
+  double dt() const { return dt_; }  // last step taken (dt^(n-1/2) after step())
   long steps() const { return nsteps_; }
   const EnergyReport& energies() const { return energy_; }
   double total_mass() const;

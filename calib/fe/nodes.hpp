@@ -77,7 +77,8 @@ class Constraint {
   virtual std::string name() const = 0;
   virtual void transfer_mass(std::vector<double>& /*m*/) const {}
   virtual void transfer_forces(Nodes& /*nodes*/) const {}
-  virtual void constrain_velocity(Nodes& /*nodes*/, double /*t*/, double /*dt*/, EnergyIncrement& /*de*/) {}
+  virtual void constrain_velocity(Nodes& /*nodes*/, double /*t*/, double /*dt*/,
+                                  EnergyIncrement& /*de*/) {}
   virtual void constrain_position(Nodes& /*nodes*/) const {}
   virtual double stable_dt(const Nodes& /*nodes*/) const { return 1e300; }
 };

@@ -13,13 +13,15 @@ RigidWall::RigidWall(std::string name, Options options, std::vector<Index> slave
   if (!(len > 0.0)) throw std::invalid_argument("RigidWall: zero normal");
   for (double& c : n) c /= len;
   if (!(opt_.friction >= 0.0)) throw std::invalid_argument("RigidWall: friction must be >= 0");
-  if (opt_.motion == Motion::free_mass && !(opt_.mass > 0.0)) throw std::invalid_argument("RigidWall: free wall needs mass > 0");
+  if (opt_.motion == Motion::free_mass && !(opt_.mass > 0.0))
+    throw std::invalid_argument("RigidWall: free wall needs mass > 0");
   reset();
 }
 
 void RigidWall::reset() {
   V_ = opt_.motion == Motion::fixed ? 0.0 : opt_.velocity;
-  if (opt_.motion == Motion::prescribed_velocity && opt_.velocity_of_time) V_ = opt_.velocity_of_time(0.0);
+  if (opt_.motion == Motion::prescribed_velocity && opt_.velocity_of_time)
+    V_ = opt_.velocity_of_time(0.0);
   V_before_ = V_;
   d_ = force_ = force_prev_ = impulse_ = dt_prev_ = 0.0;
   work_ = dissipated_ = friction_ = 0.0;
@@ -31,14 +33,16 @@ void RigidWall::reset() {
 
 double RigidWall::kinetic_energy() const {
   if (opt_.motion != Motion::free_mass) return 0.0;
-  const double Vm = dt_prev_ > 0.0 ? 0.5 * (V_before_ + V_) : V_;  // mean of the half steps, like the nodes
+  const double Vm =
+      dt_prev_ > 0.0 ? 0.5 * (V_before_ + V_) : V_;  // mean of the half steps, like the nodes
   return 0.5 * opt_.mass * Vm * Vm;
 }
 
 double RigidWall::gap(const Nodes& nodes, Index i) const {
   const auto& n = opt_.normal;
   const auto& p = opt_.point;
-  return (nodes.x[0][i] - p[0]) * n[0] + (nodes.x[1][i] - p[1]) * n[1] + (nodes.x[2][i] - p[2]) * n[2] - d_;
+  return (nodes.x[0][i] - p[0]) * n[0] + (nodes.x[1][i] - p[1]) * n[1] +
+         (nodes.x[2][i] - p[2]) * n[2] - d_;
 }
 
 void RigidWall::constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncrement& de) {
@@ -47,7 +51,8 @@ void RigidWall::constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncr
   const std::size_t ns = slaves_.size();
   const double V_old = V_;  // V^(n-1/2)
   V_before_ = V_old;
-  if (opt_.motion == Motion::prescribed_velocity && opt_.velocity_of_time) V_ = opt_.velocity_of_time(t + 0.5 * dt);
+  if (opt_.motion == Motion::prescribed_velocity && opt_.velocity_of_time)
+    V_ = opt_.velocity_of_time(t + 0.5 * dt);
   // Impulse -> force at t^n with the integrator's averaged step (6.1; v^(-1/2) = v^0 at start).
   const double dt_avg = dt_prev_ > 0.0 ? 0.5 * (dt_prev_ + dt) : dt;
 
@@ -61,14 +66,16 @@ void RigidWall::constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncr
     for (std::size_t k = 0; k < ns; ++k) {
       const Index i = slaves_[k];
       for (int d = 0; d < 3; ++d)
-        v_half_[d][k] = nodes.m[i] > 0.0 ? nodes.v[d][i] - dt * nodes.f[d][i] / nodes.m[i] : nodes.v[d][i];
+        v_half_[d][k] =
+            nodes.m[i] > 0.0 ? nodes.v[d][i] - dt * nodes.f[d][i] / nodes.m[i] : nodes.v[d][i];
     }
 
   // Threshold wall velocity of each slave: contact iff V > v* (header comment).
   for (std::size_t k = 0; k < ns; ++k) {
     const Index i = slaves_[k];
     const double vn = nodes.v[0][i] * n[0] + nodes.v[1][i] * n[1] + nodes.v[2][i] * n[2];
-    vstar_[k] = nodes.m[i] > 0.0 ? vn + std::max(gap(nodes, i), 0.0) / dt : 1e300;  // massless: dependent node
+    vstar_[k] = nodes.m[i] > 0.0 ? vn + std::max(gap(nodes, i), 0.0) / dt
+                                 : 1e300;  // massless: dependent node
   }
 
   if (opt_.motion == Motion::free_mass) {
@@ -130,7 +137,8 @@ void RigidWall::constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncr
     W_nodes += w * dt_prev;
     W_fric += (w - rn * un) * dt_prev;
   }
-  const double W_in = opt_.motion == Motion::fixed ? 0.0 : 0.5 * (force_prev_ + force_) * V_old * dt_prev;
+  const double W_in =
+      opt_.motion == Motion::fixed ? 0.0 : 0.5 * (force_prev_ + force_) * V_old * dt_prev;
   work_ += W_in;
   dissipated_ += W_in - W_nodes;
   friction_ -= W_fric;

@@ -12,7 +12,8 @@ namespace calib::fe {
 
 // ----- plate mesher ---------------------------------------------------------------------------
 Plate add_plate(Nodes& nodes, const PlateSpec& s) {
-  if (s.nx < 1 || s.ny < 1 || !(s.lx > 0) || !(s.ly > 0)) throw std::invalid_argument("add_plate: bad spec");
+  if (s.nx < 1 || s.ny < 1 || !(s.lx > 0) || !(s.ly > 0))
+    throw std::invalid_argument("add_plate: bad spec");
   Plate p;
   p.spec = s;
   p.first_node = static_cast<Index>(nodes.size());
@@ -21,7 +22,8 @@ Plate add_plate(Nodes& nodes, const PlateSpec& s) {
       nodes.add(s.origin[0] + s.lx * i / s.nx, s.origin[1] + s.ly * j / s.ny, s.origin[2]);
   p.quads.reserve(static_cast<std::size_t>(s.nx) * s.ny);
   for (int j = 0; j < s.ny; ++j)
-    for (int i = 0; i < s.nx; ++i) p.quads.push_back({p.node(i, j), p.node(i + 1, j), p.node(i + 1, j + 1), p.node(i, j + 1)});
+    for (int i = 0; i < s.nx; ++i)
+      p.quads.push_back({p.node(i, j), p.node(i + 1, j), p.node(i + 1, j + 1), p.node(i, j + 1)});
   return p;
 }
 
@@ -66,15 +68,27 @@ ShellRotationState::ShellRotationState(std::size_t n) : inertia(n, 0.0), fixed(n
 namespace {
 
 // Through-thickness rules of formulations.md 5.3 on zeta in [-1, 1], ascending zeta.
-void thickness_rule(ThicknessRule rule, int nip, std::array<double, 5>& z, std::array<double, 5>& w) {
+void thickness_rule(ThicknessRule rule, int nip, std::array<double, 5>& z,
+                    std::array<double, 5>& w) {
   if (rule == ThicknessRule::gauss) {
     switch (nip) {
-      case 1: z = {0}; w = {2}; return;
-      case 2: z = {-1 / std::sqrt(3.0), 1 / std::sqrt(3.0)}; w = {1, 1}; return;
-      case 3: z = {-std::sqrt(0.6), 0, std::sqrt(0.6)}; w = {5.0 / 9, 8.0 / 9, 5.0 / 9}; return;
+      case 1:
+        z = {0};
+        w = {2};
+        return;
+      case 2:
+        z = {-1 / std::sqrt(3.0), 1 / std::sqrt(3.0)};
+        w = {1, 1};
+        return;
+      case 3:
+        z = {-std::sqrt(0.6), 0, std::sqrt(0.6)};
+        w = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+        return;
       case 5: {
-        const double a = std::sqrt(5.0 - 2.0 * std::sqrt(10.0 / 7.0)) / 3.0, b = std::sqrt(5.0 + 2.0 * std::sqrt(10.0 / 7.0)) / 3.0;
-        const double wa = (322.0 + 13.0 * std::sqrt(70.0)) / 900.0, wb = (322.0 - 13.0 * std::sqrt(70.0)) / 900.0;
+        const double a = std::sqrt(5.0 - 2.0 * std::sqrt(10.0 / 7.0)) / 3.0,
+                     b = std::sqrt(5.0 + 2.0 * std::sqrt(10.0 / 7.0)) / 3.0;
+        const double wa = (322.0 + 13.0 * std::sqrt(70.0)) / 900.0,
+                     wb = (322.0 - 13.0 * std::sqrt(70.0)) / 900.0;
         z = {-b, -a, 0, a, b};
         w = {wb, wa, 128.0 / 225.0, wa, wb};
         return;
@@ -83,7 +97,10 @@ void thickness_rule(ThicknessRule rule, int nip, std::array<double, 5>& z, std::
     }
   } else {
     switch (nip) {
-      case 3: z = {-1, 0, 1}; w = {1.0 / 3, 4.0 / 3, 1.0 / 3}; return;
+      case 3:
+        z = {-1, 0, 1};
+        w = {1.0 / 3, 4.0 / 3, 1.0 / 3};
+        return;
       case 5: {
         const double a = std::sqrt(3.0 / 7.0);
         z = {-1, -a, 0, a, 1};
@@ -93,7 +110,8 @@ void thickness_rule(ThicknessRule rule, int nip, std::array<double, 5>& z, std::
       default: break;
     }
   }
-  throw std::invalid_argument("ShellSet: unsupported nip " + std::to_string(nip) + " for this rule (Gauss 1,2,3,5; Lobatto 3,5)");
+  throw std::invalid_argument("ShellSet: unsupported nip " + std::to_string(nip) +
+                              " for this rule (Gauss 1,2,3,5; Lobatto 3,5)");
 }
 
 // Local frame of 5.1: e3 from the diagonals, e1 along side 1-2 projected, e2 = e3 x e1.
@@ -109,7 +127,8 @@ inline bool make_frame(const double x[4][3], Frame& F) {
     r42[d] = x[3][d] - x[1][d];
     r21[d] = x[1][d] - x[0][d];
   }
-  double n[3] = {r31[1] * r42[2] - r31[2] * r42[1], r31[2] * r42[0] - r31[0] * r42[2], r31[0] * r42[1] - r31[1] * r42[0]};
+  double n[3] = {r31[1] * r42[2] - r31[2] * r42[1], r31[2] * r42[0] - r31[0] * r42[2],
+                 r31[0] * r42[1] - r31[1] * r42[0]};
   const double ln = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   if (!(ln > 0)) return false;
   for (double& c : n) c /= ln;
@@ -145,20 +164,30 @@ inline double shell_length(const double x[4][3], double area, int isdo) {
 
 }  // namespace
 
-ShellSet::ShellSet(std::string name, const Nodes& nodes, QuadConnectivity quads, const models::J2Material& material,
-                   ShellOptions options, std::shared_ptr<ShellRotationState> rotations)
-    : name_(std::move(name)), quads_(std::move(quads)), mat_(material), law_(material), opt_(options), rot_(std::move(rotations)) {
+ShellSet::ShellSet(std::string name, const Nodes& nodes, QuadConnectivity quads,
+                   const models::J2Material& material, ShellOptions options,
+                   std::shared_ptr<ShellRotationState> rotations)
+    : name_(std::move(name)),
+      quads_(std::move(quads)),
+      mat_(material),
+      law_(material),
+      opt_(options),
+      rot_(std::move(rotations)) {
   if (!rot_) throw std::invalid_argument("ShellSet: no rotation state");
   if (!(opt_.thickness > 0)) throw std::invalid_argument("ShellSet: thickness must be > 0");
-  if (!(mat_.rho > 0) || !(mat_.E > 0)) throw std::invalid_argument("ShellSet: density and E must be > 0");
-  if (opt_.isdo != 0 && opt_.isdo != 1) throw std::invalid_argument("ShellSet: isdo must be 0 or 1");
+  if (!(mat_.rho > 0) || !(mat_.E > 0))
+    throw std::invalid_argument("ShellSet: density and E must be > 0");
+  if (opt_.isdo != 0 && opt_.isdo != 1)
+    throw std::invalid_argument("ShellSet: isdo must be 0 or 1");
   nip_ = opt_.nip;
   thickness_rule(opt_.rule, nip_, zeta_, weight_);
   const std::size_t ne = quads_.size(), n = nodes.size();
-  if (rot_->size() < n) throw std::invalid_argument("ShellSet: rotation state smaller than the node count");
+  if (rot_->size() < n)
+    throw std::invalid_argument("ShellSet: rotation state smaller than the node count");
   for (const auto& q : quads_)
     for (Index i : q)
-      if (i < 0 || static_cast<std::size_t>(i) >= n) throw std::invalid_argument("ShellSet: node index out of range");
+      if (i < 0 || static_cast<std::size_t>(i) >= n)
+        throw std::invalid_argument("ShellSet: node index out of range");
   c_ = std::sqrt(mat_.E / (mat_.rho * (1.0 - mat_.nu * mat_.nu)));
   for (auto* a : {&s11_, &s22_, &s12_, &ep_}) a->assign(ne * nip_, 0.0);
   sy_.assign(ne * nip_, law_.yield_stress(0.0));
@@ -185,7 +214,8 @@ ShellSet::ShellSet(std::string name, const Nodes& nodes, QuadConnectivity quads,
   for (std::size_t e = 0; e < ne; ++e) {
     ref_area_[e] = area_[e];
     const double Ls = c_ * dt_e_[e];
-    const double need = 1.1 * (g * Ls * Ls + t * t / (3.0 * (1.0 - nu))) / (4.0 / (1.0 - nu * nu) - 4.0 * g);
+    const double need =
+        1.1 * (g * Ls * Ls + t * t / (3.0 * (1.0 - nu))) / (4.0 / (1.0 - nu * nu) - 4.0 * g);
     const double alpha = std::max(t * t / 12.0, opt_.rotary_scale * need);
     rot_ratio_[e] = std::min(1.0, std::sqrt(alpha / need));
     kdrill_[e] = opt_.drill * mat_.E * t * area_[e] * alpha / ((1.0 - nu * nu) * Ls * Ls);
@@ -209,7 +239,8 @@ void ShellSet::scan_geometry(const Nodes& nodes) {
     if (!make_frame(x, F)) {
       std::ostringstream msg;
       msg << "shell set '" << name_ << "': degenerate element " << e;
-      throw SimulationFailure(SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e), 0.0, msg.str());
+      throw SimulationFailure(SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e),
+                              0.0, msg.str());
     }
     double xl[4], yl[4], zl[4], xc[3] = {0, 0, 0};
     for (int I = 0; I < 4; ++I)
@@ -224,7 +255,8 @@ void ShellSet::scan_geometry(const Nodes& nodes) {
     if (!(A > 0)) {
       std::ostringstream msg;
       msg << "shell set '" << name_ << "': element " << e << " has non-positive area " << A;
-      throw SimulationFailure(SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e), 0.0, msg.str());
+      throw SimulationFailure(SimulationFailure::Kind::setup, name_, static_cast<std::int64_t>(e),
+                              0.0, msg.str());
     }
     area_[e] = A;
     dt_e_[e] = shell_length(x, A, opt_.isdo) / c_;
@@ -232,7 +264,9 @@ void ShellSet::scan_geometry(const Nodes& nodes) {
       dtmin = dt_e_[e];
       who = static_cast<Index>(e);
     }
-    const double wmax = std::max({std::abs(zl[0]), std::abs(zl[1]), std::abs(zl[2]), std::abs(zl[3])}) / std::sqrt(A);
+    const double wmax =
+        std::max({std::abs(zl[0]), std::abs(zl[1]), std::abs(zl[2]), std::abs(zl[3])}) /
+        std::sqrt(A);
     max_warp_ = std::max(max_warp_, wmax);
     if (wmax > opt_.warp_tolerance) ++warped;
   }
@@ -260,7 +294,8 @@ void ShellSet::reset_history() {
 double ShellSet::stable_dt(const Nodes&) const { return dt_min_; }
 
 std::string ShellSet::stable_dt_detail() const {
-  return "element " + std::to_string(dt_elem_) + " (shell length / c, ISDO " + std::to_string(opt_.isdo) + ")";
+  return "element " + std::to_string(dt_elem_) + " (shell length / c, ISDO " +
+         std::to_string(opt_.isdo) + ")";
 }
 
 std::array<double, 3> ShellSet::stress(Index e, int g) const {
@@ -288,13 +323,16 @@ std::array<double, 3> ShellSet::surface_strain(Index e, int side) const {
 // scatters them to the nodes.
 void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) {
   const std::size_t ne = quads_.size();
-  const double th = opt_.thickness, E = mat_.E, nu = mat_.nu, G = E / (2.0 * (1.0 + nu)), kappa = opt_.shear_factor;
+  const double th = opt_.thickness, E = mat_.E, nu = mat_.nu, G = E / (2.0 * (1.0 + nu)),
+               kappa = opt_.shear_factor;
   const double p = pressure_ ? pressure_(t) : 0.0;
   const double kGt = kappa * G * th;
-  const double cB = opt_.hg_bending * E * th * th * th / 192.0, cW = opt_.hg_transverse * kappa * G * th * th * th / 12.0,
+  const double cB = opt_.hg_bending * E * th * th * th / 192.0,
+               cW = opt_.hg_transverse * kappa * G * th * th * th / 12.0,
                cM = opt_.hg_membrane * E * th / 8.0;
   const double h[4] = {1.0, -1.0, 1.0, -1.0};
-  const double nu_el = law_.poisson_ratio(), c0_el = law_.youngs_modulus() / (1.0 - nu_el * nu_el), G_el = law_.shear_modulus();
+  const double nu_el = law_.poisson_ratio(), c0_el = law_.youngs_modulus() / (1.0 - nu_el * nu_el),
+               G_el = law_.shear_modulus();
   const auto& W = rot_->w;
   double dtmin = 1e300, hg_work = 0.0, warp = 0.0;
   Index who = -1;
@@ -331,8 +369,10 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
       xl[I] = R[0][0] * r[0] + R[0][1] * r[1] + R[0][2] * r[2];
       yl[I] = R[1][0] * r[0] + R[1][1] * r[1] + R[1][2] * r[2];
       zl[I] = R[2][0] * r[0] + R[2][1] * r[1] + R[2][2] * r[2];
-      for (int a = 0; a < 3; ++a) vl[I][a] = R[a][0] * v[I][0] + R[a][1] * v[I][1] + R[a][2] * v[I][2];
-      for (int a = 0; a < 3; ++a) wl[I][a] = R[a][0] * w[I][0] + R[a][1] * w[I][1] + R[a][2] * w[I][2];
+      for (int a = 0; a < 3; ++a)
+        vl[I][a] = R[a][0] * v[I][0] + R[a][1] * v[I][1] + R[a][2] * v[I][2];
+      for (int a = 0; a < 3; ++a)
+        wl[I][a] = R[a][0] * w[I][0] + R[a][1] * w[I][1] + R[a][2] * w[I][2];
     }
     const double A2 = (xl[2] - xl[0]) * (yl[3] - yl[1]) - (xl[3] - xl[1]) * (yl[2] - yl[0]);
     if (!(A2 > 0)) {
@@ -345,8 +385,10 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
     }
     const double A = 0.5 * A2, inv2A = 1.0 / A2;
     // B1I = dN_I/dx, B2I = dN_I/dy at the centre (5.2).
-    const double B1[4] = {(yl[1] - yl[3]) * inv2A, (yl[2] - yl[0]) * inv2A, (yl[3] - yl[1]) * inv2A, (yl[0] - yl[2]) * inv2A};
-    const double B2[4] = {(xl[3] - xl[1]) * inv2A, (xl[0] - xl[2]) * inv2A, (xl[1] - xl[3]) * inv2A, (xl[2] - xl[0]) * inv2A};
+    const double B1[4] = {(yl[1] - yl[3]) * inv2A, (yl[2] - yl[0]) * inv2A, (yl[3] - yl[1]) * inv2A,
+                          (yl[0] - yl[2]) * inv2A};
+    const double B2[4] = {(xl[3] - xl[1]) * inv2A, (xl[0] - xl[2]) * inv2A, (xl[1] - xl[3]) * inv2A,
+                          (xl[2] - xl[0]) * inv2A};
 
     // Membrane rates, curvature rates (d(z) = d_m + z kappa), transverse shear rates (5.2).
     double dxx = 0, dyy = 0, gxy = 0, kxx = 0, kyy = 0, kxy = 0, gxz = 0, gyz = 0, swx = 0, swy = 0;
@@ -387,9 +429,10 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
     for (int g = 0; g < nip_; ++g) {
       const std::size_t k = e * nip_ + g;
       const double z = 0.5 * th * zeta_[g], wt = 0.5 * th * weight_[g];
-      const double de0 = (dxx + z * kxx) * dt, de1 = (dyy + z * kyy) * dt, de2 = (gxy + z * kxy) * dt;
-      const double t0 = s11_[k] + c0_el * (de0 + nu_el * de1), t1 = s22_[k] + c0_el * (nu_el * de0 + de1),
-                   t2 = s12_[k] + G_el * de2;
+      const double de0 = (dxx + z * kxx) * dt, de1 = (dyy + z * kyy) * dt,
+                   de2 = (gxy + z * kxy) * dt;
+      const double t0 = s11_[k] + c0_el * (de0 + nu_el * de1),
+                   t1 = s22_[k] + c0_el * (nu_el * de0 + de1), t2 = s12_[k] + G_el * de2;
       const double sum_tr = t0 + t1, dif_tr = t1 - t0, sy = sy_[k];
       const double a_tr = sum_tr * sum_tr / 6.0, b_tr = 0.5 * dif_tr * dif_tr + 2.0 * t2 * t2;
       double sig[3] = {t0, t1, t2};
@@ -438,7 +481,8 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
       qd[4] += gam[I] * vl[I][1];
     }
     const double chiang = opt_.chiang_bending ? 1.0 + 2.0 * kappa * A / (3.0 * th * th) : 1.0;
-    const double C[5] = {cB * A * BB * chiang, cB * A * BB * chiang, cW * BB, cM * A * BB, cM * A * BB};
+    const double C[5] = {cB * A * BB * chiang, cB * A * BB * chiang, cW * BB, cM * A * BB,
+                         cM * A * BB};
     double Qh[5];
     for (int c = 0; c < 5; ++c) {
       const double old = hg_[c][e];
@@ -487,13 +531,16 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
       for (int d = 0; d < 3; ++d) R_[3 * a + d][e] = R[a][d];
     area_[e] = A;
     dt_e_[e] = shell_length(x, A, opt_.isdo) / c_ * rot_ratio_[e];
-    const double wmax = std::max({std::abs(zl[0]), std::abs(zl[1]), std::abs(zl[2]), std::abs(zl[3])}) / std::sqrt(A);
+    const double wmax =
+        std::max({std::abs(zl[0]), std::abs(zl[1]), std::abs(zl[2]), std::abs(zl[3])}) /
+        std::sqrt(A);
     warp = std::max(warp, wmax);
     if (wmax > opt_.warp_tolerance) ++warped;
   }
   if (bad) {
     std::ostringstream msg;
-    msg << "shell set '" << name_ << "': element " << bad_e << " degenerate or inverted at t = " << t << " ms";
+    msg << "shell set '" << name_ << "': element " << bad_e
+        << " degenerate or inverted at t = " << t << " ms";
     throw SimulationFailure(SimulationFailure::Kind::negative_jacobian, name_, bad_e, t, msg.str());
   }
   for (std::size_t e = 0; e < ne; ++e)
@@ -560,7 +607,8 @@ void ShellRotations::constrain_velocity(Nodes&, double t, double dt, EnergyIncre
     double w2old = 0.0, w2m = 0.0;
     for (int d = 0; d < 3; ++d) {
       const double wo = S.w[d][i];
-      double wn = cd > 0 ? (db * wo + dt_avg * S.mom[d][i] / I) * da : wo + dt_avg * S.mom[d][i] / I;
+      double wn =
+          cd > 0 ? (db * wo + dt_avg * S.mom[d][i] / I) * da : wo + dt_avg * S.mom[d][i] / I;
       if (S.fixed[i]) wn = 0.0;
       S.w[d][i] = wn;
       S.theta[d][i] += wn * dt;
@@ -580,12 +628,20 @@ void ShellRotations::constrain_velocity(Nodes&, double t, double dt, EnergyIncre
   dt_prev_ = dt;
 }
 
-// ----- nodal loads ---------------------------------------------------------------------------------
-NodalLoads::NodalLoads(std::string name, NodeSet nodes, std::array<double, 3> force, std::array<double, 3> moment,
-                       std::function<double(double)> scale, std::shared_ptr<ShellRotationState> rotations)
-    : name_(std::move(name)), nodes_(std::move(nodes)), F_(force), M_(moment), s_(std::move(scale)), rot_(std::move(rotations)) {
+// ----- nodal loads
+// ---------------------------------------------------------------------------------
+NodalLoads::NodalLoads(std::string name, NodeSet nodes, std::array<double, 3> force,
+                       std::array<double, 3> moment, std::function<double(double)> scale,
+                       std::shared_ptr<ShellRotationState> rotations)
+    : name_(std::move(name)),
+      nodes_(std::move(nodes)),
+      F_(force),
+      M_(moment),
+      s_(std::move(scale)),
+      rot_(std::move(rotations)) {
   if (!s_) throw std::invalid_argument("NodalLoads: no scale function");
-  if (!rot_ && (M_[0] != 0 || M_[1] != 0 || M_[2] != 0)) throw std::invalid_argument("NodalLoads: moments need a rotation state");
+  if (!rot_ && (M_[0] != 0 || M_[1] != 0 || M_[2] != 0))
+    throw std::invalid_argument("NodalLoads: moments need a rotation state");
 }
 
 void NodalLoads::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) {
@@ -606,15 +662,15 @@ void NodalLoads::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& 
 }
 
 // ----- convenience -------------------------------------------------------------------------------
-Shells add_shells(Model& model, std::string name, QuadConnectivity quads, const models::J2Material& material,
-                  ShellOptions options, ShellRotations* share) {
+Shells add_shells(Model& model, std::string name, QuadConnectivity quads,
+                  const models::J2Material& material, ShellOptions options, ShellRotations* share) {
   ShellRotations* rot = share;
   if (!rot) {
     auto st = std::make_shared<ShellRotationState>(model.nodes().size());
     rot = &model.add_constraint(std::make_unique<ShellRotations>(name + "/rotations", st));
   }
-  auto& set = model.add_set(std::make_unique<ShellSet>(std::move(name), model.nodes(), std::move(quads), material, options,
-                                                       rot->shared_state()));
+  auto& set = model.add_set(std::make_unique<ShellSet>(
+      std::move(name), model.nodes(), std::move(quads), material, options, rot->shared_state()));
   return {set, *rot};
 }
 

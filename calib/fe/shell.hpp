@@ -35,10 +35,9 @@
 // Example (clamped square plate, 1.6 mm 2024 aluminium):
 //   Model model;
 //   Plate plate = add_plate(model.nodes(), {.nx = 40, .ny = 40, .lx = 260, .ly = 260});
-//   Shells sh = add_shells(model, "plate", plate.quads, models::paper_plate_material(), {.thickness = 1.6});
-//   clamp(model, sh, plate.boundary());
-//   model.run(3.5);
-//   auto eps = sh.set.surface_strain(e, -1);   // global (exx, eyy, gxy) on the -z (distal) face
+//   Shells sh = add_shells(model, "plate", plate.quads, models::paper_plate_material(), {.thickness
+//   = 1.6}); clamp(model, sh, plate.boundary()); model.run(3.5); auto eps =
+//   sh.set.surface_strain(e, -1);   // global (exx, eyy, gxy) on the -z (distal) face
 #pragma once
 
 #include "calib/fe/mesh.hpp"
@@ -62,8 +61,9 @@ using QuadConnectivity = std::vector<Quad>;
 // ----- structured plate mesher -------------------------------------------------------------
 struct PlateSpec {
   int nx = 1, ny = 1;
-  double lx = 1.0, ly = 1.0;                   // mm
-  std::array<double, 3> origin{0.0, 0.0, 0.0}; // corner with the smallest x, y; plate in z = origin[2]
+  double lx = 1.0, ly = 1.0;  // mm
+  std::array<double, 3> origin{0.0, 0.0,
+                               0.0};  // corner with the smallest x, y; plate in z = origin[2]
 };
 
 enum class Edge { xmin, xmax, ymin, ymax };
@@ -88,18 +88,18 @@ struct ShellRotationState {
   std::array<std::vector<double>, 3> w;      // angular velocity w^(n+1/2) between cycles, rad/ms
   std::array<std::vector<double>, 3> mom;    // moment accumulator of the current cycle, N mm
   std::array<std::vector<double>, 3> theta;  // additive rotation vector sum(w dt), rad (output)
-  std::vector<double> inertia;               // rotary inertia per node, g mm^2 (same about any axis)
-  std::vector<unsigned char> fixed;          // 1: all three rotations fixed (clamped)
+  std::vector<double> inertia;       // rotary inertia per node, g mm^2 (same about any axis)
+  std::vector<unsigned char> fixed;  // 1: all three rotations fixed (clamped)
 };
 
 // ----- Belytschko-Tsay shell set -----------------------------------------------------------
 enum class ThicknessRule { gauss, lobatto };
 
 struct ShellOptions {
-  double thickness = 1.0;            // mm (constant: ISTUPD = 0, LS-DYNA default)
-  int nip = 5;                       // through-thickness points: Gauss 1, 2, 3, 5; Lobatto 3, 5
+  double thickness = 1.0;  // mm (constant: ISTUPD = 0, LS-DYNA default)
+  int nip = 5;             // through-thickness points: Gauss 1, 2, 3, 5; Lobatto 3, 5
   ThicknessRule rule = ThicknessRule::gauss;
-  double shear_factor = 5.0 / 6.0;   // kappa_s (LS-DYNA SHRF)
+  double shear_factor = 5.0 / 6.0;  // kappa_s (LS-DYNA SHRF)
   // Hourglass stiffness coefficients r_theta, r_w, r_m of [BLT84] (5.5); 0.01-0.05 recommended.
   // Constants dimensionally consistent as in [AEROS finthgcbt.f90 gethgconstbt]:
   //   C_theta = r_theta E t^3 A BB / 192 (x Chiang's (1 + 2 kappa A / (3 t^2)) if chiang_bending),
@@ -111,9 +111,10 @@ struct ShellOptions {
   // k_d = r_d E t A alpha / ((1 - nu^2) L_s^2) (drilling frequency sqrt(r_d) times the membrane
   // limit), with the reaction on the in-plane translations so that it is objective and does no
   // net work in rigid rotation. Without it the drilling rotation of an edge node has no stiffness
-  // and, once its element has rotated (rolled strip), takes up energy and drifts. Work -> hourglass.
+  // and, once its element has rotated (rolled strip), takes up energy and drifts. Work ->
+  // hourglass.
   double drill = 0.01;
-  int isdo = 0;                      // stable step length (6.3): 0 area / longest side, 1 area / longest diagonal
+  int isdo = 0;  // stable step length (6.3): 0 area / longest side, 1 area / longest diagonal
   // Rotary inertia per element and node I = (rho t A / 4) alpha (5.8). The largest rotational
   // eigenvalue of one element (lumped masses; transverse shear coupled with v_z, plus bending):
   //   lambda_rot <= (kappa G / rho) (4 / L^2 + 1 / alpha) + E t^2 / (3 (1 - nu) rho L^2 alpha)
@@ -124,13 +125,15 @@ struct ShellOptions {
   // scales shell rotary inertia); rotary_scale = 0 keeps the physical t^2 / 12 and the element
   // step is then reduced by sqrt(alpha / alpha_need) instead.
   double rotary_scale = 1.0;
-  double warp_tolerance = 1e-3;      // warn when max |z_I| / sqrt(A) exceeds it (5.6; BWC not implemented)
+  double warp_tolerance =
+      1e-3;  // warn when max |z_I| / sqrt(A) exceeds it (5.6; BWC not implemented)
 };
 
 class ShellSet final : public ForceSet {
  public:
-  ShellSet(std::string name, const Nodes& nodes, QuadConnectivity quads, const models::J2Material& material,
-           ShellOptions options, std::shared_ptr<ShellRotationState> rotations);
+  ShellSet(std::string name, const Nodes& nodes, QuadConnectivity quads,
+           const models::J2Material& material, ShellOptions options,
+           std::shared_ptr<ShellRotationState> rotations);
 
   std::string name() const override { return name_; }
   void add_mass(std::vector<double>& m) const override;
@@ -156,18 +159,24 @@ class ShellSet final : public ForceSet {
   // -z face (the distal surface when the impact comes from +z).
   std::array<double, 3> surface_strain(Index e, int side) const;
   // Effective plastic strain at point g (0 = most negative zeta) and at the outermost points.
-  double plastic_strain(Index e, int g) const { return ep_[static_cast<std::size_t>(e) * nip_ + g]; }
-  double surface_plastic_strain(Index e, int side) const { return plastic_strain(e, side > 0 ? nip_ - 1 : 0); }
+  double plastic_strain(Index e, int g) const {
+    return ep_[static_cast<std::size_t>(e) * nip_ + g];
+  }
+  double surface_plastic_strain(Index e, int side) const {
+    return plastic_strain(e, side > 0 ? nip_ - 1 : 0);
+  }
   // In-plane stress (local co-rotational frame) at point g.
   std::array<double, 3> stress(Index e, int g) const;
   int nip() const { return nip_; }
   double zeta(int g) const { return zeta_[g]; }
 
   double hourglass_energy() const { return e_hg_; }
-  double internal_energy() const { return e_int_; }   // deformation energy (hourglass excluded)
-  double external_work() const { return e_ext_; }     // pressure work
-  int warped_elements() const { return n_warped_; }   // elements above warp_tolerance at the last scan
-  double max_warpage() const { return max_warp_; }    // max |z_I| / sqrt(A) seen
+  double internal_energy() const { return e_int_; }  // deformation energy (hourglass excluded)
+  double external_work() const { return e_ext_; }    // pressure work
+  int warped_elements() const {
+    return n_warped_;
+  }  // elements above warp_tolerance at the last scan
+  double max_warpage() const { return max_warp_; }         // max |z_I| / sqrt(A) seen
   double element_area(Index e) const { return area_[e]; }  // current (last force evaluation)
 
  private:
@@ -187,8 +196,8 @@ class ShellSet final : public ForceSet {
   // Per element: transverse shear resultants (Qx, Qy), hourglass stresses, strain accumulators,
   // current rotation rows (e1, e2, e3), area, stable step.
   std::vector<double> qx_, qy_;
-  std::array<std::vector<double>, 9> hg_;     // QB_x, QB_y, QB_3, QM_x, QM_y, drilling m_z1..4
-  std::array<std::vector<double>, 6> strain_; // eps_m (xx, yy, gxy), kappa (xx, yy, 2xy) local
+  std::array<std::vector<double>, 9> hg_;      // QB_x, QB_y, QB_3, QM_x, QM_y, drilling m_z1..4
+  std::array<std::vector<double>, 6> strain_;  // eps_m (xx, yy, gxy), kappa (xx, yy, 2xy) local
   std::array<std::vector<double>, 9> R_;
   std::vector<double> area_, dt_e_;
   std::vector<double> ref_area_;
@@ -214,7 +223,8 @@ class ShellSet final : public ForceSet {
 // ----- rotational integrator ----------------------------------------------------------------
 class ShellRotations final : public Constraint {
  public:
-  ShellRotations(std::string name, std::shared_ptr<ShellRotationState> state) : name_(std::move(name)), st_(std::move(state)) {}
+  ShellRotations(std::string name, std::shared_ptr<ShellRotationState> state)
+      : name_(std::move(name)), st_(std::move(state)) {}
   std::string name() const override { return name_; }
   void constrain_velocity(Nodes& nodes, double t, double dt, EnergyIncrement& de) override;
 
@@ -223,11 +233,15 @@ class ShellRotations final : public Constraint {
   // Angular mass-proportional damping (1/ms), the same implicit form as ModelOptions::mass_damping;
   // for dynamic relaxation only. Its dissipation is booked as internal (see header).
   void set_damping(double c) { damping_ = c; }
-  double kinetic_energy() const { return ke_; }      // rotational, at t^n (w_mean)
+  double kinetic_energy() const { return ke_; }  // rotational, at t^n (w_mean)
   double damping_loss() const { return e_damp_; }
   const ShellRotationState& state() const { return *st_; }
   const std::shared_ptr<ShellRotationState>& shared_state() const { return st_; }
-  void reset() { dt_prev_ = 0.0; ke_ = 0.0; e_damp_ = 0.0; }
+  void reset() {
+    dt_prev_ = 0.0;
+    ke_ = 0.0;
+    e_damp_ = 0.0;
+  }
 
  private:
   std::string name_;
@@ -235,14 +249,16 @@ class ShellRotations final : public Constraint {
   double damping_ = 0.0, dt_prev_ = 0.0, ke_ = 0.0, e_damp_ = 0.0;
 };
 
-// ----- nodal loads ---------------------------------------------------------------------------------
-// Forces and moments of fixed global direction on a node set, scaled by s(t) (per node, N and
-// N mm); moments go to the shell rotational state. External work booked trapezoidally like
-// every other force (6.5): 1/2 (F^(n-1) + F^n) . v^(n-1/2) dt + 1/2 (M^(n-1) + M^n) . w^(n-1/2) dt.
+// ----- nodal loads
+// --------------------------------------------------------------------------------- Forces and
+// moments of fixed global direction on a node set, scaled by s(t) (per node, N and N mm); moments
+// go to the shell rotational state. External work booked trapezoidally like every other force
+// (6.5): 1/2 (F^(n-1) + F^n) . v^(n-1/2) dt + 1/2 (M^(n-1) + M^n) . w^(n-1/2) dt.
 class NodalLoads final : public ForceSet {
  public:
-  NodalLoads(std::string name, NodeSet nodes, std::array<double, 3> force, std::array<double, 3> moment,
-             std::function<double(double)> scale, std::shared_ptr<ShellRotationState> rotations = nullptr);
+  NodalLoads(std::string name, NodeSet nodes, std::array<double, 3> force,
+             std::array<double, 3> moment, std::function<double(double)> scale,
+             std::shared_ptr<ShellRotationState> rotations = nullptr);
   std::string name() const override { return name_; }
   void add_mass(std::vector<double>&) const override {}
   void add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) override;
@@ -266,8 +282,9 @@ struct Shells {
 
 // Adds a ShellSet and (unless `share` is given, to put several shell parts on one rotational
 // state) a ShellRotations constraint to the model. Nodes must all exist already.
-Shells add_shells(Model& model, std::string name, QuadConnectivity quads, const models::J2Material& material,
-                  ShellOptions options, ShellRotations* share = nullptr);
+Shells add_shells(Model& model, std::string name, QuadConnectivity quads,
+                  const models::J2Material& material, ShellOptions options,
+                  ShellRotations* share = nullptr);
 // Clamped edge: all six DOFs of the nodes fixed (5.8).
 void clamp(Model& model, Shells& shells, const NodeSet& nodes);
 // Nodes referenced by a quad connectivity (sorted, unique).

@@ -43,10 +43,12 @@ template <class It> void append_values(std::string& s, It begin, It end) {
   s.push_back('\n');
 }
 
-void data_array(std::string& s, const char* type, const std::string& name, int ncomp, const std::vector<double>& v) {
+void data_array(std::string& s, const char* type, const std::string& name, int ncomp,
+                const std::vector<double>& v) {
   s += "<DataArray type=\"";
   s += type;
-  s += "\" Name=\"" + name + "\" NumberOfComponents=\"" + std::to_string(ncomp) + "\" format=\"ascii\">\n";
+  s += "\" Name=\"" + name + "\" NumberOfComponents=\"" + std::to_string(ncomp) +
+       "\" format=\"ascii\">\n";
   append_values(s, v.begin(), v.end());
   s += "</DataArray>\n";
 }
@@ -59,12 +61,14 @@ void pad(std::vector<double>& v, std::size_t count) {
 }  // namespace
 
 void VtuFrame::add_hexes(std::span<const Index> conn) {
-  if (conn.size() % 8 != 0) throw std::invalid_argument("VtuFrame: hex connectivity is not 8 per hex");
+  if (conn.size() % 8 != 0)
+    throw std::invalid_argument("VtuFrame: hex connectivity is not 8 per hex");
   hex_.insert(hex_.end(), conn.begin(), conn.end());
 }
 
 void VtuFrame::add_lines(std::span<const Index> conn) {
-  if (conn.size() % 2 != 0) throw std::invalid_argument("VtuFrame: line connectivity is not 2 per line");
+  if (conn.size() % 2 != 0)
+    throw std::invalid_argument("VtuFrame: line connectivity is not 2 per line");
   line_.insert(line_.end(), conn.begin(), conn.end());
 }
 
@@ -88,7 +92,8 @@ void VtuFrame::add_cables(const CableSet& cables) {
     double n[3] = {x[0][b] - x[0][a], x[1][b] - x[1][a], x[2][b] - x[2][a]};
     const double L = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     for (double& c : n) c = L > 0.0 ? c / L : 0.0;
-    const double nn[6] = {n[0] * n[0], n[1] * n[1], n[2] * n[2], n[0] * n[1], n[1] * n[2], n[0] * n[2]};
+    const double nn[6] = {n[0] * n[0], n[1] * n[1], n[2] * n[2],
+                          n[0] * n[1], n[1] * n[2], n[0] * n[2]};
     const double sig = cables.stress(e), eps = cables.strain(e);
     for (double c : nn) stress.line.push_back(sig * c);
     for (double c : nn) strain.line.push_back(eps * c);
@@ -99,7 +104,8 @@ void VtuFrame::add_cables(const CableSet& cables) {
 VtuFrame::CellField& VtuFrame::cell_field(const std::string& name, int components) {
   for (auto& f : cell_)
     if (f.name == name) {
-      if (f.components != components) throw std::invalid_argument("VtuFrame: field " + name + " component count differs");
+      if (f.components != components)
+        throw std::invalid_argument("VtuFrame: field " + name + " component count differs");
       return f;
     }
   cell_.push_back({name, components, {}, {}});
@@ -109,7 +115,8 @@ VtuFrame::CellField& VtuFrame::cell_field(const std::string& name, int component
 VtuFrame::PointField& VtuFrame::point_field(const std::string& name, int components) {
   for (auto& f : point_)
     if (f.name == name) {
-      if (f.components != components) throw std::invalid_argument("VtuFrame: field " + name + " component count differs");
+      if (f.components != components)
+        throw std::invalid_argument("VtuFrame: field " + name + " component count differs");
       return f;
     }
   point_.push_back({name, components, {}});
@@ -120,16 +127,20 @@ void write_vtu(const std::filesystem::path& file, const VtuFrame& frame) {
   const Nodes& nodes = frame.nodes();
   const std::size_t np = nodes.size(), nh = frame.hex_count(), nl = frame.line_count();
   for (Index id : frame.hex_conn())
-    if (id < 0 || static_cast<std::size_t>(id) >= np) throw std::runtime_error("write_vtu: hex node id out of range");
+    if (id < 0 || static_cast<std::size_t>(id) >= np)
+      throw std::runtime_error("write_vtu: hex node id out of range");
   for (Index id : frame.line_conn())
-    if (id < 0 || static_cast<std::size_t>(id) >= np) throw std::runtime_error("write_vtu: line node id out of range");
+    if (id < 0 || static_cast<std::size_t>(id) >= np)
+      throw std::runtime_error("write_vtu: line node id out of range");
 
   std::string s;
   s.reserve(64 * (np + nh + nl) + 4096);
   s += "<?xml version=\"1.0\"?>\n";
-  s += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  s += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+       "header_type=\"UInt64\">\n";
   s += "<UnstructuredGrid>\n";
-  s += "<Piece NumberOfPoints=\"" + std::to_string(np) + "\" NumberOfCells=\"" + std::to_string(nh + nl) + "\">\n";
+  s += "<Piece NumberOfPoints=\"" + std::to_string(np) + "\" NumberOfCells=\"" +
+       std::to_string(nh + nl) + "\">\n";
 
   s += "<PointData Vectors=\"displacement\">\n";
   std::vector<double> buf(3 * np);
@@ -149,8 +160,10 @@ void write_vtu(const std::filesystem::path& file, const VtuFrame& frame) {
   s += "<CellData>\n";
   for (const auto& f : frame.cell_fields()) {
     const auto nc = static_cast<std::size_t>(f.components);
-    if (!f.hex.empty() && f.hex.size() != nh * nc) throw std::runtime_error("write_vtu: cell field " + f.name + " hex size");
-    if (f.line.size() > nl * nc) throw std::runtime_error("write_vtu: cell field " + f.name + " line size");
+    if (!f.hex.empty() && f.hex.size() != nh * nc)
+      throw std::runtime_error("write_vtu: cell field " + f.name + " hex size");
+    if (f.line.size() > nl * nc)
+      throw std::runtime_error("write_vtu: cell field " + f.name + " line size");
     std::vector<double> v(nc * (nh + nl), 0.0);
     std::copy(f.hex.begin(), f.hex.end(), v.begin());
     std::copy(f.line.begin(), f.line.end(), v.begin() + static_cast<std::ptrdiff_t>(nc * nh));
@@ -174,7 +187,8 @@ void write_vtu(const std::filesystem::path& file, const VtuFrame& frame) {
   std::vector<long long> offsets;
   offsets.reserve(nh + nl);
   for (std::size_t e = 0; e < nh; ++e) offsets.push_back(8 * static_cast<long long>(e + 1));
-  for (std::size_t e = 0; e < nl; ++e) offsets.push_back(8 * static_cast<long long>(nh) + 2 * static_cast<long long>(e + 1));
+  for (std::size_t e = 0; e < nl; ++e)
+    offsets.push_back(8 * static_cast<long long>(nh) + 2 * static_cast<long long>(e + 1));
   append_values(s, offsets.begin(), offsets.end());
   s += "</DataArray>\n";
   s += "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
@@ -187,7 +201,8 @@ void write_vtu(const std::filesystem::path& file, const VtuFrame& frame) {
   write_atomically(file, s);
 }
 
-PvdSeries::PvdSeries(std::filesystem::path dir, std::string base) : dir_(std::move(dir)), base_(std::move(base)) {}
+PvdSeries::PvdSeries(std::filesystem::path dir, std::string base)
+    : dir_(std::move(dir)), base_(std::move(base)) {}
 
 std::filesystem::path PvdSeries::add(double time, const VtuFrame& frame) {
   std::string num = std::to_string(times_.size());

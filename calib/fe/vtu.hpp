@@ -14,7 +14,8 @@
 //   frame.add_hexes(hex_conn);
 //   frame.set_hex_field("stress", rubber.element_cauchy(nodes));  // 6 per hex, from the hex set
 //   frame.add_cables(cords);                           // lines + stress/strain/cord_force
-//   series.add(t, frame);                              // out/tension/tension_x_000000.vtu + tension_x.pvd
+//   series.add(t, frame);                              // out/tension/tension_x_000000.vtu +
+//   tension_x.pvd
 #pragma once
 
 #include "calib/fe/cable.hpp"
@@ -62,12 +63,15 @@ class VtuFrame {
   PointField& point_field(const std::string& name, int components);
   // Per-hex values in the element sets' output form, e.g. HexSet::element_cauchy():
   //   frame.set_hex_field("stress", rubber.element_cauchy(nodes));
-  template <std::size_t N> void set_hex_field(const std::string& name, const std::vector<std::array<double, N>>& values) {
+  template <std::size_t N>
+  void set_hex_field(const std::string& name, const std::vector<std::array<double, N>>& values) {
     auto& f = cell_field(name, static_cast<int>(N));
     f.hex.clear();
     for (const auto& v : values) f.hex.insert(f.hex.end(), v.begin(), v.end());
   }
-  void set_hex_field(const std::string& name, const std::vector<double>& values) { cell_field(name, 1).hex = values; }
+  void set_hex_field(const std::string& name, const std::vector<double>& values) {
+    cell_field(name, 1).hex = values;
+  }
 
   std::size_t hex_count() const { return hex_.size() / 8; }
   std::size_t line_count() const { return line_.size() / 2; }

@@ -31,7 +31,9 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // ---------------------------------------------------------------------------------------------
 // Simulation cache and finite differences.
@@ -43,10 +45,16 @@ std::string fmt_num(double v);
 
 class Evaluator {
  public:
-  Evaluator(const std::vector<PreparedExperiment>& ex, const ParameterTable& table, const models::MaterialSet& base,
-            const OptimizerOptions& opt, SimulationPool* pool)
-      : ex_(ex), table_(table), base_(base), fd_step_(opt.fd_step), fd_central_(opt.fd_central), threads_(opt.threads),
-        pool_(pool), cost_hint_(ex.size(), 1.0) {
+  Evaluator(const std::vector<PreparedExperiment>& ex, const ParameterTable& table,
+            const models::MaterialSet& base, const OptimizerOptions& opt, SimulationPool* pool)
+      : ex_(ex),
+        table_(table),
+        base_(base),
+        fd_step_(opt.fd_step),
+        fd_central_(opt.fd_central),
+        threads_(opt.threads),
+        pool_(pool),
+        cost_hint_(ex.size(), 1.0) {
     for (int i : table_.free_indices()) {
       const Parameter& p = table_.rows()[i];
       lb_.push_back(p.lower / p.scale);
@@ -96,13 +104,22 @@ class Evaluator {
       try {
         const models::MaterialSet m = table_at(t.z).apply(base_);
         SimOutput s = ex_[t.experiment].simulate(m, ex_[t.experiment].x);
-        if (s.y.size() != ex_[t.experiment].x.size()) throw std::runtime_error("simulator returned a curve of the wrong length");
+        if (s.y.size() != ex_[t.experiment].x.size())
+          throw std::runtime_error("simulator returned a curve of the wrong length");
         for (double v : s.y)
           if (!std::isfinite(v)) throw std::runtime_error("simulator returned a non-finite value");
-        o = {true, std::move(s.y), s.steps, s.volume_fraction, 0.0, {}, s.quasi_static_until, std::move(s.quasi_static_reason),
+        o = {true,
+             std::move(s.y),
+             s.steps,
+             s.volume_fraction,
+             0.0,
+             {},
+             s.quasi_static_until,
+             std::move(s.quasi_static_reason),
              s.ends_early};
       } catch (const std::exception& err) {
-        o = {false, {}, 0, 0.0, 0.0, err.what(), std::numeric_limits<double>::infinity(), {}, false};
+        o = {false, {},   0, 0.0, 0.0, err.what(), std::numeric_limits<double>::infinity(),
+             {},    false};
       }
       o.seconds = seconds_since(t0);
       return o;
@@ -126,10 +143,17 @@ class Evaluator {
       // A curve that ends before the last point fitted (the static path's Newton failed) has no
       // values there: a failed point, rejected like an inverted element (definition.hpp).
       const auto& xs = ex_[tasks[k].experiment].x;
-      const bool short_curve = out[k].ok && out[k].ends_early && out[k].quasi_static_until <= *std::max_element(xs.begin(), xs.end());
-      if (short_curve) out[k].error = "the run ends at " + fmt_num(out[k].quasi_static_until) + " (" + out[k].quasi_static_reason + ")";
-      cache_[{tasks[k].experiment, tasks[k].z}] = Entry{out[k].ok && !short_curve, std::move(out[k].y), out[k].steps,
-                                                        out[k].volume_fraction, std::move(out[k].error), out[k].quasi_static_until,
+      const bool short_curve = out[k].ok && out[k].ends_early &&
+                               out[k].quasi_static_until <= *std::max_element(xs.begin(), xs.end());
+      if (short_curve)
+        out[k].error = "the run ends at " + fmt_num(out[k].quasi_static_until) + " (" +
+                       out[k].quasi_static_reason + ")";
+      cache_[{tasks[k].experiment, tasks[k].z}] = Entry{out[k].ok && !short_curve,
+                                                        std::move(out[k].y),
+                                                        out[k].steps,
+                                                        out[k].volume_fraction,
+                                                        std::move(out[k].error),
+                                                        out[k].quasi_static_until,
                                                         std::move(out[k].quasi_static_reason)};
     }
   }
@@ -173,8 +197,8 @@ class Evaluator {
       }
       const Entry* em = usable(mm);
       // Both neighbours failed (an element inverted on either side: a point next to a failing
-      // region, such as the Drucker-unstable A1 < 0 of an unconstrained rubber fit): shorter steps, both
-      // sides in one batch, before the block gives up. A shorter step raises the quotient's
+      // region, such as the Drucker-unstable A1 < 0 of an unconstrained rubber fit): shorter steps,
+      // both sides in one batch, before the block gives up. A shorter step raises the quotient's
       // noise (noise / h, definition.hpp), but a noisy column lets Levenberg-Marquardt go on,
       // where a failed Jacobian at an accepted point ends the solve.
       for (int shrink = 1; !ep && !em && shrink <= kFdShrinks; ++shrink) {
@@ -205,13 +229,15 @@ class Evaluator {
     std::size_t m = 0;
     for (const auto& e : ex_) m += e.y.size();
     if (r) r->resize(static_cast<Eigen::Index>(m));
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jr(static_cast<Eigen::Index>(m), nfree());
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jr(
+        static_cast<Eigen::Index>(m), nfree());
     std::size_t row = 0;
     for (std::size_t e = 0; e < ex_.size(); ++e) {
       std::vector<double> rb(ex_[e].y.size());
       if (!residuals(e, z, rb.data())) return false;
       if (r)
-        for (std::size_t i = 0; i < rb.size(); ++i) (*r)[static_cast<Eigen::Index>(row + i)] = rb[i];
+        for (std::size_t i = 0; i < rb.size(); ++i)
+          (*r)[static_cast<Eigen::Index>(row + i)] = rb[i];
       if (J && nfree() > 0 && !jacobian(e, z, Jr.data() + row * nfree())) return false;
       row += rb.size();
     }
@@ -258,7 +284,9 @@ class Evaluator {
     std::string quasi_static_reason;
   };
   using Point = std::optional<std::vector<double>>;
-  double fd_h(const std::vector<double>& z, int j) const { return fd_step_ * std::max(std::abs(z[j]), 1.0); }
+  double fd_h(const std::vector<double>& z, int j) const {
+    return fd_step_ * std::max(std::abs(z[j]), 1.0);
+  }
   // `factor` < 1: the shortened steps of jacobian()'s fallback.
   Point backward(const std::vector<double>& z, int j, double factor = 1.0) const {
     const double h = factor * fd_h(z, j);
@@ -266,7 +294,8 @@ class Evaluator {
     if (z[j] - h >= lb_[j]) m = z, (*m)[j] = z[j] - h;
     return m;
   }
-  std::pair<Point, Point> neighbours(const std::vector<double>& z, int j, double factor = 1.0) const {
+  std::pair<Point, Point> neighbours(const std::vector<double>& z, int j,
+                                     double factor = 1.0) const {
     const double h = factor * fd_h(z, j);
     Point p;
     if (z[j] + h <= ub_[j]) p = z, (*p)[j] = z[j] + h;
@@ -302,7 +331,8 @@ class ExperimentCost final : public ceres::CostFunction {
     set_num_residuals(static_cast<int>(ev.experiment(e).y.size()));
     mutable_parameter_block_sizes()->push_back(ev.nfree());
   }
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const std::vector<double> z(parameters[0], parameters[0] + ev_.nfree());
     if (!ev_.residuals(e_, z, residuals)) return false;  // failed run: Ceres rejects the step
     if (jacobians && jacobians[0] && !ev_.jacobian(e_, z, jacobians[0])) return false;
@@ -319,7 +349,9 @@ class ExperimentCost final : public ceres::CostFunction {
 class BatchCallback final : public ceres::EvaluationCallback {
  public:
   BatchCallback(Evaluator& ev, const std::vector<double>& z) : ev_(ev), z_(z) {}
-  void PrepareForEvaluation(bool evaluate_jacobians, bool /*new_evaluation_point*/) override { ev_.prepare(z_, evaluate_jacobians); }
+  void PrepareForEvaluation(bool evaluate_jacobians, bool /*new_evaluation_point*/) override {
+    ev_.prepare(z_, evaluate_jacobians);
+  }
 
  private:
   Evaluator& ev_;
@@ -328,7 +360,8 @@ class BatchCallback final : public ceres::EvaluationCallback {
 
 class IterationHook final : public ceres::IterationCallback {
  public:
-  explicit IterationHook(std::function<ceres::CallbackReturnType(const ceres::IterationSummary&)> f) : f_(std::move(f)) {}
+  explicit IterationHook(std::function<ceres::CallbackReturnType(const ceres::IterationSummary&)> f)
+      : f_(std::move(f)) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override { return f_(s); }
 
  private:
@@ -376,8 +409,10 @@ double relative_offset(Evaluator& ev, const std::vector<double>& z) {
 
 // Levenberg-Marquardt from z0. on_iter(summary, z) is called after every iteration (z holds
 // the current accepted point); returning false aborts.
-LocalOutcome local_fit(Evaluator& ev, std::vector<double> z0, const OptimizerOptions& o, double radius0, int max_iterations,
-                       const std::function<bool(const ceres::IterationSummary&, const std::vector<double>&)>& on_iter) {
+LocalOutcome local_fit(Evaluator& ev, std::vector<double> z0, const OptimizerOptions& o,
+                       double radius0, int max_iterations,
+                       const std::function<bool(const ceres::IterationSummary&,
+                                                const std::vector<double>&)>& on_iter) {
   LocalOutcome out;
   std::vector<double> z = std::move(z0);
   if (ev.nfree() == 0 || max_iterations == 0) {
@@ -416,7 +451,8 @@ LocalOutcome local_fit(Evaluator& ev, std::vector<double> z0, const OptimizerOpt
     have_good = true;
     if (restarting && s0.iteration == 0) return ceres::SOLVER_CONTINUE;
     if (on_iter && !on_iter(s, z)) return ceres::SOLVER_ABORT;
-    if (s.iteration > 0 && !s.step_is_successful && std::abs(s.cost_change) <= kNoiseFloorRelativeChange * std::abs(s.cost))
+    if (s.iteration > 0 && !s.step_is_successful &&
+        std::abs(s.cost_change) <= kNoiseFloorRelativeChange * std::abs(s.cost))
       ++noise_rejections;
     else
       noise_rejections = 0;
@@ -476,7 +512,9 @@ LocalOutcome local_fit(Evaluator& ev, std::vector<double> z0, const OptimizerOpt
   // next step is shorter and lands elsewhere. (Random starts 4 and 5 of fits/table1.json end at
   // the START of a stage that Ceres cannot evaluate - its compression run inverts - which no
   // restart can help: see the Drucker constraint of fits/table1.json.)
-  for (int restart = 1; sum.termination_type == ceres::FAILURE && have_good && restart <= kMaxJacobianRestarts; ++restart) {
+  for (int restart = 1;
+       sum.termination_type == ceres::FAILURE && have_good && restart <= kMaxJacobianRestarts;
+       ++restart) {
     const int done = last_iteration;
     if (done >= max_iterations) break;
     ++out.jacobian_restarts;
@@ -488,21 +526,27 @@ LocalOutcome local_fit(Evaluator& ev, std::vector<double> z0, const OptimizerOpt
     sum = ceres::Solver::Summary();
     ceres::Solve(so, &problem, &sum);
   }
-  if (sum.termination_type == ceres::FAILURE && restarting) z = z_good;  // never end on the undifferentiable point
+  if (sum.termination_type == ceres::FAILURE && restarting)
+    z = z_good;  // never end on the undifferentiable point
   out.z = z;
-  out.cost = sum.termination_type == ceres::FAILURE && restarting ? ev.cost(z).value_or(kNaN) : sum.final_cost;
+  out.cost = sum.termination_type == ceres::FAILURE && restarting ? ev.cost(z).value_or(kNaN)
+                                                                  : sum.final_cost;
   out.iterations = last_iteration;
   out.aborted = sum.termination_type == ceres::USER_FAILURE;
   out.failed = sum.termination_type == ceres::FAILURE;
-  out.converged = sum.termination_type == ceres::CONVERGENCE ||
-                  ((noise_floor || offset_converged) && sum.termination_type == ceres::USER_SUCCESS);
-  out.message = noise_floor        ? "noise floor: " + std::to_string(kNoiseFloorRejections) +
+  out.converged =
+      sum.termination_type == ceres::CONVERGENCE ||
+      ((noise_floor || offset_converged) && sum.termination_type == ceres::USER_SUCCESS);
+  out.message = noise_floor ? "noise floor: " + std::to_string(kNoiseFloorRejections) +
                                   " rejected steps in a row changed the cost by <= 1e-3 of itself"
-                : offset_converged ? "relative offset " + fmt_num(out.relative_offset) + " < " + fmt_num(o.relative_offset) +
-                                         " (Bates-Watts: within that fraction of the confidence radius of the least-squares point)"
+                : offset_converged ? "relative offset " + fmt_num(out.relative_offset) + " < " +
+                                         fmt_num(o.relative_offset) +
+                                         " (Bates-Watts: within that fraction of the confidence "
+                                         "radius of the least-squares point)"
                                    : sum.message;
   if (out.jacobian_restarts > 0)
-    out.message += " (after " + std::to_string(out.jacobian_restarts) + " restart" + (out.jacobian_restarts > 1 ? "s" : "") +
+    out.message += " (after " + std::to_string(out.jacobian_restarts) + " restart" +
+                   (out.jacobian_restarts > 1 ? "s" : "") +
                    " from the previous point: an accepted point had no Jacobian)";
   return out;
 }
@@ -514,7 +558,9 @@ std::vector<double> physical(const Evaluator& ev, const std::vector<double>& z) 
 }
 
 // Latin hypercube in the box [lb, ub] (finite bounds required), seeded: reproducible starts.
-std::vector<std::vector<double>> latin_hypercube(const std::vector<double>& lb, const std::vector<double>& ub, int n, unsigned seed) {
+std::vector<std::vector<double>> latin_hypercube(const std::vector<double>& lb,
+                                                 const std::vector<double>& ub, int n,
+                                                 unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const std::size_t d = lb.size();
@@ -529,23 +575,31 @@ std::vector<std::vector<double>> latin_hypercube(const std::vector<double>& lb, 
 }
 
 double student_t975(int dof) {
-  static const double table[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228};
+  static const double table[] = {12.706, 4.303, 3.182, 2.776, 2.571,
+                                 2.447,  2.365, 2.306, 2.262, 2.228};
   if (dof <= 0) return kNaN;
   if (dof <= 10) return table[dof - 1];
   // Cornish-Fisher expansion about the normal quantile (error < 1e-3 for dof > 10).
   const double z = 1.959963984540054, v = dof;
-  return z + (z * z * z + z) / (4 * v) + (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * v * v);
+  return z + (z * z * z + z) / (4 * v) +
+         (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * v * v);
 }
 
 json history_json(const std::vector<IterationRecord>& h) {
   json a = json::array();
-  for (const auto& r : h) a.push_back({{"iteration", r.iteration}, {"cost", r.cost}, {"step_norm", r.step_norm}, {"elapsed_s", r.elapsed_s}, {"values", r.values}});
+  for (const auto& r : h)
+    a.push_back({{"iteration", r.iteration},
+                 {"cost", r.cost},
+                 {"step_norm", r.step_norm},
+                 {"elapsed_s", r.elapsed_s},
+                 {"values", r.values}});
   return a;
 }
 std::vector<IterationRecord> history_from(const json& a) {
   std::vector<IterationRecord> h;
   for (const auto& r : a)
-    h.push_back({r.at("iteration").get<int>(), r.at("cost").get<double>(), r.at("step_norm").get<double>(), r.at("elapsed_s").get<double>(),
+    h.push_back({r.at("iteration").get<int>(), r.at("cost").get<double>(),
+                 r.at("step_norm").get<double>(), r.at("elapsed_s").get<double>(),
                  r.at("values").get<std::vector<double>>()});
   return h;
 }
@@ -598,7 +652,9 @@ void finish_stage(StageResult& st, Evaluator& ev, const std::vector<double>& z) 
       st.ident = analyse_identifiability(J, st.free, physical(ev, z), st.cost);
     } else {
       st.ident.determined = false;
-      st.ident.flags.push_back("Jacobian at the solution could not be computed (simulation failed at a finite-difference point)");
+      st.ident.flags.push_back(
+          "Jacobian at the solution could not be computed (simulation failed at a "
+          "finite-difference point)");
     }
   }
   st.failed_points = ev.failed_points();
@@ -630,7 +686,8 @@ json guard_json(const GuardVerdicts& g) {
 }
 GuardVerdicts guard_from(const json& j) {
   GuardVerdicts g;
-  for (const auto& v : j.at("until")) g.until.push_back(v.is_null() ? std::numeric_limits<double>::infinity() : v.get<double>());
+  for (const auto& v : j.at("until"))
+    g.until.push_back(v.is_null() ? std::numeric_limits<double>::infinity() : v.get<double>());
   g.reason = j.at("reason").get<std::vector<std::string>>();
   return g;
 }
@@ -645,23 +702,28 @@ GuardVerdicts judge_at(Evaluator& ev, const std::vector<double>& z) {
   return g;
 }
 
-QuasiStaticFlag guard_flag(const PreparedExperiment& ex, double until, const std::string& reason, bool at_solution) {
+QuasiStaticFlag guard_flag(const PreparedExperiment& ex, double until, const std::string& reason,
+                           bool at_solution) {
   QuasiStaticFlag f;
   f.experiment = ex.name;
   f.reason = reason;
   f.x_quantity = ex.x_quantity;
   f.from = until;
-  f.from_file = until + (ex.x_file.front() - ex.x.front());  // strain <-> stretch: a constant offset (prepare_stages)
+  f.from_file = until + (ex.x_file.front() -
+                         ex.x.front());  // strain <-> stretch: a constant offset (prepare_stages)
   f.x_name = ex.x_name;
   f.points_total = ex.x.size();
-  f.points_dropped = static_cast<std::size_t>(std::count_if(ex.x.begin(), ex.x.end(), [&](double x) { return x >= until; }));
+  f.points_dropped = static_cast<std::size_t>(
+      std::count_if(ex.x.begin(), ex.x.end(), [&](double x) { return x >= until; }));
   f.at_solution = at_solution;
   return f;
 }
 
 // At the stage's start: "stop" experiments with measured points at or past the strain of loss
 // refuse the fit; "valid_range" ones lose those points for the whole stage (flags returned).
-std::vector<QuasiStaticFlag> apply_guard(const std::string& stage, std::vector<PreparedExperiment>& ex, const GuardVerdicts& g) {
+std::vector<QuasiStaticFlag> apply_guard(const std::string& stage,
+                                         std::vector<PreparedExperiment>& ex,
+                                         const GuardVerdicts& g) {
   std::vector<QuasiStaticFlag> flags;
   for (std::size_t e = 0; e < ex.size(); ++e) {
     QuasiStaticFlag f = guard_flag(ex[e], g.until[e], g.reason[e], false);
@@ -671,7 +733,8 @@ std::vector<QuasiStaticFlag> apply_guard(const std::string& stage, std::vector<P
     PreparedExperiment& p = ex[e];
     std::size_t n = 0;
     for (std::size_t i = 0; i < p.x.size(); ++i)
-      if (p.x[i] < g.until[e]) p.x_file[n] = p.x_file[i], p.x[n] = p.x[i], p.y[n] = p.y[i], p.w[n] = p.w[i], ++n;
+      if (p.x[i] < g.until[e])
+        p.x_file[n] = p.x_file[i], p.x[n] = p.x[i], p.y[n] = p.y[i], p.w[n] = p.w[i], ++n;
     p.x_file.resize(n), p.x.resize(n), p.y.resize(n), p.w.resize(n);
     flags.push_back(std::move(f));
   }
@@ -680,7 +743,8 @@ std::vector<QuasiStaticFlag> apply_guard(const std::string& stage, std::vector<P
 
 // At the stage's solution, on the points fitted: a loss inside them refuses ("stop") or is
 // flagged ("valid_range").
-void check_solution(StageResult& st, const std::vector<PreparedExperiment>& ex, const GuardVerdicts& g) {
+void check_solution(StageResult& st, const std::vector<PreparedExperiment>& ex,
+                    const GuardVerdicts& g) {
   for (std::size_t e = 0; e < ex.size(); ++e) {
     QuasiStaticFlag f = guard_flag(ex[e], g.until[e], g.reason[e], true);
     if (f.points_dropped == 0) continue;
@@ -692,37 +756,52 @@ void check_solution(StageResult& st, const std::vector<PreparedExperiment>& ex, 
 }  // namespace
 
 std::string QuasiStaticFlag::text() const {
-  const std::string at = x_quantity + " " + fmt_num(from) + (x_name != x_quantity ? " (" + x_name + " " + fmt_num(from_file) + ")" : "");
-  std::string s = experiment + ": the simulated run is not quasi-static from " + at + " (" + reason + ") at the stage's " +
-                  (at_solution ? "solution" : "start");
+  const std::string at =
+      x_quantity + " " + fmt_num(from) +
+      (x_name != x_quantity ? " (" + x_name + " " + fmt_num(from_file) + ")" : "");
+  std::string s = experiment + ": the simulated run is not quasi-static from " + at + " (" +
+                  reason + ") at the stage's " + (at_solution ? "solution" : "start");
   if (at_solution)
     s += "; " + std::to_string(points_dropped) + " of the " + std::to_string(points_total) +
-         " points fitted lie at or past it and were fitted anyway (narrow \"range\" or re-run from here to drop them)";
+         " points fitted lie at or past it and were fitted anyway (narrow \"range\" or re-run from "
+         "here to drop them)";
   else
-    s += ": " + std::to_string(points_dropped) + " of " + std::to_string(points_total) + " measured points (" + x_quantity + " >= " +
-         fmt_num(from) + ") dropped from this stage";
+    s += ": " + std::to_string(points_dropped) + " of " + std::to_string(points_total) +
+         " measured points (" + x_quantity + " >= " + fmt_num(from) + ") dropped from this stage";
   return s;
 }
 
 QuasiStaticError::QuasiStaticError(std::string stage, QuasiStaticFlag flag)
-    : std::runtime_error("experiment '" + flag.experiment + "', stage '" + stage + "': the simulated run is not quasi-static from " +
-                         flag.x_quantity + " " + fmt_num(flag.from) + " (" + flag.reason + ") at the stage's " +
-                         (flag.at_solution ? "solution" : "start parameters") + "; " + std::to_string(flag.points_dropped) + " of " +
-                         std::to_string(flag.points_total) + " measured points lie at or past it" +
-                         (flag.points_total - flag.points_dropped < 2 ? " (fewer than 2 would be left)" : "") +
-                         ". The fit does not fit them: set \"quasi_static\": \"valid_range\" (the experiment's or the definition's "
-                         "key, fits/README.md) to fit only the points before it, or change the loading or \"range\""),
-      stage_(std::move(stage)), flag_(std::move(flag)) {}
+    : std::runtime_error(
+          "experiment '" + flag.experiment + "', stage '" + stage +
+          "': the simulated run is not quasi-static from " + flag.x_quantity + " " +
+          fmt_num(flag.from) + " (" + flag.reason + ") at the stage's " +
+          (flag.at_solution ? "solution" : "start parameters") + "; " +
+          std::to_string(flag.points_dropped) + " of " + std::to_string(flag.points_total) +
+          " measured points lie at or past it" +
+          (flag.points_total - flag.points_dropped < 2 ? " (fewer than 2 would be left)" : "") +
+          ". The fit does not fit them: set \"quasi_static\": \"valid_range\" (the experiment's or "
+          "the definition's "
+          "key, fits/README.md) to fit only the points before it, or change the loading or "
+          "\"range\""),
+      stage_(std::move(stage)),
+      flag_(std::move(flag)) {}
 
 // ---------------------------------------------------------------------------------------------
-std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition& def, const SpecimenRegistry& reg) {
+std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition& def,
+                                                            const SpecimenRegistry& reg) {
   // Read every CSV once (all InputErrors surface here, before any simulation).
   std::map<std::string, io::Curve> curves;
   for (const auto& e : def.experiments) {
-    if (!reg.has(e.specimen)) throw std::invalid_argument("experiment '" + e.name + "': " + std::string([&] {
-      try { reg.at(e.specimen); } catch (const std::invalid_argument& err) { return std::string(err.what()); }
-      return std::string();
-    }()));
+    if (!reg.has(e.specimen))
+      throw std::invalid_argument("experiment '" + e.name + "': " + std::string([&] {
+                                    try {
+                                      reg.at(e.specimen);
+                                    } catch (const std::invalid_argument& err) {
+                                      return std::string(err.what());
+                                    }
+                                    return std::string();
+                                  }()));
     io::CurveSpec spec;
     spec.x = e.x_columns;
     spec.y = e.y_columns;
@@ -732,7 +811,9 @@ std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition&
   for (const auto& st : def.stages) {
     std::vector<PreparedExperiment> list;
     for (const auto& e : def.experiments) {
-      if (!st.experiments.empty() && std::find(st.experiments.begin(), st.experiments.end(), e.name) == st.experiments.end()) continue;
+      if (!st.experiments.empty() &&
+          std::find(st.experiments.begin(), st.experiments.end(), e.name) == st.experiments.end())
+        continue;
       const io::Curve& c = curves.at(e.name);
       const SpecimenKind& kind = reg.at(e.specimen);
       const std::string where = "experiment '" + e.name + "' (" + e.csv.string() + ")";
@@ -745,12 +826,14 @@ std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition&
       p.x_quantity = kind.x_quantity;
       p.quasi_static = e.quasi_static;
       if (c.y_quantity != kind.y_quantity)
-        throw std::invalid_argument(where + ": column '" + c.y_name + "' is " + c.y_quantity + ", specimen " + e.specimen + " gives " + kind.y_quantity);
+        throw std::invalid_argument(where + ": column '" + c.y_name + "' is " + c.y_quantity +
+                                    ", specimen " + e.specimen + " gives " + kind.y_quantity);
       auto convert = [&](double x) {
         if (c.x_quantity == kind.x_quantity) return x;
         if (c.x_quantity == "strain" && kind.x_quantity == "stretch") return 1.0 + x;
         if (c.x_quantity == "stretch" && kind.x_quantity == "strain") return x - 1.0;
-        throw std::invalid_argument(where + ": abscissa '" + c.x_name + "' is " + c.x_quantity + ", specimen " + e.specimen + " needs " + kind.x_quantity);
+        throw std::invalid_argument(where + ": abscissa '" + c.x_name + "' is " + c.x_quantity +
+                                    ", specimen " + e.specimen + " needs " + kind.x_quantity);
       };
       double ymax = 0.0;
       for (std::size_t i = 0; i < c.x.size(); ++i) {
@@ -763,10 +846,13 @@ std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition&
       if (p.x.size() < 2) throw std::invalid_argument(where + ": fewer than 2 points inside range");
       const bool relative = e.residual == ExperimentDef::Residual::relative;
       if ((e.normalize || relative) && !(ymax > 0))
-        throw std::invalid_argument(where + (e.normalize ? ": normalize" : ": residual \"relative\"") + " with an all-zero curve");
+        throw std::invalid_argument(where +
+                                    (e.normalize ? ": normalize" : ": residual \"relative\"") +
+                                    " with an all-zero curve");
       p.w.assign(p.y.size(), e.weight / (e.normalize ? ymax : 1.0));
       if (relative) {
-        for (std::size_t i = 0; i < p.y.size(); ++i) p.w[i] = e.weight / std::max(std::abs(p.y[i]), e.relative_floor * ymax);
+        for (std::size_t i = 0; i < p.y.size(); ++i)
+          p.w[i] = e.weight / std::max(std::abs(p.y[i]), e.relative_floor * ymax);
         p.weighting = "relative";
       } else if (e.normalize) {
         p.weighting = "absolute / max abs(y)";
@@ -786,15 +872,17 @@ std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition&
   return out;
 }
 
-Identifiability analyse_identifiability(const Eigen::MatrixXd& J, const std::vector<std::string>& names, const std::vector<double>& values,
-                                        double cost) {
+Identifiability analyse_identifiability(const Eigen::MatrixXd& J,
+                                        const std::vector<std::string>& names,
+                                        const std::vector<double>& values, double cost) {
   Identifiability id;
   id.names = names;
   const Eigen::Index m = J.rows(), n = J.cols();
   // Log-scaled columns d r / d ln p = p d r / d p: the singular values then compare relative
   // changes of every parameter (use the value's magnitude; a zero value keeps unit scaling).
   Eigen::MatrixXd Jl = J;
-  for (Eigen::Index j = 0; j < n; ++j) Jl.col(j) *= std::abs(values[j]) > 1e-12 ? std::abs(values[j]) : 1.0;
+  for (Eigen::Index j = 0; j < n; ++j)
+    Jl.col(j) *= std::abs(values[j]) > 1e-12 ? std::abs(values[j]) : 1.0;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jl, Eigen::ComputeThinV);
   const Eigen::VectorXd s = svd.singularValues();
   const double smax = s.size() ? s(0) : 0.0;
@@ -805,7 +893,8 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J, const std::vec
   // Covariance sigma^2 (J^T J)^-1 in the log-scaled coordinates by SVD, truncated at the
   // not-determined directions, then mapped back: cov_p = D cov_l D, D = diag(|p|).
   id.sigma2 = m > n ? 2.0 * cost / static_cast<double>(m - n) : kNaN;
-  constexpr double kUndetermined = 1e-6;  // relative singular value: a direction the data do not fix
+  constexpr double kUndetermined =
+      1e-6;  // relative singular value: a direction the data do not fix
   constexpr double kWeak = 1e-3;
   Eigen::MatrixXd cov_l = Eigen::MatrixXd::Zero(n, n);
   std::vector<bool> undetermined(static_cast<std::size_t>(n), false);
@@ -828,22 +917,29 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J, const std::vec
       std::vector<Eigen::Index> involved;
       for (Eigen::Index j = 0; j < n; ++j)
         if (std::abs(V(j, i)) > 0.1) involved.push_back(j);
-      std::string msg = std::string(rel <= kUndetermined ? "not determined" : "poorly determined") + " by the data: direction (relative singular value " +
-                        fmt_num(rel) + ") of ln-parameters";
+      std::string msg = std::string(rel <= kUndetermined ? "not determined" : "poorly determined") +
+                        " by the data: direction (relative singular value " + fmt_num(rel) +
+                        ") of ln-parameters";
       for (auto j : involved) msg += " " + names[j] + " " + fmt_num(V(j, i));
       if (involved.size() == 2) {
         const double a = -V(involved[0], i) / V(involved[1], i);
-        msg += "; only " + names[involved[0]] + " * " + names[involved[1]] + "^" + fmt_num(a) + " is determined";
+        msg += "; only " + names[involved[0]] + " * " + names[involved[1]] + "^" + fmt_num(a) +
+               " is determined";
       }
-      const bool EA = std::count_if(involved.begin(), involved.end(), [&](Eigen::Index j) { return names[j] == "cord_E" || names[j] == "cord_area"; }) == 2;
+      const bool EA = std::count_if(involved.begin(), involved.end(), [&](Eigen::Index j) {
+                        return names[j] == "cord_E" || names[j] == "cord_area";
+                      }) == 2;
       if (EA)
-        msg += ". Cord E and area enter quasi-static tests only as the axial stiffness E*A: fix one of them "
-               "(the paper fixed E = 250 MPa, [KM07] section 4) and fit the other";
+        msg +=
+            ". Cord E and area enter quasi-static tests only as the axial stiffness E*A: fix one "
+            "of them "
+            "(the paper fixed E = 250 MPa, [KM07] section 4) and fit the other";
       id.flags.push_back(msg);
     }
   }
   Eigen::VectorXd d(n);
-  for (Eigen::Index j = 0; j < n; ++j) d(j) = std::abs(values[j]) > 1e-12 ? std::abs(values[j]) : 1.0;
+  for (Eigen::Index j = 0; j < n; ++j)
+    d(j) = std::abs(values[j]) > 1e-12 ? std::abs(values[j]) : 1.0;
   id.covariance = id.sigma2 * d.asDiagonal() * cov_l * d.asDiagonal();
   id.correlation = Eigen::MatrixXd::Zero(n, n);
   // Correlation from the untruncated pseudo-inverse shape (so an exactly degenerate pair shows
@@ -852,7 +948,8 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J, const std::vec
   const double eps = 1e-14 * (smax * smax + 1e-300);
   Eigen::MatrixXd C = (JtJ + eps * Eigen::MatrixXd::Identity(n, n)).inverse();
   for (Eigen::Index a = 0; a < n; ++a)
-    for (Eigen::Index b = 0; b < n; ++b) id.correlation(a, b) = C(a, b) / std::sqrt(C(a, a) * C(b, b));
+    for (Eigen::Index b = 0; b < n; ++b)
+      id.correlation(a, b) = C(a, b) / std::sqrt(C(a, a) * C(b, b));
   const double t = student_t975(static_cast<int>(m - n));
   for (Eigen::Index j = 0; j < n; ++j) {
     const double se = undetermined[j] ? kNaN : std::sqrt(std::max(id.covariance(j, j), 0.0));
@@ -872,8 +969,10 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J, const std::vec
       if (!(rho > 0.95)) continue;
       id.determined = false;
       std::string msg = "|correlation(" + names[a] + ", " + names[b] + ")| = " + fmt_num(rho) +
-                        (rho > 0.99 ? " > 0.99: the data hardly separate them" : " > 0.95: the data separate them only weakly");
-      const double sa = id.std_error[static_cast<std::size_t>(a)], sb = id.std_error[static_cast<std::size_t>(b)];
+                        (rho > 0.99 ? " > 0.99: the data hardly separate them"
+                                    : " > 0.95: the data separate them only weakly");
+      const double sa = id.std_error[static_cast<std::size_t>(a)],
+                   sb = id.std_error[static_cast<std::size_t>(b)];
       if (std::isfinite(sa) && std::isfinite(sb) && values[a] != 0.0 && values[b] != 0.0)
         msg += " (95 % intervals +-" + fmt_num(100 * t * sa / std::abs(values[a])) + " % and +-" +
                fmt_num(100 * t * sb / std::abs(values[b])) + " %)";
@@ -881,10 +980,15 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J, const std::vec
         return (names[a] == x && names[b] == y) || (names[a] == y && names[b] == x);
       };
       if (is("cord_area", "cord_angle_deg") || is("cord_E", "cord_angle_deg"))
-        msg += ". A tension test along the tyre direction sees the cords only through their axial stiffness "
-               "resolved on the load, E*A times a function of the angle, so a smaller angle trades for a smaller area; "
-               "tension at another in-plane angle separates them: add a tension_x experiment cut at 45 degrees "
-               "(specimen setting \"specimen_angle_deg\": 45, embedded cords; fits/table1_angle_45.json)";
+        msg +=
+            ". A tension test along the tyre direction sees the cords only through their axial "
+            "stiffness "
+            "resolved on the load, E*A times a function of the angle, so a smaller angle trades "
+            "for a smaller area; "
+            "tension at another in-plane angle separates them: add a tension_x experiment cut at "
+            "45 degrees "
+            "(specimen setting \"specimen_angle_deg\": 45, embedded cords; "
+            "fits/table1_angle_45.json)";
       id.flags.push_back(msg);
     }
   return id;
@@ -896,7 +1000,8 @@ DruckerVerdict drucker_verdict(double A1, double A2) {
   v.stable = r.stable;
   for (const auto& c : r.checks)
     if (c.first_unstable_strain)
-      v.unstable.push_back(std::string(models::to_string(c.mode)) + (c.tension ? " tension" : " compression") + " from nominal strain " +
+      v.unstable.push_back(std::string(models::to_string(c.mode)) +
+                           (c.tension ? " tension" : " compression") + " from nominal strain " +
                            fmt_num(*c.first_unstable_strain));
   return v;
 }
@@ -905,7 +1010,8 @@ FitResult run_fit(const FitDefinition& def, const SpecimenRegistry& reg, const R
   return run_fit(def, prepare_stages(def, reg), opt);  // all validation first, no simulation
 }
 
-FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<PreparedExperiment>>& prepared,
+FitResult run_fit(const FitDefinition& def,
+                  const std::vector<std::vector<PreparedExperiment>>& prepared,
                   const RunOptions& opt) {
   const auto t0 = Clock::now();
   const std::filesystem::path outdir = opt.output_dir.value_or(def.output_dir);
@@ -918,10 +1024,12 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
     try {
       in >> ck;
     } catch (const json::exception& e) {
-      throw std::invalid_argument("--resume: unreadable checkpoint " + ckpath.string() + ": " + e.what());
+      throw std::invalid_argument("--resume: unreadable checkpoint " + ckpath.string() + ": " +
+                                  e.what());
     }
     if (ck.value("definition", json()) != def.source)
-      throw std::invalid_argument("--resume: checkpoint " + ckpath.string() + " belongs to a different fit definition");
+      throw std::invalid_argument("--resume: checkpoint " + ckpath.string() +
+                                  " belongs to a different fit definition");
   }
   const double wall_before = opt.resume ? ck.value("wall_s", 0.0) : 0.0;
 
@@ -940,10 +1048,12 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
     st.name = sd.name;
     for (const auto& e : prepared[k]) st.experiments.push_back(e.name);
     const bool restored_done = opt.resume && static_cast<int>(k) < ck_stage;
-    const bool restored_current = opt.resume && static_cast<int>(k) == ck_stage && ck.contains("current");
+    const bool restored_current =
+        opt.resume && static_cast<int>(k) == ck_stage && ck.contains("current");
     // Free flags of the stage.
     if (sd.free)
-      for (auto& p : table.rows()) p.free = std::find(sd.free->begin(), sd.free->end(), p.name) != sd.free->end();
+      for (auto& p : table.rows())
+        p.free = std::find(sd.free->begin(), sd.free->end(), p.name) != sd.free->end();
     else
       for (auto& p : table.rows()) p.free = def.parameters.at(p.name).free;
     st.free = table.free_names();
@@ -961,7 +1071,8 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
       st.wall_s = c.at("wall_s").get<double>();
       st.history = history_from(c.at("history"));
       std::vector<PreparedExperiment> stage_ex = prepared[k];
-      if (c.contains("quasi_static")) st.quasi_static = apply_guard(sd.name, stage_ex, guard_from(c.at("quasi_static")));
+      if (c.contains("quasi_static"))
+        st.quasi_static = apply_guard(sd.name, stage_ex, guard_from(c.at("quasi_static")));
       Evaluator ev(stage_ex, table, def.material, sd.optimizer, opt.pool);
       finish_stage(st, ev, table.free_scaled());
       check_solution(st, stage_ex, judge_at(ev, table.free_scaled()));
@@ -996,11 +1107,14 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
     // stage's point set. The probe's runs are the first evaluation's when nothing is dropped.
     std::vector<PreparedExperiment> stage_ex = prepared[k];
     Evaluator probe(prepared[k], table, def.material, sd.optimizer, opt.pool);
-    const GuardVerdicts start_verdicts = restored_current && ck.at("current").contains("quasi_static")
-                                             ? guard_from(ck.at("current").at("quasi_static"))
-                                             : judge_at(probe, table.free_scaled());
+    const GuardVerdicts start_verdicts =
+        restored_current && ck.at("current").contains("quasi_static")
+            ? guard_from(ck.at("current").at("quasi_static"))
+            : judge_at(probe, table.free_scaled());
     st.quasi_static = apply_guard(sd.name, stage_ex, start_verdicts);
-    Evaluator ev = st.quasi_static.empty() ? std::move(probe) : Evaluator(stage_ex, table, def.material, sd.optimizer, opt.pool);
+    Evaluator ev = st.quasi_static.empty()
+                       ? std::move(probe)
+                       : Evaluator(stage_ex, table, def.material, sd.optimizer, opt.pool);
     std::vector<double> z = table.free_scaled();
     auto write_checkpoint = [&](const std::vector<double>& zc, double r, int its, bool gdone) {
       if (!opt.checkpoint) return;
@@ -1027,24 +1141,30 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
     if (!global_done && g.method != "none" && ev.nfree() > 0) {
       for (int j = 0; j < ev.nfree(); ++j)
         if (!(ev.lower()[j] > -1e299 && ev.upper()[j] < 1e299))
-          throw std::invalid_argument("stage '" + sd.name + "': global start needs finite bounds on every free parameter");
+          throw std::invalid_argument(
+              "stage '" + sd.name + "': global start needs finite bounds on every free parameter");
       if (g.method == "multistart") {
         auto starts = latin_hypercube(ev.lower(), ev.upper(), g.starts, g.seed);
         starts.insert(starts.begin(), z);  // the definition's own start competes too
         std::vector<double> best = z;
         double best_cost = std::numeric_limits<double>::infinity();
         for (const auto& s0 : starts) {
-          const LocalOutcome lo = local_fit(ev, s0, sd.optimizer, sd.optimizer.initial_trust_region_radius, sd.optimizer.max_iterations, {});
-          GlobalStart gs{physical(ev, s0), physical(ev, lo.z), lo.cost, !lo.failed && std::isfinite(lo.cost)};
+          const LocalOutcome lo =
+              local_fit(ev, s0, sd.optimizer, sd.optimizer.initial_trust_region_radius,
+                        sd.optimizer.max_iterations, {});
+          GlobalStart gs{physical(ev, s0), physical(ev, lo.z), lo.cost,
+                         !lo.failed && std::isfinite(lo.cost)};
           st.global_starts.push_back(gs);
           if (gs.ok && lo.cost < best_cost) best_cost = lo.cost, best = lo.z;
           if (opt.progress)
-            *opt.progress << "[" << sd.name << "] multistart " << st.global_starts.size() << "/" << starts.size() << " cost " << fmt_num(lo.cost)
-                          << "  elapsed " << fmt_num(seconds_since(t0)) << " s\n";
+            *opt.progress << "[" << sd.name << "] multistart " << st.global_starts.size() << "/"
+                          << starts.size() << " cost " << fmt_num(lo.cost) << "  elapsed "
+                          << fmt_num(seconds_since(t0)) << " s\n";
         }
         z = best;
       } else {
-        nlopt::opt no(static_cast<nlopt::algorithm>(nlopt_algorithm_from_string(g.method.c_str())), static_cast<unsigned>(ev.nfree()));
+        nlopt::opt no(static_cast<nlopt::algorithm>(nlopt_algorithm_from_string(g.method.c_str())),
+                      static_cast<unsigned>(ev.nfree()));
         no.set_lower_bounds(ev.lower());
         no.set_upper_bounds(ev.upper());
         no.set_maxeval(g.max_evaluations);
@@ -1059,9 +1179,9 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
             },
             &ctx);
         if (g.method.rfind("GN_", 0) == 0 || g.method.rfind("GD_", 0) == 0) no.set_population(0);
-        // NLopt's stochastic methods seed from the clock unless told (NLopt reference, "Pseudorandom
-        // numbers"): the definition's seed makes a fit repeatable, and every MPI rank take the
-        // same path (simulation_pool.hpp).
+        // NLopt's stochastic methods seed from the clock unless told (NLopt reference,
+        // "Pseudorandom numbers"): the definition's seed makes a fit repeatable, and every MPI rank
+        // take the same path (simulation_pool.hpp).
         nlopt::srand(static_cast<unsigned long>(g.seed));
         std::vector<double> x = z;
         double fmin = 0.0;
@@ -1069,11 +1189,13 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
           no.optimize(x, fmin);
         } catch (const nlopt::roundoff_limited&) {
         } catch (const std::runtime_error& e) {
-          if (opt.progress) *opt.progress << "[" << sd.name << "] NLopt " << g.method << ": " << e.what() << "\n";
+          if (opt.progress)
+            *opt.progress << "[" << sd.name << "] NLopt " << g.method << ": " << e.what() << "\n";
         }
         st.global_starts.push_back({physical(ev, z), physical(ev, x), fmin, fmin < 1e299});
         if (opt.progress)
-          *opt.progress << "[" << sd.name << "] NLopt " << g.method << " " << no.get_numevals() << " evaluations, cost " << fmt_num(fmin) << "\n";
+          *opt.progress << "[" << sd.name << "] NLopt " << g.method << " " << no.get_numevals()
+                        << " evaluations, cost " << fmt_num(fmin) << "\n";
         if (fmin < 1e299) z = x;
       }
       radius = sd.optimizer.initial_trust_region_radius;
@@ -1085,7 +1207,8 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
     bool stop = false;
     auto on_iter = [&](const ceres::IterationSummary& s, const std::vector<double>& zc) {
       const int it = it_offset + s.iteration;
-      if (s.iteration == 0 && it_offset > 0) return true;  // the resumed start is the checkpoint's last record
+      if (s.iteration == 0 && it_offset > 0)
+        return true;  // the resumed start is the checkpoint's last record
       if (s.iteration == 0 && !restored_current) st.initial_cost = s.cost;
       st.history.push_back({it, s.cost, s.step_norm, seconds_since(ts), physical(ev, zc)});
       if (s.iteration > 0) ++total_iterations;
@@ -1094,17 +1217,22 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
         const int done = std::max(s.iteration, 1);
         const double eta = el / done * std::max(sd.optimizer.max_iterations - it, 0);
         std::ostringstream os;
-        os << "[" << sd.name << "] it " << it << "  cost " << fmt_num(s.cost) << "  step " << fmt_num(s.step_norm) << (s.step_is_successful ? "" : " (rejected)");
+        os << "[" << sd.name << "] it " << it << "  cost " << fmt_num(s.cost) << "  step "
+           << fmt_num(s.step_norm) << (s.step_is_successful ? "" : " (rejected)");
         const auto v = physical(ev, zc);
         for (std::size_t j = 0; j < v.size(); ++j) os << "  " << st.free[j] << " " << fmt_num(v[j]);
-        os << "  elapsed " << fmt_num(seconds_since(t0)) << " s  remaining <= " << fmt_num(eta) << " s\n";
+        os << "  elapsed " << fmt_num(seconds_since(t0)) << " s  remaining <= " << fmt_num(eta)
+           << " s\n";
         *opt.progress << os.str() << std::flush;
       }
       if (opt.on_progress)
-        opt.on_progress((static_cast<double>(k) + std::min(1.0, static_cast<double>(it) / std::max(sd.optimizer.max_iterations, 1))) /
-                        static_cast<double>(def.stages.size()));
+        opt.on_progress(
+            (static_cast<double>(k) +
+             std::min(1.0, static_cast<double>(it) / std::max(sd.optimizer.max_iterations, 1))) /
+            static_cast<double>(def.stages.size()));
       write_checkpoint(zc, s.trust_region_radius, it, true);
-      if (opt.stop_after_iterations >= 0 && s.iteration > 0 && total_iterations >= opt.stop_after_iterations) {
+      if (opt.stop_after_iterations >= 0 && s.iteration > 0 &&
+          total_iterations >= opt.stop_after_iterations) {
         stop = true;
         return false;
       }
@@ -1120,7 +1248,9 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
       return res;
     }
     if (lo.failed && !std::isfinite(lo.cost))
-      throw std::runtime_error("stage '" + sd.name + "': the fit could not evaluate its starting point: " + ev.last_failure());
+      throw std::runtime_error(
+          "stage '" + sd.name +
+          "': the fit could not evaluate its starting point: " + ev.last_failure());
     table = ev.table_at(lo.z);
     st.parameters = table;
     if (!restored_current) st.initial_cost = lo.initial_cost;
@@ -1136,8 +1266,12 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
     completed.push_back(stage_json(st));
     completed.back()["quasi_static"] = guard_json(start_verdicts);
     if (opt.checkpoint) {
-      json j{{"definition", def.source}, {"stage", k + 1}, {"completed", completed}, {"total_iterations", total_iterations},
-             {"wall_s", wall_before + seconds_since(t0)}, {"finished", k + 1 == def.stages.size()}};
+      json j{{"definition", def.source},
+             {"stage", k + 1},
+             {"completed", completed},
+             {"total_iterations", total_iterations},
+             {"wall_s", wall_before + seconds_since(t0)},
+             {"finished", k + 1 == def.stages.size()}};
       io::write_file_atomically(ckpath, j.dump(1));
     }
     res.stages.push_back(std::move(st));
@@ -1145,7 +1279,8 @@ FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<Prepar
   res.parameters = table;
   res.iterations = total_iterations;
   res.cost = res.stages.back().cost;
-  res.converged = std::all_of(res.stages.begin(), res.stages.end(), [](const StageResult& s) { return s.converged; });
+  res.converged = std::all_of(res.stages.begin(), res.stages.end(),
+                              [](const StageResult& s) { return s.converged; });
   for (const auto& s : res.stages) res.failed_points += s.failed_points;
   res.drucker = drucker_verdict(table.at("A1").value, table.at("A2").value);
   res.wall_s = wall_before + seconds_since(t0);
@@ -1165,17 +1300,36 @@ json result_json(const FitResult& r) {
   j["drucker_stable"] = r.drucker.stable;
   json stages = json::array(), flags = json::array(), se = json::object();
   for (const auto& s : r.stages) {
-    json sj{{"name", s.name}, {"free", s.free}, {"cost", s.cost}, {"initial_cost", s.initial_cost}, {"iterations", s.iterations},
-            {"converged", s.converged}, {"failed_points", s.failed_points}, {"fd_shrinks", s.fd_shrinks},
-            {"jacobian_restarts", s.jacobian_restarts}, {"simulations", s.simulations}, {"wall_s", s.wall_s}};
+    json sj{{"name", s.name},
+            {"free", s.free},
+            {"cost", s.cost},
+            {"initial_cost", s.initial_cost},
+            {"iterations", s.iterations},
+            {"converged", s.converged},
+            {"failed_points", s.failed_points},
+            {"fd_shrinks", s.fd_shrinks},
+            {"jacobian_restarts", s.jacobian_restarts},
+            {"simulations", s.simulations},
+            {"wall_s", s.wall_s}};
     json ex = json::array();
-    for (const auto& f : s.fits) ex.push_back({{"name", f.name}, {"rms", f.rms}, {"r2", f.r2}, {"weighting", f.weighting}, {"weighted_rms", f.weighted_rms}});
+    for (const auto& f : s.fits)
+      ex.push_back({{"name", f.name},
+                    {"rms", f.rms},
+                    {"r2", f.r2},
+                    {"weighting", f.weighting},
+                    {"weighted_rms", f.weighted_rms}});
     sj["experiments"] = ex;
     json qs = json::array();
     for (const auto& q : s.quasi_static) {
-      qs.push_back({{"experiment", q.experiment}, {"x_quantity", q.x_quantity}, {"from", q.from}, {"x_name", q.x_name},
-                    {"from_file", q.from_file}, {"points_dropped", q.at_solution ? 0 : q.points_dropped},
-                    {"points_past", q.points_dropped}, {"points_total", q.points_total}, {"reason", q.reason},
+      qs.push_back({{"experiment", q.experiment},
+                    {"x_quantity", q.x_quantity},
+                    {"from", q.from},
+                    {"x_name", q.x_name},
+                    {"from_file", q.from_file},
+                    {"points_dropped", q.at_solution ? 0 : q.points_dropped},
+                    {"points_past", q.points_dropped},
+                    {"points_total", q.points_total},
+                    {"reason", q.reason},
                     {"at", q.at_solution ? "solution" : "start"}});
       flags.push_back(s.name + ": quasi-static guard: " + q.text());
     }

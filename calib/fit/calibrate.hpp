@@ -41,28 +41,31 @@ namespace calib::fit {
 // One experiment ready to run in one stage: measured points in the specimen's abscissa.
 struct PreparedExperiment {
   std::string name, csv, specimen;
-  std::string x_name, y_name;     // CSV column names (plots)
-  std::string x_quantity;         // the specimen's abscissa quantity (SpecimenKind::x_quantity)
-  std::vector<double> x_file;     // abscissa as read (internal units of the CSV's quantity)
-  std::vector<double> x;          // abscissa in the specimen's quantity (simulator input)
-  std::vector<double> y;          // measured, internal units
-  std::vector<double> w;          // per point: residual_i = w_i * (sim_i - y_i) (weight, normaliser, 1/|y_i|)
-  std::string weighting = "absolute";  // for the report: absolute, absolute / max abs(y) or relative
+  std::string x_name, y_name;  // CSV column names (plots)
+  std::string x_quantity;      // the specimen's abscissa quantity (SpecimenKind::x_quantity)
+  std::vector<double> x_file;  // abscissa as read (internal units of the CSV's quantity)
+  std::vector<double> x;       // abscissa in the specimen's quantity (simulator input)
+  std::vector<double> y;       // measured, internal units
+  std::vector<double>
+      w;  // per point: residual_i = w_i * (sim_i - y_i) (weight, normaliser, 1/|y_i|)
+  std::string weighting =
+      "absolute";  // for the report: absolute, absolute / max abs(y) or relative
   Simulator simulate;
-  ExperimentDef::QuasiStatic quasi_static = ExperimentDef::QuasiStatic::stop;  // the guard (definition.hpp)
+  ExperimentDef::QuasiStatic quasi_static =
+      ExperimentDef::QuasiStatic::stop;  // the guard (definition.hpp)
 };
 
 // The quasi-static guard's finding for one experiment of one stage (definition.hpp): from which
 // abscissa the simulated run stops being quasi-static, where it was seen and what was done.
 struct QuasiStaticFlag {
   std::string experiment, reason;
-  std::string x_quantity;       // the specimen's abscissa ("strain")
-  double from = 0.0;            // in it: the first output point at which the criterion tripped
-  double from_file = 0.0;       // the same abscissa in the CSV's x column (x_name)
+  std::string x_quantity;  // the specimen's abscissa ("strain")
+  double from = 0.0;       // in it: the first output point at which the criterion tripped
+  double from_file = 0.0;  // the same abscissa in the CSV's x column (x_name)
   std::string x_name;
   std::size_t points_dropped = 0, points_total = 0;
-  bool at_solution = false;     // false: at the stage's start (points dropped); true: at its solution
-  std::string text() const;     // one line for flags, report.md and report.html
+  bool at_solution = false;  // false: at the stage's start (points dropped); true: at its solution
+  std::string text() const;  // one line for flags, report.md and report.html
 };
 
 // The fit refused: an experiment's simulated run is not quasi-static over the measured points
@@ -96,14 +99,14 @@ struct ExperimentFit {
 };
 
 struct Identifiability {
-  std::vector<std::string> names;         // free parameters
-  std::vector<double> singular_values;    // of J in log-scaled parameters (d r / d ln p), descending
-  std::vector<double> relative_singular;  // / the largest
+  std::vector<std::string> names;       // free parameters
+  std::vector<double> singular_values;  // of J in log-scaled parameters (d r / d ln p), descending
+  std::vector<double> relative_singular;             // / the largest
   std::vector<std::vector<double>> null_directions;  // right singular vectors of flagged values
-  Eigen::MatrixXd covariance, correlation;  // physical units; NaN where not determined
-  std::vector<double> std_error, ci_low, ci_high;  // 95 % (Student t), NaN where not determined
-  double sigma2 = 0.0;                    // residual variance 2 cost / (m - n)
-  std::vector<std::string> flags;         // human-readable findings (empty: all determined)
+  Eigen::MatrixXd covariance, correlation;           // physical units; NaN where not determined
+  std::vector<double> std_error, ci_low, ci_high;    // 95 % (Student t), NaN where not determined
+  double sigma2 = 0.0;                               // residual variance 2 cost / (m - n)
+  std::vector<std::string> flags;  // human-readable findings (empty: all determined)
   bool determined = true;
 };
 
@@ -116,13 +119,13 @@ struct GlobalStart {
 struct StageResult {
   std::string name;
   std::vector<std::string> experiments, free;
-  ParameterTable parameters;          // after the stage
+  ParameterTable parameters;  // after the stage
   double initial_cost = 0.0, cost = 0.0;
   int iterations = 0;
-  int failed_points = 0;              // rejected trial points (a simulation failed)
-  int failed_fd_points = 0;           // failed finite-difference perturbations (other side used)
-  int fd_shrinks = 0;                 // Jacobian columns taken with a shortened step (both sides failed)
-  int jacobian_restarts = 0;          // solves restarted: an accepted point had no Jacobian
+  int failed_points = 0;      // rejected trial points (a simulation failed)
+  int failed_fd_points = 0;   // failed finite-difference perturbations (other side used)
+  int fd_shrinks = 0;         // Jacobian columns taken with a shortened step (both sides failed)
+  int jacobian_restarts = 0;  // solves restarted: an accepted point had no Jacobian
   long simulations = 0, fe_steps = 0;
   bool converged = false;
   std::string message, global_method;
@@ -131,8 +134,9 @@ struct StageResult {
   std::vector<ExperimentFit> fits;
   Identifiability ident;
   double wall_s = 0.0;
-  double volume_fraction = 0.0;       // of the last specimen run with cords
-  std::vector<QuasiStaticFlag> quasi_static;  // the guard's findings (definition.hpp), empty: all quasi-static
+  double volume_fraction = 0.0;  // of the last specimen run with cords
+  std::vector<QuasiStaticFlag>
+      quasi_static;  // the guard's findings (definition.hpp), empty: all quasi-static
 };
 
 struct DruckerVerdict {
@@ -153,15 +157,15 @@ struct FitResult {
 };
 
 struct RunOptions {
-  bool resume = false;                 // continue from output_dir/checkpoint.json
-  std::ostream* progress = nullptr;    // one line per iteration; nullptr = silent
+  bool resume = false;               // continue from output_dir/checkpoint.json
+  std::ostream* progress = nullptr;  // one line per iteration; nullptr = silent
   // Fraction of the iteration budget used, (stage + iteration / max_iterations) / stages, at
   // every iteration, for a progress bar (calib/cli/progress.hpp); an upper bound on the work
   // left, since stages usually converge early. Empty = not called.
   std::function<void(double fraction)> on_progress;
   std::optional<std::filesystem::path> output_dir;  // overrides the definition's
-  bool checkpoint = true;              // write output_dir/checkpoint.json after every iteration
-  int stop_after_iterations = -1;      // testing: abort (as if killed) after this many iterations
+  bool checkpoint = true;          // write output_dir/checkpoint.json after every iteration
+  int stop_after_iterations = -1;  // testing: abort (as if killed) after this many iterations
   // Where the simulation batches run (simulation_pool.hpp); nullptr: here, OpenMP threads.
   // With an MPI pool every rank calls run_fit identically; give rank 0 alone the progress
   // stream and checkpoint = true.
@@ -170,17 +174,20 @@ struct RunOptions {
 
 // Reads every experiment of every stage, converts abscissae, builds simulators: all checks that
 // need no simulation. Throws io::InputError / std::invalid_argument.
-std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition& def, const SpecimenRegistry& reg);
+std::vector<std::vector<PreparedExperiment>> prepare_stages(const FitDefinition& def,
+                                                            const SpecimenRegistry& reg);
 
 // Runs all stages (prepare_stages first, so bad input stops before any simulation).
 FitResult run_fit(const FitDefinition& def, const SpecimenRegistry& reg, const RunOptions& options);
 // The same on stages already prepared by prepare_stages(def, ...) (a caller that validated
 // first, e.g. to report errors against the definition file, does not read the curves twice).
-FitResult run_fit(const FitDefinition& def, const std::vector<std::vector<PreparedExperiment>>& prepared,
+FitResult run_fit(const FitDefinition& def,
+                  const std::vector<std::vector<PreparedExperiment>>& prepared,
                   const RunOptions& options);
 
 // Identifiability from a Jacobian in physical units (rows residuals, columns `names`).
-Identifiability analyse_identifiability(const Eigen::MatrixXd& J_physical, const std::vector<std::string>& names,
+Identifiability analyse_identifiability(const Eigen::MatrixXd& J_physical,
+                                        const std::vector<std::string>& names,
                                         const std::vector<double>& values, double cost);
 
 DruckerVerdict drucker_verdict(double A1, double A2);

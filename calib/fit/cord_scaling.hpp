@@ -14,13 +14,14 @@ namespace calib::fit {
 
 struct CordScaling {
   double beta = 1.0;
-  double area_fine = 0.0, area_coarse = 0.0;          // mm^2
-  double diameter_fine = 0.0, diameter_coarse = 0.0;  // mm, of a circular cord of that area
-  double E = 0.0;                                     // MPa, unchanged
+  double area_fine = 0.0, area_coarse = 0.0;            // mm^2
+  double diameter_fine = 0.0, diameter_coarse = 0.0;    // mm, of a circular cord of that area
+  double E = 0.0;                                       // MPa, unchanged
   double stiffness_fine = 0.0, stiffness_coarse = 0.0;  // E * A, N
 };
 
-inline CordScaling scale_cords(double dyfz_fine, double dyfz_coarse, double area = 3.0, double E = 250.0) {
+inline CordScaling scale_cords(double dyfz_fine, double dyfz_coarse, double area = 3.0,
+                               double E = 250.0) {
   if (!(dyfz_fine > 0.0) || !(dyfz_coarse > 0.0) || !(area > 0.0) || !(E > 0.0))
     throw std::invalid_argument("scale-cords: --fine, --coarse, --area and --E must all be > 0");
   CordScaling s;

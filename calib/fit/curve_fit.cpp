@@ -15,7 +15,8 @@ namespace {
 
 // Nominal stress of the two-term Mooney-Rivlin law in a homogeneous mode, for any scalar type.
 template <class T>
-T model_stress(models::Mode mode, const T& a1, const T& a2, double lambda, std::optional<double> nu) {
+T model_stress(models::Mode mode, const T& a1, const T& a2, double lambda,
+               std::optional<double> nu) {
   if (!nu) return models::nominal_stress_incompressible(mode, a1, a2, T(lambda));
   const models::MooneyRivlin027<T> law{a1, a2, T(*nu)};
   return models::homogeneous_compressible(mode, law, T(lambda)).P;
@@ -41,7 +42,8 @@ struct PointResidual {
   }
 };
 
-void fill_statistics(const std::vector<CurveData>& curves, std::optional<double> nu, CurveFitResult& r) {
+void fill_statistics(const std::vector<CurveData>& curves, std::optional<double> nu,
+                     CurveFitResult& r) {
   r.r2.clear();
   r.rms.clear();
   for (const auto& c : curves) {
@@ -66,7 +68,8 @@ CurveFitResult fit_lsdyna(const std::vector<CurveData>& curves) {
   Eigen::Index n = 0;
   for (const auto& c : curves) {
     if (c.mode != models::Mode::uniaxial)
-      throw std::invalid_argument(c.label + ": --method lsdyna fits uniaxial curves only (LS-DYNA MAT_027 card 2)");
+      throw std::invalid_argument(
+          c.label + ": --method lsdyna fits uniaxial curves only (LS-DYNA MAT_027 card 2)");
     n += static_cast<Eigen::Index>(c.stretch.size());
   }
   Eigen::MatrixXd M(n, 2);
@@ -114,9 +117,16 @@ CurveFitResult fit_ceres(const std::vector<CurveData>& curves, const CurveFitOpt
         scale /= std::abs(c.stress[i]);
       }
       // Ceres 2.1 takes ownership through raw pointers: release() hands it over explicitly.
-      auto functor = std::make_unique<PointResidual>(
-          PointResidual{c.mode, c.stretch[i], c.stress[i], scale, o.nu, o.stable, {r1[0], r1[1]}, {r2[0], r2[1]}});
-      auto cost = std::make_unique<ceres::AutoDiffCostFunction<PointResidual, 1, 2>>(functor.release());
+      auto functor = std::make_unique<PointResidual>(PointResidual{c.mode,
+                                                                   c.stretch[i],
+                                                                   c.stress[i],
+                                                                   scale,
+                                                                   o.nu,
+                                                                   o.stable,
+                                                                   {r1[0], r1[1]},
+                                                                   {r2[0], r2[1]}});
+      auto cost =
+          std::make_unique<ceres::AutoDiffCostFunction<PointResidual, 1, 2>>(functor.release());
       problem.AddResidualBlock(cost.release(), nullptr, p);
     }
   if (problem.NumResidualBlocks() == 0) throw std::invalid_argument("no data points to fit");
@@ -156,7 +166,8 @@ CurveFitResult fit_ceres(const std::vector<CurveData>& curves, const CurveFitOpt
 
 }  // namespace
 
-std::vector<double> predicted_stress(const CurveData& curve, double A1, double A2, std::optional<double> nu) {
+std::vector<double> predicted_stress(const CurveData& curve, double A1, double A2,
+                                     std::optional<double> nu) {
   std::vector<double> p;
   p.reserve(curve.stretch.size());
   for (double l : curve.stretch) p.push_back(model_stress(curve.mode, A1, A2, l, nu));
@@ -170,15 +181,18 @@ CurveFitResult fit_mooney_rivlin(const std::vector<CurveData>& curves, const Cur
       throw std::invalid_argument(std::string("bounds of A") + char('1' + k) + ": lower > upper");
   for (const auto& c : curves)
     if (c.stretch.size() != c.stress.size() || c.stretch.empty())
-      throw std::invalid_argument(c.label + ": stretch and stress columns differ in length or are empty");
+      throw std::invalid_argument(c.label +
+                                  ": stretch and stress columns differ in length or are empty");
   if (o.method == CurveFitOptions::Method::lsdyna) {
     if (o.nu || o.stable || o.relative)
-      throw std::invalid_argument("--method lsdyna is LS-DYNA's plain linear fit: no --nu, --stable or --relative");
+      throw std::invalid_argument(
+          "--method lsdyna is LS-DYNA's plain linear fit: no --nu, --stable or --relative");
     return fit_lsdyna(curves);
   }
-  if (o.stable && (std::isfinite(o.lower[0]) || std::isfinite(o.lower[1]) || std::isfinite(o.upper[0]) ||
-                   std::isfinite(o.upper[1])))
-    throw std::invalid_argument("--stable confines A1, A2 to the Drucker cone; combine it with no explicit bounds");
+  if (o.stable && (std::isfinite(o.lower[0]) || std::isfinite(o.lower[1]) ||
+                   std::isfinite(o.upper[0]) || std::isfinite(o.upper[1])))
+    throw std::invalid_argument(
+        "--stable confines A1, A2 to the Drucker cone; combine it with no explicit bounds");
   return fit_ceres(curves, o);
 }
 

@@ -37,9 +37,11 @@ struct CurveFitOptions {
   Method method = Method::ceres;
   std::optional<double> nu;  // compressible MAT_027 responses at this PR; incompressible if empty
   bool stable = false;       // confine (A1, A2) to the Drucker-stable cone (ceres only)
-  double lower[2] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  double upper[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  bool relative = false;     // residuals relative to the measured stress (ceres only)
+  double lower[2] = {-std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()};
+  double upper[2] = {std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::infinity()};
+  bool relative = false;         // residuals relative to the measured stress (ceres only)
   double start[2] = {0.0, 1.0};  // initial A1, A2 (ceres only), MPa
 };
 
@@ -55,9 +57,11 @@ struct CurveFitResult {
 
 // Throws std::invalid_argument for inconsistent options (e.g. lsdyna with a non-uniaxial curve,
 // lower > upper, stable together with bounds).
-CurveFitResult fit_mooney_rivlin(const std::vector<CurveData>& curves, const CurveFitOptions& options);
+CurveFitResult fit_mooney_rivlin(const std::vector<CurveData>& curves,
+                                 const CurveFitOptions& options);
 
 // Nominal stress of a fitted set in a curve's mode at the curve's stretches.
-std::vector<double> predicted_stress(const CurveData& curve, double A1, double A2, std::optional<double> nu);
+std::vector<double> predicted_stress(const CurveData& curve, double A1, double A2,
+                                     std::optional<double> nu);
 
 }  // namespace calib::fit

@@ -43,7 +43,8 @@ double number(const json& j, const char* key, double def, const std::string& whe
 std::vector<std::string> string_list(const json& j, const char* key, const std::string& where) {
   const json& v = j.at(key);
   if (v.is_string()) return {v.get<std::string>()};
-  if (!v.is_array()) throw std::invalid_argument(where + ": '" + key + "' must be a string or an array of strings");
+  if (!v.is_array())
+    throw std::invalid_argument(where + ": '" + key + "' must be a string or an array of strings");
   std::vector<std::string> out;
   for (const auto& e : v) {
     if (!e.is_string()) throw std::invalid_argument(where + ": '" + key + "' must contain strings");
@@ -59,7 +60,8 @@ std::vector<std::string> string_list(const json& j, const char* key, const std::
 // drop the "< 0" test that was meant to catch it.
 bool is_nlopt_algorithm(const std::string& name) {
   for (int i = 0; i < NLOPT_NUM_ALGORITHMS; ++i)
-    if (const char* s = nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(i)); s && name == s) return true;
+    if (const char* s = nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(i)); s && name == s)
+      return true;
   return false;
 }
 
@@ -71,17 +73,22 @@ void parse_global(const json& g, GlobalOptions& o, const std::string& where) {
   o.max_evaluations = get_or<int>(g, "max_evaluations", o.max_evaluations, where);
   if (o.method != "none" && o.method != "multistart") {
     if (!is_nlopt_algorithm(o.method))
-      throw std::invalid_argument(where + ": method '" + o.method + "' is neither none, multistart nor an NLopt algorithm name");
+      throw std::invalid_argument(where + ": method '" + o.method +
+                                  "' is neither none, multistart nor an NLopt algorithm name");
     // Only derivative-free algorithms: each gradient would cost a finite-difference Jacobian.
     if (o.method.size() < 3 || o.method[1] != 'N' || o.method[2] != '_')
-      throw std::invalid_argument(where + ": NLopt algorithm '" + o.method + "' needs gradients; use a derivative-free one (GN_*, LN_*)");
+      throw std::invalid_argument(where + ": NLopt algorithm '" + o.method +
+                                  "' needs gradients; use a derivative-free one (GN_*, LN_*)");
   }
-  if (o.starts < 1 || o.max_evaluations < 1) throw std::invalid_argument(where + ": starts and max_evaluations must be >= 1");
+  if (o.starts < 1 || o.max_evaluations < 1)
+    throw std::invalid_argument(where + ": starts and max_evaluations must be >= 1");
 }
 
 void parse_optimizer(const json& j, OptimizerOptions& o, const std::string& where) {
-  check_keys(j, {"max_iterations", "function_tolerance", "gradient_tolerance", "parameter_tolerance", "fd_step", "fd_scheme",
-                 "threads", "initial_trust_region_radius", "relative_offset", "global"},
+  check_keys(j,
+             {"max_iterations", "function_tolerance", "gradient_tolerance", "parameter_tolerance",
+              "fd_step", "fd_scheme", "threads", "initial_trust_region_radius", "relative_offset",
+              "global"},
              where);
   o.max_iterations = get_or<int>(j, "max_iterations", o.max_iterations, where);
   o.function_tolerance = number(j, "function_tolerance", o.function_tolerance, where);
@@ -90,41 +97,53 @@ void parse_optimizer(const json& j, OptimizerOptions& o, const std::string& wher
   o.fd_step = number(j, "fd_step", o.fd_step, where);
   if (j.contains("fd_scheme")) {
     const std::string fs = get_or<std::string>(j, "fd_scheme", "central", where);
-    if (fs != "central" && fs != "forward") throw std::invalid_argument(where + ".fd_scheme: must be central or forward, not '" + fs + "'");
+    if (fs != "central" && fs != "forward")
+      throw std::invalid_argument(where + ".fd_scheme: must be central or forward, not '" + fs +
+                                  "'");
     o.fd_central = fs == "central";
   }
   o.threads = get_or<int>(j, "threads", o.threads, where);
-  o.initial_trust_region_radius = number(j, "initial_trust_region_radius", o.initial_trust_region_radius, where);
+  o.initial_trust_region_radius =
+      number(j, "initial_trust_region_radius", o.initial_trust_region_radius, where);
   o.relative_offset = number(j, "relative_offset", o.relative_offset, where);
-  if (!(o.relative_offset >= 0.0)) throw std::invalid_argument(where + ".relative_offset: must be >= 0 (0 switches the test off)");
+  if (!(o.relative_offset >= 0.0))
+    throw std::invalid_argument(where + ".relative_offset: must be >= 0 (0 switches the test off)");
   if (j.contains("global")) parse_global(j["global"], o.global, where + ".global");
-  if (o.max_iterations < 0 || !(o.fd_step > 0.0 && o.fd_step < 0.1) || !(o.initial_trust_region_radius > 0.0))
-    throw std::invalid_argument(where + ": need max_iterations >= 0, 0 < fd_step < 0.1, initial_trust_region_radius > 0");
+  if (o.max_iterations < 0 || !(o.fd_step > 0.0 && o.fd_step < 0.1) ||
+      !(o.initial_trust_region_radius > 0.0))
+    throw std::invalid_argument(
+        where + ": need max_iterations >= 0, 0 < fd_step < 0.1, initial_trust_region_radius > 0");
 }
 
 }  // namespace
 
 FitDefinition parse_definition(const json& j, const std::filesystem::path& base_dir) {
   const std::string W = "fit definition";
-  check_keys(j, {"name", "description", "output_dir", "material", "parameters", "experiments", "stages", "optimizer", "drucker",
-                 "quasi_static"},
+  check_keys(j,
+             {"name", "description", "output_dir", "material", "parameters", "experiments",
+              "stages", "optimizer", "drucker", "quasi_static"},
              W);
   FitDefinition d;
   d.source = j;
   d.base_dir = base_dir;
   d.name = get<std::string>(j, "name", W);
-  if (d.name.empty() || d.name.find('/') != std::string::npos) throw std::invalid_argument(W + ": name must be non-empty, without '/'");
+  if (d.name.empty() || d.name.find('/') != std::string::npos)
+    throw std::invalid_argument(W + ": name must be non-empty, without '/'");
   d.description = get_or<std::string>(j, "description", "", W);
-  d.output_dir = base_dir / (j.contains("output_dir") ? std::filesystem::path(get<std::string>(j, "output_dir", W))
-                                                      : std::filesystem::path("out") / d.name);
+  d.output_dir = base_dir / (j.contains("output_dir")
+                                 ? std::filesystem::path(get<std::string>(j, "output_dir", W))
+                                 : std::filesystem::path("out") / d.name);
 
   if (j.contains("material")) {
     const json& m = j["material"];
     check_keys(m, {"form", "rho0", "cord_layers", "cord_nu"}, W + ".material");
     const std::string form = get_or<std::string>(m, "form", "mat027", W + ".material");
-    if (form == "mat027") d.material.form = models::RubberForm::mat027;
-    else if (form == "split") d.material.form = models::RubberForm::split;
-    else throw std::invalid_argument(W + ".material: form must be mat027 or split");
+    if (form == "mat027")
+      d.material.form = models::RubberForm::mat027;
+    else if (form == "split")
+      d.material.form = models::RubberForm::split;
+    else
+      throw std::invalid_argument(W + ".material: form must be mat027 or split");
     d.material.rho0 = number(m, "rho0", d.material.rho0, W + ".material");
     d.material.cord_layers = get_or<int>(m, "cord_layers", d.material.cord_layers, W + ".material");
     d.material.cord_nu = number(m, "cord_nu", d.material.cord_nu, W + ".material");
@@ -135,7 +154,10 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
     if (!ps.is_object()) throw std::invalid_argument(W + ".parameters: must be an object");
     for (const auto& [name, row] : ps.items()) {
       const std::string w = W + ".parameters." + name;
-      if (!d.parameters.has(name)) throw std::invalid_argument(w + ": unknown parameter (known: A1, A2, nu, cord_E, cord_area, cord_angle_deg, density_factor)");
+      if (!d.parameters.has(name))
+        throw std::invalid_argument(w +
+                                    ": unknown parameter (known: A1, A2, nu, cord_E, cord_area, "
+                                    "cord_angle_deg, density_factor)");
       check_keys(row, {"value", "lower", "upper", "free", "scale", "unit"}, w);
       Parameter& p = d.parameters.at(name);
       p.value = number(row, "value", p.value, w);
@@ -144,7 +166,8 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
       p.free = get_or<bool>(row, "free", p.free, w);
       p.scale = number(row, "scale", p.scale, w);
       if (row.contains("unit") && get<std::string>(row, "unit", w) != p.unit)
-        throw std::invalid_argument(w + ": unit must be " + p.unit + " (calib's internal units, models/units.hpp)");
+        throw std::invalid_argument(w + ": unit must be " + p.unit +
+                                    " (calib's internal units, models/units.hpp)");
     }
   }
 
@@ -161,27 +184,32 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
 
   if (j.contains("optimizer")) parse_optimizer(j["optimizer"], d.optimizer, W + ".optimizer");
 
-  const auto guard_policy = [](const json& o, ExperimentDef::QuasiStatic def, const std::string& w) {
+  const auto guard_policy = [](const json& o, ExperimentDef::QuasiStatic def,
+                               const std::string& w) {
     if (!o.contains("quasi_static")) return def;
     const std::string v = get_or<std::string>(o, "quasi_static", "", w);
     if (v == "stop") return ExperimentDef::QuasiStatic::stop;
     if (v == "valid_range") return ExperimentDef::QuasiStatic::valid_range;
-    throw std::invalid_argument(w + ": quasi_static must be \"stop\" or \"valid_range\", not \"" + v + "\"");
+    throw std::invalid_argument(w + ": quasi_static must be \"stop\" or \"valid_range\", not \"" +
+                                v + "\"");
   };
-  const ExperimentDef::QuasiStatic guard_default = guard_policy(j, ExperimentDef::QuasiStatic::stop, W);
+  const ExperimentDef::QuasiStatic guard_default =
+      guard_policy(j, ExperimentDef::QuasiStatic::stop, W);
 
   if (!j.contains("experiments") || !j["experiments"].is_array() || j["experiments"].empty())
     throw std::invalid_argument(W + ": 'experiments' must be a non-empty array");
   std::set<std::string> names;
   for (const auto& e : j["experiments"]) {
     std::string w = W + ".experiments[" + std::to_string(d.experiments.size()) + "]";
-    check_keys(e, {"name", "csv", "x", "y", "specimen", "settings", "range", "weight", "normalize", "residual", "relative_floor",
-                   "quasi_static"},
+    check_keys(e,
+               {"name", "csv", "x", "y", "specimen", "settings", "range", "weight", "normalize",
+                "residual", "relative_floor", "quasi_static"},
                w);
     ExperimentDef x;
     x.name = get<std::string>(e, "name", w);
     w += " (" + x.name + ")";
-    if (!names.insert(x.name).second) throw std::invalid_argument(w + ": duplicate experiment name");
+    if (!names.insert(x.name).second)
+      throw std::invalid_argument(w + ": duplicate experiment name");
     x.csv = base_dir / get<std::string>(e, "csv", w);
     if (e.contains("x")) x.x_columns = string_list(e, "x", w);
     if (e.contains("y")) x.y_columns = string_list(e, "y", w);
@@ -192,29 +220,39 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
     }
     if (e.contains("range")) {
       const json& r = e["range"];
-      if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() || !(r[0].get<double>() < r[1].get<double>()))
+      if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
+          !(r[0].get<double>() < r[1].get<double>()))
         throw std::invalid_argument(w + ": range must be [lo, hi] with lo < hi");
       x.range = std::pair{r[0].get<double>(), r[1].get<double>()};
     }
     x.weight = number(e, "weight", 1.0, w);
-    if (!(x.weight > 0.0) || !std::isfinite(x.weight)) throw std::invalid_argument(w + ": weight must be > 0");
+    if (!(x.weight > 0.0) || !std::isfinite(x.weight))
+      throw std::invalid_argument(w + ": weight must be > 0");
     x.normalize = get_or<bool>(e, "normalize", false, w);
     const std::string residual = get_or<std::string>(e, "residual", "absolute", w);
-    if (residual == "relative") x.residual = ExperimentDef::Residual::relative;
-    else if (residual != "absolute") throw std::invalid_argument(w + ": residual must be \"absolute\" or \"relative\", not \"" + residual + "\"");
+    if (residual == "relative")
+      x.residual = ExperimentDef::Residual::relative;
+    else if (residual != "absolute")
+      throw std::invalid_argument(w + ": residual must be \"absolute\" or \"relative\", not \"" +
+                                  residual + "\"");
     if (e.contains("relative_floor")) {
-      if (x.residual != ExperimentDef::Residual::relative) throw std::invalid_argument(w + ": relative_floor needs residual \"relative\"");
+      if (x.residual != ExperimentDef::Residual::relative)
+        throw std::invalid_argument(w + ": relative_floor needs residual \"relative\"");
       x.relative_floor = number(e, "relative_floor", x.relative_floor, w);
-      if (!(x.relative_floor > 0.0 && x.relative_floor < 1.0)) throw std::invalid_argument(w + ": relative_floor must be in (0, 1)");
+      if (!(x.relative_floor > 0.0 && x.relative_floor < 1.0))
+        throw std::invalid_argument(w + ": relative_floor must be in (0, 1)");
     }
     if (x.normalize && x.residual == ExperimentDef::Residual::relative)
-      throw std::invalid_argument(w + ": normalize and residual \"relative\" exclude each other (relative residuals are already dimensionless)");
+      throw std::invalid_argument(w +
+                                  ": normalize and residual \"relative\" exclude each other "
+                                  "(relative residuals are already dimensionless)");
     x.quasi_static = guard_policy(e, guard_default, w);
     d.experiments.push_back(std::move(x));
   }
 
   if (j.contains("stages")) {
-    if (!j["stages"].is_array() || j["stages"].empty()) throw std::invalid_argument(W + ": 'stages' must be a non-empty array");
+    if (!j["stages"].is_array() || j["stages"].empty())
+      throw std::invalid_argument(W + ": 'stages' must be a non-empty array");
     for (const auto& s : j["stages"]) {
       std::string w = W + ".stages[" + std::to_string(d.stages.size()) + "]";
       check_keys(s, {"name", "experiments", "free", "set", "settings", "optimizer"}, w);
@@ -227,22 +265,27 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
       if (s.contains("free")) {
         st.free = string_list(s, "free", w);
         for (const auto& n : *st.free)
-          if (!d.parameters.has(n)) throw std::invalid_argument(w + ": unknown parameter '" + n + "' in free");
+          if (!d.parameters.has(n))
+            throw std::invalid_argument(w + ": unknown parameter '" + n + "' in free");
       }
       if (s.contains("set")) {
         if (!s["set"].is_object()) throw std::invalid_argument(w + ": set must be an object");
         for (const auto& [n, v] : s["set"].items()) {
-          if (!d.parameters.has(n)) throw std::invalid_argument(w + ": unknown parameter '" + n + "' in set");
+          if (!d.parameters.has(n))
+            throw std::invalid_argument(w + ": unknown parameter '" + n + "' in set");
           if (!v.is_number()) throw std::invalid_argument(w + ": set." + n + " must be a number");
           const Parameter& p = d.parameters.at(n);
           const double val = v.get<double>();
-          if (val < p.lower || val > p.upper) throw std::invalid_argument(w + ": set." + n + " = " + std::to_string(val) + " outside its bounds");
+          if (val < p.lower || val > p.upper)
+            throw std::invalid_argument(w + ": set." + n + " = " + std::to_string(val) +
+                                        " outside its bounds");
           st.set[n] = val;
         }
       }
       if (s.contains("settings")) {
         st.settings = s["settings"];
-        if (!st.settings.is_object()) throw std::invalid_argument(w + ": settings must be an object");
+        if (!st.settings.is_object())
+          throw std::invalid_argument(w + ": settings must be an object");
       }
       st.optimizer = d.optimizer;
       if (s.contains("optimizer")) parse_optimizer(s["optimizer"], st.optimizer, w + ".optimizer");
@@ -259,7 +302,9 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
 
 FitDefinition load_definition(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw io::InputError(file.string(), 0, "", io::InputRule::unreadable, "cannot open fit definition");
+  if (!in)
+    throw io::InputError(file.string(), 0, "", io::InputRule::unreadable,
+                         "cannot open fit definition");
   std::stringstream ss;
   ss << in.rdbuf();
   json j;
@@ -268,9 +313,11 @@ FitDefinition load_definition(const std::filesystem::path& file) {
   } catch (const json::exception& e) {
     // parse_error, or out_of_range for a number outside double range ("1e400"): both are the
     // file's fault (found by tests/fuzz/fuzz_fit_definition).
-    throw io::InputError(file.string(), 0, "", io::InputRule::bad_metadata, std::string("malformed fit definition JSON: ") + e.what());
+    throw io::InputError(file.string(), 0, "", io::InputRule::bad_metadata,
+                         std::string("malformed fit definition JSON: ") + e.what());
   }
-  return parse_definition(j, file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path());
+  return parse_definition(
+      j, file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path());
 }
 
 }  // namespace calib::fit

@@ -2,14 +2,15 @@
 //
 // Schema (every object rejects unknown keys; paths are relative to the definition's folder):
 //   {
-//     "name": "table1",                          required; output folder fits/out/<name>/ by default
-//     "description": "...",                      optional text
-//     "output_dir": "out/table1",                optional, relative to the definition's folder
-//     "material": {"form": "mat027"|"split", "rho0": 1.02e-3, "cord_layers": 4, "cord_nu": 0.3},
+//     "name": "table1",                          required; output folder fits/out/<name>/ by
+//     default "description": "...",                      optional text "output_dir": "out/table1",
+//     optional, relative to the definition's folder "material": {"form": "mat027"|"split",
+//     "rho0": 1.02e-3, "cord_layers": 4, "cord_nu": 0.3},
 //                                                optional base MaterialSet (values not fitted)
 //     "parameters": {                            rows of the parameter table (parameters.hpp);
 //       "A1": {"value": 0.0, "lower": -5, "upper": 20, "free": true, "scale": 1, "unit": "MPa"},
-//       ...                                      omitted rows/keys keep the defaults ([KM07] Table 1)
+//       ...                                      omitted rows/keys keep the defaults ([KM07] Table
+//       1)
 //     },
 //     "experiments": [ {
 //       "name": "tension_y",                     required, unique
@@ -24,8 +25,9 @@
 //       "normalize": false,                      divide residuals by max |measured y| (mix stress
 //                                                and load curves without hand-made weights)
 //       "residual": "absolute" | "relative",     relative: residual_i = (sim_i - y_i) / |y_i|, the
-//                                                weighted least squares of a scatter proportional to
-//                                                the value (sigma_i = s |y_i|); excludes normalize
+//                                                weighted least squares of a scatter proportional
+//                                                to the value (sigma_i = s |y_i|); excludes
+//                                                normalize
 //       "relative_floor": 1e-3,                  relative only: |y_i| below floor x max |y| is
 //                                                replaced by that (the zero point of a curve)
 //       "quasi_static": "stop" | "valid_range"   the quasi-static guard of this experiment
@@ -163,11 +165,11 @@ struct ExperimentDef {
 
 struct StageDef {
   std::string name;
-  std::vector<std::string> experiments;           // empty = all
-  std::optional<std::vector<std::string>> free;   // empty optional = table's flags
+  std::vector<std::string> experiments;          // empty = all
+  std::optional<std::vector<std::string>> free;  // empty optional = table's flags
   std::map<std::string, double> set;
   nlohmann::json settings = nlohmann::json::object();
-  OptimizerOptions optimizer;                     // top-level merged with the stage's overrides
+  OptimizerOptions optimizer;  // top-level merged with the stage's overrides
 };
 
 struct FitDefinition {

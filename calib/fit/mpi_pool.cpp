@@ -18,7 +18,8 @@ template <class T> void put(std::vector<char>& b, const T& v) {
   b.insert(b.end(), p, p + sizeof(T));
 }
 template <class T> T get(const char*& p, const char* end) {
-  if (end - p < static_cast<std::ptrdiff_t>(sizeof(T))) throw std::runtime_error("MpiPool: truncated result message");
+  if (end - p < static_cast<std::ptrdiff_t>(sizeof(T)))
+    throw std::runtime_error("MpiPool: truncated result message");
   T v;
   std::memcpy(&v, p, sizeof(T));
   p += sizeof(T);
@@ -68,9 +69,9 @@ MpiPool::MpiPool() {
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
 }
 
-std::vector<SimulationOutcome> MpiPool::run(const std::vector<SimulationTask>& tasks, const std::vector<double>& cost_hint,
-                                            const std::function<SimulationOutcome(const SimulationTask&)>& run_one,
-                                            int threads) {
+std::vector<SimulationOutcome> MpiPool::run(
+    const std::vector<SimulationTask>& tasks, const std::vector<double>& cost_hint,
+    const std::function<SimulationOutcome(const SimulationTask&)>& run_one, int threads) {
   std::vector<double> cost(tasks.size());
   for (std::size_t k = 0; k < tasks.size(); ++k) cost[k] = cost_hint.at(tasks[k].experiment);
   const std::vector<int> owner = assign_tasks(cost, size_);
@@ -87,11 +88,13 @@ std::vector<SimulationOutcome> MpiPool::run(const std::vector<SimulationTask>& t
   for (std::size_t i = 0; i < mine.size(); ++i) pack(send, mine[i], local[i]);
   const int n_send = static_cast<int>(send.size());
   std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
-  check(MPI_Allgather(&n_send, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Allgather");
+  check(MPI_Allgather(&n_send, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
+        "MPI_Allgather");
   long total = 0;
   for (int r = 0; r < size_; ++r) displs[r] = static_cast<int>(total), total += counts[r];
   std::vector<char> recv(static_cast<std::size_t>(total));
-  check(MPI_Allgatherv(send.data(), n_send, MPI_CHAR, recv.data(), counts.data(), displs.data(), MPI_CHAR, MPI_COMM_WORLD),
+  check(MPI_Allgatherv(send.data(), n_send, MPI_CHAR, recv.data(), counts.data(), displs.data(),
+                       MPI_CHAR, MPI_COMM_WORLD),
         "MPI_Allgatherv");
 
   std::vector<SimulationOutcome> out(tasks.size());
@@ -100,7 +103,8 @@ std::vector<SimulationOutcome> MpiPool::run(const std::vector<SimulationTask>& t
   const char* end = p + recv.size();
   while (p < end) {
     const auto k = static_cast<std::size_t>(get<std::uint64_t>(p, end));
-    if (k >= tasks.size() || seen[k]) throw std::runtime_error("MpiPool: bad task index in result message");
+    if (k >= tasks.size() || seen[k])
+      throw std::runtime_error("MpiPool: bad task index in result message");
     seen[k] = 1;
     SimulationOutcome& o = out[k];
     o.ok = get<std::uint8_t>(p, end) != 0;
@@ -110,18 +114,21 @@ std::vector<SimulationOutcome> MpiPool::run(const std::vector<SimulationTask>& t
     o.y.resize(get<std::uint64_t>(p, end));
     for (double& v : o.y) v = get<double>(p, end);
     const auto ne = get<std::uint64_t>(p, end);
-    if (static_cast<std::uint64_t>(end - p) < ne) throw std::runtime_error("MpiPool: truncated error text");
+    if (static_cast<std::uint64_t>(end - p) < ne)
+      throw std::runtime_error("MpiPool: truncated error text");
     o.error.assign(p, p + ne);
     p += ne;
     o.quasi_static_until = get<double>(p, end);
     o.ends_early = get<std::uint8_t>(p, end) != 0;
     const auto nr = get<std::uint64_t>(p, end);
-    if (static_cast<std::uint64_t>(end - p) < nr) throw std::runtime_error("MpiPool: truncated quasi-static reason");
+    if (static_cast<std::uint64_t>(end - p) < nr)
+      throw std::runtime_error("MpiPool: truncated quasi-static reason");
     o.quasi_static_reason.assign(p, p + nr);
     p += nr;
   }
   for (std::size_t k = 0; k < tasks.size(); ++k)
-    if (!seen[k]) throw std::runtime_error("MpiPool: task " + std::to_string(k) + " came back from no rank");
+    if (!seen[k])
+      throw std::runtime_error("MpiPool: task " + std::to_string(k) + " came back from no rank");
   return out;
 }
 

@@ -40,9 +40,9 @@ class MpiPool final : public SimulationPool {
   MpiPool();  // MPI_COMM_WORLD; MPI must be initialised (MpiSession)
   int rank() const override { return rank_; }
   int size() const override { return size_; }
-  std::vector<SimulationOutcome> run(const std::vector<SimulationTask>& tasks, const std::vector<double>& cost_hint,
-                                     const std::function<SimulationOutcome(const SimulationTask&)>& run_one,
-                                     int threads) override;
+  std::vector<SimulationOutcome> run(
+      const std::vector<SimulationTask>& tasks, const std::vector<double>& cost_hint,
+      const std::function<SimulationOutcome(const SimulationTask&)>& run_one, int threads) override;
 
  private:
   int rank_ = 0, size_ = 1;

@@ -22,7 +22,8 @@ ParameterTable ParameterTable::defaults() {
 }
 
 const std::vector<std::string>& ParameterTable::known_names() {
-  static const std::vector<std::string> names{"A1", "A2", "nu", "cord_E", "cord_area", "cord_angle_deg", "density_factor"};
+  static const std::vector<std::string> names{
+      "A1", "A2", "nu", "cord_E", "cord_area", "cord_angle_deg", "density_factor"};
   return names;
 }
 
@@ -31,7 +32,9 @@ Parameter& ParameterTable::at(const std::string& name) {
     if (p.name == name) return p;
   throw std::invalid_argument("unknown parameter '" + name + "'");
 }
-const Parameter& ParameterTable::at(const std::string& name) const { return const_cast<ParameterTable*>(this)->at(name); }
+const Parameter& ParameterTable::at(const std::string& name) const {
+  return const_cast<ParameterTable*>(this)->at(name);
+}
 bool ParameterTable::has(const std::string& name) const {
   for (const auto& p : rows_)
     if (p.name == name) return true;
@@ -76,14 +79,22 @@ void ParameterTable::set_values(const std::vector<double>& v) {
 }
 
 void set_material_value(models::MaterialSet& m, const std::string& name, double v) {
-  if (name == "A1") m.A1 = v;
-  else if (name == "A2") m.A2 = v;
-  else if (name == "nu") m.nu = v;
-  else if (name == "cord_E") m.cord_E = v;
-  else if (name == "cord_area") m.cord_area = v;
-  else if (name == "cord_angle_deg") m.cord_angle_deg = v;
-  else if (name == "density_factor") m.rho0 *= v;
-  else throw std::invalid_argument("unknown parameter '" + name + "'");
+  if (name == "A1")
+    m.A1 = v;
+  else if (name == "A2")
+    m.A2 = v;
+  else if (name == "nu")
+    m.nu = v;
+  else if (name == "cord_E")
+    m.cord_E = v;
+  else if (name == "cord_area")
+    m.cord_area = v;
+  else if (name == "cord_angle_deg")
+    m.cord_angle_deg = v;
+  else if (name == "density_factor")
+    m.rho0 *= v;
+  else
+    throw std::invalid_argument("unknown parameter '" + name + "'");
 }
 
 models::MaterialSet ParameterTable::apply(models::MaterialSet base) const {
@@ -95,13 +106,17 @@ void ParameterTable::validate() const {
   for (const auto& p : rows_) {
     const std::string where = "parameter '" + p.name + "': ";
     if (!std::isfinite(p.value)) throw std::invalid_argument(where + "value is not finite");
-    if (std::isnan(p.lower) || std::isnan(p.upper)) throw std::invalid_argument(where + "bound is NaN");
+    if (std::isnan(p.lower) || std::isnan(p.upper))
+      throw std::invalid_argument(where + "bound is NaN");
     if (p.lower > p.upper)
-      throw std::invalid_argument(where + "lower bound " + std::to_string(p.lower) + " > upper bound " + std::to_string(p.upper));
+      throw std::invalid_argument(where + "lower bound " + std::to_string(p.lower) +
+                                  " > upper bound " + std::to_string(p.upper));
     if (p.value < p.lower || p.value > p.upper)
-      throw std::invalid_argument(where + "initial value " + std::to_string(p.value) + " outside its bounds [" +
-                                  std::to_string(p.lower) + ", " + std::to_string(p.upper) + "]");
-    if (!(p.scale > 0.0) || !std::isfinite(p.scale)) throw std::invalid_argument(where + "scale must be finite and > 0");
+      throw std::invalid_argument(where + "initial value " + std::to_string(p.value) +
+                                  " outside its bounds [" + std::to_string(p.lower) + ", " +
+                                  std::to_string(p.upper) + "]");
+    if (!(p.scale > 0.0) || !std::isfinite(p.scale))
+      throw std::invalid_argument(where + "scale must be finite and > 0");
   }
 }
 

@@ -39,7 +39,7 @@ class ParameterTable {
 
   std::vector<Parameter>& rows() { return rows_; }
   const std::vector<Parameter>& rows() const { return rows_; }
-  Parameter& at(const std::string& name);              // throws std::invalid_argument
+  Parameter& at(const std::string& name);  // throws std::invalid_argument
   const Parameter& at(const std::string& name) const;
   bool has(const std::string& name) const;
 

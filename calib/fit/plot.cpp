@@ -16,8 +16,10 @@ namespace {
 double nice_number(double x, bool round) {
   const double e = std::floor(std::log10(x)), f = x / std::pow(10.0, e);
   double nf;
-  if (round) nf = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
-  else nf = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
+  if (round)
+    nf = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
+  else
+    nf = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
   return nf * std::pow(10.0, e);
 }
 
@@ -41,8 +43,9 @@ std::string Rgb::hex() const {
 }
 
 Rgb series_colour(std::size_t k) {
-  static constexpr Rgb colours[] = {{0x1f, 0x77, 0xb4}, {0xd6, 0x27, 0x28}, {0x2c, 0xa0, 0x2c}, {0xff, 0x7f, 0x0e},
-                                    {0x94, 0x67, 0xbd}, {0x8c, 0x56, 0x4b}, {0xe3, 0x77, 0xc2}, {0x7f, 0x7f, 0x7f}};
+  static constexpr Rgb colours[] = {{0x1f, 0x77, 0xb4}, {0xd6, 0x27, 0x28}, {0x2c, 0xa0, 0x2c},
+                                    {0xff, 0x7f, 0x0e}, {0x94, 0x67, 0xbd}, {0x8c, 0x56, 0x4b},
+                                    {0xe3, 0x77, 0xc2}, {0x7f, 0x7f, 0x7f}};
   return colours[k % std::size(colours)];
 }
 
@@ -57,14 +60,18 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   const double range = nice_number(hi - lo, false);
   const double step = nice_number(range / std::max(target - 1, 1), true);
   std::vector<double> t;
-  for (double v = std::floor(lo / step) * step; v <= std::ceil(hi / step) * step + 0.5 * step; v += step) t.push_back(v);
+  for (double v = std::floor(lo / step) * step; v <= std::ceil(hi / step) * step + 0.5 * step;
+       v += step)
+    t.push_back(v);
   return t;
 }
 
 PlotLayout layout_plot(const SvgPlot& p, const std::vector<SvgSeries>& series) {
   PlotLayout L;
   L.width = p.width, L.height = p.height, L.log_y = p.log_y;
-  auto usable = [&](double x, double y) { return std::isfinite(x) && std::isfinite(y) && (!p.log_y || y > 0); };
+  auto usable = [&](double x, double y) {
+    return std::isfinite(x) && std::isfinite(y) && (!p.log_y || y > 0);
+  };
   auto ty = [&](double y) { return p.log_y ? std::log10(y) : y; };
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
   for (const auto& s : series)
@@ -83,7 +90,8 @@ PlotLayout layout_plot(const SvgPlot& p, const std::vector<SvgSeries>& series) {
     yt = nice_ticks(ymin, ymax);
   }
   L.x0 = xt.front(), L.x1 = xt.back(), L.y0 = yt.front(), L.y1 = yt.back();
-  L.left = kLeft, L.top = kTop, L.plot_w = p.width - kLeft - kRight, L.plot_h = p.height - kTop - kBottom;
+  L.left = kLeft, L.top = kTop, L.plot_w = p.width - kLeft - kRight,
+  L.plot_h = p.height - kTop - kBottom;
   const double bottom = L.top + L.plot_h;
   auto yt_px = [&](double t) { return bottom - (t - L.y0) / (L.y1 - L.y0) * L.plot_h; };
 
@@ -104,7 +112,8 @@ PlotLayout layout_plot(const SvgPlot& p, const std::vector<SvgSeries>& series) {
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
       if (usable(s.x[i], s.y[i])) g.points.push_back({L.px(s.x[i]), L.py(s.y[i])});
     L.series.push_back(std::move(g));
-    // Legend rows 16 px apart inside the frame's top-left corner; the sample sits left of the label.
+    // Legend rows 16 px apart inside the frame's top-left corner; the sample sits left of the
+    // label.
     const double baseline = L.top + 14 + 16.0 * k;
     L.legend.push_back({series_colour(k), s.markers, L.left + 14, baseline - 4});
     L.texts.push_back({L.left + 28, baseline, s.label, Anchor::start});
@@ -112,7 +121,8 @@ PlotLayout layout_plot(const SvgPlot& p, const std::vector<SvgSeries>& series) {
   return L;
 }
 
-WrittenPlot write_plot_files(const std::filesystem::path& stem, const SvgPlot& plot, const std::vector<SvgSeries>& series) {
+WrittenPlot write_plot_files(const std::filesystem::path& stem, const SvgPlot& plot,
+                             const std::vector<SvgSeries>& series) {
   const PlotLayout layout = layout_plot(plot, series);
   WrittenPlot w{stem, stem, svg_markup(layout), plot.title};
   w.svg += ".svg";
@@ -123,7 +133,8 @@ WrittenPlot write_plot_files(const std::filesystem::path& stem, const SvgPlot& p
 }
 
 io::HtmlFigure html_figure(const WrittenPlot& w) {
-  return {w.title + " - " + w.svg.filename().string() + ", " + w.png.filename().string(), w.svg_markup};
+  return {w.title + " - " + w.svg.filename().string() + ", " + w.png.filename().string(),
+          w.svg_markup};
 }
 
 }  // namespace calib::fit

@@ -4,9 +4,10 @@
 // PNG of a plot cannot drift apart (same pixel positions, same colours).
 //
 // Example:
-//   const calib::fit::SvgPlot p{.title = "tension_y", .xlabel = "strain", .ylabel = "stress [MPa]"};
-//   const std::vector<calib::fit::SvgSeries> s{{"measured", x, y, true}, {"fitted", x, yf, false}};
-//   calib::fit::write_plot_files("fits/out/table1/fit_tension_y", p, s);  // .svg and .png, atomically
+//   const calib::fit::SvgPlot p{.title = "tension_y", .xlabel = "strain", .ylabel = "stress
+//   [MPa]"}; const std::vector<calib::fit::SvgSeries> s{{"measured", x, y, true}, {"fitted", x, yf,
+//   false}}; calib::fit::write_plot_files("fits/out/table1/fit_tension_y", p, s);  // .svg and
+//   .png, atomically
 #pragma once
 
 #include "calib/io/html.hpp"
@@ -45,7 +46,7 @@ struct PlotText {
   double x = 0, y = 0;  // pixel position of the baseline's anchor point
   std::string text;     // plain text (each back-end escapes as its format needs)
   Anchor anchor = Anchor::start;
-  double size = 12;     // font size, px
+  double size = 12;       // font size, px
   bool vertical = false;  // rotated by -90 deg about (x, y)
 };
 
@@ -56,7 +57,8 @@ struct PlotSegment {
 struct SeriesGeometry {
   Rgb colour;
   bool markers = false;
-  std::vector<std::array<double, 2>> points;  // pixels; non-finite (and, on log y, <= 0) values dropped
+  std::vector<std::array<double, 2>>
+      points;  // pixels; non-finite (and, on log y, <= 0) values dropped
 };
 
 struct LegendEntry {
@@ -68,10 +70,10 @@ struct LegendEntry {
 struct PlotLayout {
   int width = 0, height = 0;
   double left = 0, top = 0, plot_w = 0, plot_h = 0;  // the frame, pixels
-  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;             // data range of the frame (y in log10 on log_y)
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // data range of the frame (y in log10 on log_y)
   bool log_y = false;
-  std::vector<PlotSegment> grid;    // light grey grid lines at the ticks
-  std::vector<PlotText> texts;      // title, tick labels, axis labels, legend labels
+  std::vector<PlotSegment> grid;  // light grey grid lines at the ticks
+  std::vector<PlotText> texts;    // title, tick labels, axis labels, legend labels
   std::vector<SeriesGeometry> series;
   std::vector<LegendEntry> legend;  // one per series, same order
 
@@ -96,7 +98,8 @@ struct WrittenPlot {
 };
 
 // Writes <stem>.svg and <stem>.png (each atomically, calib/io/atomic_file.hpp) from one layout.
-WrittenPlot write_plot_files(const std::filesystem::path& stem, const SvgPlot& plot, const std::vector<SvgSeries>& series);
+WrittenPlot write_plot_files(const std::filesystem::path& stem, const SvgPlot& plot,
+                             const std::vector<SvgSeries>& series);
 
 // The plot as a report.html figure: the SVG inline, captioned with its title and file names.
 io::HtmlFigure html_figure(const WrittenPlot& plot);

@@ -21,7 +21,8 @@ using Surface = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
 using Context = std::unique_ptr<cairo_t, ContextDeleter>;
 
 void check(cairo_status_t st, const char* what) {
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("PNG plot: ") + what + ": " + cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(std::string("PNG plot: ") + what + ": " + cairo_status_to_string(st));
 }
 
 void colour(cairo_t* c, Rgb k) { cairo_set_source_rgb(c, k.r / 255.0, k.g / 255.0, k.b / 255.0); }
@@ -32,7 +33,9 @@ void text(cairo_t* c, const PlotText& t) {
   cairo_text_extents_t e;
   cairo_text_extents(c, t.text.c_str(), &e);
   // SVG's text-anchor is relative to the advance width of the string, and so is this.
-  const double shift = t.anchor == Anchor::start ? 0.0 : t.anchor == Anchor::middle ? -0.5 * e.x_advance : -e.x_advance;
+  const double shift = t.anchor == Anchor::start    ? 0.0
+                       : t.anchor == Anchor::middle ? -0.5 * e.x_advance
+                                                    : -e.x_advance;
   cairo_translate(c, t.x, t.y);
   if (t.vertical) cairo_rotate(c, -M_PI / 2);
   cairo_move_to(c, shift, 0);
@@ -79,7 +82,8 @@ std::string png_bytes(const PlotLayout& L) {
     } else {
       cairo_set_line_width(c, kLineWidth);
       for (std::size_t i = 0; i < s.points.size(); ++i)
-        i == 0 ? cairo_move_to(c, s.points[i][0], s.points[i][1]) : cairo_line_to(c, s.points[i][0], s.points[i][1]);
+        i == 0 ? cairo_move_to(c, s.points[i][0], s.points[i][1])
+               : cairo_line_to(c, s.points[i][0], s.points[i][1]);
     }
     cairo_stroke(c);
   }
@@ -101,6 +105,8 @@ std::string png_bytes(const PlotLayout& L) {
   return out;
 }
 
-std::string png_plot(const SvgPlot& plot, const std::vector<SvgSeries>& series) { return png_bytes(layout_plot(plot, series)); }
+std::string png_plot(const SvgPlot& plot, const std::vector<SvgSeries>& series) {
+  return png_bytes(layout_plot(plot, series));
+}
 
 }  // namespace calib::fit

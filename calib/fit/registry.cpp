@@ -32,7 +32,8 @@ std::vector<std::string> SpecimenRegistry::names() const {
   return n;
 }
 
-void check_keys(const nlohmann::json& j, const std::vector<std::string>& allowed, const std::string& where) {
+void check_keys(const nlohmann::json& j, const std::vector<std::string>& allowed,
+                const std::string& where) {
   if (!j.is_object()) throw std::invalid_argument(where + ": must be a JSON object");
   for (const auto& [k, v] : j.items())
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
@@ -53,7 +54,8 @@ models::Mode mode_setting(const nlohmann::json& s, const std::string& where) {
   return m;
 }
 
-template <class T> T get_or(const nlohmann::json& s, const char* key, T def, const std::string& where) {
+template <class T>
+T get_or(const nlohmann::json& s, const char* key, T def, const std::string& where) {
   if (!s.contains(key)) return def;
   try {
     if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>)
@@ -70,7 +72,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 SpecimenKind homogeneous_kind() {
-  SpecimenKind k{"homogeneous", "closed-form Mooney-Rivlin homogeneous response (models/homogeneous.hpp)", "stretch", "stress", {}};
+  SpecimenKind k{"homogeneous",
+                 "closed-form Mooney-Rivlin homogeneous response (models/homogeneous.hpp)",
+                 "stretch",
+                 "stress",
+                 {}};
   k.make = [](const nlohmann::json& s) -> Simulator {
     const std::string where = "specimen homogeneous";
     check_keys(s, {"mode", "compressible"}, where + " settings");
@@ -81,11 +87,17 @@ SpecimenKind homogeneous_kind() {
       out.y.reserve(x.size());
       for (double l : x) {
         if (!compressible || std::abs(l - 1.0) < 1e-12) {
-          out.y.push_back(std::abs(l - 1.0) < 1e-12 ? 0.0 : models::nominal_stress_incompressible(mode, m.A1, m.A2, l));
+          out.y.push_back(std::abs(l - 1.0) < 1e-12
+                              ? 0.0
+                              : models::nominal_stress_incompressible(mode, m.A1, m.A2, l));
         } else if (m.form == models::RubberForm::mat027) {
-          out.y.push_back(models::homogeneous_compressible(mode, models::MooneyRivlin027<double>{m.A1, m.A2, m.nu}, l).P);
+          out.y.push_back(models::homogeneous_compressible(
+                              mode, models::MooneyRivlin027<double>{m.A1, m.A2, m.nu}, l)
+                              .P);
         } else {
-          out.y.push_back(models::homogeneous_compressible(mode, models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu), l).P);
+          out.y.push_back(models::homogeneous_compressible(
+                              mode, models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu), l)
+                              .P);
         }
       }
       return out;
@@ -95,25 +107,33 @@ SpecimenKind homogeneous_kind() {
 }
 
 SpecimenKind fe_block_kind() {
-  SpecimenKind k{"fe_homogeneous_block", "explicit FE hex block in homogeneous deformation (specimens/homogeneous_block.hpp)",
-                 "stretch", "stress", {}};
+  SpecimenKind k{
+      "fe_homogeneous_block",
+      "explicit FE hex block in homogeneous deformation (specimens/homogeneous_block.hpp)",
+      "stretch",
+      "stress",
+      {}};
   k.make = [](const nlohmann::json& s) -> Simulator {
     const std::string where = "specimen fe_homogeneous_block";
-    check_keys(s, {"mode", "cells", "transits", "output_points", "ramp_fraction"}, where + " settings");
+    check_keys(s, {"mode", "cells", "transits", "output_points", "ramp_fraction"},
+               where + " settings");
     specimens::BlockSetup b;
     b.mode = mode_setting(s, where);
     b.cells = get_or<int>(s, "cells", b.cells, where);
     b.transits = get_or<double>(s, "transits", b.transits, where);
     b.output_points = get_or<int>(s, "output_points", b.output_points, where);
     b.ramp_fraction = get_or<double>(s, "ramp_fraction", b.ramp_fraction, where);
-    if (b.cells < 1 || b.transits < 5.0 || b.output_points < 2 || !(b.ramp_fraction > 0 && b.ramp_fraction < 1))
-      throw std::invalid_argument(where + ": need cells >= 1, transits >= 5, output_points >= 2, 0 < ramp_fraction < 1");
+    if (b.cells < 1 || b.transits < 5.0 || b.output_points < 2 ||
+        !(b.ramp_fraction > 0 && b.ramp_fraction < 1))
+      throw std::invalid_argument(
+          where + ": need cells >= 1, transits >= 5, output_points >= 2, 0 < ramp_fraction < 1");
     return [b](const models::MaterialSet& m, const std::vector<double>& x) {
       const auto t0 = std::chrono::steady_clock::now();
       SimOutput out;
       out.y.assign(x.size(), 0.0);
       // Tension and compression points are two runs (each from the reference state).
-      const double xmax = *std::max_element(x.begin(), x.end()), xmin = *std::min_element(x.begin(), x.end());
+      const double xmax = *std::max_element(x.begin(), x.end()),
+                   xmin = *std::min_element(x.begin(), x.end());
       for (int side = 0; side < 2; ++side) {
         const double end = side == 0 ? xmax : xmin;
         if (side == 0 ? end <= 1.0 + 1e-9 : end >= 1.0 - 1e-9) continue;
@@ -134,9 +154,13 @@ SpecimenKind fe_block_kind() {
 
 SpecimenKind cord_sheet_kind() {
   SpecimenKind k{"cord_sheet_analytic",
-                 "uniaxial tension in x of incompressible MR rubber with affine tension-only cords at cord_angle_deg "
-                 "(cords_per_mm2 through the reference cross-section): P = P_MR + n E A (lc - 1)+ l cos^2(th) / lc",
-                 "stretch", "stress", {}};
+                 "uniaxial tension in x of incompressible MR rubber with affine tension-only cords "
+                 "at cord_angle_deg "
+                 "(cords_per_mm2 through the reference cross-section): P = P_MR + n E A (lc - 1)+ "
+                 "l cos^2(th) / lc",
+                 "stretch",
+                 "stress",
+                 {}};
   k.make = [](const nlohmann::json& s) -> Simulator {
     const std::string where = "specimen cord_sheet_analytic";
     check_keys(s, {"cords_per_mm2"}, where + " settings");
@@ -144,12 +168,16 @@ SpecimenKind cord_sheet_kind() {
     if (!(n > 0.0)) throw std::invalid_argument(where + ": cords_per_mm2 must be > 0");
     return [n](const models::MaterialSet& m, const std::vector<double>& x) {
       SimOutput out;
-      const double th = m.cord_angle_deg * std::numbers::pi / 180.0, c = std::cos(th), sn = std::sin(th);
+      const double th = m.cord_angle_deg * std::numbers::pi / 180.0, c = std::cos(th),
+                   sn = std::sin(th);
       for (double l : x) {
         const double lt = 1.0 / std::sqrt(l);  // lateral stretch (incompressible uniaxial)
         const double lc = std::sqrt(l * l * c * c + lt * lt * sn * sn);
         const double F = m.cord_E * m.cord_area * std::max(lc - 1.0, 0.0);
-        const double rubber = std::abs(l - 1.0) < 1e-12 ? 0.0 : models::nominal_stress_incompressible(models::Mode::uniaxial, m.A1, m.A2, l);
+        const double rubber =
+            std::abs(l - 1.0) < 1e-12
+                ? 0.0
+                : models::nominal_stress_incompressible(models::Mode::uniaxial, m.A1, m.A2, l);
         out.y.push_back(rubber + n * F * l * c * c / lc);
       }
       return out;
@@ -160,24 +188,35 @@ SpecimenKind cord_sheet_kind() {
 
 SpecimenKind paper_kind(specimens::Test test) {
   const bool impact = specimens::is_impact(test);
-  SpecimenKind k{specimens::to_string(test), std::string("[KM07] virtual test ") + specimens::to_string(test) + " (specimens/specimen.hpp)",
-                 impact ? "displacement" : "strain", impact ? "force" : "stress", {}};
+  SpecimenKind k{specimens::to_string(test),
+                 std::string("[KM07] virtual test ") + specimens::to_string(test) +
+                     " (specimens/specimen.hpp)",
+                 impact ? "displacement" : "strain",
+                 impact ? "force" : "stress",
+                 {}};
   k.make = [test, impact](const nlohmann::json& s) -> Simulator {
     const std::string where = std::string("specimen ") + specimens::to_string(test);
-    check_keys(s, {"setup", "speed", "cords", "solver", "refine", "output_points", "mass_damping", "friction", "cord_layers", "ramp_time",
-                   "specimen_angle_deg", "cord_cut_length"},
+    check_keys(s,
+               {"setup", "speed", "cords", "solver", "refine", "output_points", "mass_damping",
+                "friction", "cord_layers", "ramp_time", "specimen_angle_deg", "cord_cut_length"},
                where + " settings");
     const std::string base = get_or<std::string>(s, "setup", "fast", where);
-    if (base != "fast" && base != "paper") throw std::invalid_argument(where + ": setup must be fast or paper");
-    specimens::Setup st = base == "fast" ? specimens::Setup::fast(test) : specimens::Setup::paper(test);
+    if (base != "fast" && base != "paper")
+      throw std::invalid_argument(where + ": setup must be fast or paper");
+    specimens::Setup st =
+        base == "fast" ? specimens::Setup::fast(test) : specimens::Setup::paper(test);
     if (s.contains("refine")) st = st.refined(get_or<int>(s, "refine", 1, where));
     st.speed = get_or<double>(s, "speed", st.speed, where);
-    if (s.contains("cords")) st.cords = specimens::placement_from_string(get_or<std::string>(s, "cords", "", where));
+    if (s.contains("cords"))
+      st.cords = specimens::placement_from_string(get_or<std::string>(s, "cords", "", where));
     if (s.contains("solver")) {
       const std::string sv = get_or<std::string>(s, "solver", "", where);
-      if (sv == "explicit") st.solver = specimens::Solver::explicit_dynamics;
-      else if (sv == "static") st.solver = specimens::Solver::static_equilibrium;
-      else throw std::invalid_argument(where + ": solver must be explicit or static");
+      if (sv == "explicit")
+        st.solver = specimens::Solver::explicit_dynamics;
+      else if (sv == "static")
+        st.solver = specimens::Solver::static_equilibrium;
+      else
+        throw std::invalid_argument(where + ": solver must be explicit or static");
     }
     const bool points_given = s.contains("output_points");
     st.output_points = get_or<int>(s, "output_points", st.output_points, where);
@@ -187,7 +226,8 @@ SpecimenKind paper_kind(specimens::Test test) {
     st.ramp_time = get_or<double>(s, "ramp_time", st.ramp_time, where);
     st.specimen_angle_deg = get_or<double>(s, "specimen_angle_deg", st.specimen_angle_deg, where);
     st.cord_cut_length = get_or<double>(s, "cord_cut_length", st.cord_cut_length, where);
-    if (!(st.cord_cut_length >= 0.0)) throw std::invalid_argument(where + ": cord_cut_length must be >= 0 (mm)");
+    if (!(st.cord_cut_length >= 0.0))
+      throw std::invalid_argument(where + ": cord_cut_length must be >= 0 (mm)");
     return [st, impact, points_given](const models::MaterialSet& m, const std::vector<double>& x) {
       specimens::Setup run = st;
       // The simulated curve at least as finely sampled as the data (unless the settings say
@@ -203,8 +243,10 @@ SpecimenKind paper_kind(specimens::Test test) {
       for (double v : x) xmax = std::max(xmax, std::abs(v));
       // Keep the set-up's own end (so a curve made with it is reproduced run for run) unless the
       // data go further; then run a little past the last point so interpolation never clamps.
-      if (impact) run.max_displacement = std::max(run.max_displacement, 1.02 * xmax);
-      else run.max_strain = std::max(run.max_strain, 1.02 * xmax);
+      if (impact)
+        run.max_displacement = std::max(run.max_displacement, 1.02 * xmax);
+      else
+        run.max_strain = std::max(run.max_strain, 1.02 * xmax);
       models::MaterialSet mm = m;
       mm.cord_layers = run.cord_layers;
       const auto r = specimens::simulate(mm, run);
@@ -234,8 +276,9 @@ SpecimenRegistry default_registry() {
   r.add(homogeneous_kind());
   r.add(fe_block_kind());
   r.add(cord_sheet_kind());
-  for (auto t : {specimens::Test::tension_x, specimens::Test::tension_y, specimens::Test::compression_prism,
-                 specimens::Test::compression_cylinder, specimens::Test::drop_hammer, specimens::Test::gas_gun})
+  for (auto t : {specimens::Test::tension_x, specimens::Test::tension_y,
+                 specimens::Test::compression_prism, specimens::Test::compression_cylinder,
+                 specimens::Test::drop_hammer, specimens::Test::gas_gun})
     r.add(paper_kind(t));
   return r;
 }

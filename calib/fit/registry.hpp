@@ -55,7 +55,7 @@ namespace calib::fit {
 
 struct SimOutput {
   std::vector<double> y;
-  long steps = 0;             // explicit cycles (0 for closed forms)
+  long steps = 0;  // explicit cycles (0 for closed forms)
   double wall_seconds = 0.0;
   double volume_fraction = 0.0;  // cords built (reduced density for the cards), 0 if none
   // Quasi-static specimens (specimens::RunStats::verdict): the abscissa (x's quantity) of the
@@ -67,7 +67,8 @@ struct SimOutput {
   bool ends_early = false;
 };
 
-using Simulator = std::function<SimOutput(const models::MaterialSet&, const std::vector<double>& x)>;
+using Simulator =
+    std::function<SimOutput(const models::MaterialSet&, const std::vector<double>& x)>;
 
 struct SpecimenKind {
   std::string name;
@@ -79,8 +80,9 @@ struct SpecimenKind {
 
 class SpecimenRegistry {
  public:
-  void add(SpecimenKind kind);                       // replaces a kind of the same name
-  const SpecimenKind& at(const std::string& name) const;  // throws std::invalid_argument listing names
+  void add(SpecimenKind kind);  // replaces a kind of the same name
+  const SpecimenKind& at(
+      const std::string& name) const;  // throws std::invalid_argument listing names
   bool has(const std::string& name) const { return kinds_.count(name) != 0; }
   std::vector<std::string> names() const;
 
@@ -92,7 +94,8 @@ class SpecimenRegistry {
 SpecimenRegistry default_registry();
 
 // Throws std::invalid_argument if `settings` is not an object or has a key outside `allowed`.
-void check_keys(const nlohmann::json& settings, const std::vector<std::string>& allowed, const std::string& where);
+void check_keys(const nlohmann::json& settings, const std::vector<std::string>& allowed,
+                const std::string& where);
 
 // v.get<T>() for an integral T, with the range check nlohmann leaves out: it converts a JSON
 // number by static_cast, so 1e300 or -1e20 read as int is undefined behaviour (UBSan, found by
@@ -102,16 +105,19 @@ void check_keys(const nlohmann::json& settings, const std::vector<std::string>& 
 template <class T> T integer_value(const nlohmann::json& v, const std::string& what) {
   static_assert(std::is_integral_v<T> && !std::is_same_v<T, bool>);
   bool ok = true;
-  if (v.is_number_unsigned()) ok = std::in_range<T>(v.get<std::uint64_t>());
-  else if (v.is_number_integer()) ok = std::in_range<T>(v.get<std::int64_t>());
+  if (v.is_number_unsigned())
+    ok = std::in_range<T>(v.get<std::uint64_t>());
+  else if (v.is_number_integer())
+    ok = std::in_range<T>(v.get<std::int64_t>());
   else if (v.is_number_float()) {
     const double d = v.get<double>();
     ok = d == std::floor(d) && d >= static_cast<double>(std::numeric_limits<T>::min()) &&
          d <= static_cast<double>(std::numeric_limits<T>::max());
   }
   if (!ok)
-    throw std::invalid_argument(what + " must be an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
-                                std::to_string(std::numeric_limits<T>::max()) + "], got " + v.dump());
+    throw std::invalid_argument(
+        what + " must be an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+        std::to_string(std::numeric_limits<T>::max()) + "], got " + v.dump());
   return v.get<T>();
 }
 

@@ -45,7 +45,11 @@ json params_json(const FitResult& r) {
   const auto u = uncertainties(r);
   json ps = json::object();
   for (const auto& p : r.parameters.rows()) {
-    json row{{"value", p.value}, {"lower", jnum(p.lower)}, {"upper", jnum(p.upper)}, {"unit", p.unit}, {"scale", p.scale}};
+    json row{{"value", p.value},
+             {"lower", jnum(p.lower)},
+             {"upper", jnum(p.upper)},
+             {"unit", p.unit},
+             {"scale", p.scale}};
     bool fitted = u.count(p.name) != 0;
     row["fitted"] = fitted;
     if (fitted) {
@@ -67,43 +71,57 @@ std::string report_markdown(const FitResult& r, const FitDefinition& def) {
   std::ostringstream md;
   md << "# Calibration report: " << r.name << "\n\n";
   if (!def.description.empty()) md << def.description << "\n\n";
-  md << "Converged: " << (r.converged ? "yes" : "no") << ", " << r.iterations << " iterations, final cost " << g(r.cost, 6) << ", wall time "
-     << g(r.wall_s, 4) << " s" << (r.resumed ? " (resumed from checkpoint)" : "") << ".  \n";
+  md << "Converged: " << (r.converged ? "yes" : "no") << ", " << r.iterations
+     << " iterations, final cost " << g(r.cost, 6) << ", wall time " << g(r.wall_s, 4) << " s"
+     << (r.resumed ? " (resumed from checkpoint)" : "") << ".  \n";
   md << "Rejected trial points (a simulation failed): " << r.failed_points << ".\n\n";
   // The intervals below come from the Jacobian at the last point. Only at a least-squares point
   // are they confidence intervals (the linearisation of [Bates & Watts 1988] ch. 2); a fit
   // stopped on its iteration limit inside a weakly determined valley (fits/table1_angle.json:
   // area -28 %, angle -15 %, intervals +-2.3 % / +-1.1 %) reports narrow ones around a wrong point.
   if (!r.converged)
-    md << "**Not converged:** the intervals and standard errors below are linearised at the last point, not at a "
-          "least-squares point, so they do not bound the error (raise the optimizer's max_iterations and run again).\n\n";
-  md << "## Parameters (cf. [KM07] Table 1)\n\n| parameter | value | unit | 95 % interval | std. error | bounds | fitted in |\n|---|---|---|---|---|---|---|\n";
+    md << "**Not converged:** the intervals and standard errors below are linearised at the last "
+          "point, not at a "
+          "least-squares point, so they do not bound the error (raise the optimizer's "
+          "max_iterations and run again).\n\n";
+  md << "## Parameters (cf. [KM07] Table 1)\n\n| parameter | value | unit | 95 % interval | std. "
+        "error | bounds | fitted in |\n|---|---|---|---|---|---|---|\n";
   for (const auto& p : r.parameters.rows()) {
     md << "| " << p.name << " | " << g(p.value, 6) << " | " << p.unit << " | ";
     if (u.count(p.name)) {
       const auto& x = u.at(p.name);
-      md << (std::isfinite(x.se) ? "[" + g(x.lo) + ", " + g(x.hi) + "]" : "not determined") << " | " << g(x.se, 3) << " | ";
+      md << (std::isfinite(x.se) ? "[" + g(x.lo) + ", " + g(x.hi) + "]" : "not determined") << " | "
+         << g(x.se, 3) << " | ";
     } else {
       md << "fixed | - | ";
     }
-    md << "[" << g(p.lower) << ", " << g(p.upper) << "] | " << (u.count(p.name) ? u.at(p.name).stage : "-") << " |\n";
+    md << "[" << g(p.lower) << ", " << g(p.upper) << "] | "
+       << (u.count(p.name) ? u.at(p.name).stage : "-") << " |\n";
   }
-  md << "\nDrucker stability of A1 = " << g(r.parameters.at("A1").value) << ", A2 = " << g(r.parameters.at("A2").value)
-     << " (six Abaqus checks, nominal strain -0.9 .. 9, models/drucker.hpp): " << (r.drucker.stable ? "**stable**" : "**unstable**");
+  md << "\nDrucker stability of A1 = " << g(r.parameters.at("A1").value)
+     << ", A2 = " << g(r.parameters.at("A2").value)
+     << " (six Abaqus checks, nominal strain -0.9 .. 9, models/drucker.hpp): "
+     << (r.drucker.stable ? "**stable**" : "**unstable**");
   for (const auto& s : r.drucker.unstable) md << "; " << s;
   md << (def.drucker_constrain ? " (fit constrained to A1, A2 >= 0)" : "") << ".\n\n";
   for (const auto& s : r.stages) {
     md << "## Stage " << s.name << "\n\nFree: ";
     for (const auto& f : s.free) md << f << " ";
-    md << " \nCost " << g(s.initial_cost, 6) << " -> " << g(s.cost, 6) << " in " << s.iterations << " iterations (" << (s.converged ? "converged" : "not converged")
-       << ": " << s.message << "); " << s.simulations << " simulations, " << s.failed_points << " rejected trial points, " << s.failed_fd_points
-       << " failed finite-difference points";
-    if (s.fd_shrinks > 0) md << ", " << s.fd_shrinks << " Jacobian columns taken with a shortened step (both neighbours failed)";
+    md << " \nCost " << g(s.initial_cost, 6) << " -> " << g(s.cost, 6) << " in " << s.iterations
+       << " iterations (" << (s.converged ? "converged" : "not converged") << ": " << s.message
+       << "); " << s.simulations << " simulations, " << s.failed_points
+       << " rejected trial points, " << s.failed_fd_points << " failed finite-difference points";
+    if (s.fd_shrinks > 0)
+      md << ", " << s.fd_shrinks
+         << " Jacobian columns taken with a shortened step (both neighbours failed)";
     if (s.jacobian_restarts > 0)
-      md << ", " << s.jacobian_restarts << " restarts from the previous point (an accepted point had no Jacobian: every neighbour failed)";
+      md << ", " << s.jacobian_restarts
+         << " restarts from the previous point (an accepted point had no Jacobian: every neighbour "
+            "failed)";
     md << "; " << g(s.wall_s, 4) << " s.\n\n";
     if (!s.global_starts.empty()) {
-      md << "Global start (" << s.global_method << "): " << s.global_starts.size() << " runs, costs";
+      md << "Global start (" << s.global_method << "): " << s.global_starts.size()
+         << " runs, costs";
       for (const auto& gs : s.global_starts) md << " " << g(gs.cost, 4);
       md << ".\n\n";
     }
@@ -112,41 +130,48 @@ std::string report_markdown(const FitResult& r, const FitDefinition& def) {
       for (const auto& q : s.quasi_static) md << "- " << q.text() << "\n";
       md << "\n";
     }
-    md << "| experiment | points | rms residual | R^2 | residuals | rms weighted |\n|---|---|---|---|---|---|\n";
+    md << "| experiment | points | rms residual | R^2 | residuals | rms weighted "
+          "|\n|---|---|---|---|---|---|\n";
     for (const auto& f : s.fits)
-      md << "| " << f.name << " | " << f.x.size() << " | " << g(f.rms, 4) << " | " << g(f.r2, 6) << " | " << f.weighting << " | "
-         << g(f.weighted_rms, 4) << " |\n";
+      md << "| " << f.name << " | " << f.x.size() << " | " << g(f.rms, 4) << " | " << g(f.r2, 6)
+         << " | " << f.weighting << " | " << g(f.weighted_rms, 4) << " |\n";
     const auto& id = s.ident;
     if (!id.names.empty()) {
       md << "\nSingular values of the Jacobian in ln-parameters (relative):";
       for (double v : id.relative_singular) md << " " << g(v, 3);
-      md << "  \nResidual variance sigma^2 = " << g(id.sigma2, 4) << "\n\nCorrelation matrix:\n\n|   |";
+      md << "  \nResidual variance sigma^2 = " << g(id.sigma2, 4)
+         << "\n\nCorrelation matrix:\n\n|   |";
       for (const auto& n : id.names) md << " " << n << " |";
       md << "\n|---|";
       for (std::size_t i = 0; i < id.names.size(); ++i) md << "---|";
       md << "\n";
       for (std::size_t a = 0; a < id.names.size(); ++a) {
         md << "| " << id.names[a] << " |";
-        for (std::size_t b = 0; b < id.names.size(); ++b) md << " " << g(id.correlation(a, b), 3) << " |";
+        for (std::size_t b = 0; b < id.names.size(); ++b)
+          md << " " << g(id.correlation(a, b), 3) << " |";
         md << "\n";
       }
-      md << "\nIdentifiability: " << (id.flags.empty() ? "all free parameters determined by the data.\n" : "\n");
+      md << "\nIdentifiability: "
+         << (id.flags.empty() ? "all free parameters determined by the data.\n" : "\n");
       for (const auto& f : id.flags) md << "- " << f << "\n";
     }
     md << "\n";
   }
-  md << "Files: params.json, report.html (this report with the figures inline), fit_<experiment>.svg and .png, convergence.svg and .png, "
+  md << "Files: params.json, report.html (this report with the figures inline), "
+        "fit_<experiment>.svg and .png, convergence.svg and .png, "
         "tyre.k (LS-DYNA), tyre_abaqus.inp (Abaqus/CalculiX).\n";
   return md.str();
 }
 
-std::string report_html(const FitResult& r, const FitDefinition& def, const std::vector<WrittenPlot>& figures) {
+std::string report_html(const FitResult& r, const FitDefinition& def,
+                        const std::vector<WrittenPlot>& figures) {
   std::vector<io::HtmlFigure> figs;
   for (const auto& f : figures) figs.push_back(html_figure(f));
   return io::html_report("Calibration report: " + r.name, report_markdown(r, def), figs);
 }
 
-std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDefinition& def, const std::filesystem::path& dir) {
+std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDefinition& def,
+                                                 const std::filesystem::path& dir) {
   std::vector<std::filesystem::path> files;
   std::vector<WrittenPlot> figures;
   auto put = [&](const std::string& name, const std::string& text) {
@@ -173,7 +198,8 @@ std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDe
     for (const auto& f : s.fits) last[f.name] = &f;
   for (const auto& [name, f] : last) {
     SvgPlot p{name + " (" + r.name + ")", f->x_name, f->y_name, false, 640, 420};
-    plot("fit_" + name, p, {{"measured", f->x, f->measured, true}, {"fitted", f->x, f->fitted, false}});
+    plot("fit_" + name, p,
+         {{"measured", f->x, f->measured, true}, {"fitted", f->x, f->fitted, false}});
   }
   std::vector<SvgSeries> conv;
   int offset = 0;
@@ -199,8 +225,10 @@ CardCords card_cords(const models::MaterialSet& m) {
   c.volume_fraction = b.volume_fraction;
   c.cables = b.cords ? b.cords->size() : 0;
   if (c.cables > 0) c.element_length = b.cord_length / double(c.cables);
-  c.source = fmt::format("the tension_x specimen ({} cables in {} layers, CA {:.6g} mm^2, V_rubber {:.6g} mm^3; [KM07] section 4)",
-                         c.cables, setup.cord_layers, m.cord_area, b.rubber_volume);
+  c.source = fmt::format(
+      "the tension_x specimen ({} cables in {} layers, CA {:.6g} mm^2, V_rubber {:.6g} mm^3; "
+      "[KM07] section 4)",
+      c.cables, setup.cord_layers, m.cord_area, b.rubber_volume);
   return c;
 }
 

@@ -23,11 +23,13 @@
 namespace calib::fit {
 
 // Returns the files written.
-std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDefinition& def, const std::filesystem::path& dir);
+std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDefinition& def,
+                                                 const std::filesystem::path& dir);
 
 std::string report_markdown(const FitResult& r, const FitDefinition& def);
 // report_markdown's content as a self-contained HTML page with `figures` (write_plot_files) inline.
-std::string report_html(const FitResult& r, const FitDefinition& def, const std::vector<WrittenPlot>& figures);
+std::string report_html(const FitResult& r, const FitDefinition& def,
+                        const std::vector<WrittenPlot>& figures);
 nlohmann::json params_json(const FitResult& r);
 
 // The cord bookkeeping a material's cards are written for (formulations.md 3.2, 3.5).
@@ -39,16 +41,17 @@ nlohmann::json params_json(const FitResult& r);
 // tension_x specimen (Setup::paper(Test::tension_x): 4 layers at 18.43 deg, [KM07] section 4,
 // whose "volume fraction of the cords' component ... 0.567 ... determines a reduced material
 // density"). With CA = 3 mm^2 that gives r = 0.56796 and a mean cable length L0 = 7.1712 mm
-// (396 cables; `calib export --A1 0.5 --A2 4.2 --json` prints both); r scales with CA. Not the prism's r = 0.354 ([KM07] section 5: 0.737 rho0): that is a property of the
-// equivalent prism (5 layers over 18 mm), and a fit that took the r of whichever specimen ran
-// last would change its cards with the order of its stages. On that mesh the cards' mass is
-// rho (V_rubber + n CA L0) = rho0 V_rubber exactly; on another mesh RO = rho0 / (1 + r) and
-// VOL = CA L0 of that mesh (`calib export --volume-fraction R --cord-length L0`).
+// (396 cables; `calib export --A1 0.5 --A2 4.2 --json` prints both); r scales with CA. Not the
+// prism's r = 0.354 ([KM07] section 5: 0.737 rho0): that is a property of the equivalent prism (5
+// layers over 18 mm), and a fit that took the r of whichever specimen ran last would change its
+// cards with the order of its stages. On that mesh the cards' mass is rho (V_rubber + n CA L0) =
+// rho0 V_rubber exactly; on another mesh RO = rho0 / (1 + r) and VOL = CA L0 of that mesh (`calib
+// export --volume-fraction R --cord-length L0`).
 struct CardCords {
   double volume_fraction = 0.0;  // r
   double element_length = 0.0;   // mean cable length L0, mm
   std::size_t cables = 0;
-  std::string source;            // what the numbers are of, for the cards' comments
+  std::string source;  // what the numbers are of, for the cards' comments
 };
 CardCords card_cords(const models::MaterialSet& m);
 

@@ -27,11 +27,11 @@ struct SimulationTask {
 
 struct SimulationOutcome {
   bool ok = false;
-  std::vector<double> y;       // simulated ordinates at the experiment's abscissae
-  long steps = 0;              // FE steps
+  std::vector<double> y;  // simulated ordinates at the experiment's abscissae
+  long steps = 0;         // FE steps
   double volume_fraction = 0.0;
-  double seconds = 0.0;        // wall time of this run (load balancing only, never a result)
-  std::string error;           // when !ok
+  double seconds = 0.0;  // wall time of this run (load balancing only, never a result)
+  std::string error;     // when !ok
   // SimOutput's quasi-static verdict (registry.hpp), carried to every rank.
   double quasi_static_until = std::numeric_limits<double>::infinity();
   std::string quasi_static_reason;
@@ -46,9 +46,9 @@ class SimulationPool {
   // Runs `tasks` (each through run_one, up to `threads` at a time on this rank) and returns
   // every outcome, in task order, on every rank. cost_hint[e]: expected cost of experiment e
   // (> 0), the same on every rank.
-  virtual std::vector<SimulationOutcome> run(const std::vector<SimulationTask>& tasks, const std::vector<double>& cost_hint,
-                                             const std::function<SimulationOutcome(const SimulationTask&)>& run_one,
-                                             int threads) = 0;
+  virtual std::vector<SimulationOutcome> run(
+      const std::vector<SimulationTask>& tasks, const std::vector<double>& cost_hint,
+      const std::function<SimulationOutcome(const SimulationTask&)>& run_one, int threads) = 0;
 };
 
 // Longest-processing-time-first assignment of tasks with costs to `ranks` bins: task k goes to

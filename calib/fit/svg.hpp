@@ -3,7 +3,8 @@
 // back-end (calib/fit/png.hpp).
 //
 // Example:
-//   std::string s = calib::fit::svg_plot({.title = "tension_y", .xlabel = "strain", .ylabel = "stress [MPa]"},
+//   std::string s = calib::fit::svg_plot({.title = "tension_y", .xlabel = "strain", .ylabel =
+//   "stress [MPa]"},
 //                                        {{"measured", x, y, true}, {"fitted", x, yf, false}});
 #pragma once
 

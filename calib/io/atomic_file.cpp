@@ -69,7 +69,9 @@ void write_all(int fd, std::string_view data, const fs::path& p) {
 }  // namespace
 
 void write_file_atomically(const fs::path& target, std::string_view content) {
-  if (target.filename().empty()) throw fs::filesystem_error("not a file name", target, std::make_error_code(std::errc::invalid_argument));
+  if (target.filename().empty())
+    throw fs::filesystem_error("not a file name", target,
+                               std::make_error_code(std::errc::invalid_argument));
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   fs::create_directories(parent);
   const fs::path full = parent / target.filename();
@@ -92,10 +94,14 @@ void write_file_atomically(const fs::path& target, std::string_view content) {
   }
 }
 
-void write_file_atomically(const fs::path& target, const std::function<void(std::ostream&)>& write) {
+void write_file_atomically(const fs::path& target,
+                           const std::function<void(std::ostream&)>& write) {
   std::ostringstream buf;
   write(buf);  // may throw: nothing has touched the disk yet
-  if (!buf) throw std::runtime_error("write_file_atomically: the writer left the stream in a failed state for " + target.string());
+  if (!buf)
+    throw std::runtime_error(
+        "write_file_atomically: the writer left the stream in a failed state for " +
+        target.string());
   write_file_atomically(target, std::string_view(buf.str()));
 }
 

@@ -6,7 +6,8 @@
 //
 // Example
 //   calib::io::write_file_atomically("fits/out/table1/tyre.k",
-//                                     [&](std::ostream& os) { os << calib::io::lsdyna_keyword(cards); });
+//                                     [&](std::ostream& os) { os <<
+//                                     calib::io::lsdyna_keyword(cards); });
 //
 // Failures of the filesystem raise std::filesystem::filesystem_error naming the path (not
 // InputError: these are not the user's input). POSIX only (mkstemp, fsync, rename).
@@ -22,7 +23,8 @@ namespace calib::io {
 // Calls `write(os)` into a buffer, then atomically replaces `target` with the result. New files
 // get mode 0644 (minus nothing: cards and reports are meant to be shared); an existing target
 // keeps its permission bits.
-void write_file_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write);
+void write_file_atomically(const std::filesystem::path& target,
+                           const std::function<void(std::ostream&)>& write);
 
 // Convenience for content already in memory.
 void write_file_atomically(const std::filesystem::path& target, std::string_view content);

@@ -26,13 +26,14 @@ namespace {
 constexpr std::size_t kCardColumns = 80;     // LS-DYNA reads 80 columns of a fixed-format card
 constexpr std::size_t kAbaqusColumns = 256;  // Abaqus data-line limit
 constexpr int kWidth = 10;
-constexpr int kCurveWidth = 20;              // *DEFINE_CURVE point fields (define_curve.cfg)
+constexpr int kCurveWidth = 20;  // *DEFINE_CURVE point fields (define_curve.cfg)
 
 std::optional<double> to_double(std::string_view s) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   if (s.empty()) return std::nullopt;
   double v = 0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v, std::chars_format::general);
+  const auto [p, ec] =
+      std::from_chars(s.data(), s.data() + s.size(), v, std::chars_format::general);
   if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
@@ -47,14 +48,17 @@ std::optional<long long> to_integer(std::string_view s) {
 }
 
 std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
 std::string upper(std::string_view s) {
   std::string r(s);
-  std::transform(r.begin(), r.end(), r.begin(), [](unsigned char c) { return char(std::toupper(c)); });
+  std::transform(r.begin(), r.end(), r.begin(),
+                 [](unsigned char c) { return char(std::toupper(c)); });
   return r;
 }
 
@@ -71,8 +75,10 @@ std::string fixed_spelling(double v, int d, std::size_t width) {
   while (s.back() == '0' && s[s.size() - 2] != '.') s.pop_back();
   // Dropping the leading zero ("0.123456789" -> ".123456789") buys a digit; only when needed.
   if (s.size() > width) {
-    if (s.rfind("0.", 0) == 0) s.erase(0, 1);
-    else if (s.rfind("-0.", 0) == 0) s.erase(1, 1);
+    if (s.rfind("0.", 0) == 0)
+      s.erase(0, 1);
+    else if (s.rfind("-0.", 0) == 0)
+      s.erase(1, 1);
   }
   return s;
 }
@@ -100,25 +106,34 @@ struct FieldSpec {
 using CardSpec = std::span<const FieldSpec>;
 
 // Layouts (names as in the cfg COMMENT lines; integer = %d there or an ID in the manual).
-constexpr FieldSpec mat027_card1[] = {{"MID", true}, {"RHO", false}, {"PR", false}, {"A", false}, {"B", false}, {"REF", false}};
+constexpr FieldSpec mat027_card1[] = {{"MID", true}, {"RHO", false}, {"PR", false},
+                                      {"A", false},  {"B", false},   {"REF", false}};
 constexpr FieldSpec mat027_card2[] = {{"SGL", false}, {"SW", false}, {"ST", false}, {"LCID", true}};
-constexpr FieldSpec mat071_card1[] = {{"MID", true}, {"RHO", false},     {"E", false},     {"LCID", true},
-                          {"F0", false}, {"TMAXF0", false}, {"TRAMP", false}, {"IREAD", true}};
-constexpr FieldSpec secbeam_card1[] = {{"SECID", true}, {"ELFORM", true}, {"SHRF", false}, {"QR/IRID", false},
-                          {"CST", false},  {"SCOOR", false}, {"NSM", false}};
+constexpr FieldSpec mat071_card1[] = {{"MID", true},    {"RHO", false}, {"E", false},
+                                      {"LCID", true},   {"F0", false},  {"TMAXF0", false},
+                                      {"TRAMP", false}, {"IREAD", true}};
+constexpr FieldSpec secbeam_card1[] = {{"SECID", true},    {"ELFORM", true}, {"SHRF", false},
+                                       {"QR/IRID", false}, {"CST", false},   {"SCOOR", false},
+                                       {"NSM", false}};
 // SectBeam.cfg writes RRCON/SRCON/TRCON with %10d, the manual calls them reals (0.0/1.0): we
 // write integers, which a real field also accepts, and read either.
-constexpr FieldSpec secbeam_card2[] = {{"VOL", false},    {"INER", false},  {"CID", true},    {"CA", false},
-                          {"OFFSET", false}, {"RRCON", false}, {"SRCON", false}, {"TRCON", false}};
-constexpr FieldSpec mat024_card1[] = {{"MID", true},   {"RHO", false},   {"E", false},    {"PR", false},
-                          {"SIGY", false}, {"ETAN", false}, {"FAIL", false}, {"TDEL", false}};
-constexpr FieldSpec mat024_card2[] = {{"C", false}, {"P", false}, {"LCSS", true}, {"LCSR", true}, {"VP", false}};
-constexpr FieldSpec mat024_card3[] = {{"EPS1", false}, {"EPS2", false}, {"EPS3", false}, {"EPS4", false},
-                          {"EPS5", false}, {"EPS6", false}, {"EPS7", false}, {"EPS8", false}};
-constexpr FieldSpec mat024_card4[] = {{"ES1", false}, {"ES2", false}, {"ES3", false}, {"ES4", false},
-                          {"ES5", false}, {"ES6", false}, {"ES7", false}, {"ES8", false}};
-constexpr FieldSpec curve_card1[] = {{"LCID", true}, {"SIDR", true}, {"SFA", false},   {"SFO", false},
-                          {"OFFA", false}, {"OFFO", false}, {"DATTYP", true}, {"LCINT", true}};
+constexpr FieldSpec secbeam_card2[] = {{"VOL", false},   {"INER", false},   {"CID", true},
+                                       {"CA", false},    {"OFFSET", false}, {"RRCON", false},
+                                       {"SRCON", false}, {"TRCON", false}};
+constexpr FieldSpec mat024_card1[] = {{"MID", true},   {"RHO", false},  {"E", false},
+                                      {"PR", false},   {"SIGY", false}, {"ETAN", false},
+                                      {"FAIL", false}, {"TDEL", false}};
+constexpr FieldSpec mat024_card2[] = {
+    {"C", false}, {"P", false}, {"LCSS", true}, {"LCSR", true}, {"VP", false}};
+constexpr FieldSpec mat024_card3[] = {{"EPS1", false}, {"EPS2", false}, {"EPS3", false},
+                                      {"EPS4", false}, {"EPS5", false}, {"EPS6", false},
+                                      {"EPS7", false}, {"EPS8", false}};
+constexpr FieldSpec mat024_card4[] = {{"ES1", false}, {"ES2", false}, {"ES3", false},
+                                      {"ES4", false}, {"ES5", false}, {"ES6", false},
+                                      {"ES7", false}, {"ES8", false}};
+constexpr FieldSpec curve_card1[] = {{"LCID", true},   {"SIDR", true},  {"SFA", false},
+                                     {"SFO", false},   {"OFFA", false}, {"OFFO", false},
+                                     {"DATTYP", true}, {"LCINT", true}};
 constexpr FieldSpec curve_point[] = {{"A1", false}, {"O1", false}};
 
 // "$      MID       RHO ..." : names right-justified in their fields, '$' in column 1.
@@ -149,9 +164,11 @@ Out R(const std::optional<double>& v) { return v ? R(*v) : Blank(); }
 // into an integer field is a bug.
 // One value right-aligned in a field of `width` columns (real, integer or blank); a real into an
 // integer field is a programming error of the card layout. Shared by card_line and rad_line.
-std::string field_text(const Out& v, bool integer_field, const char* name, int width, const char* who) {
+std::string field_text(const Out& v, bool integer_field, const char* name, int width,
+                       const char* who) {
   if (v.kind == Out::real) {
-    if (integer_field) throw std::logic_error(std::string(who) + ": real into integer field " + name);
+    if (integer_field)
+      throw std::logic_error(std::string(who) + ": real into integer field " + name);
     return format_real(v.r, width);
   }
   if (v.kind == Out::integer) return format_int(v.i, width);
@@ -159,9 +176,11 @@ std::string field_text(const Out& v, bool integer_field, const char* name, int w
 }
 
 std::string card_line(const CardSpec& spec, const std::vector<Out>& vals, int width) {
-  if (vals.size() != spec.size()) throw std::logic_error("card_line: value count does not match the layout");
+  if (vals.size() != spec.size())
+    throw std::logic_error("card_line: value count does not match the layout");
   std::string s;
-  for (std::size_t k = 0; k < vals.size(); ++k) s += field_text(vals[k], spec[k].integer, spec[k].name, width, "card_line");
+  for (std::size_t k = 0; k < vals.size(); ++k)
+    s += field_text(vals[k], spec[k].integer, spec[k].name, width, "card_line");
   return rtrim(s);
 }
 
@@ -181,21 +200,26 @@ struct RawKeyword {
 struct Reader {
   const std::string& path;
 
-  [[noreturn]] void fail(std::size_t line, const std::string& field, const std::string& what) const {
+  [[noreturn]] void fail(std::size_t line, const std::string& field,
+                         const std::string& what) const {
     throw InputError(path, line, field, InputRule::bad_card, what);
   }
 
   // Splits one card into `spec.size()` fields of `width` columns.
-  std::vector<std::optional<double>> fields(const RawKeyword& kw, std::size_t card_no, const CardSpec& spec, int width) const {
+  std::vector<std::optional<double>> fields(const RawKeyword& kw, std::size_t card_no,
+                                            const CardSpec& spec, int width) const {
     const RawCard& c = kw.cards.at(card_no);
     const std::string where = "*" + kw.name + " card " + std::to_string(card_no + 1);
     const std::string& t = c.text;
-    if (t.find('\t') != std::string::npos) fail(c.line, where, "tab character: fixed-format cards need spaces");
-    if (t.find(',') != std::string::npos) fail(c.line, where, "free-format (comma) card: calib reads fixed 10-column fields only");
+    if (t.find('\t') != std::string::npos)
+      fail(c.line, where, "tab character: fixed-format cards need spaces");
+    if (t.find(',') != std::string::npos)
+      fail(c.line, where, "free-format (comma) card: calib reads fixed 10-column fields only");
     const std::size_t w = std::size_t(width);
     if (t.size() > spec.size() * w)
-      fail(c.line, where, fmt::format("text beyond column {} (the last field, {}, ends there): \"{}\"", spec.size() * w,
-                                      spec.back().name, t.substr(spec.size() * w)));
+      fail(c.line, where,
+           fmt::format("text beyond column {} (the last field, {}, ends there): \"{}\"",
+                       spec.size() * w, spec.back().name, t.substr(spec.size() * w)));
     if (t.size() > kCardColumns) fail(c.line, where, "line longer than 80 columns");
     std::vector<std::optional<double>> out(spec.size());
     for (std::size_t k = 0; k < spec.size(); ++k) {
@@ -204,11 +228,16 @@ struct Reader {
       const std::string slot = t.substr(a, w);
       const std::string_view v = trim(slot);
       if (v.empty()) continue;
-      const std::string field = fmt::format("{} field {} '{}' (columns {}-{})", where, k + 1, spec[k].name, a + 1, a + w);
+      const std::string field =
+          fmt::format("{} field {} '{}' (columns {}-{})", where, k + 1, spec[k].name, a + 1, a + w);
       if (slot.size() < w || slot.back() == ' ')
-        fail(c.line, field, fmt::format("\"{}\" is not right-justified in its {}-column field (shifted card?)", slot, w));
+        fail(c.line, field,
+             fmt::format("\"{}\" is not right-justified in its {}-column field (shifted card?)",
+                         slot, w));
       if (v.find(' ') != std::string_view::npos)
-        fail(c.line, field, fmt::format("embedded blank in \"{}\" (two numbers in one field: a shifted card?)", slot));
+        fail(c.line, field,
+             fmt::format("embedded blank in \"{}\" (two numbers in one field: a shifted card?)",
+                         slot));
       if (spec[k].integer) {
         const auto iv = to_integer(v);
         if (!iv) fail(c.line, field, fmt::format("\"{}\" is not an integer", v));
@@ -225,13 +254,17 @@ struct Reader {
   void expect_cards(const RawKeyword& kw, std::size_t n_min, std::size_t n_max) const {
     if (kw.cards.size() < n_min || kw.cards.size() > n_max)
       fail(kw.line, "*" + kw.name,
-           n_min == n_max ? fmt::format("expected {} card(s), found {}", n_min, kw.cards.size())
-                          : fmt::format("expected {} to {} cards, found {}", n_min, n_max, kw.cards.size()));
+           n_min == n_max
+               ? fmt::format("expected {} card(s), found {}", n_min, kw.cards.size())
+               : fmt::format("expected {} to {} cards, found {}", n_min, n_max, kw.cards.size()));
   }
 
-  double required(const std::vector<std::optional<double>>& f, std::size_t k, const RawKeyword& kw, std::size_t card,
-                  const CardSpec& spec) const {
-    if (!f[k]) fail(kw.cards[card].line, fmt::format("*{} card {} field {} '{}'", kw.name, card + 1, k + 1, spec[k].name), "blank, but required");
+  double required(const std::vector<std::optional<double>>& f, std::size_t k, const RawKeyword& kw,
+                  std::size_t card, const CardSpec& spec) const {
+    if (!f[k])
+      fail(kw.cards[card].line,
+           fmt::format("*{} card {} field {} '{}'", kw.name, card + 1, k + 1, spec[k].name),
+           "blank, but required");
     return *f[k];
   }
 };
@@ -243,33 +276,43 @@ int int_or(const std::optional<double>& v, int d) { return v ? int(*v) : d; }
 // Validation of what the caller hands in (a programming error, not user input: invalid_argument).
 
 void check_finite(double v, const char* what) {
-  if (!std::isfinite(v)) throw std::invalid_argument(fmt::format("card export: {} is not finite", what));
+  if (!std::isfinite(v))
+    throw std::invalid_argument(fmt::format("card export: {} is not finite", what));
 }
 void check_positive(double v, const char* what) {
   check_finite(v, what);
-  if (!(v > 0)) throw std::invalid_argument(fmt::format("card export: {} must be > 0 (got {})", what, v));
+  if (!(v > 0))
+    throw std::invalid_argument(fmt::format("card export: {} must be > 0 (got {})", what, v));
 }
 
 // The density note of every file: RO = rho0/(1+r) with r and its source, or "as given".
 std::string density_note(const CardSet& s, const char* what) {
   if (!s.volume_fraction)
-    return fmt::format("{} as used by the model ({} g/mm^3; reduced rho0/(1+r) where the caller chose so, "
-                       "formulations.md 3.5)", what, s.rubber_density);
-  return fmt::format("{} = rho0/(1+r) = {} / (1 + {:.6f}) = {:.6g} g/mm^3 ([KM07] section 3: rubber and cords overlap, "
-                     "both at this density), r = V_cords/V_rubber of {}; on another mesh use rho0/(1+r) with its own r",
-                     what, s.tyre.rho0, *s.volume_fraction, s.rubber_density,
-                     s.volume_fraction_source.empty() ? std::string("the caller's mesh") : s.volume_fraction_source);
+    return fmt::format(
+        "{} as used by the model ({} g/mm^3; reduced rho0/(1+r) where the caller chose so, "
+        "formulations.md 3.5)",
+        what, s.rubber_density);
+  return fmt::format(
+      "{} = rho0/(1+r) = {} / (1 + {:.6f}) = {:.6g} g/mm^3 ([KM07] section 3: rubber and cords "
+      "overlap, "
+      "both at this density), r = V_cords/V_rubber of {}; on another mesh use rho0/(1+r) with its "
+      "own r",
+      what, s.tyre.rho0, *s.volume_fraction, s.rubber_density,
+      s.volume_fraction_source.empty() ? std::string("the caller's mesh")
+                                       : s.volume_fraction_source);
 }
 
 void validate_density(const CardSet& s) {
   check_positive(s.rubber_density, "rubber_density");
   if (s.volume_fraction) {
     check_finite(*s.volume_fraction, "volume_fraction");
-    if (!(*s.volume_fraction >= 0.0)) throw std::invalid_argument("card export: volume_fraction must be >= 0");
+    if (!(*s.volume_fraction >= 0.0))
+      throw std::invalid_argument("card export: volume_fraction must be >= 0");
     const double rho = s.tyre.reduced_density(*s.volume_fraction);
     if (std::abs(s.rubber_density - rho) > 1e-12 * rho)
-      throw std::invalid_argument(fmt::format("card export: rubber_density {} is not rho0/(1+r) = {} for the stated r = {}",
-                                              s.rubber_density, rho, *s.volume_fraction));
+      throw std::invalid_argument(
+          fmt::format("card export: rubber_density {} is not rho0/(1+r) = {} for the stated r = {}",
+                      s.rubber_density, rho, *s.volume_fraction));
   }
 }
 
@@ -279,8 +322,10 @@ void validate(const CardSet& s) {
   check_finite(s.tyre.A1, "A1");
   check_finite(s.tyre.A2, "A2");
   check_finite(s.tyre.nu, "nu");
-  if (!(s.tyre.nu > -1.0 && s.tyre.nu < 0.5)) throw std::invalid_argument("card export: rubber nu must be in (-1, 0.5)");
-  if (!(s.tyre.A1 + s.tyre.A2 > 0)) throw std::invalid_argument("card export: A1 + A2 must be > 0 (shear modulus 2(A1+A2))");
+  if (!(s.tyre.nu > -1.0 && s.tyre.nu < 0.5))
+    throw std::invalid_argument("card export: rubber nu must be in (-1, 0.5)");
+  if (!(s.tyre.A1 + s.tyre.A2 > 0))
+    throw std::invalid_argument("card export: A1 + A2 must be > 0 (shear modulus 2(A1+A2))");
   if (s.cords) {
     check_positive(s.tyre.cord_E, "cord_E");
     check_positive(s.tyre.cord_area, "cord_area");
@@ -294,9 +339,12 @@ void validate(const CardSet& s) {
     check_finite(p.nu, "plate nu");
     const auto& h = p.hardening;
     if (h.stress.empty() || h.stress.size() != h.plastic_strain.size())
-      throw std::invalid_argument("card export: plate hardening table needs equal, non-empty stress and plastic-strain columns");
+      throw std::invalid_argument(
+          "card export: plate hardening table needs equal, non-empty stress and plastic-strain "
+          "columns");
     if (h.plastic_strain.front() != 0.0)
-      throw std::invalid_argument("card export: plate hardening table must start at plastic strain 0 (initial yield)");
+      throw std::invalid_argument(
+          "card export: plate hardening table must start at plastic strain 0 (initial yield)");
     for (std::size_t i = 0; i < h.stress.size(); ++i) {
       check_finite(h.stress[i], "hardening stress");
       check_finite(h.plastic_strain[i], "hardening plastic strain");
@@ -329,7 +377,10 @@ class DeckText {
  public:
   // too_long: the std::invalid_argument message for a line over the limit.
   DeckText(std::string too_long, std::size_t limit, std::string prefix, std::size_t comment_columns)
-      : too_long_(std::move(too_long)), limit_(limit), prefix_(std::move(prefix)), comment_columns_(comment_columns) {}
+      : too_long_(std::move(too_long)),
+        limit_(limit),
+        prefix_(std::move(prefix)),
+        comment_columns_(comment_columns) {}
   void line(const std::string& s) {
     if (limit_ > 0 && s.size() > limit_) throw std::invalid_argument(too_long_);
     text_ += s + "\n";
@@ -352,7 +403,6 @@ class DeckText {
   std::string text_;
 };
 
-
 // Shortest exact spelling for Abaqus free-format data lines (no width limit that matters).
 std::string abaqus_number(double v) {
   char buf[64];
@@ -373,7 +423,8 @@ std::string format_real(double v, int width) {
   if (v == 0.0) v = 0.0;  // -0.0 -> 0.0: a sign on zero means nothing on a card
   if (v == 0.0) {
     for (const char* z : {"0.0", "0.", "0"})
-      if (std::char_traits<char>::length(z) <= w) return std::string(w - std::char_traits<char>::length(z), ' ') + z;
+      if (std::char_traits<char>::length(z) <= w)
+        return std::string(w - std::char_traits<char>::length(z), ' ') + z;
   }
   std::vector<std::string> cand;
   {
@@ -407,13 +458,16 @@ std::string format_real(double v, int width) {
     const double err = std::fabs(*back - v);
     const bool is_sci = c.find('e') != std::string::npos;
     const int rank = (is_sci == !prefer_fixed) ? 0 : 1;
-    if (!best || err < best_err || (err == best_err && (rank < best_rank || (rank == best_rank && c.size() < best->size())))) {
+    if (!best || err < best_err ||
+        (err == best_err && (rank < best_rank || (rank == best_rank && c.size() < best->size())))) {
       best = &c;
       best_err = err;
       best_rank = rank;
     }
   }
-  if (!best) throw std::invalid_argument(fmt::format("format_real: {} cannot be written in {} characters", v, width));
+  if (!best)
+    throw std::invalid_argument(
+        fmt::format("format_real: {} cannot be written in {} characters", v, width));
   std::string out = std::string(w - best->size(), ' ') + *best;
   if (out.size() != w) throw std::logic_error("format_real: width check failed");
   return out;
@@ -422,7 +476,8 @@ std::string format_real(double v, int width) {
 std::string format_int(long long v, int width) {
   const std::string s = std::to_string(v);
   if (width < 1 || s.size() > std::size_t(width))
-    throw std::invalid_argument(fmt::format("format_int: {} does not fit in {} characters", v, width));
+    throw std::invalid_argument(
+        fmt::format("format_int: {} does not fit in {} characters", v, width));
   return std::string(std::size_t(width) - s.size(), ' ') + s;
 }
 
@@ -434,7 +489,8 @@ LsDynaDeck lsdyna_deck(const CardSet& s) {
   d.units = units::kSystemName;
   // MAT_027: A = A1 = C10, B = A2 = C01, PR = small-strain Poisson ratio (formulations.md 1.2).
   // REF = 0 (no *INITIAL_FOAM_REFERENCE_GEOMETRY); card 2 all zero: A, B given, no curve fit.
-  d.rubber = Mat027{s.ids.rubber_mid, s.rubber_density, s.tyre.nu, s.tyre.A1, s.tyre.A2, 0.0, 0.0, 0.0, 0.0, 0};
+  d.rubber = Mat027{
+      s.ids.rubber_mid, s.rubber_density, s.tyre.nu, s.tyre.A1, s.tyre.A2, 0.0, 0.0, 0.0, 0.0, 0};
   // MAT_071 with E > 0 (a modulus, K = E*CA/L0), no curve, no preload (formulations.md 3.1).
   if (s.cords) {
     d.cord = Mat071{s.ids.cord_mid, s.cord_density, s.tyre.cord_E, 0, 0.0, 0.0, 0.0, 0};
@@ -462,7 +518,8 @@ LsDynaDeck lsdyna_deck(const CardSet& s) {
       m.lcss = s.ids.plate_lcss;
       DefineCurve c;
       c.lcid = s.ids.plate_lcss;
-      for (std::size_t i = 0; i < n; ++i) c.points.emplace_back(p.hardening.plastic_strain[i], p.hardening.stress[i]);
+      for (std::size_t i = 0; i < n; ++i)
+        c.points.emplace_back(p.hardening.plastic_strain[i], p.hardening.stress[i]);
       d.curves.push_back(std::move(c));
     }
     d.plate = m;
@@ -485,28 +542,42 @@ std::string write_lsdyna_keyword(const LsDynaDeck& d, const std::vector<std::str
   }
   if (d.cord) {
     const auto& m = *d.cord;
-    if (m.iread != 0) throw std::invalid_argument("write_lsdyna_keyword: IREAD > 0 (MAT_071 card 2) is not written by calib");
+    if (m.iread != 0)
+      throw std::invalid_argument(
+          "write_lsdyna_keyword: IREAD > 0 (MAT_071 card 2) is not written by calib");
     line("*MAT_CABLE_DISCRETE_BEAM");
     line(comment_line(mat071_card1, kWidth));
-    line(card_line(mat071_card1, {I(m.mid), R(m.ro), R(m.e), I(m.lcid), R(m.f0), R(m.tmaxf0), R(m.tramp), I(m.iread)}, kWidth));
+    line(card_line(
+        mat071_card1,
+        {I(m.mid), R(m.ro), R(m.e), I(m.lcid), R(m.f0), R(m.tmaxf0), R(m.tramp), I(m.iread)},
+        kWidth));
   }
   if (d.cord_section) {
     const auto& sb = *d.cord_section;
-    if (sb.elform != 6) throw std::invalid_argument("write_lsdyna_keyword: only ELFORM 6 sections are written");
+    if (sb.elform != 6)
+      throw std::invalid_argument("write_lsdyna_keyword: only ELFORM 6 sections are written");
     line("*SECTION_BEAM");
     line(comment_line(secbeam_card1, kWidth));
-    line(card_line(secbeam_card1, {I(sb.secid), I(sb.elform), R(sb.shrf), R(sb.qr), R(sb.cst), R(sb.scoor), R(sb.nsm)}, kWidth));
+    line(card_line(
+        secbeam_card1,
+        {I(sb.secid), I(sb.elform), R(sb.shrf), R(sb.qr), R(sb.cst), R(sb.scoor), R(sb.nsm)},
+        kWidth));
     line(comment_line(secbeam_card2, kWidth));
     line(card_line(secbeam_card2,
-                         {R(sb.vol), R(sb.iner), I(sb.cid), R(sb.ca), R(sb.offset), I(sb.rrcon), I(sb.srcon), I(sb.trcon)}, kWidth));
+                   {R(sb.vol), R(sb.iner), I(sb.cid), R(sb.ca), R(sb.offset), I(sb.rrcon),
+                    I(sb.srcon), I(sb.trcon)},
+                   kWidth));
   }
   if (d.plate) {
     const auto& m = *d.plate;
     if (m.eps.size() != m.es.size() || m.eps.size() > 8)
-      throw std::invalid_argument("write_lsdyna_keyword: MAT_024 takes at most 8 EPS/ES pairs of equal count");
+      throw std::invalid_argument(
+          "write_lsdyna_keyword: MAT_024 takes at most 8 EPS/ES pairs of equal count");
     line("*MAT_PIECEWISE_LINEAR_PLASTICITY");
     line(comment_line(mat024_card1, kWidth));
-    line(card_line(mat024_card1, {I(m.mid), R(m.ro), R(m.e), R(m.pr), R(m.sigy), R(m.etan), R(m.fail), R(m.tdel)}, kWidth));
+    line(card_line(mat024_card1,
+                   {I(m.mid), R(m.ro), R(m.e), R(m.pr), R(m.sigy), R(m.etan), R(m.fail), R(m.tdel)},
+                   kWidth));
     line(comment_line(mat024_card2, kWidth));
     line(card_line(mat024_card2, {R(m.c), R(m.p), I(m.lcss), I(m.lcsr), R(m.vp)}, kWidth));
     std::vector<Out> e(8, Blank()), s(8, Blank());
@@ -520,7 +591,10 @@ std::string write_lsdyna_keyword(const LsDynaDeck& d, const std::vector<std::str
   for (const auto& c : d.curves) {
     line("*DEFINE_CURVE");
     line(comment_line(curve_card1, kWidth));
-    line(card_line(curve_card1, {I(c.lcid), I(c.sidr), R(c.sfa), R(c.sfo), R(c.offa), R(c.offo), I(c.dattyp), Blank()}, kWidth));
+    line(card_line(
+        curve_card1,
+        {I(c.lcid), I(c.sidr), R(c.sfa), R(c.sfo), R(c.offa), R(c.offo), I(c.dattyp), Blank()},
+        kWidth));
     line(comment_line(curve_point, kCurveWidth));
     for (const auto& [x, y] : c.points) line(card_line(curve_point, {R(x), R(y)}, kCurveWidth));
   }
@@ -533,32 +607,43 @@ std::string lsdyna_keyword(const CardSet& s) {
   std::vector<std::string> notes;
   notes.push_back("length mm, time ms, mass g; force N, stress MPa, density g/mm^3, energy mJ");
   notes.push_back("calib material cards: " + s.title);
-  notes.push_back(fmt::format("rubber MID {}: Mooney-Rivlin A = A1 = C10, B = A2 = C01 [KM07 Table 1]", s.ids.rubber_mid));
+  notes.push_back(fmt::format(
+      "rubber MID {}: Mooney-Rivlin A = A1 = C10, B = A2 = C01 [KM07 Table 1]", s.ids.rubber_mid));
   if (s.tyre.form == models::RubberForm::split)
-    notes.push_back("constants fitted with the split (Abaqus) form; MAT_027 is the coupled form: same small-strain "
-                    "moduli, differs under finite volume change (formulations.md 1.2 vs 1.5)");
+    notes.push_back(
+        "constants fitted with the split (Abaqus) form; MAT_027 is the coupled form: same "
+        "small-strain "
+        "moduli, differs under finite volume change (formulations.md 1.2 vs 1.5)");
   if (!s.cords) {
     notes.push_back("rubber only: no cord cards (calib export --no-cords)");
   } else {
-    notes.push_back(fmt::format("cords MID {} SECID {}: tension-only cable, CA = {} mm^2, {} layers at {} deg", s.ids.cord_mid,
-                                s.ids.cord_secid, s.tyre.cord_area, s.tyre.cord_layers, s.tyre.cord_angle_deg));
+    notes.push_back(
+        fmt::format("cords MID {} SECID {}: tension-only cable, CA = {} mm^2, {} layers at {} deg",
+                    s.ids.cord_mid, s.ids.cord_secid, s.tyre.cord_area, s.tyre.cord_layers,
+                    s.tyre.cord_angle_deg));
   }
   notes.push_back(density_note(s, "RO"));
   if (s.cords) {
     const bool same_mesh = s.volume_fraction && s.cord_length_source == s.volume_fraction_source;
     if (s.cord_element_length)
-      notes.push_back(fmt::format("VOL = CA * L0 = {:.6g} mm^3 with L0 = {:.6g} mm, the mean cable length of {}: mass RO*VOL "
-                                  "per cable, so RO*(V_rubber + n*VOL) = rho0*V_rubber on that mesh (formulations.md 3.2); "
-                                  "on another mesh set VOL = CA * L0 of its cables",
-                                  s.tyre.cord_area * *s.cord_element_length, *s.cord_element_length,
-                                  same_mesh ? std::string("the same mesh")
-                                  : s.cord_length_source.empty() ? std::string("the caller's mesh") : s.cord_length_source));
+      notes.push_back(fmt::format(
+          "VOL = CA * L0 = {:.6g} mm^3 with L0 = {:.6g} mm, the mean cable length of {}: mass "
+          "RO*VOL "
+          "per cable, so RO*(V_rubber + n*VOL) = rho0*V_rubber on that mesh (formulations.md 3.2); "
+          "on another mesh set VOL = CA * L0 of its cables",
+          s.tyre.cord_area * *s.cord_element_length, *s.cord_element_length,
+          same_mesh                      ? std::string("the same mesh")
+          : s.cord_length_source.empty() ? std::string("the caller's mesh")
+                                         : s.cord_length_source));
     else
-      notes.push_back("VOL = 0: cable element length unknown, cord mass NOT included; set VOL = CA * L0 "
-                      "(formulations.md 3.2)");
+      notes.push_back(
+          "VOL = 0: cable element length unknown, cord mass NOT included; set VOL = CA * L0 "
+          "(formulations.md 3.2)");
   }
   if (s.plate)
-    notes.push_back(fmt::format("plate MID {}: J2, isotropic hardening; LS-DYNA extrapolates the last segment", s.ids.plate_mid));
+    notes.push_back(
+        fmt::format("plate MID {}: J2, isotropic hardening; LS-DYNA extrapolates the last segment",
+                    s.ids.plate_mid));
   return write_lsdyna_keyword(d, notes);
 }
 
@@ -589,7 +674,8 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
     if (!l.empty() && l.front() == '*') {
       std::string name = upper(trim(std::string_view(l).substr(1)));
       if (!seen_keyword) {
-        if (name.rfind("KEYWORD", 0) != 0) rd.fail(line_no, "", "the deck must start with *KEYWORD");
+        if (name.rfind("KEYWORD", 0) != 0)
+          rd.fail(line_no, "", "the deck must start with *KEYWORD");
         seen_keyword = true;
         continue;
       }
@@ -597,11 +683,14 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
         seen_end = true;
         continue;
       }
-      static constexpr std::string_view known[] = {"MAT_MOONEY-RIVLIN_RUBBER", "MAT_CABLE_DISCRETE_BEAM", "SECTION_BEAM",
-                                                   "MAT_PIECEWISE_LINEAR_PLASTICITY", "DEFINE_CURVE"};
+      static constexpr std::string_view known[] = {
+          "MAT_MOONEY-RIVLIN_RUBBER", "MAT_CABLE_DISCRETE_BEAM", "SECTION_BEAM",
+          "MAT_PIECEWISE_LINEAR_PLASTICITY", "DEFINE_CURVE"};
       if (std::find(std::begin(known), std::end(known), name) == std::end(known))
-        rd.fail(line_no, "*" + name, "keyword not read by calib (known: *MAT_MOONEY-RIVLIN_RUBBER, *MAT_CABLE_DISCRETE_BEAM, "
-                                     "*SECTION_BEAM, *MAT_PIECEWISE_LINEAR_PLASTICITY, *DEFINE_CURVE)");
+        rd.fail(line_no, "*" + name,
+                "keyword not read by calib (known: *MAT_MOONEY-RIVLIN_RUBBER, "
+                "*MAT_CABLE_DISCRETE_BEAM, "
+                "*SECTION_BEAM, *MAT_PIECEWISE_LINEAR_PLASTICITY, *DEFINE_CURVE)");
       kws.push_back(RawKeyword{name, line_no, {}});
       continue;
     }
@@ -621,7 +710,8 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
 
   for (const auto& kw : kws) {
     if (kw.name == "MAT_MOONEY-RIVLIN_RUBBER") {
-      if (d.rubber) rd.fail(kw.line, "*" + kw.name, "second *MAT_MOONEY-RIVLIN_RUBBER: calib writes one");
+      if (d.rubber)
+        rd.fail(kw.line, "*" + kw.name, "second *MAT_MOONEY-RIVLIN_RUBBER: calib writes one");
       rd.expect_cards(kw, 2, 2);
       const auto f1 = rd.fields(kw, 0, mat027_card1, kWidth);
       const auto f2 = rd.fields(kw, 1, mat027_card2, kWidth);
@@ -638,7 +728,8 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
       m.lcid = int_or(f2[3], 0);
       d.rubber = m;
     } else if (kw.name == "MAT_CABLE_DISCRETE_BEAM") {
-      if (d.cord) rd.fail(kw.line, "*" + kw.name, "second *MAT_CABLE_DISCRETE_BEAM: calib writes one");
+      if (d.cord)
+        rd.fail(kw.line, "*" + kw.name, "second *MAT_CABLE_DISCRETE_BEAM: calib writes one");
       rd.expect_cards(kw, 1, 1);
       const auto f = rd.fields(kw, 0, mat071_card1, kWidth);
       Mat071 m;
@@ -650,7 +741,9 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
       m.tmaxf0 = value_or(f[5], 0.0);
       m.tramp = value_or(f[6], 0.0);
       m.iread = int_or(f[7], 0);
-      if (m.iread != 0) rd.fail(kw.cards[0].line, "*" + kw.name + " card 1 field 8 'IREAD'", "IREAD > 0 (card 2) is not read by calib");
+      if (m.iread != 0)
+        rd.fail(kw.cards[0].line, "*" + kw.name + " card 1 field 8 'IREAD'",
+                "IREAD > 0 (card 2) is not read by calib");
       d.cord = m;
     } else if (kw.name == "SECTION_BEAM") {
       if (d.cord_section) rd.fail(kw.line, "*" + kw.name, "second *SECTION_BEAM: calib writes one");
@@ -660,7 +753,8 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
       sb.secid = int(rd.required(f1, 0, kw, 0, secbeam_card1));
       sb.elform = int_or(f1[1], 1);
       if (sb.elform != 6)
-        rd.fail(kw.cards[0].line, "*SECTION_BEAM card 1 field 2 'ELFORM'", "only ELFORM 6 (discrete beam/cable) is read by calib");
+        rd.fail(kw.cards[0].line, "*SECTION_BEAM card 1 field 2 'ELFORM'",
+                "only ELFORM 6 (discrete beam/cable) is read by calib");
       const auto f2 = rd.fields(kw, 1, secbeam_card2, kWidth);
       sb.shrf = value_or(f1[2], 1.0);
       sb.qr = value_or(f1[3], 2.0);
@@ -677,7 +771,9 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
       sb.trcon = int_or(f2[7], 0);
       d.cord_section = sb;
     } else if (kw.name == "MAT_PIECEWISE_LINEAR_PLASTICITY") {
-      if (d.plate) rd.fail(kw.line, "*" + kw.name, "second *MAT_PIECEWISE_LINEAR_PLASTICITY: calib writes one");
+      if (d.plate)
+        rd.fail(kw.line, "*" + kw.name,
+                "second *MAT_PIECEWISE_LINEAR_PLASTICITY: calib writes one");
       rd.expect_cards(kw, 4, 4);
       const auto f1 = rd.fields(kw, 0, mat024_card1, kWidth);
       const auto f2 = rd.fields(kw, 1, mat024_card2, kWidth);
@@ -700,17 +796,23 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
       // EPS/ES: a contiguous run from field 1, the same length on both cards.
       for (std::size_t k = 0; k < 8; ++k) {
         if (bool(f3[k]) != bool(f4[k]))
-          rd.fail(kw.cards[f3[k] ? 3 : 2].line, fmt::format("*{} card {} field {}", kw.name, f3[k] ? 4 : 3, k + 1),
+          rd.fail(kw.cards[f3[k] ? 3 : 2].line,
+                  fmt::format("*{} card {} field {}", kw.name, f3[k] ? 4 : 3, k + 1),
                   "EPS and ES must be given in pairs");
         if (f3[k]) {
-          if (m.eps.size() != k) rd.fail(kw.cards[2].line, fmt::format("*{} card 3 field {}", kw.name, k + 1), "gap in EPS1..EPS8");
+          if (m.eps.size() != k)
+            rd.fail(kw.cards[2].line, fmt::format("*{} card 3 field {}", kw.name, k + 1),
+                    "gap in EPS1..EPS8");
           m.eps.push_back(*f3[k]);
           m.es.push_back(*f4[k]);
         }
       }
       d.plate = m;
     } else if (kw.name == "DEFINE_CURVE") {
-      if (kw.cards.size() < 3) rd.fail(kw.line, "*DEFINE_CURVE", fmt::format("needs a header card and at least 2 points, found {} card(s)", kw.cards.size()));
+      if (kw.cards.size() < 3)
+        rd.fail(kw.line, "*DEFINE_CURVE",
+                fmt::format("needs a header card and at least 2 points, found {} card(s)",
+                            kw.cards.size()));
       const auto h = rd.fields(kw, 0, curve_card1, kWidth);
       DefineCurve c;
       c.lcid = int(rd.required(h, 0, kw, 0, curve_card1));
@@ -744,11 +846,14 @@ AbaqusDeck abaqus_deck(const CardSet& s) {
     // Split form, D1 from nu: D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(C10+C01) (formulations.md 1.5).
     const auto mr = models::MooneyRivlinSplit<double>::from_nu(s.tyre.A1, s.tyre.A2, s.tyre.nu);
     m.mooney_rivlin = std::array<double, 3>{mr.C10, mr.C01, mr.D1};
-    m.notes.push_back(fmt::format("{}: split Mooney-Rivlin C10 = A1, C01 = A2, D1 = 3(1-2nu)/(mu0(1+nu)), "
-                                  "mu0 = 2(C10+C01), nu = {} (formulations.md 1.5)", m.name, s.tyre.nu));
+    m.notes.push_back(
+        fmt::format("{}: split Mooney-Rivlin C10 = A1, C01 = A2, D1 = 3(1-2nu)/(mu0(1+nu)), "
+                    "mu0 = 2(C10+C01), nu = {} (formulations.md 1.5)",
+                    m.name, s.tyre.nu));
     if (s.tyre.form == models::RubberForm::mat027)
-      m.notes.push_back("constants fitted with LS-DYNA's MAT_027 (coupled) form: same small-strain moduli, "
-                        "differs under finite volume change (formulations.md 1.2)");
+      m.notes.push_back(
+          "constants fitted with LS-DYNA's MAT_027 (coupled) form: same small-strain moduli, "
+          "differs under finite volume change (formulations.md 1.2)");
     d.materials.push_back(std::move(m));
   }
   if (s.cords) {
@@ -756,10 +861,14 @@ AbaqusDeck abaqus_deck(const CardSet& s) {
     m.name = s.ids.cord_name;
     m.density = s.cord_density;
     m.elastic = std::pair{s.tyre.cord_E, s.tyre.cord_nu};
-    m.notes.push_back(fmt::format("{}: T3D2 trusses, *SOLID SECTION area {} mm^2 (nu = {} has no role in MAT_071)", m.name,
-                                  s.tyre.cord_area, s.tyre.cord_nu));
-    m.notes.push_back("CalculiX has no *NO COMPRESSION: this linear elastic truss also carries compression, unlike "
-                      "LS-DYNA MAT_071 (formulations.md 8.1). Abaqus/Standard: add *NO COMPRESSION after *ELASTIC.");
+    m.notes.push_back(fmt::format(
+        "{}: T3D2 trusses, *SOLID SECTION area {} mm^2 (nu = {} has no role in MAT_071)", m.name,
+        s.tyre.cord_area, s.tyre.cord_nu));
+    m.notes.push_back(
+        "CalculiX has no *NO COMPRESSION: this linear elastic truss also carries compression, "
+        "unlike "
+        "LS-DYNA MAT_071 (formulations.md 8.1). Abaqus/Standard: add *NO COMPRESSION after "
+        "*ELASTIC.");
     d.materials.push_back(std::move(m));
   }
   if (s.plate) {
@@ -769,21 +878,24 @@ AbaqusDeck abaqus_deck(const CardSet& s) {
     m.elastic = std::pair{s.plate->E, s.plate->nu};
     for (std::size_t i = 0; i < s.plate->hardening.stress.size(); ++i)
       m.plastic.emplace_back(s.plate->hardening.stress[i], s.plate->hardening.plastic_strain[i]);
-    m.notes.push_back(fmt::format("{}: Abaqus holds the last yield stress constant beyond plastic strain {}; LS-DYNA "
-                                  "extrapolates the last segment (formulations.md 8.1): add a far point if parity is wanted",
-                                  m.name, abaqus_number(s.plate->hardening.plastic_strain.back())));
+    m.notes.push_back(fmt::format(
+        "{}: Abaqus holds the last yield stress constant beyond plastic strain {}; LS-DYNA "
+        "extrapolates the last segment (formulations.md 8.1): add a far point if parity is wanted",
+        m.name, abaqus_number(s.plate->hardening.plastic_strain.back())));
     d.materials.push_back(std::move(m));
   }
   return d;
 }
 
 std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>& notes) {
-  DeckText deck("write_abaqus_inp: line longer than 256 characters", kAbaqusColumns, "** ", kCardColumns);
+  DeckText deck("write_abaqus_inp: line longer than 256 characters", kAbaqusColumns, "** ",
+                kCardColumns);
   const auto line = [&](const std::string& s) { deck.line(s); };
   deck.header(d.units, notes);
   for (const auto& m : d.materials) {
     if (m.name.empty() || m.name.find_first_of(", \t=\n") != std::string::npos)
-      throw std::invalid_argument("write_abaqus_inp: material name must be non-empty, without blanks, commas or '='");
+      throw std::invalid_argument(
+          "write_abaqus_inp: material name must be non-empty, without blanks, commas or '='");
     line("**");
     for (const auto& n : m.notes) deck.comment(n);
     line("*MATERIAL, NAME=" + m.name);
@@ -809,8 +921,9 @@ std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>
 }
 
 std::string abaqus_inp(const CardSet& s) {
-  return write_abaqus_inp(abaqus_deck(s), {"length mm, time ms, mass g; force N, stress MPa, density g/mm^3, energy mJ",
-                                            "calib material cards: " + s.title, density_note(s, "*DENSITY")});
+  return write_abaqus_inp(
+      abaqus_deck(s), {"length mm, time ms, mass g; force N, stress MPa, density g/mm^3, energy mJ",
+                       "calib material cards: " + s.title, density_note(s, "*DENSITY")});
 }
 
 AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
@@ -822,7 +935,8 @@ AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
   std::size_t line_no = 0, pos = 0;
 
   const auto close_block = [&]() {
-    if (block != Block::none && block_rows == 0) rd.fail(block_line, "", "keyword without a data line");
+    if (block != Block::none && block_rows == 0)
+      rd.fail(block_line, "", "keyword without a data line");
     block = Block::none;
     block_rows = 0;
   };
@@ -850,21 +964,25 @@ AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
       std::size_t a = 1;
       for (;;) {
         const std::size_t k = l.find(',', a);
-        parts.emplace_back(upper(trim(std::string_view(l).substr(a, k == std::string::npos ? std::string::npos : k - a))));
+        parts.emplace_back(upper(trim(
+            std::string_view(l).substr(a, k == std::string::npos ? std::string::npos : k - a))));
         if (k == std::string::npos) break;
         a = k + 1;
       }
       const std::string& kw = parts[0];
       const auto param = [&](const std::string& key) -> std::optional<std::string> {
         for (std::size_t i = 1; i < parts.size(); ++i)
-          if (parts[i].rfind(key + "=", 0) == 0) return std::string(trim(std::string_view(parts[i]).substr(key.size() + 1)));
+          if (parts[i].rfind(key + "=", 0) == 0)
+            return std::string(trim(std::string_view(parts[i]).substr(key.size() + 1)));
         return std::nullopt;
       };
       const auto only_params = [&](std::initializer_list<const char*> allowed) {
         for (std::size_t i = 1; i < parts.size(); ++i) {
           bool ok = false;
-          for (const char* p : allowed) ok = ok || parts[i] == p || parts[i].rfind(std::string(p) + "=", 0) == 0;
-          if (!ok) rd.fail(line_no, "*" + kw, "parameter \"" + parts[i] + "\" is not read by calib");
+          for (const char* p : allowed)
+            ok = ok || parts[i] == p || parts[i].rfind(std::string(p) + "=", 0) == 0;
+          if (!ok)
+            rd.fail(line_no, "*" + kw, "parameter \"" + parts[i] + "\" is not read by calib");
         }
       };
       if (kw == "MATERIAL") {
@@ -879,27 +997,35 @@ AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
         d.materials.push_back(std::move(m));
         continue;
       }
-      if (d.materials.empty()) rd.fail(line_no, "*" + kw, "material option outside a *MATERIAL block");
+      if (d.materials.empty())
+        rd.fail(line_no, "*" + kw, "material option outside a *MATERIAL block");
       block_line = line_no;
       if (kw == "DENSITY") {
         only_params({});
-        if (d.materials.back().density) rd.fail(line_no, "*DENSITY", "given twice in material " + d.materials.back().name);
+        if (d.materials.back().density)
+          rd.fail(line_no, "*DENSITY", "given twice in material " + d.materials.back().name);
         block = Block::density;
       } else if (kw == "HYPERELASTIC") {
         const bool mr = parts.size() == 2 && parts[1] == "MOONEY-RIVLIN";
         const bool poly = parts.size() == 3 && parts[1] == "POLYNOMIAL" && parts[2] == "N=1";
-        if (!mr && !poly) rd.fail(line_no, "*HYPERELASTIC", "only MOONEY-RIVLIN (or POLYNOMIAL, N=1) is read by calib");
+        if (!mr && !poly)
+          rd.fail(line_no, "*HYPERELASTIC",
+                  "only MOONEY-RIVLIN (or POLYNOMIAL, N=1) is read by calib");
         block = Block::hyper;
       } else if (kw == "ELASTIC") {
         only_params({"TYPE"});
-        if (auto t = param("TYPE"); t && *t != "ISOTROPIC") rd.fail(line_no, "*ELASTIC", "only TYPE=ISOTROPIC is read by calib");
+        if (auto t = param("TYPE"); t && *t != "ISOTROPIC")
+          rd.fail(line_no, "*ELASTIC", "only TYPE=ISOTROPIC is read by calib");
         block = Block::elastic;
       } else if (kw == "PLASTIC") {
         only_params({"HARDENING"});
-        if (auto h = param("HARDENING"); h && *h != "ISOTROPIC") rd.fail(line_no, "*PLASTIC", "only HARDENING=ISOTROPIC is read by calib");
+        if (auto h = param("HARDENING"); h && *h != "ISOTROPIC")
+          rd.fail(line_no, "*PLASTIC", "only HARDENING=ISOTROPIC is read by calib");
         block = Block::plastic;
       } else {
-        rd.fail(line_no, "*" + kw, "keyword not read by calib (known: *MATERIAL, *DENSITY, *HYPERELASTIC, *ELASTIC, *PLASTIC)");
+        rd.fail(line_no, "*" + kw,
+                "keyword not read by calib (known: *MATERIAL, *DENSITY, *HYPERELASTIC, *ELASTIC, "
+                "*PLASTIC)");
       }
       continue;
     }
@@ -916,10 +1042,13 @@ AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
         const bool last = k == std::string_view::npos;
         if (cell.empty()) {
           if (last && field > 1) break;  // trailing comma
-          rd.fail(line_no, fmt::format("field {}", field), "empty field (Abaqus would read 0; calib writes every value)");
+          rd.fail(line_no, fmt::format("field {}", field),
+                  "empty field (Abaqus would read 0; calib writes every value)");
         }
         const auto x = to_double(cell);
-        if (!x) rd.fail(line_no, fmt::format("field {}", field), fmt::format("\"{}\" is not a finite number", cell));
+        if (!x)
+          rd.fail(line_no, fmt::format("field {}", field),
+                  fmt::format("\"{}\" is not a finite number", cell));
         v.push_back(*x);
         if (last) break;
         rest.remove_prefix(k + 1);
@@ -927,20 +1056,36 @@ AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
     }
     AbaqusMaterial& m = d.materials.back();
     const auto need = [&](std::size_t n, const char* what) {
-      if (v.size() != n) rd.fail(line_no, "", fmt::format("{}: expected {} value(s), found {}", what, n, v.size()));
+      if (v.size() != n)
+        rd.fail(line_no, "", fmt::format("{}: expected {} value(s), found {}", what, n, v.size()));
     };
     const auto once = [&](const char* what) {
-      if (block_rows > 0) rd.fail(line_no, "", fmt::format("{}: one data line expected (temperature tables are not read)", what));
+      if (block_rows > 0)
+        rd.fail(line_no, "",
+                fmt::format("{}: one data line expected (temperature tables are not read)", what));
     };
     switch (block) {
-      case Block::density: once("*DENSITY"); need(1, "*DENSITY"); m.density = v[0]; break;
-      case Block::hyper: once("*HYPERELASTIC"); need(3, "*HYPERELASTIC, MOONEY-RIVLIN (C10, C01, D1)");
-        m.mooney_rivlin = std::array<double, 3>{v[0], v[1], v[2]}; break;
-      case Block::elastic: once("*ELASTIC"); need(2, "*ELASTIC (E, nu)"); m.elastic = std::pair{v[0], v[1]}; break;
+      case Block::density:
+        once("*DENSITY");
+        need(1, "*DENSITY");
+        m.density = v[0];
+        break;
+      case Block::hyper:
+        once("*HYPERELASTIC");
+        need(3, "*HYPERELASTIC, MOONEY-RIVLIN (C10, C01, D1)");
+        m.mooney_rivlin = std::array<double, 3>{v[0], v[1], v[2]};
+        break;
+      case Block::elastic:
+        once("*ELASTIC");
+        need(2, "*ELASTIC (E, nu)");
+        m.elastic = std::pair{v[0], v[1]};
+        break;
       case Block::plastic:
         need(2, "*PLASTIC (yield stress, plastic strain)");
-        if (block_rows == 0 && v[1] != 0.0) rd.fail(line_no, "field 2", "the first *PLASTIC point must be at plastic strain 0");
-        if (block_rows > 0 && !(v[1] > m.plastic.back().second)) rd.fail(line_no, "field 2", "plastic strain must increase");
+        if (block_rows == 0 && v[1] != 0.0)
+          rd.fail(line_no, "field 2", "the first *PLASTIC point must be at plastic strain 0");
+        if (block_rows > 0 && !(v[1] > m.plastic.back().second))
+          rd.fail(line_no, "field 2", "plastic strain must increase");
         m.plastic.emplace_back(v[0], v[1]);
         break;
       case Block::none: break;
@@ -968,11 +1113,20 @@ using RadCard = std::span<const RadField>;
 
 constexpr RadField rad_rho[] = {{"RHO_I", false, 20}};
 // Columns 41-50 are read by the 2025 starter but not used (matl42_Ogden.cfg: "Jstrain").
-constexpr RadField rad_nu[] = {{"Nu", false, 20},         {"sigma_cut", false, 20}, {"unused", true, 10}, {"fct_IDblk", true, 10},
-                               {"Fscale_blk", false, 20}, {"M", true, 10},          {"Iform", true, 10}};
-constexpr RadField rad_mu[] = {{"mu_1", false, 20}, {"mu_2", false, 20}, {"mu_3", false, 20}, {"mu_4", false, 20}, {"mu_5", false, 20}};
-constexpr RadField rad_alpha[] = {{"alpha_1", false, 20}, {"alpha_2", false, 20}, {"alpha_3", false, 20},
-                                  {"alpha_4", false, 20}, {"alpha_5", false, 20}};
+constexpr RadField rad_nu[] = {{"Nu", false, 20},         {"sigma_cut", false, 20},
+                               {"unused", true, 10},      {"fct_IDblk", true, 10},
+                               {"Fscale_blk", false, 20}, {"M", true, 10},
+                               {"Iform", true, 10}};
+constexpr RadField rad_mu[] = {{"mu_1", false, 20},
+                               {"mu_2", false, 20},
+                               {"mu_3", false, 20},
+                               {"mu_4", false, 20},
+                               {"mu_5", false, 20}};
+constexpr RadField rad_alpha[] = {{"alpha_1", false, 20},
+                                  {"alpha_2", false, 20},
+                                  {"alpha_3", false, 20},
+                                  {"alpha_4", false, 20},
+                                  {"alpha_5", false, 20}};
 
 std::string rad_comment(const RadCard& spec) {
   std::string s;
@@ -982,7 +1136,8 @@ std::string rad_comment(const RadCard& spec) {
 }
 
 std::string rad_line(const RadCard& spec, const std::vector<Out>& vals) {
-  if (vals.size() != spec.size()) throw std::logic_error("rad_line: value count does not match the layout");
+  if (vals.size() != spec.size())
+    throw std::logic_error("rad_line: value count does not match the layout");
   std::string s;
   for (std::size_t k = 0; k < vals.size(); ++k)
     s += field_text(vals[k], spec[k].integer, spec[k].name, spec[k].width, "rad_line");
@@ -990,16 +1145,19 @@ std::string rad_line(const RadCard& spec, const std::vector<Out>& vals) {
 }
 
 // Fields of one Radioss card; blank = nullopt. Same strictness as the LS-DYNA reader.
-std::vector<std::optional<double>> rad_fields(const std::string& path, std::size_t line, const std::string& where,
-                                              const std::string& t, const RadCard& spec) {
+std::vector<std::optional<double>> rad_fields(const std::string& path, std::size_t line,
+                                              const std::string& where, const std::string& t,
+                                              const RadCard& spec) {
   const auto fail = [&](const std::string& field, const std::string& what) {
     throw InputError(path, line, field, InputRule::bad_card, what);
   };
-  if (t.find('\t') != std::string::npos) fail(where, "tab character: block-format cards need spaces");
+  if (t.find('\t') != std::string::npos)
+    fail(where, "tab character: block-format cards need spaces");
   std::size_t total = 0;
   for (const auto& f : spec) total += std::size_t(f.width);
   if (t.size() > total)
-    fail(where, fmt::format("text beyond column {} (the last field, {}, ends there): \"{}\"", total, spec.back().name, t.substr(total)));
+    fail(where, fmt::format("text beyond column {} (the last field, {}, ends there): \"{}\"", total,
+                            spec.back().name, t.substr(total)));
   std::vector<std::optional<double>> out(spec.size());
   std::size_t a = 0;
   for (std::size_t k = 0; k < spec.size(); a += std::size_t(spec[k].width), ++k) {
@@ -1008,11 +1166,16 @@ std::vector<std::optional<double>> rad_fields(const std::string& path, std::size
     const std::string slot = t.substr(a, w);
     const std::string_view v = trim(slot);
     if (v.empty()) continue;
-    const std::string field = fmt::format("{} field {} '{}' (columns {}-{})", where, k + 1, spec[k].name, a + 1, a + w);
+    const std::string field =
+        fmt::format("{} field {} '{}' (columns {}-{})", where, k + 1, spec[k].name, a + 1, a + w);
     if (slot.size() < w || slot.back() == ' ')
-      fail(field, fmt::format("\"{}\" is not right-justified in its {}-column field (shifted card?)", slot, w));
+      fail(field,
+           fmt::format("\"{}\" is not right-justified in its {}-column field (shifted card?)", slot,
+                       w));
     if (v.find(' ') != std::string_view::npos)
-      fail(field, fmt::format("embedded blank in \"{}\" (two numbers in one field: a shifted card?)", slot));
+      fail(field,
+           fmt::format("embedded blank in \"{}\" (two numbers in one field: a shifted card?)",
+                       slot));
     if (spec[k].integer) {
       const auto iv = to_integer(v);
       if (!iv) fail(field, fmt::format("\"{}\" is not an integer", v));
@@ -1035,19 +1198,27 @@ RadiossDeck radioss_deck(const CardSet& s) {
   check_finite(s.tyre.A1, "A1");
   check_finite(s.tyre.A2, "A2");
   check_finite(s.tyre.nu, "nu");
-  if (!(s.tyre.nu > -1.0 && s.tyre.nu < 0.5)) throw std::invalid_argument("card export: rubber nu must be in (-1, 0.5)");
+  if (!(s.tyre.nu > -1.0 && s.tyre.nu < 0.5))
+    throw std::invalid_argument("card export: rubber nu must be in (-1, 0.5)");
   // The starter replaces Nu = 0 by 0.495 (manual: "Default = 0.495"): 0 cannot be written.
-  if (s.tyre.nu == 0.0) throw std::invalid_argument("card export: OpenRadioss LAW42 reads nu = 0 as its default 0.495; use a nonzero nu");
-  if (!(s.tyre.A1 + s.tyre.A2 > 0)) throw std::invalid_argument("card export: A1 + A2 must be > 0 (shear modulus 2(A1+A2))");
+  if (s.tyre.nu == 0.0)
+    throw std::invalid_argument(
+        "card export: OpenRadioss LAW42 reads nu = 0 as its default 0.495; use a nonzero nu");
+  if (!(s.tyre.A1 + s.tyre.A2 > 0))
+    throw std::invalid_argument("card export: A1 + A2 must be > 0 (shear modulus 2(A1+A2))");
   RadiossDeck d;
   d.units = units::kSystemName;
   // The unit system by name: Radioss converts from the /UNIT the material points at (manual
   // "/UNIT": mass, length and time unit strings); g-mm-ms gives N, MPa, mJ as inside calib.
   // unit id 0: no /UNIT, the material then in the deck's /BEGIN input units.
-  if (s.ids.radioss_unit < 0) throw std::invalid_argument("card export: the OpenRadioss unit id must be >= 0");
-  if (s.ids.rubber_mid <= 0) throw std::invalid_argument("card export: the rubber material id must be > 0");
+  if (s.ids.radioss_unit < 0)
+    throw std::invalid_argument("card export: the OpenRadioss unit id must be >= 0");
+  if (s.ids.rubber_mid <= 0)
+    throw std::invalid_argument("card export: the rubber material id must be > 0");
   if (s.ids.radioss_unit > 0)
-    d.unit = RadiossUnit{s.ids.radioss_unit, "calib units: mass g, length mm, time ms (force N, stress MPa)", "g", "mm", "ms"};
+    d.unit = RadiossUnit{s.ids.radioss_unit,
+                         "calib units: mass g, length mm, time ms (force N, stress MPa)", "g", "mm",
+                         "ms"};
   RadiossLaw42 m;
   m.mat_id = s.ids.rubber_mid;
   m.unit_id = s.ids.radioss_unit;
@@ -1064,15 +1235,19 @@ RadiossDeck radioss_deck(const CardSet& s) {
 }
 
 std::string write_radioss(const RadiossDeck& d, const std::vector<std::string>& notes) {
-  DeckText deck("write_radioss: line longer than 100 columns", kRadiossColumns, "# ", kRadiossColumns);
+  DeckText deck("write_radioss: line longer than 100 columns", kRadiossColumns, "# ",
+                kRadiossColumns);
   const auto line = [&](const std::string& s) { deck.line(s); };
   deck.header(d.units, notes);
-  line("#---1----|----2----|----3----|----4----|----5----|----6----|----7----|----8----|----9----|---10----|");
+  line(
+      "#---1----|----2----|----3----|----4----|----5----|----6----|----7----|----8----|----9----|--"
+      "-10----|");
   if (d.unit) {
     const auto& u = *d.unit;
     for (const auto* str : {&u.mass, &u.length, &u.time})
       if (str->empty() || str->size() > 20 || str->find(' ') != std::string::npos)
-        throw std::invalid_argument("write_radioss: unit names must be 1-20 characters without blanks");
+        throw std::invalid_argument(
+            "write_radioss: unit names must be 1-20 characters without blanks");
     line(fmt::format("/UNIT/{}", u.id));
     line(u.title.substr(0, kRadiossColumns));
     line("#              MUNIT               LUNIT               TUNIT");
@@ -1080,27 +1255,32 @@ std::string write_radioss(const RadiossDeck& d, const std::vector<std::string>& 
   }
   if (d.rubber) {
     const auto& m = *d.rubber;
-    if (m.m != 0) throw std::invalid_argument("write_radioss: Prony terms (M > 0) are not written by calib");
+    if (m.m != 0)
+      throw std::invalid_argument("write_radioss: Prony terms (M > 0) are not written by calib");
     if (m.title.empty()) throw std::invalid_argument("write_radioss: LAW42 needs a material title");
-    line(m.unit_id > 0 ? fmt::format("/MAT/LAW42/{}/{}", m.mat_id, m.unit_id) : fmt::format("/MAT/LAW42/{}", m.mat_id));
+    line(m.unit_id > 0 ? fmt::format("/MAT/LAW42/{}/{}", m.mat_id, m.unit_id)
+                       : fmt::format("/MAT/LAW42/{}", m.mat_id));
     line(m.title);
     const auto opt = [](double v) { return v == 0.0 ? Blank() : R(v); };
     const auto opt_i = [](int v) { return v == 0 ? Blank() : I(v); };
     line(rad_comment(rad_rho));
     line(rad_line(rad_rho, {R(m.rho)}));
     line(rad_comment(rad_nu));
-    line(rad_line(rad_nu, {opt(m.nu), opt(m.sigma_cut), Blank(), opt_i(m.fct_id_blk), opt(m.fscale_blk), opt_i(m.m), opt_i(m.iform)}));
+    line(rad_line(rad_nu, {opt(m.nu), opt(m.sigma_cut), Blank(), opt_i(m.fct_id_blk),
+                           opt(m.fscale_blk), opt_i(m.m), opt_i(m.iform)}));
     for (std::size_t half = 0; half < 2; ++half) {
       const std::span<const double> v(half == 0 ? m.mu.data() : m.alpha.data(), 10);
       const RadCard spec = half == 0 ? RadCard(rad_mu) : RadCard(rad_alpha);
       std::vector<Out> first;
       for (std::size_t k = 0; k < 5; ++k) first.push_back(opt(v[k]));
       for (std::size_t k = 5; k < 10; ++k)
-        if (v[k] != 0.0) throw std::invalid_argument("write_radioss: calib writes at most 5 Ogden terms");
+        if (v[k] != 0.0)
+          throw std::invalid_argument("write_radioss: calib writes at most 5 Ogden terms");
       line(rad_comment(spec));
       line(rad_line(spec, first));
       // The manual's "Blank Format" card (mu_6..10 / alpha_6..10 in the 2025 starter).
-      line(half == 0 ? "#               mu_6 .. mu_10: blank card" : "#            alpha_6 .. alpha_10: blank card");
+      line(half == 0 ? "#               mu_6 .. mu_10: blank card"
+                     : "#            alpha_6 .. alpha_10: blank card");
       line("");
     }
   }
@@ -1114,27 +1294,45 @@ std::string radioss_inc(const CardSet& s) {
       "calib material cards: " + s.title,
       // Reference Guide "#include": an include file holds whole blocks and is read where the
       // line stands; a /BEGIN inside it is ignored, so this file has none.
-      "Use: an OpenRadioss Starter input in block format (Runname_0000.rad) reads this file with the line "
-      "\"#include <path of this file>\" anywhere after its /BEGIN; the file holds complete blocks only.",
-      uid > 0 ? fmt::format("/UNIT/{0} states this file's units (g, mm, ms) and the material's header line names unit_ID {0}, "
-                            "so the starter converts the material to the deck's /BEGIN input units, whatever they are. "
-                            "Ids: calib export --rubber-id N --unit-id U (mat_ID {1}, unit_ID {0} here); both must be free "
+      "Use: an OpenRadioss Starter input in block format (Runname_0000.rad) reads this file with "
+      "the line "
+      "\"#include <path of this file>\" anywhere after its /BEGIN; the file holds complete blocks "
+      "only.",
+      uid > 0 ? fmt::format("/UNIT/{0} states this file's units (g, mm, ms) and the material's "
+                            "header line names unit_ID {0}, "
+                            "so the starter converts the material to the deck's /BEGIN input "
+                            "units, whatever they are. "
+                            "Ids: calib export --rubber-id N --unit-id U (mat_ID {1}, unit_ID {0} "
+                            "here); both must be free "
                             "in your deck (--unit-id 0: no /UNIT)",
                             uid, mid)
-              : fmt::format("no /UNIT (calib export --unit-id 0): the numbers are in g, mm, ms, so the deck's /BEGIN input "
-                            "units must be g mm ms. Material id {}: calib export --rubber-id N", mid),
+              : fmt::format("no /UNIT (calib export --unit-id 0): the numbers are in g, mm, ms, so "
+                            "the deck's /BEGIN input "
+                            "units must be g mm ms. Material id {}: calib export --rubber-id N",
+                            mid),
       fmt::format("the rubber part's /PART points at mat_ID {}, with a solid (brick) /PROP", mid),
-      fmt::format("rubber /MAT/LAW42/{}: Mooney-Rivlin C10 = A1 = {}, C01 = A2 = {} MPa as Ogden terms mu_1 = 2 C10, "
-                  "alpha_1 = 2, mu_2 = -2 C01, alpha_2 = -2 (OpenRadioss Reference Guide, /MAT/LAW42 (OGDEN))",
+      fmt::format("rubber /MAT/LAW42/{}: Mooney-Rivlin C10 = A1 = {}, C01 = A2 = {} MPa as Ogden "
+                  "terms mu_1 = 2 C10, "
+                  "alpha_1 = 2, mu_2 = -2 C01, alpha_2 = -2 (OpenRadioss Reference Guide, "
+                  "/MAT/LAW42 (OGDEN))",
                   mid, s.tyre.A1, s.tyre.A2),
-      fmt::format("bulk modulus from Nu = {} by the starter: K = (sum mu_p alpha_p)(1 + nu)/(3(1 - 2nu)) = {:.6g} MPa", s.tyre.nu,
-                  4.0 * (s.tyre.A1 + s.tyre.A2) * (1.0 + s.tyre.nu) / (3.0 * (1.0 - 2.0 * s.tyre.nu))),
-      "rubber only: the cords (tension-only cables) and the plate are not in this file; a block-format model needs its own "
-      "cards for them. OpenRadioss also runs LS-DYNA keyword decks (starter -i model.k), but one deck is one format: for "
-      "a keyword-format model use the LS-DYNA .k cards of calib export instead of this file, not beside it"};
+      fmt::format(
+          "bulk modulus from Nu = {} by the starter: K = (sum mu_p alpha_p)(1 + nu)/(3(1 - 2nu)) = "
+          "{:.6g} MPa",
+          s.tyre.nu,
+          4.0 * (s.tyre.A1 + s.tyre.A2) * (1.0 + s.tyre.nu) / (3.0 * (1.0 - 2.0 * s.tyre.nu))),
+      "rubber only: the cords (tension-only cables) and the plate are not in this file; a "
+      "block-format model needs its own "
+      "cards for them. OpenRadioss also runs LS-DYNA keyword decks (starter -i model.k), but one "
+      "deck is one format: for "
+      "a keyword-format model use the LS-DYNA .k cards of calib export instead of this file, not "
+      "beside it"};
   if (s.tyre.form == models::RubberForm::mat027)
-    notes.push_back("constants fitted with LS-DYNA's MAT_027 (coupled) form; LAW42 splits isochoric and volumetric parts: "
-                    "same small-strain moduli, differs under finite volume change (formulations.md 1.2 vs 1.5)");
+    notes.push_back(
+        "constants fitted with LS-DYNA's MAT_027 (coupled) form; LAW42 splits isochoric and "
+        "volumetric parts: "
+        "same small-strain moduli, differs under finite volume change (formulations.md 1.2 vs "
+        "1.5)");
   notes.push_back(density_note(s, "RHO_I"));
   return write_radioss(radioss_deck(s), notes);
 }
@@ -1193,16 +1391,22 @@ RadiossDeck parse_radioss(std::string_view text, const std::string& path) {
     const auto id_at = [&](std::size_t i, const char* what) -> int {
       if (i >= parts.size() || parts[i].empty()) return 0;
       const auto v = to_integer(parts[i]);
-      if (!v || *v <= 0 || *v > 2147483647) fail(b.line, b.header, fmt::format("{} \"{}\" is not a positive integer", what, parts[i]));
+      if (!v || *v <= 0 || *v > 2147483647)
+        fail(b.line, b.header, fmt::format("{} \"{}\" is not a positive integer", what, parts[i]));
       return int(*v);
     };
     const auto card = [&](std::size_t k) -> const RawCard& {
-      if (k >= b.cards.size()) fail(b.line, b.header, fmt::format("card {} missing: the block ends after {} card(s)", k + 1, b.cards.size()));
+      if (k >= b.cards.size())
+        fail(
+            b.line, b.header,
+            fmt::format("card {} missing: the block ends after {} card(s)", k + 1, b.cards.size()));
       return b.cards[k];
     };
     const auto trailing_blank_only = [&](std::size_t from) {
       for (std::size_t k = from; k < b.cards.size(); ++k)
-        if (!b.cards[k].text.empty()) fail(b.cards[k].line, b.header, fmt::format("unexpected card {} (calib writes {})", k + 1, from));
+        if (!b.cards[k].text.empty())
+          fail(b.cards[k].line, b.header,
+               fmt::format("unexpected card {} (calib writes {})", k + 1, from));
     };
     if (parts.size() >= 1 && parts[0] == "UNIT") {
       if (d.unit) fail(b.line, b.header, "second /UNIT: calib writes one");
@@ -1212,20 +1416,24 @@ RadiossDeck parse_radioss(std::string_view text, const std::string& path) {
       if (u.id == 0) fail(b.line, b.header, "unit_ID missing");
       u.title = card(0).text;
       const RawCard& c = card(1);
-      if (c.text.size() > 60) fail(c.line, "/UNIT card 2", "text beyond column 60 (MUNIT LUNIT TUNIT end there)");
+      if (c.text.size() > 60)
+        fail(c.line, "/UNIT card 2", "text beyond column 60 (MUNIT LUNIT TUNIT end there)");
       std::string* out[] = {&u.mass, &u.length, &u.time};
       const char* names[] = {"MUNIT", "LUNIT", "TUNIT"};
       for (std::size_t k = 0; k < 3; ++k) {
         const std::string slot = k * 20 < c.text.size() ? c.text.substr(k * 20, 20) : std::string();
         const std::string_view v = trim(slot);
         if (v.empty() || v.find(' ') != std::string_view::npos)
-          fail(c.line, fmt::format("/UNIT card 2 field {} '{}' (columns {}-{})", k + 1, names[k], k * 20 + 1, k * 20 + 20),
+          fail(c.line,
+               fmt::format("/UNIT card 2 field {} '{}' (columns {}-{})", k + 1, names[k],
+                           k * 20 + 1, k * 20 + 20),
                fmt::format("expected one unit name, found \"{}\"", slot));
         *out[k] = std::string(v);
       }
       trailing_blank_only(2);
       d.unit = u;
-    } else if (parts.size() >= 2 && parts[0] == "MAT" && (parts[1] == "LAW42" || parts[1] == "OGDEN")) {
+    } else if (parts.size() >= 2 && parts[0] == "MAT" &&
+               (parts[1] == "LAW42" || parts[1] == "OGDEN")) {
       if (d.rubber) fail(b.line, b.header, "second /MAT/LAW42: calib writes one");
       if (parts.size() > 4) fail(b.line, b.header, "expected /MAT/LAW42/mat_ID[/unit_ID]");
       RadiossLaw42 m;
@@ -1244,14 +1452,19 @@ RadiossDeck parse_radioss(std::string_view text, const std::string& path) {
       m.fscale_blk = value_or(f_nu[4], 0.0);
       m.m = int_or(f_nu[5], 0);
       m.iform = int_or(f_nu[6], 0);
-      if (m.m != 0) fail(card(2).line, "/MAT/LAW42 card 3 field 6 'M'", "Prony terms (M > 0) are not read by calib");
+      if (m.m != 0)
+        fail(card(2).line, "/MAT/LAW42 card 3 field 6 'M'",
+             "Prony terms (M > 0) are not read by calib");
       const auto f_mu = rad_fields(path, card(3).line, "/MAT/LAW42 card 4", card(3).text, rad_mu);
       if (!card(4).text.empty())
         fail(card(4).line, "/MAT/LAW42 card 5 (mu_6..mu_10)",
-             "must be the blank card; calib writes at most 5 Ogden terms (a missing blank card shifts alpha into mu)");
-      const auto f_al = rad_fields(path, card(5).line, "/MAT/LAW42 card 6", card(5).text, rad_alpha);
+             "must be the blank card; calib writes at most 5 Ogden terms (a missing blank card "
+             "shifts alpha into mu)");
+      const auto f_al =
+          rad_fields(path, card(5).line, "/MAT/LAW42 card 6", card(5).text, rad_alpha);
       if (!card(6).text.empty())
-        fail(card(6).line, "/MAT/LAW42 card 7 (alpha_6..alpha_10)", "must be the blank card; calib writes at most 5 Ogden terms");
+        fail(card(6).line, "/MAT/LAW42 card 7 (alpha_6..alpha_10)",
+             "must be the blank card; calib writes at most 5 Ogden terms");
       for (std::size_t k = 0; k < 5; ++k) {
         m.mu[k] = value_or(f_mu[k], 0.0);
         m.alpha[k] = value_or(f_al[k], 0.0);

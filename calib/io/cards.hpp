@@ -5,16 +5,17 @@
 // LS-DYNA cfg files named there):
 //   .k   *KEYWORD
 //        *MAT_MOONEY-RIVLIN_RUBBER        MID RO PR A B REF / SGL SW ST LCID      [mat_027.cfg]
-//        *MAT_CABLE_DISCRETE_BEAM         MID RO E LCID F0 TMAXF0 TRAMP IREAD     [R7.1 mat_071.cfg]
-//        *SECTION_BEAM (ELFORM 6)         SECID ELFORM SHRF QR CST SCOOR NSM /
+//        *MAT_CABLE_DISCRETE_BEAM         MID RO E LCID F0 TMAXF0 TRAMP IREAD     [R7.1
+//        mat_071.cfg] *SECTION_BEAM (ELFORM 6)         SECID ELFORM SHRF QR CST SCOOR NSM /
 //                                         VOL INER CID CA OFFSET RRCON SRCON TRCON [SectBeam.cfg]
 //        *MAT_PIECEWISE_LINEAR_PLASTICITY MID RO E PR SIGY ETAN FAIL TDEL / C P LCSS LCSR VP /
 //                                         EPS1..8 / ES1..8                         [mat_024.cfg]
 //        *DEFINE_CURVE (only when the hardening table has more than 8 points; LCSS points at it)
 //        *END
 //   .inp *MATERIAL, NAME=RUBBER  *DENSITY  *HYPERELASTIC, MOONEY-RIVLIN  C10, C01, D1
-//        *MATERIAL, NAME=CORD    *DENSITY  *ELASTIC  E, nu   (+ note: no *NO COMPRESSION in CalculiX)
-//        *MATERIAL, NAME=PLATE   *DENSITY  *ELASTIC  *PLASTIC  stress, plastic strain per line
+//        *MATERIAL, NAME=CORD    *DENSITY  *ELASTIC  E, nu   (+ note: no *NO COMPRESSION in
+//        CalculiX) *MATERIAL, NAME=PLATE   *DENSITY  *ELASTIC  *PLASTIC  stress, plastic strain per
+//        line
 // Every file starts with a comment stating the unit system ("$ units: mm-ms-g-N-MPa-mJ" /
 // "** units: ..."), since neither format carries units (models/units.hpp).
 //
@@ -68,7 +69,7 @@ struct CardIds {
   int cord_mid = 2;
   int cord_secid = 2;
   int plate_mid = 3;
-  int plate_lcss = 3;  // *DEFINE_CURVE id, used only when the table exceeds 8 points
+  int plate_lcss = 3;    // *DEFINE_CURVE id, used only when the table exceeds 8 points
   int radioss_unit = 1;  // /UNIT id the OpenRadioss /MAT/LAW42 refers to
   std::string rubber_name = "RUBBER";  // Abaqus material names
   std::string cord_name = "CORD";
@@ -76,9 +77,9 @@ struct CardIds {
 };
 
 struct CardSet {
-  models::MaterialSet tyre;    // A1, A2, nu, cord E and area (cord_nu for Abaqus *ELASTIC)
-  double rubber_density = 0.0; // g/mm^3 as used by the model (reduced, formulations.md 3.5)
-  double cord_density = 0.0;   // g/mm^3 (the paper: equal to the rubber's)
+  models::MaterialSet tyre;     // A1, A2, nu, cord E and area (cord_nu for Abaqus *ELASTIC)
+  double rubber_density = 0.0;  // g/mm^3 as used by the model (reduced, formulations.md 3.5)
+  double cord_density = 0.0;    // g/mm^3 (the paper: equal to the rubber's)
   std::optional<models::J2Material> plate;
   std::string title = "calib";
   // Mean initial length of the cable elements (mm). *SECTION_BEAM VOL = CA * L0 so that
@@ -139,8 +140,8 @@ struct DefineCurve {  // *DEFINE_CURVE
   std::vector<std::pair<double, double>> points;  // (abscissa, ordinate)
 };
 struct LsDynaDeck {
-  std::string units;                 // from the "$ units:" comment ("" if none)
-  std::vector<std::string> comments; // all '$' comment lines, without the '$'
+  std::string units;                  // from the "$ units:" comment ("" if none)
+  std::vector<std::string> comments;  // all '$' comment lines, without the '$'
   std::optional<Mat027> rubber;
   std::optional<Mat071> cord;
   std::optional<SectionBeam> cord_section;
@@ -168,9 +169,9 @@ struct AbaqusMaterial {
   std::string name;
   std::optional<double> density;
   std::optional<std::array<double, 3>> mooney_rivlin;  // C10, C01, D1
-  std::optional<std::pair<double, double>> elastic;     // E, nu
-  std::vector<std::pair<double, double>> plastic;       // (yield stress, plastic strain)
-  std::vector<std::string> notes;                       // '**' lines written before *MATERIAL
+  std::optional<std::pair<double, double>> elastic;    // E, nu
+  std::vector<std::pair<double, double>> plastic;      // (yield stress, plastic strain)
+  std::vector<std::string> notes;                      // '**' lines written before *MATERIAL
 };
 struct AbaqusDeck {
   std::string units;
@@ -222,7 +223,7 @@ struct RadiossUnit {  // /UNIT
   std::string title;
   std::string mass, length, time;  // "g", "mm", "ms"
 };
-struct RadiossLaw42 {  // /MAT/LAW42
+struct RadiossLaw42 {           // /MAT/LAW42
   int mat_id = 0, unit_id = 0;  // unit_id 0 = none on the header line
   std::string title;
   double rho = 0;
@@ -233,8 +234,8 @@ struct RadiossLaw42 {  // /MAT/LAW42
   std::array<double, 10> mu{}, alpha{};
 };
 struct RadiossDeck {
-  std::string units;                   // from the "# units:" comment ("" if none)
-  std::vector<std::string> comments;   // all '#' lines, without the '#'
+  std::string units;                  // from the "# units:" comment ("" if none)
+  std::vector<std::string> comments;  // all '#' lines, without the '#'
   std::optional<RadiossUnit> unit;
   std::optional<RadiossLaw42> rubber;
 };

@@ -28,7 +28,8 @@ constexpr double kMsPerS = 1.0e3;
 
 std::string lower(std::string_view s) {
   std::string r(s);
-  std::transform(r.begin(), r.end(), r.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(r.begin(), r.end(), r.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return r;
 }
 
@@ -40,7 +41,9 @@ std::string quoted(std::string_view s) {
 }
 
 std::string_view trim(std::string_view s) {
-  const auto ws = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; };
+  const auto ws = [](char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+  };
   while (!s.empty() && ws(s.front())) s.remove_prefix(1);
   while (!s.empty() && ws(s.back())) s.remove_suffix(1);
   return s;
@@ -55,9 +58,12 @@ std::string_view unquote(std::string_view s) {
 
 std::string read_text(const fs::path& file, const std::string& display) {
   std::error_code ec;
-  if (fs::is_directory(file, ec)) throw InputError(display, 0, "", InputRule::unreadable, "is a directory");
+  if (fs::is_directory(file, ec))
+    throw InputError(display, 0, "", InputRule::unreadable, "is a directory");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(display, 0, "", InputRule::unreadable, std::error_code(errno, std::generic_category()).message());
+  if (!in)
+    throw InputError(display, 0, "", InputRule::unreadable,
+                     std::error_code(errno, std::generic_category()).message());
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(display, 0, "", InputRule::unreadable, "read failed");
@@ -99,7 +105,8 @@ std::vector<std::string> split(std::string_view line, Sep sep) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t k = line.find(c, start);
-    cells.emplace_back(unquote(line.substr(start, k == std::string_view::npos ? std::string_view::npos : k - start)));
+    cells.emplace_back(unquote(
+        line.substr(start, k == std::string_view::npos ? std::string_view::npos : k - start)));
     if (k == std::string_view::npos) break;
     start = k + 1;
   }
@@ -113,29 +120,36 @@ std::vector<std::string> split_header(std::string_view line, Sep sep) {
   if (sep != Sep::whitespace) return raw;
   std::vector<std::string> out;
   for (auto& t : raw) {
-    if (!out.empty() && (t.front() == '[' || t.front() == '(')) out.back() += " " + t;
-    else out.emplace_back(unquote(t));
+    if (!out.empty() && (t.front() == '[' || t.front() == '('))
+      out.back() += " " + t;
+    else
+      out.emplace_back(unquote(t));
   }
   return out;
 }
 
-// Tokens of a column name: lower-case alphanumeric runs ("Nominal_Stress_MPa" -> nominal, stress, mpa).
+// Tokens of a column name: lower-case alphanumeric runs ("Nominal_Stress_MPa" -> nominal, stress,
+// mpa).
 std::vector<std::string> name_tokens(std::string_view name) {
   std::vector<std::string> t;
   std::string cur;
   for (char ch : name) {
     const auto u = static_cast<unsigned char>(ch);
-    if (std::isalnum(u)) cur += char(std::tolower(u));
-    else if (!cur.empty()) t.push_back(std::move(cur)), cur.clear();
+    if (std::isalnum(u))
+      cur += char(std::tolower(u));
+    else if (!cur.empty())
+      t.push_back(std::move(cur)), cur.clear();
   }
   if (!cur.empty()) t.push_back(std::move(cur));
   return t;
 }
 
-constexpr std::array<std::string_view, 8> kQuantities{"stretch", "strain", "true_strain", "stress",
-                                                      "true_stress", "force", "displacement", "time"};
+constexpr std::array<std::string_view, 8> kQuantities{
+    "stretch", "strain", "true_strain", "stress", "true_stress", "force", "displacement", "time"};
 
-bool is_dimensionless(std::string_view q) { return q == "stretch" || q == "strain" || q == "true_strain"; }
+bool is_dimensionless(std::string_view q) {
+  return q == "stretch" || q == "strain" || q == "true_strain";
+}
 
 std::string known_units_text(std::string_view q) {
   if (q == "stretch") return "-, 1 (or none)";
@@ -149,8 +163,8 @@ std::string known_units_text(std::string_view q) {
 
 struct Column {
   ColumnInfo info;
-  std::size_t index = 0;       // 0-based
-  std::string suffix_guess;    // "kpa" in "stress_kpa": for the missing-unit hint
+  std::size_t index = 0;     // 0-based
+  std::string suffix_guess;  // "kpa" in "stress_kpa": for the missing-unit hint
   bool unit_from_meta = false;
 };
 
@@ -191,19 +205,23 @@ struct RowRef {
   std::vector<std::string> cells;
 };
 
-double parse_number(const std::string& cell, const std::string& path, std::size_t line, const Column& col, Sep sep) {
+double parse_number(const std::string& cell, const std::string& path, std::size_t line,
+                    const Column& col, Sep sep) {
   const std::string field = column_field(col.info.name, col.index + 1);
   std::string_view s = unquote(cell);
   if (s.empty()) throw InputError(path, line, field, InputRule::not_a_number, "empty cell");
   std::string_view body = s;
   if (body.front() == '+') body.remove_prefix(1);
   double v = 0.0;
-  const auto [p, ec] = std::from_chars(body.data(), body.data() + body.size(), v, std::chars_format::general);
+  const auto [p, ec] =
+      std::from_chars(body.data(), body.data() + body.size(), v, std::chars_format::general);
   if (ec == std::errc::result_out_of_range)
-    throw InputError(path, line, field, InputRule::not_finite, quoted(s).append(" is out of double range"));
+    throw InputError(path, line, field, InputRule::not_finite,
+                     quoted(s).append(" is out of double range"));
   if (ec != std::errc() || p != body.data() + body.size() || body.empty()) {
     std::string d = quoted(s);
-    if (sep != Sep::comma && s.find(',') != std::string_view::npos) d += " (decimal comma? write '.')";
+    if (sep != Sep::comma && s.find(',') != std::string_view::npos)
+      d += " (decimal comma? write '.')";
     throw InputError(path, line, field, InputRule::not_a_number, d);
   }
   if (!std::isfinite(v)) throw InputError(path, line, field, InputRule::not_finite, quoted(s));
@@ -212,11 +230,15 @@ double parse_number(const std::string& cell, const std::string& path, std::size_
 
 // The cell in internal units. A finite file value can overflow in the unit conversion
 // ("1e306" GPa is 1e309 MPa): that is as unusable as an "inf" cell, so the same rule.
-double scaled(const std::string& cell, const std::string& path, std::size_t line, const Column& col, Sep sep) {
+double scaled(const std::string& cell, const std::string& path, std::size_t line, const Column& col,
+              Sep sep) {
   const double v = parse_number(cell, path, line, col, sep) * col.info.factor;
   if (!std::isfinite(v))
     throw InputError(path, line, column_field(col.info.name, col.index + 1), InputRule::not_finite,
-                     quoted(unquote(cell)).append(" ").append(col.info.unit).append(" is out of double range in calib's units"));
+                     quoted(unquote(cell))
+                         .append(" ")
+                         .append(col.info.unit)
+                         .append(" is out of double range in calib's units"));
   return v;
 }
 
@@ -227,13 +249,15 @@ std::string column_list(const std::vector<Column>& cols) {
 }
 
 // Applies {"columns": {...}} from the metadata to the parsed header.
-void apply_metadata(std::vector<Column>& cols, const json& meta, const std::string& meta_path, std::size_t header_line,
-                    const std::string& csv_path) {
-  if (!meta.is_object()) throw InputError(meta_path, 0, "", InputRule::bad_metadata, "top level must be an object");
+void apply_metadata(std::vector<Column>& cols, const json& meta, const std::string& meta_path,
+                    std::size_t header_line, const std::string& csv_path) {
+  if (!meta.is_object())
+    throw InputError(meta_path, 0, "", InputRule::bad_metadata, "top level must be an object");
   const auto it = meta.find("columns");
   if (it == meta.end()) return;
   if (!it->is_object())
-    throw InputError(meta_path, 0, "/columns", InputRule::bad_metadata, "must be an object of column name -> {quantity, unit}");
+    throw InputError(meta_path, 0, "/columns", InputRule::bad_metadata,
+                     "must be an object of column name -> {quantity, unit}");
   for (const auto& item : it->items()) {
     // Named copies, not a structured binding: clang 14 (the sanitizer/fuzz build) cannot
     // capture structured bindings in the lambda below (P1091, clang 16).
@@ -245,18 +269,27 @@ void apply_metadata(std::vector<Column>& cols, const json& meta, const std::stri
     });
     if (c == cols.end())
       throw InputError(meta_path, 0, where, InputRule::bad_metadata,
-                       "names no column of " + csv_path + ":" + std::to_string(header_line) + " (have: " + column_list(cols) + ")");
-    if (!val.is_object()) throw InputError(meta_path, 0, where, InputRule::bad_metadata, "must be an object {quantity, unit}");
+                       "names no column of " + csv_path + ":" + std::to_string(header_line) +
+                           " (have: " + column_list(cols) + ")");
+    if (!val.is_object())
+      throw InputError(meta_path, 0, where, InputRule::bad_metadata,
+                       "must be an object {quantity, unit}");
     if (auto q = val.find("quantity"); q != val.end()) {
-      if (!q->is_string()) throw InputError(meta_path, 0, where + "/quantity", InputRule::bad_metadata, "must be a string");
+      if (!q->is_string())
+        throw InputError(meta_path, 0, where + "/quantity", InputRule::bad_metadata,
+                         "must be a string");
       const std::string qs = q->get<std::string>();
       if (std::find(kQuantities.begin(), kQuantities.end(), qs) == kQuantities.end())
         throw InputError(meta_path, 0, where + "/quantity", InputRule::bad_metadata,
-                         "unknown quantity \"" + qs + "\" (stretch, strain, true_strain, stress, true_stress, force, displacement, time)");
+                         "unknown quantity \"" + qs +
+                             "\" (stretch, strain, true_strain, stress, true_stress, force, "
+                             "displacement, time)");
       c->info.quantity = qs;
     }
     if (auto u = val.find("unit"); u != val.end()) {
-      if (!u->is_string()) throw InputError(meta_path, 0, where + "/unit", InputRule::bad_metadata, "must be a string");
+      if (!u->is_string())
+        throw InputError(meta_path, 0, where + "/unit", InputRule::bad_metadata,
+                         "must be a string");
       const std::string us = u->get<std::string>();
       if (!c->info.unit.empty() && c->info.unit != us)
         throw InputError(meta_path, 0, where + "/unit", InputRule::bad_metadata,
@@ -269,33 +302,40 @@ void apply_metadata(std::vector<Column>& cols, const json& meta, const std::stri
 }
 
 // Resolves the unit factor of a column the caller asked for.
-void resolve_unit(Column& c, const std::string& path, std::size_t header_line, const std::string& meta_path) {
+void resolve_unit(Column& c, const std::string& path, std::size_t header_line,
+                  const std::string& meta_path) {
   const std::string field = column_field(c.info.name, c.index + 1);
   // A unit from the JSON is the JSON's mistake, so point there.
   const std::string& upath = c.unit_from_meta ? meta_path : path;
   const std::size_t uline = c.unit_from_meta ? 0 : header_line;
   if (c.info.quantity.empty())
-    throw InputError(path, header_line, field, InputRule::wrong_quantity,
-                     "cannot tell what \"" + c.info.header + "\" measures; name it (stretch, strain, stress, force, displacement, time) "
-                     "or give \"quantity\" in the metadata JSON");
+    throw InputError(
+        path, header_line, field, InputRule::wrong_quantity,
+        "cannot tell what \"" + c.info.header +
+            "\" measures; name it (stretch, strain, stress, force, displacement, time) "
+            "or give \"quantity\" in the metadata JSON");
   if (c.info.unit.empty()) {
     if (is_dimensionless(c.info.quantity)) {
       c.info.factor = 1.0;
       return;
     }
-    std::string d = c.info.quantity + " needs a unit, e.g. \"" + c.info.name + " [MPa]\" or the metadata JSON";
-    if (!c.suffix_guess.empty()) d += "; suffix \"" + c.suffix_guess + "\" is not a " + c.info.quantity + " unit (" + known_units_text(c.info.quantity) + ")";
+    std::string d =
+        c.info.quantity + " needs a unit, e.g. \"" + c.info.name + " [MPa]\" or the metadata JSON";
+    if (!c.suffix_guess.empty())
+      d += "; suffix \"" + c.suffix_guess + "\" is not a " + c.info.quantity + " unit (" +
+           known_units_text(c.info.quantity) + ")";
     throw InputError(path, header_line, field, InputRule::missing_unit, d);
   }
   const auto f = unit_factor(c.info.quantity, c.info.unit);
   if (!f)
     throw InputError(upath, uline, field, InputRule::unknown_unit,
-                     "\"" + c.info.unit + "\" for " + c.info.quantity + " (known: " + known_units_text(c.info.quantity) + ")");
+                     "\"" + c.info.unit + "\" for " + c.info.quantity +
+                         " (known: " + known_units_text(c.info.quantity) + ")");
   c.info.factor = *f;
 }
 
-std::size_t select_column(std::vector<Column>& cols, const std::vector<std::string>& wanted, const std::string& path,
-                          std::size_t header_line, const char* role) {
+std::size_t select_column(std::vector<Column>& cols, const std::vector<std::string>& wanted,
+                          const std::string& path, std::size_t header_line, const char* role) {
   for (const auto& w : wanted) {
     const std::string lw = lower(w);
     for (auto& c : cols)
@@ -306,15 +346,18 @@ std::size_t select_column(std::vector<Column>& cols, const std::vector<std::stri
     if (hits.size() == 1) return hits.front();
     if (hits.size() > 1) {
       std::string names;
-      for (auto i : hits) names += (names.empty() ? "" : ", ") + column_field(cols[i].info.name, i + 1);
-      throw InputError(path, header_line, "", InputRule::ambiguous_column,
-                       std::string(role) + ": several " + w + " columns (" + names + "); ask for one by name");
+      for (auto i : hits)
+        names += (names.empty() ? "" : ", ") + column_field(cols[i].info.name, i + 1);
+      throw InputError(
+          path, header_line, "", InputRule::ambiguous_column,
+          std::string(role) + ": several " + w + " columns (" + names + "); ask for one by name");
     }
   }
   std::string want;
   for (const auto& w : wanted) want += (want.empty() ? "" : " or ") + w;
   throw InputError(path, header_line, "", InputRule::missing_column,
-                   std::string(role) + ": no column named or measuring " + want + " (have: " + column_list(cols) + ")");
+                   std::string(role) + ": no column named or measuring " + want +
+                       " (have: " + column_list(cols) + ")");
 }
 
 }  // namespace
@@ -325,7 +368,8 @@ std::optional<double> unit_factor(std::string_view q, std::string_view u) {
     return std::nullopt;
   }
   if (q == "strain" || q == "true_strain") {
-    if (u.empty() || u == "-" || u == "1" || u == "mm/mm" || u == "m/m" || u == "fraction") return 1.0;
+    if (u.empty() || u == "-" || u == "1" || u == "mm/mm" || u == "m/m" || u == "fraction")
+      return 1.0;
     if (u == "%" || u == "percent" || u == "pct") return 0.01;
     return std::nullopt;
   }
@@ -337,7 +381,8 @@ std::optional<double> unit_factor(std::string_view q, std::string_view u) {
     if (u == "psi") return units::psi;
     if (u == "ksi") return 1.0e3 * units::psi;
     // Treloar's tables say kg/cm^2 meaning kilogram-force (experiments/treloar/PROVENANCE.md).
-    if (u == "kgf/cm2" || u == "kgf/cm^2" || u == "kgf/cm\u00b2" || u == "kg/cm2" || u == "kg/cm^2" || u == "kg/cm\u00b2")
+    if (u == "kgf/cm2" || u == "kgf/cm^2" || u == "kgf/cm\u00b2" || u == "kg/cm2" ||
+        u == "kg/cm^2" || u == "kg/cm\u00b2")
       return units::kgf_per_cm2;
     return std::nullopt;
   }
@@ -375,7 +420,8 @@ std::string infer_quantity(std::string_view column_name) {
   if (has({"stress", "sigma"})) return is_true ? "true_stress" : "stress";
   if (has({"force", "load"})) return "force";
   // "travel": Zwick testXpert's "Standard travel" / "Crosshead travel" columns.
-  if (has({"displacement", "disp", "extension", "elongation", "deflection", "stroke", "travel"})) return "displacement";
+  if (has({"displacement", "disp", "extension", "elongation", "deflection", "stroke", "travel"}))
+    return "displacement";
   if (has({"time", "t"})) return "time";
   return "";
 }
@@ -392,7 +438,8 @@ std::vector<double> Curve::stretch() const {
     return s;
   }
   throw InputError(path, 0, "column '" + x_name + "'", InputRule::wrong_quantity,
-                   "abscissa is " + (x_quantity.empty() ? std::string("unknown") : x_quantity) + ", not stretch or strain");
+                   "abscissa is " + (x_quantity.empty() ? std::string("unknown") : x_quantity) +
+                       ", not stretch or strain");
 }
 
 std::optional<fs::path> find_metadata(const fs::path& csv) {
@@ -416,8 +463,10 @@ json parse_json_text(const std::string& text, const std::string& display, const 
     const std::size_t upto = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
     std::size_t line = 1, col = 1;
     for (std::size_t i = 0; i < upto; ++i) {
-      if (text[i] == '\n') ++line, col = 1;
-      else ++col;
+      if (text[i] == '\n')
+        ++line, col = 1;
+      else
+        ++col;
     }
     std::string msg = e.what();
     if (const auto k = msg.find("] "); k != std::string::npos) msg = msg.substr(k + 2);
@@ -428,7 +477,8 @@ json parse_json_text(const std::string& text, const std::string& display, const 
     // carries no position, so no line; the message quotes the number.
     std::string msg = e.what();
     if (const auto k = msg.find("] "); k != std::string::npos) msg = msg.substr(k + 2);
-    throw InputError(display, 0, "", InputRule::bad_metadata, what.empty() ? msg : what + ": " + msg);
+    throw InputError(display, 0, "", InputRule::bad_metadata,
+                     what.empty() ? msg : what + ": " + msg);
   }
 }
 
@@ -440,7 +490,8 @@ json read_json_file(const fs::path& file, const std::string& what) {
 json read_metadata(const fs::path& file) {
   const std::string display = file.string();
   json j = parse_json_text(read_text(file, display), display, "");
-  if (!j.is_object()) throw InputError(display, 0, "", InputRule::bad_metadata, "top level must be an object");
+  if (!j.is_object())
+    throw InputError(display, 0, "", InputRule::bad_metadata, "top level must be an object");
   return j;
 }
 
@@ -471,7 +522,8 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
     }
     if (nl == text.size()) break;
   }
-  if (!header) throw InputError(path, 0, "", InputRule::empty, "no header row (only blank or '#' lines)");
+  if (!header)
+    throw InputError(path, 0, "", InputRule::empty, "no header row (only blank or '#' lines)");
 
   std::vector<Column> cols;
   for (std::size_t i = 0; i < header->cells.size(); ++i) {
@@ -479,20 +531,24 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
     c.info.header = header->cells[i];
     c.index = i;
     if (trim(c.info.header).empty())
-      throw InputError(path, header->line, "column " + std::to_string(i + 1), InputRule::missing_column, "empty header cell");
+      throw InputError(path, header->line, "column " + std::to_string(i + 1),
+                       InputRule::missing_column, "empty header cell");
     split_name_unit(c);
     for (const auto& prev : cols)
       if (lower(prev.info.name) == lower(c.info.name))
-        throw InputError(path, header->line, column_field(c.info.name, i + 1), InputRule::duplicate_column,
+        throw InputError(path, header->line, column_field(c.info.name, i + 1),
+                         InputRule::duplicate_column,
                          "same name as column " + std::to_string(prev.index + 1));
     cols.push_back(std::move(c));
   }
-  if (meta) apply_metadata(cols, *meta, meta_path.empty() ? path + ".json" : meta_path, header->line, path);
+  if (meta)
+    apply_metadata(cols, *meta, meta_path.empty() ? path + ".json" : meta_path, header->line, path);
 
   const std::size_t ix = select_column(cols, spec.x, path, header->line, "abscissa");
   const std::size_t iy = select_column(cols, spec.y, path, header->line, "ordinate");
   if (ix == iy)
-    throw InputError(path, header->line, column_field(cols[ix].info.name, ix + 1), InputRule::ambiguous_column,
+    throw InputError(path, header->line, column_field(cols[ix].info.name, ix + 1),
+                     InputRule::ambiguous_column,
                      "the same column would be both abscissa and ordinate");
   const std::string mp = meta_path.empty() ? path + ".json" : meta_path;
   resolve_unit(cols[ix], path, header->line, mp);
@@ -514,10 +570,12 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
   const std::size_t n = cols.size();
   for (const auto& r : rows) {
     if (r.cells.size() != n) {
-      const std::string d = std::to_string(r.cells.size()) + " cells, header has " + std::to_string(n) + " (separator " +
-                            sep_name(sep) + ")";
-      const std::string field = r.cells.size() > n ? "column " + std::to_string(n + 1) + " (extra)"
-                                                   : column_field(cols[r.cells.size()].info.name, r.cells.size() + 1) + " (missing)";
+      const std::string d = std::to_string(r.cells.size()) + " cells, header has " +
+                            std::to_string(n) + " (separator " + sep_name(sep) + ")";
+      const std::string field =
+          r.cells.size() > n
+              ? "column " + std::to_string(n + 1) + " (extra)"
+              : column_field(cols[r.cells.size()].info.name, r.cells.size() + 1) + " (missing)";
       throw InputError(path, r.line, field, InputRule::ragged_row, d);
     }
     c.x.push_back(scaled(r.cells[ix], path, r.line, cols[ix], sep));
@@ -526,12 +584,15 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
   }
   if (c.x.size() < spec.min_points)
     throw InputError(path, 0, "", InputRule::too_few_points,
-                     std::to_string(c.x.size()) + " data rows, at least " + std::to_string(spec.min_points) + " needed");
+                     std::to_string(c.x.size()) + " data rows, at least " +
+                         std::to_string(spec.min_points) + " needed");
   if (spec.require_increasing_x)
     for (std::size_t i = 1; i < c.x.size(); ++i)
       if (!(c.x[i] > c.x[i - 1]))
-        throw InputError(path, rows[i].line, column_field(cols[ix].info.name, ix + 1), InputRule::not_increasing,
-                         rows[i].cells[ix] + " after " + rows[i - 1].cells[ix] + " (line " + std::to_string(rows[i - 1].line) + ")");
+        throw InputError(path, rows[i].line, column_field(cols[ix].info.name, ix + 1),
+                         InputRule::not_increasing,
+                         rows[i].cells[ix] + " after " + rows[i - 1].cells[ix] + " (line " +
+                             std::to_string(rows[i - 1].line) + ")");
   return c;
 }
 

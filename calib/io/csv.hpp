@@ -52,11 +52,11 @@
 namespace calib::io {
 
 struct Curve {
-  std::string path;                   // as given to the reader (used in error messages)
-  std::string x_name, y_name;         // column names without unit decoration
-  std::string x_quantity, y_quantity; // "stretch", "strain", "stress", "force", ...
-  std::vector<double> x, y;           // internal units (strain as fraction, stress MPa, ...)
-  nlohmann::json meta;                // the metadata JSON (object), or an empty object
+  std::string path;                    // as given to the reader (used in error messages)
+  std::string x_name, y_name;          // column names without unit decoration
+  std::string x_quantity, y_quantity;  // "stretch", "strain", "stress", "force", ...
+  std::vector<double> x, y;            // internal units (strain as fraction, stress MPa, ...)
+  nlohmann::json meta;                 // the metadata JSON (object), or an empty object
   // Where the data came from, for messages about a point or a column after reading
   // (nominal.hpp's conversions): 1-based header line and column numbers, the units as written,
   // the metadata file ("" if none) and the source line of every point.
@@ -97,7 +97,8 @@ Curve read_curve(const std::filesystem::path& file, const CurveSpec& spec = {});
 
 // Same on text already in memory: `display_path` is used in messages; `meta` is the parsed
 // metadata (or nullopt). Used by tests and by callers that got the CSV from elsewhere.
-Curve parse_curve(std::string_view text, const std::string& display_path, const CurveSpec& spec = {},
+Curve parse_curve(std::string_view text, const std::string& display_path,
+                  const CurveSpec& spec = {},
                   const std::optional<nlohmann::json>& meta = std::nullopt,
                   const std::string& meta_path = "");
 
@@ -111,7 +112,8 @@ nlohmann::json read_metadata(const std::filesystem::path& file);
 // Any JSON file (parameter files, ...): unreadable -> InputError(unreadable); a syntax error ->
 // InputError(bad_metadata) at "<file>:<line>: char <n>: <what>: <parser message>".
 nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& what);
-nlohmann::json parse_json_text(const std::string& text, const std::string& display_path, const std::string& what);
+nlohmann::json parse_json_text(const std::string& text, const std::string& display_path,
+                               const std::string& what);
 
 // Conversion factor to internal units for `unit` of `quantity`, or nullopt if unknown.
 std::optional<double> unit_factor(std::string_view quantity, std::string_view unit);

@@ -18,24 +18,24 @@ namespace calib::io {
 
 // Which rule an input broke. Tests and the CLI switch on this; the text is for people.
 enum class InputRule {
-  unreadable,          // cannot open / read the file
-  empty,               // no header row
-  not_a_number,        // a cell that does not parse as a number
-  not_finite,          // NaN or +-inf
-  missing_column,      // the caller asked for a column (by name or quantity) that is absent
-  ambiguous_column,    // more than one column matches a quantity request
-  wrong_quantity,      // the column exists but is the wrong physical quantity for the use
-  ragged_row,          // a row with a different number of cells than the header
-  too_few_points,      // fewer data rows than the caller's minimum
-  not_increasing,      // abscissa not strictly increasing
-  unknown_unit,        // a unit string calib does not know for that quantity
-  missing_unit,        // a dimensional quantity with no unit anywhere
-  duplicate_column,    // two header cells with the same name
-  bad_metadata,        // metadata JSON malformed or inconsistent with the CSV
-  bad_card,            // a material card that violates the fixed-width layout or is incomplete
-  bad_conversion,      // a test-machine curve that cannot be turned into nominal stress-strain
-                       // (force without area, area <= 0, true stress outside uniaxial mode)
-  bad_parameter,       // a material parameter file value outside its physical range
+  unreadable,        // cannot open / read the file
+  empty,             // no header row
+  not_a_number,      // a cell that does not parse as a number
+  not_finite,        // NaN or +-inf
+  missing_column,    // the caller asked for a column (by name or quantity) that is absent
+  ambiguous_column,  // more than one column matches a quantity request
+  wrong_quantity,    // the column exists but is the wrong physical quantity for the use
+  ragged_row,        // a row with a different number of cells than the header
+  too_few_points,    // fewer data rows than the caller's minimum
+  not_increasing,    // abscissa not strictly increasing
+  unknown_unit,      // a unit string calib does not know for that quantity
+  missing_unit,      // a dimensional quantity with no unit anywhere
+  duplicate_column,  // two header cells with the same name
+  bad_metadata,      // metadata JSON malformed or inconsistent with the CSV
+  bad_card,          // a material card that violates the fixed-width layout or is incomplete
+  bad_conversion,    // a test-machine curve that cannot be turned into nominal stress-strain
+                     // (force without area, area <= 0, true stress outside uniaxial mode)
+  bad_parameter,     // a material parameter file value outside its physical range
 };
 
 inline const char* describe(InputRule r) {
@@ -65,7 +65,8 @@ class InputError : public std::runtime_error {
  public:
   // file: as the user named it (kept relative if given relative, so messages match the command
   // line); line: 1-based, 0 = none; field: e.g. "column 'stress' (2)" or "" ; detail: free text.
-  InputError(std::string file, std::size_t line, std::string field, InputRule rule, std::string detail)
+  InputError(std::string file, std::size_t line, std::string field, InputRule rule,
+             std::string detail)
       : std::runtime_error(compose(file, line, field, rule, detail)),
         file_(std::move(file)),
         line_(line),

@@ -10,7 +10,8 @@ bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -30,7 +31,8 @@ std::string inline_html(std::string_view s) {
     }
     o += html_escape(s.substr(0, at));
     const char* tag = bold ? "strong" : "code";
-    o += std::string("<") + tag + ">" + html_escape(s.substr(at + marker.size(), end - at - marker.size())) + "</" + tag + ">";
+    o += std::string("<") + tag + ">" +
+         html_escape(s.substr(at + marker.size(), end - at - marker.size())) + "</" + tag + ">";
     s.remove_prefix(end + marker.size());
   }
   return o;
@@ -58,13 +60,16 @@ bool separator_row(std::string_view row) {
 
 // Kept short: readable tables and figures that scale down on a narrow window; system fonts only.
 constexpr std::string_view kStyle =
-    "body{font-family:'DejaVu Sans',sans-serif;margin:2em auto;max-width:1100px;padding:0 1em;color:#111;line-height:1.4}"
-    "table{border-collapse:collapse;margin:0.8em 0}th,td{border:1px solid #bbb;padding:0.25em 0.6em;text-align:left}"
+    "body{font-family:'DejaVu Sans',sans-serif;margin:2em auto;max-width:1100px;padding:0 "
+    "1em;color:#111;line-height:1.4}"
+    "table{border-collapse:collapse;margin:0.8em 0}th,td{border:1px solid #bbb;padding:0.25em "
+    "0.6em;text-align:left}"
     "th{background:#eee}code{background:#f3f3f3;padding:0 0.2em}"
     // Two figures a row on a wide window (the plots are 640 px wide), one on a narrow one.
     "figure{display:inline-block;vertical-align:top;width:calc(50% - 1.5em);margin:0.5em 1em 1em 0}"
     "@media (max-width:800px){figure{width:100%}}"
-    "figure svg{width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:0.9em;color:#444}";
+    "figure svg{width:100%;height:auto;border:1px solid "
+    "#ddd}figcaption{font-size:0.9em;color:#444}";
 
 }  // namespace
 
@@ -118,13 +123,15 @@ std::string markdown_to_html(std::string_view md) {
         if (header && r == 1) continue;
         const char* tag = header && r == 0 ? "th" : "td";
         o << "<tr>";
-        for (const auto c : cells(rows[r])) o << "<" << tag << ">" << inline_html(c) << "</" << tag << ">";
+        for (const auto c : cells(rows[r]))
+          o << "<" << tag << ">" << inline_html(c) << "</" << tag << ">";
         o << "</tr>\n";
       }
       o << "</table>\n";
     } else if (starts_with(l, "- ")) {
       o << "<ul>\n";
-      while (i < lines.size() && starts_with(trim(lines[i]), "- ")) o << "<li>" << inline_html(trim(trim(lines[i++]).substr(2))) << "</li>\n";
+      while (i < lines.size() && starts_with(trim(lines[i]), "- "))
+        o << "<li>" << inline_html(trim(trim(lines[i++]).substr(2))) << "</li>\n";
       o << "</ul>\n";
     } else {
       o << "<p>";
@@ -142,17 +149,21 @@ std::string markdown_to_html(std::string_view md) {
   return o.str();
 }
 
-std::string html_report(std::string_view title, std::string_view markdown, const std::vector<HtmlFigure>& figures) {
+std::string html_report(std::string_view title, std::string_view markdown,
+                        const std::vector<HtmlFigure>& figures) {
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
        // Nothing may be fetched: the file is the whole report (inline style and SVG only).
-       "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'\">\n"
+       "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src "
+       "'unsafe-inline'\">\n"
        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>"
     << html_escape(title) << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n"
     << markdown_to_html(markdown);
   if (!figures.empty()) {
     o << "<h2>Figures</h2>\n";
-    for (const auto& f : figures) o << "<figure>\n" << f.svg_markup << "<figcaption>" << html_escape(f.caption) << "</figcaption>\n</figure>\n";
+    for (const auto& f : figures)
+      o << "<figure>\n"
+        << f.svg_markup << "<figcaption>" << html_escape(f.caption) << "</figcaption>\n</figure>\n";
   }
   o << "</body>\n</html>\n";
   return o.str();

@@ -2,8 +2,9 @@
 // write, converted here to HTML, plus the figures as inline SVG, in one file with its style
 // inline and a Content-Security-Policy that forbids every external load (no scripts, fonts,
 // images or network), so it opens the same in any browser, mail client or archive. One place
-// for the fit report (calib/fit/report.cpp) and the validation reports (calib/cli/cmd_validate.cpp):
-// calib/io is below both in the dependency direction (docs/DESIGN.md).
+// for the fit report (calib/fit/report.cpp) and the validation reports
+// (calib/cli/cmd_validate.cpp): calib/io is below both in the dependency direction
+// (docs/DESIGN.md).
 //
 // Markdown understood (what calib's reports use): "#".."####" headings, paragraphs (a line
 // ending in two spaces breaks the line), "- " lists, pipe tables with a "|---|" row under the
@@ -11,7 +12,8 @@
 //
 // Example:
 //   calib::io::write_file_atomically(dir / "report.html",
-//       calib::io::html_report("Calibration report: table1", markdown, {{"tension_y", svg_markup}}));
+//       calib::io::html_report("Calibration report: table1", markdown, {{"tension_y",
+//       svg_markup}}));
 #pragma once
 
 #include <string>
@@ -33,6 +35,7 @@ struct HtmlFigure {
 };
 
 // A complete HTML5 document: <title> from `title`, the converted markdown, then the figures.
-std::string html_report(std::string_view title, std::string_view markdown, const std::vector<HtmlFigure>& figures);
+std::string html_report(std::string_view title, std::string_view markdown,
+                        const std::vector<HtmlFigure>& figures);
 
 }  // namespace calib::io

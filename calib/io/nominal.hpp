@@ -38,7 +38,8 @@
 //
 // Example
 //   calib::io::Curve c = calib::io::read_nominal_curve("lab/zwick_run3.csv");   // meta beside it
-//   calib::io::Curve d = calib::io::read_nominal_curve("lab/fd.csv", {.gauge_length_mm = 75, .area_mm2 = 200});
+//   calib::io::Curve d = calib::io::read_nominal_curve("lab/fd.csv", {.gauge_length_mm = 75,
+//   .area_mm2 = 200});
 #pragma once
 
 #include <filesystem>
@@ -52,8 +53,8 @@ namespace calib::io {
 
 struct NominalSpec {
   std::optional<double> gauge_length_mm;  // overrides /specimen/gauge_length_mm
-  std::optional<double> area_mm2;         // overrides /specimen/area_mm2 (or width_mm * thickness_mm)
-  std::optional<std::string> mode;        // overrides /mode
+  std::optional<double> area_mm2;   // overrides /specimen/area_mm2 (or width_mm * thickness_mm)
+  std::optional<std::string> mode;  // overrides /mode
   // How the overrides are called in messages (the CLI's option names).
   std::string gauge_length_name = "--gauge-length", area_name = "--area", mode_name = "--mode";
   std::size_t min_points = 3;

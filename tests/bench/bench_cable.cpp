@@ -60,8 +60,8 @@ int main(int argc, char** argv) {
     nodes.x[0][i] = 1.2 * nodes.X[0][i];
     nodes.x[1][i] = 1.2 * nodes.X[1][i];
   }
-  std::printf("bench_cable: %zu cables on %zu nodes, %d cycles x %d repeats, load average %.2f\n", cords.size(),
-              nodes.size(), cycles, repeats, load_average());
+  std::printf("bench_cable: %zu cables on %zu nodes, %d cycles x %d repeats, load average %.2f\n",
+              cords.size(), nodes.size(), cycles, repeats, load_average());
 
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
@@ -79,10 +79,13 @@ int main(int argc, char** argv) {
       wall.push_back(w * per);
       cpu.push_back((cpu_seconds() - c0) * per);
     }
-    std::printf("  %d thread(s): %.4f us wall, %.4f us CPU per cable element-cycle (median of %d)\n", threads,
-                median(wall), median(cpu), repeats);
+    std::printf(
+        "  %d thread(s): %.4f us wall, %.4f us CPU per cable element-cycle (median of %d)\n",
+        threads, median(wall), median(cpu), repeats);
   }
-  std::printf("  check: cord force %.4f N (E A strain = %.4f N at the 20 %% in-plane stretch of an in-plane cord)\n",
-              cords.force(0), 250.0 * 3.0 * 0.2);
+  std::printf(
+      "  check: cord force %.4f N (E A strain = %.4f N at the 20 %% in-plane stretch of an "
+      "in-plane cord)\n",
+      cords.force(0), 250.0 * 3.0 * 0.2);
   return 0;
 }

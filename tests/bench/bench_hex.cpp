@@ -54,7 +54,8 @@ struct Bench {
   Model model;
   HexSet* set = nullptr;
   explicit Bench(const RubberLaw& law) {
-    auto blk = add_block(model.nodes(), {.nx = 20, .ny = 20, .nz = 20, .lx = 50, .ly = 50, .lz = 50});
+    auto blk =
+        add_block(model.nodes(), {.nx = 20, .ny = 20, .nz = 20, .lx = 50, .ly = 50, .lz = 50});
     distort(model.nodes(), blk.interior_nodes(), 0.3, 1);
     set = &model.add_hexes("rubber", blk.hexes, law, 1.02e-3);
     model.bc().fix(blk.face(Face::zmin), kDofAll);
@@ -72,8 +73,9 @@ int main(int argc, char** argv) {
   const RubberLaw laws[] = {calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495},
                             calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495)};
   const char* names[] = {"MAT_027", "split"};
-  std::printf("bench_hex: 20x20x20 = 8000 F-bar hexes (2x2x2 Gauss), batch %d, median of %d x %d cycles\n",
-              HexSet::kBatch, repeats, cycles);
+  std::printf(
+      "bench_hex: 20x20x20 = 8000 F-bar hexes (2x2x2 Gauss), batch %d, median of %d x %d cycles\n",
+      HexSet::kBatch, repeats, cycles);
   for (int li = 0; li < 2; ++li)
     for (int threads : {1, 2}) {
       omp_set_num_threads(threads);
@@ -98,10 +100,15 @@ int main(int argc, char** argv) {
         kernel_cpu.push_back((cpu_seconds() - c0) / (cycles * ne) * 1e6);
         kernel.push_back(std::chrono::duration<double>(t1 - t0).count() / (cycles * ne) * 1e6);
       }
-      std::printf("  %-7s %d thread%s: full cycle %.4f us/element-cycle, HexSet::add_forces %.4f us/element-cycle "
-                  "(min %.4f / %.4f); CPU time (summed over threads) full %.4f, add_forces %.4f us/element-cycle; load %.2f\n",
-                  names[li], threads, threads > 1 ? "s" : " ", median(full), median(kernel),
-                  *std::min_element(full.begin(), full.end()), *std::min_element(kernel.begin(), kernel.end()), median(full_cpu), median(kernel_cpu), load_average());
+      std::printf(
+          "  %-7s %d thread%s: full cycle %.4f us/element-cycle, HexSet::add_forces %.4f "
+          "us/element-cycle "
+          "(min %.4f / %.4f); CPU time (summed over threads) full %.4f, add_forces %.4f "
+          "us/element-cycle; load %.2f\n",
+          names[li], threads, threads > 1 ? "s" : " ", median(full), median(kernel),
+          *std::min_element(full.begin(), full.end()),
+          *std::min_element(kernel.begin(), kernel.end()), median(full_cpu), median(kernel_cpu),
+          load_average());
     }
   return 0;
 }

@@ -29,17 +29,22 @@ int main(int argc, char** argv) {
     const std::clock_t c0 = std::clock();
     const auto st = b.model.run(s.t_end);
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-    std::printf("plate impact model to %.3f ms: %ld steps, CPU %.2f s, wall %.2f s; contact grid built %ld times; "
-                "penetration %.3f %% of t\n",
-                s.t_end, st.steps, cpu, st.wall_seconds, b.contact->grid_builds(), 100 * b.contact->max_penetration_ratio());
+    std::printf(
+        "plate impact model to %.3f ms: %ld steps, CPU %.2f s, wall %.2f s; contact grid built %ld "
+        "times; "
+        "penetration %.3f %% of t\n",
+        s.t_end, st.steps, cpu, st.wall_seconds, b.contact->grid_builds(),
+        100 * b.contact->max_penetration_ratio());
     return 0;
   }
   const std::clock_t c0 = std::clock();
   const auto r = calib::specimens::run_plate_impact(calib::models::MaterialSet{}, s);
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  std::printf("plate impact to %.3f ms: %ld steps, CPU %.2f s, wall %.2f s (%.1f us CPU / step); energy error %.4f %%, "
-              "penetration %.3f %% of t\n",
-              s.t_end, r.steps, cpu, r.wall_seconds, 1e6 * cpu / static_cast<double>(r.steps), 100 * r.energy_error,
-              100 * r.max_penetration_ratio);
+  std::printf(
+      "plate impact to %.3f ms: %ld steps, CPU %.2f s, wall %.2f s (%.1f us CPU / step); energy "
+      "error %.4f %%, "
+      "penetration %.3f %% of t\n",
+      s.t_end, r.steps, cpu, r.wall_seconds, 1e6 * cpu / static_cast<double>(r.steps),
+      100 * r.energy_error, 100 * r.max_penetration_ratio);
   return 0;
 }

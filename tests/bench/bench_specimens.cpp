@@ -38,10 +38,12 @@ Timed run(const Setup& s, int threads, int repeats) {
 
 void report(const char* label, const Setup& s, const Timed& t, int repeats) {
   const auto& r = t.result;
-  std::printf("%-20s %-14s v=%5.1f m/s  steps %6ld  median wall %7.3f s (of %d)  build %.3f s  Eerr %.1e  KE/IE %.1e  "
-              "hexes %zu cables %zu\n",
-              to_string(s.test), label, s.speed, r.stats.steps, t.median, repeats, r.stats.build_seconds, r.stats.energy_error,
-              r.stats.kinetic_internal_max, r.stats.hexes, r.stats.cables);
+  std::printf(
+      "%-20s %-14s v=%5.1f m/s  steps %6ld  median wall %7.3f s (of %d)  build %.3f s  Eerr %.1e  "
+      "KE/IE %.1e  "
+      "hexes %zu cables %zu\n",
+      to_string(s.test), label, s.speed, r.stats.steps, t.median, repeats, r.stats.build_seconds,
+      r.stats.energy_error, r.stats.kinetic_internal_max, r.stats.hexes, r.stats.cables);
   std::fflush(stdout);
 }
 }  // namespace
@@ -51,14 +53,19 @@ int main(int argc, char** argv) {
   int repeats = 3;
   std::vector<Test> tests;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--no-paper") == 0) paper = false;
-    else if (std::strcmp(argv[i], "--no-static") == 0) with_static = false;
-    else if (std::strcmp(argv[i], "--repeats") == 0 && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else tests.push_back(test_from_string(argv[i]));
+    if (std::strcmp(argv[i], "--no-paper") == 0)
+      paper = false;
+    else if (std::strcmp(argv[i], "--no-static") == 0)
+      with_static = false;
+    else if (std::strcmp(argv[i], "--repeats") == 0 && i + 1 < argc)
+      repeats = std::max(1, std::atoi(argv[++i]));
+    else
+      tests.push_back(test_from_string(argv[i]));
   }
   if (tests.empty())
-    tests = {Test::tension_x, Test::tension_y, Test::compression_prism, Test::compression_cylinder, Test::drop_hammer,
-             Test::gas_gun};
+    tests = {Test::tension_x,         Test::tension_y,
+             Test::compression_prism, Test::compression_cylinder,
+             Test::drop_hammer,       Test::gas_gun};
   int over = 0;
   for (Test t : tests) {
     const bool impact = is_impact(t);
@@ -75,6 +82,8 @@ int main(int argc, char** argv) {
       report("static Newton", st, run(st, 0, 1), 1);
     }
   }
-  std::printf("%d test(s) over target (best of 1 and 2 threads; quasi-static fast < 2 s, impact < 5 s)\n", over);
+  std::printf(
+      "%d test(s) over target (best of 1 and 2 threads; quasi-static fast < 2 s, impact < 5 s)\n",
+      over);
   return 0;
 }

@@ -58,7 +58,8 @@ void measure(const char* label, Model& model, int steps, int repeats) {
     const double c0 = cpu_seconds();
     for (int i = 0; i < steps; ++i) model.step();
     full_cpu.push_back((cpu_seconds() - c0) / steps * 1e6);
-    full_wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps * 1e6);
+    full_wall.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps * 1e6);
     if (hs) {
       Nodes& nodes = model.nodes();
       const double k0 = cpu_seconds();
@@ -72,10 +73,12 @@ void measure(const char* label, Model& model, int steps, int repeats) {
   }
   const double ne = hs ? static_cast<double>(hs->size()) : 0.0;
   const double kc = kern_cpu.empty() ? 0.0 : median(kern_cpu);
-  std::printf("%-28s %5zu nodes %5.0f hexes: full step CPU %9.3f us (wall %9.3f), HexSet::add_forces CPU %9.3f us, "
-              "outside the hex set %9.3f us/step (%.3f us/element-step overall); load %.2f\n",
-              label, model.nodes().size(), ne, median(full_cpu), median(full_wall), kc, median(full_cpu) - kc,
-              ne > 0 ? median(full_cpu) / ne : 0.0, load_average());
+  std::printf(
+      "%-28s %5zu nodes %5.0f hexes: full step CPU %9.3f us (wall %9.3f), HexSet::add_forces CPU "
+      "%9.3f us, "
+      "outside the hex set %9.3f us/step (%.3f us/element-step overall); load %.2f\n",
+      label, model.nodes().size(), ne, median(full_cpu), median(full_wall), kc,
+      median(full_cpu) - kc, ne > 0 ? median(full_cpu) / ne : 0.0, load_average());
   std::fflush(stdout);
 }
 
@@ -94,8 +97,8 @@ void digest(const char* label, Model& model, int steps) {
       mix(model.nodes().v[d][i]);
     }
   const auto& e = model.energies();
-  std::printf("%-16s digest %016llx  t %.17g  KE %.17g IE %.17g EXT %.17g\n", label, static_cast<unsigned long long>(h),
-              model.time(), e.kinetic, e.internal, e.external);
+  std::printf("%-16s digest %016llx  t %.17g  KE %.17g IE %.17g EXT %.17g\n", label,
+              static_cast<unsigned long long>(h), model.time(), e.kinetic, e.internal, e.external);
 }
 
 }  // namespace
@@ -121,8 +124,9 @@ int main(int argc, char** argv) {
     bar.bc().fix(bb.face(Face::zmin), kDofZ);
     bar.set_initial_velocity(bb.all_nodes(), {0, 0, -1.0});
     digest("bar 1x1x100", bar, steps);
-    auto built = calib::specimens::build(calib::models::MaterialSet{},
-                                         calib::specimens::Setup::fast(calib::specimens::Test::tension_x));
+    auto built =
+        calib::specimens::build(calib::models::MaterialSet{},
+                                calib::specimens::Setup::fast(calib::specimens::Test::tension_x));
     digest("tension_x", built.model, steps);
     return 0;
   }
@@ -139,14 +143,17 @@ int main(int argc, char** argv) {
       model.bc().prescribe_velocity(blk.face(Face::xmax), 0, smooth_ramp(1e-3, 1.0));
       model.options().energy_error_limit = 0.0;
       model.initialize();
-      const std::string label = "1 hex, " + std::to_string(threads) + " thread" + (threads > 1 ? "s" : "");
+      const std::string label =
+          "1 hex, " + std::to_string(threads) + " thread" + (threads > 1 ? "s" : "");
       measure(label.c_str(), model, steps, repeats);
     }
     if (which == "all" || which == "block") {
-      auto built = calib::specimens::build(calib::models::MaterialSet{},
-                                           calib::specimens::Setup::fast(calib::specimens::Test::tension_x));
+      auto built =
+          calib::specimens::build(calib::models::MaterialSet{},
+                                  calib::specimens::Setup::fast(calib::specimens::Test::tension_x));
       built.model.initialize();
-      const std::string label = "tension_x block, " + std::to_string(threads) + " thread" + (threads > 1 ? "s" : "");
+      const std::string label =
+          "tension_x block, " + std::to_string(threads) + " thread" + (threads > 1 ? "s" : "");
       measure(label.c_str(), built.model, std::max(1, steps / 10), repeats);
     }
     if (threads == 1 && std::getenv("BENCH_STEP_ONE_THREAD")) break;

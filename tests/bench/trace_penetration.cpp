@@ -37,17 +37,29 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < ns; ++k)
       if (pen[st][k] > best) best = pen[st][k], ks = k, ss = st;
   const fe::Index node = b.slaves[ks];
-  std::printf("max pen %.4f mm at step %zu t %.5f ms, slave %zu node %d at t = 0 (%.2f %.2f %.2f) mass %.4f g; ratio %.4f\n", best, ss, ts[ss], ks,
-              (int)node, n.X[0][node], n.X[1][node], n.X[2][node], n.m[node], b.contact->max_penetration_ratio());
+  std::printf(
+      "max pen %.4f mm at step %zu t %.5f ms, slave %zu node %d at t = 0 (%.2f %.2f %.2f) mass "
+      "%.4f g; ratio %.4f\n",
+      best, ss, ts[ss], ks, (int)node, n.X[0][node], n.X[1][node], n.X[2][node], n.m[node],
+      b.contact->max_penetration_ratio());
   for (std::size_t st = ss > 40 ? ss - 40 : 0; st < std::min(pen.size(), ss + 20); ++st) {
-    int act = 0; float mx = 0;
-    for (std::size_t k = 0; k < ns; ++k) { if (pen[st][k] > 0) ++act; mx = std::max(mx, pen[st][k]); }
-    std::printf("step %zu t %.5f pen(k*) %.4f  max %.4f  active %d\n", st, ts[st], pen[st][ks], mx, act);
+    int act = 0;
+    float mx = 0;
+    for (std::size_t k = 0; k < ns; ++k) {
+      if (pen[st][k] > 0) ++act;
+      mx = std::max(mx, pen[st][k]);
+    }
+    std::printf("step %zu t %.5f pen(k*) %.4f  max %.4f  active %d\n", st, ts[st], pen[st][ks], mx,
+                act);
   }
   // How many slave-steps exceed 0.3 mm, and in how many distinct slaves.
-  int cnt = 0; std::vector<int> hit(ns, 0);
-  for (auto& p : pen) for (std::size_t k = 0; k < ns; ++k) if (p[k] > 0.3f) ++cnt, hit[k] = 1;
-  int nh = 0; for (int h : hit) nh += h;
+  int cnt = 0;
+  std::vector<int> hit(ns, 0);
+  for (auto& p : pen)
+    for (std::size_t k = 0; k < ns; ++k)
+      if (p[k] > 0.3f) ++cnt, hit[k] = 1;
+  int nh = 0;
+  for (int h : hit) nh += h;
   std::printf("slave-steps with pen > 0.3 mm: %d over %d slaves\n", cnt, nh);
   return 0;
 }

@@ -29,8 +29,8 @@ namespace {
 
 struct Run {
   bool exited = false;
-  int code = -1;    // exit status when exited
-  int signal = 0;   // terminating signal otherwise
+  int code = -1;   // exit status when exited
+  int signal = 0;  // terminating signal otherwise
   std::string out, err;
 };
 
@@ -72,8 +72,7 @@ Run run_calib(const std::vector<std::string>& args, const fs::path& io_dir) {
     ::_exit(127);
   }
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
   Run r;
   r.exited = WIFEXITED(status);
   if (r.exited) r.code = WEXITSTATUS(status);
@@ -100,10 +99,12 @@ struct Case {
 
 const std::string kDir = "tests/cli/bad_inputs/";
 
-std::vector<std::string> expand(const std::vector<std::string>& args, const std::string& in, const fs::path& out) {
+std::vector<std::string> expand(const std::vector<std::string>& args, const std::string& in,
+                                const fs::path& out) {
   std::vector<std::string> r;
   for (std::string a : args) {
-    for (const auto& [key, val] : {std::pair<std::string, std::string>{"{in}", in}, {"{out}", out.string()}})
+    for (const auto& [key, val] :
+         {std::pair<std::string, std::string>{"{in}", in}, {"{out}", out.string()}})
       for (std::size_t k; (k = a.find(key)) != std::string::npos;) a.replace(k, key.size(), val);
     r.push_back(a);
   }
@@ -117,8 +118,8 @@ void check_case(const Case& c, bool name_file = true) {
   const std::string in = kDir + c.input;
   const auto args = expand(c.args, in, out.path);
   const Run r = run_calib(args, io.path);
-  INFO("calib " << joined(args) << "\n  exit " << r.code << " signal " << r.signal << "\n  stderr: " << r.err
-                << "\n  stdout: " << r.out);
+  INFO("calib " << joined(args) << "\n  exit " << r.code << " signal " << r.signal
+                << "\n  stderr: " << r.err << "\n  stdout: " << r.out);
   CHECK(r.signal == 0);  // no crash
   CHECK(r.exited);
   CHECK(r.code == 2);
@@ -147,16 +148,28 @@ std::vector<Case> fit_cases() {
 std::vector<Case> fit_schema_cases() {
   const std::vector<std::string> fit{"fit", "{in}", "--out", "{out}", "--json"};
   return {
-      {"fitdef_lower_gt_upper.json", fit, {kDir + "fitdef_lower_gt_upper.json", "A1", "lower bound"}},
-      {"fitdef_unknown_parameter.json", fit, {kDir + "fitdef_unknown_parameter.json", "parameters.C10", "unknown parameter"}},
+      {"fitdef_lower_gt_upper.json",
+       fit,
+       {kDir + "fitdef_lower_gt_upper.json", "A1", "lower bound"}},
+      {"fitdef_unknown_parameter.json",
+       fit,
+       {kDir + "fitdef_unknown_parameter.json", "parameters.C10", "unknown parameter"}},
       {"fitdef_unknown_specimen.json", fit, {kDir + "fitdef_unknown_specimen.json", "tension_z"}},
-      {"fitdef_missing_csv.json", fit, {kDir + "fitdef_missing_csv.json", "experiments[0]", "'csv'"}},
-      {"fitdef_weight_wrong_type.json", fit, {kDir + "fitdef_weight_wrong_type.json", "experiments[0]", "'weight'"}},
+      {"fitdef_missing_csv.json",
+       fit,
+       {kDir + "fitdef_missing_csv.json", "experiments[0]", "'csv'"}},
+      {"fitdef_weight_wrong_type.json",
+       fit,
+       {kDir + "fitdef_weight_wrong_type.json", "experiments[0]", "'weight'"}},
       {"fitdef_name_wrong_type.json", fit, {kDir + "fitdef_name_wrong_type.json", "'name'"}},
-      {"fitdef_experiments_not_array.json", fit, {kDir + "fitdef_experiments_not_array.json", "'experiments'"}},
+      {"fitdef_experiments_not_array.json",
+       fit,
+       {kDir + "fitdef_experiments_not_array.json", "'experiments'"}},
       {"fitdef_unknown_key.json", fit, {kDir + "fitdef_unknown_key.json", "optimiser"}},
       {"fitdef_bad_range.json", fit, {kDir + "fitdef_bad_range.json", "experiments[0]", "range"}},
-      {"fitdef_value_outside_bounds.json", fit, {kDir + "fitdef_value_outside_bounds.json", "A2", "outside"}},
+      {"fitdef_value_outside_bounds.json",
+       fit,
+       {kDir + "fitdef_value_outside_bounds.json", "A2", "outside"}},
       {"fitdef_bad_setting.json", fit, {kDir + "fitdef_bad_setting.json", "mode"}},
       {"fitdef_not_object.json", fit, {kDir + "fitdef_not_object.json", "object"}},
   };
@@ -184,7 +197,10 @@ std::vector<Case> params_cases() {
   for (const auto& p : ps) {
     std::vector<std::string> e = p.expect;
     e[0] = kDir + p.file + e[0];  // "<file>: /key: "
-    cs.push_back({p.file, {"simulate", "tension_x", "--params", "{in}", "--out", "{out}/curve.csv", "--json"}, e});
+    cs.push_back(
+        {p.file,
+         {"simulate", "tension_x", "--params", "{in}", "--out", "{out}/curve.csv", "--json"},
+         e});
     cs.push_back({p.file, {"export", "--params", "{in}", "--out", "{out}", "--json"}, e});
   }
   return cs;
@@ -195,19 +211,42 @@ std::vector<Case> curve_cases() {
   const std::vector<std::string> fc{"fit-curve", "{in}", "--out", "{out}/result.json", "--json"};
   const auto j = [](const std::string& f) { return kDir + f; };
   return {
-      {"meta_contradicts_unit.csv", fc, {j("meta_contradicts_unit.csv.json: /columns/strain/unit: "), "contradicts the header unit \"%\""}},
-      {"force_no_area.csv", fc, {j("force_no_area.csv:1: column 'force' (2): "), "initial cross-section A0", "--area"}},
-      {"area_negative.csv", fc, {j("area_negative.csv.json: /specimen/area_mm2: "), "must be > 0, got -200"}},
-      {"area_not_number.csv", fc, {j("area_not_number.csv.json: /specimen/area_mm2: "), "must be a number"}},
-      {"gauge_zero.csv", fc, {j("gauge_zero.csv.json: /specimen/gauge_length_mm: "), "must be > 0, got 0"}},
-      {"displacement_no_gauge.csv", fc, {j("displacement_no_gauge.csv:1: column 'displacement' (1): "), "gauge length"}},
-      {"true_stress_compression.csv", fc, {j("true_stress_compression.csv.json: /mode: "), "\"compression\" is not uniaxial"}},
-      {"true_stress_equibiaxial.csv", fc, {j("true_stress_equibiaxial.csv.json: /mode: "), "\"equibiaxial\" is not uniaxial"}},
+      {"meta_contradicts_unit.csv",
+       fc,
+       {j("meta_contradicts_unit.csv.json: /columns/strain/unit: "),
+        "contradicts the header unit \"%\""}},
+      {"force_no_area.csv",
+       fc,
+       {j("force_no_area.csv:1: column 'force' (2): "), "initial cross-section A0", "--area"}},
+      {"area_negative.csv",
+       fc,
+       {j("area_negative.csv.json: /specimen/area_mm2: "), "must be > 0, got -200"}},
+      {"area_not_number.csv",
+       fc,
+       {j("area_not_number.csv.json: /specimen/area_mm2: "), "must be a number"}},
+      {"gauge_zero.csv",
+       fc,
+       {j("gauge_zero.csv.json: /specimen/gauge_length_mm: "), "must be > 0, got 0"}},
+      {"displacement_no_gauge.csv",
+       fc,
+       {j("displacement_no_gauge.csv:1: column 'displacement' (1): "), "gauge length"}},
+      {"true_stress_compression.csv",
+       fc,
+       {j("true_stress_compression.csv.json: /mode: "), "\"compression\" is not uniaxial"}},
+      {"true_stress_equibiaxial.csv",
+       fc,
+       {j("true_stress_equibiaxial.csv.json: /mode: "), "\"equibiaxial\" is not uniaxial"}},
       {"mode_not_string.csv", fc, {j("mode_not_string.csv.json: /mode: "), "must be a string"}},
-      {"strain_below_minus_one.csv", fc, {j("strain_below_minus_one.csv:2: column 'strain' (1): "), "not positive"}},
-      {"width_without_thickness.csv", fc, {j("width_without_thickness.csv.json: /specimen/thickness_mm: "), "go together"}},
+      {"strain_below_minus_one.csv",
+       fc,
+       {j("strain_below_minus_one.csv:2: column 'strain' (1): "), "not positive"}},
+      {"width_without_thickness.csv",
+       fc,
+       {j("width_without_thickness.csv.json: /specimen/thickness_mm: "), "go together"}},
       // Same curve, the option spelling: --area 0 is refused by the option check.
-      {"force_no_area.csv", {"fit-curve", "{in}", "--area", "0", "--out", "{out}/result.json", "--json"}, {"--area"}},
+      {"force_no_area.csv",
+       {"fit-curve", "{in}", "--area", "0", "--out", "{out}/result.json", "--json"},
+       {"--area"}},
       // A CSV path that does not exist.
       {"no_such_file.csv", fc, {j("no_such_file.csv")}},
   };
@@ -215,7 +254,8 @@ std::vector<Case> curve_cases() {
 
 }  // namespace
 
-TEST_CASE("malformed input corpus: exit 2, file and line/field named, no crash, nothing written", "[cli][bad_inputs]") {
+TEST_CASE("malformed input corpus: exit 2, file and line/field named, no crash, nothing written",
+          "[cli][bad_inputs]") {
   const fs::path dir = fs::path(CALIB_SOURCE_DIR) / kDir;
   REQUIRE(fs::is_directory(dir));
   // At least 30 malformed inputs in the corpus folder (a CSV and its metadata JSON are one input).
@@ -240,7 +280,8 @@ TEST_CASE("malformed input corpus: exit 2, file and line/field named, no crash, 
   CHECK(covered >= 45);
 }
 
-TEST_CASE("reader corpus tests/io/bad through calib fit (a definition per CSV)", "[cli][bad_inputs]") {
+TEST_CASE("reader corpus tests/io/bad through calib fit (a definition per CSV)",
+          "[cli][bad_inputs]") {
   const fs::path bad = fs::path(CALIB_SOURCE_DIR) / "tests/io/bad";
   int n = 0;
   for (const auto& entry : fs::directory_iterator(bad)) {
@@ -250,11 +291,14 @@ TEST_CASE("reader corpus tests/io/bad through calib fit (a definition per CSV)",
     const fs::path d = def.path / "def.json";
     std::ofstream(d) << nlohmann::json{{"name", "bad_csv"},
                                        {"experiments",
-                                        {{{"name", "e"}, {"csv", entry.path().string()}, {"specimen", "homogeneous"},
+                                        {{{"name", "e"},
+                                          {"csv", entry.path().string()},
+                                          {"specimen", "homogeneous"},
                                           {"settings", {{"mode", "uniaxial"}}}}}}}
                             .dump();
     const Run r = run_calib({"fit", d.string(), "--out", out.path.string(), "--json"}, io.path);
-    INFO(entry.path().filename().string() << " -> exit " << r.code << " signal " << r.signal << ", stderr: " << r.err);
+    INFO(entry.path().filename().string()
+         << " -> exit " << r.code << " signal " << r.signal << ", stderr: " << r.err);
     CHECK(r.signal == 0);
     CHECK(r.code == 2);
     CHECK(r.out.empty());
@@ -272,8 +316,9 @@ TEST_CASE("fit-definition schema errors name the definition file", "[cli][bad_in
 }
 
 namespace {
-const std::vector<std::string> kSubcommands{"fit-curve", "drucker", "export", "fit", "scale-cords", "validate", "simulate",
-                                            "make-synthetic"};
+const std::vector<std::string> kSubcommands{"fit-curve", "drucker",       "export",
+                                            "fit",       "scale-cords",   "validate",
+                                            "simulate",  "make-synthetic"};
 }
 
 TEST_CASE("every subcommand's --help shows an example", "[cli][help]") {
@@ -301,7 +346,8 @@ TEST_CASE("fit and scale-cords --help show an example", "[cli][help]") {
   }
 }
 
-TEST_CASE("flags: --json prints one JSON object and nothing else, --quiet prints nothing", "[cli][flags]") {
+TEST_CASE("flags: --json prints one JSON object and nothing else, --quiet prints nothing",
+          "[cli][flags]") {
   struct Cmd {
     std::vector<std::string> args;  // "{out}" = a fresh directory
   };
@@ -309,7 +355,8 @@ TEST_CASE("flags: --json prints one JSON object and nothing else, --quiet prints
       {{"fit-curve", "--method", "lsdyna", "experiments/treloar/uniaxial.csv"}},
       {{"drucker", "--A1", "0.5", "--A2", "4.2", "--nu", "0.495"}},
       {{"export", "--A1", "0.5", "--A2", "4.2", "--out", "{out}"}},
-      {{"export", "--A1", "0.5", "--A2", "4.2", "--no-cords", "--format", "openradioss", "--out", "{out}"}},
+      {{"export", "--A1", "0.5", "--A2", "4.2", "--no-cords", "--format", "openradioss", "--out",
+        "{out}"}},
   };
   for (const auto& c : cmds) {
     for (const char* mode : {"--json", "--quiet", "both"}) {
@@ -328,7 +375,8 @@ TEST_CASE("flags: --json prints one JSON object and nothing else, --quiet prints
         CHECK(r.out.empty());
       } else {
         nlohmann::json j;
-        REQUIRE_NOTHROW(j = nlohmann::json::parse(r.out));  // exactly one JSON value, nothing around it
+        REQUIRE_NOTHROW(
+            j = nlohmann::json::parse(r.out));  // exactly one JSON value, nothing around it
         CHECK(j.is_object());
       }
       if (std::string(mode) != "--json") CHECK(r.err.empty());
@@ -336,9 +384,11 @@ TEST_CASE("flags: --json prints one JSON object and nothing else, --quiet prints
   }
 }
 
-TEST_CASE("export writes the OpenRadioss include next to the LS-DYNA and Abaqus cards", "[cli][export]") {
+TEST_CASE("export writes the OpenRadioss include next to the LS-DYNA and Abaqus cards",
+          "[cli][export]") {
   Scratch io, out;
-  const Run r = run_calib({"export", "--A1", "0.5", "--A2", "4.2", "--out", out.path.string(), "--json"}, io.path);
+  const Run r = run_calib(
+      {"export", "--A1", "0.5", "--A2", "4.2", "--out", out.path.string(), "--json"}, io.path);
   INFO(r.err);
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -349,13 +399,16 @@ TEST_CASE("export writes the OpenRadioss include next to the LS-DYNA and Abaqus 
   CHECK(slurp(out.path / "tyre_openradioss.inc").find("/MAT/LAW42/1/1\n") != std::string::npos);
 
   Scratch out2;
-  const Run rc = run_calib({"export", "--A1", "0.5", "--A2", "4.2", "--no-cords", "--out", out2.path.string(), "--json"}, io.path);
+  const Run rc = run_calib(
+      {"export", "--A1", "0.5", "--A2", "4.2", "--no-cords", "--out", out2.path.string(), "--json"},
+      io.path);
   INFO(rc.err);
   REQUIRE(rc.code == 0);
   CHECK(slurp(out2.path / "tyre.k").find("*MAT_CABLE_DISCRETE_BEAM") == std::string::npos);
 }
 
-TEST_CASE("fit-curve converts a force-displacement file with --gauge-length and --area", "[cli][nominal]") {
+TEST_CASE("fit-curve converts a force-displacement file with --gauge-length and --area",
+          "[cli][nominal]") {
   // experiments-like file written here: L0 = 75 mm, A0 = 200 mm^2 -> the Treloar-free check is
   // that the fitted curve is the same as the one fitted to the hand-converted nominal file.
   Scratch io, data;
@@ -372,8 +425,8 @@ TEST_CASE("fit-curve converts a force-displacement file with --gauge-length and 
   }
   fd.close();
   nom.close();
-  const Run a = run_calib({"fit-curve", "--json", "--method", "lsdyna", "--gauge-length", "75", "--area", "200",
-                           (data.path / "fd.csv").string()},
+  const Run a = run_calib({"fit-curve", "--json", "--method", "lsdyna", "--gauge-length", "75",
+                           "--area", "200", (data.path / "fd.csv").string()},
                           io.path);
   INFO(a.err);
   REQUIRE(a.code == 0);
@@ -382,7 +435,8 @@ TEST_CASE("fit-curve converts a force-displacement file with --gauge-length and 
   CHECK(ja["A2"].get<double>() == Approx(A2).epsilon(1e-5));
   REQUIRE(ja["curves"][0]["conversion"].size() == 2);
   CHECK(ja["curves"][0]["conversion"][1]["rule"] == "P = F / A0");
-  const Run b = run_calib({"fit-curve", "--json", "--method", "lsdyna", "--gauge-length", "75", (data.path / "fd.csv").string()},
+  const Run b = run_calib({"fit-curve", "--json", "--method", "lsdyna", "--gauge-length", "75",
+                           (data.path / "fd.csv").string()},
                           io.path);
   CHECK(b.code == 2);
   CHECK(b.err.find("fd.csv:1: column 'load' (2)") != std::string::npos);
@@ -390,7 +444,8 @@ TEST_CASE("fit-curve converts a force-displacement file with --gauge-length and 
 
 TEST_CASE("scale-cords --quiet prints nothing", "[cli][flags]") {
   Scratch io;
-  const Run r = run_calib({"scale-cords", "--fine", "9.365", "--coarse", "28.572", "--quiet"}, io.path);
+  const Run r =
+      run_calib({"scale-cords", "--fine", "9.365", "--coarse", "28.572", "--quiet"}, io.path);
   CHECK(r.code == 0);
   CHECK(r.out.empty());
 }

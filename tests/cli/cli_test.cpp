@@ -42,8 +42,8 @@ RunResult run_calib(const std::string& args) {
   const fs::path dir = fs::temp_directory_path() / ("calib_cli_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path o = dir / "stdout", e = dir / "stderr";
-  const std::string cmd = std::string("cd '") + CALIB_SOURCE_DIR + "' && '" + CALIB_EXE + "' " + args + " > '" +
-                          o.string() + "' 2> '" + e.string() + "'";
+  const std::string cmd = std::string("cd '") + CALIB_SOURCE_DIR + "' && '" + CALIB_EXE + "' " +
+                          args + " > '" + o.string() + "' 2> '" + e.string() + "'";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(o), slurp(e)};
 }
@@ -51,7 +51,8 @@ RunResult run_calib(const std::string& args) {
 // A fresh scratch folder holding P.json, the Table 1 rubber (A1 0.5, A2 4.2), for the
 // subcommands that need a --params file.
 fs::path scratch_with_params(const std::string& tag) {
-  const fs::path out = fs::temp_directory_path() / ("calib_cli_" + tag + "_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("calib_cli_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(out);
   fs::create_directories(out);
   std::ofstream(out / "P.json") << "{\"A1\": 0.5, \"A2\": 4.2}\n";
@@ -73,7 +74,9 @@ std::vector<std::array<double, 2>> read_two_columns(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("fit-curve --method lsdyna on Treloar uniaxial equals an independent linear least squares", "[cli]") {
+TEST_CASE(
+    "fit-curve --method lsdyna on Treloar uniaxial equals an independent linear least squares",
+    "[cli]") {
   // Independent reference: normal equations of P = A phi1 + B phi2, phi1 = 2(l - l^-2),
   // phi2 = 2(1 - l^-3) (formulations.md 1.4), solved by Cramer's rule.
   double s11 = 0, s12 = 0, s22 = 0, b1 = 0, b2 = 0;
@@ -85,7 +88,8 @@ TEST_CASE("fit-curve --method lsdyna on Treloar uniaxial equals an independent l
   const double A = (b1 * s22 - b2 * s12) / det, B = (s11 * b2 - s12 * b1) / det;
 
   for (const char* method : {"lsdyna", "ceres"}) {
-    const RunResult r = run_calib(std::string("fit-curve --json --method ") + method + " experiments/treloar/uniaxial.csv");
+    const RunResult r = run_calib(std::string("fit-curve --json --method ") + method +
+                                  " experiments/treloar/uniaxial.csv");
     INFO(method << ": " << r.err);
     REQUIRE(r.exit_code == 0);
     const auto j = nlohmann::json::parse(r.out);
@@ -147,8 +151,8 @@ TEST_CASE("drucker verdicts match the closed-form limits", "[cli]") {
   {
     const auto j = nlohmann::json::parse(run_calib("drucker --json --A1 0.5 --A2 4.2").out);
     CHECK(j["stable"].get<bool>());
-    for (const char* k : {"uniaxial_tension", "uniaxial_compression", "equibiaxial_tension", "equibiaxial_compression",
-                          "planar_tension", "planar_compression"})
+    for (const char* k : {"uniaxial_tension", "uniaxial_compression", "equibiaxial_tension",
+                          "equibiaxial_compression", "planar_tension", "planar_compression"})
       CHECK(j[k].is_null());
   }
   {
@@ -158,8 +162,10 @@ TEST_CASE("drucker verdicts match the closed-form limits", "[cli]") {
     REQUIRE(r.exit_code == 0);
     const auto j = nlohmann::json::parse(r.out);
     CHECK_FALSE(j["stable"].get<bool>());
-    CHECK(j["equibiaxial_tension"].get<double>() == Approx(std::pow(6.9 / 0.3, 0.25) - 1.0).margin(1e-5));
-    CHECK(j["uniaxial_compression"].get<double>() == Approx(std::sqrt(0.3 / 6.9) - 1.0).margin(1e-5));
+    CHECK(j["equibiaxial_tension"].get<double>() ==
+          Approx(std::pow(6.9 / 0.3, 0.25) - 1.0).margin(1e-5));
+    CHECK(j["uniaxial_compression"].get<double>() ==
+          Approx(std::sqrt(0.3 / 6.9) - 1.0).margin(1e-5));
     CHECK(j["uniaxial_tension"].is_null());  // the tension factor turns only at l ~ 11.5 > 10
   }
 }
@@ -167,7 +173,8 @@ TEST_CASE("drucker verdicts match the closed-form limits", "[cli]") {
 TEST_CASE("bad CSV files give exit code 2, a message naming the file, and write nothing", "[cli]") {
   const fs::path bad = fs::path(CALIB_SOURCE_DIR) / "tests/io/bad";
   REQUIRE(fs::exists(bad));
-  const fs::path outdir = fs::temp_directory_path() / ("calib_cli_out_" + std::to_string(::getpid()));
+  const fs::path outdir =
+      fs::temp_directory_path() / ("calib_cli_out_" + std::to_string(::getpid()));
   fs::remove_all(outdir);
   fs::create_directories(outdir);
   int n = 0;
@@ -191,16 +198,20 @@ TEST_CASE("bad CSV files give exit code 2, a message naming the file, and write 
 
 TEST_CASE("bad options give exit code 2", "[cli]") {
   CHECK(run_calib("fit-curve --A1-bounds 1,0 experiments/treloar/uniaxial.csv").exit_code == 2);
-  CHECK(run_calib("fit-curve --method lsdyna --mode planar experiments/treloar/pure_shear.csv").exit_code == 2);
+  CHECK(run_calib("fit-curve --method lsdyna --mode planar experiments/treloar/pure_shear.csv")
+            .exit_code == 2);
   CHECK(run_calib("fit-curve --mode sideways experiments/treloar/uniaxial.csv").exit_code == 2);
   CHECK(run_calib("drucker --A1 0.5").exit_code == 2);
   CHECK(run_calib("no-such-command").exit_code == 2);
 }
 
-TEST_CASE("export writes cards that read back to the same numbers, and nothing on bad input", "[cli]") {
-  const fs::path out = fs::temp_directory_path() / ("calib_cli_export_" + std::to_string(::getpid()));
+TEST_CASE("export writes cards that read back to the same numbers, and nothing on bad input",
+          "[cli]") {
+  const fs::path out =
+      fs::temp_directory_path() / ("calib_cli_export_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  const RunResult r = run_calib("export --json --A1 0.5 --A2 4.2 --nu 0.495 --plate --out '" + out.string() + "'");
+  const RunResult r =
+      run_calib("export --json --A1 0.5 --A2 4.2 --nu 0.495 --plate --out '" + out.string() + "'");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const auto k = calib::io::parse_lsdyna_keyword(slurp(out / "tyre.k"), "tyre.k");
@@ -223,7 +234,8 @@ TEST_CASE("export writes cards that read back to the same numbers, and nothing o
   CHECK((*inp.materials[0].mooney_rivlin)[2] == Approx(3.0 * 0.01 / (9.4 * 1.495)).epsilon(1e-9));
 
   const fs::path out2 = out / "bad";
-  CHECK(run_calib("export --A1 0.5 --A2 4.2 --nu 0.7 --out '" + out2.string() + "'").exit_code == 2);
+  CHECK(run_calib("export --A1 0.5 --A2 4.2 --nu 0.7 --out '" + out2.string() + "'").exit_code ==
+        2);
   CHECK_FALSE(fs::exists(out2 / "tyre.k"));
   fs::remove_all(out);
 }
@@ -235,20 +247,23 @@ TEST_CASE("validate runs each case in its own orientation unless --plane is give
   // flat face down (38.0 %). 0.001 ms: a model build and a few steps, enough to read the setup.
   const fs::path out = scratch_with_params("validate");
   auto plane = [&](const std::string& args) {
-    const RunResult r = run_calib("validate " + args + " --params '" + (out / "P.json").string() + "' --t-end 0.001 --no-vtu --json --out '" +
-                                  (out / "run").string() + "'");
+    const RunResult r =
+        run_calib("validate " + args + " --params '" + (out / "P.json").string() +
+                  "' --t-end 0.001 --no-vtu --json --out '" + (out / "run").string() + "'");
     INFO(args << ": " << r.err);
     REQUIRE(r.exit_code == 0);
     return nlohmann::json::parse(r.out)["plane"].get<std::string>();
   };
-  CHECK(plane("full-scale") == "depth");           // PlateImpactSetup::full_scale()
-  CHECK(plane("plate-impact") == "width");         // PlateImpactSetup::paper()
+  CHECK(plane("full-scale") == "depth");    // PlateImpactSetup::full_scale()
+  CHECK(plane("plate-impact") == "width");  // PlateImpactSetup::paper()
   CHECK(plane("full-scale --plane width") == "width");
   CHECK(plane("plate-impact --plane depth") == "depth");
   fs::remove_all(out);
 }
 
-TEST_CASE("validate --deck-only writes the run's LS-DYNA deck and nothing else, and refuses --study", "[cli]") {
+TEST_CASE(
+    "validate --deck-only writes the run's LS-DYNA deck and nothing else, and refuses --study",
+    "[cli]") {
   // The deck is the model of the run the options describe (specimens/decks.hpp
   // lsdyna_plate_impact_deck, checked card by card in tests/specimens/deck_export_test.cpp); here:
   // the options reach it, full-scale gets the cords scaled by Eq. 6, and --deck-only simulates
@@ -266,11 +281,14 @@ TEST_CASE("validate --deck-only writes the run's LS-DYNA deck and nothing else, 
         if (n++ == skip) return line;
     return std::string();
   };
-  auto field = [](const std::string& c, int i) { return std::stod(c.substr(std::size_t(10 * i), 10)); };
+  auto field = [](const std::string& c, int i) {
+    return std::stod(c.substr(std::size_t(10 * i), 10));
+  };
 
   const fs::path run = out / "ribbon";
-  const RunResult r = run_calib("validate plate-impact --deck-only --velocity 95 --friction 0.6 --json" + params + " --out '" +
-                                run.string() + "'");
+  const RunResult r =
+      run_calib("validate plate-impact --deck-only --velocity 95 --friction 0.6 --json" + params +
+                " --out '" + run.string() + "'");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -287,23 +305,29 @@ TEST_CASE("validate --deck-only writes the run's LS-DYNA deck and nothing else, 
   const std::string v = card(deck, "INITIAL_VELOCITY", 1);
   CHECK(std::hypot(field(v, 0), field(v, 1), field(v, 2)) == Approx(95.0).epsilon(1e-6));
 
-  // Full scale: cords scaled by beta = 28.572 / 9.365 (Eq. 6, as calib scale-cords), flat face down.
+  // Full scale: cords scaled by beta = 28.572 / 9.365 (Eq. 6, as calib scale-cords), flat face
+  // down.
   const fs::path fsr = out / "full";
-  REQUIRE(run_calib("validate full-scale --deck-only --quiet" + params + " --out '" + fsr.string() + "'").exit_code == 0);
+  REQUIRE(run_calib("validate full-scale --deck-only --quiet" + params + " --out '" + fsr.string() +
+                    "'")
+              .exit_code == 0);
   const std::string full_deck = slurp(fsr / "full_scale.k");
-  const auto cards = calib::io::parse_lsdyna_keyword(full_deck.substr(0, full_deck.find("*TITLE")) + "*END\n");
+  const auto cards =
+      calib::io::parse_lsdyna_keyword(full_deck.substr(0, full_deck.find("*TITLE")) + "*END\n");
   REQUIRE(cards.cord_section);
   CHECK(cards.cord_section->ca == Approx(3.0 * 28.572 / 9.365).epsilon(1e-6));
 
   // export-deck points there instead of calling the case an unknown test.
-  const RunResult e = run_calib("export-deck plate-impact" + params + " --out '" + (out / "e").string() + "'");
+  const RunResult e =
+      run_calib("export-deck plate-impact" + params + " --out '" + (out / "e").string() + "'");
   CHECK(e.exit_code == 2);
   CHECK(e.err.find("validate plate-impact") != std::string::npos);
   CHECK(e.err.find("--deck-only") != std::string::npos);
 
   // Not with a study (several runs, several models): exit 2, nothing written.
   const fs::path bad = out / "study";
-  const RunResult s = run_calib("validate plate-impact --deck-only --study all --json" + params + " --out '" + bad.string() + "'");
+  const RunResult s = run_calib("validate plate-impact --deck-only --study all --json" + params +
+                                " --out '" + bad.string() + "'");
   CHECK(s.exit_code == 2);
   CHECK(s.out.empty());
   CHECK(s.err.find("--deck-only") != std::string::npos);
@@ -311,15 +335,19 @@ TEST_CASE("validate --deck-only writes the run's LS-DYNA deck and nothing else, 
   fs::remove_all(out);
 }
 
-TEST_CASE("validate --angle outside 0 to 90 deg gives exit code 2 naming the option, and writes nothing", "[cli]") {
+TEST_CASE(
+    "validate --angle outside 0 to 90 deg gives exit code 2 naming the option, and writes nothing",
+    "[cli]") {
   // --angle sets PlateImpactSetup::angle_deg (between the ribbon's long axis and the plate); the
   // rule is 0 < angle <= 90. The check comes before the parameter file is read and before any
   // output, so a bad value leaves the --out directory absent and stdout empty (--json).
   const fs::path out = scratch_with_params("validate_angle");
-  const std::string common = " --params '" + (out / "P.json").string() + "' --t-end 0.001 --no-vtu --json --out '";
+  const std::string common =
+      " --params '" + (out / "P.json").string() + "' --t-end 0.001 --no-vtu --json --out '";
   for (const char* bad : {"0", "-30", "90.5", "180", "nan"}) {
     const fs::path run = out / ("bad_" + std::string(bad));
-    const RunResult r = run_calib(std::string("validate plate-impact --angle ") + bad + common + run.string() + "'");
+    const RunResult r = run_calib(std::string("validate plate-impact --angle ") + bad + common +
+                                  run.string() + "'");
     INFO("--angle " << bad << " -> exit " << r.exit_code << ", stderr: " << r.err);
     CHECK(r.exit_code == 2);
     CHECK(r.out.empty());
@@ -327,29 +355,38 @@ TEST_CASE("validate --angle outside 0 to 90 deg gives exit code 2 naming the opt
     CHECK(r.err.find("0 < angle <= 90") != std::string::npos);
     CHECK_FALSE(fs::exists(run));
   }
-  CHECK(run_calib("validate full-scale --angle 0" + common + (out / "bad_fs").string() + "'").exit_code == 2);
+  CHECK(run_calib("validate full-scale --angle 0" + common + (out / "bad_fs").string() + "'")
+            .exit_code == 2);
   // A good value reaches the setup and is reported (result.json / --json: angle_deg; report.md).
   for (const char* good : {"60", "90"}) {
     const fs::path run = out / ("good_" + std::string(good));
-    const RunResult r = run_calib(std::string("validate plate-impact --angle ") + good + common + run.string() + "'");
+    const RunResult r = run_calib(std::string("validate plate-impact --angle ") + good + common +
+                                  run.string() + "'");
     INFO("--angle " << good << ": " << r.err);
     REQUIRE(r.exit_code == 0);
     CHECK(nlohmann::json::parse(r.out)["angle_deg"].get<double>() == std::stod(good));
-    CHECK(slurp(run / "report.md").find(std::string("at ") + good + ".0 deg to the plate") != std::string::npos);
+    CHECK(slurp(run / "report.md").find(std::string("at ") + good + ".0 deg to the plate") !=
+          std::string::npos);
   }
   // The default is 30 deg to the plate.
-  const RunResult d = run_calib("validate plate-impact" + common + (out / "default").string() + "'");
+  const RunResult d =
+      run_calib("validate plate-impact" + common + (out / "default").string() + "'");
   REQUIRE(d.exit_code == 0);
   CHECK(nlohmann::json::parse(d.out)["angle_deg"].get<double>() == 30.0);
   fs::remove_all(out);
 }
 
-TEST_CASE("simulate --friction reaches the walls of a compression specimen and refuses a negative value", "[cli][long]") {
+TEST_CASE(
+    "simulate --friction reaches the walls of a compression specimen and refuses a negative value",
+    "[cli][long]") {
   // --friction sets Setup::friction (the rigid walls' Coulomb coefficient, [KM07] section 5's
   // 0.778 by default). The setup echoed in --json must carry it, and a frictionless prism must be
-  // softer than the paper's at 30 % (the walls no longer hold the end faces: the Fig. 8 barrel goes).
+  // softer than the paper's at 30 % (the walls no longer hold the end faces: the Fig. 8 barrel
+  // goes).
   const fs::path out = scratch_with_params("friction");
-  const std::string common = "simulate compression_prism --cords none --points 21 --json --params '" + (out / "P.json").string() + "'";
+  const std::string common =
+      "simulate compression_prism --cords none --points 21 --json --params '" +
+      (out / "P.json").string() + "'";
   const RunResult bad = run_calib(common + " --friction -0.1");
   CHECK(bad.exit_code == 2);
   CHECK(bad.out.empty());
@@ -364,7 +401,8 @@ TEST_CASE("simulate --friction reaches the walls of a compression specimen and r
     const auto y = column("stress");
     for (std::size_t i = 1; i < x.size(); ++i)
       if (x[i].get<double>() >= 0.3) {
-        const double t = (0.3 - x[i - 1].get<double>()) / (x[i].get<double>() - x[i - 1].get<double>());
+        const double t =
+            (0.3 - x[i - 1].get<double>()) / (x[i].get<double>() - x[i - 1].get<double>());
         return y[i - 1].get<double>() + t * (y[i].get<double>() - y[i - 1].get<double>());
       }
     return std::nan("");
@@ -380,14 +418,15 @@ TEST_CASE("simulate --friction reaches the walls of a compression specimen and r
   fs::remove_all(out);
 }
 
-TEST_CASE("simulate --out writes the curve CSV and its metadata with the numbers of --json", "[cli]") {
+TEST_CASE("simulate --out writes the curve CSV and its metadata with the numbers of --json",
+          "[cli]") {
   // calib simulate's success path (cmd_simulate.cpp: run, CSV, metadata, JSON) on the cheapest
   // full run, the rubber-only gas gun ([KM07] section 5: 0.385 kg at 50 m/s on the prism; ~0.6 s
   // in Release). Not labelled long, so the sanitizer phase reaches this path too (tests/README.md).
   const fs::path out = scratch_with_params("simulate_out");
   const std::string csv = (out / "gas_gun.csv").string();
-  const RunResult r = run_calib("simulate gas_gun --cords none --points 41 --json --params '" + (out / "P.json").string() +
-                                "' --out '" + csv + "'");
+  const RunResult r = run_calib("simulate gas_gun --cords none --points 41 --json --params '" +
+                                (out / "P.json").string() + "' --out '" + csv + "'");
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["ok"] == true);
@@ -409,7 +448,8 @@ TEST_CASE("simulate --out writes the curve CSV and its metadata with the numbers
   REQUIRE(header.size() == cols.size());
   REQUIRE(rows.size() >= 41);
   for (std::size_t k = 0; k < cols.size(); ++k) {
-    CHECK(header[k] == cols[k]["name"].get<std::string>() + " [" + cols[k]["unit"].get<std::string>() + "]");
+    CHECK(header[k] ==
+          cols[k]["name"].get<std::string>() + " [" + cols[k]["unit"].get<std::string>() + "]");
     REQUIRE(cols[k]["values"].size() == rows.size());
     for (std::size_t i = 0; i < rows.size(); ++i) {
       REQUIRE(rows[i].size() == cols.size());
@@ -426,7 +466,8 @@ TEST_CASE("simulate --out writes the curve CSV and its metadata with the numbers
     FAIL("no column " << name);
     return cols.size();
   };
-  const std::size_t load = column_of("load", "kN"), disp = column_of("displacement", "mm"), vel = column_of("velocity", "m/s");
+  const std::size_t load = column_of("load", "kN"), disp = column_of("displacement", "mm"),
+                    vel = column_of("velocity", "m/s");
   // The metadata beside it says what made it: a simulation, its setup and its parameters.
   std::ifstream min(csv + ".json");
   REQUIRE(min.good());
@@ -476,7 +517,8 @@ DeckMesh read_deck_mesh(const std::string& deck) {
     }
     const auto i8 = [&](int k) { return std::stol(line.substr(std::size_t(8 * k), 8)); };
     if (kw == "*NODE") {
-      m.nodes[i8(0)] = {std::stod(line.substr(8, 16)), std::stod(line.substr(24, 16)), std::stod(line.substr(40, 16))};
+      m.nodes[i8(0)] = {std::stod(line.substr(8, 16)), std::stod(line.substr(24, 16)),
+                        std::stod(line.substr(40, 16))};
     } else if (kw == "*ELEMENT_SOLID") {
       std::array<long, 8> h{};
       for (int k = 0; k < 8; ++k) h[std::size_t(k)] = i8(k + 2);
@@ -491,7 +533,8 @@ DeckMesh read_deck_mesh(const std::string& deck) {
 // Volume of a trilinear hex (LS-DYNA node order): the integral of det J over [-1,1]^3 by 2x2x2
 // Gauss points, exact because det J of a trilinear map has degree <= 2 in each coordinate.
 double hex_volume(const DeckMesh& m, const std::array<long, 8>& h) {
-  static constexpr int s[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
+  static constexpr int s[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                                  {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
   const double g = 1.0 / std::sqrt(3.0);
   double v = 0.0;
   for (int q = 0; q < 8; ++q) {
@@ -506,7 +549,8 @@ double hex_volume(const DeckMesh& m, const std::array<long, 8>& h) {
         for (int c = 0; c < 3; ++c) J[c][d] += X[std::size_t(c)] * dN;
       }
     }
-    v += J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+    v += J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+         J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
          J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
   }
   return v;
@@ -521,7 +565,8 @@ double rubber_volume(const DeckMesh& m) {
 // The mass LS-DYNA gives the mesh with these cards: RO x hex volumes (MAT_027) plus, per
 // cable, RO x VOL (MAT_071 on SECTION_BEAM ELFORM 6, formulations.md 3.2).
 double card_mass(const calib::io::LsDynaDeck& cards, const DeckMesh& m) {
-  return cards.rubber->ro * rubber_volume(m) + cards.cord->ro * cards.cord_section->vol * double(m.beams);
+  return cards.rubber->ro * rubber_volume(m) +
+         cards.cord->ro * cards.cord_section->vol * double(m.beams);
 }
 
 // A two-parameter fit on the closed-form homogeneous specimen (no FE: about a second), with
@@ -534,22 +579,30 @@ fs::path small_fit(const fs::path& dir) {
   csv << "stretch,nominal_stress_MPa\n";
   for (int k = 0; k <= 20; ++k) {
     const double l = 1.0 + 0.05 * k;
-    csv << l << "," << 2.0 * (l - 1.0 / (l * l)) * (0.5 + 4.2 / l) << "\n";  // incompressible MR, formulations.md 1.4
+    csv << l << "," << 2.0 * (l - 1.0 / (l * l)) * (0.5 + 4.2 / l)
+        << "\n";  // incompressible MR, formulations.md 1.4
   }
   const nlohmann::json def{
       {"name", "cards_fit"},
       {"material", {{"form", "split"}, {"rho0", 1.1e-3}}},
       {"parameters",
-       {{"A1", {{"value", 0.3}, {"free", true}}}, {"A2", {{"value", 4.0}, {"free", true}}}, {"cord_area", {{"value", 2.5}, {"free", false}}}}},
+       {{"A1", {{"value", 0.3}, {"free", true}}},
+        {"A2", {{"value", 4.0}, {"free", true}}},
+        {"cord_area", {{"value", 2.5}, {"free", false}}}}},
       {"experiments",
-       nlohmann::json::array({{{"name", "u"}, {"csv", "u.csv"}, {"specimen", "homogeneous"}, {"settings", {{"mode", "uniaxial"}, {"compressible", false}}}}})}};
+       nlohmann::json::array({{{"name", "u"},
+                               {"csv", "u.csv"},
+                               {"specimen", "homogeneous"},
+                               {"settings", {{"mode", "uniaxial"}, {"compressible", false}}}}})}};
   std::ofstream(dir / "def.json") << def.dump(2);
   return dir / "def.json";
 }
 
 }  // namespace
 
-TEST_CASE("fit and export --params params.json write the same cards, whose mass on tension_x is rho0 V", "[cli][cards]") {
+TEST_CASE(
+    "fit and export --params params.json write the same cards, whose mass on tension_x is rho0 V",
+    "[cli][cards]") {
   // The cards' r and VOL are those of the tension_x specimen with the fitted material
   // (calib/fit/report.hpp card_cords), in `calib fit` and in `calib export` alike. Checked
   // against the tension_x deck of `calib export-deck` with the same params.json: its mesh gives
@@ -559,20 +612,23 @@ TEST_CASE("fit and export --params params.json write the same cards, whose mass 
   // would be 0 there (RO = rho0), 1/(1 + r) = 0.68 of what export wrote.
   const fs::path out = scratch_with_params("cards_fit");
   const fs::path def = small_fit(out / "def");
-  const RunResult f = run_calib("fit '" + def.string() + "' --quiet --out '" + (out / "fit").string() + "'");
+  const RunResult f =
+      run_calib("fit '" + def.string() + "' --quiet --out '" + (out / "fit").string() + "'");
   INFO(f.err);
   REQUIRE(f.exit_code == 0);
   const fs::path params = out / "fit" / "params.json";
-  const RunResult e = run_calib("export --params '" + params.string() + "' --json --out '" + (out / "export").string() + "'");
+  const RunResult e = run_calib("export --params '" + params.string() + "' --json --out '" +
+                                (out / "export").string() + "'");
   INFO(e.err);
   REQUIRE(e.exit_code == 0);
-  const RunResult d = run_calib("export-deck tension_x --format lsdyna --quiet --params '" + params.string() + "' --out '" +
-                                (out / "deck").string() + "'");
+  const RunResult d = run_calib("export-deck tension_x --format lsdyna --quiet --params '" +
+                                params.string() + "' --out '" + (out / "deck").string() + "'");
   INFO(d.err);
   REQUIRE(d.exit_code == 0);
 
   const auto fit_k = calib::io::parse_lsdyna_keyword(slurp(out / "fit" / "tyre.k"), "fit/tyre.k");
-  const auto exp_k = calib::io::parse_lsdyna_keyword(slurp(out / "export" / "tyre.k"), "export/tyre.k");
+  const auto exp_k =
+      calib::io::parse_lsdyna_keyword(slurp(out / "export" / "tyre.k"), "export/tyre.k");
   REQUIRE(fit_k.rubber);
   REQUIRE(fit_k.cord);
   REQUIRE(fit_k.cord_section);
@@ -583,11 +639,15 @@ TEST_CASE("fit and export --params params.json write the same cards, whose mass 
   CHECK(fit_k.cord->ro == fit_k.rubber->ro);
   CHECK(fit_k.cord_section->vol == exp_k.cord_section->vol);
   CHECK(fit_k.cord_section->ca == Approx(2.5).epsilon(1e-12));
-  const auto fit_inp = calib::io::parse_abaqus_inp(slurp(out / "fit" / "tyre_abaqus.inp"), "fit/tyre_abaqus.inp");
-  const auto exp_inp = calib::io::parse_abaqus_inp(slurp(out / "export" / "tyre_abaqus.inp"), "export/tyre_abaqus.inp");
+  const auto fit_inp =
+      calib::io::parse_abaqus_inp(slurp(out / "fit" / "tyre_abaqus.inp"), "fit/tyre_abaqus.inp");
+  const auto exp_inp = calib::io::parse_abaqus_inp(slurp(out / "export" / "tyre_abaqus.inp"),
+                                                   "export/tyre_abaqus.inp");
   REQUIRE(fit_inp.materials.size() == exp_inp.materials.size());
-  for (std::size_t k = 0; k < fit_inp.materials.size(); ++k) CHECK(*fit_inp.materials[k].density == *exp_inp.materials[k].density);
-  CHECK(*fit_inp.materials[0].density == Approx(fit_k.rubber->ro).epsilon(1e-5));  // .k keeps 6 digits, .inp all
+  for (std::size_t k = 0; k < fit_inp.materials.size(); ++k)
+    CHECK(*fit_inp.materials[k].density == *exp_inp.materials[k].density);
+  CHECK(*fit_inp.materials[0].density ==
+        Approx(fit_k.rubber->ro).epsilon(1e-5));  // .k keeps 6 digits, .inp all
   // The comments state r and where it comes from.
   const std::string ktext = slurp(out / "fit" / "tyre.k");
   CHECK(ktext.find("RO = rho0/(1+r)") != std::string::npos);
@@ -595,7 +655,8 @@ TEST_CASE("fit and export --params params.json write the same cards, whose mass 
 
   const std::string deck = slurp(out / "deck" / "tension_x.k");
   const DeckMesh mesh = read_deck_mesh(deck);
-  const auto deck_cards = calib::io::parse_lsdyna_keyword(deck.substr(0, deck.find("*TITLE")) + "*END\n", "tension_x.k");
+  const auto deck_cards = calib::io::parse_lsdyna_keyword(
+      deck.substr(0, deck.find("*TITLE")) + "*END\n", "tension_x.k");
   REQUIRE(mesh.hexes.size() > 0);
   REQUIRE(mesh.beams > 0);
   const double V = rubber_volume(mesh);
@@ -604,7 +665,8 @@ TEST_CASE("fit and export --params params.json write the same cards, whose mass 
   const double r = double(mesh.beams) * deck_cards.cord_section->vol / V;
   const double r_json = nlohmann::json::parse(e.out)["volume_fraction"].get<double>();
   CHECK(r_json == Approx(r).epsilon(1e-6));
-  CHECK(r == Approx(0.567 * 2.5 / 3.0).epsilon(0.005));  // [KM07] section 4's 0.567 at CA = 3 mm^2, scaled by CA
+  CHECK(r == Approx(0.567 * 2.5 / 3.0)
+                 .epsilon(0.005));  // [KM07] section 4's 0.567 at CA = 3 mm^2, scaled by CA
   // 1e-6: RO is written with 6 significant digits (cards.hpp format_real), 7.46e-4 here, so
   // it is within 0.5e-9 / 7.46e-4 = 6.7e-7 of rho0/(1+r); VOL (fixed notation) within 5e-8.
   // A massless cord (VOL = 0) is 1/(1 + r) = 0.68 of it, a density of another r >= 1 %.
@@ -614,39 +676,46 @@ TEST_CASE("fit and export --params params.json write the same cards, whose mass 
   fs::remove_all(out);
 }
 
-TEST_CASE("export and export-deck read --format the same way: a comma list, repeated, a bad entry is exit 2", "[cli][cards]") {
+TEST_CASE(
+    "export and export-deck read --format the same way: a comma list, repeated, a bad entry is "
+    "exit 2",
+    "[cli][cards]") {
   const fs::path out = scratch_with_params("cards_format");
   const std::string params = " --params '" + (out / "P.json").string() + "'";
   auto files_of = [](const RunResult& r) {
     std::vector<std::string> names;
     const auto j = nlohmann::json::parse(r.out);
-    for (const auto& f : j["files"]) names.push_back(fs::path(f.get<std::string>()).filename().string());
+    for (const auto& f : j["files"])
+      names.push_back(fs::path(f.get<std::string>()).filename().string());
     std::sort(names.begin(), names.end());
     return names;
   };
   for (const char* spelling : {"lsdyna,abaqus", "lsdyna --format abaqus", "abaqus,lsdyna,abaqus"}) {
     INFO("export --format " << spelling);
-    const RunResult r = run_calib(std::string("export --json --format ") + spelling + params + " --out '" + (out / "e").string() + "'");
+    const RunResult r = run_calib(std::string("export --json --format ") + spelling + params +
+                                  " --out '" + (out / "e").string() + "'");
     REQUIRE(r.exit_code == 0);
     CHECK(files_of(r) == std::vector<std::string>{"tyre.k", "tyre_abaqus.inp"});
     fs::remove_all(out / "e");
   }
   for (const char* spelling : {"lsdyna,calculix", "lsdyna --format calculix", "calculix,lsdyna"}) {
     INFO("export-deck --format " << spelling);
-    const RunResult r = run_calib(std::string("export-deck tension_y --json --format ") + spelling + params + " --out '" +
-                                  (out / "d").string() + "'");
+    const RunResult r = run_calib(std::string("export-deck tension_y --json --format ") + spelling +
+                                  params + " --out '" + (out / "d").string() + "'");
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
     CHECK(files_of(r) == std::vector<std::string>{"tension_y.inp", "tension_y.k"});
     fs::remove_all(out / "d");
   }
   // The positional test name after --format is not taken for a format.
-  const RunResult pos = run_calib("export-deck --format calculix tension_y --json" + params + " --out '" + (out / "p").string() + "'");
+  const RunResult pos = run_calib("export-deck --format calculix tension_y --json" + params +
+                                  " --out '" + (out / "p").string() + "'");
   INFO(pos.err);
   REQUIRE(pos.exit_code == 0);
   CHECK(files_of(pos) == std::vector<std::string>{"tension_y.inp"});
   // A bad entry: exit 2, the message names the option and the entry, nothing written.
-  for (const std::string cmd : {"export --json --format lsdyna,nastran", "export-deck tension_y --json --format lsdyna,nastran"}) {
+  for (const std::string cmd : {"export --json --format lsdyna,nastran",
+                                "export-deck tension_y --json --format lsdyna,nastran"}) {
     INFO(cmd);
     const RunResult r = run_calib(cmd + params + " --out '" + (out / "bad").string() + "'");
     CHECK(r.exit_code == 2);
@@ -656,17 +725,23 @@ TEST_CASE("export and export-deck read --format the same way: a comma list, repe
     CHECK_FALSE(fs::exists(out / "bad"));
   }
   // Impacts: the default is LS-DYNA only; calculix asked for explicitly is refused.
-  const RunResult imp = run_calib("export-deck gas_gun --json" + params + " --out '" + (out / "i").string() + "'");
+  const RunResult imp =
+      run_calib("export-deck gas_gun --json" + params + " --out '" + (out / "i").string() + "'");
   REQUIRE(imp.exit_code == 0);
   CHECK(files_of(imp) == std::vector<std::string>{"gas_gun.k"});
-  CHECK(run_calib("export-deck gas_gun --format lsdyna,calculix" + params + " --out '" + (out / "i2").string() + "'").exit_code == 2);
+  CHECK(run_calib("export-deck gas_gun --format lsdyna,calculix" + params + " --out '" +
+                  (out / "i2").string() + "'")
+            .exit_code == 2);
   fs::remove_all(out);
 }
 
-TEST_CASE("export --rubber-id and --unit-id reach the OpenRadioss include, which says how to include it", "[cli][cards]") {
+TEST_CASE(
+    "export --rubber-id and --unit-id reach the OpenRadioss include, which says how to include it",
+    "[cli][cards]") {
   const fs::path out = scratch_with_params("cards_radioss");
   const std::string params = " --params '" + (out / "P.json").string() + "'";
-  const RunResult r = run_calib("export --quiet --rubber-id 7 --cord-id 8 --unit-id 12" + params + " --out '" + (out / "a").string() + "'");
+  const RunResult r = run_calib("export --quiet --rubber-id 7 --cord-id 8 --unit-id 12" + params +
+                                " --out '" + (out / "a").string() + "'");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const std::string inc = slurp(out / "a" / "tyre_openradioss.inc");
@@ -690,7 +765,9 @@ TEST_CASE("export --rubber-id and --unit-id reach the OpenRadioss include, which
   CHECK(k.cord->mid == 8);
 
   // --unit-id 0: no /UNIT; the material header has no unit id.
-  REQUIRE(run_calib("export --quiet --format openradioss --unit-id 0" + params + " --out '" + (out / "b").string() + "'").exit_code == 0);
+  REQUIRE(run_calib("export --quiet --format openradioss --unit-id 0" + params + " --out '" +
+                    (out / "b").string() + "'")
+              .exit_code == 0);
   const std::string inc0 = slurp(out / "b" / "tyre_openradioss.inc");
   const auto rad0 = calib::io::parse_radioss(inc0, "tyre_openradioss.inc");
   CHECK_FALSE(rad0.unit);
@@ -702,11 +779,13 @@ TEST_CASE("export --rubber-id and --unit-id reach the OpenRadioss include, which
   CHECK(said.find("/BEGIN input units must be g mm ms") != std::string::npos);
 
   // Clashing material ids: exit 2 naming the options, nothing written.
-  const RunResult bad = run_calib("export --rubber-id 2" + params + " --out '" + (out / "c").string() + "'");
+  const RunResult bad =
+      run_calib("export --rubber-id 2" + params + " --out '" + (out / "c").string() + "'");
   CHECK(bad.exit_code == 2);
   CHECK(bad.err.find("--cord-id") != std::string::npos);
   CHECK_FALSE(fs::exists(out / "c"));
-  CHECK(run_calib("export --unit-id -1" + params + " --out '" + (out / "c").string() + "'").exit_code == 2);
+  CHECK(run_calib("export --unit-id -1" + params + " --out '" + (out / "c").string() + "'")
+            .exit_code == 2);
   fs::remove_all(out);
 }
 
@@ -721,13 +800,16 @@ std::vector<double> json_column(const nlohmann::json& j, const std::string& name
 
 }  // namespace
 
-TEST_CASE("simulate flags a deliberately dynamic run as not quasi-static, with the strain, in --json and in text",
-          "[cli][quasi_static]") {
+TEST_CASE(
+    "simulate flags a deliberately dynamic run as not quasi-static, with the strain, in --json and "
+    "in text",
+    "[cli][quasi_static]") {
   // tension_x at 20 m/s with a 0.02 ms ramp (Setup::fast: 5 m/s over 4 bar-wave transits):
   // specimens::RunStats::verdict trips on kinetic / internal energy at the first output point of
   // its window (10 % of the 20 % run, tests/specimens/quasi_static_guard_test.cpp).
   const fs::path out = scratch_with_params("quasi_static");
-  const std::string args = "simulate tension_x --speed 20 --ramp-time 0.02 --points 41 --params '" + (out / "P.json").string() + "'";
+  const std::string args = "simulate tension_x --speed 20 --ramp-time 0.02 --points 41 --params '" +
+                           (out / "P.json").string() + "'";
   const RunResult r = run_calib(args + " --json");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
@@ -746,7 +828,8 @@ TEST_CASE("simulate flags a deliberately dynamic run as not quasi-static, with t
   CHECK(text.exit_code == 0);
   CHECK(text.err.find("quasi-static: NO from strain") != std::string::npos);
   // The same test at Setup::fast's own loading is quasi-static (no false alarm).
-  const RunResult fast = run_calib("simulate tension_x --points 41 --json --params '" + (out / "P.json").string() + "'");
+  const RunResult fast = run_calib("simulate tension_x --points 41 --json --params '" +
+                                   (out / "P.json").string() + "'");
   REQUIRE(fast.exit_code == 0);
   const auto jf = nlohmann::json::parse(fast.out);
   CHECK(jf["quasi_static"] == true);
@@ -754,7 +837,9 @@ TEST_CASE("simulate flags a deliberately dynamic run as not quasi-static, with t
   fs::remove_all(out);
 }
 
-TEST_CASE("fit refuses a non-quasi-static experiment with exit 1, or fits its valid range with a flag", "[cli][quasi_static]") {
+TEST_CASE(
+    "fit refuses a non-quasi-static experiment with exit 1, or fits its valid range with a flag",
+    "[cli][quasi_static]") {
   const fs::path out = scratch_with_params("fit_guard");
   {
     std::ofstream csv(out / "tx.csv");
@@ -763,12 +848,14 @@ TEST_CASE("fit refuses a non-quasi-static experiment with exit 1, or fits its va
   }
   auto definition = [&](const std::string& extra) {
     std::ofstream(out / "def.json") << "{\"name\": \"guard\", " << extra
-                                    << "\"experiments\": [{\"name\": \"fast_pull\", \"csv\": \"tx.csv\", \"specimen\": \"tension_x\", "
+                                    << "\"experiments\": [{\"name\": \"fast_pull\", \"csv\": "
+                                       "\"tx.csv\", \"specimen\": \"tension_x\", "
                                        "\"settings\": {\"speed\": 20, \"ramp_time\": 0.02}}], "
                                        "\"stages\": [{\"name\": \"rubber\", \"free\": []}]}\n";
   };
   definition("");
-  const std::string fit = "fit '" + (out / "def.json").string() + "' --out '" + (out / "res").string() + "' --json";
+  const std::string fit =
+      "fit '" + (out / "def.json").string() + "' --out '" + (out / "res").string() + "' --json";
   const RunResult refused = run_calib(fit);
   INFO(refused.out << refused.err);
   CHECK(refused.exit_code == 1);
@@ -781,7 +868,8 @@ TEST_CASE("fit refuses a non-quasi-static experiment with exit 1, or fits its va
   CHECK(from < 0.2);
   CHECK(jr["error"].get<std::string>().find("'fast_pull'") != std::string::npos);
   CHECK_FALSE(fs::exists(out / "res" / "report.md"));  // nothing written
-  const RunResult text = run_calib("fit '" + (out / "def.json").string() + "' --out '" + (out / "res").string() + "'");
+  const RunResult text =
+      run_calib("fit '" + (out / "def.json").string() + "' --out '" + (out / "res").string() + "'");
   CHECK(text.exit_code == 1);
   CHECK(text.err.find("stage 'rubber'") != std::string::npos);
 
@@ -799,7 +887,8 @@ TEST_CASE("fit refuses a non-quasi-static experiment with exit 1, or fits its va
   for (int i = 0; i <= 20; ++i) past += 0.01 * i >= from;
   CHECK(dropped[0]["points_dropped"].get<int>() == past);
   bool flagged = false;
-  for (const auto& f : j["flags"]) flagged |= f.get<std::string>().find("quasi-static guard") != std::string::npos;
+  for (const auto& f : j["flags"])
+    flagged |= f.get<std::string>().find("quasi-static guard") != std::string::npos;
   CHECK(flagged);
   const std::string md = slurp(out / "res" / "report.md");
   CHECK(md.find("Quasi-static guard") != std::string::npos);
@@ -807,8 +896,10 @@ TEST_CASE("fit refuses a non-quasi-static experiment with exit 1, or fits its va
   fs::remove_all(out);
 }
 
-TEST_CASE("simulate: the frictionless prism at 0.5 m/s either follows the homogeneous closed form or says from where it does not",
-          "[cli][quasi_static][long]") {
+TEST_CASE(
+    "simulate: the frictionless prism at 0.5 m/s either follows the homogeneous closed form or "
+    "says from where it does not",
+    "[cli][quasi_static][long]") {
   // A user's CalculiX fit (C10 0.8, C01 3.1, nu 0.495, split form) on the rubber-only prism
   // between frictionless walls: the deformation is homogeneous uniaxial compression, so the
   // nominal stress must be the compressible closed form (models/homogeneous.hpp). Measured: it is,
@@ -818,15 +909,19 @@ TEST_CASE("simulate: the frictionless prism at 0.5 m/s either follows the homoge
   // form or quasi_static false at a strain <= 50 %; and every point before the verdict's strain
   // within 2 % of the closed form (a guard that trips too late fails here).
   const fs::path out = scratch_with_params("prism_frictionless");
-  std::ofstream(out / "ccx.json") << "{\"A1\": 0.8, \"A2\": 3.1, \"nu\": 0.495, \"form\": \"split\"}\n";
-  const RunResult r = run_calib("simulate compression_prism --friction 0 --cords none --loading paper --json --params '" +
-                                (out / "ccx.json").string() + "'");
+  std::ofstream(out / "ccx.json")
+      << "{\"A1\": 0.8, \"A2\": 3.1, \"nu\": 0.495, \"form\": \"split\"}\n";
+  const RunResult r = run_calib(
+      "simulate compression_prism --friction 0 --cords none --loading paper --json --params '" +
+      (out / "ccx.json").string() + "'");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
   const auto strain = json_column(j, "strain"), stress = json_column(j, "stress");
   const auto law = calib::models::MooneyRivlinSplit<double>::from_nu(0.8, 3.1, 0.495);
-  auto closed = [&](double e) { return -calib::models::homogeneous_compressible(calib::models::Mode::uniaxial, law, 1.0 - e).P; };
+  auto closed = [&](double e) {
+    return -calib::models::homogeneous_compressible(calib::models::Mode::uniaxial, law, 1.0 - e).P;
+  };
   double s50 = 0;
   for (std::size_t i = 1; i < strain.size(); ++i)
     if (strain[i] >= 0.5) {
@@ -837,8 +932,11 @@ TEST_CASE("simulate: the frictionless prism at 0.5 m/s either follows the homoge
   const bool matches = std::abs(s50 / closed(0.5) - 1.0) < 0.02;
   const bool qs = j["quasi_static"].get<bool>();
   const double lost = qs ? 1.0 : j["quasi_static_lost"]["strain"].get<double>();
-  std::printf("frictionless prism, 0.5 m/s: %.4g MPa at 50 %% against %.4g closed form; quasi_static %s%s\n", s50, closed(0.5),
-              qs ? "true" : "false", qs ? "" : (" from strain " + std::to_string(lost)).c_str());
+  std::printf(
+      "frictionless prism, 0.5 m/s: %.4g MPa at 50 %% against %.4g closed form; quasi_static "
+      "%s%s\n",
+      s50, closed(0.5), qs ? "true" : "false",
+      qs ? "" : (" from strain " + std::to_string(lost)).c_str());
   CHECK((matches || (!qs && lost <= 0.5)));
   double worst = 0;
   for (std::size_t i = 1; i < strain.size() && strain[i] < lost; ++i)

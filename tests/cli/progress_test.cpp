@@ -16,30 +16,38 @@ TEST_CASE("eta_seconds: linear extrapolation of the elapsed time", "[cli][progre
   CHECK(*eta_seconds(0.43, 12.3) == Approx(16.3047).epsilon(1e-4));
   CHECK(*eta_seconds(0.5, 10.0) == Approx(10.0));
   CHECK(*eta_seconds(1.0, 7.0) == Approx(0.0));
-  CHECK(*eta_seconds(1.3, 7.0) == Approx(0.0));  // past the end (an impact stopped late): nothing left
-  CHECK_FALSE(eta_seconds(0.0, 5.0));            // nothing done yet: no estimate, not infinity
+  CHECK(*eta_seconds(1.3, 7.0) ==
+        Approx(0.0));                  // past the end (an impact stopped late): nothing left
+  CHECK_FALSE(eta_seconds(0.0, 5.0));  // nothing done yet: no estimate, not infinity
   CHECK_FALSE(eta_seconds(-0.1, 5.0));
   CHECK_FALSE(eta_seconds(std::nan(""), 5.0));
 }
 
 TEST_CASE("format_progress: bar cells, percent, elapsed, ETA, label", "[cli][progress]") {
-  CHECK(format_progress(0.43, 12.3, "simulate tension_y") == "[########............]  43 %  12.3 s elapsed, ETA 16.3 s  simulate tension_y");
+  CHECK(format_progress(0.43, 12.3, "simulate tension_y") ==
+        "[########............]  43 %  12.3 s elapsed, ETA 16.3 s  simulate tension_y");
   CHECK(format_progress(0.0, 0.4, "x") == "[....................]   0 %  0.4 s elapsed, ETA --  x");
-  CHECK(format_progress(1.0, 20.0, "") == "[####################] 100 %  20.0 s elapsed, ETA 0.0 s");
+  CHECK(format_progress(1.0, 20.0, "") ==
+        "[####################] 100 %  20.0 s elapsed, ETA 0.0 s");
   // 0.999 is not done: 99 %, 19 cells (floor, so the bar is never full before the end).
-  CHECK(format_progress(0.999, 9.99, "") == "[###################.]  99 %  10.0 s elapsed, ETA 0.0 s");
-  CHECK(format_progress(2.0, 1.0, "") == "[####################] 100 %  1.0 s elapsed, ETA 0.0 s");  // clamped
-  CHECK(format_progress(0.25, 30.0, "fit", true) == "[#####...............]  25 %  30.0 s elapsed, ETA <= 90.0 s  fit");
+  CHECK(format_progress(0.999, 9.99, "") ==
+        "[###################.]  99 %  10.0 s elapsed, ETA 0.0 s");
+  CHECK(format_progress(2.0, 1.0, "") ==
+        "[####################] 100 %  1.0 s elapsed, ETA 0.0 s");  // clamped
+  CHECK(format_progress(0.25, 30.0, "fit", true) ==
+        "[#####...............]  25 %  30.0 s elapsed, ETA <= 90.0 s  fit");
   CHECK(format_progress(0.5, 1.0, "", false, 10) == "[#####.....]  50 %  1.0 s elapsed, ETA 1.0 s");
 }
 
-TEST_CASE("format_progress: a long label is cut to the terminal width, the numbers are not", "[cli][progress]") {
+TEST_CASE("format_progress: a long label is cut to the terminal width, the numbers are not",
+          "[cli][progress]") {
   const std::string label(200, 'L');
   const std::string s = format_progress(0.5, 1.0, label, false, 20, 80);
   CHECK(s.size() == 79);  // last column left free: no wrap
   CHECK(s.rfind("[##########..........]  50 %  1.0 s elapsed, ETA 1.0 s  LLL", 0) == 0);
   // Too narrow for any label: the label goes, the bar stays.
-  CHECK(format_progress(0.5, 1.0, label, false, 20, 40) == "[##########..........]  50 %  1.0 s elapsed, ETA 1.0 s");
+  CHECK(format_progress(0.5, 1.0, label, false, 20, 40) ==
+        "[##########..........]  50 %  1.0 s elapsed, ETA 1.0 s");
 }
 
 namespace {
@@ -55,7 +63,10 @@ std::string contents(std::FILE* f) {
 }
 }  // namespace
 
-TEST_CASE("ProgressBar: nothing when disabled or for a run under a second, carriage-return redraws and one newline otherwise", "[cli][progress]") {
+TEST_CASE(
+    "ProgressBar: nothing when disabled or for a run under a second, carriage-return redraws and "
+    "one newline otherwise",
+    "[cli][progress]") {
   {
     std::unique_ptr<std::FILE, FileCloser> f(std::tmpfile());
     ProgressBar off(false, "x", false, f.get());

@@ -25,17 +25,19 @@ TEST_CASE("point masses sliding on a shell plate decelerate at mu g", "[contact]
     Model model;
     const double t = 2.0;
     Plate plate = add_plate(model.nodes(), {.nx = 12, .ny = 4, .lx = 120.0, .ly = 40.0});
-    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = t});
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(),
+                           {.thickness = t});
     clamp(model, sh, plate.all_nodes());  // a rigid support: the test is about the contact
     // Four point masses, a "block" (not connected), on the chosen face, 0.1 g each.
     NodeSet block;
     for (double y : {15.0, 25.0})
       for (double x : {10.0, 14.0}) block.push_back(model.nodes().add(x, y, face * 0.5 * t));
     const double m = 0.1, v0 = 2.0;
-    model.add_set(std::make_unique<test::PointMasses>(block, m, std::array<double, 3>{0, 0, -face * g}));
-    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>("contact", block, std::vector<double>{},
-                                                                  shell_master_surface(sh.set),
-                                                                  ContactOptions{.side = PenaltySide::master, .fs = mu, .fd = mu, .vdc = 20.0}));
+    model.add_set(
+        std::make_unique<test::PointMasses>(block, m, std::array<double, 3>{0, 0, -face * g}));
+    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>(
+        "contact", block, std::vector<double>{}, shell_master_surface(sh.set),
+        ContactOptions{.side = PenaltySide::master, .fs = mu, .fd = mu, .vdc = 20.0}));
     model.set_initial_velocity(block, {v0, 0, 0});
     double v1 = 0, v2 = 0;
     const double t1 = 1.0, t2 = 5.0;  // stops at v0 / (mu g) = 6.8 ms
@@ -46,23 +48,26 @@ TEST_CASE("point masses sliding on a shell plate decelerate at mu g", "[contact]
     v2 = model.nodes().v[0][block[0]];
     const double decel = (v1 - v2) / (t2 - t1);
     const double ke2 = model.energies().kinetic, ef2 = c.friction_energy();
-    INFO("face " << face << ": deceleration " << decel << " vs mu g " << mu * g << "; penetration " << c.max_penetration()
-                 << " mm; friction work " << ef2 - ef1 << " vs KE loss " << ke1 - ke2);
+    INFO("face " << face << ": deceleration " << decel << " vs mu g " << mu * g << "; penetration "
+                 << c.max_penetration() << " mm; friction work " << ef2 - ef1 << " vs KE loss "
+                 << ke1 - ke2);
     CHECK(decel == Approx(mu * g).epsilon(0.02));
     CHECK(ef2 - ef1 == Approx(ke1 - ke2).epsilon(0.02));
     CHECK(c.active() == 4);
-    CHECK(std::abs(model.nodes().x[2][block[0]] - face * 0.5 * t) < 0.01 * t);  // rides on the offset surface
+    CHECK(std::abs(model.nodes().x[2][block[0]] - face * 0.5 * t) <
+          0.01 * t);  // rides on the offset surface
     CHECK(model.energies().relative_error() < 0.01);
   }
   SECTION("frictionless: no deceleration") {
     Model model;
     Plate plate = add_plate(model.nodes(), {.nx = 6, .ny = 2, .lx = 60.0, .ly = 20.0});
-    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = 2.0});
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(),
+                           {.thickness = 2.0});
     clamp(model, sh, plate.all_nodes());
     NodeSet block{model.nodes().add(5.0, 10.0, 1.0)};
     model.add_set(std::make_unique<test::PointMasses>(block, 0.1, std::array<double, 3>{0, 0, -g}));
-    model.add_set(std::make_unique<NodeToSurfaceContact>("contact", block, std::vector<double>{}, shell_master_surface(sh.set),
-                                                         ContactOptions{}));
+    model.add_set(std::make_unique<NodeToSurfaceContact>(
+        "contact", block, std::vector<double>{}, shell_master_surface(sh.set), ContactOptions{}));
     model.set_initial_velocity(block, {2.0, 0, 0});
     model.run(5.0);
     CHECK(model.nodes().v[0][block[0]] == Approx(2.0).epsilon(1e-6));
@@ -86,11 +91,13 @@ TEST_CASE("a rubber block sliding on a shell plate decelerates at mu g", "[conta
     Model model({.tssfac = 0.45});
     const double t = 2.0;
     Plate plate = add_plate(model.nodes(), {.nx = 12, .ny = 4, .lx = 120.0, .ly = 40.0});
-    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = t});
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(),
+                           {.thickness = t});
     clamp(model, sh, plate.all_nodes());
     // The block: on top of the +z face, or hanging under the -z face (gravity reversed).
     const Index first = static_cast<Index>(model.nodes().size());
-    Block blk = add_block(model.nodes(), {.nx = 3, .ny = 3, .nz = 2, .lx = 12.0, .ly = 12.0, .lz = 6.0});
+    Block blk =
+        add_block(model.nodes(), {.nx = 3, .ny = 3, .nz = 2, .lx = 12.0, .ly = 12.0, .lz = 6.0});
     const Index last = static_cast<Index>(model.nodes().size());
     NodeSet all;
     for (Index i = first; i < last; ++i) {
@@ -104,13 +111,17 @@ TEST_CASE("a rubber block sliding on a shell plate decelerates at mu g", "[conta
     HexConnectivity hexes = blk.hexes;
     if (face < 0)  // mirroring z reverses the orientation: swap the bottom and top faces
       for (auto& h : hexes) std::swap_ranges(h.begin(), h.begin() + 4, h.begin() + 4);
-    model.add_hexes("block", hexes, calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495}, 1.02e-3);
+    model.add_hexes("block", hexes, calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495},
+                    1.02e-3);
     const NodeSet slaves = blk.face(Face::zmin);
     model.add_set(std::make_unique<test::Gravity>(all, std::array<double, 3>{0, 0, -face * g}));
-    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>("contact", slaves, std::vector<double>{},
-                                                                  shell_master_surface(sh.set),
-                                                                  ContactOptions{.side = PenaltySide::master, .fs = mu, .fd = mu, .vdc = 20.0,
-                                                                                 .limit_time_step = true}));
+    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>(
+        "contact", slaves, std::vector<double>{}, shell_master_surface(sh.set),
+        ContactOptions{.side = PenaltySide::master,
+                       .fs = mu,
+                       .fd = mu,
+                       .vdc = 20.0,
+                       .limit_time_step = true}));
     const double v0 = 2.0;
     model.set_initial_velocity(all, {v0, 0, 0});
     auto mean_vx = [&] {
@@ -124,10 +135,11 @@ TEST_CASE("a rubber block sliding on a shell plate decelerates at mu g", "[conta
     model.run(t2);
     const double v2 = mean_vx(), ke2 = model.energies().kinetic, ef2 = c.friction_energy();
     const double decel = (v1 - v2) / (t2 - t1);
-    std::cout << "rubber block, face " << face << ": deceleration " << decel << " vs mu g " << mu * g << " ("
-              << 100 * (decel / (mu * g) - 1) << " %), " << c.active() << " of " << slaves.size()
-              << " slaves in contact, penetration " << c.max_penetration() << " mm, friction work " << ef2 - ef1
-              << " vs KE loss " << ke1 - ke2 << ", energy error " << model.energies().relative_error() << "\n";
+    std::cout << "rubber block, face " << face << ": deceleration " << decel << " vs mu g "
+              << mu * g << " (" << 100 * (decel / (mu * g) - 1) << " %), " << c.active() << " of "
+              << slaves.size() << " slaves in contact, penetration " << c.max_penetration()
+              << " mm, friction work " << ef2 - ef1 << " vs KE loss " << ke1 - ke2
+              << ", energy error " << model.energies().relative_error() << "\n";
     CHECK(decel == Approx(mu * g).epsilon(0.02));
     CHECK(c.max_penetration() < 0.01 * t);
     CHECK(ef2 - ef1 > 0.9 * (ke1 - ke2));  // friction takes (nearly) all of the kinetic energy lost
@@ -136,38 +148,52 @@ TEST_CASE("a rubber block sliding on a shell plate decelerates at mu g", "[conta
   }
 }
 
-TEST_CASE("node dropped on the 1.6 mm plate at 67.5 m/s penetrates < 5 % of the thickness", "[contact][penetration]") {
-  // Slave node mass of a 2.5 mm rubber element of the ribbon: 1.02e-3 x 0.737 x 2.5^3 / ... ~ 0.012 g.
+TEST_CASE("node dropped on the 1.6 mm plate at 67.5 m/s penetrates < 5 % of the thickness",
+          "[contact][penetration]") {
+  // Slave node mass of a 2.5 mm rubber element of the ribbon: 1.02e-3 x 0.737 x 2.5^3 / ... ~ 0.012
+  // g.
   const double t = 1.6, m = 0.012, v = 67.5;
   auto drop = [&](PenaltySide side, double k_slave, double tssfac) {
     Model model({.tssfac = tssfac});
     Plate plate = add_plate(model.nodes(), {.nx = 10, .ny = 10, .lx = 65.0, .ly = 65.0});
-    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = t});
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(),
+                           {.thickness = t});
     clamp(model, sh, plate.boundary());
     NodeSet node{model.nodes().add(32.5 + 1.3, 32.5 - 2.1, 0.5 * t + 0.2)};
     model.add_set(std::make_unique<test::PointMasses>(node, m, std::array<double, 3>{0, 0, 0}));
-    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>("contact", node, std::vector<double>{k_slave},
-                                                                  shell_master_surface(sh.set), ContactOptions{.side = side}));
+    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>(
+        "contact", node, std::vector<double>{k_slave}, shell_master_surface(sh.set),
+        ContactOptions{.side = side}));
     model.set_initial_velocity(node, {0, 0, -v});
     double e_normal_max = 0;
-    model.run(0.1, Output::every_steps(1), [&](Model&) { e_normal_max = std::max(e_normal_max, c.normal_energy()); });
-    struct R { double pen, vz, e_normal_end, e_normal_max, err, ke0; };
-    return R{c.max_penetration_ratio(), model.nodes().v[2][node[0]], c.normal_energy(), e_normal_max,
-             model.energies().relative_error(), 0.5 * m * v * v};
+    model.run(0.1, Output::every_steps(1),
+              [&](Model&) { e_normal_max = std::max(e_normal_max, c.normal_energy()); });
+    struct R {
+      double pen, vz, e_normal_end, e_normal_max, err, ke0;
+    };
+    return R{c.max_penetration_ratio(),
+             model.nodes().v[2][node[0]],
+             c.normal_energy(),
+             e_normal_max,
+             model.energies().relative_error(),
+             0.5 * m * v * v};
   };
-  // Rubber slave stiffness of 7.2: K A^2 / V = 936.9 x 6.25^2 / 10.31 / ... -> 355 N/mm after SLSFAC 0.1.
+  // Rubber slave stiffness of 7.2: K A^2 / V = 936.9 x 6.25^2 / 10.31 / ... -> 355 N/mm after
+  // SLSFAC 0.1.
   const double k_rubber = 3550.0;
   const auto master = drop(PenaltySide::master, k_rubber, 0.45);
   const auto soft = drop(PenaltySide::min, k_rubber, 0.45);
   const auto master09 = drop(PenaltySide::master, k_rubber, 0.9);
-  std::cout << "TSSFAC 0.9: pen/t " << master09.pen << ", rebound " << master09.vz << ", normal energy end " << master09.e_normal_end << "\n";
-  std::cout << "node drop 67.5 m/s: penetration / t = " << master.pen << " (master penalty), " << soft.pen
-            << " (min = rubber slave penalty)\n";
-  INFO("master: pen/t " << master.pen << ", rebound vz " << master.vz << ", normal energy max " << master.e_normal_max
-                        << " end " << master.e_normal_end << ", balance " << master.err);
+  std::cout << "TSSFAC 0.9: pen/t " << master09.pen << ", rebound " << master09.vz
+            << ", normal energy end " << master09.e_normal_end << "\n";
+  std::cout << "node drop 67.5 m/s: penetration / t = " << master.pen << " (master penalty), "
+            << soft.pen << " (min = rubber slave penalty)\n";
+  INFO("master: pen/t " << master.pen << ", rebound vz " << master.vz << ", normal energy max "
+                        << master.e_normal_max << " end " << master.e_normal_end << ", balance "
+                        << master.err);
   CHECK(master.pen < 0.05);
-  CHECK(master.vz > 0.0);                                // rebounded
-  CHECK(master.e_normal_max > 0.05 * master.ke0);        // the spring really worked
+  CHECK(master.vz > 0.0);                          // rebounded
+  CHECK(master.e_normal_max > 0.05 * master.ke0);  // the spring really worked
   // No energy created at the paper's TSSFAC 0.45 (at 0.9 the spring, 2 sqrt(m/k) = 1.2 us vs a
   // 1.07 us step, is barely resolved and the node rebounds faster than it came: see the output).
   CHECK(master.vz <= v);
@@ -176,37 +202,47 @@ TEST_CASE("node dropped on the 1.6 mm plate at 67.5 m/s penetrates < 5 % of the 
   CHECK(soft.pen > 3.0 * master.pen);
 }
 
-TEST_CASE("a node dropped exactly over a convex edge between two segments is caught, not let through", "[contact][penetration]") {
+TEST_CASE(
+    "a node dropped exactly over a convex edge between two segments is caught, not let through",
+    "[contact][penetration]") {
   // Regression (section 8 full-scale case, specimens/plate_impact.md): a slave over a convex
   // edge - here a ridge of 2 deg per side along the node row x = 32.5 mm, held rigid - projects
   // just outside both segments. Before the gap fallback it got no contact, sank into the shell
   // and was pushed out 0.76 mm deep in the fragment run; here it fell through the 1.6 mm plate.
   // Beyond the plate's free border (x < 0) there is no segment to fall back to: no contact.
-  const double t = 1.6, m = 0.012, v = 67.5, xr = 32.5, rise = 6.5 * std::tan(2.0 * 3.14159265358979 / 180.0);
+  const double t = 1.6, m = 0.012, v = 67.5, xr = 32.5,
+               rise = 6.5 * std::tan(2.0 * 3.14159265358979 / 180.0);
   auto drop = [&](double x0) {
     Model model({.tssfac = 0.45});
     Plate plate = add_plate(model.nodes(), {.nx = 10, .ny = 10, .lx = 65.0, .ly = 65.0});
     Nodes& n = model.nodes();
     for (Index i : plate.all_nodes())
       if (std::abs(n.X[0][i] - xr) < 1e-9) n.X[2][i] = n.x[2][i] = rise;
-    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(), {.thickness = t});
+    Shells sh = add_shells(model, "plate", plate.quads, calib::models::paper_plate_material(),
+                           {.thickness = t});
     clamp(model, sh, plate.all_nodes());  // a rigid support: the test is about the search
     const double z0 = (x0 == xr ? rise : 0.0) + 0.5 * t + 0.2;
     NodeSet node{n.add(x0, 32.5 - 2.1, z0)};
     model.add_set(std::make_unique<test::PointMasses>(node, m, std::array<double, 3>{0, 0, 0}));
-    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>("contact", node, std::vector<double>{},
-                                                                  shell_master_surface(sh.set), ContactOptions{.side = PenaltySide::master}));
+    auto& c = model.add_set(std::make_unique<NodeToSurfaceContact>(
+        "contact", node, std::vector<double>{}, shell_master_surface(sh.set),
+        ContactOptions{.side = PenaltySide::master}));
     model.set_initial_velocity(node, {0, 0, -v});
     model.run(0.1);
-    struct R { double pen, vz, z; long gaps; };
-    return R{c.max_penetration_ratio(), model.nodes().v[2][node[0]], model.nodes().x[2][node[0]], c.gap_contacts()};
+    struct R {
+      double pen, vz, z;
+      long gaps;
+    };
+    return R{c.max_penetration_ratio(), model.nodes().v[2][node[0]], model.nodes().x[2][node[0]],
+             c.gap_contacts()};
   };
   const auto ridge = drop(xr);
-  INFO("over the ridge: pen/t " << ridge.pen << ", vz " << ridge.vz << ", z " << ridge.z << ", gap contacts " << ridge.gaps);
-  CHECK(ridge.gaps > 0);       // found through the fallback only
-  CHECK(ridge.vz > 0.0);       // rebounded
-  CHECK(ridge.z > rise);       // above the plate
-  CHECK(ridge.pen < 0.05);     // as on a flat plate (test above)
+  INFO("over the ridge: pen/t " << ridge.pen << ", vz " << ridge.vz << ", z " << ridge.z
+                                << ", gap contacts " << ridge.gaps);
+  CHECK(ridge.gaps > 0);    // found through the fallback only
+  CHECK(ridge.vz > 0.0);    // rebounded
+  CHECK(ridge.z > rise);    // above the plate
+  CHECK(ridge.pen < 0.05);  // as on a flat plate (test above)
   const auto outside = drop(-0.5);
   CHECK(outside.gaps == 0);
   CHECK(outside.vz == Approx(-v));  // fell past the free border untouched

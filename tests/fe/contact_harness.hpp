@@ -13,7 +13,8 @@ namespace calib::fe::test {
 
 class PointMasses final : public ForceSet {
  public:
-  PointMasses(NodeSet nodes, double mass, std::array<double, 3> g) : nodes_(std::move(nodes)), m_(mass), g_(g) {}
+  PointMasses(NodeSet nodes, double mass, std::array<double, 3> g)
+      : nodes_(std::move(nodes)), m_(mass), g_(g) {}
   std::string name() const override { return "point masses"; }
   void add_mass(std::vector<double>& m) const override {
     for (Index i : nodes_) m[i] += m_;

@@ -29,7 +29,8 @@ void stretch(Nodes& n, double lx, double ly) {
 }
 }  // namespace
 
-TEST_CASE("single cord: E A strain in tension along the cord, nothing in compression", "[cords][cable]") {
+TEST_CASE("single cord: E A strain in tension along the cord, nothing in compression",
+          "[cords][cable]") {
   const double th = 0.4, L0 = 7.0;
   Nodes n;
   n.add(1.0, 2.0, 3.0);
@@ -53,16 +54,21 @@ TEST_CASE("single cord: E A strain in tension along the cord, nothing in compres
   }
 }
 
-TEST_CASE("cord grid: diagonal family at atan(1/3), E A strain under uniaxial stretch, zero in compression", "[cords][cable]") {
+TEST_CASE(
+    "cord grid: diagonal family at atan(1/3), E A strain under uniaxial stretch, zero in "
+    "compression",
+    "[cords][cable]") {
   const int ni = 31, nj = 9, k = 3;
   const double h = 2.5;
   Nodes n = grid(ni, nj, h);
   CableSet c("cords", {kE, kA}, kRho);
-  const auto added = add_diagonal_cords(c, n, {.ni = ni, .nj = nj, .k = k}, [&](int i, int j) { return j * ni + i; });
+  const auto added = add_diagonal_cords(c, n, {.ni = ni, .nj = nj, .k = k},
+                                        [&](int i, int j) { return j * ni + i; });
   CHECK(added == static_cast<std::size_t>((ni - k) * (nj - 1)));
   const double th = diagonal_cord_angle(h, h, k);
   CHECK(th * 180 / std::numbers::pi == Approx(18.4349488).epsilon(1e-8));
-  for (std::size_t e = 0; e < c.size(); ++e) CHECK(c.reference_length(e) == Approx(std::sqrt(10.0) * h).epsilon(1e-14));
+  for (std::size_t e = 0; e < c.size(); ++e)
+    CHECK(c.reference_length(e) == Approx(std::sqrt(10.0) * h).epsilon(1e-14));
 
   std::vector<char> right(n.size(), 0);
   for (int j = 0; j < nj; ++j) right[j * ni + ni - 1] = 1;
@@ -73,12 +79,15 @@ TEST_CASE("cord grid: diagonal family at atan(1/3), E A strain under uniaxial st
     EnergyIncrement de;
     c.add_forces(n, 0.0, 1.0, de);
     // A cord at th in a stretch (lx, 1) has L/L0 = sqrt(lx^2 cos^2 + sin^2).
-    const double ratio = std::sqrt(lx * lx * std::cos(th) * std::cos(th) + std::sin(th) * std::sin(th));
+    const double ratio =
+        std::sqrt(lx * lx * std::cos(th) * std::cos(th) + std::sin(th) * std::sin(th));
     const double F = std::max(kE * kA * (ratio - 1.0), 0.0);
-    for (std::size_t e = 0; e < c.size(); ++e) CHECK(c.force(e) == Approx(F).epsilon(1e-12).margin(1e-300));
+    for (std::size_t e = 0; e < c.size(); ++e)
+      CHECK(c.force(e) == Approx(F).epsilon(1e-12).margin(1e-300));
     // nj-1 cords end on the right face; each pulls it back by F cos(th') (th' the stretched angle).
     const double cos_now = lx * std::cos(th) / ratio;
-    CHECK(c.force_on_nodes(n, right, 0) == Approx(-(nj - 1) * F * cos_now).epsilon(1e-12).margin(1e-300));
+    CHECK(c.force_on_nodes(n, right, 0) ==
+          Approx(-(nj - 1) * F * cos_now).epsilon(1e-12).margin(1e-300));
     double fsum = 0.0;
     for (int j = 0; j < nj; ++j) fsum += n.f[0][j * ni + ni - 1];
     CHECK(fsum == Approx(-(nj - 1) * F * cos_now).epsilon(1e-12).margin(1e-300));
@@ -87,18 +96,21 @@ TEST_CASE("cord grid: diagonal family at atan(1/3), E A strain under uniaxial st
 
   // Mirror family and stride: same count mirrored; stride 2 keeps the lines with even label.
   CableSet m("m", {kE, kA}, kRho), s("s", {kE, kA}, kRho);
-  CHECK(add_diagonal_cords(m, n, {.ni = ni, .nj = nj, .k = k, .mirror = true}, [&](int i, int j) { return j * ni + i; }) == added);
-  const auto every2 = add_diagonal_cords(s, n, {.ni = ni, .nj = nj, .k = k, .stride = 2}, [&](int i, int j) { return j * ni + i; });
+  CHECK(add_diagonal_cords(m, n, {.ni = ni, .nj = nj, .k = k, .mirror = true},
+                           [&](int i, int j) { return j * ni + i; }) == added);
+  const auto every2 = add_diagonal_cords(s, n, {.ni = ni, .nj = nj, .k = k, .stride = 2},
+                                         [&](int i, int j) { return j * ni + i; });
   std::size_t expect = 0;
   for (int j = 0; j + 1 < nj; ++j)
     for (int i = 0; i + k < ni; ++i) expect += ((i - k * j) % 2 + 2) % 2 == 0;
   CHECK(every2 == expect);
 }
 
-TEST_CASE("cable mass rho CA L0 half/half and stable step 2 sqrt(m1 m2/((m1+m2)K))", "[cords][cable]") {
+TEST_CASE("cable mass rho CA L0 half/half and stable step 2 sqrt(m1 m2/((m1+m2)K))",
+          "[cords][cable]") {
   Nodes n;
   n.add(0, 0, 0);
-  n.add(3, 4, 0);  // L0 = 5
+  n.add(3, 4, 0);   // L0 = 5
   n.add(3, 4, 12);  // L0 = 12 to node 1
   CableSet c("c", {kE, kA}, kRho);
   c.add(n, 0, 1);
@@ -112,7 +124,8 @@ TEST_CASE("cable mass rho CA L0 half/half and stable step 2 sqrt(m1 m2/((m1+m2)K
   // Total lumped mass (as if solids added to it): the step uses it, not the cable's own share.
   n.m = {7e-3, 2e-3, 5e-3};
   const double K1 = kE * kA / 5, K2 = kE * kA / 12;
-  const double dt1 = 2 * std::sqrt(7e-3 * 2e-3 / (9e-3 * K1)), dt2 = 2 * std::sqrt(2e-3 * 5e-3 / (7e-3 * K2));
+  const double dt1 = 2 * std::sqrt(7e-3 * 2e-3 / (9e-3 * K1)),
+               dt2 = 2 * std::sqrt(2e-3 * 5e-3 / (7e-3 * K2));
   CHECK(c.stable_dt(n) == Approx(std::min(dt1, dt2)).epsilon(1e-14));
   // The paper's cord (3.3): L0 = 7.906, K = 94.9 N/mm, nodal masses 7.0e-3 g -> about 12 us.
   Nodes p;
@@ -127,7 +140,8 @@ TEST_CASE("cable mass rho CA L0 half/half and stable step 2 sqrt(m1 m2/((m1+m2)K
   CHECK(q.stable_dt(p) == 1e300);
 }
 
-TEST_CASE("two masses on a stretched cord: release time, separation speed, energy", "[cords][cable]") {
+TEST_CASE("two masses on a stretched cord: release time, separation speed, energy",
+          "[cords][cable]") {
   // Closed form: relative stretch u(t) = u0 cos(w t), w^2 = K (1/m1 + 1/m2), while in tension;
   // slack at t = pi/(2w), after which the relative speed stays u0 w. Cord mass neglected: the
   // node masses below are 1e4 times the cord's.
@@ -153,7 +167,8 @@ TEST_CASE("two masses on a stretched cord: release time, separation speed, energ
     // cord), so KE + IE = E0 from then on.
     // KE at the integer step = mean of the half steps around it (O(dt^2), like IE).
     const double ke = run.kinetic_energy();
-    if (s > 0) max_err = std::max(max_err, std::abs(0.5 * (ke_prev + ke) + c.internal_energy() - E0));
+    if (s > 0)
+      max_err = std::max(max_err, std::abs(0.5 * (ke_prev + ke) + c.internal_energy() - E0));
     ke_prev = ke;
   }
   CHECK(t_slack == Approx(std::numbers::pi / (2 * w)).epsilon(0.01));

@@ -40,14 +40,22 @@ std::array<double, 3> momentum(const Nodes& n) {
 }
 }  // namespace
 
-TEST_CASE("trilinear inverse map recovers natural coordinates in a distorted hex", "[cords][embedded]") {
+TEST_CASE("trilinear inverse map recovers natural coordinates in a distorted hex",
+          "[cords][embedded]") {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0), w(-0.2, 0.2);
-  const std::array<std::array<double, 3>, 8> corner{{{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
-                                                      {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}};
+  const std::array<std::array<double, 3>, 8> corner{{{-1, -1, -1},
+                                                     {1, -1, -1},
+                                                     {1, 1, -1},
+                                                     {-1, 1, -1},
+                                                     {-1, -1, 1},
+                                                     {1, -1, 1},
+                                                     {1, 1, 1},
+                                                     {-1, 1, 1}}};
   std::array<std::array<double, 3>, 8> Xc{};
   for (int I = 0; I < 8; ++I)
-    for (int d = 0; d < 3; ++d) Xc[I][d] = (d == 0 ? 2.5 : d == 1 ? 1.5 : 1.0) * (corner[I][d] + w(rng));
+    for (int d = 0; d < 3; ++d)
+      Xc[I][d] = (d == 0 ? 2.5 : d == 1 ? 1.5 : 1.0) * (corner[I][d] + w(rng));
   // Sum N = 1 and partition of unity of the derivatives.
   const auto N0 = hex_shape({0.3, -0.2, 0.9});
   CHECK(std::accumulate(N0.begin(), N0.end(), 0.0) == Approx(1.0).epsilon(1e-15));
@@ -69,14 +77,21 @@ TEST_CASE("trilinear inverse map recovers natural coordinates in a distorted hex
   CHECK((!ok || std::abs(xi[0]) > 1.0 + 1e-8));
 }
 
-TEST_CASE("embedding straight cords at 30 deg in a distorted mesh: hosts, mass, momentum", "[cords][embedded]") {
+TEST_CASE("embedding straight cords at 30 deg in a distorted mesh: hosts, mass, momentum",
+          "[cords][embedded]") {
   Nodes nodes;
   const auto blk = add_block(nodes, {.nx = 8, .ny = 4, .nz = 2, .lx = 20, .ly = 10, .lz = 3.3});
   distort(nodes, blk.interior_nodes(), 0.2 * 1.25, 11);
   const std::size_t n_mesh = nodes.size();
   CableSet cords("cords", {kE, kA}, kRho);
-  const auto made = make_straight_cords(nodes, cords, {.lo = {0, 0, 0}, .hi = {20, 10, 3.3}, .angle = std::numbers::pi / 6,
-                                                        .spacing = 1.7, .phase = 0.3, .z = {0.8, 1.65, 2.5}, .node_spacing = 0.9});
+  const auto made = make_straight_cords(nodes, cords,
+                                        {.lo = {0, 0, 0},
+                                         .hi = {20, 10, 3.3},
+                                         .angle = std::numbers::pi / 6,
+                                         .spacing = 1.7,
+                                         .phase = 0.3,
+                                         .z = {0.8, 1.65, 2.5},
+                                         .node_spacing = 0.9});
   REQUIRE(made.cord_count > 10);
   REQUIRE(made.cable_count == made.nodes.size() - made.cord_count);
   for (std::size_t e = made.first_cable; e < made.first_cable + made.cable_count; ++e) {
@@ -96,10 +111,12 @@ TEST_CASE("embedding straight cords at 30 deg in a distorted mesh: hosts, mass, 
       for (int I = 0; I < 8; ++I) s += tie.weights(b)[I] * nodes.X[d][tie.host_nodes(b)[I]];
       worst = std::max(worst, std::abs(s - nodes.X[d][tie.node(b)]));
     }
-    CHECK(std::max({std::abs(tie.xi(b)[0]), std::abs(tie.xi(b)[1]), std::abs(tie.xi(b)[2])}) <= 1.0 + 1e-8);
+    CHECK(std::max({std::abs(tie.xi(b)[0]), std::abs(tie.xi(b)[1]), std::abs(tie.xi(b)[2])}) <=
+          1.0 + 1e-8);
   }
   CHECK(worst < 1e-12);
-  CHECK_THROWS_AS(EmbeddedCords(nodes, conn, std::vector<Index>{0}), std::invalid_argument);  // a hex node
+  CHECK_THROWS_AS(EmbeddedCords(nodes, conn, std::vector<Index>{0}),
+                  std::invalid_argument);  // a hex node
   Nodes outside = nodes;
   const Index far = outside.add(25.0, 5.0, 1.0);
   CHECK_THROWS_AS(EmbeddedCords(outside, conn, std::vector<Index>{far}), std::runtime_error);
@@ -162,7 +179,8 @@ TEST_CASE("embedding straight cords at 30 deg in a distorted mesh: hosts, mass, 
   // is fe-core's to test; the embedding's share is isolated in the next test.)
 }
 
-TEST_CASE("embedding does no work: cords on mass-only hosts keep kinetic + cord energy", "[cords][embedded]") {
+TEST_CASE("embedding does no work: cords on mass-only hosts keep kinetic + cord energy",
+          "[cords][embedded]") {
   // 3.4 step 4: with consistent mass and force transfer the constraint is workless, so on
   // hosts that carry mass but no stiffness, KE (mean of half steps) + cord energy is constant
   // up to the integrator's O(dt^2) error: halving dt must cut the error about four times. A
@@ -176,8 +194,13 @@ TEST_CASE("embedding does no work: cords on mass-only hosts keep kinetic + cord 
     distort(nodes, blk.interior_nodes(), 0.2 * 1.25, 5);
     const std::size_t n_mesh = nodes.size();
     CableSet cords("cords", {kE, kA}, kRho);
-    const auto made = make_straight_cords(nodes, cords, {.lo = {0, 0, 0}, .hi = {20, 10, 3.3}, .angle = 0.4,
-                                                          .spacing = 2.1, .z = {1.0, 2.2}, .node_spacing = 1.3});
+    const auto made = make_straight_cords(nodes, cords,
+                                          {.lo = {0, 0, 0},
+                                           .hi = {20, 10, 3.3},
+                                           .angle = 0.4,
+                                           .spacing = 2.1,
+                                           .z = {1.0, 2.2},
+                                           .node_spacing = 1.3});
     EmbeddedCords tie(nodes, flat(blk.hexes), made.nodes);
     tie.couple(cords);
     HexSet rubber("rubber", nodes, blk.hexes, kRubber, kRho);  // for its lumped mass only
@@ -224,15 +247,18 @@ struct Tension {
 
 Tension run_tension(bool embedded) {
   Model model;
-  const auto blk = add_block(model.nodes(), {.nx = 6, .ny = 2, .nz = 1, .lx = 15, .ly = 5, .lz = 2.5});
+  const auto blk =
+      add_block(model.nodes(), {.nx = 6, .ny = 2, .nz = 1, .lx = 15, .ly = 5, .lz = 2.5});
   model.add_hexes("rubber", blk.hexes, kRubber, kRho);
-  auto& cords = model.add_set(std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{kE, kA}, kRho));
+  auto& cords = model.add_set(
+      std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{kE, kA}, kRho));
   std::vector<Index> extra;
   for (int k = 0; k <= 1; ++k) {
     auto id = [&](int i, int j) {
       if (!embedded) return blk.node(i, j, k);
       const Index m = blk.node(i, j, k);
-      const Index e = model.nodes().add(model.nodes().X[0][m], model.nodes().X[1][m], model.nodes().X[2][m]);
+      const Index e =
+          model.nodes().add(model.nodes().X[0][m], model.nodes().X[1][m], model.nodes().X[2][m]);
       extra.push_back(e);
       return e;
     };
@@ -240,7 +266,8 @@ Tension run_tension(bool embedded) {
     add_diagonal_cords(cords, model.nodes(), {.ni = 7, .nj = 3, .k = 3}, id);
   }
   if (embedded) {
-    auto& tie = model.add_constraint(std::make_unique<EmbeddedCords>(model.nodes(), flat(blk.hexes), extra));
+    auto& tie = model.add_constraint(
+        std::make_unique<EmbeddedCords>(model.nodes(), flat(blk.hexes), extra));
     tie.couple(cords);
   }
   model.bc().fix(blk.face(Face::xmin), kDofX);
@@ -260,7 +287,8 @@ Tension run_tension(bool embedded) {
 }
 }  // namespace
 
-TEST_CASE("embedded cord on coincident nodes == shared-node cord (force-displacement to 1e-10)", "[cords][embedded]") {
+TEST_CASE("embedded cord on coincident nodes == shared-node cord (force-displacement to 1e-10)",
+          "[cords][embedded]") {
   const auto shared = run_tension(false);
   const auto emb = run_tension(true);
   REQUIRE(shared.reaction.size() == emb.reaction.size());
@@ -279,10 +307,13 @@ TEST_CASE("embedded cord on coincident nodes == shared-node cord (force-displace
   CHECK(emb.dt == Approx(shared.dt).epsilon(1e-12));
 }
 
-TEST_CASE("embedded cord step: exact two-stencil eigenvalue, never below the smallest-host-mass bound", "[cords][embedded]") {
+TEST_CASE(
+    "embedded cord step: exact two-stencil eigenvalue, never below the smallest-host-mass bound",
+    "[cords][embedded]") {
   Nodes nodes;
   const auto blk = add_block(nodes, {.nx = 1, .ny = 1, .nz = 1, .lx = 2, .ly = 2, .lz = 2});
-  const Index a = nodes.add(0.5, 1.0, 1.0), b = nodes.add(1.5, 1.0, 1.0);  // xi1 = -0.5 and +0.5, centre
+  const Index a = nodes.add(0.5, 1.0, 1.0),
+              b = nodes.add(1.5, 1.0, 1.0);  // xi1 = -0.5 and +0.5, centre
   CableSet cord("c", {kE, kA}, kRho);
   cord.add(nodes, a, b);
   EmbeddedCords tie(nodes, flat(blk.hexes), std::vector<Index>{a, b});
@@ -298,7 +329,8 @@ TEST_CASE("embedded cord step: exact two-stencil eigenvalue, never below the sma
   }
   const double K = kE * kA / 1.0;
   CHECK(tie.stable_dt(nodes) == Approx(2.0 / std::sqrt(K * s)).epsilon(1e-13));
-  CHECK(tie.stable_dt(nodes) >= 2.0 * std::sqrt(m_min * m_min / (2 * m_min * K)));  // 3.4 step 5 bound
+  CHECK(tie.stable_dt(nodes) >=
+        2.0 * std::sqrt(m_min * m_min / (2 * m_min * K)));  // 3.4 step 5 bound
   for (int d = 0; d < 3; ++d) CHECK(tie.xi(0)[d] == Approx(d == 0 ? -0.5 : 0.0).margin(1e-14));
 }
 
@@ -314,30 +346,36 @@ namespace {
 // part (the same run without the cord: the hex motion is prescribed, so the rubber's forces are
 // the same). The ccx side of the same case: tests/specimens/calculix_embedded_test.cpp.
 constexpr double kAngle22 = 22.0 * std::numbers::pi / 180.0, kCA = 2.6;
-constexpr std::array<std::array<double, 3>, 3> kFend{{{1.3, 0.15, 0.0}, {0.0, 0.85, 0.0}, {0.0, 0.0, 0.95}}};
+constexpr std::array<std::array<double, 3>, 3> kFend{
+    {{1.3, 0.15, 0.0}, {0.0, 0.85, 0.0}, {0.0, 0.0, 0.95}}};
 
 struct Homogeneous {
-  std::array<double, 3> grip{};           // reaction on the xmax face at output_time()
-  std::vector<double> cable_force;        // per segment
-  std::vector<std::array<double, 3>> cord_x, cord_X;  // cord node positions at output_time(), reference
-  double s = 0.0;                         // output_time() / T
+  std::array<double, 3> grip{};     // reaction on the xmax face at output_time()
+  std::vector<double> cable_force;  // per segment
+  std::vector<std::array<double, 3>> cord_x,
+      cord_X;      // cord node positions at output_time(), reference
+  double s = 0.0;  // output_time() / T
 };
 
 Homogeneous run_homogeneous(bool with_cord) {
   Model model;
-  const auto blk = add_block(model.nodes(), {.nx = 2, .ny = 1, .nz = 1, .lx = 2.0, .ly = 1.0, .lz = 1.0});
+  const auto blk =
+      add_block(model.nodes(), {.nx = 2, .ny = 1, .nz = 1, .lx = 2.0, .ly = 1.0, .lz = 1.0});
   const Index n_hex = static_cast<Index>(model.nodes().size());
-  model.add_hexes("rubber", blk.hexes, calib::models::MooneyRivlin027<double>{0.6, 3.9, 0.495}, kRho);
+  model.add_hexes("rubber", blk.hexes, calib::models::MooneyRivlin027<double>{0.6, 3.9, 0.495},
+                  kRho);
   std::vector<Index> cord;
   CableSet* cables = nullptr;
   if (with_cord) {
-    cables = &model.add_set(std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{kE, kCA}, kRho));
+    cables = &model.add_set(
+        std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{kE, kCA}, kRho));
     for (int k = 0; k <= 4; ++k) {
       const double x = 0.5 * k;
       cord.push_back(model.nodes().add(x, 0.1 + x * std::tan(kAngle22), 0.5));
       if (k > 0) cables->add(model.nodes(), cord[k - 1], cord[k]);
     }
-    auto& tie = model.add_constraint(std::make_unique<EmbeddedCords>(model.nodes(), flat(blk.hexes), cord));
+    auto& tie =
+        model.add_constraint(std::make_unique<EmbeddedCords>(model.nodes(), flat(blk.hexes), cord));
     tie.couple(*cables);
   }
   const double T = 0.5;  // ms (~500 steps); every DOF is prescribed, so the rate does not matter
@@ -359,7 +397,8 @@ Homogeneous run_homogeneous(bool with_cord) {
     if (cables)
       for (std::size_t e = 0; e < cables->size(); ++e) out.cable_force.push_back(cables->force(e));
     for (Index b : cord) {
-      out.cord_x.push_back({m.position_at_output(b, 0), m.position_at_output(b, 1), m.position_at_output(b, 2)});
+      out.cord_x.push_back(
+          {m.position_at_output(b, 0), m.position_at_output(b, 1), m.position_at_output(b, 2)});
       out.cord_X.push_back({m.nodes().X[0][b], m.nodes().X[1][b], m.nodes().X[2][b]});
     }
   });
@@ -367,15 +406,18 @@ Homogeneous run_homogeneous(bool with_cord) {
 }
 }  // namespace
 
-TEST_CASE("embedded cord under homogeneous deformation: each segment E CA (lambda - 1), the grip that force along F a0",
-          "[cords][embedded]") {
+TEST_CASE(
+    "embedded cord under homogeneous deformation: each segment E CA (lambda - 1), the grip that "
+    "force along F a0",
+    "[cords][embedded]") {
   const auto with = run_homogeneous(true), without = run_homogeneous(false);
   REQUIRE(with.s == Approx(without.s).epsilon(1e-12));
   REQUIRE(with.s > 0.99);
   const double s = with.s;
   std::array<std::array<double, 3>, 3> F{};
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) F[i][j] = (i == j ? 1.0 : 0.0) + s * (kFend[i][j] - (i == j ? 1.0 : 0.0));
+    for (int j = 0; j < 3; ++j)
+      F[i][j] = (i == j ? 1.0 : 0.0) + s * (kFend[i][j] - (i == j ? 1.0 : 0.0));
   const std::array<double, 3> a0{std::cos(kAngle22), std::sin(kAngle22), 0.0};
   std::array<double, 3> a{};
   for (int i = 0; i < 3; ++i)
@@ -394,5 +436,6 @@ TEST_CASE("embedded cord under homogeneous deformation: each segment E CA (lambd
   // Forces: the same to round-off (relative 1e-9 covers the ~500-step accumulation of x).
   REQUIRE(with.cable_force.size() == 4);
   for (double f : with.cable_force) CHECK(f == Approx(N).epsilon(1e-9));
-  for (int i = 0; i < 3; ++i) CHECK(with.grip[i] - without.grip[i] == Approx(N * a[i] / lam).margin(1e-9 * N));
+  for (int i = 0; i < 3; ++i)
+    CHECK(with.grip[i] - without.grip[i] == Approx(N * a[i] / lam).margin(1e-9 * N));
 }

@@ -32,7 +32,9 @@ struct Harness {
   double kinetic_energy() const {
     double k = 0.0;
     for (std::size_t i = 0; i < nodes.size(); ++i)
-      k += 0.5 * nodes.m[i] * (nodes.v[0][i] * nodes.v[0][i] + nodes.v[1][i] * nodes.v[1][i] + nodes.v[2][i] * nodes.v[2][i]);
+      k += 0.5 * nodes.m[i] *
+           (nodes.v[0][i] * nodes.v[0][i] + nodes.v[1][i] * nodes.v[1][i] +
+            nodes.v[2][i] * nodes.v[2][i]);
     return k;
   }
 

@@ -16,17 +16,20 @@ namespace {
 // Trapezoidal integral of F over [a, b] with n panels: an independent check of energy().
 double integrate_force(const CableLaw<double>& law, double L0, double a, double b, int n = 200000) {
   double s = 0.0, h = (b - a) / n;
-  for (int i = 0; i < n; ++i) s += 0.5 * h * (law.force(a + i * h, L0) + law.force(a + (i + 1) * h, L0));
+  for (int i = 0; i < n; ++i)
+    s += 0.5 * h * (law.force(a + i * h, L0) + law.force(a + (i + 1) * h, L0));
   return s;
 }
 }  // namespace
 
-TEST_CASE("cable law: linear E > 0 gives E CA strain in tension, nothing in compression", "[cords][law]") {
+TEST_CASE("cable law: linear E > 0 gives E CA strain in tension, nothing in compression",
+          "[cords][law]") {
   const CableLaw<double> cord{250.0, 3.0};
   const double L0 = std::sqrt(7.5 * 7.5 + 2.5 * 2.5);  // the paper's diagonal, 7.906 mm
   CHECK(cord.stiffness(L0) == Approx(250.0 * 3.0 / L0).epsilon(1e-15));
   CHECK(cord.stiffness(L0) == Approx(94.868).epsilon(1e-4));  // 3.3's 94.9 N/mm
-  for (double strain : {0.01, 0.2, 0.35}) CHECK(cord.force(L0 * (1 + strain), L0) == Approx(250.0 * 3.0 * strain).epsilon(1e-12));
+  for (double strain : {0.01, 0.2, 0.35})
+    CHECK(cord.force(L0 * (1 + strain), L0) == Approx(250.0 * 3.0 * strain).epsilon(1e-12));
   // At 1e-6 strain, L - L0 cancels ~10 of 16 digits: the check can only be 1e-9 relative.
   CHECK(cord.force(L0 * (1 + 1e-6), L0) == Approx(250.0 * 3.0 * 1e-6).epsilon(1e-9));
   CHECK(cord.force(L0, L0) == 0.0);
@@ -59,7 +62,8 @@ TEST_CASE("cable law: E < 0 is a stiffness, OFFSET and F0 shift the slack point"
   // energy(L) = integral of F from L0 (negative below L0 while the preload still acts).
   for (const auto* law : {&pre, &slack, &f0}) {
     for (double L : {9.0, 9.95, 10.0, 10.3, 11.0}) {
-      const double ref = L >= L0 ? integrate_force(*law, L0, L0, L) : -integrate_force(*law, L0, L, L0);
+      const double ref =
+          L >= L0 ? integrate_force(*law, L0, L0, L) : -integrate_force(*law, L0, L, L0);
       CHECK(law->energy(L, L0) == Approx(ref).margin(1e-9));
     }
   }
@@ -72,11 +76,13 @@ TEST_CASE("cable law: tabulated engineering stress-strain, elastic, tension only
   const double L0 = 5.0;
   CHECK(cord.force(5.05, L0) == Approx(2.0 * 500.0 * 0.01).epsilon(1e-13));
   CHECK(cord.force(5.25, L0) == Approx(2.0 * (10.0 + 100.0 * 0.03)).epsilon(1e-13));
-  CHECK(cord.force(5.75, L0) == Approx(2.0 * (10.0 + 100.0 * 0.13)).epsilon(1e-13));  // last segment extrapolated
+  CHECK(cord.force(5.75, L0) ==
+        Approx(2.0 * (10.0 + 100.0 * 0.13)).epsilon(1e-13));  // last segment extrapolated
   CHECK(cord.force(4.9, L0) == 0.0);
   CHECK(cord.max_stiffness(L0) == Approx(2.0 * 500.0 / 5.0).epsilon(1e-14));
   for (double L : {4.5, 5.0, 5.05, 5.1, 5.3, 5.75})
-    CHECK(cord.energy(L, L0) == Approx(L >= L0 ? integrate_force(cord, L0, L0, L) : 0.0).margin(1e-9));
+    CHECK(cord.energy(L, L0) ==
+          Approx(L >= L0 ? integrate_force(cord, L0, L0, L) : 0.0).margin(1e-9));
 }
 
 // MAT_071 is elastic (LS-DYNA manual, *MAT_CABLE_DISCRETE_BEAM: no unloading curve, no
@@ -85,7 +91,8 @@ TEST_CASE("cable law: tabulated engineering stress-strain, elastic, tension only
 // the work it accumulates over the closed cycle (the set's trapezoidal bookkeeping) returns to
 // zero. The length grid hits the curve's kinks (L = 5.1 at 2 % strain, L0 = 5 at 0), so the
 // trapezoidal work of this piecewise-linear force is exact and only round-off remains.
-TEST_CASE("cable law: a CableSet element unloaded from 15 % strain retraces its loading curve", "[cords][law]") {
+TEST_CASE("cable law: a CableSet element unloaded from 15 % strain retraces its loading curve",
+          "[cords][law]") {
   CableLaw<double> law{250.0, 2.0};
   law.curve_strain = {0.0, 0.02, 0.1};
   law.curve_stress = {0.0, 10.0, 18.0};
@@ -112,7 +119,8 @@ TEST_CASE("cable law: a CableSet element unloaded from 15 % strain retraces its 
   at(4.9);  // slack below L0
   CHECK(set.force(0) == 0.0);
   CHECK(peak_energy == Approx(law.energy(5.75, 5.0)).epsilon(1e-12));
-  CHECK(std::abs(set.internal_energy()) < 1e-12 * peak_energy);  // nothing dissipated over the cycle
+  CHECK(std::abs(set.internal_energy()) <
+        1e-12 * peak_energy);  // nothing dissipated over the cycle
   CHECK(de.internal == Approx(set.internal_energy()).margin(1e-12));
 }
 

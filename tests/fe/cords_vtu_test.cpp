@@ -51,7 +51,8 @@ Element parse_xml(const std::string& s) {
     if (body.starts_with("?")) continue;  // declaration
     if (body.starts_with("/")) {
       const std::string name = body.substr(1);
-      if (stack.size() < 2 || stack.back().tag != name) throw std::runtime_error("mismatched </" + name + ">");
+      if (stack.size() < 2 || stack.back().tag != name)
+        throw std::runtime_error("mismatched </" + name + ">");
       Element done = std::move(stack.back());
       stack.pop_back();
       stack.back().children.push_back(std::move(done));
@@ -64,7 +65,8 @@ Element parse_xml(const std::string& s) {
     e.tag = body.substr(0, sp);
     if (sp != std::string::npos) {
       const std::string rest = body.substr(sp);
-      for (auto it = std::sregex_iterator(rest.begin(), rest.end(), attr_re); it != std::sregex_iterator(); ++it)
+      for (auto it = std::sregex_iterator(rest.begin(), rest.end(), attr_re);
+           it != std::sregex_iterator(); ++it)
         e.attr[(*it)[1]] = (*it)[2];
     }
     if (self_closing)
@@ -98,7 +100,8 @@ const Element* array_named(const Element& parent, const std::string& name) {
 }
 }  // namespace
 
-TEST_CASE("VTU frames and PVD index parse with the right structure, counts and values", "[cords][vtu]") {
+TEST_CASE("VTU frames and PVD index parse with the right structure, counts and values",
+          "[cords][vtu]") {
   const fs::path dir = fs::temp_directory_path() / ("calib_vtu_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
 
@@ -123,7 +126,8 @@ TEST_CASE("VTU frames and PVD index parse with the right structure, counts and v
   PvdSeries series(dir, "block");
   VtuFrame frame(nodes);
   frame.add_hexes(conn);
-  frame.set_hex_field("stress", std::vector<std::array<double, 6>>{{1, 2, 3, 4, 5, 6}, {7, 8, 9, 10, 11, 12}});
+  frame.set_hex_field(
+      "stress", std::vector<std::array<double, 6>>{{1, 2, 3, 4, 5, 6}, {7, 8, 9, 10, 11, 12}});
   frame.set_hex_field("volume_ratio", std::vector<double>{0.99, 1.01});
   frame.add_cables(cords);
   frame.point_field("temperature", 1).values.assign(nodes.size(), 293.15);
@@ -141,7 +145,8 @@ TEST_CASE("VTU frames and PVD index parse with the right structure, counts and v
   const Element* vtk = doc.child("VTKFile");
   REQUIRE(vtk);
   CHECK(vtk->attr.at("type") == "UnstructuredGrid");
-  const Element* piece = vtk->child("UnstructuredGrid") ? vtk->child("UnstructuredGrid")->child("Piece") : nullptr;
+  const Element* piece =
+      vtk->child("UnstructuredGrid") ? vtk->child("UnstructuredGrid")->child("Piece") : nullptr;
   REQUIRE(piece);
   const std::size_t np = nodes.size(), nc = 2 + 3;
   CHECK(piece->attr.at("NumberOfPoints") == std::to_string(np));
@@ -202,7 +207,8 @@ TEST_CASE("VTU frames and PVD index parse with the right structure, counts and v
   CHECK(cf[0] == 0.0);  // hexes carry no cord force
   CHECK(cf[2] == cords.force(0));
   CHECK(cf[4] == cords.force(2));
-  CHECK(numbers(array_named(*cd, "volume_ratio")->text) == std::vector<double>{0.99, 1.01, 0, 0, 0});
+  CHECK(numbers(array_named(*cd, "volume_ratio")->text) ==
+        std::vector<double>{0.99, 1.01, 0, 0, 0});
   REQUIRE(array_named(*cd, "strain"));
   CHECK(numbers(array_named(*cd, "strain")->text).size() == 6 * nc);
 

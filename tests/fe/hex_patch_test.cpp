@@ -33,12 +33,15 @@ struct DistortedBlock {
 void apply_linear(Nodes& nodes, const Mat3<double>& A, const std::array<double, 3>& c) {
   for (std::size_t i = 0; i < nodes.size(); ++i)
     for (int d = 0; d < 3; ++d)
-      nodes.x[d][i] = c[d] + A(d, 0) * nodes.X[0][i] + A(d, 1) * nodes.X[1][i] + A(d, 2) * nodes.X[2][i];
+      nodes.x[d][i] =
+          c[d] + A(d, 0) * nodes.X[0][i] + A(d, 1) * nodes.X[1][i] + A(d, 2) * nodes.X[2][i];
 }
 
 }  // namespace
 
-TEST_CASE("patch test: linear field on a distorted mesh gives constant stress and no interior force", "[hex][patch]") {
+TEST_CASE(
+    "patch test: linear field on a distorted mesh gives constant stress and no interior force",
+    "[hex][patch]") {
   for (const RubberLaw& law : kLaws) {
     DistortedBlock m;
     HexSet set("rubber", m.nodes, m.blk.hexes, law, 1.02e-3);
@@ -53,8 +56,10 @@ TEST_CASE("patch test: linear field on a distorted mesh gives constant stress an
     double err = 0.0;
     for (const auto& s : st)
       for (int k = 0; k < 6; ++k)
-        err = std::max(err, std::abs(s[k] - sigma(calib::models::kVoigtPairs[k][0], calib::models::kVoigtPairs[k][1])));
-    INFO("law index " << law.index() << ", max |sigma| " << smax << " MPa, max stress error " << err);
+        err = std::max(err, std::abs(s[k] - sigma(calib::models::kVoigtPairs[k][0],
+                                                  calib::models::kVoigtPairs[k][1])));
+    INFO("law index " << law.index() << ", max |sigma| " << smax << " MPa, max stress error "
+                      << err);
     CHECK(err < 1e-12 * smax);
 
     const auto f = test::kernel_forces(set, m.nodes);
@@ -75,7 +80,8 @@ TEST_CASE("patch test: linear field on a distorted mesh gives constant stress an
   }
 }
 
-TEST_CASE("hex forces are the exact gradient of the stored energy (central differences)", "[hex][consistency]") {
+TEST_CASE("hex forces are the exact gradient of the stored energy (central differences)",
+          "[hex][consistency]") {
   for (const RubberLaw& law : kLaws) {
     DistortedBlock m;
     HexSet set("rubber", m.nodes, m.blk.hexes, law, 1.02e-3);
@@ -83,7 +89,8 @@ TEST_CASE("hex forces are the exact gradient of the stored energy (central diffe
     std::mt19937 gen(3);
     for (std::size_t i = 0; i < m.nodes.size(); ++i)
       for (int d = 0; d < 3; ++d)
-        m.nodes.x[d][i] = m.nodes.X[d][i] * (d == 0 ? 1.2 : 0.93) + 0.15 * (gen() / 4294967295.0 - 0.5) * 2;
+        m.nodes.x[d][i] =
+            m.nodes.X[d][i] * (d == 0 ? 1.2 : 0.93) + 0.15 * (gen() / 4294967295.0 - 0.5) * 2;
     const auto f = test::kernel_forces(set, m.nodes);
     const double fmax = test::max_abs(f);
     double err = 0.0;
@@ -98,7 +105,8 @@ TEST_CASE("hex forces are the exact gradient of the stored energy (central diffe
         m.nodes.x[d][i] = x0;
         err = std::max(err, std::abs((Wp - Wm) / (2 * h) - f[d][i]));
       }
-    INFO("law " << law.index() << ": max force " << fmax << " N, max |FD - kernel| " << err << " N");
+    INFO("law " << law.index() << ": max force " << fmax << " N, max |FD - kernel| " << err
+                << " N");
     CHECK(err < 1e-6 * fmax);
 
     // Kernel vs the slow Eigen reference implementation of the same element.
@@ -107,13 +115,15 @@ TEST_CASE("hex forces are the exact gradient of the stored energy (central diffe
     set.internal_forces(m.nodes, fr);
     double err2 = 0.0;
     for (int d = 0; d < 3; ++d)
-      for (std::size_t i = 0; i < m.nodes.size(); ++i) err2 = std::max(err2, std::abs(fr[d][i] - f[d][i]));
+      for (std::size_t i = 0; i < m.nodes.size(); ++i)
+        err2 = std::max(err2, std::abs(fr[d][i] - f[d][i]));
     INFO("max |reference - kernel| " << err2 << " N");
     CHECK(err2 < 1e-12 * fmax);
   }
 }
 
-TEST_CASE("strongly non-uniform element (theta/J outside [0.5, 2]) takes the exact cube-root path", "[hex][consistency]") {
+TEST_CASE("strongly non-uniform element (theta/J outside [0.5, 2]) takes the exact cube-root path",
+          "[hex][consistency]") {
   for (const RubberLaw& law : kLaws) {
     Nodes nodes;
     auto blk = add_block(nodes, {.nx = 1, .ny = 1, .nz = 1});
@@ -134,7 +144,8 @@ TEST_CASE("strongly non-uniform element (theta/J outside [0.5, 2]) takes the exa
         nodes.x[d][i] = x0;
         err = std::max(err, std::abs((Wp - Wm) / (2 * h) - f[d][i]));
       }
-    INFO("law " << law.index() << ": max force " << fmax << " N, max |FD - kernel| " << err << " N");
+    INFO("law " << law.index() << ": max force " << fmax << " N, max |FD - kernel| " << err
+                << " N");
     CHECK(err < 1e-6 * fmax);
   }
 }

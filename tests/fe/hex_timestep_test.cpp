@@ -56,17 +56,21 @@ double omega_max(const Block& blk, Nodes& nodes, HexSet& set, int iterations) {
 
 TEST_CASE("stable step is below the critical step of the assembled system", "[hex][timestep]") {
   const calib::models::MooneyRivlin027<double> law{0.5, 4.2, 0.495};
-  const double rho = 1.02e-3, c = std::sqrt((law.bulk_modulus() + 4.0 / 3.0 * law.shear_modulus()) / rho);
+  const double rho = 1.02e-3,
+               c = std::sqrt((law.bulk_modulus() + 4.0 / 3.0 * law.shear_modulus()) / rho);
   for (int n : {1, 4}) {
     Nodes nodes;
-    auto blk = add_block(nodes, {.nx = n, .ny = n, .nz = n, .lx = double(n), .ly = double(n), .lz = double(n)});
+    auto blk = add_block(
+        nodes, {.nx = n, .ny = n, .nz = n, .lx = double(n), .ly = double(n), .lz = double(n)});
     HexSet set("r", nodes, blk.hexes, law, rho, {0, 0});
     const double crit = 2.0 / omega_max(blk, nodes, set, 1500);
     const double dt_bound = set.stable_dt(nodes);
     set.set_step_estimate(StepEstimate::lsdyna_face);
     const double dt_face = set.stable_dt(nodes);
-    std::printf("timestep %dx%dx%d (h = 1 mm): critical %.4f h/c, element bound %.4f h/c, LS-DYNA V/A_max %.4f h/c\n", n,
-                n, n, crit * c, dt_bound * c, dt_face * c);
+    std::printf(
+        "timestep %dx%dx%d (h = 1 mm): critical %.4f h/c, element bound %.4f h/c, LS-DYNA V/A_max "
+        "%.4f h/c\n",
+        n, n, n, crit * c, dt_bound * c, dt_face * c);
     CHECK(dt_bound <= crit);
     CHECK(dt_bound > 0.5 * crit);  // and not absurdly small
     CHECK(dt_face == Approx(1.0 / c).epsilon(1e-12));
@@ -123,14 +127,15 @@ struct Case {
   const char* name;
   int nx, ny, nz;
   double lx, ly, lz;
-  double distortion;             // of interior nodes, fraction of h
+  double distortion;              // of interior nodes, fraction of h
   std::array<double, 3> stretch;  // homogeneous deformation applied to x (principal stretches)
 };
 
 }  // namespace
 
-TEST_CASE("global Lanczos step: below the critical step on distorted, stretched and compressed meshes",
-          "[hex][timestep]") {
+TEST_CASE(
+    "global Lanczos step: below the critical step on distorted, stretched and compressed meshes",
+    "[hex][timestep]") {
   const calib::models::MooneyRivlin027<double> law{0.5, 4.2, 0.495};
   const double rho = 1.02e-3;
   const Case cases[] = {
@@ -144,7 +149,8 @@ TEST_CASE("global Lanczos step: below the critical step on distorted, stretched 
   };
   for (const Case& c : cases) {
     Nodes nodes;
-    auto blk = add_block(nodes, {.nx = c.nx, .ny = c.ny, .nz = c.nz, .lx = c.lx, .ly = c.ly, .lz = c.lz});
+    auto blk =
+        add_block(nodes, {.nx = c.nx, .ny = c.ny, .nz = c.nz, .lx = c.lx, .ly = c.ly, .lz = c.lz});
     if (c.distortion > 0) {
       distort(nodes, blk.interior_nodes(), c.distortion, 3);
       nodes.X = nodes.x;
@@ -156,9 +162,11 @@ TEST_CASE("global Lanczos step: below the critical step on distorted, stretched 
     double elem = 0.0;
     const double lanczos = set.lanczos_critical_step(nodes, elem);
     const double used = GlobalStepOptions{}.safety * lanczos;  // before TSSFAC
-    std::printf("timestep %-26s critical (power, 3000 it) %.5g ms, Lanczos %.5g (%+.2f %%), element bound %.5g: "
-                "global/element %.3f, used step / critical %.3f\n",
-                c.name, crit, lanczos, 100 * (lanczos / crit - 1), elem, lanczos / elem, used / crit);
+    std::printf(
+        "timestep %-26s critical (power, 3000 it) %.5g ms, Lanczos %.5g (%+.2f %%), element bound "
+        "%.5g: "
+        "global/element %.3f, used step / critical %.3f\n",
+        c.name, crit, lanczos, 100 * (lanczos / crit - 1), elem, lanczos / elem, used / crit);
     CHECK(elem <= crit);
     // The Lanczos value agrees with the independent power iteration ...
     CHECK(lanczos == Approx(crit).epsilon(0.02));
@@ -167,7 +175,8 @@ TEST_CASE("global Lanczos step: below the critical step on distorted, stretched 
   }
 }
 
-TEST_CASE("global Lanczos step: free vibration at TSSFAC 0.9 stays stable and conserves energy", "[hex][timestep]") {
+TEST_CASE("global Lanczos step: free vibration at TSSFAC 0.9 stays stable and conserves energy",
+          "[hex][timestep]") {
   const calib::models::MooneyRivlin027<double> law{0.5, 4.2, 0.495};
   // Three initial velocity fields on a distorted free block:
   //   noise:   random nodal velocities (every mode, the highest included): an unstable step grows
@@ -211,21 +220,27 @@ TEST_CASE("global Lanczos step: free vibration at TSSFAC 0.9 stays stable and co
         if (s >= nsteps / 2) e_last = std::max(e_last, e);
       }
       const double err = model.energies().relative_error();
-      std::printf("free vibration %-7s %-7s: dt %.4g-%.4g ms = %.2f-%.2f x element bound, %ld Lanczos runs (%ld "
-                  "evaluations in %ld steps), last ratio %.3f, max KE + IE second half / first half %.5f, balance error "
-                  "%.2e\n",
-                  field == noise ? "noise" : field == smooth ? "smooth" : "squeeze",
-                  est == StepEstimate::global_lanczos ? "global" : "element", dt_min, dt_max, dt_min / dt_elem,
-                  dt_max / dt_elem, set.global_step_runs(), set.global_step_evaluations(), model.steps(),
-                  set.global_step_ratio(), e_last / e_first, err);
+      std::printf(
+          "free vibration %-7s %-7s: dt %.4g-%.4g ms = %.2f-%.2f x element bound, %ld Lanczos runs "
+          "(%ld "
+          "evaluations in %ld steps), last ratio %.3f, max KE + IE second half / first half %.5f, "
+          "balance error "
+          "%.2e\n",
+          field == noise    ? "noise"
+          : field == smooth ? "smooth"
+                            : "squeeze",
+          est == StepEstimate::global_lanczos ? "global" : "element", dt_min, dt_max,
+          dt_min / dt_elem, dt_max / dt_elem, set.global_step_runs(), set.global_step_evaluations(),
+          model.steps(), set.global_step_ratio(), e_last / e_first, err);
       CHECK(std::isfinite(e_last));
-      CHECK(e_last < 1.02 * e_first);  // no growth
+      CHECK(e_last < 1.02 * e_first);                                          // no growth
       if (est == StepEstimate::global_lanczos) CHECK(dt_min > 1.3 * dt_elem);  // the point of it
       if (field == smooth) CHECK(err < 1e-3);
       // Squeeze: violent (0.1 mm/ms ends on a near-incompressible distorted block), the balance
       // error is O(dt^2) and already 2.9 % with the element bound; the 1.61 x larger step may
       // raise it by at most its square.
       if (est == StepEstimate::element_bound) err_element = err;
-      if (field == squeeze && est == StepEstimate::global_lanczos) CHECK(err < 1.61 * 1.61 * err_element);
+      if (field == squeeze && est == StepEstimate::global_lanczos)
+        CHECK(err < 1.61 * 1.61 * err_element);
     }
 }

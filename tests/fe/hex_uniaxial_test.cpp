@@ -39,7 +39,8 @@ double incompressible_nominal(double C10, double C01, double lam) {
 }
 
 struct Result {
-  double max_err = 0.0, max_err_driven = 0.0, max_err_incomp = 0.0, max_ke_ratio = 0.0, lam_reached = 1.0;
+  double max_err = 0.0, max_err_driven = 0.0, max_err_incomp = 0.0, max_ke_ratio = 0.0,
+         lam_reached = 1.0;
   int samples = 0;
 };
 
@@ -66,33 +67,41 @@ Result run_uniaxial(const RubberLaw& law, double lam_end, double C10, double C01
     const double Pb = -m.reaction(base)[0] / (W * W);
     const double Pref = std::visit([&](const auto& l) { return uniaxial_nominal(l, lam); }, law);
     const auto& e = m.energies();
-    if (m.output_time() > t_ramp && e.internal > 0) res.max_ke_ratio = std::max(res.max_ke_ratio, e.kinetic / e.internal);
+    if (m.output_time() > t_ramp && e.internal > 0)
+      res.max_ke_ratio = std::max(res.max_ke_ratio, e.kinetic / e.internal);
     res.lam_reached = lam;
     if (std::abs(lam - 1.0) < 0.02) return;  // stress ~ 0: relative error meaningless
-    if (std::getenv("CALIB_TEST_VERBOSE")) std::printf("lam %.4f t %.4f P %.5f Pb %.5f Pref %.5f err %.2e\n", lam, m.output_time(), P, Pb, Pref, P / Pref - 1);
+    if (std::getenv("CALIB_TEST_VERBOSE"))
+      std::printf("lam %.4f t %.4f P %.5f Pb %.5f Pref %.5f err %.2e\n", lam, m.output_time(), P,
+                  Pb, Pref, P / Pref - 1);
     ++res.samples;
     // Load cell on the fixed grip: every sample. Driven grip: it also carries the inertia of
     // the block while the ramp accelerates it (up to 1.2 % near stretch 1), so after the ramp.
     res.max_err = std::max(res.max_err, std::abs(Pb / Pref - 1.0));
-    if (m.output_time() > t_ramp) res.max_err_driven = std::max(res.max_err_driven, std::abs(P / Pref - 1.0));
-    res.max_err_incomp = std::max(res.max_err_incomp, std::abs(P / incompressible_nominal(C10, C01, lam) - 1.0));
+    if (m.output_time() > t_ramp)
+      res.max_err_driven = std::max(res.max_err_driven, std::abs(P / Pref - 1.0));
+    res.max_err_incomp =
+        std::max(res.max_err_incomp, std::abs(P / incompressible_nominal(C10, C01, lam) - 1.0));
   });
   return res;
 }
 
 }  // namespace
 
-TEST_CASE("uniaxial tension to 2.0 and compression to 0.4 follow the closed form within 0.5 %", "[hex][uniaxial]") {
+TEST_CASE("uniaxial tension to 2.0 and compression to 0.4 follow the closed form within 0.5 %",
+          "[hex][uniaxial]") {
   const MooneyRivlin027<double> mr{0.5, 4.2, 0.495};
   const auto split = MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495);
   for (int form = 0; form < 2; ++form)
     for (double lam_end : {2.0, 0.4}) {
       const RubberLaw law = form == 0 ? RubberLaw(mr) : RubberLaw(split);
       const Result r = run_uniaxial(law, lam_end, 0.5, 4.2);
-      std::printf("uniaxial %s to %.1f: %d samples, max |P/P_law - 1| fixed grip %.2e, driven grip (after ramp) %.2e, "
-                  "KE/IE max %.2e, max |P/P_incompressible - 1| = %.2e\n",
-                  form == 0 ? "MAT_027" : "split", lam_end, r.samples, r.max_err, r.max_err_driven, r.max_ke_ratio,
-                  r.max_err_incomp);
+      std::printf(
+          "uniaxial %s to %.1f: %d samples, max |P/P_law - 1| fixed grip %.2e, driven grip (after "
+          "ramp) %.2e, "
+          "KE/IE max %.2e, max |P/P_incompressible - 1| = %.2e\n",
+          form == 0 ? "MAT_027" : "split", lam_end, r.samples, r.max_err, r.max_err_driven,
+          r.max_ke_ratio, r.max_err_incomp);
       CHECK(r.samples > 50);
       CHECK(std::abs(r.lam_reached - lam_end) < 0.01);
       CHECK(r.max_err < 0.005);

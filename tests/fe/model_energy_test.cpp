@@ -14,7 +14,8 @@ using namespace calib::fe;
 namespace {
 
 struct VibrationResult {
-  double max_balance = 0, max_independent = 0, min_kinetic_fraction = 1, e0 = 0, final_int = 0, bv_work = 0;
+  double max_balance = 0, max_independent = 0, min_kinetic_fraction = 1, e0 = 0, final_int = 0,
+         bv_work = 0;
 };
 
 VibrationResult vibrate(const RubberLaw& law, BulkViscosity bv, double damping = 0.0) {
@@ -42,10 +43,12 @@ VibrationResult vibrate(const RubberLaw& law, BulkViscosity bv, double damping =
     // Independent: kinetic (mean of the half-step velocities) + law energy at x^n.
     Nodes at_n = m.nodes();
     for (int d = 0; d < 3; ++d)
-      for (std::size_t i = 0; i < at_n.size(); ++i) at_n.x[d][i] = m.position_at_output(static_cast<Index>(i), d);
+      for (std::size_t i = 0; i < at_n.size(); ++i)
+        at_n.x[d][i] = m.position_at_output(static_cast<Index>(i), d);
     const double W = set.strain_energy(at_n);
     if (bv.q1 == 0 && bv.q2 == 0 && damping == 0)
-      r.max_independent = std::max(r.max_independent, std::abs(e.kinetic + W - e.initial) / e.initial);
+      r.max_independent =
+          std::max(r.max_independent, std::abs(e.kinetic + W - e.initial) / e.initial);
     r.min_kinetic_fraction = std::min(r.min_kinetic_fraction, e.kinetic / e.initial);
     r.final_int = e.internal;
   });
@@ -60,22 +63,26 @@ TEST_CASE("free vibration conserves energy within 1 %", "[model][energy]") {
                             calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495)};
   for (const RubberLaw& law : laws) {
     const VibrationResult off = vibrate(law, {0, 0});
-    std::printf("free vibration law %zu, no bulk viscosity: E0 %.4e mJ, max balance error %.2e, "
-                "max |E_kin + W_law - E0| / E0 %.2e, min E_kin/E0 %.3f\n",
-                law.index(), off.e0, off.max_balance, off.max_independent, off.min_kinetic_fraction);
+    std::printf(
+        "free vibration law %zu, no bulk viscosity: E0 %.4e mJ, max balance error %.2e, "
+        "max |E_kin + W_law - E0| / E0 %.2e, min E_kin/E0 %.3f\n",
+        law.index(), off.e0, off.max_balance, off.max_independent, off.min_kinetic_fraction);
     CHECK(off.min_kinetic_fraction < 0.2);  // the energy really went into strain and back
     CHECK(off.max_balance < 0.01);
     CHECK(off.max_independent < 0.01);
     const VibrationResult on = vibrate(law, {});
-    std::printf("free vibration law %zu, bulk viscosity on: max balance error %.2e, bulk-viscosity work %.3e mJ\n",
-                law.index(), on.max_balance, on.bv_work);
+    std::printf(
+        "free vibration law %zu, bulk viscosity on: max balance error %.2e, bulk-viscosity work "
+        "%.3e mJ\n",
+        law.index(), on.max_balance, on.bv_work);
     CHECK(on.max_balance < 0.01);
     CHECK(on.bv_work > 0.0);
   }
 }
 
 TEST_CASE("mass damping dissipates and its work closes the balance", "[model][energy]") {
-  const VibrationResult r = vibrate(calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495}, {0, 0}, 0.5);
+  const VibrationResult r =
+      vibrate(calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495}, {0, 0}, 0.5);
   std::printf("damped vibration: max balance error %.2e\n", r.max_balance);
   CHECK(r.max_balance < 0.01);
 }

@@ -17,7 +17,9 @@ class LeakySet final : public ForceSet {
   explicit LeakySet(Index n) : n_(n) {}
   std::string name() const override { return "leaky"; }
   void add_mass(std::vector<double>&) const override {}
-  void add_forces(Nodes& nodes, double, double, EnergyIncrement&) override { nodes.f[0][n_] += 50.0; }
+  void add_forces(Nodes& nodes, double, double, EnergyIncrement&) override {
+    nodes.f[0][n_] += 50.0;
+  }
   double stable_dt(const Nodes&) const override { return 1e300; }
 
  private:
@@ -27,7 +29,8 @@ class LeakySet final : public ForceSet {
 struct Cube {
   Model model;
   Block blk;
-  explicit Cube(ModelOptions opt = {}, MooneyRivlin027<double> law = {0.5, 4.2, 0.495}) : model(opt) {
+  explicit Cube(ModelOptions opt = {}, MooneyRivlin027<double> law = {0.5, 4.2, 0.495})
+      : model(opt) {
     blk = add_block(model.nodes(), {.nx = 2, .ny = 2, .nz = 2, .lx = 2, .ly = 2, .lz = 2});
     model.add_hexes("rubber", blk.hexes, law, 1.02e-3);
   }
@@ -65,7 +68,8 @@ TEST_CASE("non-finite forces stop the run naming a node", "[model][failure]") {
   CHECK(std::string(f.what()).find("node") != std::string::npos);
 }
 
-TEST_CASE("a time step below the limit stops the run naming the controlling element", "[model][failure]") {
+TEST_CASE("a time step below the limit stops the run naming the controlling element",
+          "[model][failure]") {
   ModelOptions opt;
   opt.dt_min = 1.0;  // ms, far above the stable step of 1 mm rubber hexes (~1 us)
   Cube c(opt);
@@ -94,7 +98,8 @@ TEST_CASE("reaction forces balance the internal force of a statically held block
   model.bc().fix(blk.all_nodes(), kDofAll);  // uniaxial strain, everything held
   model.step();
   const auto F = calib::models::diag_stretch(1.1, 1.0, 1.0);
-  const double P11 = law.cauchy(F)(0, 0) * 1.0 / 1.1 * 1.1;  // J sigma F^-T: J = 1.1, F^-T_11 = 1/1.1
+  const double P11 =
+      law.cauchy(F)(0, 0) * 1.0 / 1.1 * 1.1;  // J sigma F^-T: J = 1.1, F^-T_11 = 1/1.1
   const auto r1 = model.reaction(blk.face(Face::xmax)), r0 = model.reaction(blk.face(Face::xmin));
   CHECK(r1[0] == Approx(P11 * 1.0).epsilon(1e-10));
   CHECK(r0[0] == Approx(-P11 * 1.0).epsilon(1e-10));
@@ -104,7 +109,8 @@ TEST_CASE("run() lands on t_end and calls back at the output times", "[model]") 
   Cube c;
   c.model.nodes().v[2][c.blk.node(1, 1, 2)] = 1.0;
   std::vector<double> times;
-  const auto st = c.model.run(0.0131, Output::every_time(0.002), [&](Model& m) { times.push_back(m.time()); });
+  const auto st =
+      c.model.run(0.0131, Output::every_time(0.002), [&](Model& m) { times.push_back(m.time()); });
   CHECK(c.model.time() == Approx(0.0131).epsilon(1e-14));
   CHECK(st.steps == c.model.steps());
   REQUIRE(times.size() == 8);  // start, 6 outputs (first cycle at or after 0.002 k), end

@@ -23,10 +23,12 @@ Snapshot run(int threads) {
   // 12^3 hexes, 2197 nodes: both the element loop and the node gather take their parallel path.
   auto blk = add_block(model.nodes(), {.nx = 12, .ny = 12, .nz = 12, .lx = 12, .ly = 12, .lz = 12});
   distort(model.nodes(), blk.interior_nodes(), 0.2, 11);
-  model.add_hexes("rubber", blk.hexes, calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495}, 1.02e-3);
+  model.add_hexes("rubber", blk.hexes, calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495},
+                  1.02e-3);
   model.bc().fix(blk.face(Face::zmin), kDofAll);
   const NodeSet top = blk.face(Face::zmax);
-  model.bc().prescribe_velocity(top, 2, smooth_ramp(-20.0, 0.005));  // fast compression: bulk viscosity active
+  model.bc().prescribe_velocity(
+      top, 2, smooth_ramp(-20.0, 0.005));  // fast compression: bulk viscosity active
   for (Index n : blk.all_nodes()) model.nodes().v[0][n] = 0.5 * std::sin(model.nodes().X[2][n]);
   model.run(0.02);
   Snapshot s;
@@ -49,8 +51,10 @@ TEST_CASE("1 and 2 threads give identical results", "[model][threads]") {
       dmax = std::max({dmax, std::abs(a.x[d][i] - b.x[d][i]), std::abs(a.v[d][i] - b.v[d][i])});
       scale = std::max({scale, std::abs(a.x[d][i]), std::abs(a.v[d][i])});
     }
-  std::printf("threads: max |x1 - x2|, |v1 - v2| = %.3e (scale %.3e); E_int %.17g vs %.17g; reaction %.17g vs %.17g\n",
-              dmax, scale, a.e_int, b.e_int, a.reaction, b.reaction);
+  std::printf(
+      "threads: max |x1 - x2|, |v1 - v2| = %.3e (scale %.3e); E_int %.17g vs %.17g; reaction %.17g "
+      "vs %.17g\n",
+      dmax, scale, a.e_int, b.e_int, a.reaction, b.reaction);
   CHECK(a.e_int > 0.0);
   CHECK(dmax <= 1e-12 * scale);
   CHECK(std::abs(a.e_int - b.e_int) <= 1e-12 * std::abs(a.e_int));

@@ -29,10 +29,11 @@ double peak_time(const std::vector<double>& t, const std::vector<double>& y) {
 double measured_speed(const RubberLaw& law, double rho, BulkViscosity bv) {
   const double h = 0.5, L = 60.0;
   Model model;
-  auto blk = add_block(model.nodes(), {.nx = static_cast<int>(L / h), .ny = 1, .nz = 1, .lx = L, .ly = h, .lz = h});
+  auto blk = add_block(
+      model.nodes(), {.nx = static_cast<int>(L / h), .ny = 1, .nz = 1, .lx = L, .ly = h, .lz = h});
   model.add_hexes("bar", blk.hexes, law, rho, bv);
   model.bc().fix(blk.all_nodes(), kDofY | kDofZ);  // uniaxial strain
-  const double tau = 0.01;                          // pulse length 0.01 ms: about 20 elements long
+  const double tau = 0.01;                         // pulse length 0.01 ms: about 20 elements long
   model.bc().prescribe_velocity(blk.face(Face::xmin), 0, smooth_pulse(0.01, tau));
   const Index n1 = blk.node(30, 0, 0), n2 = blk.node(90, 0, 0);  // x = 15 and 45 mm
   std::vector<double> t, v1, v2;
@@ -47,7 +48,8 @@ double measured_speed(const RubberLaw& law, double rho, BulkViscosity bv) {
 
 }  // namespace
 
-TEST_CASE("a velocity pulse in a laterally constrained bar travels at the dilatational wave speed", "[model][wave]") {
+TEST_CASE("a velocity pulse in a laterally constrained bar travels at the dilatational wave speed",
+          "[model][wave]") {
   const double rho = 1.02e-3;
   const MooneyRivlin027<double> mr{0.5, 4.2, 0.495};
   const double c = std::sqrt((mr.bulk_modulus() + 4.0 / 3.0 * mr.shear_modulus()) / rho);
@@ -57,8 +59,10 @@ TEST_CASE("a velocity pulse in a laterally constrained bar travels at the dilata
     for (bool with_bv : {true, false}) {
       const RubberLaw law = form == 0 ? RubberLaw(mr) : RubberLaw(split);
       const double cm = measured_speed(law, rho, with_bv ? BulkViscosity{} : BulkViscosity{0, 0});
-      std::printf("wave %s, bulk viscosity %s: c analytic %.2f mm/ms, measured %.2f mm/ms, error %+.3f %%\n",
-                  form == 0 ? "MAT_027" : "split", with_bv ? "on" : "off", c, cm, 100 * (cm / c - 1));
+      std::printf(
+          "wave %s, bulk viscosity %s: c analytic %.2f mm/ms, measured %.2f mm/ms, error %+.3f "
+          "%%\n",
+          form == 0 ? "MAT_027" : "split", with_bv ? "on" : "off", c, cm, 100 * (cm / c - 1));
       CHECK(std::abs(cm / c - 1.0) < 0.01);
     }
 }

@@ -42,7 +42,8 @@ TEST_CASE("uniaxial stretch of a shell strip reproduces Table 2", "[shell][membr
     sxx.push_back(s[0]);
     worst_syy = std::max(worst_syy, std::abs(s[1]) / std::max(1.0, std::abs(s[0])));
     for (int g = 0; g < sh.set.nip(); ++g)
-      worst_spread = std::max(worst_spread, std::abs(sh.set.stress(2, g)[0] - s[0]) / std::max(1.0, std::abs(s[0])));
+      worst_spread = std::max(
+          worst_spread, std::abs(sh.set.stress(2, g)[0] - s[0]) / std::max(1.0, std::abs(s[0])));
   });
   REQUIRE(ep.back() > table.plastic_strain.back());
   // sigma at each table plastic strain, interpolated in the simulated (eps_p, sigma) history.
@@ -59,7 +60,9 @@ TEST_CASE("uniaxial stretch of a shell strip reproduces Table 2", "[shell][membr
   std::size_t j0 = 0;
   while (j0 < ep.size() && ep[j0] <= 0.0) ++j0;
   REQUIRE(j0 < ep.size());
-  CHECK(sxx[j0] == Approx(276.0 + (table.stress[1] - 276.0) * ep[j0] / table.plastic_strain[1]).epsilon(0.005));
+  CHECK(
+      sxx[j0] ==
+      Approx(276.0 + (table.stress[1] - 276.0) * ep[j0] / table.plastic_strain[1]).epsilon(0.005));
   CHECK(worst_syy < 0.01);
   CHECK(worst_spread < 1e-6);
   // The same surface strains on both faces (no bending), global x strain ~ log(1 + 0.1).

@@ -22,10 +22,11 @@ calib::models::J2Material elastic_aluminium(double nu = 0.3) {
 
 }  // namespace
 
-TEST_CASE("clamped square plate under uniform pressure matches 0.00126 q a^4 / D within 3 %", "[shell][plate]") {
+TEST_CASE("clamped square plate under uniform pressure matches 0.00126 q a^4 / D within 3 %",
+          "[shell][plate]") {
   const double a = 100.0, t = 1.0, E = 72.0e3, nu = 0.3;
   const double D = E * t * t * t / (12.0 * (1.0 - nu * nu));
-  const double w_ref = 0.01 * t;                      // small deflection: w / t = 0.01
+  const double w_ref = 0.01 * t;  // small deflection: w / t = 0.01
   const double q = w_ref * D / (0.00126 * a * a * a * a);
   const int n = 24;
   Model model;
@@ -45,10 +46,12 @@ TEST_CASE("clamped square plate under uniform pressure matches 0.00126 q a^4 / D
   const auto st = model.run(t_ramp + 6.0 * 2.0 * std::numbers::pi / omega);
   const double wc = model.nodes().x[2][plate.node(n / 2, n / 2)];
   INFO("w_c = " << wc << " mm, reference " << w_ref << " mm, steps " << st.steps << ", hourglass "
-                << sh.set.hourglass_energy() << " mJ, internal " << sh.set.internal_energy() << " mJ");
+                << sh.set.hourglass_energy() << " mJ, internal " << sh.set.internal_energy()
+                << " mJ");
   CHECK(std::abs(wc / w_ref - 1.0) < 0.03);
   // Symmetry of the solution (quarter points agree).
-  const double w1 = model.nodes().x[2][plate.node(n / 4, n / 2)], w2 = model.nodes().x[2][plate.node(n / 2, n / 4)];
+  const double w1 = model.nodes().x[2][plate.node(n / 4, n / 2)],
+               w2 = model.nodes().x[2][plate.node(n / 2, n / 4)];
   CHECK(std::abs(w1 - w2) < 1e-3 * std::abs(wc));
   // Static equilibrium: the clamped edges carry the whole load q a^2.
   CHECK(model.reaction(plate.boundary())[2] == Approx(-q * a * a).epsilon(0.01));
@@ -61,7 +64,8 @@ TEST_CASE("shell lumped mass and stable step (ISDO 0 and 1)", "[shell][timestep]
   for (int isdo : {0, 1}) {
     Model model;
     Plate plate = add_plate(model.nodes(), {.nx = 4, .ny = 2, .lx = 26.0, .ly = 13.0});
-    Shells sh = add_shells(model, "p", plate.quads, {E, nu, rho, {{0.0}, {276.0}}}, {.thickness = t, .isdo = isdo});
+    Shells sh = add_shells(model, "p", plate.quads, {E, nu, rho, {{0.0}, {276.0}}},
+                           {.thickness = t, .isdo = isdo});
     model.initialize();
     CHECK(model.total_mass() == Approx(rho * t * 26.0 * 13.0).epsilon(1e-12));
     const double c = std::sqrt(E / (rho * (1 - nu * nu)));

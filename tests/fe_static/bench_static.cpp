@@ -21,7 +21,8 @@ Out run(StaticFactorization f, int msbset) {
   Model model;
   const BlockSpec spec{.nx = 34, .ny = 9, .nz = 6, .lx = 85.0, .ly = 22.5, .lz = 15.0};
   auto blk = add_block(model.nodes(), spec);
-  model.add_hexes("rubber", blk.hexes, calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495}, 1.02e-3);
+  model.add_hexes("rubber", blk.hexes, calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495},
+                  1.02e-3);
   model.bc().fix(blk.face(Face::xmin), kDofX);
   model.bc().fix(blk.face(Face::ymin), kDofY);
   model.bc().fix(blk.face(Face::zmin), kDofZ);
@@ -33,7 +34,8 @@ Out run(StaticFactorization f, int msbset) {
   opt.factorization = f;
   opt.max_setup_calls = msbset;
   Out o;
-  o.st = solve_static_path(model, opt, [&](Model&, const StaticState& s) { o.F = s.reaction(end)[0]; });
+  o.st = solve_static_path(model, opt,
+                           [&](Model&, const StaticState& s) { o.F = s.reaction(end)[0]; });
   return o;
 }
 }  // namespace
@@ -46,9 +48,11 @@ int main() {
     StaticFactorization f;
     int msbset;
   };
-  for (const Case& c : {Case{"CHOLMOD supernodal LLT, full Newton", StaticFactorization::cholmod_supernodal, 1},
-                        Case{"Eigen SimplicialLDLT,   full Newton", StaticFactorization::simplicial_ldlt, 1},
-                        Case{"CHOLMOD supernodal LLT, modified Newton (msbset 10)", StaticFactorization::cholmod_supernodal, 10}}) {
+  for (const Case& c :
+       {Case{"CHOLMOD supernodal LLT, full Newton", StaticFactorization::cholmod_supernodal, 1},
+        Case{"Eigen SimplicialLDLT,   full Newton", StaticFactorization::simplicial_ldlt, 1},
+        Case{"CHOLMOD supernodal LLT, modified Newton (msbset 10)",
+             StaticFactorization::cholmod_supernodal, 10}}) {
     Out o;
     try {
       o = run(c.f, c.msbset);
@@ -62,16 +66,22 @@ int main() {
     const double dF = std::abs(o.F / Fref - 1.0);
     if (!(dF < 1e-6)) status = 1;
     const int ntan = std::max(1, s.tangent_assemblies), nfac = std::max(1, s.factorizations);
-    std::printf("%s\n  dofs %ld (free %ld), colours %d (%d residuals per tangent), steps %d (cuts %d), Newton iterations %d\n",
-                c.name, s.free_dofs + s.constrained_dofs, s.free_dofs, s.colors, 6 * s.colors, s.steps, s.failed_steps,
-                s.newton_iterations);
-    std::printf("  tangent assembly: %d x %.1f ms; symbolic: %d x %.1f ms; numeric factorisation: %d x %.1f ms; solves: %.2f ms total\n",
-                s.tangent_assemblies, 1e3 * s.tangent_seconds / ntan, s.symbolic_analyses,
-                1e3 * s.symbolic_seconds / std::max(1, s.symbolic_analyses), s.factorizations, 1e3 * s.numeric_seconds / nfac,
-                1e3 * s.solve_seconds);
-    std::printf("  residual evaluations %d (%.3f ms each); per Newton iteration %.1f ms; total %.2f s; end force %.6f N (rel diff %.1e)\n",
-                s.residual_evaluations, 1e3 * s.residual_seconds / std::max(1, s.residual_evaluations),
-                1e3 * s.wall_seconds / std::max(1, s.newton_iterations), s.wall_seconds, o.F, dF);
+    std::printf(
+        "%s\n  dofs %ld (free %ld), colours %d (%d residuals per tangent), steps %d (cuts %d), "
+        "Newton iterations %d\n",
+        c.name, s.free_dofs + s.constrained_dofs, s.free_dofs, s.colors, 6 * s.colors, s.steps,
+        s.failed_steps, s.newton_iterations);
+    std::printf(
+        "  tangent assembly: %d x %.1f ms; symbolic: %d x %.1f ms; numeric factorisation: %d x "
+        "%.1f ms; solves: %.2f ms total\n",
+        s.tangent_assemblies, 1e3 * s.tangent_seconds / ntan, s.symbolic_analyses,
+        1e3 * s.symbolic_seconds / std::max(1, s.symbolic_analyses), s.factorizations,
+        1e3 * s.numeric_seconds / nfac, 1e3 * s.solve_seconds);
+    std::printf(
+        "  residual evaluations %d (%.3f ms each); per Newton iteration %.1f ms; total %.2f s; end "
+        "force %.6f N (rel diff %.1e)\n",
+        s.residual_evaluations, 1e3 * s.residual_seconds / std::max(1, s.residual_evaluations),
+        1e3 * s.wall_seconds / std::max(1, s.newton_iterations), s.wall_seconds, o.F, dF);
   }
   return status;
 }

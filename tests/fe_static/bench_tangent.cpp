@@ -34,14 +34,18 @@ void time_factor(const char* name, Solver& s, const Eigen::SparseMatrix<double>&
   for (int r = 0; r < reps; ++r) x = s.solve(b);
   const double ts = (cpu() - t0) / reps;
   const double res = (K * x - b).norm() / b.norm();
-  std::printf("  %-34s analyse %6.1f ms, factor %6.1f ms, solve %5.2f ms, nnz(L) %9.0f, flops %.2e, ok %d, |Kx-b|/|b| %.0e\n",
-              name, 1e3 * ta, 1e3 * tf, 1e3 * ts, s.cholmod().lnz, s.cholmod().fl, s.info() == Eigen::Success, res);
+  std::printf(
+      "  %-34s analyse %6.1f ms, factor %6.1f ms, solve %5.2f ms, nnz(L) %9.0f, flops %.2e, ok %d, "
+      "|Kx-b|/|b| %.0e\n",
+      name, 1e3 * ta, 1e3 * tf, 1e3 * ts, s.cholmod().lnz, s.cholmod().fl,
+      s.info() == Eigen::Success, res);
 }
 }  // namespace
 
 int main() {
   using SpMat = Eigen::SparseMatrix<double>;
-  for (specimens::Test t : {specimens::Test::tension_x, specimens::Test::tension_y, specimens::Test::compression_prism}) {
+  for (specimens::Test t : {specimens::Test::tension_x, specimens::Test::tension_y,
+                            specimens::Test::compression_prism}) {
     specimens::Built b = specimens::build(specimens::table1_material(), specimens::Setup::fast(t));
     fe::StaticOptions eo, fo;
     fo.tangent = fe::StaticTangent::finite_difference;
@@ -67,10 +71,13 @@ int main() {
     fd.assemble_tangent(u);
     const double tf = cpu() - t0;
     const SpMat K = ex.matrix();
-    std::printf("%s: %ld DOFs, nnz %ld, %zu hexes, %zu cables, %d colours; tangent exact %.1f ms, FD %.1f ms (%ld residuals), "
-                "|K_exact - K_fd| / |K_fd| = %.1e\n",
-                to_string(t), ex.size(), static_cast<long>(K.nonZeros()), b.rubber->size(), b.cords ? b.cords->size() : 0,
-                fd.colors(), 1e3 * te, 1e3 * tf, fd.counters().tangent_residual_evaluations, (K - fd.matrix()).norm() / fd.matrix().norm());
+    std::printf(
+        "%s: %ld DOFs, nnz %ld, %zu hexes, %zu cables, %d colours; tangent exact %.1f ms, FD %.1f "
+        "ms (%ld residuals), "
+        "|K_exact - K_fd| / |K_fd| = %.1e\n",
+        to_string(t), ex.size(), static_cast<long>(K.nonZeros()), b.rubber->size(),
+        b.cords ? b.cords->size() : 0, fd.colors(), 1e3 * te, 1e3 * tf,
+        fd.counters().tangent_residual_evaluations, (K - fd.matrix()).norm() / fd.matrix().norm());
     {
       Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> s;
       s.cholmod().print = 0;
@@ -87,7 +94,9 @@ int main() {
     const struct {
       const char* name;
       int ord;
-    } orders[] = {{"supernodal, AMD", CHOLMOD_AMD}, {"supernodal, METIS", CHOLMOD_METIS}, {"supernodal, NESDIS", CHOLMOD_NESDIS}};
+    } orders[] = {{"supernodal, AMD", CHOLMOD_AMD},
+                  {"supernodal, METIS", CHOLMOD_METIS},
+                  {"supernodal, NESDIS", CHOLMOD_NESDIS}};
     for (const auto& o : orders) {
       Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> s;
       s.cholmod().print = 0;

@@ -95,7 +95,9 @@ class HomogeneousCompression {
     Eigen::VectorXd g;
     if (!sys_->net_force(displacement(strain), g)) return std::numeric_limits<double>::infinity();
     double gf = 0, gc = 0;
-    for (long k = 0; k < g.size(); ++k) (sys_->constrained()[k] ? gc : gf) = std::max(sys_->constrained()[k] ? gc : gf, std::abs(g[k]));
+    for (long k = 0; k < g.size(); ++k)
+      (sys_->constrained()[k] ? gc : gf) =
+          std::max(sys_->constrained()[k] ? gc : gf, std::abs(g[k]));
     return gc > 0 ? gf / gc : gf;
   }
 
@@ -129,7 +131,8 @@ class HomogeneousCompression {
   // First strain in [lo, hi] at which the free tangent is no longer positive definite, by
   // bisection to `tol` (requires definiteness at lo and not at hi; NaN otherwise).
   double critical_strain(double lo, double hi, double tol) {
-    if (!positive_definite(lo) || positive_definite(hi)) return std::numeric_limits<double>::quiet_NaN();
+    if (!positive_definite(lo) || positive_definite(hi))
+      return std::numeric_limits<double>::quiet_NaN();
     while (hi - lo > tol) {
       const double mid = 0.5 * (lo + hi);
       (positive_definite(mid) ? lo : hi) = mid;
@@ -157,14 +160,16 @@ class HomogeneousCompression {
 // It involves one element and no assembly, inertia or eigen solver: an independent reference
 // for the assembled prism's tangent.
 struct LatticeStability {
-  double min_eigenvalue = 0.0;   // N/mm, the smallest over the grid
-  std::array<double, 3> kh{};    // k_d h_d where it is attained
+  double min_eigenvalue = 0.0;  // N/mm, the smallest over the grid
+  std::array<double, 3> kh{};   // k_d h_d where it is attained
 };
-inline LatticeStability lattice_stability(const models::MooneyRivlinSplit<double>& law, double hx, double hy, double hz,
-                                          double strain, int n = 8) {
-  const double lam = 1.0 - strain, l2 = models::homogeneous_compressible(models::Mode::uniaxial, law, lam).l2;
+inline LatticeStability lattice_stability(const models::MooneyRivlinSplit<double>& law, double hx,
+                                          double hy, double hz, double strain, int n = 8) {
+  const double lam = 1.0 - strain,
+               l2 = models::homogeneous_compressible(models::Mode::uniaxial, law, lam).l2;
   // LS-DYNA node order: bottom face counter-clockwise, then top (hex8.hpp).
-  const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                            {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   HexCoords X{}, x{};
   const double h[3] = {hx, hy, hz}, st[3] = {l2, l2, lam};
   for (int a = 0; a < 8; ++a)
@@ -177,7 +182,8 @@ inline LatticeStability lattice_stability(const models::MooneyRivlinSplit<double
     for (int j = 0; j <= n; ++j)
       for (int l = 0; l <= n; ++l) {
         if (i == 0 && j == 0 && l == 0) continue;
-        const double kh[3] = {std::numbers::pi * i / n, std::numbers::pi * j / n, std::numbers::pi * l / n};
+        const double kh[3] = {std::numbers::pi * i / n, std::numbers::pi * j / n,
+                              std::numbers::pi * l / n};
         Eigen::Matrix3cd Kk = Eigen::Matrix3cd::Zero();
         for (int a = 0; a < 8; ++a)
           for (int b = 0; b < 8; ++b) {
@@ -187,15 +193,17 @@ inline LatticeStability lattice_stability(const models::MooneyRivlinSplit<double
             for (int p = 0; p < 3; ++p)
               for (int q = 0; q < 3; ++q) Kk(p, q) += K[(3 * a + p) * 24 + 3 * b + q] * e;
           }
-        const double ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3cd>(0.5 * (Kk + Kk.adjoint())).eigenvalues()[0];
+        const double ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3cd>(0.5 * (Kk + Kk.adjoint()))
+                              .eigenvalues()[0];
         if (ev < best.min_eigenvalue) best = {ev, {kh[0], kh[1], kh[2]}};
       }
   return best;
 }
 
 // First strain in [lo, hi] at which lattice_stability() turns negative, by bisection to `tol`.
-inline double lattice_critical_strain(const models::MooneyRivlinSplit<double>& law, double hx, double hy, double hz, double lo,
-                                      double hi, double tol, int n = 8) {
+inline double lattice_critical_strain(const models::MooneyRivlinSplit<double>& law, double hx,
+                                      double hy, double hz, double lo, double hi, double tol,
+                                      int n = 8) {
   auto neg = [&](double e) { return lattice_stability(law, hx, hy, hz, e, n).min_eigenvalue < 0; };
   if (neg(lo) || !neg(hi)) return std::numeric_limits<double>::quiet_NaN();
   while (hi - lo > tol) {

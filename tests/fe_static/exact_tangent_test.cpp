@@ -29,7 +29,9 @@ class ForeignCables final : public ForceSet {
   explicit ForeignCables(std::unique_ptr<CableSet> c) : c_(std::move(c)) {}
   std::string name() const override { return "foreign"; }
   void add_mass(std::vector<double>& m) const override { c_->add_mass(m); }
-  void add_forces(Nodes& n, double t, double dt, EnergyIncrement& de) override { c_->add_forces(n, t, dt, de); }
+  void add_forces(Nodes& n, double t, double dt, EnergyIncrement& de) override {
+    c_->add_forces(n, t, dt, de);
+  }
   double stable_dt(const Nodes& n) const override { return c_->stable_dt(n); }
   const CableSet& cables() const { return *c_; }
 
@@ -49,13 +51,15 @@ struct SpecimenLike {
 // straight cords at the same angle between the node layers.
 void build(SpecimenLike& s, Cords cords, const RubberLaw& law = kRubber) {
   const BlockSpec spec{.nx = 6, .ny = 3, .nz = 3, .lx = 15.0, .ly = 7.5, .lz = 5.0};
-  s.b = make_uniaxial(s.model, spec, [](double) { return 2.0; }, law, 0.25);
+  s.b = make_uniaxial(
+      s.model, spec, [](double) { return 2.0; }, law, 0.25);
   const calib::models::CableLaw<double> law_c{250.0, 3.0};
   auto c = std::make_unique<CableSet>("cords", law_c, 6.8e-4);
   if (cords == Cords::shared || cords == Cords::foreign) {
     for (int k = 1; k <= spec.nz; ++k)
-      s.cables += static_cast<int>(add_diagonal_cords(*c, s.model.nodes(), {.ni = spec.nx + 1, .nj = spec.ny + 1, .k = 3},
-                                                      [&](int i, int j) { return s.b.blk.node(i, j, k); }));
+      s.cables += static_cast<int>(
+          add_diagonal_cords(*c, s.model.nodes(), {.ni = spec.nx + 1, .nj = spec.ny + 1, .k = 3},
+                             [&](int i, int j) { return s.b.blk.node(i, j, k); }));
     if (cords == Cords::shared) {
       s.model.add_set(std::move(c));
     } else {
@@ -64,13 +68,19 @@ void build(SpecimenLike& s, Cords cords, const RubberLaw& law = kRubber) {
       s.opt.element_graph = [](const ForceSet& fs, std::vector<std::vector<Index>>& lists) {
         const auto* f = dynamic_cast<const ForeignCables*>(&fs);
         if (!f) return false;
-        for (std::size_t e = 0; e < f->cables().size(); ++e) lists.push_back({f->cables().node1(e), f->cables().node2(e)});
+        for (std::size_t e = 0; e < f->cables().size(); ++e)
+          lists.push_back({f->cables().node1(e), f->cables().node2(e)});
         return true;
       };
     }
   } else if (cords == Cords::embedded) {
-    StraightCordLayout lay{.lo = {0, 0, 0}, .hi = {spec.lx, spec.ly, spec.lz}, .angle = std::atan(1.0 / 3.0),
-                           .spacing = 2.0, .phase = 0.3, .z = {0.9, 2.6, 4.1}, .node_spacing = 1.3};
+    StraightCordLayout lay{.lo = {0, 0, 0},
+                           .hi = {spec.lx, spec.ly, spec.lz},
+                           .angle = std::atan(1.0 / 3.0),
+                           .spacing = 2.0,
+                           .phase = 0.3,
+                           .z = {0.9, 2.6, 4.1},
+                           .node_spacing = 1.3};
     auto sc = make_straight_cords(s.model.nodes(), *c, lay);
     s.cables = static_cast<int>(sc.cable_count);
     std::vector<Index> conn;
@@ -145,23 +155,29 @@ TEST_CASE("exact assembled tangent equals the coloured FD tangent (shared-node a
     RubberLaw law;
   };
   const Case cases[] = {{"hexes only, MAT_027", Cords::none, kRubber},
-                        {"hexes only, split", Cords::none, calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495)},
+                        {"hexes only, split", Cords::none,
+                         calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495)},
                         {"shared-node cords", Cords::shared, kRubber},
                         {"embedded cords", Cords::embedded, kRubber},
                         {"foreign cord set (FD part)", Cords::foreign, kRubber}};
   for (const Case& c : cases) {
     const Compare r = compare(c.cords, c.law);
-    std::printf("[exact tangent] %-27s |K_exact - K_fd|_F / |K_fd|_F = %.2e; %d taut cables; residual evaluations "
-                "in the tangent: exact %ld, FD %ld; assembly %.1f ms vs %.1f ms\n",
-                c.name, r.rel, r.taut, r.fd_evals_exact, r.fd_evals_fd, 1e3 * r.t_exact, 1e3 * r.t_fd);
+    std::printf(
+        "[exact tangent] %-27s |K_exact - K_fd|_F / |K_fd|_F = %.2e; %d taut cables; residual "
+        "evaluations "
+        "in the tangent: exact %ld, FD %ld; assembly %.1f ms vs %.1f ms\n",
+        c.name, r.rel, r.taut, r.fd_evals_exact, r.fd_evals_fd, 1e3 * r.t_exact, 1e3 * r.t_fd);
     CHECK(r.rel <= 1e-6);
     if (c.cords != Cords::none) CHECK(r.taut > 10);
-    if (c.cords == Cords::foreign) CHECK(r.fd_evals_exact > 0);
-    else CHECK(r.fd_evals_exact == 0);
+    if (c.cords == Cords::foreign)
+      CHECK(r.fd_evals_exact > 0);
+    else
+      CHECK(r.fd_evals_exact == 0);
   }
 }
 
-TEST_CASE("static path with the exact and the FD tangent: same end force", "[fe_static][tangent][exact]") {
+TEST_CASE("static path with the exact and the FD tangent: same end force",
+          "[fe_static][tangent][exact]") {
   // The specimen-like block with shared-node cords pulled to 30 % strain in 6 output steps.
   for (Cords cords : {Cords::shared, Cords::embedded}) {
     double F[2] = {0, 0};
@@ -172,14 +188,19 @@ TEST_CASE("static path with the exact and the FD tangent: same end force", "[fe_
       s.opt.t_end = 0.3 * 15.0 / 2.0;  // 30 % at 2 mm/ms
       s.opt.output_dt = s.opt.t_end / 6;
       s.opt.tangent = k == 0 ? StaticTangent::exact : StaticTangent::finite_difference;
-      st[k] = solve_static_path(s.model, s.opt, [&](Model&, const StaticState& state) { F[k] = state.reaction(s.b.end)[0]; });
+      st[k] = solve_static_path(s.model, s.opt, [&](Model&, const StaticState& state) {
+        F[k] = state.reaction(s.b.end)[0];
+      });
     }
     const double rel = std::abs(F[0] - F[1]) / std::abs(F[1]);
-    std::printf("[exact tangent] static path, %s cords, to 30 %%: end force %.12g N (exact) vs %.12g N (FD), rel diff %.1e; "
-                "steps %d / %d, Newton %d / %d, tangent residual evaluations %d / %d, tangent %.3f s / %.3f s\n",
-                cords == Cords::shared ? "shared" : "embedded", F[0], F[1], rel, st[0].steps, st[1].steps,
-                st[0].newton_iterations, st[1].newton_iterations, st[0].tangent_residual_evaluations,
-                st[1].tangent_residual_evaluations, st[0].tangent_seconds, st[1].tangent_seconds);
+    std::printf(
+        "[exact tangent] static path, %s cords, to 30 %%: end force %.12g N (exact) vs %.12g N "
+        "(FD), rel diff %.1e; "
+        "steps %d / %d, Newton %d / %d, tangent residual evaluations %d / %d, tangent %.3f s / "
+        "%.3f s\n",
+        cords == Cords::shared ? "shared" : "embedded", F[0], F[1], rel, st[0].steps, st[1].steps,
+        st[0].newton_iterations, st[1].newton_iterations, st[0].tangent_residual_evaluations,
+        st[1].tangent_residual_evaluations, st[0].tangent_seconds, st[1].tangent_seconds);
     for (int k = 0; k < 2; ++k) {
       std::printf("  %s: %d cut;", k == 0 ? "exact" : "FD", st[k].failed_steps);
       for (const auto& si : st[k].step_info) {

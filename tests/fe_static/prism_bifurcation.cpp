@@ -7,8 +7,9 @@
 //
 //   prism_bifurcation [prism|cylinder] [refine] [max_strain] [step] [vtu_dir]
 //   prism_bifurcation explicit [fast|paper] [vtu_dir]
-//   prism_bifurcation lattice       (bulk element stability, bifurcation_util.hpp lattice_stability)
-//   prism_bifurcation static [prism|cylinder] [max_strain]   (static path, frictionless, vs closed form)
+//   prism_bifurcation lattice       (bulk element stability, bifurcation_util.hpp
+//   lattice_stability) prism_bifurcation static [prism|cylinder] [max_strain]   (static path,
+//   frictionless, vs closed form)
 // Defaults: prism 1 0.75 0.05 (no VTU). C10 0.8, C01 3.1 MPa, nu 0.495 (split form).
 #include "bifurcation_util.hpp"
 
@@ -47,7 +48,9 @@ void make_mesh(Mesh& m, bool cylinder, int r) {
     m.area0 = std::numbers::pi * 12.5 * 12.5;
   } else {
     const double side = 12.5 * std::sqrt(std::numbers::pi);
-    const Block blk = add_block(m.model.nodes(), {.nx = 9 * r, .ny = 9 * r, .nz = 11 * r, .lx = side, .ly = side, .lz = 18.0});
+    const Block blk =
+        add_block(m.model.nodes(),
+                  {.nx = 9 * r, .ny = 9 * r, .nz = 11 * r, .lx = side, .ly = side, .lz = 18.0});
     hexes = blk.hexes;
     m.area0 = side * side;
   }
@@ -69,10 +72,12 @@ Parity parity(const StaticSystem& sys, const Eigen::VectorXd& d, double H) {
   const auto& X = sys.x0();
   double cx = 0, cy = 0;
   const long nn = sys.size() / 3;
-  for (long a = 0; a < nn; ++a) cx += X[0][sys.node_of_dof(3 * a)], cy += X[1][sys.node_of_dof(3 * a)];
+  for (long a = 0; a < nn; ++a)
+    cx += X[0][sys.node_of_dof(3 * a)], cy += X[1][sys.node_of_dof(3 * a)];
   cx /= nn, cy /= nn;
   auto key = [](double x, double y, double z) {
-    return std::tuple<long, long, long>(std::lround(x * 1e5), std::lround(y * 1e5), std::lround(z * 1e5));
+    return std::tuple<long, long, long>(std::lround(x * 1e5), std::lround(y * 1e5),
+                                        std::lround(z * 1e5));
   };
   std::map<std::tuple<long, long, long>, long> at;
   for (long a = 0; a < nn; ++a) {
@@ -95,7 +100,8 @@ Parity parity(const StaticSystem& sys, const Eigen::VectorXd& d, double H) {
       if (it == at.end()) return std::numeric_limits<double>::quiet_NaN();
       const long b = it->second;
       // (R d)(R p) = R d(p): components permuted / flipped.
-      s += d[3 * a + 0] * sgn[0] * d[3 * b + px] + d[3 * a + 1] * sgn[1] * d[3 * b + py] + d[3 * a + 2] * sgn[2] * d[3 * b + 2];
+      s += d[3 * a + 0] * sgn[0] * d[3 * b + px] + d[3 * a + 1] * sgn[1] * d[3 * b + py] +
+           d[3 * a + 2] * sgn[2] * d[3 * b + 2];
     }
     return s / norm;
   };
@@ -157,7 +163,8 @@ std::pair<double, double> surface_edge_share(const StaticSystem& sys, const Eige
     const Index i = sys.node_of_dof(3 * a);
     const double n2 = d.segment<3>(3 * a).squaredNorm();
     int faces = 0;
-    for (int c = 0; c < 2; ++c) faces += (std::abs(X[c][i] - lo[c]) < tol) + (std::abs(X[c][i] - hi[c]) < tol);
+    for (int c = 0; c < 2; ++c)
+      faces += (std::abs(X[c][i] - lo[c]) < tol) + (std::abs(X[c][i] - hi[c]) < tol);
     const bool on_circle = std::abs(std::hypot(X[0][i] - cx, X[1][i] - cy) - rmax) < 1e-6 * rmax;
     if (faces > 0 || on_circle) surf += n2;
     if (faces > 1) edge += n2;
@@ -166,7 +173,8 @@ std::pair<double, double> surface_edge_share(const StaticSystem& sys, const Eige
   return {surf / tot, edge / tot};
 }
 
-void write_mode(const std::filesystem::path& file, Mesh& m, StaticSystem& sys, const Eigen::VectorXd& u,
+void write_mode(const std::filesystem::path& file, Mesh& m, StaticSystem& sys,
+                const Eigen::VectorXd& u,
                 const std::vector<std::pair<std::string, Eigen::VectorXd>>& fields) {
   Eigen::VectorXd g;
   sys.net_force(u, g);  // places the model at u
@@ -177,7 +185,8 @@ void write_mode(const std::filesystem::path& file, Mesh& m, StaticSystem& sys, c
     pf.values.assign(3 * m.model.nodes().size(), 0.0);
     double big = 0;
     for (long k = 0; k < d.size(); ++k) big = std::max(big, std::abs(d[k]));
-    for (long k = 0; k < d.size(); ++k) pf.values[3 * sys.node_of_dof(k) + k % 3] = d[k] / (big > 0 ? big : 1.0);
+    for (long k = 0; k < d.size(); ++k)
+      pf.values[3 * sys.node_of_dof(k) + k % 3] = d[k] / (big > 0 ? big : 1.0);
   }
   write_vtu(file, f);
   std::printf("  wrote %s\n", file.c_str());
@@ -189,10 +198,11 @@ int table(bool cylinder, int r, double emax, double de, const char* vtu) {
   make_mesh(m, cylinder, r);
   HomogeneousCompression hc(m.model, m.bottom, m.top, m.H, test::bifurcation_law());
   StaticSystem& sys = hc.system();
-  std::printf("%s, refine %d: %zu nodes, %ld DOFs\n", cylinder ? "compression_cylinder" : "compression_prism", r,
-              m.model.nodes().size(), sys.size());
-  std::printf("%7s %9s %9s %9s %10s %12s %12s %12s %12s %4s\n", "strain", "P_closed", "P_mesh", "l2", "eq.resid",
-              "omega2_1", "omega2_2", "omega2_3", "omega2_4", "neg");
+  std::printf("%s, refine %d: %zu nodes, %ld DOFs\n",
+              cylinder ? "compression_cylinder" : "compression_prism", r, m.model.nodes().size(),
+              sys.size());
+  std::printf("%7s %9s %9s %9s %10s %12s %12s %12s %12s %4s\n", "strain", "P_closed", "P_mesh",
+              "l2", "eq.resid", "omega2_1", "omega2_2", "omega2_3", "omega2_4", "neg");
   double last_ok = -1, first_bad = -1;
   for (int k = 0; k * de <= emax + 1e-12; ++k) {
     const double e = k * de;
@@ -200,11 +210,14 @@ int table(bool cylinder, int r, double emax, double de, const char* vtu) {
     const double Pm = hc.reaction_stress(e, m.top, m.area0);
     const double res = hc.equilibrium_residual(e);
     const auto st = hc.stability(e, 4);
-    std::printf("%7.3f %9.4f %9.4f %9.5f %10.1e %12.5e %12.5e %12.5e %12.5e %4ld%s\n", e, -cf.P, Pm, cf.l2, res, st.omega2[0],
-                st.omega2[1], st.omega2[2], st.omega2[3], st.inertia.negative, st.converged ? "" : " (not converged)");
+    std::printf("%7.3f %9.4f %9.4f %9.5f %10.1e %12.5e %12.5e %12.5e %12.5e %4ld%s\n", e, -cf.P, Pm,
+                cf.l2, res, st.omega2[0], st.omega2[1], st.omega2[2], st.omega2[3],
+                st.inertia.negative, st.converged ? "" : " (not converged)");
     std::fflush(stdout);
-    if (st.inertia.negative == 0) last_ok = e;
-    else if (first_bad < 0) first_bad = e;
+    if (st.inertia.negative == 0)
+      last_ok = e;
+    else if (first_bad < 0)
+      first_bad = e;
   }
   if (first_bad < 0) {
     std::printf("no negative eigenvalue up to %.3f\n", emax);
@@ -219,20 +232,25 @@ int table(bool cylinder, int r, double emax, double de, const char* vtu) {
     std::vector<std::pair<std::string, Eigen::VectorXd>> fields;
     for (int j = 0; j < 4; ++j) {
       const Parity p = parity(sys, st.modes[j], m.H);
-      std::printf("  omega2 %.4e: parity mirror-x %+.3f mirror-y %+.3f mirror-z(mid-height) %+.3f diagonal %+.3f; sway %.3f;"
-                  " non-affine share %.3f; on lateral surface %.3f, on vertical edges %.3f\n",
-                  st.omega2[j], p.x, p.y, p.z, p.diag, sway(sys, st.modes[j], m), non_affine_share(sys, st.modes[j], m),
-                  surface_edge_share(sys, st.modes[j]).first, surface_edge_share(sys, st.modes[j]).second);
+      std::printf(
+          "  omega2 %.4e: parity mirror-x %+.3f mirror-y %+.3f mirror-z(mid-height) %+.3f diagonal "
+          "%+.3f; sway %.3f;"
+          " non-affine share %.3f; on lateral surface %.3f, on vertical edges %.3f\n",
+          st.omega2[j], p.x, p.y, p.z, p.diag, sway(sys, st.modes[j], m),
+          non_affine_share(sys, st.modes[j], m), surface_edge_share(sys, st.modes[j]).first,
+          surface_edge_share(sys, st.modes[j]).second);
       fields.emplace_back("mode" + std::to_string(j + 1), st.modes[j]);
     }
     if (vtu) {
       std::filesystem::create_directories(vtu);
       char name[96];
-      std::snprintf(name, sizeof name, "%s_r%d_modes_at_%.4f.vtu", cylinder ? "cylinder" : "prism", r, e);
+      std::snprintf(name, sizeof name, "%s_r%d_modes_at_%.4f.vtu", cylinder ? "cylinder" : "prism",
+                    r, e);
       write_mode(std::filesystem::path(vtu) / name, m, sys, hc.displacement(e), fields);
     }
   }
-  std::printf("wall %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  std::printf("wall %.1f s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return 0;
 }
 
@@ -242,25 +260,30 @@ int table(bool cylinder, int r, double emax, double de, const char* vtu) {
 int explicit_run(bool paper, const char* vtu) {
   models::MaterialSet mat;
   mat.A1 = 0.8, mat.A2 = 3.1, mat.nu = 0.495, mat.form = models::RubberForm::split;
-  auto s = paper ? specimens::Setup::paper(specimens::Test::compression_prism) : specimens::Setup::fast(specimens::Test::compression_prism);
-  s.cords = specimens::CordPlacement::none, s.cord_layers = 0, s.friction = 0.0, s.max_strain = 0.70;
+  auto s = paper ? specimens::Setup::paper(specimens::Test::compression_prism)
+                 : specimens::Setup::fast(specimens::Test::compression_prism);
+  s.cords = specimens::CordPlacement::none, s.cord_layers = 0, s.friction = 0.0,
+  s.max_strain = 0.70;
   specimens::Built b = specimens::build(mat, s);
   Mesh m;
   make_mesh(m, false, 1);
   HomogeneousCompression hc(m.model, m.bottom, m.top, m.H, test::bifurcation_law());
   StaticSystem& sys = hc.system();
   if (b.model.nodes().size() != m.model.nodes().size()) {
-    std::fprintf(stderr, "node count differs (%zu vs %zu)\n", b.model.nodes().size(), m.model.nodes().size());
+    std::fprintf(stderr, "node count differs (%zu vs %zu)\n", b.model.nodes().size(),
+                 m.model.nodes().size());
     return 1;
   }
   b.model.initialize();
-  std::printf("explicit %s (speed %.2f m/s, ramp %.3f ms, t_end %.3f ms), frictionless\n", paper ? "paper" : "fast", s.speed,
-              b.ramp_time, b.t_end);
-  std::printf("%7s %9s %9s %10s %8s %8s %8s %8s %8s %8s %8s %8s\n", "strain", "P_expl", "P_closed", "|d|max mm", "KE/IE",
-              "par-x", "par-y", "par-z", "proj1", "proj1+2", "sway", "nonaff");
+  std::printf("explicit %s (speed %.2f m/s, ramp %.3f ms, t_end %.3f ms), frictionless\n",
+              paper ? "paper" : "fast", s.speed, b.ramp_time, b.t_end);
+  std::printf("%7s %9s %9s %10s %8s %8s %8s %8s %8s %8s %8s %8s\n", "strain", "P_expl", "P_closed",
+              "|d|max mm", "KE/IE", "par-x", "par-y", "par-z", "proj1", "proj1+2", "sway",
+              "nonaff");
   const auto& mass = b.model.nodes().m;
   std::optional<PvdSeries> series;
-  if (vtu) std::filesystem::create_directories(vtu), series.emplace(vtu, "prism_explicit_frictionless");
+  if (vtu)
+    std::filesystem::create_directories(vtu), series.emplace(vtu, "prism_explicit_frictionless");
   std::vector<double> report = {0.30, 0.40, 0.45, 0.50, 0.55, 0.60, 0.65, 0.70};
   std::size_t next = 0;
   b.model.run(b.t_end, Output::every_steps(1), [&](Model& mod) {
@@ -280,7 +303,8 @@ int explicit_run(bool paper, const char* vtu) {
     // Remove the mean in-plane translation (frictionless platens: the body may drift).
     for (int c = 0; c < 2; ++c) {
       double mean = 0, msum = 0;
-      for (long k = c; k < d.size(); k += 3) mean += mass[sys.node_of_dof(k)] * d[k], msum += mass[sys.node_of_dof(k)];
+      for (long k = c; k < d.size(); k += 3)
+        mean += mass[sys.node_of_dof(k)] * d[k], msum += mass[sys.node_of_dof(k)];
       mean /= msum;
       for (long k = c; k < d.size(); k += 3) d[k] -= mean;
     }
@@ -294,9 +318,10 @@ int explicit_run(bool paper, const char* vtu) {
     p1 = std::abs(c1) / dn, p12 = std::hypot(c1, c2) / dn;
     const Parity p = parity(sys, d, m.H);
     const double ie = mod.energies().internal, ke = mod.energies().kinetic;
-    std::printf("%7.3f %9.4f %9.4f %10.3e %8.4f %+8.3f %+8.3f %+8.3f %8.3f %8.3f %8.3f %8.3f\n", e, b.top_wall->force() / b.area0,
-                -hc.closed_form(e).P, d.lpNorm<Eigen::Infinity>(), ie > 0 ? ke / ie : 0.0, p.x, p.y, p.z, p1, p12,
-                sway(sys, d, m), non_affine_share(sys, d, m));
+    std::printf("%7.3f %9.4f %9.4f %10.3e %8.4f %+8.3f %+8.3f %+8.3f %8.3f %8.3f %8.3f %8.3f\n", e,
+                b.top_wall->force() / b.area0, -hc.closed_form(e).P, d.lpNorm<Eigen::Infinity>(),
+                ie > 0 ? ke / ie : 0.0, p.x, p.y, p.z, p1, p12, sway(sys, d, m),
+                non_affine_share(sys, d, m));
     std::fflush(stdout);
     if (series) {
       VtuFrame f(mod.nodes());
@@ -306,7 +331,8 @@ int explicit_run(bool paper, const char* vtu) {
       for (long k = 0; k < d.size(); ++k) pf.values[3 * sys.node_of_dof(k) + k % 3] = d[k];
       auto& mf = f.point_field("mode1", 3);
       mf.values.assign(3 * mod.nodes().size(), 0.0);
-      for (long k = 0; k < d.size(); ++k) mf.values[3 * sys.node_of_dof(k) + k % 3] = st.modes[0][k];
+      for (long k = 0; k < d.size(); ++k)
+        mf.values[3 * sys.node_of_dof(k) + k % 3] = st.modes[0][k];
       series->add(e, f);
     }
   });
@@ -317,13 +343,15 @@ int lattice() {
   const double side = 12.5 * std::sqrt(std::numbers::pi);
   const double hx = side / 9, hz = 18.0 / 11;
   const auto law = test::bifurcation_law();
-  std::printf("periodic lattice of %.4f x %.4f x %.4f mm hexes (the prism's element)\n", hx, hx, hz);
+  std::printf("periodic lattice of %.4f x %.4f x %.4f mm hexes (the prism's element)\n", hx, hx,
+              hz);
   std::printf("%7s %14s %22s\n", "strain", "min eig K(k)", "k h / pi at the min");
   for (int k = 0; k <= 15; ++k) {
     const double e = 0.05 * k;
     const auto ls = test::lattice_stability(law, hx, hx, hz, e, 8);
-    std::printf("%7.3f %14.5e   (%.3f, %.3f, %.3f)\n", e, ls.min_eigenvalue, ls.kh[0] / std::numbers::pi,
-                ls.kh[1] / std::numbers::pi, ls.kh[2] / std::numbers::pi);
+    std::printf("%7.3f %14.5e   (%.3f, %.3f, %.3f)\n", e, ls.min_eigenvalue,
+                ls.kh[0] / std::numbers::pi, ls.kh[1] / std::numbers::pi,
+                ls.kh[2] / std::numbers::pi);
   }
   for (int n : {4, 8, 16}) {
     const double ec = test::lattice_critical_strain(law, hx, hx, hz, 0.0, 0.75, 1e-5, n);
@@ -332,26 +360,31 @@ int lattice() {
       continue;
     }
     const auto ls = test::lattice_stability(law, hx, hx, hz, ec + 1e-4, n);
-    std::printf("critical strain (grid %d^3): %.5f, wave k h / pi = (%.3f, %.3f, %.3f)\n", n, ec, ls.kh[0] / std::numbers::pi,
-                ls.kh[1] / std::numbers::pi, ls.kh[2] / std::numbers::pi);
+    std::printf("critical strain (grid %d^3): %.5f, wave k h / pi = (%.3f, %.3f, %.3f)\n", n, ec,
+                ls.kh[0] / std::numbers::pi, ls.kh[1] / std::numbers::pi,
+                ls.kh[2] / std::numbers::pi);
   }
   // Cubic elements of the same law: the aspect ratio's share.
-  std::printf("cube elements: min eig at 75 %% strain %.4e\n", test::lattice_stability(law, 1.0, 1.0, 1.0, 0.75, 16).min_eigenvalue);
+  std::printf("cube elements: min eig at 75 %% strain %.4e\n",
+              test::lattice_stability(law, 1.0, 1.0, 1.0, 0.75, 16).min_eigenvalue);
   return 0;
 }
 
 int static_path(bool cylinder, double max_strain) {
   models::MaterialSet mat;
   mat.A1 = 0.8, mat.A2 = 3.1, mat.nu = 0.495, mat.form = models::RubberForm::split;
-  auto s = specimens::Setup::paper(cylinder ? specimens::Test::compression_cylinder : specimens::Test::compression_prism);
-  s.cords = specimens::CordPlacement::none, s.cord_layers = 0, s.friction = 0.0, s.max_strain = max_strain;
+  auto s = specimens::Setup::paper(cylinder ? specimens::Test::compression_cylinder
+                                            : specimens::Test::compression_prism);
+  s.cords = specimens::CordPlacement::none, s.cord_layers = 0, s.friction = 0.0,
+  s.max_strain = max_strain;
   s.solver = specimens::Solver::static_equilibrium;
   s.output_points = static_cast<int>(std::lround(max_strain / 0.05)) + 1;  // every 5 %
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = specimens::simulate(mat, s);
   const auto law = test::bifurcation_law();
-  std::printf("static path, %s, frictionless, %ld steps, %ld Newton, %ld cuts, %.1f s\n", specimens::to_string(s.test),
-              r.stats.steps, r.stats.newton_iterations, r.stats.step_cuts,
+  std::printf("static path, %s, frictionless, %ld steps, %ld Newton, %ld cuts, %.1f s\n",
+              specimens::to_string(s.test), r.stats.steps, r.stats.newton_iterations,
+              r.stats.step_cuts,
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   std::printf("%7s %11s %11s %10s\n", "strain", "P_static", "P_closed", "rel.err");
   const auto& e = r.curve.column("strain").values;
@@ -367,7 +400,8 @@ int static_path(bool cylinder, double max_strain) {
 
 int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "prism";
-  if (what == "explicit") return explicit_run(argc > 2 && std::string(argv[2]) == "paper", argc > 3 ? argv[3] : nullptr);
+  if (what == "explicit")
+    return explicit_run(argc > 2 && std::string(argv[2]) == "paper", argc > 3 ? argv[3] : nullptr);
   if (what == "lattice") return lattice();
   if (what == "critical") {  // critical [prism|cylinder] refine lo hi: inertia bisection only
     const bool cyl = argc > 2 && std::string(argv[2]) == "cylinder";
@@ -376,19 +410,26 @@ int main(int argc, char** argv) {
     make_mesh(m, cyl, r);
     HomogeneousCompression hc(m.model, m.bottom, m.top, m.H, test::bifurcation_law());
     const auto t0 = std::chrono::steady_clock::now();
-    const double lo = argc > 4 ? std::atof(argv[4]) : 0.3, hi = argc > 5 ? std::atof(argv[5]) : 0.45;
+    const double lo = argc > 4 ? std::atof(argv[4]) : 0.3,
+                 hi = argc > 5 ? std::atof(argv[5]) : 0.45;
     const double ec = hc.critical_strain(lo, hi, 1e-4);
-    std::printf("%s refine %d (%ld DOFs): critical strain %.4f in [%.3f, %.3f]; negatives at %.3f: %ld; %.1f s\n",
-                cyl ? "cylinder" : "prism", r, hc.system().size(), ec, lo, hi, hi, hc.inertia(hi).value_or(Inertia{}).negative,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    std::printf(
+        "%s refine %d (%ld DOFs): critical strain %.4f in [%.3f, %.3f]; negatives at %.3f: %ld; "
+        "%.1f s\n",
+        cyl ? "cylinder" : "prism", r, hc.system().size(), ec, lo, hi, hi,
+        hc.inertia(hi).value_or(Inertia{}).negative,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return 0;
   }
   if (what == "static")  // static [prism|cylinder] [max_strain]
-    return static_path(argc > 2 && std::string(argv[2]) == "cylinder", argc > 3 ? std::atof(argv[3]) : 0.70);
+    return static_path(argc > 2 && std::string(argv[2]) == "cylinder",
+                       argc > 3 ? std::atof(argv[3]) : 0.70);
   const bool cylinder = what == "cylinder";
   if (!cylinder && what != "prism") {
-    std::fprintf(stderr, "usage: prism_bifurcation [prism|cylinder] [refine] [max_strain] [step] [vtu_dir]\n"
-                         "       prism_bifurcation explicit [fast|paper] [vtu_dir]\n");
+    std::fprintf(
+        stderr,
+        "usage: prism_bifurcation [prism|cylinder] [refine] [max_strain] [step] [vtu_dir]\n"
+        "       prism_bifurcation explicit [fast|paper] [vtu_dir]\n");
     return 2;
   }
   const int r = argc > 2 ? std::atoi(argv[2]) : 1;

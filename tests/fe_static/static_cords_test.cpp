@@ -29,17 +29,24 @@ CordResult run(bool embedded, double lam_end) {
   Model model;
   const BlockSpec spec{.nx = 4, .ny = 2, .nz = 2, .lx = 4.0, .ly = 2.0, .lz = 2.0};
   auto b = make_uniaxial(model, spec, [v = (lam_end - 1.0) * spec.lx](double) { return v; });
-  auto cables = std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{kE, kA}, 1.1e-3);
+  auto cables =
+      std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{kE, kA}, 1.1e-3);
   CordResult r;
   if (!embedded) {
     // One cord along every x node line of the mid layer k = 1 (j = 0..ny): shared nodes.
     for (int j = 0; j <= spec.ny; ++j, ++r.ncords)
-      for (int i = 0; i < spec.nx; ++i) cables->add(model.nodes(), b.blk.node(i, j, 1), b.blk.node(i + 1, j, 1));
+      for (int i = 0; i < spec.nx; ++i)
+        cables->add(model.nodes(), b.blk.node(i, j, 1), b.blk.node(i + 1, j, 1));
     model.add_set(std::move(cables));
   } else {
     // Cords at y = 0.5, 1.5 and z = 0.7, 1.3 (inside elements), 3 segments each: embedded.
-    StraightCordLayout lay{.lo = {0, 0, 0}, .hi = {spec.lx, spec.ly, spec.lz}, .angle = 0.0, .spacing = 1.0,
-                           .phase = 0.5, .z = {0.7, 1.3}, .node_spacing = 1.4};
+    StraightCordLayout lay{.lo = {0, 0, 0},
+                           .hi = {spec.lx, spec.ly, spec.lz},
+                           .angle = 0.0,
+                           .spacing = 1.0,
+                           .phase = 0.5,
+                           .z = {0.7, 1.3},
+                           .node_spacing = 1.4};
     auto cords = make_straight_cords(model.nodes(), *cables, lay);
     r.ncords = static_cast<int>(cords.cord_count);
     std::vector<Index> conn;
@@ -71,16 +78,19 @@ CordResult run(bool embedded, double lam_end) {
 TEST_CASE("cords' E A strain shows in the reaction of a reinforced block", "[fe_static][cords]") {
   for (bool embedded : {false, true}) {
     const CordResult t = run(embedded, 1.5);
-    std::printf("[cords %s] tension to 1.5: %d cords carry %.1f %% of the load; max rel err vs rubber + n E A eps: %.2e "
-                "(%d steps, %d Newton, ldlt %d)\n",
-                embedded ? "embedded" : "shared", t.ncords, 100 * t.cord_share, t.max_err, t.stats.steps,
-                t.stats.newton_iterations, t.stats.used_ldlt_fallback);
+    std::printf(
+        "[cords %s] tension to 1.5: %d cords carry %.1f %% of the load; max rel err vs rubber + n "
+        "E A eps: %.2e "
+        "(%d steps, %d Newton, ldlt %d)\n",
+        embedded ? "embedded" : "shared", t.ncords, 100 * t.cord_share, t.max_err, t.stats.steps,
+        t.stats.newton_iterations, t.stats.used_ldlt_fallback);
     CHECK(t.ncords >= 3);
     CHECK(t.cord_share > 0.05);  // the cords must matter for the check to mean anything
     CHECK(t.max_err < 1e-6);
     const CordResult c = run(embedded, 0.7);
-    std::printf("[cords %s] compression to 0.7: slack cords, max rel err vs rubber alone: %.2e (ldlt %d)\n",
-                embedded ? "embedded" : "shared", c.max_err, c.stats.used_ldlt_fallback);
+    std::printf(
+        "[cords %s] compression to 0.7: slack cords, max rel err vs rubber alone: %.2e (ldlt %d)\n",
+        embedded ? "embedded" : "shared", c.max_err, c.stats.used_ldlt_fallback);
     CHECK(c.max_err < 1e-6);
   }
 }

@@ -44,18 +44,22 @@ Sweep sweep(double lam_end, int nout, StaticOptions opt = {}) {
     s.max_err_l2 = std::max(s.max_err_l2, std::abs(l2 / l2ref - 1.0));
     ++s.samples;
     if (verbose())
-      std::printf("lam %.4f P %.9f Pref %.9f err %.2e l2 err %.2e newton %d\n", lam, P, Pref, P / Pref - 1,
-                  l2 / l2ref - 1, st.step().newton_iterations);
+      std::printf("lam %.4f P %.9f Pref %.9f err %.2e l2 err %.2e newton %d\n", lam, P, Pref,
+                  P / Pref - 1, l2 / l2ref - 1, st.step().newton_iterations);
   });
   return s;
 }
 
 }  // namespace
 
-TEST_CASE("static uniaxial tension to stretch 2 matches the closed form to 1e-6", "[fe_static][homogeneous]") {
+TEST_CASE("static uniaxial tension to stretch 2 matches the closed form to 1e-6",
+          "[fe_static][homogeneous]") {
   const Sweep s = sweep(2.0, 10);
-  std::printf("[static tension 1 -> 2] max rel err P %.2e (base %.2e), l2 %.2e; steps %d, newton %d, cuts %d\n",
-              s.max_err_P, s.max_err_base, s.max_err_l2, s.stats.steps, s.stats.newton_iterations, s.stats.failed_steps);
+  std::printf(
+      "[static tension 1 -> 2] max rel err P %.2e (base %.2e), l2 %.2e; steps %d, newton %d, cuts "
+      "%d\n",
+      s.max_err_P, s.max_err_base, s.max_err_l2, s.stats.steps, s.stats.newton_iterations,
+      s.stats.failed_steps);
   CHECK(s.lam_end == Approx(2.0).epsilon(1e-12));
   CHECK(s.samples == 10);
   CHECK(s.max_err_P < 1e-6);
@@ -63,10 +67,14 @@ TEST_CASE("static uniaxial tension to stretch 2 matches the closed form to 1e-6"
   CHECK(s.max_err_l2 < 1e-6);
 }
 
-TEST_CASE("static uniaxial compression to stretch 0.5 matches the closed form to 1e-6", "[fe_static][homogeneous]") {
+TEST_CASE("static uniaxial compression to stretch 0.5 matches the closed form to 1e-6",
+          "[fe_static][homogeneous]") {
   const Sweep s = sweep(0.5, 10);
-  std::printf("[static compression 1 -> 0.5] max rel err P %.2e (base %.2e), l2 %.2e; steps %d, newton %d, cuts %d\n",
-              s.max_err_P, s.max_err_base, s.max_err_l2, s.stats.steps, s.stats.newton_iterations, s.stats.failed_steps);
+  std::printf(
+      "[static compression 1 -> 0.5] max rel err P %.2e (base %.2e), l2 %.2e; steps %d, newton %d, "
+      "cuts %d\n",
+      s.max_err_P, s.max_err_base, s.max_err_l2, s.stats.steps, s.stats.newton_iterations,
+      s.stats.failed_steps);
   CHECK(s.lam_end == Approx(0.5).epsilon(1e-12));
   CHECK(s.samples == 10);
   CHECK(s.max_err_P < 1e-6);
@@ -85,14 +93,17 @@ TEST_CASE("static Newton converges quadratically near the solution", "[fe_static
   REQUIRE(s.stats.steps == 1);
   int checked = 0;
   for (const auto& st : s.stats.step_info) {
-    std::printf("[newton] step 1 -> 1.05 without predictor: %d iterations, %d tangents, %zu residual evaluations; per iterate:",
-                st.newton_iterations, st.tangent_setups, st.residual_history.size());
+    std::printf(
+        "[newton] step 1 -> 1.05 without predictor: %d iterations, %d tangents, %zu residual "
+        "evaluations; per iterate:",
+        st.newton_iterations, st.tangent_setups, st.residual_history.size());
     for (double r : st.iterate_residuals) std::printf(" %.1e", r);
     std::printf("\n");
     const auto& h = st.iterate_residuals;
     for (std::size_t k = 0; k + 1 < h.size(); ++k)
       if (h[k] < 1e-2 && h[k + 1] > 1e-13) {
-        std::printf("[newton] r %.1e -> %.1e: C = r_k+1 / r_k^2 = %.1f\n", h[k], h[k + 1], h[k + 1] / (h[k] * h[k]));
+        std::printf("[newton] r %.1e -> %.1e: C = r_k+1 / r_k^2 = %.1f\n", h[k], h[k + 1],
+                    h[k + 1] / (h[k] * h[k]));
         CHECK(h[k + 1] <= 50 * h[k] * h[k]);
         ++checked;
       }
@@ -113,8 +124,11 @@ TEST_CASE("static path with the predictor: few Newton iterations per step", "[fe
   StaticOptions mod;
   mod.max_setup_calls = 10;
   const Sweep m = sweep(2.0, 10, mod);
-  std::printf("[modified Newton] steps %d, iterations %d, factorisations %d (full Newton: iterations %d, factorisations %d)\n",
-              m.stats.steps, m.stats.newton_iterations, m.stats.factorizations, s.stats.newton_iterations, s.stats.factorizations);
+  std::printf(
+      "[modified Newton] steps %d, iterations %d, factorisations %d (full Newton: iterations %d, "
+      "factorisations %d)\n",
+      m.stats.steps, m.stats.newton_iterations, m.stats.factorizations, s.stats.newton_iterations,
+      s.stats.factorizations);
   CHECK(m.max_err_P < 1e-6);
   CHECK(m.stats.factorizations < s.stats.factorizations);
 }

@@ -27,9 +27,11 @@ struct Fixture {
   Eigen::VectorXd u;
   explicit Fixture(bool cords) {
     const BlockSpec spec{.nx = 5, .ny = 3, .nz = 2, .lx = 5.0, .ly = 3.0, .lz = 2.0};
-    b = make_uniaxial(model, spec, [](double) { return 1.0; }, kRubber, 0.1);
+    b = make_uniaxial(
+        model, spec, [](double) { return 1.0; }, kRubber, 0.1);
     if (cords) {
-      auto c = std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{300.0, 0.2}, 1.1e-3);
+      auto c =
+          std::make_unique<CableSet>("cords", calib::models::CableLaw<double>{300.0, 0.2}, 1.1e-3);
       add_diagonal_cords(*c, model.nodes(), {.ni = spec.nx + 1, .nj = spec.ny + 1, .k = 1},
                          [&](int i, int j) { return b.blk.node(i, j, spec.nz); });
       model.add_set(std::move(c));
@@ -52,7 +54,8 @@ Eigen::VectorXd stretched_state(StaticSystem& sys, std::uint32_t seed) {
 
 }  // namespace
 
-TEST_CASE("coloured FD tangent equals the directional derivative of the residual", "[fe_static][tangent]") {
+TEST_CASE("coloured FD tangent equals the directional derivative of the residual",
+          "[fe_static][tangent]") {
   for (bool cords : {false, true}) {
     Fixture fx(cords);
     StaticSystem sys(fx.model, StaticOptions{});
@@ -100,7 +103,8 @@ TEST_CASE("the custom SUNLinearSolver reproduces Eigen's direct solve", "[fe_sta
   Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(sys.size(), -1.0, 2.0);
   const Eigen::VectorXd xref = lu.solve(b);
 
-  for (auto kind : {StaticFactorization::cholmod_supernodal, StaticFactorization::simplicial_ldlt}) {
+  for (auto kind :
+       {StaticFactorization::cholmod_supernodal, StaticFactorization::simplicial_ldlt}) {
     auto ctx = calib::fe::sundials::make_context();
     CholmodLinearSolver ls(ctx.get(), &K, kind);
     SUNLinearSolver S = ls.get();
@@ -114,7 +118,8 @@ TEST_CASE("the custom SUNLinearSolver reproduces Eigen's direct solve", "[fe_sta
     const Eigen::VectorXd xs = Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x.get()), sys.size());
     const double err = (xs - xref).norm() / xref.norm();
     std::printf("[linsol] %s: |x - x_SparseLU| / |x| = %.2e (LDLT fallback: %d)\n",
-                kind == StaticFactorization::cholmod_supernodal ? "CHOLMOD supernodal LLT" : "Eigen SimplicialLDLT",
+                kind == StaticFactorization::cholmod_supernodal ? "CHOLMOD supernodal LLT"
+                                                                : "Eigen SimplicialLDLT",
                 err, ls.stats().ldlt_fallback);
     CHECK(err < 1e-10);
     CHECK(!ls.stats().ldlt_fallback);
@@ -138,11 +143,13 @@ TEST_CASE("the custom SUNLinearSolver reproduces Eigen's direct solve", "[fe_sta
   REQUIRE(ls.solve(b, xa));
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lua(A);
   const double erra = (xa - lua.solve(b)).norm() / xa.norm();
-  std::printf("[linsol] indefinite K - sigma I: LDLT fallback, |x - x_SparseLU| / |x| = %.2e\n", erra);
+  std::printf("[linsol] indefinite K - sigma I: LDLT fallback, |x - x_SparseLU| / |x| = %.2e\n",
+              erra);
   CHECK(erra < 1e-8);
 }
 
-TEST_CASE("stick contact on rigid walls equals the face bonded by boundary conditions", "[fe_static][walls]") {
+TEST_CASE("stick contact on rigid walls equals the face bonded by boundary conditions",
+          "[fe_static][walls]") {
   // Compression of a 4 x 4 x 2 block by 20 % between a fixed wall at z = 0 and a platen moving
   // down at 1 mm/ms for 0.4 ms: with stick contact every face node is tied, which is the same
   // problem as bonding the faces with BCs (bottom fixed, top prescribed in z, fixed in x, y).
@@ -154,10 +161,14 @@ TEST_CASE("stick contact on rigid walls equals the face bonded by boundary condi
     auto blk = add_block(m.nodes(), spec);
     m.add_hexes("rubber", blk.hexes, kRubber, 1.02e-3);
     RigidWall::Options bottom{.point = {0, 0, 0}, .normal = {0, 0, 1}, .friction = 0.778};
-    RigidWall::Options top{.point = {0, 0, spec.lz}, .normal = {0, 0, -1}, .friction = 0.778,
-                           .motion = RigidWall::Motion::prescribed_velocity, .velocity = 1.0};
+    RigidWall::Options top{.point = {0, 0, spec.lz},
+                           .normal = {0, 0, -1},
+                           .friction = 0.778,
+                           .motion = RigidWall::Motion::prescribed_velocity,
+                           .velocity = 1.0};
     m.add_constraint(std::make_unique<RigidWall>("anvil", bottom, blk.face(Face::zmin)));
-    auto& platen = m.add_constraint(std::make_unique<RigidWall>("platen", top, blk.face(Face::zmax)));
+    auto& platen =
+        m.add_constraint(std::make_unique<RigidWall>("platen", top, blk.face(Face::zmax)));
     StaticOptions opt;
     opt.t_end = 0.4;
     opt.output_dt = 0.1;
@@ -179,8 +190,9 @@ TEST_CASE("stick contact on rigid walls equals the face bonded by boundary condi
     opt.output_dt = 0.1;
     solve_static_path(m, opt, [&](Model&, const StaticState& s) { F_bc = -s.reaction(topn)[2]; });
   }
-  std::printf("[walls] platen force %.9g N (%zu nodes tied), bonded-BC force %.9g N, rel diff %.2e\n", F_wall, contacts,
-              F_bc, std::abs(F_wall / F_bc - 1));
+  std::printf(
+      "[walls] platen force %.9g N (%zu nodes tied), bonded-BC force %.9g N, rel diff %.2e\n",
+      F_wall, contacts, F_bc, std::abs(F_wall / F_bc - 1));
   CHECK(contacts == 25);
   CHECK(F_wall > 0);
   CHECK(F_wall == Approx(F_bc).epsilon(1e-8));

@@ -25,8 +25,8 @@ struct UniaxialBlock {
 // lx x ly x lz block, symmetric on xmin/ymin/zmin, xmax face moving at `v` (mm/ms).
 // distortion > 0: interior nodes moved at random (before the hexes read their reference
 // geometry, so the distorted mesh is the stress-free reference).
-inline UniaxialBlock make_uniaxial(Model& model, BlockSpec spec, VelocityHistory v, const RubberLaw& law = kRubber,
-                                   double distortion = 0.0) {
+inline UniaxialBlock make_uniaxial(Model& model, BlockSpec spec, VelocityHistory v,
+                                   const RubberLaw& law = kRubber, double distortion = 0.0) {
   UniaxialBlock b{add_block(model.nodes(), spec), {}, {}, spec.lx, spec.ly, spec.lz};
   if (distortion > 0) distort(model.nodes(), b.blk.interior_nodes(), distortion, 7);
   model.add_hexes("rubber", b.blk.hexes, law, 1.02e-3);

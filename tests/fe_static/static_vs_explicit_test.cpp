@@ -26,7 +26,8 @@ struct Curve {
 };
 }  // namespace
 
-TEST_CASE("static path and a slow explicit run of the same block agree within 1 %", "[fe_static][explicit]") {
+TEST_CASE("static path and a slow explicit run of the same block agree within 1 %",
+          "[fe_static][explicit]") {
   const BlockSpec spec{.nx = 3, .ny = 2, .nz = 2, .lx = 3.0, .ly = 2.0, .lz = 2.0};
   const double t_ramp = 0.2, v = 1.0, lam_end = 1.5;
   const double t_end = (lam_end - 1.0) * spec.lx / v + 0.5 * t_ramp;
@@ -47,7 +48,8 @@ TEST_CASE("static path and a slow explicit run of the same block agree within 1 
   }
   double max_err = 0.0, max_err_cf = 0.0;
   for (std::size_t k = 0; k < stat.lam.size(); ++k)  // at the static states themselves
-    if (stat.lam[k] > 1.05) max_err_cf = std::max(max_err_cf, std::abs(stat.P[k] / closed_form_P(stat.lam[k]) - 1.0));
+    if (stat.lam[k] > 1.05)
+      max_err_cf = std::max(max_err_cf, std::abs(stat.P[k] / closed_form_P(stat.lam[k]) - 1.0));
   int n = 0;
   {
     Model model;
@@ -62,9 +64,11 @@ TEST_CASE("static path and a slow explicit run of the same block agree within 1 
       max_err = std::max(max_err, std::abs(Pb / Ps - 1.0));
       ++n;
     });
-    std::printf("[static vs explicit] %d samples, stretch 1.05..1.5: max |P_explicit / P_static - 1| = %.2e "
-                "(static vs closed form %.1e); explicit %ld steps in %.3f s\n",
-                n, max_err, max_err_cf, rs.steps, rs.wall_seconds);
+    std::printf(
+        "[static vs explicit] %d samples, stretch 1.05..1.5: max |P_explicit / P_static - 1| = "
+        "%.2e "
+        "(static vs closed form %.1e); explicit %ld steps in %.3f s\n",
+        n, max_err, max_err_cf, rs.steps, rs.wall_seconds);
   }
   CHECK(n > 20);
   CHECK(max_err < 0.01);

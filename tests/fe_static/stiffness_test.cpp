@@ -52,7 +52,8 @@ OneHex make_hex(const RubberLaw& law, std::uint32_t seed) {
       h.nodes.x[i][a] = h.x[a][i];
     }
   }
-  h.set = std::make_unique<HexSet>("one", h.nodes, HexConnectivity{Hex{0, 1, 2, 3, 4, 5, 6, 7}}, law, 1.02e-3);
+  h.set = std::make_unique<HexSet>("one", h.nodes, HexConnectivity{Hex{0, 1, 2, 3, 4, 5, 6, 7}},
+                                   law, 1.02e-3);
   return h;
 }
 
@@ -107,7 +108,8 @@ HexCheck check_hex(const RubberLaw& law, std::uint32_t seed) {
 
 }  // namespace
 
-TEST_CASE("hex element stiffness equals central differences of HexSet::add_forces", "[fe_static][stiffness]") {
+TEST_CASE("hex element stiffness equals central differences of HexSet::add_forces",
+          "[fe_static][stiffness]") {
   struct Case {
     const char* name;
     RubberLaw law;
@@ -122,17 +124,21 @@ TEST_CASE("hex element stiffness equals central differences of HexSet::add_force
   for (const Case& cs : cases)
     for (std::uint32_t seed : {1u, 2u, 3u}) {
       const HexCheck c = check_hex(cs.law, seed);
-      std::printf("[hex stiffness] %-18s seed %u: theta %.3f, |K - K_fd|_F / |K_fd|_F = %.2e, |K - K^T|_F / |K|_F = %.1e, "
-                  "|f - f_kernel| / |f| = %.1e\n",
-                  cs.name, seed, c.theta, c.fd_err, c.sym_err, c.force_err);
+      std::printf(
+          "[hex stiffness] %-18s seed %u: theta %.3f, |K - K_fd|_F / |K_fd|_F = %.2e, |K - K^T|_F "
+          "/ |K|_F = %.1e, "
+          "|f - f_kernel| / |f| = %.1e\n",
+          cs.name, seed, c.theta, c.fd_err, c.sym_err, c.force_err);
       CHECK(c.fd_err <= 1e-6);
       CHECK(c.sym_err <= 1e-12);
       CHECK(c.force_err <= 1e-12);
     }
 }
 
-TEST_CASE("hex element stiffness at the reference state is the small-strain stiffness (no rigid-body stiffness)",
-          "[fe_static][stiffness]") {
+TEST_CASE(
+    "hex element stiffness at the reference state is the small-strain stiffness (no rigid-body "
+    "stiffness)",
+    "[fe_static][stiffness]") {
   // Rigid translations are in the null space at any state; at X = x also rigid rotations.
   const RubberLaw law = calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495};
   OneHex h = make_hex(law, 5);
@@ -143,7 +149,8 @@ TEST_CASE("hex element stiffness at the reference state is the small-strain stif
   for (int mode = 0; mode < 6; ++mode) {
     HexVector u{};
     for (int a = 0; a < 8; ++a) {
-      if (mode < 3) u[3 * a + mode] = 1.0;
+      if (mode < 3)
+        u[3 * a + mode] = 1.0;
       else {  // rotation about axis mode - 3: omega x X
         const int ax = mode - 3, i = (ax + 1) % 3, j = (ax + 2) % 3;
         u[3 * a + i] = -h.X[a][j];
@@ -160,14 +167,18 @@ TEST_CASE("hex element stiffness at the reference state is the small-strain stif
   CHECK(worst < 1e-12);
 }
 
-TEST_CASE("cable stiffness equals central differences of CableSet::add_forces", "[fe_static][stiffness]") {
+TEST_CASE("cable stiffness equals central differences of CableSet::add_forces",
+          "[fe_static][stiffness]") {
   Nodes nodes;
   // Four cables of different laws/states share nothing: nodes 2e, 2e + 1.
-  const double P[8][3] = {{0, 0, 0}, {3, 1, 0.5}, {1, 1, 1}, {2.5, -0.5, 1.8}, {0, 2, 0}, {0.5, 4, 1}, {2, 2, 2}, {4, 3, 1}};
+  const double P[8][3] = {{0, 0, 0}, {3, 1, 0.5}, {1, 1, 1}, {2.5, -0.5, 1.8},
+                          {0, 2, 0}, {0.5, 4, 1}, {2, 2, 2}, {4, 3, 1}};
   for (const auto& p : P) nodes.add(p[0], p[1], p[2]);
   calib::models::CableLaw<double> lin{250.0, 3.0};
-  calib::models::CableLaw<double> pre{250.0, 3.0, 40.0};  // preload: taut even in slight compression
-  calib::models::CableLaw<double> tab{0.0, 3.0, 0.0, 0.0, {-0.1, 0.0, 0.05, 0.15, 0.3}, {-10.0, 0.0, 20.0, 35.0, 38.0}};
+  calib::models::CableLaw<double> pre{250.0, 3.0,
+                                      40.0};  // preload: taut even in slight compression
+  calib::models::CableLaw<double> tab{
+      0.0, 3.0, 0.0, 0.0, {-0.1, 0.0, 0.05, 0.15, 0.3}, {-10.0, 0.0, 20.0, 35.0, 38.0}};
   CableSet cl("lin", lin, 1e-3), cp("pre", pre, 1e-3), ct("tab", tab, 1e-3);
   cl.add(nodes, 0, 1);
   cl.add(nodes, 2, 3);  // slack below
@@ -184,7 +195,8 @@ TEST_CASE("cable stiffness equals central differences of CableSet::add_forces", 
     }
     L = std::sqrt(L);
     double L0 = 0.0;
-    for (int i = 0; i < 3; ++i) L0 += (nodes.X[i][b] - nodes.X[i][a]) * (nodes.X[i][b] - nodes.X[i][a]);
+    for (int i = 0; i < 3; ++i)
+      L0 += (nodes.X[i][b] - nodes.X[i][a]) * (nodes.X[i][b] - nodes.X[i][a]);
     L0 = std::sqrt(L0);
     for (int i = 0; i < 3; ++i) nodes.x[i][b] = nodes.x[i][a] + d[i] * stretch * L0 / L;
   };
@@ -198,8 +210,11 @@ TEST_CASE("cable stiffness equals central differences of CableSet::add_forces", 
     const char* what;
     bool taut;
   };
-  const Probe probes[] = {{&cl, 0, "linear, 8 %", true},   {&cl, 1, "linear, slack", false}, {&cp, 0, "preload, -1 %", true},
-                          {&ct, 0, "curve, 20 %", true},    {&ct, 1, "curve, 8 %", true}};
+  const Probe probes[] = {{&cl, 0, "linear, 8 %", true},
+                          {&cl, 1, "linear, slack", false},
+                          {&cp, 0, "preload, -1 %", true},
+                          {&ct, 0, "curve, 20 %", true},
+                          {&ct, 1, "curve, 8 %", true}};
   auto force = [&](const CableSet& s, std::size_t e) {
     CableSet one(s.name(), s.law(), 1e-3);
     one.add(nodes, s.node1(e), s.node2(e));
@@ -219,7 +234,8 @@ TEST_CASE("cable stiffness equals central differences of CableSet::add_forces", 
     for (int I = 0; I < 2; ++I)
       for (int J = 0; J < 2; ++J)
         for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) Kfull[3 * I + i][3 * J + j] = (I == J ? 1.0 : -1.0) * Kb[3 * i + j];
+          for (int j = 0; j < 3; ++j)
+            Kfull[3 * I + i][3 * J + j] = (I == J ? 1.0 : -1.0) * Kb[3 * i + j];
     const Index ends[2] = {p.set->node1(p.e), p.set->node2(p.e)};
     const double h = 1e-6;
     double err = 0.0, scale = 0.0, asym = 0.0;
@@ -247,7 +263,8 @@ TEST_CASE("cable stiffness equals central differences of CableSet::add_forces", 
       CHECK(rel <= 1e-6);
       CHECK(asym == 0.0);
     } else {
-      std::printf("[cable stiffness] %-14s |K|_F = %.1e, |K_fd|_F = %.1e (slack)\n", p.what, std::sqrt(kn), std::sqrt(scale));
+      std::printf("[cable stiffness] %-14s |K|_F = %.1e, |K_fd|_F = %.1e (slack)\n", p.what,
+                  std::sqrt(kn), std::sqrt(scale));
       CHECK(kn == 0.0);
       CHECK(scale == 0.0);
     }

@@ -51,11 +51,12 @@ TEST_CASE("FE homogeneous block follows the closed-form responses", "[fit][block
     models::Mode mode;
     double end;
   };
-  for (const Case c : {Case{models::Mode::uniaxial, 3.0}, Case{models::Mode::uniaxial, 0.5}, Case{models::Mode::equibiaxial, 2.0},
-                       Case{models::Mode::planar, 2.5}}) {
+  for (const Case c : {Case{models::Mode::uniaxial, 3.0}, Case{models::Mode::uniaxial, 0.5},
+                       Case{models::Mode::equibiaxial, 2.0}, Case{models::Mode::planar, 2.5}}) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = specimens::simulate_homogeneous_block(m, {.mode = c.mode, .stretch_end = c.end});
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // During the velocity ramp (first ~5.3 % of the displacement: smooth_ramp over 10 % of the
     // run) the lateral inertia of the accelerating block is a visible part of the still small
     // stress (measured 0.5-0.9 % there); after it the block is quasi-static. Checked after the
@@ -64,11 +65,16 @@ TEST_CASE("FE homogeneous block follows the closed-form responses", "[fit][block
     for (std::size_t i = 0; i < r.stretch.size(); ++i) {
       const double d = std::abs(r.stretch[i] - 1.0);
       if (d < 1e-3) continue;
-      const double e = std::abs(r.stress[i] / closed_form(c.mode, m.A1, m.A2, m.nu, r.stretch[i]) - 1.0);
-      (d < 0.06 * std::abs(c.end - 1.0) ? err_ramp : err) = std::max(d < 0.06 * std::abs(c.end - 1.0) ? err_ramp : err, e);
+      const double e =
+          std::abs(r.stress[i] / closed_form(c.mode, m.A1, m.A2, m.nu, r.stretch[i]) - 1.0);
+      (d < 0.06 * std::abs(c.end - 1.0) ? err_ramp : err) =
+          std::max(d < 0.06 * std::abs(c.end - 1.0) ? err_ramp : err, e);
     }
-    std::printf("block %s to %.1f: %zu points, max |P/P_closed - 1| = %.2e after the ramp, %.2e in it, KE/IE %.1e, %ld steps, %.3f s\n",
-                models::to_string(c.mode), c.end, r.stretch.size(), err, err_ramp, r.kinetic_internal_max, r.steps, wall);
+    std::printf(
+        "block %s to %.1f: %zu points, max |P/P_closed - 1| = %.2e after the ramp, %.2e in it, "
+        "KE/IE %.1e, %ld steps, %.3f s\n",
+        models::to_string(c.mode), c.end, r.stretch.size(), err, err_ramp, r.kinetic_internal_max,
+        r.steps, wall);
     CHECK(err < 1e-3);
     CHECK(std::abs(r.stretch.back() - std::max(c.end, 1.0)) < 0.05);
     CHECK(std::abs(r.stretch.front() - std::min(c.end, 1.0)) < 0.05);
@@ -79,7 +85,8 @@ TEST_CASE("FE homogeneous block follows the closed-form responses", "[fit][block
   CHECK(rel(b.stress_at(1.8), a.stress_at(1.8)) < 1e-3);
 }
 
-TEST_CASE("rubber-only fit through the FE block returns the closed-form constants within 1 %", "[fit][block]") {
+TEST_CASE("rubber-only fit through the FE block returns the closed-form constants within 1 %",
+          "[fit][block]") {
   const auto dir = fit_test::temp_dir("fe_fit");
   const double A1 = 0.5, A2 = 4.2, nu = 0.495;
   struct Curve {
@@ -97,18 +104,26 @@ TEST_CASE("rubber-only fit through the FE block returns the closed-form constant
     std::vector<double> y;
     for (double l : x) y.push_back(closed_form(c.mode, A1, A2, nu, l));
     fit_test::write_csv(dir / (std::string(c.name) + ".csv"), x, y);
-    ex.push_back({{"name", c.name}, {"csv", std::string(c.name) + ".csv"}, {"specimen", "fe_homogeneous_block"},
+    ex.push_back({{"name", c.name},
+                  {"csv", std::string(c.name) + ".csv"},
+                  {"specimen", "fe_homogeneous_block"},
                   {"settings", {{"mode", models::to_string(c.mode)}}}});
   }
   // The paper's start for Model A: A1 0, A2 6.8 ([KM07] section 4).
-  const json j{{"name", "fe_fit"},
-               {"parameters", {{"A1", {{"value", 0.0}, {"free", true}}}, {"A2", {{"value", 6.8}, {"free", true}}}}},
-               {"experiments", ex},
-               {"optimizer", {{"max_iterations", 30}, {"fd_step", 1e-4}}}};
+  const json j{
+      {"name", "fe_fit"},
+      {"parameters",
+       {{"A1", {{"value", 0.0}, {"free", true}}}, {"A2", {{"value", 6.8}, {"free", true}}}}},
+      {"experiments", ex},
+      {"optimizer", {{"max_iterations", 30}, {"fd_step", 1e-4}}}};
   const auto r = fit::run_fit(fit::parse_definition(j, dir), fit::default_registry(), {});
   const auto& s = r.stages[0];
-  std::printf("FE-block fit: A1 %.5f (rel %.2e) A2 %.5f (rel %.2e), %d iterations, %ld simulations, %.2f s; R2", r.parameters.at("A1").value,
-              rel(r.parameters.at("A1").value, A1), r.parameters.at("A2").value, rel(r.parameters.at("A2").value, A2), r.iterations, s.simulations, r.wall_s);
+  std::printf(
+      "FE-block fit: A1 %.5f (rel %.2e) A2 %.5f (rel %.2e), %d iterations, %ld simulations, %.2f "
+      "s; R2",
+      r.parameters.at("A1").value, rel(r.parameters.at("A1").value, A1),
+      r.parameters.at("A2").value, rel(r.parameters.at("A2").value, A2), r.iterations,
+      s.simulations, r.wall_s);
   for (const auto& f : s.fits) std::printf(" %s %.6f", f.name.c_str(), f.r2);
   std::printf("\n");
   CHECK(r.converged);
@@ -117,7 +132,8 @@ TEST_CASE("rubber-only fit through the FE block returns the closed-form constant
   CHECK(r.failed_points == 0);
 }
 
-TEST_CASE("Treloar through the FE block agrees with the direct fit within 1 %", "[fit][block][treloar]") {
+TEST_CASE("Treloar through the FE block agrees with the direct fit within 1 %",
+          "[fit][block][treloar]") {
   const auto dir = fit_test::temp_dir("treloar");
   const std::string src = std::string(CALIB_SOURCE_DIR) + "/experiments/treloar/";
   const double nu = 0.495, max_stretch = 3.0;
@@ -125,38 +141,49 @@ TEST_CASE("Treloar through the FE block agrees with the direct fit within 1 %", 
     const char* name;
     models::Mode mode;
   };
-  const File files[] = {{"uniaxial", models::Mode::uniaxial}, {"equibiaxial", models::Mode::equibiaxial}, {"pure_shear", models::Mode::planar}};
+  const File files[] = {{"uniaxial", models::Mode::uniaxial},
+                        {"equibiaxial", models::Mode::equibiaxial},
+                        {"pure_shear", models::Mode::planar}};
   std::vector<fit::CurveData> direct;
   json ex = json::array();
   for (const auto& f : files) {
     const auto c = io::read_curve(src + f.name + ".csv");
     fit::CurveData d{f.mode, f.name, {}, {}, 1.0};
     for (std::size_t i = 0; i < c.x.size(); ++i)
-      if (c.x[i] > 1.0 && c.x[i] <= max_stretch) d.stretch.push_back(c.x[i]), d.stress.push_back(c.y[i]);
+      if (c.x[i] > 1.0 && c.x[i] <= max_stretch)
+        d.stretch.push_back(c.x[i]), d.stress.push_back(c.y[i]);
     direct.push_back(d);
     // Same points for the FE fit (the definition's range keeps (1, 3]).
-    ex.push_back({{"name", f.name}, {"csv", src + f.name + ".csv"}, {"specimen", "fe_homogeneous_block"},
-                  {"settings", {{"mode", models::to_string(f.mode)}}}, {"range", {1.0 + 1e-9, max_stretch}}});
+    ex.push_back({{"name", f.name},
+                  {"csv", src + f.name + ".csv"},
+                  {"specimen", "fe_homogeneous_block"},
+                  {"settings", {{"mode", models::to_string(f.mode)}}},
+                  {"range", {1.0 + 1e-9, max_stretch}}});
   }
   fit::CurveFitOptions o;
   o.nu = nu;
   const auto d = fit::fit_mooney_rivlin(direct, o);
   const json j{{"name", "treloar_fe"},
-               {"parameters", {{"A1", {{"value", 0.3}, {"free", true}, {"scale", 0.1}}}, {"A2", {{"value", 0.0}, {"free", true}, {"scale", 0.1}}}}},
+               {"parameters",
+                {{"A1", {{"value", 0.3}, {"free", true}, {"scale", 0.1}}},
+                 {"A2", {{"value", 0.0}, {"free", true}, {"scale", 0.1}}}}},
                {"experiments", ex},
                {"optimizer", {{"max_iterations", 30}}}};
   const auto r = fit::run_fit(fit::parse_definition(j, "/"), fit::default_registry(), {});
   const double a1 = r.parameters.at("A1").value, a2 = r.parameters.at("A2").value;
-  std::printf("Treloar stretch <= %.1f, nu %.3f: direct A1 %.6f A2 %.6f (R2 %.4f %.4f %.4f); FE block A1 %.6f A2 %.6f; rel diff %.2e %.2e; "
-              "%d iterations, %.2f s\n",
-              max_stretch, nu, d.A1, d.A2, d.r2[0], d.r2[1], d.r2[2], a1, a2, rel(a1, d.A1), rel(a2, d.A2), r.iterations, r.wall_s);
+  std::printf(
+      "Treloar stretch <= %.1f, nu %.3f: direct A1 %.6f A2 %.6f (R2 %.4f %.4f %.4f); FE block A1 "
+      "%.6f A2 %.6f; rel diff %.2e %.2e; "
+      "%d iterations, %.2f s\n",
+      max_stretch, nu, d.A1, d.A2, d.r2[0], d.r2[1], d.r2[2], a1, a2, rel(a1, d.A1), rel(a2, d.A2),
+      r.iterations, r.wall_s);
   CHECK(r.converged);
   CHECK(rel(a1, d.A1) < 0.01);
   CHECK(rel(a2, d.A2) < 0.01);
 }
 
-// --- The main job itself, its procedure on curves without noise, and the angle fit ([validation]) ---
-// fits/table1.json as `calib fit` runs it, on the committed experiments/tyre_synthetic: the
+// --- The main job itself, its procedure on curves without noise, and the angle fit ([validation])
+// --- fits/table1.json as `calib fit` runs it, on the committed experiments/tyre_synthetic: the
 // issue's line, A1, A2 and cord area within 3 % of Table 1 from the paper's start (A1 0, A2 6.8).
 // With 401 points per curve (specimens/synthetic.hpp: kSyntheticPoints) A1's standard error is
 // ~1.3 %, so 3 % is ~2.4 standard errors of the data's noise; with the 41 points before it was
@@ -166,20 +193,24 @@ TEST_CASE("Treloar through the FE block agrees with the direct fit within 1 %", 
 // cost at Table 1 exceeds the minimum by 2 dC / sigma^2 = 7.8, for 3 parameters the edge of the
 // joint 95 % region; the noise of tension_x alone averages -0.21 %, 2 standard errors of its
 // mean. ~95 s on 2 threads.
-TEST_CASE("fits/table1.json on the committed synthetic set recovers A1 A2 and cord area within 3 %", "[validation][fit][table1]") {
+TEST_CASE("fits/table1.json on the committed synthetic set recovers A1 A2 and cord area within 3 %",
+          "[validation][fit][table1]") {
   const auto res = run_committed_fit("table1.json", "table1_committed");
   const auto m = specimens::table1_material();
   REQUIRE(res.stages.size() == 4);
   const auto& st = res.stages[2];  // all_quasi_static: the stage that frees all three
   REQUIRE(st.name == "all_quasi_static");
-  const std::pair<const char*, double> truth[] = {{"A1", m.A1}, {"A2", m.A2}, {"cord_area", m.cord_area}};
+  const std::pair<const char*, double> truth[] = {
+      {"A1", m.A1}, {"A2", m.A2}, {"cord_area", m.cord_area}};
   for (const auto& [name, value] : truth) {
     const double v = res.parameters.at(name).value;
     const auto [lo, hi] = interval(st, name);
-    std::printf("table1.json, committed set: %-9s %.5f (%+.2f %%), 95 %% [%.5f, %.5f]\n", name, v, 100 * (v / value - 1), lo, hi);
+    std::printf("table1.json, committed set: %-9s %.5f (%+.2f %%), 95 %% [%.5f, %.5f]\n", name, v,
+                100 * (v / value - 1), lo, hi);
     CHECK(rel(v, value) < 0.03);
   }
-  std::printf("table1.json, committed set: %d iterations, %d rejected trial points, %.0f s\n", res.iterations, res.failed_points, res.wall_s);
+  std::printf("table1.json, committed set: %d iterations, %d rejected trial points, %.0f s\n",
+              res.iterations, res.failed_points, res.wall_s);
   CHECK(res.converged);
 }
 
@@ -187,10 +218,11 @@ TEST_CASE("fits/table1.json on the committed synthetic set recovers A1 A2 and co
 // the same definition, stages and start must return the Table 1 values that made them; measured
 // (401 points, the simulated curves binned as finely as the data): A1 -0.00 %, A2
 // +0.01 %, cord area +0.01 % (41 points: -0.30, +0.05, -0.00 %; with 401 points but
-// the 81 bins of before: -0.41, +0.12, +0.53 %). Bound 1 %: the FE objective's own noise floor (~2e-5 of the cost
-// for a 1e-6 change of a parameter) and the forward-difference Jacobian leave the minimum found
-// within a few tenths of a percent along the flat A1-A2 valley.
-TEST_CASE("table1.json on noise-free synthetic curves returns Table 1 within 1 %", "[validation][fit][table1]") {
+// the 81 bins of before: -0.41, +0.12, +0.53 %). Bound 1 %: the FE objective's own noise floor
+// (~2e-5 of the cost for a 1e-6 change of a parameter) and the forward-difference Jacobian leave
+// the minimum found within a few tenths of a percent along the flat A1-A2 valley.
+TEST_CASE("table1.json on noise-free synthetic curves returns Table 1 within 1 %",
+          "[validation][fit][table1]") {
   const auto dir = fit_test::temp_dir("table1_noise_free");
   const auto m = specimens::table1_material();
   for (specimens::Test t : specimens::synthetic_tests()) {
@@ -198,18 +230,25 @@ TEST_CASE("table1.json on noise-free synthetic curves returns Table 1 within 1 %
     s.output_points = specimens::kSyntheticPoints;  // as calib make-synthetic
     const auto r = specimens::simulate(m, s);
     const auto cols = specimens::synthetic_columns(t);
-    std::ofstream(dir / (std::string(specimens::to_string(t)) + ".csv")) << specimens::curve_csv(r.curve, cols);
+    std::ofstream(dir / (std::string(specimens::to_string(t)) + ".csv"))
+        << specimens::curve_csv(r.curve, cols);
   }
-  const std::filesystem::path src = std::filesystem::path(CALIB_SOURCE_DIR) / "fits" / "table1.json";
+  const std::filesystem::path src =
+      std::filesystem::path(CALIB_SOURCE_DIR) / "fits" / "table1.json";
   json j = json::parse(std::ifstream(src));
-  for (auto& e : j["experiments"]) e["csv"] = (dir / std::filesystem::path(e["csv"].get<std::string>()).filename()).string();
+  for (auto& e : j["experiments"])
+    e["csv"] = (dir / std::filesystem::path(e["csv"].get<std::string>()).filename()).string();
   j["output_dir"] = (dir / "out").string();
   const auto def = fit::parse_definition(j, dir);
   const auto res = fit::run_fit(def, fit::default_registry(), {});
-  std::printf("table1.json, noise-free curves: A1 %.5f (%+.2f %%), A2 %.5f (%+.2f %%), cord area %.5f (%+.2f %%), cost %.3g, %d iterations, %.0f s\n",
-              res.parameters.at("A1").value, 100 * (res.parameters.at("A1").value / m.A1 - 1), res.parameters.at("A2").value,
-              100 * (res.parameters.at("A2").value / m.A2 - 1), res.parameters.at("cord_area").value,
-              100 * (res.parameters.at("cord_area").value / m.cord_area - 1), res.cost, res.iterations, res.wall_s);
+  std::printf(
+      "table1.json, noise-free curves: A1 %.5f (%+.2f %%), A2 %.5f (%+.2f %%), cord area %.5f "
+      "(%+.2f %%), cost %.3g, %d iterations, %.0f s\n",
+      res.parameters.at("A1").value, 100 * (res.parameters.at("A1").value / m.A1 - 1),
+      res.parameters.at("A2").value, 100 * (res.parameters.at("A2").value / m.A2 - 1),
+      res.parameters.at("cord_area").value,
+      100 * (res.parameters.at("cord_area").value / m.cord_area - 1), res.cost, res.iterations,
+      res.wall_s);
   CHECK(res.converged);
   CHECK(rel(res.parameters.at("A1").value, m.A1) < 0.01);
   CHECK(rel(res.parameters.at("A2").value, m.A2) < 0.01);
@@ -223,15 +262,19 @@ TEST_CASE("table1.json on noise-free synthetic curves returns Table 1 within 1 %
 // +0.15 %, A1 -1.05 % (95 % interval [0.481, 0.509]). With the 41 points before A1
 // was +5.7 %, inside its +-8 % interval: the data's noise, not the fit (on those curves without
 // noise A1 -0.37 %). A1 is also held to its own 95 % interval, as before.
-TEST_CASE("table1_angle_45.json recovers angle area A2 and A1 within 3 %", "[validation][fit][table1]") {
+TEST_CASE("table1_angle_45.json recovers angle area A2 and A1 within 3 %",
+          "[validation][fit][table1]") {
   const auto res = run_committed_fit("table1_angle_45.json", "table1_angle_45");
   const auto m = specimens::table1_material();
   const auto v = [&](const char* n) { return res.parameters.at(n).value; };
   const auto [a1_lo, a1_hi] = interval(res.stages.back(), "A1");
-  std::printf("table1_angle_45.json: angle %.4f (%+.2f %%), area %.4f (%+.2f %%), A2 %.4f (%+.2f %%), A1 %.4f (%+.2f %%, 95 %% [%.4f, %.4f]), "
-              "%d failed points, %.0f s\n",
-              v("cord_angle_deg"), 100 * (v("cord_angle_deg") / m.cord_angle_deg - 1), v("cord_area"), 100 * (v("cord_area") / m.cord_area - 1),
-              v("A2"), 100 * (v("A2") / m.A2 - 1), v("A1"), 100 * (v("A1") / m.A1 - 1), a1_lo, a1_hi, res.failed_points, res.wall_s);
+  std::printf(
+      "table1_angle_45.json: angle %.4f (%+.2f %%), area %.4f (%+.2f %%), A2 %.4f (%+.2f %%), A1 "
+      "%.4f (%+.2f %%, 95 %% [%.4f, %.4f]), "
+      "%d failed points, %.0f s\n",
+      v("cord_angle_deg"), 100 * (v("cord_angle_deg") / m.cord_angle_deg - 1), v("cord_area"),
+      100 * (v("cord_area") / m.cord_area - 1), v("A2"), 100 * (v("A2") / m.A2 - 1), v("A1"),
+      100 * (v("A1") / m.A1 - 1), a1_lo, a1_hi, res.failed_points, res.wall_s);
   CHECK(res.converged);
   CHECK(rel(v("cord_angle_deg"), m.cord_angle_deg) < 0.03);
   CHECK(rel(v("cord_area"), m.cord_area) < 0.03);

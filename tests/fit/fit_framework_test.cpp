@@ -21,8 +21,8 @@
 #include <sstream>
 
 using namespace calib::fit;
-using nlohmann::json;
 using fit_test::rel;
+using nlohmann::json;
 
 namespace fit_test_poison {
 struct State {
@@ -44,11 +44,17 @@ json exp_definition(const std::filesystem::path& dir) {
   std::vector<double> y;
   for (double v : x) y.push_back(1.0 * (std::exp(2.0 * (v - 1.0)) - 1.0));
   fit_test::write_csv(dir / "exp.csv", x, y);
-  return json{{"name", "exp"},
-              {"parameters", {{"A1", {{"value", 0.2}, {"free", true}}}, {"A2", {{"value", 0.5}, {"free", true}}}}},
-              {"experiments", json::array({{{"name", "e"}, {"csv", "exp.csv"}, {"specimen", "exp_test"}}})},
-              {"optimizer", {{"max_iterations", 100}, {"function_tolerance", 1e-14}, {"gradient_tolerance", 1e-16}, {"parameter_tolerance", 1e-14},
-                             {"initial_trust_region_radius", 100.0}}}};
+  return json{
+      {"name", "exp"},
+      {"parameters",
+       {{"A1", {{"value", 0.2}, {"free", true}}}, {"A2", {{"value", 0.5}, {"free", true}}}}},
+      {"experiments", json::array({{{"name", "e"}, {"csv", "exp.csv"}, {"specimen", "exp_test"}}})},
+      {"optimizer",
+       {{"max_iterations", 100},
+        {"function_tolerance", 1e-14},
+        {"gradient_tolerance", 1e-16},
+        {"parameter_tolerance", 1e-14},
+        {"initial_trust_region_radius", 100.0}}}};
 }
 
 SpecimenRegistry registry_with(const SpecimenKind& k) {
@@ -119,7 +125,8 @@ TEST_CASE("bad input stops before any simulation with a clear message", "[fit][v
     // tests/fuzz/fuzz_fit_definition on "mulrtitast").
     json j = good;
     j["optimizer"]["global"] = {{"method", "mulrtitast"}};
-    expect_invalid(j, "method 'mulrtitast' is neither none, multistart nor an NLopt algorithm name");
+    expect_invalid(j,
+                   "method 'mulrtitast' is neither none, multistart nor an NLopt algorithm name");
   }
   {
     // Integers out of int range were converted by static_cast (UBSan "1e+300 is outside the
@@ -127,7 +134,8 @@ TEST_CASE("bad input stops before any simulation with a clear message", "[fit][v
     // in the definition and in a specimen's settings alike.
     json j = good;
     j["optimizer"]["max_iterations"] = 1e300;
-    expect_invalid(j, "'max_iterations' must be an integer in [-2147483648, 2147483647], got 1e+300");
+    expect_invalid(j,
+                   "'max_iterations' must be an integer in [-2147483648, 2147483647], got 1e+300");
     j = good;
     j["optimizer"]["global"] = {{"method", "multistart"}, {"seed", -1}};
     expect_invalid(j, "'seed' must be an integer in [0, 4294967295], got -1");
@@ -155,7 +163,8 @@ TEST_CASE("bad input stops before any simulation with a clear message", "[fit][v
 // Found by tests/fuzz/fuzz_fit_definition: a number outside double range ("1e400") made
 // nlohmann throw out_of_range (406), which load_definition did not catch (only parse_error),
 // so calib fit reported an internal failure (exit 1) instead of bad input (exit 2).
-TEST_CASE("a fit definition with a number outside double range is an InputError", "[fit][validation-input]") {
+TEST_CASE("a fit definition with a number outside double range is an InputError",
+          "[fit][validation-input]") {
   const auto dir = fit_test::temp_dir("overflow");
   const auto file = dir / "fit.json";
   std::ofstream(file) << "{\"name\": \"x\", \"optimizer\": {\"fd_step\": 1e400}}\n";
@@ -179,8 +188,11 @@ TEST_CASE("a failing trial point is a rejected step and the fit still converges"
   for (const auto& h : clean.stages[0].history) max_trial_A2 = std::max(max_trial_A2, h.values[1]);
   // Failing region A2 > 2.3 (truth 2.0).
   const auto r = run_fit(def, registry_with(fit_test::exp_kind(2.3, calls)), {});
-  std::printf("failing region: %d rejected points, %d iterations, A1 %.10f A2 %.10f, cost %.3e (clean run: %d iterations)\n", r.failed_points,
-              r.iterations, r.parameters.at("A1").value, r.parameters.at("A2").value, r.cost, clean.iterations);
+  std::printf(
+      "failing region: %d rejected points, %d iterations, A1 %.10f A2 %.10f, cost %.3e (clean run: "
+      "%d iterations)\n",
+      r.failed_points, r.iterations, r.parameters.at("A1").value, r.parameters.at("A2").value,
+      r.cost, clean.iterations);
   CHECK(r.failed_points >= 1);
   CHECK(r.converged);
   CHECK(rel(r.parameters.at("A1").value, 1.0) < 1e-6);
@@ -195,46 +207,61 @@ TEST_CASE("a failing trial point is a rejected step and the fit still converges"
 // order (start, its 2 forward neighbours, then the first trial point) is fixed.
 fit_test_poison::Kind poisoned_first_trial(double inner, double outer) {
   auto state = std::make_shared<fit_test_poison::State>();
-  calib::fit::SpecimenKind k{"exp_test", "test: A1 (exp(A2 (x-1)) - 1), poisoned round the first trial point", "stretch", "stress", {}};
+  calib::fit::SpecimenKind k{"exp_test",
+                             "test: A1 (exp(A2 (x-1)) - 1), poisoned round the first trial point",
+                             "stretch",
+                             "stress",
+                             {}};
   k.make = [state, inner, outer](const json&) -> calib::fit::Simulator {
-    return [state, inner, outer](const calib::models::MaterialSet& m, const std::vector<double>& x) {
-      const std::array<double, 2> a{m.A1, m.A2};
-      std::lock_guard<std::mutex> lock(state->mutex);
-      const auto dist = [](const std::array<double, 2>& u, const std::array<double, 2>& v) {
-        return std::max(std::abs(u[0] - v[0]), std::abs(u[1] - v[1]));
-      };
-      ++state->calls;
-      if (state->calls == 4) state->poison = a;
-      if (state->poison) {
-        const double d = dist(a, *state->poison);
-        if (d > inner && d < outer) {
-          ++state->poisoned;
-          throw calib::fe::SimulationFailure(calib::fe::SimulationFailure::Kind::negative_jacobian, "test", 0, 0.0,
-                                             "injected failure: next to the first trial point");
-        }
-      }
-      calib::fit::SimOutput o;
-      for (double v : x) o.y.push_back(m.A1 * (std::exp(m.A2 * (v - 1.0)) - 1.0));
-      return o;
-    };
+    return
+        [state, inner, outer](const calib::models::MaterialSet& m, const std::vector<double>& x) {
+          const std::array<double, 2> a{m.A1, m.A2};
+          std::lock_guard<std::mutex> lock(state->mutex);
+          const auto dist = [](const std::array<double, 2>& u, const std::array<double, 2>& v) {
+            return std::max(std::abs(u[0] - v[0]), std::abs(u[1] - v[1]));
+          };
+          ++state->calls;
+          if (state->calls == 4) state->poison = a;
+          if (state->poison) {
+            const double d = dist(a, *state->poison);
+            if (d > inner && d < outer) {
+              ++state->poisoned;
+              throw calib::fe::SimulationFailure(
+                  calib::fe::SimulationFailure::Kind::negative_jacobian, "test", 0, 0.0,
+                  "injected failure: next to the first trial point");
+            }
+          }
+          calib::fit::SimOutput o;
+          for (double v : x) o.y.push_back(m.A1 * (std::exp(m.A2 * (v - 1.0)) - 1.0));
+          return o;
+        };
   };
   return {k, state};
 }
 
-TEST_CASE("an accepted point whose finite-difference neighbours all fail: shorter steps, then a restart from the previous point", "[fit]") {
+TEST_CASE(
+    "an accepted point whose finite-difference neighbours all fail: shorter steps, then a restart "
+    "from the previous point",
+    "[fit]") {
   const auto dir = fit_test::temp_dir("poison");
   json j = exp_definition(dir);
   // A small first trust region: the first trial point is a short step downhill, accepted.
-  j["optimizer"].update({{"fd_scheme", "forward"}, {"fd_step", 1e-3}, {"threads", 1}, {"initial_trust_region_radius", 0.1}});
+  j["optimizer"].update({{"fd_scheme", "forward"},
+                         {"fd_step", 1e-3},
+                         {"threads", 1},
+                         {"initial_trust_region_radius", 0.1}});
   const auto def = parse_definition(j, dir);
   // h = 1e-3 * max(|z|, 1) <= 2.1e-3 along the path. Ring (h/8, 2.5 h): the +-h neighbours fail,
   // the h/4 ones do not.
   {
     auto [kind, state] = poisoned_first_trial(0.2e-3, 2.5e-3);
     const auto r = run_fit(def, registry_with(kind), {});
-    std::printf("ring round the first trial point (%.6f, %.6f): %ld failed runs, %d shortened columns, %d restarts, A1 %.10f A2 %.10f, %s\n",
-                (*state->poison)[0], (*state->poison)[1], state->poisoned, r.stages[0].fd_shrinks, r.stages[0].jacobian_restarts,
-                r.parameters.at("A1").value, r.parameters.at("A2").value, r.stages[0].message.c_str());
+    std::printf(
+        "ring round the first trial point (%.6f, %.6f): %ld failed runs, %d shortened columns, %d "
+        "restarts, A1 %.10f A2 %.10f, %s\n",
+        (*state->poison)[0], (*state->poison)[1], state->poisoned, r.stages[0].fd_shrinks,
+        r.stages[0].jacobian_restarts, r.parameters.at("A1").value, r.parameters.at("A2").value,
+        r.stages[0].message.c_str());
     // The first trial point was accepted and differentiated through the shortened steps.
     CHECK(state->poisoned >= 2);
     CHECK(r.stages[0].fd_shrinks >= 1);
@@ -243,24 +270,29 @@ TEST_CASE("an accepted point whose finite-difference neighbours all fail: shorte
     CHECK(rel(r.parameters.at("A1").value, 1.0) < 1e-6);
     CHECK(rel(r.parameters.at("A2").value, 2.0) < 1e-6);
   }
-  // Island of 0.05 (the first step is ~1.4 long and ends 0.14 from the minimum): no neighbour of the first trial point, however short, can run. Ceres
-  // accepts it and then cannot evaluate its Jacobian (before: termination "Residual and Jacobian
-  // evaluation failed", the stage unconverged at that point); now the solve restarts from the
-  // start with a quarter of the radius and still reaches the minimum.
+  // Island of 0.05 (the first step is ~1.4 long and ends 0.14 from the minimum): no neighbour of
+  // the first trial point, however short, can run. Ceres accepts it and then cannot evaluate its
+  // Jacobian (before: termination "Residual and Jacobian evaluation failed", the stage unconverged
+  // at that point); now the solve restarts from the start with a quarter of the radius and still
+  // reaches the minimum.
   {
     auto [kind, state] = poisoned_first_trial(0.0, 0.05);
     const auto r = run_fit(def, registry_with(kind), {});
     const auto& p = *state->poison;
-    std::printf("island round the first trial point (%.6f, %.6f): %ld failed runs, %d shortened columns, %d restarts, A1 %.10f A2 %.10f, %s\n",
-                p[0], p[1], state->poisoned, r.stages[0].fd_shrinks, r.stages[0].jacobian_restarts, r.parameters.at("A1").value,
-                r.parameters.at("A2").value, r.stages[0].message.c_str());
-    REQUIRE(std::max(std::abs(p[0] - 1.0), std::abs(p[1] - 2.0)) > 0.05);  // the minimum itself is not poisoned
+    std::printf(
+        "island round the first trial point (%.6f, %.6f): %ld failed runs, %d shortened columns, "
+        "%d restarts, A1 %.10f A2 %.10f, %s\n",
+        p[0], p[1], state->poisoned, r.stages[0].fd_shrinks, r.stages[0].jacobian_restarts,
+        r.parameters.at("A1").value, r.parameters.at("A2").value, r.stages[0].message.c_str());
+    REQUIRE(std::max(std::abs(p[0] - 1.0), std::abs(p[1] - 2.0)) >
+            0.05);  // the minimum itself is not poisoned
     CHECK(r.stages[0].jacobian_restarts >= 1);
     CHECK(r.converged);
     CHECK(rel(r.parameters.at("A1").value, 1.0) < 1e-6);
     CHECK(rel(r.parameters.at("A2").value, 2.0) < 1e-6);
     // The history numbers iterations on across the restart.
-    for (std::size_t i = 1; i < r.stages[0].history.size(); ++i) CHECK(r.stages[0].history[i].iteration > r.stages[0].history[i - 1].iteration);
+    for (std::size_t i = 1; i < r.stages[0].history.size(); ++i)
+      CHECK(r.stages[0].history[i].iteration > r.stages[0].history[i - 1].iteration);
   }
 }
 
@@ -270,7 +302,10 @@ TEST_CASE("an accepted point whose finite-difference neighbours all fail: shorte
 // within 0.1 sqrt(2) = 0.14 standard errors of the fully converged answer (bound 0.2: the
 // linearisation at the stopping point), and say why it stopped; on exact data the test never
 // fires (|Q1' r| ~ |r|) and the tight tolerances decide, as the other tests here check.
-TEST_CASE("relative offset: a noisy fit stops within a tenth of its confidence radius of the converged answer", "[fit]") {
+TEST_CASE(
+    "relative offset: a noisy fit stops within a tenth of its confidence radius of the converged "
+    "answer",
+    "[fit]") {
   const auto dir = fit_test::temp_dir("offset");
   json j = exp_definition(dir);  // tight tolerances; its exact exp.csv replaced by noisy data below
   const auto x = fit_test::linspace(1.0, 2.0, 41);
@@ -290,14 +325,18 @@ TEST_CASE("relative offset: a noisy fit stops within a tenth of its confidence r
   REQUIRE(r_early.converged);
   const auto& id = r_full.stages[0].ident;
   REQUIRE(id.std_error.size() == 2);
-  std::printf("relative offset 0.1: %d iterations (%s); off: %d iterations; A1 %.6f vs %.6f (se %.4f), A2 %.6f vs %.6f (se %.4f)\n",
-              r_early.iterations, r_early.stages[0].message.c_str(), r_full.iterations, r_early.parameters.at("A1").value,
-              r_full.parameters.at("A1").value, id.std_error[0], r_early.parameters.at("A2").value, r_full.parameters.at("A2").value,
-              id.std_error[1]);
+  std::printf(
+      "relative offset 0.1: %d iterations (%s); off: %d iterations; A1 %.6f vs %.6f (se %.4f), A2 "
+      "%.6f vs %.6f (se %.4f)\n",
+      r_early.iterations, r_early.stages[0].message.c_str(), r_full.iterations,
+      r_early.parameters.at("A1").value, r_full.parameters.at("A1").value, id.std_error[0],
+      r_early.parameters.at("A2").value, r_full.parameters.at("A2").value, id.std_error[1]);
   CHECK(r_early.stages[0].message.find("relative offset") != std::string::npos);
   CHECK(r_early.iterations < r_full.iterations);
-  CHECK(std::abs(r_early.parameters.at("A1").value - r_full.parameters.at("A1").value) < 0.2 * id.std_error[0]);
-  CHECK(std::abs(r_early.parameters.at("A2").value - r_full.parameters.at("A2").value) < 0.2 * id.std_error[1]);
+  CHECK(std::abs(r_early.parameters.at("A1").value - r_full.parameters.at("A1").value) <
+        0.2 * id.std_error[0]);
+  CHECK(std::abs(r_early.parameters.at("A2").value - r_full.parameters.at("A2").value) <
+        0.2 * id.std_error[1]);
   // Off by default only where asked: a bad value is refused before any simulation.
   json bad = j;
   bad["optimizer"]["relative_offset"] = -1.0;
@@ -314,7 +353,8 @@ TEST_CASE("relative offset: a noisy fit stops within a tenth of its confidence r
 //     100-sample sd is 7 %; bound 25 %);
 //   - the estimates scatter less than the absolute residuals' (which let the top few points,
 //     with the largest absolute noise, fix the fit).
-TEST_CASE("relative residuals: the maximum-likelihood fit for a scatter proportional to the value", "[fit]") {
+TEST_CASE("relative residuals: the maximum-likelihood fit for a scatter proportional to the value",
+          "[fit]") {
   const auto dir = fit_test::temp_dir("relres");
   const json base = exp_definition(dir);
   const auto x = fit_test::linspace(1.0, 2.0, 21);
@@ -335,12 +375,15 @@ TEST_CASE("relative residuals: the maximum-likelihood fit for a scatter proporti
       const auto r = run_fit(parse_definition(j, dir), reg, {});
       REQUIRE(r.converged);
       (relative ? a2_rel : a2_abs).push_back(r.parameters.at("A2").value);
-      if (relative) se_rel.push_back(r.stages[0].ident.std_error[1]), s2_rel.push_back(r.stages[0].ident.sigma2);
+      if (relative)
+        se_rel.push_back(r.stages[0].ident.std_error[1]),
+            s2_rel.push_back(r.stages[0].ident.sigma2);
       // The report's per-experiment line says how it was weighted; the weighted rms of relative
       // residuals is the relative scatter, sqrt(2 cost / n) = sqrt(sigma^2 (n - p) / n).
       const auto& f = r.stages[0].fits.at(0);
       CHECK(f.weighting == (relative ? "relative" : "absolute"));
-      if (relative) CHECK(rel(f.weighted_rms, std::sqrt(r.stages[0].ident.sigma2 * 19.0 / 21.0)) < 1e-6);
+      if (relative)
+        CHECK(rel(f.weighted_rms, std::sqrt(r.stages[0].ident.sigma2 * 19.0 / 21.0)) < 1e-6);
     }
   }
   auto mean = [](const std::vector<double>& v) {
@@ -355,14 +398,17 @@ TEST_CASE("relative residuals: the maximum-likelihood fit for a scatter proporti
     return std::sqrt(q / (v.size() - 1));
   };
   const double s_hat = std::sqrt(mean(s2_rel));
-  std::printf("relative residuals, %d data sets: sd of A2 %.5f (absolute residuals %.5f, ratio %.2f); mean reported se %.5f; "
-              "sqrt(mean sigma^2) %.5f (noise 0.02); mean A2 %.5f\n",
-              kSets, sd(a2_rel), sd(a2_abs), sd(a2_abs) / sd(a2_rel), mean(se_rel), s_hat, mean(a2_rel));
+  std::printf(
+      "relative residuals, %d data sets: sd of A2 %.5f (absolute residuals %.5f, ratio %.2f); mean "
+      "reported se %.5f; "
+      "sqrt(mean sigma^2) %.5f (noise 0.02); mean A2 %.5f\n",
+      kSets, sd(a2_rel), sd(a2_abs), sd(a2_abs) / sd(a2_rel), mean(se_rel), s_hat, mean(a2_rel));
   CHECK(std::abs(s_hat / 0.02 - 1.0) < 0.08);
   CHECK(std::abs(mean(se_rel) / sd(a2_rel) - 1.0) < 0.25);
   CHECK(sd(a2_rel) < sd(a2_abs));
   CHECK(std::abs(mean(a2_rel) - 2.0) < 3.0 * sd(a2_rel) / std::sqrt(double(kSets)));
-  // Refused before any simulation: an unknown kind, a floor without "relative", relative with normalize.
+  // Refused before any simulation: an unknown kind, a floor without "relative", relative with
+  // normalize.
   json bad = base;
   bad["experiments"][0]["residual"] = "percent";
   CHECK_THROWS_AS(parse_definition(bad, dir), std::invalid_argument);
@@ -378,13 +424,15 @@ TEST_CASE("relative residuals: the maximum-likelihood fit for a scatter proporti
   CHECK_THROWS_AS(parse_definition(bad, dir), std::invalid_argument);
 }
 
-TEST_CASE("a fit killed after k iterations resumes from its checkpoint to the same answer", "[fit]") {
+TEST_CASE("a fit killed after k iterations resumes from its checkpoint to the same answer",
+          "[fit]") {
   const auto dir = fit_test::temp_dir("resume");
   auto calls = std::make_shared<std::atomic<long>>(0);
   const auto reg = registry_with(fit_test::exp_kind(1e9, calls));
   json j = exp_definition(dir);
   // Two stages so the checkpoint also carries a completed stage.
-  j["stages"] = json::array({{{"name", "a2_only"}, {"free", {"A2"}}}, {{"name", "both"}, {"free", {"A1", "A2"}}}});
+  j["stages"] = json::array(
+      {{{"name", "a2_only"}, {"free", {"A2"}}}, {{"name", "both"}, {"free", {"A1", "A2"}}}});
   const auto def = parse_definition(j, dir);
   RunOptions ro;
   ro.output_dir = dir / "ref";
@@ -402,9 +450,11 @@ TEST_CASE("a fit killed after k iterations resumes from its checkpoint to the sa
     res.stop_after_iterations = -1;
     res.resume = true;
     const auto fin = run_fit(def, reg, res);
-    std::printf("killed after %d of %d iterations, resumed: A1 %.15g vs %.15g, A2 %.15g vs %.15g, %d iterations\n", k, ref.iterations,
-                fin.parameters.at("A1").value, ref.parameters.at("A1").value, fin.parameters.at("A2").value, ref.parameters.at("A2").value,
-                fin.iterations);
+    std::printf(
+        "killed after %d of %d iterations, resumed: A1 %.15g vs %.15g, A2 %.15g vs %.15g, %d "
+        "iterations\n",
+        k, ref.iterations, fin.parameters.at("A1").value, ref.parameters.at("A1").value,
+        fin.parameters.at("A2").value, ref.parameters.at("A2").value, fin.iterations);
     CHECK(fin.converged);
     CHECK(fin.resumed);
     CHECK(rel(fin.parameters.at("A1").value, ref.parameters.at("A1").value) < 1e-8);
@@ -428,9 +478,11 @@ TEST_CASE("global starts: multistart and an NLopt algorithm reach the minimum", 
     json j = exp_definition(dir);
     j["parameters"]["A1"].update({{"lower", 0.01}, {"upper", 5.0}});
     j["parameters"]["A2"].update({{"lower", 0.01}, {"upper", 5.0}});
-    j["optimizer"]["global"] = {{"method", method}, {"starts", 4}, {"seed", 7}, {"max_evaluations", 400}};
+    j["optimizer"]["global"] = {
+        {"method", method}, {"starts", 4}, {"seed", 7}, {"max_evaluations", 400}};
     const auto r = run_fit(parse_definition(j, dir), reg, {});
-    std::printf("global %s: %zu global runs, A1 %.8f A2 %.8f\n", method, r.stages[0].global_starts.size(), r.parameters.at("A1").value,
+    std::printf("global %s: %zu global runs, A1 %.8f A2 %.8f\n", method,
+                r.stages[0].global_starts.size(), r.parameters.at("A1").value,
                 r.parameters.at("A2").value);
     CHECK(rel(r.parameters.at("A1").value, 1.0) < 1e-6);
     CHECK(rel(r.parameters.at("A2").value, 2.0) < 1e-6);
@@ -443,7 +495,8 @@ TEST_CASE("global starts: multistart and an NLopt algorithm reach the minimum", 
   CHECK_THROWS_AS(parse_definition(j, dir), std::invalid_argument);
 }
 
-TEST_CASE("identifiability flags E*A when cord E and area are both free on a cord-dominated test", "[fit]") {
+TEST_CASE("identifiability flags E*A when cord E and area are both free on a cord-dominated test",
+          "[fit]") {
   const auto dir = fit_test::temp_dir("ident");
   // Synthetic cord-dominated curve (cord_sheet_analytic, E = 250, A = 3, A1 0.5, A2 4.2).
   const auto reg = default_registry();
@@ -458,31 +511,52 @@ TEST_CASE("identifiability flags E*A when cord E and area are both free on a cor
   fit_test::write_csv(dir / "cords.csv", x, y);
   // A rubber-only curve (as tension_y / compression pin the rubber in [KM07] section 4).
   std::vector<double> yr;
-  for (double l : x) yr.push_back(calib::models::nominal_stress_incompressible(calib::models::Mode::uniaxial, 0.5, 4.2, l) * (1.0 + n(rng)));
+  for (double l : x)
+    yr.push_back(
+        calib::models::nominal_stress_incompressible(calib::models::Mode::uniaxial, 0.5, 4.2, l) *
+        (1.0 + n(rng)));
   fit_test::write_csv(dir / "rubber.csv", x, yr);
   auto make = [&](bool E_free) {
     return json{{"name", "ident"},
-                {"parameters", {{"A2", {{"value", 3.0}, {"free", true}}}, {"cord_E", {{"value", 200.0}, {"free", E_free}}},
-                                {"cord_area", {{"value", 2.0}, {"free", true}}}}},
-                {"experiments", json::array({{{"name", "c"}, {"csv", "cords.csv"}, {"specimen", "cord_sheet_analytic"}, {"settings", {{"cords_per_mm2", 0.1}}}},
-                                             {{"name", "r"}, {"csv", "rubber.csv"}, {"specimen", "homogeneous"},
-                                              {"settings", {{"mode", "uniaxial"}, {"compressible", false}}}}})}};
+                {"parameters",
+                 {{"A2", {{"value", 3.0}, {"free", true}}},
+                  {"cord_E", {{"value", 200.0}, {"free", E_free}}},
+                  {"cord_area", {{"value", 2.0}, {"free", true}}}}},
+                {"experiments",
+                 json::array({{{"name", "c"},
+                               {"csv", "cords.csv"},
+                               {"specimen", "cord_sheet_analytic"},
+                               {"settings", {{"cords_per_mm2", 0.1}}}},
+                              {{"name", "r"},
+                               {"csv", "rubber.csv"},
+                               {"specimen", "homogeneous"},
+                               {"settings", {{"mode", "uniaxial"}, {"compressible", false}}}}})}};
   };
   const auto both = run_fit(parse_definition(make(true), dir), reg, {});
   const auto& id = both.stages[0].ident;
   std::string all;
   for (const auto& f : id.flags) all += f + "\n";
-  std::printf("E and A free: relative singular values %.3e %.3e %.3e; flags:\n%s", id.relative_singular[0], id.relative_singular[1],
-              id.relative_singular[2], all.c_str());
+  std::printf("E and A free: relative singular values %.3e %.3e %.3e; flags:\n%s",
+              id.relative_singular[0], id.relative_singular[1], id.relative_singular[2],
+              all.c_str());
   CHECK_FALSE(id.determined);
   CHECK(all.find("cord_E * cord_area^1") != std::string::npos);
   CHECK(all.find("fix one of them") != std::string::npos);
   // E*A itself is recovered.
-  CHECK(rel(both.parameters.at("cord_E").value * both.parameters.at("cord_area").value, 750.0) < 0.02);
+  CHECK(rel(both.parameters.at("cord_E").value * both.parameters.at("cord_area").value, 750.0) <
+        0.02);
   // Control: with E fixed (the paper's choice) everything is determined and A ~ 3.
-  const auto fixedE = run_fit(parse_definition([&] { auto j = make(false); j["parameters"]["cord_E"]["value"] = 250.0; return j; }(), dir), reg, {});
+  const auto fixedE = run_fit(parse_definition(
+                                  [&] {
+                                    auto j = make(false);
+                                    j["parameters"]["cord_E"]["value"] = 250.0;
+                                    return j;
+                                  }(),
+                                  dir),
+                              reg, {});
   const auto& id2 = fixedE.stages[0].ident;
-  std::printf("E fixed: A = %.4f +- %.4f, A2 = %.4f +- %.4f, flags %zu\n", fixedE.parameters.at("cord_area").value, id2.std_error[1],
+  std::printf("E fixed: A = %.4f +- %.4f, A2 = %.4f +- %.4f, flags %zu\n",
+              fixedE.parameters.at("cord_area").value, id2.std_error[1],
               fixedE.parameters.at("A2").value, id2.std_error[0], id2.flags.size());
   for (const auto& f : id2.flags) std::printf("  %s\n", f.c_str());
   CHECK(id2.determined);
@@ -492,23 +566,33 @@ TEST_CASE("identifiability flags E*A when cord E and area are both free on a cor
   CHECK(id2.ci_high[1] > 3.0);
 }
 
-TEST_CASE("Drucker: verdict in the result and the option to constrain to stable constants", "[fit]") {
+TEST_CASE("Drucker: verdict in the result and the option to constrain to stable constants",
+          "[fit]") {
   const auto dir = fit_test::temp_dir("drucker");
   // Data from the unstable set A1 = -0.3, A2 = 6.9 (models/drucker.hpp example).
   const auto x = fit_test::linspace(1.05, 3.0, 25);
   std::vector<double> y;
-  for (double l : x) y.push_back(calib::models::nominal_stress_incompressible(calib::models::Mode::uniaxial, -0.3, 6.9, l));
+  for (double l : x)
+    y.push_back(
+        calib::models::nominal_stress_incompressible(calib::models::Mode::uniaxial, -0.3, 6.9, l));
   fit_test::write_csv(dir / "u.csv", x, y);
   json j{{"name", "dr"},
-         {"parameters", {{"A1", {{"value", 0.5}, {"free", true}}}, {"A2", {{"value", 4.0}, {"free", true}}}}},
-         {"experiments", json::array({{{"name", "u"}, {"csv", "u.csv"}, {"specimen", "homogeneous"}, {"settings", {{"mode", "uniaxial"}, {"compressible", false}}}}})}};
+         {"parameters",
+          {{"A1", {{"value", 0.5}, {"free", true}}}, {"A2", {{"value", 4.0}, {"free", true}}}}},
+         {"experiments",
+          json::array({{{"name", "u"},
+                        {"csv", "u.csv"},
+                        {"specimen", "homogeneous"},
+                        {"settings", {{"mode", "uniaxial"}, {"compressible", false}}}}})}};
   const auto free = run_fit(parse_definition(j, dir), default_registry(), {});
   CHECK(std::abs(free.parameters.at("A1").value + 0.3) < 1e-6);
   CHECK_FALSE(free.drucker.stable);
   j["drucker"] = {{"constrain", true}};
   const auto con = run_fit(parse_definition(j, dir), default_registry(), {});
-  std::printf("Drucker: free fit A1 %.6f A2 %.6f (stable %d); constrained A1 %.6f A2 %.6f (stable %d)\n", free.parameters.at("A1").value,
-              free.parameters.at("A2").value, free.drucker.stable, con.parameters.at("A1").value, con.parameters.at("A2").value, con.drucker.stable);
+  std::printf(
+      "Drucker: free fit A1 %.6f A2 %.6f (stable %d); constrained A1 %.6f A2 %.6f (stable %d)\n",
+      free.parameters.at("A1").value, free.parameters.at("A2").value, free.drucker.stable,
+      con.parameters.at("A1").value, con.parameters.at("A2").value, con.drucker.stable);
   CHECK(con.parameters.at("A1").value >= 0.0);
   CHECK(con.parameters.at("A1").value < 1e-8);
   CHECK(con.drucker.stable);
@@ -520,12 +604,16 @@ TEST_CASE("outputs: params.json, report.md, SVG plots and cards that read back",
   const auto def = parse_definition(exp_definition(dir), dir);
   const auto r = run_fit(def, registry_with(fit_test::exp_kind(1e9, calls)), {});
   const auto files = write_outputs(r, def, dir / "out");
-  for (const char* f : {"params.json", "report.md", "fit_e.svg", "convergence.svg", "tyre.k", "tyre_abaqus.inp"}) CHECK(std::filesystem::exists(dir / "out" / f));
+  for (const char* f :
+       {"params.json", "report.md", "fit_e.svg", "convergence.svg", "tyre.k", "tyre_abaqus.inp"})
+    CHECK(std::filesystem::exists(dir / "out" / f));
   json p;
   std::ifstream(dir / "out" / "params.json") >> p;
   CHECK(rel(p["parameters"]["A2"]["value"].get<double>(), 2.0) < 1e-6);
   CHECK(p["parameters"]["A2"]["ci95"].size() == 2);
-  for (const char* k : {"A1", "A2", "cord_E", "cord_area", "cord_angle_deg", "cost", "iterations", "wall_s"}) CHECK(p.contains(k));
+  for (const char* k :
+       {"A1", "A2", "cord_E", "cord_area", "cord_angle_deg", "cost", "iterations", "wall_s"})
+    CHECK(p.contains(k));
   std::stringstream k;
   k << std::ifstream(dir / "out" / "tyre.k").rdbuf();
   const auto deck = calib::io::parse_lsdyna_keyword(k.str(), "tyre.k");
@@ -542,9 +630,10 @@ TEST_CASE("outputs: params.json, report.md, SVG plots and cards that read back",
 
 TEST_CASE("scale-cords reproduces [KM07] section 8 (Eq. 6)", "[fit]") {
   const auto s = scale_cords(9.365, 28.572, 3.0, 250.0);
-  std::printf("scale-cords: beta %.5f, area %.4f mm^2, diameter %.4f -> %.4f mm\n", s.beta, s.area_coarse, s.diameter_fine, s.diameter_coarse);
+  std::printf("scale-cords: beta %.5f, area %.4f mm^2, diameter %.4f -> %.4f mm\n", s.beta,
+              s.area_coarse, s.diameter_fine, s.diameter_coarse);
   CHECK(s.beta == Approx(3.0509).epsilon(1e-4));
-  CHECK(std::abs(s.beta - 3.047) < 0.005);  // the paper's printed value
+  CHECK(std::abs(s.beta - 3.047) < 0.005);                // the paper's printed value
   CHECK(s.diameter_fine == Approx(1.954).epsilon(1e-3));  // [KM07] 1.95 mm
   CHECK(std::abs(s.diameter_coarse - 3.4) < 0.05);        // [KM07] 3.4 mm
   CHECK(s.area_coarse == Approx(3.0 * s.beta));

@@ -31,9 +31,12 @@ std::string all_flags(const calib::fit::Identifiability& id) {
 
 }  // namespace
 
-TEST_CASE("identifiability: |rho| > 0.95 flags the pair, and cord area vs angle names the 45-degree tension test", "[fit]") {
-  const auto id = calib::fit::analyse_identifiability(pair_with_inner_product(0.968), {"cord_area", "cord_angle_deg"},
-                                                      {1.0, 1.0}, 0.01);
+TEST_CASE(
+    "identifiability: |rho| > 0.95 flags the pair, and cord area vs angle names the 45-degree "
+    "tension test",
+    "[fit]") {
+  const auto id = calib::fit::analyse_identifiability(
+      pair_with_inner_product(0.968), {"cord_area", "cord_angle_deg"}, {1.0, 1.0}, 0.01);
   CHECK(id.correlation(0, 1) == Approx(-0.968).epsilon(1e-9));
   CHECK_FALSE(id.determined);
   const std::string f = all_flags(id);
@@ -45,13 +48,17 @@ TEST_CASE("identifiability: |rho| > 0.95 flags the pair, and cord area vs angle 
   CHECK(id.relative_singular[1] > 1e-3);
 }
 
-TEST_CASE("identifiability: a pair at |rho| = 0.9 is determined, at 0.995 it is 'hardly separated'", "[fit]") {
-  const auto ok = calib::fit::analyse_identifiability(pair_with_inner_product(0.9), {"A1", "A2"}, {1.0, 1.0}, 0.01);
+TEST_CASE("identifiability: a pair at |rho| = 0.9 is determined, at 0.995 it is 'hardly separated'",
+          "[fit]") {
+  const auto ok = calib::fit::analyse_identifiability(pair_with_inner_product(0.9), {"A1", "A2"},
+                                                      {1.0, 1.0}, 0.01);
   CHECK(ok.correlation(0, 1) == Approx(-0.9).epsilon(1e-9));
   CHECK(ok.determined);
   CHECK(ok.flags.empty());
-  const auto bad = calib::fit::analyse_identifiability(pair_with_inner_product(0.995), {"A1", "A2"}, {1.0, 1.0}, 0.01);
+  const auto bad = calib::fit::analyse_identifiability(pair_with_inner_product(0.995), {"A1", "A2"},
+                                                       {1.0, 1.0}, 0.01);
   CHECK_FALSE(bad.determined);
   CHECK(all_flags(bad).find("> 0.99: the data hardly separate them") != std::string::npos);
-  CHECK(all_flags(bad).find("45 degrees") == std::string::npos);  // the remedy is specific to the cords
+  CHECK(all_flags(bad).find("45 degrees") ==
+        std::string::npos);  // the remedy is specific to the cords
 }

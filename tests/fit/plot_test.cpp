@@ -22,9 +22,10 @@ namespace {
 // 640 x 420: frame x 70 .. 620 (550 px), y 36 .. 370 (334 px). Data x 0..10 (ticks 0, 2, .. 10),
 // y 0..4 (ticks 0, 1, .. 4): px(x) = 70 + 55 x, py(y) = 370 - 83.5 y.
 const SvgPlot kPlot{.title = "known plot", .xlabel = "x", .ylabel = "y"};
-const std::vector<SvgSeries> kSeries{{"flat y = 1", {0, 10}, {1, 1}, false},      // colour 0, #1f77b4
-                                     {"ramp y = 0.4 x", {0, 10}, {0, 4}, false},  // colour 1, #d62728
-                                     {"marker (5, 3)", {5}, {3}, true}};          // colour 2, #2ca02c
+const std::vector<SvgSeries> kSeries{
+    {"flat y = 1", {0, 10}, {1, 1}, false},      // colour 0, #1f77b4
+    {"ramp y = 0.4 x", {0, 10}, {0, 4}, false},  // colour 1, #d62728
+    {"marker (5, 3)", {5}, {3}, true}};          // colour 2, #2ca02c
 
 // "Mostly this colour": the antialiased edge of a line is the colour blended with white, so the
 // hue (which channel dominates by how much) is tested, not the exact value.
@@ -65,7 +66,8 @@ TEST_CASE("plot layout: frame, ticks and the data-to-pixel mapping", "[fit][plot
   CHECK(L.series[2].points.at(0)[0] == Approx(345));
   CHECK(L.series[2].points.at(0)[1] == Approx(119.5));
   // Log y: one tick per decade; 1 .. 1000 spans three decades, so 10 sits a third of the way up.
-  const PlotLayout G = layout_plot({.log_y = true}, {{"p", {0, 1, 2, 3}, {1, 10, 100, 1000}, false}});
+  const PlotLayout G =
+      layout_plot({.log_y = true}, {{"p", {0, 1, 2, 3}, {1, 10, 100, 1000}, false}});
   CHECK(G.y0 == 0);
   CHECK(G.y1 == 3);
   CHECK(G.py(10) == Approx(370 - 334.0 / 3));
@@ -87,7 +89,8 @@ TEST_CASE("SVG of the known plot: the same pixel positions as the layout", "[fit
   CHECK(esc.find("a<b") == std::string::npos);
 }
 
-TEST_CASE("PNG of the known plot: size, background, and each series where the mapping puts it", "[fit][plot]") {
+TEST_CASE("PNG of the known plot: size, background, and each series where the mapping puts it",
+          "[fit][plot]") {
   const png_test::Image im = png_test::decode_png(png_plot(kPlot, kSeries));
   REQUIRE(im.width == 640);
   REQUIRE(im.height == 420);

@@ -38,12 +38,14 @@ inline Image decode_png(const std::string& bytes) {
     r->pos += n;
     return CAIRO_STATUS_SUCCESS;
   };
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> s(cairo_image_surface_create_from_png_stream(read, &rd),
-                                                                       &cairo_surface_destroy);
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> s(
+      cairo_image_surface_create_from_png_stream(read, &rd), &cairo_surface_destroy);
   if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(std::string("PNG decode: ") + cairo_status_to_string(cairo_surface_status(s.get())));
+    throw std::runtime_error(std::string("PNG decode: ") +
+                             cairo_status_to_string(cairo_surface_status(s.get())));
   const cairo_format_t f = cairo_image_surface_get_format(s.get());
-  if (f != CAIRO_FORMAT_RGB24 && f != CAIRO_FORMAT_ARGB32) throw std::runtime_error("PNG decode: unexpected pixel format");
+  if (f != CAIRO_FORMAT_RGB24 && f != CAIRO_FORMAT_ARGB32)
+    throw std::runtime_error("PNG decode: unexpected pixel format");
   Image im;
   im.width = cairo_image_surface_get_width(s.get());
   im.height = cairo_image_surface_get_height(s.get());
@@ -56,7 +58,8 @@ inline Image decode_png(const std::string& bytes) {
       // screenshots and our plots are opaque, so that is the colour itself).
       std::uint32_t v;
       std::memcpy(&v, data + static_cast<std::size_t>(y) * stride + 4 * x, 4);
-      im.px[static_cast<std::size_t>(y) * im.width + x] = {static_cast<int>((v >> 16) & 0xff), static_cast<int>((v >> 8) & 0xff),
+      im.px[static_cast<std::size_t>(y) * im.width + x] = {static_cast<int>((v >> 16) & 0xff),
+                                                           static_cast<int>((v >> 8) & 0xff),
                                                            static_cast<int>(v & 0xff)};
     }
   return im;

@@ -33,8 +33,10 @@ std::string slurp(const std::filesystem::path& p) {
 
 }  // namespace
 
-TEST_CASE("fit: a run that is not quasi-static over the data is refused, or fitted on its valid range only",
-          "[fit][quasi_static]") {
+TEST_CASE(
+    "fit: a run that is not quasi-static over the data is refused, or fitted on its valid range "
+    "only",
+    "[fit][quasi_static]") {
   const auto dir = fit_test::temp_dir("quasi_static_guard");
   // 21 measured points to 20 % strain; the values do not matter to the guard (a linear curve).
   const auto x = fit_test::linspace(0.0, 0.2, 21);
@@ -57,9 +59,12 @@ TEST_CASE("fit: a run that is not quasi-static over the data is refused, or fitt
   }();
   REQUIRE_FALSE(ref.stats.verdict.quasi_static);
   const double loss = ref.stats.verdict.lost_at_strain;
-  const auto past = static_cast<std::size_t>(std::count_if(x.begin(), x.end(), [&](double e) { return e >= loss; }));
-  std::printf("guard reference: tension_x 20 m/s not quasi-static from strain %.4g (%s); %zu of %zu points at or past it\n", loss,
-              ref.stats.verdict.detail.c_str(), past, x.size());
+  const auto past = static_cast<std::size_t>(
+      std::count_if(x.begin(), x.end(), [&](double e) { return e >= loss; }));
+  std::printf(
+      "guard reference: tension_x 20 m/s not quasi-static from strain %.4g (%s); %zu of %zu points "
+      "at or past it\n",
+      loss, ref.stats.verdict.detail.c_str(), past, x.size());
   REQUIRE(past > 0);
   REQUIRE(x.size() - past >= 2);
 
@@ -85,7 +90,9 @@ TEST_CASE("fit: a run that is not quasi-static over the data is refused, or fitt
       CHECK(w.find("strain") != std::string::npos);
     }
   }
-  SECTION("\"quasi_static\": \"valid_range\": the stage fits the points before the strain and flags the rest") {
+  SECTION(
+      "\"quasi_static\": \"valid_range\": the stage fits the points before the strain and flags "
+      "the rest") {
     j["quasi_static"] = "valid_range";
     const auto def = fit::parse_definition(j, dir);
     REQUIRE(def.experiments[0].quasi_static == fit::ExperimentDef::QuasiStatic::valid_range);
@@ -103,7 +110,8 @@ TEST_CASE("fit: a run that is not quasi-static over the data is refused, or fitt
     REQUIRE(rj["stages"][0]["quasi_static_dropped"].size() == 1);
     CHECK(rj["stages"][0]["quasi_static_dropped"][0]["points_dropped"].get<std::size_t>() == past);
     bool flagged = false;
-    for (const auto& f : rj["flags"]) flagged |= f.get<std::string>().find("quasi-static guard") != std::string::npos;
+    for (const auto& f : rj["flags"])
+      flagged |= f.get<std::string>().find("quasi-static guard") != std::string::npos;
     CHECK(flagged);
     const auto files = fit::write_outputs(r, def, dir / "out");
     const std::string md = slurp(dir / "out" / "report.md");
@@ -114,7 +122,8 @@ TEST_CASE("fit: a run that is not quasi-static over the data is refused, or fitt
   SECTION("a per-experiment key overrides the definition's, and a bad value is rejected") {
     j["quasi_static"] = "valid_range";
     j["experiments"][0]["quasi_static"] = "stop";
-    CHECK(fit::parse_definition(j, dir).experiments[0].quasi_static == fit::ExperimentDef::QuasiStatic::stop);
+    CHECK(fit::parse_definition(j, dir).experiments[0].quasi_static ==
+          fit::ExperimentDef::QuasiStatic::stop);
     j["experiments"][0]["quasi_static"] = "ignore";
     CHECK_THROWS_AS(fit::parse_definition(j, dir), std::invalid_argument);
   }

@@ -53,7 +53,8 @@ FitOutputs run_small_fit(const std::string& tag) {
   auto curve = [](Mode m, double lmax, int n, double phase) {
     std::vector<double> x = fit_test::linspace(1.05, lmax, n), y;
     for (std::size_t i = 0; i < x.size(); ++i)
-      y.push_back(calib::models::nominal_stress_incompressible(m, 0.16, 0.007, x[i]) * (1 + 0.02 * std::sin(1.7 * i + phase)));
+      y.push_back(calib::models::nominal_stress_incompressible(m, 0.16, 0.007, x[i]) *
+                  (1 + 0.02 * std::sin(1.7 * i + phase)));
     return std::pair{x, y};
   };
   const auto [xu, yu] = curve(Mode::uniaxial, 2.4, 12, 0.0);
@@ -62,12 +63,18 @@ FitOutputs run_small_fit(const std::string& tag) {
   fit_test::write_csv(dir / "equi.csv", xb, yb);
   const json j{{"name", kFitName},
                {"description", "Homogeneous-block rubber fit for the report test <not markup>."},
-               {"parameters", {{"A1", {{"value", 0.3}, {"free", true}, {"lower", 0.0}, {"upper", 5.0}}},
-                               {"A2", {{"value", 0.05}, {"free", true}, {"lower", -1.0}, {"upper", 5.0}}}}},
-               {"experiments", json::array({{{"name", kUni}, {"csv", "uni.csv"}, {"specimen", "homogeneous"},
-                                             {"settings", {{"mode", "uniaxial"}, {"compressible", false}}}},
-                                            {{"name", "equibiaxial"}, {"csv", "equi.csv"}, {"specimen", "homogeneous"},
-                                             {"settings", {{"mode", "equibiaxial"}, {"compressible", false}}}}})}};
+               {"parameters",
+                {{"A1", {{"value", 0.3}, {"free", true}, {"lower", 0.0}, {"upper", 5.0}}},
+                 {"A2", {{"value", 0.05}, {"free", true}, {"lower", -1.0}, {"upper", 5.0}}}}},
+               {"experiments",
+                json::array({{{"name", kUni},
+                              {"csv", "uni.csv"},
+                              {"specimen", "homogeneous"},
+                              {"settings", {{"mode", "uniaxial"}, {"compressible", false}}}},
+                             {{"name", "equibiaxial"},
+                              {"csv", "equi.csv"},
+                              {"specimen", "homogeneous"},
+                              {"settings", {{"mode", "equibiaxial"}, {"compressible", false}}}}})}};
   FitOutputs o{{}, parse_definition(j, dir), dir / "out"};
   o.result = run_fit(o.def, default_registry(), {});
   write_outputs(o.result, o.def, o.out);
@@ -76,7 +83,8 @@ FitOutputs run_small_fit(const std::string& tag) {
 
 }  // namespace
 
-TEST_CASE("report.html: report.md's content, escaped, figures inline, nothing external", "[fit][html]") {
+TEST_CASE("report.html: report.md's content, escaped, figures inline, nothing external",
+          "[fit][html]") {
   const auto o = run_small_fit("report_html");
   REQUIRE(o.result.converged);
   CHECK(o.result.parameters.at("A1").value == Approx(0.16).epsilon(0.05));
@@ -96,7 +104,8 @@ TEST_CASE("report.html: report.md's content, escaped, figures inline, nothing ex
         const auto a = c.find_first_not_of(' '), b = c.find_last_not_of(' ');
         if (a == std::string::npos) continue;
         const std::string cell = calib::io::html_escape(c.substr(a, b - a + 1));
-        const bool found = html.find("<td>" + cell + "</td>") != std::string::npos || html.find("<th>" + cell + "</th>") != std::string::npos;
+        const bool found = html.find("<td>" + cell + "</td>") != std::string::npos ||
+                           html.find("<th>" + cell + "</th>") != std::string::npos;
         if (!found) FAIL_CHECK("cell not in report.html: " << cell);
         ++cells;
       }
@@ -111,7 +120,8 @@ TEST_CASE("report.html: report.md's content, escaped, figures inline, nothing ex
   // User strings escaped, never raw.
   CHECK(html.find("uniaxial &lt;Treloar &amp; co&gt;") != std::string::npos);
   CHECK(html.find(kUni) == std::string::npos);
-  CHECK(html.find("<title>Calibration report: rubber &quot;A&amp;B&quot; &lt;fit&gt;</title>") != std::string::npos);
+  CHECK(html.find("<title>Calibration report: rubber &quot;A&amp;B&quot; &lt;fit&gt;</title>") !=
+        std::string::npos);
   CHECK(html.find(kFitName) == std::string::npos);
   CHECK(html.find("&lt;not markup&gt;") != std::string::npos);
   // Figures inline: two fits and the convergence plot, the same markup as the .svg files.
@@ -120,39 +130,50 @@ TEST_CASE("report.html: report.md's content, escaped, figures inline, nothing ex
   CHECK(html.find(slurp(o.out / ("fit_" + std::string(kUni) + ".svg"))) != std::string::npos);
   // Self-contained: no scripts, no links or sources, no CSS imports or urls; the only URL is the
   // SVG namespace name (an identifier, never fetched).
-  for (const char* bad : {"<script", "src=", "href=", "url(", "@import", "<link", "<iframe", "<object"}) CHECK(html.find(bad) == std::string::npos);
+  for (const char* bad :
+       {"<script", "src=", "href=", "url(", "@import", "<link", "<iframe", "<object"})
+    CHECK(html.find(bad) == std::string::npos);
   CHECK(count(html, "://") == count(html, "xmlns=\"http://www.w3.org/2000/svg\""));
   CHECK(html.find("Content-Security-Policy") != std::string::npos);
   // The PNGs beside the SVGs.
-  for (const char* f : {"convergence.png", "fit_equibiaxial.png"}) CHECK(std::filesystem::exists(o.out / f));
+  for (const char* f : {"convergence.png", "fit_equibiaxial.png"})
+    CHECK(std::filesystem::exists(o.out / f));
 }
 
-TEST_CASE("report.html renders in headless Chromium: tables and plots on screen", "[fit][html][chromium]") {
+TEST_CASE("report.html renders in headless Chromium: tables and plots on screen",
+          "[fit][html][chromium]") {
   std::filesystem::path chromium;
   if (const char* path = std::getenv("PATH"))
     for (std::string_view rest = path; !rest.empty();) {
       const auto c = rest.find(':');
-      const std::filesystem::path cand = std::filesystem::path(std::string(rest.substr(0, c))) / "chromium";
+      const std::filesystem::path cand =
+          std::filesystem::path(std::string(rest.substr(0, c))) / "chromium";
       if (chromium.empty() && std::filesystem::exists(cand)) chromium = cand;
       rest = c == std::string_view::npos ? std::string_view{} : rest.substr(c + 1);
     }
   const char* require = std::getenv("CALIB_REQUIRE_CHROMIUM");
   if (chromium.empty()) {
-    if (require && std::string(require) == "1") FAIL("chromium not found on PATH and CALIB_REQUIRE_CHROMIUM=1");
-    std::printf("SKIPPED: chromium not found on PATH (set CALIB_REQUIRE_CHROMIUM=1 to make this a failure)\n");
+    if (require && std::string(require) == "1")
+      FAIL("chromium not found on PATH and CALIB_REQUIRE_CHROMIUM=1");
+    std::printf(
+        "SKIPPED: chromium not found on PATH (set CALIB_REQUIRE_CHROMIUM=1 to make this a "
+        "failure)\n");
     return;
   }
   const auto o = run_small_fit("report_chromium");
-  const auto profile = o.out.parent_path() / "chromium_profile", shot = o.out.parent_path() / "report_screenshot.png";
+  const auto profile = o.out.parent_path() / "chromium_profile",
+             shot = o.out.parent_path() / "report_screenshot.png";
   const auto log = o.out.parent_path() / "chromium.log";
   std::filesystem::create_directories(profile);
   // Headless, no sandbox (test jobs run as root in a container), no GPU, and nothing that would
   // reach the network; a fresh profile so no state leaks between runs. coreutils timeout bounds it.
-  const std::string cmd = "timeout 60 '" + chromium.string() +
-                          "' --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
-                          " --disable-component-update --disable-sync --hide-scrollbars --user-data-dir='" +
-                          profile.string() + "' --screenshot='" + shot.string() + "' --window-size=1200,2000 'file://" +
-                          (o.out / "report.html").string() + "' > '" + log.string() + "' 2>&1";
+  const std::string cmd =
+      "timeout 60 '" + chromium.string() +
+      "' --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking"
+      " --disable-component-update --disable-sync --hide-scrollbars --user-data-dir='" +
+      profile.string() + "' --screenshot='" + shot.string() + "' --window-size=1200,2000 'file://" +
+      (o.out / "report.html").string() + "' > '" + log.string() + "' 2>&1";
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = std::system(cmd.c_str());
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -170,15 +191,18 @@ TEST_CASE("report.html renders in headless Chromium: tables and plots on screen"
       const auto p = im.at(x, y);
       ink += p.r < 200 || p.g < 200 || p.b < 200;
       // Series colours 0 (#1f77b4, measured) and 1 (#d62728, fitted): only the figures have them.
-      if (p.r > p.g + 60 && p.r > p.b + 60) ++red, red_top = std::min(red_top, y), red_bottom = std::max(red_bottom, y);
+      if (p.r > p.g + 60 && p.r > p.b + 60)
+        ++red, red_top = std::min(red_top, y), red_bottom = std::max(red_bottom, y);
       if (p.b > p.r + 60 && p.b > p.g + 20) ++blue;
     }
-  const double ink_fraction = static_cast<double>(ink) / (static_cast<double>(im.width) * im.height);
-  std::printf("chromium screenshot: %.2f %% non-white, %ld red and %ld blue pixels, red rows %d..%d\n", 100 * ink_fraction, red, blue, red_top,
-              red_bottom);
-  CHECK(ink_fraction > 0.02);   // text and table rules of a whole report, not a blank page
-  CHECK(ink_fraction < 0.6);    // nor an error page painted dark
-  CHECK(red > 200);             // a fitted curve drawn on screen
-  CHECK(blue > 200);            // measured markers drawn on screen
+  const double ink_fraction =
+      static_cast<double>(ink) / (static_cast<double>(im.width) * im.height);
+  std::printf(
+      "chromium screenshot: %.2f %% non-white, %ld red and %ld blue pixels, red rows %d..%d\n",
+      100 * ink_fraction, red, blue, red_top, red_bottom);
+  CHECK(ink_fraction > 0.02);         // text and table rules of a whole report, not a blank page
+  CHECK(ink_fraction < 0.6);          // nor an error page painted dark
+  CHECK(red > 200);                   // a fitted curve drawn on screen
+  CHECK(blue > 200);                  // measured markers drawn on screen
   CHECK(red_bottom - red_top > 100);  // spread over a plot, not one stray glyph
 }

@@ -24,7 +24,8 @@ namespace calib::fuzz {
 // finding says which exception leaked.
 inline std::string type_name(const std::type_info& t) {
   int status = 0;
-  const std::unique_ptr<char, void (*)(void*)> d(abi::__cxa_demangle(t.name(), nullptr, nullptr, &status), std::free);
+  const std::unique_ptr<char, void (*)(void*)> d(
+      abi::__cxa_demangle(t.name(), nullptr, nullptr, &status), std::free);
   return status == 0 && d ? std::string(d.get()) : std::string(t.name());
 }
 
@@ -35,8 +36,7 @@ inline std::string type_name(const std::type_info& t) {
 
 // Runs `f` (one reader call on the fuzz input); returns true if it parsed, false if it
 // rejected the input the documented way; aborts on anything else.
-template <class F>
-bool expect_input_contract(const char* step, F&& f) {
+template <class F> bool expect_input_contract(const char* step, F&& f) {
   try {
     f();
     return true;

@@ -31,12 +31,15 @@ using calib::io::CurveSpec;
 constexpr std::string_view kMetaMarker = "\n#%meta\n";
 
 void check_curve(const char* step, const Curve& c, const CurveSpec& spec) {
-  if (c.x.size() != c.y.size() || c.x.size() != c.lines.size()) finding(step, "x, y and lines differ in size");
+  if (c.x.size() != c.y.size() || c.x.size() != c.lines.size())
+    finding(step, "x, y and lines differ in size");
   if (c.x.size() < spec.min_points) finding(step, "fewer points than min_points");
   for (std::size_t i = 0; i < c.x.size(); ++i) {
     if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i]))
-      finding(step, "non-finite value at point " + std::to_string(i) + " (line " + std::to_string(c.lines[i]) + ")");
-    if (spec.require_increasing_x && i > 0 && !(c.x[i] > c.x[i - 1])) finding(step, "abscissa not strictly increasing");
+      finding(step, "non-finite value at point " + std::to_string(i) + " (line " +
+                        std::to_string(c.lines[i]) + ")");
+    if (spec.require_increasing_x && i > 0 && !(c.x[i] > c.x[i - 1]))
+      finding(step, "abscissa not strictly increasing");
   }
 }
 
@@ -50,7 +53,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::optional<nlohmann::json> meta;
   if (k != std::string_view::npos) {
     const std::string text(input.substr(k + kMetaMarker.size()));
-    if (!expect_input_contract("parse_json_text", [&] { meta = calib::io::parse_json_text(text, "fuzz.csv.json", ""); }))
+    if (!expect_input_contract("parse_json_text", [&] {
+          meta = calib::io::parse_json_text(text, "fuzz.csv.json", "");
+        }))
       return 0;  // read_curve stops at a bad metadata file too
   }
 
@@ -81,7 +86,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const Curve c = calib::io::to_nominal(std::move(raw), *ns);
       if (c.x.size() != n || c.y.size() != n) finding("to_nominal", "point count changed");
       for (std::size_t i = 0; i < n; ++i)
-        if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i])) finding("to_nominal", "non-finite value at point " + std::to_string(i));
+        if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i]))
+          finding("to_nominal", "non-finite value at point " + std::to_string(i));
     });
   }
   return 0;

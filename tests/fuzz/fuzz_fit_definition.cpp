@@ -76,7 +76,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)calib::fit::prepare_stages(def, registry);
   });
   for (const bool require_rubber : {true, false})
-    calib::fuzz::expect_input_contract("read_material_params",
-                                       [&] { (void)calib::io::read_material_params(file.string(), require_rubber); });
+    calib::fuzz::expect_input_contract("read_material_params", [&] {
+      (void)calib::io::read_material_params(file.string(), require_rubber);
+    });
   return 0;
 }

@@ -64,12 +64,14 @@ TEST_CASE("atomic write leaves no file when the writer throws", "[atomic]") {
   CHECK(entries(d.path) == 0);
 }
 
-TEST_CASE("atomic write keeps the old content when replacing fails, replaces when it succeeds", "[atomic]") {
+TEST_CASE("atomic write keeps the old content when replacing fails, replaces when it succeeds",
+          "[atomic]") {
   ScratchDir d;
   const fs::path target = d.path / "report.md";
   calib::io::write_file_atomically(target, std::string_view("old\n"));
   ::chmod(target.c_str(), 0600);
-  CHECK_THROWS(calib::io::write_file_atomically(target, [](std::ostream&) { throw std::logic_error("boom"); }));
+  CHECK_THROWS(calib::io::write_file_atomically(
+      target, [](std::ostream&) { throw std::logic_error("boom"); }));
   CHECK(slurp(target) == "old\n");
   calib::io::write_file_atomically(target, std::string_view("new\n"));
   CHECK(slurp(target) == "new\n");
@@ -82,7 +84,8 @@ TEST_CASE("atomic write keeps the old content when replacing fails, replaces whe
 TEST_CASE("atomic write into a path whose parent is a file fails cleanly", "[atomic]") {
   ScratchDir d;
   calib::io::write_file_atomically(d.path / "afile", std::string_view("x"));
-  CHECK_THROWS_AS(calib::io::write_file_atomically(d.path / "afile" / "child.txt", std::string_view("y")),
-                  fs::filesystem_error);
+  CHECK_THROWS_AS(
+      calib::io::write_file_atomically(d.path / "afile" / "child.txt", std::string_view("y")),
+      fs::filesystem_error);
   CHECK(slurp(d.path / "afile") == "x");
 }

@@ -55,14 +55,18 @@ struct Measured {
 Measured run_card(const fs::path& exe, const std::string& cards, const CardSet& s, double lam_end) {
   const double L = 2.0, W = 2.0, H = 1.5;
   calib::fe::Nodes nodes;
-  const auto blk = calib::fe::add_block(nodes, {.nx = 1, .ny = 1, .nz = 1, .lx = L, .ly = W, .lz = H});
+  const auto blk =
+      calib::fe::add_block(nodes, {.nx = 1, .ny = 1, .nz = 1, .lx = L, .ly = W, .lz = H});
   cx::Deck d;
   d.coordinates = cx::coordinates_of(nodes);
   d.hexes = blk.hexes;
   d.element = cx::Element::C3D8;
   const calib::fe::Index corner = blk.node(1, 1, 1);
-  d.node_sets = {{"XMIN", blk.face(calib::fe::Face::xmin)}, {"YMIN", blk.face(calib::fe::Face::ymin)},
-                 {"ZMIN", blk.face(calib::fe::Face::zmin)}, {"XMAX", blk.face(calib::fe::Face::xmax)}, {"CORNER", {corner}}};
+  d.node_sets = {{"XMIN", blk.face(calib::fe::Face::xmin)},
+                 {"YMIN", blk.face(calib::fe::Face::ymin)},
+                 {"ZMIN", blk.face(calib::fe::Face::zmin)},
+                 {"XMAX", blk.face(calib::fe::Face::xmax)},
+                 {"CORNER", {corner}}};
   d.fixed = {{"XMIN", 1, 1}, {"YMIN", 2, 2}, {"ZMIN", 3, 3}};
   d.prescribed = {{"XMAX", 1, (lam_end - 1.0) * L}};
   d.reaction_output = {"XMAX"};
@@ -82,7 +86,8 @@ Measured run_card(const fs::path& exe, const std::string& cards, const CardSet& 
   REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
   const fs::path dir = tmpl;
   std::ofstream(dir / "job.inp") << text;
-  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 '" + exe.string() + "' -i job > job.log 2>&1";
+  const std::string cmd =
+      "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 '" + exe.string() + "' -i job > job.log 2>&1";
   const int status = std::system(cmd.c_str());
   const std::string log = slurp(dir / "job.log");
   const std::string dat = slurp(dir / "job.dat");
@@ -96,11 +101,14 @@ Measured run_card(const fs::path& exe, const std::string& cards, const CardSet& 
   REQUIRE(uc.size() == rf.size());
   REQUIRE(rf.back().time == Approx(1.0));  // the whole step converged
 
-  const auto law = calib::models::MooneyRivlinSplit<double>::from_nu(s.tyre.A1, s.tyre.A2, s.tyre.nu);
+  const auto law =
+      calib::models::MooneyRivlinSplit<double>::from_nu(s.tyre.A1, s.tyre.A2, s.tyre.nu);
   Measured m;
   for (std::size_t i = 0; i < rf.size(); ++i) {
-    const double lam = 1.0 + uc[i].value[0] / L, l2 = 1.0 + uc[i].value[1] / W, l3 = 1.0 + uc[i].value[2] / H;
-    const auto st = calib::models::homogeneous_compressible(calib::models::Mode::uniaxial, law, lam);
+    const double lam = 1.0 + uc[i].value[0] / L, l2 = 1.0 + uc[i].value[1] / W,
+                 l3 = 1.0 + uc[i].value[2] / H;
+    const auto st =
+        calib::models::homogeneous_compressible(calib::models::Mode::uniaxial, law, lam);
     const double P = rf[i].value[0] / (W * H);  // nominal: reaction over the reference area
     const double J = lam * l2 * l3, J_law = st.l1 * st.l2 * st.l3;
     m.max_P_err = std::max(m.max_P_err, std::abs(P / st.P - 1.0));
@@ -113,11 +121,16 @@ Measured run_card(const fs::path& exe, const std::string& cards, const CardSet& 
 
 }  // namespace
 
-TEST_CASE("exported tyre_abaqus.inp run by ccx on one C3D8 follows the split Mooney-Rivlin closed form", "[calculix][cards]") {
+TEST_CASE(
+    "exported tyre_abaqus.inp run by ccx on one C3D8 follows the split Mooney-Rivlin closed form",
+    "[calculix][cards]") {
   const auto exe = cx::find_ccx();
   if (!exe) {
-    if (std::getenv("CALIB_REQUIRE_CCX")) FAIL("ccx not found on PATH (or $CALIB_CCX) and CALIB_REQUIRE_CCX is set");
-    std::printf("CALIB_SKIP: CalculiX ccx is not installed (apt-get install calculix-ccx); card check not run\n");
+    if (std::getenv("CALIB_REQUIRE_CCX"))
+      FAIL("ccx not found on PATH (or $CALIB_CCX) and CALIB_REQUIRE_CCX is set");
+    std::printf(
+        "CALIB_SKIP: CalculiX ccx is not installed (apt-get install calculix-ccx); card check not "
+        "run\n");
     return;
   }
   struct Case {
@@ -137,8 +150,10 @@ TEST_CASE("exported tyre_abaqus.inp run by ccx on one C3D8 follows the split Moo
     const std::string cards = calib::io::abaqus_inp(s);
     for (const double lam_end : {1.5, 0.7}) {
       const Measured m = run_card(*exe, cards, s, lam_end);
-      std::printf("card A1 %g A2 %g nu %g to lambda %.2f: %d increments, max |P/P_law - 1| %.2e, max |(J-1)/(J_law-1) - 1| %.2e\n",
-                  c.a1, c.a2, c.nu, lam_end, m.samples, m.max_P_err, m.max_J_err);
+      std::printf(
+          "card A1 %g A2 %g nu %g to lambda %.2f: %d increments, max |P/P_law - 1| %.2e, max "
+          "|(J-1)/(J_law-1) - 1| %.2e\n",
+          c.a1, c.a2, c.nu, lam_end, m.samples, m.max_P_err, m.max_J_err);
       INFO("nu " << c.nu << " lambda " << lam_end);
       CHECK(m.samples >= 5);
       CHECK(m.lam_end == Approx(lam_end).epsilon(1e-9));

@@ -44,7 +44,7 @@ CardSet fitted_set() {
   s.rubber_density = 1.02e-3 / 1.567;  // reduced, r = 0.567 (formulations.md 3.5): 6.509253e-4
   s.cord_density = s.rubber_density;
   s.tyre.cord_E = 251.234567891;
-  s.tyre.cord_area = 3.0 * 3.047;           // coarse-mesh beta scaling (formulations.md 3.5)
+  s.tyre.cord_area = 3.0 * 3.047;                 // coarse-mesh beta scaling (formulations.md 3.5)
   s.cord_element_length = 2.5 * std::sqrt(10.0);  // a mesh diagonal, 7.9057 mm
   // 12-point hardening table: more than the 8 EPS/ES pairs, so LCSS + *DEFINE_CURVE.
   calib::models::HardeningTable h;
@@ -58,7 +58,9 @@ CardSet fitted_set() {
   return s;
 }
 
-double rel(double a, double b) { return a == b ? 0.0 : std::fabs(a - b) / std::max(std::fabs(a), std::fabs(b)); }
+double rel(double a, double b) {
+  return a == b ? 0.0 : std::fabs(a - b) / std::max(std::fabs(a), std::fabs(b));
+}
 
 // The deck line of `text` that follows the line equal to `after` (0 = the next one).
 std::string line_after(const std::string& text, const std::string& after, int skip = 0) {
@@ -103,8 +105,8 @@ TEST_CASE("format_real on extreme values", "[cards][format]") {
   CHECK(format_real(1e21) == "      1e21");
   CHECK(format_real(-1e-300) == "   -1e-300");
   CHECK(format_real(-1.2345678e-300) == "-1.23e-300");
-  CHECK(format_real(DBL_MAX) == "1.7976e308");  // "1.7977e308" would overflow to inf
-  CHECK(format_real(1.0 / 3.0) == ".333333333");      // dropping "0" keeps a 9th digit
+  CHECK(format_real(DBL_MAX) == "1.7976e308");    // "1.7977e308" would overflow to inf
+  CHECK(format_real(1.0 / 3.0) == ".333333333");  // dropping "0" keeps a 9th digit
   CHECK(format_real(-2.0 / 3.0) == "-.66666667");
   CHECK(format_real(1.0 / 3.0, 20) == "  0.3333333333333333");  // shortest exact spelling
   CHECK_THROWS_AS(format_real(-1.5e-300, 4), std::invalid_argument);
@@ -150,7 +152,8 @@ TEST_CASE("MAT_027 card matches the formulations.md example layout", "[cards][la
   const std::string k = calib::io::lsdyna_keyword(paper_set());
   const std::string card1 = line_after(k, "*MAT_MOONEY-RIVLIN_RUBBER", 1);
   const std::string card2 = line_after(k, "*MAT_MOONEY-RIVLIN_RUBBER", 3);
-  CHECK(line_after(k, "*MAT_MOONEY-RIVLIN_RUBBER", 0) == "$      MID       RHO        PR         A         B       REF");
+  CHECK(line_after(k, "*MAT_MOONEY-RIVLIN_RUBBER", 0) ==
+        "$      MID       RHO        PR         A         B       REF");
   CHECK(card1 == "         1  6.834e-4     0.495       0.5       4.2       0.0");
   CHECK(card2 == "       0.0       0.0       0.0         0");
   const std::string example1 = "         1 6.834e-04     0.495       0.5       4.2       0.0";
@@ -162,7 +165,8 @@ TEST_CASE("MAT_027 card matches the formulations.md example layout", "[cards][la
     CHECK(std::stod(a) == std::stod(b));
   }
   // The reader takes the example line itself.
-  const std::string deck = "*KEYWORD\n*MAT_MOONEY-RIVLIN_RUBBER\n" + example1 + "\n       0.0       0.0       0.0         0\n*END\n";
+  const std::string deck = "*KEYWORD\n*MAT_MOONEY-RIVLIN_RUBBER\n" + example1 +
+                           "\n       0.0       0.0       0.0         0\n*END\n";
   const auto d = calib::io::parse_lsdyna_keyword(deck, "example.k");
   REQUIRE(d.rubber);
   CHECK(d.rubber->mid == 1);
@@ -177,7 +181,8 @@ TEST_CASE("LS-DYNA deck of the paper's set reads back exactly", "[cards][lsdyna]
   const std::string k = calib::io::lsdyna_keyword(s);
   CHECK_THAT(k, StartsWith("*KEYWORD\n$ units: mm-ms-g-N-MPa-mJ\n"));
   CHECK_THAT(k, Contains("\n*END\n"));
-  for (std::size_t a = 0, b; (b = k.find('\n', a)) != std::string::npos; a = b + 1) CHECK(b - a <= 80);
+  for (std::size_t a = 0, b; (b = k.find('\n', a)) != std::string::npos; a = b + 1)
+    CHECK(b - a <= 80);
   const auto d = calib::io::parse_lsdyna_keyword(k, "paper.k");
   CHECK(d.units == calib::units::kSystemName);
   // Every number of the paper's set has at most 6 significant digits: exact in 10 columns.
@@ -211,9 +216,12 @@ TEST_CASE("LS-DYNA deck of the paper's set reads back exactly", "[cards][lsdyna]
   CHECK(d.plate->es == calib::models::table2_aluminium().stress);
   CHECK(d.curves.empty());
   // The known MAT_071 and SECTION_BEAM lines, column by column.
-  CHECK(line_after(k, "*MAT_CABLE_DISCRETE_BEAM", 1) == "         2  6.834e-4     250.0         0       0.0       0.0       0.0         0");
-  CHECK(line_after(k, "*SECTION_BEAM", 1) == "         2         6       1.0       2.0       0.0       0.0       0.0");
-  CHECK(line_after(k, "*SECTION_BEAM", 3) == "       7.5       0.0         0       3.0       0.0         0         0         0");
+  CHECK(line_after(k, "*MAT_CABLE_DISCRETE_BEAM", 1) ==
+        "         2  6.834e-4     250.0         0       0.0       0.0       0.0         0");
+  CHECK(line_after(k, "*SECTION_BEAM", 1) ==
+        "         2         6       1.0       2.0       0.0       0.0       0.0");
+  CHECK(line_after(k, "*SECTION_BEAM", 3) ==
+        "       7.5       0.0         0       3.0       0.0         0         0         0");
   CHECK(line_after(k, "*MAT_PIECEWISE_LINEAR_PLASTICITY", 5) ==
         "       0.0  0.002405   0.00426   0.00752   0.01781   0.06635   0.08906");
 }
@@ -222,7 +230,8 @@ TEST_CASE("LS-DYNA deck of the paper's set reads back exactly", "[cards][lsdyna]
 // >= 8 significant digits (<= 5e-8) and densities O(1e-4..1e-3) in scientific notation with 6
 // (6.50925e-4: 5.2e-7); the 20-column curve points are exact. A density whose mantissa is near
 // 1 (e.g. 1.000004e-3) would only meet 5e-6 - see "format_real precision bound by magnitude".
-TEST_CASE("LS-DYNA deck of a fitted set reads back to relative 1e-6, >8 points go to LCSS", "[cards][lsdyna]") {
+TEST_CASE("LS-DYNA deck of a fitted set reads back to relative 1e-6, >8 points go to LCSS",
+          "[cards][lsdyna]") {
   const CardSet s = fitted_set();
   const auto d = calib::io::parse_lsdyna_keyword(calib::io::lsdyna_keyword(s), "fit.k");
   const double tol = 1e-6;
@@ -252,7 +261,8 @@ TEST_CASE("LS-DYNA deck of a fitted set reads back to relative 1e-6, >8 points g
     CHECK(c.points[i].second == s.plate->hardening.stress[i]);
   }
   // The split-form warning is written, wrapped to 80 columns.
-  CHECK_THAT(calib::io::lsdyna_keyword(s), Contains("$ constants fitted with the split (Abaqus) form"));
+  CHECK_THAT(calib::io::lsdyna_keyword(s),
+             Contains("$ constants fitted with the split (Abaqus) form"));
 }
 
 TEST_CASE("Abaqus/CalculiX deck reads back exactly, D1 from nu", "[cards][abaqus]") {
@@ -270,7 +280,8 @@ TEST_CASE("Abaqus/CalculiX deck reads back exactly, D1 from nu", "[cards][abaqus
     CHECK((*r.mooney_rivlin)[0] == s.tyre.A1);
     CHECK((*r.mooney_rivlin)[1] == s.tyre.A2);
     const double mu0 = 2.0 * (s.tyre.A1 + s.tyre.A2);
-    CHECK((*r.mooney_rivlin)[2] == Approx(3.0 * (1.0 - 2.0 * s.tyre.nu) / (mu0 * (1.0 + s.tyre.nu))).epsilon(1e-14));
+    CHECK((*r.mooney_rivlin)[2] ==
+          Approx(3.0 * (1.0 - 2.0 * s.tyre.nu) / (mu0 * (1.0 + s.tyre.nu))).epsilon(1e-14));
     const auto& c = d.materials[1];
     CHECK(c.name == "CORD");
     CHECK(*c.density == s.cord_density);
@@ -290,7 +301,8 @@ TEST_CASE("Abaqus/CalculiX deck reads back exactly, D1 from nu", "[cards][abaqus
   // formulations.md 1.5: paper values give D1 = 2.135e-3 1/MPa (printed to 4 digits).
   const auto d = calib::io::parse_abaqus_inp(calib::io::abaqus_inp(paper_set()));
   CHECK((*d.materials[0].mooney_rivlin)[2] == Approx(2.135e-3).epsilon(5e-4));
-  CHECK_THAT(calib::io::abaqus_inp(paper_set()), Contains("*HYPERELASTIC, MOONEY-RIVLIN\n0.5, 4.2, 0.00213"));
+  CHECK_THAT(calib::io::abaqus_inp(paper_set()),
+             Contains("*HYPERELASTIC, MOONEY-RIVLIN\n0.5, 4.2, 0.00213"));
   CHECK_THAT(calib::io::abaqus_inp(paper_set()), Contains("*PLASTIC\n276., 0.\n315.4, 0.002405\n"));
 }
 
@@ -308,51 +320,109 @@ TEST_CASE("LS-DYNA reader is strict on field widths and structure", "[cards][str
   const std::string at = "k.k:" + std::to_string(card1_line) + ": *MAT_MOONEY-RIVLIN_RUBBER card 1";
 
   // PR shifted one column left: it no longer ends in column 30.
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(bad("         1  6.834e-4    0.495        0.5       4.2       0.0"), "k.k"); }),
-             StartsWith(at + " field 3 'PR' (columns 21-30): bad card: \"    0.495 \" is not right-justified"));
+  CHECK_THAT(
+      input_error([&] {
+        calib::io::parse_lsdyna_keyword(
+            bad("         1  6.834e-4    0.495        0.5       4.2       0.0"), "k.k");
+      }),
+      StartsWith(at +
+                 " field 3 'PR' (columns 21-30): bad card: \"    0.495 \" is not right-justified"));
   // Two numbers run together across a field boundary.
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(bad("         1  6.834e-4     0.495  0.5  4.2       0.0"), "k.k"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword(
+                   bad("         1  6.834e-4     0.495  0.5  4.2       0.0"), "k.k");
+             }),
              StartsWith(at + " field 4 'A' (columns 31-40): bad card: embedded blank"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(bad("       1.0  6.834e-4     0.495       0.5       4.2       0.0"), "k.k"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword(
+                   bad("       1.0  6.834e-4     0.495       0.5       4.2       0.0"), "k.k");
+             }),
              StartsWith(at + " field 1 'MID' (columns 1-10): bad card: \"1.0\" is not an integer"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(bad("1,6.834e-4,0.495,0.5,4.2,0.0"), "k.k"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword(bad("1,6.834e-4,0.495,0.5,4.2,0.0"), "k.k");
+             }),
              StartsWith(at + ": bad card: free-format (comma) card"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(bad("         1\t6.834e-4     0.495       0.5       4.2       0.0"), "k.k"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword(
+                   bad("         1\t6.834e-4     0.495       0.5       4.2       0.0"), "k.k");
+             }),
              StartsWith(at + ": bad card: tab character"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(bad(card1 + "         1         2         3"), "k.k"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword(bad(card1 + "         1         2         3"),
+                                               "k.k");
+             }),
              StartsWith(at + ": bad card: text beyond column 60"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(bad("         1  6.834e-4     0.495       abc       4.2       0.0"), "k.k"); }),
-             StartsWith(at + " field 4 'A' (columns 31-40): bad card: \"abc\" is not a finite number"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(bad("         1          " "     0.495       0.5       4.2       0.0"), "k.k"); }),
+  CHECK_THAT(
+      input_error([&] {
+        calib::io::parse_lsdyna_keyword(
+            bad("         1  6.834e-4     0.495       abc       4.2       0.0"), "k.k");
+      }),
+      StartsWith(at + " field 4 'A' (columns 31-40): bad card: \"abc\" is not a finite number"));
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword(bad("         1          "
+                                                   "     0.495       0.5       4.2       0.0"),
+                                               "k.k");
+             }),
              StartsWith(at + " field 2 'RHO': bad card: blank, but required"));
   // Structure.
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(replace_line(good, "*END\n", ""), "k.k"); }),
+  CHECK_THAT(input_error(
+                 [&] { calib::io::parse_lsdyna_keyword(replace_line(good, "*END\n", ""), "k.k"); }),
              Contains(": bad card: no *END: truncated deck?"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(replace_line(good, "*SECTION_BEAM", "*SECTION_SHELL"), "k.k"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword(
+                   replace_line(good, "*SECTION_BEAM", "*SECTION_SHELL"), "k.k");
+             }),
              Contains("*SECTION_SHELL: bad card: keyword not read by calib"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(replace_line(good, "       0.0       0.0       0.0         0\n", ""), "k.k"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword(
+                   replace_line(good, "       0.0       0.0       0.0         0\n", ""), "k.k");
+             }),
              Contains("*MAT_MOONEY-RIVLIN_RUBBER: bad card: expected 2 card(s), found 1"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword(replace_line(good, "       0.0  0.002405   0.00426", "       0.0  0.002405          "), "k.k"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword(replace_line(good, "       0.0  0.002405   0.00426",
+                                                            "       0.0  0.002405          "),
+                                               "k.k");
+             }),
              Contains("card 3 field 3: bad card: EPS and ES must be given in pairs"));
-  CHECK_THAT(input_error([&] { calib::io::parse_lsdyna_keyword("*MAT_CABLE_DISCRETE_BEAM\n*END\n", "k.k"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_lsdyna_keyword("*MAT_CABLE_DISCRETE_BEAM\n*END\n", "k.k");
+             }),
              StartsWith("k.k:1: bad card: the deck must start with *KEYWORD"));
 }
 
 TEST_CASE("Abaqus reader is strict on value counts and keywords", "[cards][strict]") {
   const std::string good = calib::io::abaqus_inp(paper_set());
-  CHECK_THAT(input_error([&] { calib::io::parse_abaqus_inp(replace_line(good, "0.5, 4.2, ", "0.5, "), "t.inp"); }),
-             Contains(": bad card: *HYPERELASTIC, MOONEY-RIVLIN (C10, C01, D1): expected 3 value(s), found 2"));
-  CHECK_THAT(input_error([&] { calib::io::parse_abaqus_inp(replace_line(good, "0.5, 4.2, ", "0.5, x, "), "t.inp"); }),
+  CHECK_THAT(
+      input_error(
+          [&] { calib::io::parse_abaqus_inp(replace_line(good, "0.5, 4.2, ", "0.5, "), "t.inp"); }),
+      Contains(
+          ": bad card: *HYPERELASTIC, MOONEY-RIVLIN (C10, C01, D1): expected 3 value(s), found 2"));
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_abaqus_inp(replace_line(good, "0.5, 4.2, ", "0.5, x, "), "t.inp");
+             }),
              Contains(": field 2: bad card: \"x\" is not a finite number"));
-  CHECK_THAT(input_error([&] { calib::io::parse_abaqus_inp(replace_line(good, "*HYPERELASTIC, MOONEY-RIVLIN", "*HYPERELASTIC, NEO HOOKE"), "t.inp"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_abaqus_inp(
+                   replace_line(good, "*HYPERELASTIC, MOONEY-RIVLIN", "*HYPERELASTIC, NEO HOOKE"),
+                   "t.inp");
+             }),
              Contains("*HYPERELASTIC: bad card: only MOONEY-RIVLIN"));
-  CHECK_THAT(input_error([&] { calib::io::parse_abaqus_inp(replace_line(good, "*PLASTIC", "*PLASTIC, RATE=1"), "t.inp"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_abaqus_inp(replace_line(good, "*PLASTIC", "*PLASTIC, RATE=1"),
+                                           "t.inp");
+             }),
              Contains("*PLASTIC: bad card: parameter \"RATE=1\" is not read by calib"));
-  CHECK_THAT(input_error([&] { calib::io::parse_abaqus_inp(replace_line(good, "276., 0.\n", "276., 0.001\n"), "t.inp"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_abaqus_inp(replace_line(good, "276., 0.\n", "276., 0.001\n"),
+                                           "t.inp");
+             }),
              Contains("field 2: bad card: the first *PLASTIC point must be at plastic strain 0"));
   CHECK_THAT(input_error([&] { calib::io::parse_abaqus_inp("*DENSITY\n1e-3\n", "t.inp"); }),
              StartsWith("t.inp:1: *DENSITY: bad card: material option outside a *MATERIAL block"));
-  CHECK_THAT(input_error([&] { calib::io::parse_abaqus_inp("*MATERIAL, NAME=X\n*DENSITY\n*ELASTIC\n1, 2\n", "t.inp"); }),
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_abaqus_inp("*MATERIAL, NAME=X\n*DENSITY\n*ELASTIC\n1, 2\n",
+                                           "t.inp");
+             }),
              StartsWith("t.inp:2: bad card: keyword without a data line"));
 }
 

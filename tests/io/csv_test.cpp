@@ -63,7 +63,8 @@ TEST_CASE("Treloar CSVs read with stretch and MPa", "[csv]") {
 
 TEST_CASE("unit and separator variants convert to internal units", "[csv]") {
   SECTION("percent strain, kPa stress, comma") {
-    const Curve c = calib::io::parse_curve("strain [%],stress [kPa]\n0,0\n10,250\n20,400\n", "v.csv");
+    const Curve c =
+        calib::io::parse_curve("strain [%],stress [kPa]\n0,0\n10,250\n20,400\n", "v.csv");
     CHECK(c.x_quantity == "strain");
     CHECK(c.x[1] == Approx(0.10).epsilon(1e-15));
     CHECK(c.y[2] == Approx(0.4).epsilon(1e-15));
@@ -71,7 +72,8 @@ TEST_CASE("unit and separator variants convert to internal units", "[csv]") {
     CHECK(s[2] == Approx(1.2).epsilon(1e-15));
   }
   SECTION("whitespace, bracketed units as separate tokens, psi") {
-    const Curve c = calib::io::parse_curve("# Instron export\nstrain [%]\tstress [psi]\n0  0\n  5\t100\n10 200\n", "w.txt");
+    const Curve c = calib::io::parse_curve(
+        "# Instron export\nstrain [%]\tstress [psi]\n0  0\n  5\t100\n10 200\n", "w.txt");
     CHECK(c.y[1] == Approx(100 * 6.894757293168361e-3).epsilon(1e-15));
     CHECK(c.x[2] == Approx(0.10).epsilon(1e-15));
   }
@@ -79,35 +81,42 @@ TEST_CASE("unit and separator variants convert to internal units", "[csv]") {
     CurveSpec spec;
     spec.x = {"displacement"};
     spec.y = {"force"};
-    const Curve c = calib::io::parse_curve("time (s);displacement (m);force (kN)\n0;0;0\n0.001;0.0005;1.5\n0.002;0.001;2.5\n",
-                                           "s.csv", spec);
+    const Curve c = calib::io::parse_curve(
+        "time (s);displacement (m);force (kN)\n0;0;0\n0.001;0.0005;1.5\n0.002;0.001;2.5\n", "s.csv",
+        spec);
     CHECK(c.x_name == "displacement");
-    CHECK(c.x[1] == Approx(0.5).epsilon(1e-15));   // mm
-    CHECK(c.y[2] == Approx(2500.0).epsilon(1e-15)); // N
-    CHECK_THROWS_AS(c.stretch(), InputError);       // a displacement is not a stretch
+    CHECK(c.x[1] == Approx(0.5).epsilon(1e-15));     // mm
+    CHECK(c.y[2] == Approx(2500.0).epsilon(1e-15));  // N
+    CHECK_THROWS_AS(c.stretch(), InputError);        // a displacement is not a stretch
   }
   SECTION("suffix units and time in microseconds; selection by name") {
     CurveSpec spec;
     spec.x = {"time"};
     spec.y = {"Force"};
-    const Curve c = calib::io::parse_curve("time_us,force_N,stroke_mm\n0,0,0\n10,5,0.1\n20,9,0.2\n", "t.csv", spec);
+    const Curve c = calib::io::parse_curve("time_us,force_N,stroke_mm\n0,0,0\n10,5,0.1\n20,9,0.2\n",
+                                           "t.csv", spec);
     CHECK(c.x[1] == Approx(0.010).epsilon(1e-15));  // ms
     CHECK(c.y_name == "force");
   }
   SECTION("Treloar's own unit, kgf/cm2, and a quoted header") {
-    const Curve c = calib::io::parse_curve("\"stretch\",\"stress [kgf/cm2]\"\n1,0\n2,10\n3,20\n", "k.csv");
+    const Curve c =
+        calib::io::parse_curve("\"stretch\",\"stress [kgf/cm2]\"\n1,0\n2,10\n3,20\n", "k.csv");
     CHECK(c.y[1] == Approx(0.980665).epsilon(1e-15));
   }
   SECTION("true strain is not mistaken for nominal strain") {
     CurveSpec spec;
     spec.x = {"strain"};
-    CHECK_THROWS_AS(calib::io::parse_curve("true_strain,stress [MPa]\n0,0\n0.1,1\n0.2,2\n", "ts.csv", spec), InputError);
+    CHECK_THROWS_AS(
+        calib::io::parse_curve("true_strain,stress [MPa]\n0,0\n0.1,1\n0.2,2\n", "ts.csv", spec),
+        InputError);
     spec.x = {"true_strain"};
-    const Curve c = calib::io::parse_curve("true_strain,stress [MPa]\n0,0\n0.1,1\n0.2,2\n", "ts.csv", spec);
+    const Curve c =
+        calib::io::parse_curve("true_strain,stress [MPa]\n0,0\n0.1,1\n0.2,2\n", "ts.csv", spec);
     CHECK(c.stretch()[1] == Approx(std::exp(0.1)).epsilon(1e-15));
   }
   SECTION("CRLF line ends and a UTF-8 BOM") {
-    const Curve c = calib::io::parse_curve("\xEF\xBB\xBFstretch,stress [MPa]\r\n1,0\r\n1.5,1\r\n2,2\r\n", "crlf.csv");
+    const Curve c = calib::io::parse_curve(
+        "\xEF\xBB\xBFstretch,stress [MPa]\r\n1,0\r\n1.5,1\r\n2,2\r\n", "crlf.csv");
     CHECK(c.x.size() == 3);
     CHECK(c.x_name == "stretch");
   }
@@ -116,7 +125,8 @@ TEST_CASE("unit and separator variants convert to internal units", "[csv]") {
 TEST_CASE("metadata JSON beside the file supplies units and is returned", "[csv]") {
   ScratchDir d;
   const fs::path csv = d.path / "x_tension.csv";
-  calib::io::write_file_atomically(csv, std::string_view("strain\tstress\n0\t0\n10\t0.3\n20\t0.5\n35\t0.9\n"));
+  calib::io::write_file_atomically(
+      csv, std::string_view("strain\tstress\n0\t0\n10\t0.3\n20\t0.5\n35\t0.9\n"));
   calib::io::write_file_atomically(d.path / "x_tension.meta.json", std::string_view(R"({
     "columns": {"strain": {"quantity": "strain", "unit": "%"}, "stress": {"quantity": "stress", "unit": "MPa"}},
     "mode": "uniaxial", "specimen": {"name": "tension_x", "gauge_length_mm": 75}, "provenance": "synthetic"})"));
@@ -129,7 +139,8 @@ TEST_CASE("metadata JSON beside the file supplies units and is returned", "[csv]
   // <file>.json spelling too; quantity from JSON overrides a name that says nothing.
   const fs::path csv2 = d.path / "y.csv";
   calib::io::write_file_atomically(csv2, std::string_view("e,s\n0,0\n0.1,100\n0.2,200\n"));
-  calib::io::write_file_atomically(d.path / "y.csv.json", std::string_view(R"({"columns": {"e": {"quantity": "strain"},
+  calib::io::write_file_atomically(d.path / "y.csv.json",
+                                   std::string_view(R"({"columns": {"e": {"quantity": "strain"},
                                                            "s": {"quantity": "stress", "unit": "kPa"}}})"));
   const Curve c2 = calib::io::read_curve(csv2);
   CHECK(c2.x_quantity == "strain");
@@ -149,7 +160,8 @@ TEST_CASE("minimum points and monotonicity are the caller's to set", "[csv]") {
 // Every bad file raises InputError with the right rule and a message that starts with
 // "<path>[:line]: [field: ]rule". The expected text is written out in full: the message is the
 // user interface.
-TEST_CASE("bad CSV corpus: each rule raises InputError naming file, line and column", "[csv][bad]") {
+TEST_CASE("bad CSV corpus: each rule raises InputError naming file, line and column",
+          "[csv][bad]") {
   struct Bad {
     const char* file;
     InputRule rule;
@@ -159,24 +171,35 @@ TEST_CASE("bad CSV corpus: each rule raises InputError naming file, line and col
   const std::vector<Bad> corpus{
       {"empty.csv", InputRule::empty, 0, ": empty file: no header row"},
       {"comments_only.csv", InputRule::empty, 0, ": empty file: no header row"},
-      {"not_a_number.csv", InputRule::not_a_number, 4, ":4: column 'stress' (2): not a number: \"abc\""},
-      {"nan.csv", InputRule::not_finite, 5, ":5: column 'stress' (2): not a finite number: \"nan\""},
-      {"inf.csv", InputRule::not_finite, 3, ":3: column 'stress' (2): not a finite number: \"-inf\""},
+      {"not_a_number.csv", InputRule::not_a_number, 4,
+       ":4: column 'stress' (2): not a number: \"abc\""},
+      {"nan.csv", InputRule::not_finite, 5,
+       ":5: column 'stress' (2): not a finite number: \"nan\""},
+      {"inf.csv", InputRule::not_finite, 3,
+       ":3: column 'stress' (2): not a finite number: \"-inf\""},
       {"missing_column.csv", InputRule::missing_column, 1,
-       ":1: missing column: ordinate: no column named or measuring stress (have: stretch, force [N])"},
-      {"ragged_extra.csv", InputRule::ragged_row, 3, ":3: column 3 (extra): ragged row: 3 cells, header has 2 (separator ',')"},
+       ":1: missing column: ordinate: no column named or measuring stress (have: stretch, force "
+       "[N])"},
+      {"ragged_extra.csv", InputRule::ragged_row, 3,
+       ":3: column 3 (extra): ragged row: 3 cells, header has 2 (separator ',')"},
       {"ragged_missing.csv", InputRule::ragged_row, 4,
-       ":4: column 'stress' (2) (missing): ragged row: 1 cells, header has 2 (separator whitespace)"},
-      {"too_few_points.csv", InputRule::too_few_points, 0, ": too few points: 2 data rows, at least 3 needed"},
+       ":4: column 'stress' (2) (missing): ragged row: 1 cells, header has 2 (separator "
+       "whitespace)"},
+      {"too_few_points.csv", InputRule::too_few_points, 0,
+       ": too few points: 2 data rows, at least 3 needed"},
       {"not_increasing.csv", InputRule::not_increasing, 5,
        ":5: column 'stretch' (1): abscissa not strictly increasing: 1.3 after 1.3 (line 4)"},
-      {"unknown_unit.csv", InputRule::unknown_unit, 1, ":1: column 'stress' (2): unknown unit: \"bar\" for stress"},
-      {"missing_unit.csv", InputRule::missing_unit, 1, ":1: column 'stress' (2): missing unit: stress needs a unit"},
+      {"unknown_unit.csv", InputRule::unknown_unit, 1,
+       ":1: column 'stress' (2): unknown unit: \"bar\" for stress"},
+      {"missing_unit.csv", InputRule::missing_unit, 1,
+       ":1: column 'stress' (2): missing unit: stress needs a unit"},
       {"duplicate_column.csv", InputRule::duplicate_column, 1,
        ":1: column 'Stress' (3): duplicate column name: same name as column 2"},
       {"ambiguous_column.csv", InputRule::ambiguous_column, 1,
-       ":1: ambiguous column: ordinate: several stress columns (column 'nominal_stress' (2), column 'engineering stress' (4))"},
-      {"decimal_comma.csv", InputRule::not_a_number, 3, ":3: column 'strain' (1): not a number: \"0,1\" (decimal comma? write '.')"},
+       ":1: ambiguous column: ordinate: several stress columns (column 'nominal_stress' (2), "
+       "column 'engineering stress' (4))"},
+      {"decimal_comma.csv", InputRule::not_a_number, 3,
+       ":3: column 'strain' (1): not a number: \"0,1\" (decimal comma? write '.')"},
       {"both_meta.csv", InputRule::bad_metadata, 0, ": malformed metadata JSON: both "},
   };
   for (const auto& b : corpus) {
@@ -194,7 +217,8 @@ TEST_CASE("bad CSV corpus: each rule raises InputError naming file, line and col
   }
 }
 
-TEST_CASE("bad metadata JSON: parse position, unknown unit, unknown column, contradiction", "[csv][bad]") {
+TEST_CASE("bad metadata JSON: parse position, unknown unit, unknown column, contradiction",
+          "[csv][bad]") {
   struct Bad {
     const char* csv;
     const char* meta;
@@ -206,13 +230,16 @@ TEST_CASE("bad metadata JSON: parse position, unknown unit, unknown column, cont
       // Line 3 is `    "stress": {"quantity": "stress" "unit": "MPa"}` (missing ','); the
       // unexpected token "unit" occupies chars 37-42 and nlohmann points at its last char, 42.
       {"bad_json.csv", "bad_json.csv.json", InputRule::bad_metadata, 3,
-       ":3: char 42: malformed metadata JSON: parse error at line 3, column 42: syntax error while parsing object"},
+       ":3: char 42: malformed metadata JSON: parse error at line 3, column 42: syntax error while "
+       "parsing object"},
       {"meta_unknown_unit.csv", "meta_unknown_unit.meta.json", InputRule::unknown_unit, 0,
        ": column 'stress' (2): unknown unit: \"furlong\" for stress"},
       {"meta_no_such_column.csv", "meta_no_such_column.meta.json", InputRule::bad_metadata, 0,
        ": /columns/strian: malformed metadata JSON: names no column of "},
-      {"meta_contradicts_header.csv", "meta_contradicts_header.meta.json", InputRule::bad_metadata, 0,
-       ": /columns/stress/unit: malformed metadata JSON: \"kPa\" contradicts the header unit \"MPa\" of column 'stress' (2)"},
+      {"meta_contradicts_header.csv", "meta_contradicts_header.meta.json", InputRule::bad_metadata,
+       0,
+       ": /columns/stress/unit: malformed metadata JSON: \"kPa\" contradicts the header unit "
+       "\"MPa\" of column 'stress' (2)"},
       {"meta_not_object.csv", "meta_not_object.csv.json", InputRule::bad_metadata, 0,
        ": malformed metadata JSON: top level must be an object"},
   };
@@ -242,7 +269,8 @@ TEST_CASE("metadata JSON with a number outside double range is an InputError", "
     } catch (const InputError& e) {
       CHECK(e.rule() == InputRule::bad_metadata);
       CHECK(e.file() == "x.csv.json");
-      CHECK_THAT(e.what(), StartsWith("x.csv.json: malformed metadata JSON: number overflow parsing '"));
+      CHECK_THAT(e.what(),
+                 StartsWith("x.csv.json: malformed metadata JSON: number overflow parsing '"));
     }
   }
 }
@@ -256,7 +284,8 @@ TEST_CASE("a value out of double range after unit conversion is not_finite", "[c
   } catch (const InputError& e) {
     CHECK(e.rule() == InputRule::not_finite);
     CHECK(e.line() == 3);
-    CHECK_THAT(e.what(), StartsWith("x.csv:3: column 'stress' (2): not a finite number: \"1e306\" GPa is out of double range"));
+    CHECK_THAT(e.what(), StartsWith("x.csv:3: column 'stress' (2): not a finite number: \"1e306\" "
+                                    "GPa is out of double range"));
   }
 }
 

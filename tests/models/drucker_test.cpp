@@ -65,28 +65,32 @@ TEST_CASE("Paper constants are Drucker stable in every mode (2.2)", "[models][dr
 // points because its C01 terms dominate, so the determinant factors decide):
 //   equibiaxial tension:  C10 l^4 + C01 = 0          -> l = (C01/|C10|)^(1/4) = 23^(1/4) = 2.18993
 //   uniaxial compression: C10 + C01 l^2 = 0          -> l = sqrt(|C10|/C01) = 0.208514
-//   uniaxial tension:     C10 (2l^4 + l) + C01 (l^3 + 2) = 0 at l = l_u ~ 11.5 > 10 -> stable in window
-//   equibiaxial compression (l, l, l^-2) is uniaxial tension at stretch l^-2 -> l = l_u^(-1/2)
-//   planar tension: (C10^2 + C01^2)(l^6 + l^4 + l^2) + C10 C01 (l^8 + 2l^6 + 2l^2 + 1) = 0 at l_p
-//   planar compression (l, 1, 1/l) is planar tension at 1/l with axes 1, 3 swapped -> l = 1/l_p
-//   paper criterion (2.3), tension: C10 (l^4 + 2l) + 3 C01 = 0; compression: 3 C01 > 0 wins.
-TEST_CASE("C10 < 0 is flagged at the hand-derived strains (C10 = -0.3, C01 = 6.9)", "[models][drucker]") {
+//   uniaxial tension:     C10 (2l^4 + l) + C01 (l^3 + 2) = 0 at l = l_u ~ 11.5 > 10 -> stable in
+//   window equibiaxial compression (l, l, l^-2) is uniaxial tension at stretch l^-2 -> l =
+//   l_u^(-1/2) planar tension: (C10^2 + C01^2)(l^6 + l^4 + l^2) + C10 C01 (l^8 + 2l^6 + 2l^2 + 1) =
+//   0 at l_p planar compression (l, 1, 1/l) is planar tension at 1/l with axes 1, 3 swapped -> l =
+//   1/l_p paper criterion (2.3), tension: C10 (l^4 + 2l) + 3 C01 = 0; compression: 3 C01 > 0 wins.
+TEST_CASE("C10 < 0 is flagged at the hand-derived strains (C10 = -0.3, C01 = 6.9)",
+          "[models][drucker]") {
   const double c10 = -0.3, c01 = 6.9;
   const DruckerReport r = drucker_mooney_rivlin(c10, c01);
   CHECK_FALSE(r.stable);
 
   const double l_eb = std::pow(c01 / std::abs(c10), 0.25);
   const double l_uc = std::sqrt(std::abs(c10) / c01);
-  const double l_u = root([&](double l) { return c10 * (2 * std::pow(l, 4) + l) + c01 * (l * l * l + 2); }, 2.0, 50.0);
+  const double l_u = root(
+      [&](double l) { return c10 * (2 * std::pow(l, 4) + l) + c01 * (l * l * l + 2); }, 2.0, 50.0);
   const double l_p = root(
       [&](double l) {
         const double l2 = l * l, l4 = l2 * l2, l6 = l4 * l2, l8 = l4 * l4;
         return (c10 * c10 + c01 * c01) * (l6 + l4 + l2) + c10 * c01 * (l8 + 2 * l6 + 2 * l2 + 1);
       },
       1.0, 10.0);
-  const double l_paper = root([&](double l) { return c10 * (std::pow(l, 4) + 2 * l) + 3 * c01; }, 1.0, 10.0);
-  std::printf("[drucker] (-0.3, 6.9): hand roots l_eb %.6f  l_uc %.6f  l_u %.4f  l_p %.6f  l_paper %.6f\n", l_eb, l_uc,
-              l_u, l_p, l_paper);
+  const double l_paper =
+      root([&](double l) { return c10 * (std::pow(l, 4) + 2 * l) + 3 * c01; }, 1.0, 10.0);
+  std::printf(
+      "[drucker] (-0.3, 6.9): hand roots l_eb %.6f  l_uc %.6f  l_u %.4f  l_p %.6f  l_paper %.6f\n",
+      l_eb, l_uc, l_u, l_p, l_paper);
   CHECK(l_eb == Approx(2.19).margin(0.005));
   CHECK(l_uc == Approx(0.2085).margin(0.0005));
   CHECK(l_u == Approx(11.5).margin(0.05));
@@ -98,7 +102,8 @@ TEST_CASE("C10 < 0 is flagged at the hand-derived strains (C10 = -0.3, C01 = 6.9
   check_first(r, Mode::equibiaxial, false, 1.0 / std::sqrt(l_u) - 1.0);
   check_first(r, Mode::planar, true, l_p - 1.0);
   check_first(r, Mode::planar, false, 1.0 / l_p - 1.0);
-  // the two views of one state agree (2.1 note): uniaxial compression = equibiaxial tension at l^-1/2
+  // the two views of one state agree (2.1 note): uniaxial compression = equibiaxial tension at
+  // l^-1/2
   CHECK(1.0 / std::sqrt(l_uc) == Approx(l_eb).epsilon(1e-12));
 
   REQUIRE(r.paper_criterion_first_unstable_strain_tension.has_value());
@@ -107,7 +112,8 @@ TEST_CASE("C10 < 0 is flagged at the hand-derived strains (C10 = -0.3, C01 = 6.9
   CHECK_FALSE(r.paper_criterion_first_unstable_strain_compression.has_value());
   // the paper's criterion is weaker: it misses equibiaxial tension at 1.19 and sees uniaxial
   // tension instability only at 1.82
-  CHECK(*r.paper_criterion_first_unstable_strain_tension > *find(r, Mode::equibiaxial, true).first_unstable_strain);
+  CHECK(*r.paper_criterion_first_unstable_strain_tension >
+        *find(r, Mode::equibiaxial, true).first_unstable_strain);
 }
 
 TEST_CASE("C01 < 0 is flagged (C10 = 1, C01 = -0.2)", "[models][drucker]") {
@@ -150,16 +156,18 @@ TEST_CASE("Generic numeric Drucker check agrees with the MR closed forms", "[mod
   std::printf("[drucker] generic vs closed form tr/det: max scaled err %.2e\n", worst);
 
   // and the full reports agree (first unstable strains to the 1e-6 bisection width)
-  for (auto [c10, c01] : {std::pair{0.5, 4.2}, std::pair{0.0, 6.8}, std::pair{-0.3, 6.9}, std::pair{1.0, -0.2},
-                          std::pair{0.8, -0.05}, std::pair{-0.01, 1.0}}) {
+  for (auto [c10, c01] : {std::pair{0.5, 4.2}, std::pair{0.0, 6.8}, std::pair{-0.3, 6.9},
+                          std::pair{1.0, -0.2}, std::pair{0.8, -0.05}, std::pair{-0.01, 1.0}}) {
     const DruckerReport a = drucker_mooney_rivlin(c10, c01);
     const DruckerReport b = drucker_report(MooneyRivlinDeviatoric{c10, c01});
     CHECK(a.stable == b.stable);
     for (std::size_t i = 0; i < a.checks.size(); ++i) {
       INFO("C10 " << c10 << " C01 " << c01 << " check " << i);
-      REQUIRE(a.checks[i].first_unstable_strain.has_value() == b.checks[i].first_unstable_strain.has_value());
+      REQUIRE(a.checks[i].first_unstable_strain.has_value() ==
+              b.checks[i].first_unstable_strain.has_value());
       if (a.checks[i].first_unstable_strain)
-        CHECK(*a.checks[i].first_unstable_strain == Approx(*b.checks[i].first_unstable_strain).margin(2e-6));
+        CHECK(*a.checks[i].first_unstable_strain ==
+              Approx(*b.checks[i].first_unstable_strain).margin(2e-6));
     }
   }
 }
@@ -171,13 +179,14 @@ TEST_CASE("Generic numeric Drucker check agrees with the MR closed forms", "[mod
 //     which is uniaxial tension at 100: lateral factor C10 + C01 100^2 > 0 -> C01/C10 > -1e-4.
 // So theta_hi = pi/2 + atan(1e-4), theta_lo = -atan(1e-4). Boundary rays must be marginal:
 // stable on the ray, unstable 1e-9 rad outside.
-TEST_CASE("Stable (C10, C01) cone: contains the positive quadrant, marginal boundary rays", "[models][drucker]") {
+TEST_CASE("Stable (C10, C01) cone: contains the positive quadrant, marginal boundary rays",
+          "[models][drucker]") {
   const StableCone cone = stable_cone();
   const auto [lo, hi] = stable_cone_angles();
   CHECK(lo == cone.theta_lo);
   CHECK(hi == cone.theta_hi);
-  std::printf("[drucker] stable cone theta_lo %.12f  theta_hi %.12f rad (hand %.12f, %.12f)\n", lo, hi,
-              -std::atan(1e-4), std::numbers::pi / 2 + std::atan(1e-4));
+  std::printf("[drucker] stable cone theta_lo %.12f  theta_hi %.12f rad (hand %.12f, %.12f)\n", lo,
+              hi, -std::atan(1e-4), std::numbers::pi / 2 + std::atan(1e-4));
   CHECK(lo < 0.0);
   CHECK(hi > std::numbers::pi / 2);
   CHECK(lo == Approx(-std::atan(1e-4)).margin(1e-10));

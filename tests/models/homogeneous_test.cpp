@@ -15,7 +15,9 @@ using M3 = Mat3<double>;
 namespace {
 const Mode kModes[] = {Mode::uniaxial, Mode::equibiaxial, Mode::planar};
 
-std::vector<double> stretches() { return {0.15, 0.3, 0.5, 0.8, 0.97, 1.03, 1.3, 2.0, 3.5, 6.0, 10.0}; }
+std::vector<double> stretches() {
+  return {0.15, 0.3, 0.5, 0.8, 0.97, 1.03, 1.3, 2.0, 3.5, 6.0, 10.0};
+}
 
 Vec3<double> incompressible_path(Mode m, double l) {
   switch (m) {
@@ -53,7 +55,8 @@ TEST_CASE("Mode names round-trip", "[models][homogeneous]") {
 // t = sigma_11 - sigma_33, P = t / lambda. At J = 1 the MAT_027 volumetric terms and the split
 // form's p are pure hydrostatic terms, so both laws must reproduce the incompressible MR
 // formula. Round-off only (stresses up to ~1e3 at lambda = 10): 1e-12 relative to max(|P|, G).
-TEST_CASE("Incompressible closed forms equal the laws with the pressure eliminated", "[models][homogeneous]") {
+TEST_CASE("Incompressible closed forms equal the laws with the pressure eliminated",
+          "[models][homogeneous]") {
   const double c10 = 0.5, c01 = 4.2;
   const MooneyRivlin027<double> m027{c10, c01, 0.495};
   const auto split = MooneyRivlinSplit<double>::from_nu(c10, c01, 0.495);
@@ -76,11 +79,15 @@ TEST_CASE("Incompressible closed forms equal the laws with the pressure eliminat
       CHECK(c10 * phi1 + c01 * phi2 == Approx(P).epsilon(1e-13).margin(1e-13));
     }
   // formulations.md 1.4 factored forms at one point, written out by hand: lambda = 2
-  CHECK(nominal_stress_incompressible(Mode::uniaxial, c10, c01, 2.0) == Approx(2 * (2 - 0.25) * (c10 + c01 / 2)));
+  CHECK(nominal_stress_incompressible(Mode::uniaxial, c10, c01, 2.0) ==
+        Approx(2 * (2 - 0.25) * (c10 + c01 / 2)));
   CHECK(nominal_stress_incompressible(Mode::equibiaxial, c10, c01, 2.0) ==
         Approx(2 * (2 - 1.0 / 32) * (c10 + 4 * c01)));
-  CHECK(nominal_stress_incompressible(Mode::planar, c10, c01, 2.0) == Approx(2 * (2 - 0.125) * (c10 + c01)));
-  std::printf("[homogeneous] incompressible closed form vs law, pressure eliminated: max rel err %.2e\n", worst);
+  CHECK(nominal_stress_incompressible(Mode::planar, c10, c01, 2.0) ==
+        Approx(2 * (2 - 0.125) * (c10 + c01)));
+  std::printf(
+      "[homogeneous] incompressible closed form vs law, pressure eliminated: max rel err %.2e\n",
+      worst);
 }
 
 // Nearly incompressible limit. The compressible state differs from the incompressible one
@@ -92,7 +99,8 @@ TEST_CASE("Incompressible closed forms equal the laws with the pressure eliminat
 //     by 10 within [7, 13] (first order in 1 - 2 nu).
 // Lateral stress: zero to round-off, |S_33| <= 8 x lateral_floor (a few ulps of the solved
 // stretch and of the cancelling terms; measured ~1 in these units).
-TEST_CASE("Compressible homogeneous states approach the incompressible formula as PR -> 1/2", "[models][homogeneous]") {
+TEST_CASE("Compressible homogeneous states approach the incompressible formula as PR -> 1/2",
+          "[models][homogeneous]") {
   const double c10 = 0.5, c01 = 4.2;
   double worst_ratio = 0.0, worst_lat = 0.0, min_rate = 1e9, max_rate = 0.0;
   auto run = [&](const auto& make_law) {
@@ -105,7 +113,8 @@ TEST_CASE("Compressible homogeneous states approach the incompressible formula a
         const double K1 = bulk_modulus_from_nu(9.4, 0.4999);
         const double e1 = std::abs(s1.P - Pi), e2 = std::abs(s2.P - Pi);
         const double ratio = e1 / (std::abs(Pi) * std::abs(Pi) / K1);
-        INFO(to_string(m) << " lambda " << l << " P " << s1.P << " inc " << Pi << " err " << e1 << " err(0.49999) " << e2);
+        INFO(to_string(m) << " lambda " << l << " P " << s1.P << " inc " << Pi << " err " << e1
+                          << " err(0.49999) " << e2);
         CHECK(e1 <= 5.0 * std::abs(Pi) * std::abs(Pi) / K1);
         const double rate = e1 / e2;
         CHECK(rate > 7.0);
@@ -141,9 +150,10 @@ TEST_CASE("Compressible homogeneous states approach the incompressible formula a
   };
   run([&](double nu) { return MooneyRivlin027<double>{c10, c01, nu}; });
   run([&](double nu) { return MooneyRivlinSplit<double>::from_nu(c10, c01, nu); });
-  std::printf("[homogeneous] PR 0.4999: max err/(P^2/K) %.2f; error ratio 0.4999/0.49999 in [%.2f, %.2f]; "
-              "max |S_lat| / round-off floor %.2f\n",
-              worst_ratio, min_rate, max_rate, worst_lat);
+  std::printf(
+      "[homogeneous] PR 0.4999: max err/(P^2/K) %.2f; error ratio 0.4999/0.49999 in [%.2f, %.2f]; "
+      "max |S_lat| / round-off floor %.2f\n",
+      worst_ratio, min_rate, max_rate, worst_lat);
 }
 
 // Jets through the responses (what the curve fit relies on). Incompressible: P is linear in
@@ -180,7 +190,8 @@ TEST_CASE("Jet derivatives of homogeneous responses", "[models][homogeneous]") {
         const double dl = rich([&](double d) { return P(c10, c01, l + d * l); }, h) / l;
         // same arithmetic up to operation order/FMA, amplified by the K (J - 1) cancellation
         CHECK(st.P.a == Approx(P(c10, c01, l)).epsilon(1e-12));
-        for (const auto& [jet, fd] : {std::pair{st.P.v[0], dA}, std::pair{st.P.v[1], dB}, std::pair{st.P.v[2], dl}}) {
+        for (const auto& [jet, fd] :
+             {std::pair{st.P.v[0], dA}, std::pair{st.P.v[1], dB}, std::pair{st.P.v[2], dl}}) {
           const double rel = std::abs(jet - fd) / std::max(std::abs(fd), 1.0);
           worst = std::max(worst, rel);
           INFO(to_string(m) << " lambda " << l << " jet " << jet << " fd " << fd);
@@ -188,9 +199,11 @@ TEST_CASE("Jet derivatives of homogeneous responses", "[models][homogeneous]") {
         }
       };
       check([](auto a, auto b, auto n) { return MooneyRivlin027<decltype(a)>{a, b, n}; });
-      check([](auto a, auto b, auto n) { return MooneyRivlinSplit<decltype(a)>::from_nu(a, b, n); });
+      check(
+          [](auto a, auto b, auto n) { return MooneyRivlinSplit<decltype(a)>::from_nu(a, b, n); });
     }
-  std::printf("[homogeneous] Jet vs FD derivatives of the compressible state: max rel err %.2e\n", worst);
+  std::printf("[homogeneous] Jet vs FD derivatives of the compressible state: max rel err %.2e\n",
+              worst);
 }
 
 // Robustness of the lateral solve over the whole Abaqus stretch window and a range of PR (the
@@ -199,7 +212,8 @@ TEST_CASE("Jet derivatives of homogeneous responses", "[models][homogeneous]") {
 // small); nominal stress has the sign of the strain; the lateral stretch moves against the
 // axial one where the volume change is small. MAT_027 is only swept where D >= 0 (see the note
 // in homogeneous.hpp); below that a tensile state does not exist and the solver must say so.
-TEST_CASE("Compressible lateral solve is robust over stretch 0.1-10 and PR 0.2-0.49999", "[models][homogeneous]") {
+TEST_CASE("Compressible lateral solve is robust over stretch 0.1-10 and PR 0.2-0.49999",
+          "[models][homogeneous]") {
   double worst_lat = 0.0;
   int n = 0;
   auto run = [&](const auto& law, double nu) {
@@ -220,8 +234,8 @@ TEST_CASE("Compressible lateral solve is robust over stretch 0.1-10 and PR 0.2-0
         // changes sign within +-16 ulp of the solved s, i.e. s is the root to ~16 ulp.
         const double d = 16.0 * 2.220446049250313e-16 * st.l3;
         const double lo = lateral(st.l3 - d), hi = lateral(st.l3 + d);
-        INFO(to_string(m) << " lambda " << l << " nu " << nu << " S33(s-16ulp) " << lo << " S33(s) " << S(2, 2)
-                          << " S33(s+16ulp) " << hi);
+        INFO(to_string(m) << " lambda " << l << " nu " << nu << " S33(s-16ulp) " << lo << " S33(s) "
+                          << S(2, 2) << " S33(s+16ulp) " << hi);
         // Where the slope is small the residual is pure evaluation noise (~1e-14 MPa) and the
         // sign test is meaningless; there the floor measure of the previous test applies.
         const double lat = std::abs(S(2, 2)) / lateral_floor(S, F.transpose() * F, st.l3, slope);
@@ -243,6 +257,8 @@ TEST_CASE("Compressible lateral solve is robust over stretch 0.1-10 and PR 0.2-0
     if (m027.D() >= 0.0) run(m027, nu);
   }
   CHECK(MooneyRivlin027<double>{0.5, 4.2, 0.0}.D() < 0.0);
-  CHECK_THROWS(homogeneous_compressible(Mode::uniaxial, MooneyRivlin027<double>{0.5, 4.2, 0.0}, 1.5));
-  std::printf("[homogeneous] robustness: %d states, max |S_lat| / round-off floor %.2f\n", n, worst_lat);
+  CHECK_THROWS(
+      homogeneous_compressible(Mode::uniaxial, MooneyRivlin027<double>{0.5, 4.2, 0.0}, 1.5));
+  std::printf("[homogeneous] robustness: %d states, max |S_lat| / round-off floor %.2f\n", n,
+              worst_lat);
 }

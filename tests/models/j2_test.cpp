@@ -43,7 +43,8 @@ double ref_sigma_y(const HardeningTable& t, double ep) {
   if (n == 1) return t.stress[0];  // perfectly plastic
   std::size_t i = 0;
   while (i + 2 < n && ep >= t.plastic_strain[i + 1]) ++i;
-  const double slope = (t.stress[i + 1] - t.stress[i]) / (t.plastic_strain[i + 1] - t.plastic_strain[i]);
+  const double slope =
+      (t.stress[i + 1] - t.stress[i]) / (t.plastic_strain[i + 1] - t.plastic_strain[i]);
   return t.stress[i] + slope * (ep - t.plastic_strain[i]);
 }
 
@@ -82,7 +83,8 @@ struct Uni3D {
   J2Result3D r;
   V6 deps;
 };
-Uni3D uniaxial_step_3d(const PiecewiseLinearJ2& law, const J2State& st, double d11, double guess_lat) {
+Uni3D uniaxial_step_3d(const PiecewiseLinearJ2& law, const J2State& st, double d11,
+                       double guess_lat) {
   V6 de = V6::Zero();
   de[0] = d11;
   de[1] = de[2] = guess_lat;
@@ -102,7 +104,8 @@ struct UniPS {
   PlaneStressResult r;
   V3 deps;
 };
-UniPS uniaxial_step_ps(const PiecewiseLinearJ2& law, const PlaneStressState& st, double d11, double guess22) {
+UniPS uniaxial_step_ps(const PiecewiseLinearJ2& law, const PlaneStressState& st, double d11,
+                       double guess22) {
   V3 de{d11, guess22, 0.0};
   for (int it = 0; it < 50; ++it) {
     const PlaneStressResult r = law.update_plane_stress(st, de);
@@ -119,8 +122,9 @@ struct Sample {
   bool plastic;
 };
 
-std::vector<Sample> drive_uniaxial_3d(const PiecewiseLinearJ2& law, const std::vector<double>& e11_targets,
-                                      int substeps, double* worst_f = nullptr) {
+std::vector<Sample> drive_uniaxial_3d(const PiecewiseLinearJ2& law,
+                                      const std::vector<double>& e11_targets, int substeps,
+                                      double* worst_f = nullptr) {
   const HardeningTable t{law.table_plastic_strain(), law.table_stress()};
   std::vector<Sample> out;
   J2State st;
@@ -143,8 +147,9 @@ std::vector<Sample> drive_uniaxial_3d(const PiecewiseLinearJ2& law, const std::v
   return out;
 }
 
-std::vector<Sample> drive_uniaxial_ps(const PiecewiseLinearJ2& law, const std::vector<double>& e11_targets,
-                                      int substeps, double* worst_f = nullptr) {
+std::vector<Sample> drive_uniaxial_ps(const PiecewiseLinearJ2& law,
+                                      const std::vector<double>& e11_targets, int substeps,
+                                      double* worst_f = nullptr) {
   const HardeningTable t{law.table_plastic_strain(), law.table_stress()};
   std::vector<Sample> out;
   PlaneStressState st;
@@ -173,7 +178,8 @@ std::vector<Sample> drive_uniaxial_ps(const PiecewiseLinearJ2& law, const std::v
 // (uniaxial J2: plastic strain (1, -1/2, -1/2) eps_p).
 std::vector<double> uniaxial_targets(const HardeningTable& t, double E) {
   std::vector<double> e;
-  for (std::size_t k = 0; k < t.stress.size(); ++k) e.push_back(t.stress[k] / E + t.plastic_strain[k]);
+  for (std::size_t k = 0; k < t.stress.size(); ++k)
+    e.push_back(t.stress[k] / E + t.plastic_strain[k]);
   return e;
 }
 
@@ -195,7 +201,9 @@ ReadBack read_table_points(const std::vector<Sample>& s, const HardeningTable& t
     REQUIRE(p[j + 1].ep >= ek);
     const double h = p[j + 1].ep - p[j].ep;
     const double v = p[j].s11 + (p[j + 1].s11 - p[j].s11) * (ek - p[j].ep) / h;
-    const double kink = (k == 0 || k + 1 == t.stress.size()) ? 0.0 : std::abs(ref_slope(t, k) - ref_slope(t, k - 1));
+    const double kink = (k == 0 || k + 1 == t.stress.size())
+                            ? 0.0
+                            : std::abs(ref_slope(t, k) - ref_slope(t, k - 1));
     const double tol = kink * h / 4.0 + 1e-7;  // + 1e-7 MPa: round-off of the interpolation
     const double err = std::abs(v - t.stress[k]);
     CHECK(err <= tol);
@@ -212,7 +220,8 @@ ReadBack read_table_points(const std::vector<Sample>& s, const HardeningTable& t
 TEST_CASE("hardening: Table 2 interpolation, last segment extrapolated, bilinear Eh", "[j2]") {
   const PiecewiseLinearJ2 law(paper_plate_material());
   const HardeningTable t = table2_aluminium();
-  for (std::size_t k = 0; k < t.stress.size(); ++k) CHECK(law.yield_stress(t.plastic_strain[k]) == Approx(t.stress[k]).epsilon(1e-14));
+  for (std::size_t k = 0; k < t.stress.size(); ++k)
+    CHECK(law.yield_stress(t.plastic_strain[k]) == Approx(t.stress[k]).epsilon(1e-14));
   // Midpoint of segment 3 by hand: (351.1 + 380.7)/2.
   CHECK(law.yield_stress(0.5 * (0.00752 + 0.01781)) == Approx(365.9).epsilon(1e-14));
   // Beyond the last point: slope of the last segment, 32.8 / 0.02271 MPa.
@@ -222,21 +231,26 @@ TEST_CASE("hardening: Table 2 interpolation, last segment extrapolated, bilinear
   CHECK(law.hardening_modulus(0.5) == Approx(H_last).epsilon(1e-14));
   // Right-hand slope at a kink, first segment at 0.
   CHECK(law.hardening_modulus(0.0) == Approx((315.4 - 276.0) / 0.002405).epsilon(1e-14));
-  CHECK(law.hardening_modulus(0.00426) == Approx((351.1 - 332.8) / (0.00752 - 0.00426)).epsilon(1e-14));
+  CHECK(law.hardening_modulus(0.00426) ==
+        Approx((351.1 - 332.8) / (0.00752 - 0.00426)).epsilon(1e-14));
 
   // Bilinear SIGY/ETAN: Eh = E ETAN / (E - ETAN).
   const PiecewiseLinearJ2 bl(kE, kNu, BilinearHardening{276.0, 1000.0});
   const double Eh = kE * 1000.0 / (kE - 1000.0);
   CHECK(bl.hardening_modulus(0.3) == Approx(Eh).epsilon(1e-14));
   CHECK(bl.yield_stress(0.3) == Approx(276.0 + Eh * 0.3).epsilon(1e-14));
-  const PiecewiseLinearJ2 pp(J2Material{kE, kNu, 2.7e-3, {{0.0}, {250.0}}});  // one point: perfectly plastic
+  const PiecewiseLinearJ2 pp(
+      J2Material{kE, kNu, 2.7e-3, {{0.0}, {250.0}}});  // one point: perfectly plastic
   CHECK(pp.yield_stress(0.7) == 250.0);
   CHECK(pp.hardening_modulus(0.7) == 0.0);
 
   // Inputs the return map cannot honour are rejected.
-  CHECK_THROWS(PiecewiseLinearJ2(J2Material{kE, kNu, 2.7e-3, {{0.0, 0.1}, {300.0, 290.0}}}));  // softening
-  CHECK_THROWS(PiecewiseLinearJ2(J2Material{kE, kNu, 2.7e-3, {{0.0, 0.0}, {300.0, 310.0}}}));  // repeated eps_p
-  CHECK_THROWS(PiecewiseLinearJ2(J2Material{kE, kNu, 2.7e-3, {{0.01, 0.1}, {300.0, 310.0}}}));  // not from 0
+  CHECK_THROWS(
+      PiecewiseLinearJ2(J2Material{kE, kNu, 2.7e-3, {{0.0, 0.1}, {300.0, 290.0}}}));  // softening
+  CHECK_THROWS(PiecewiseLinearJ2(
+      J2Material{kE, kNu, 2.7e-3, {{0.0, 0.0}, {300.0, 310.0}}}));  // repeated eps_p
+  CHECK_THROWS(
+      PiecewiseLinearJ2(J2Material{kE, kNu, 2.7e-3, {{0.01, 0.1}, {300.0, 310.0}}}));  // not from 0
   CHECK_THROWS(PiecewiseLinearJ2(kE, kNu, BilinearHardening{276.0, kE}));
 }
 
@@ -262,8 +276,11 @@ TEST_CASE("3-D uniaxial strain-driven test reproduces Table 2", "[j2][3d][table2
       CHECK(worst <= 1e-8);
       CHECK(worst_ep <= 1e-13);
       CHECK(worst_f <= 1e-10);
-      std::printf("[j2] 3D uniaxial, %3d step(s)/segment: max |s11 - Table2| = %.3g MPa, max |ep - Table2| = %.3g, "
-                  "max yield residual = %.3g\n", sub, worst, worst_ep, worst_f);
+      std::printf(
+          "[j2] 3D uniaxial, %3d step(s)/segment: max |s11 - Table2| = %.3g MPa, max |ep - Table2| "
+          "= %.3g, "
+          "max yield residual = %.3g\n",
+          sub, worst, worst_ep, worst_f);
     }
   }
 
@@ -272,8 +289,10 @@ TEST_CASE("3-D uniaxial strain-driven test reproduces Table 2", "[j2][3d][table2
     const auto s = drive_uniaxial_3d(law, {0.13}, 6500, &worst_f);
     const ReadBack rb = read_table_points(s, t);
     CHECK(worst_f <= 1e-10);
-    std::printf("[j2] 3D uniaxial, de11 = 2e-5: max |s11 - Table2| = %.3g MPa (worst err/bound %.3g), "
-                "max yield residual = %.3g\n", rb.worst_err, rb.worst_ratio, worst_f);
+    std::printf(
+        "[j2] 3D uniaxial, de11 = 2e-5: max |s11 - Table2| = %.3g MPa (worst err/bound %.3g), "
+        "max yield residual = %.3g\n",
+        rb.worst_err, rb.worst_ratio, worst_f);
     // Elastic part: every step before first yield is elastic with s11 = E e11 (< 276).
     for (const auto& x : s) {
       if (x.plastic) break;
@@ -308,8 +327,11 @@ TEST_CASE("plane-stress uniaxial strain-driven test reproduces Table 2", "[j2][p
       CHECK(worst <= 1e-8);
       CHECK(worst_ep <= 1e-13);
       CHECK(worst_f <= 1e-10);
-      std::printf("[j2] PS uniaxial, %3d step(s)/segment: max |s11 - Table2| = %.3g MPa, max |ep - Table2| = %.3g, "
-                  "max |e33 - closed form| = %.3g, max yield residual = %.3g\n", sub, worst, worst_ep, worst_e33, worst_f);
+      std::printf(
+          "[j2] PS uniaxial, %3d step(s)/segment: max |s11 - Table2| = %.3g MPa, max |ep - Table2| "
+          "= %.3g, "
+          "max |e33 - closed form| = %.3g, max yield residual = %.3g\n",
+          sub, worst, worst_ep, worst_e33, worst_f);
     }
   }
 
@@ -318,12 +340,15 @@ TEST_CASE("plane-stress uniaxial strain-driven test reproduces Table 2", "[j2][p
     const auto s = drive_uniaxial_ps(law, {0.13}, 6500, &worst_f);
     const ReadBack rb = read_table_points(s, t);
     CHECK(worst_f <= 1e-10);
-    std::printf("[j2] PS uniaxial, de11 = 2e-5: max |s11 - Table2| = %.3g MPa (worst err/bound %.3g), "
-                "max yield residual = %.3g\n", rb.worst_err, rb.worst_ratio, worst_f);
+    std::printf(
+        "[j2] PS uniaxial, de11 = 2e-5: max |s11 - Table2| = %.3g MPa (worst err/bound %.3g), "
+        "max yield residual = %.3g\n",
+        rb.worst_err, rb.worst_ratio, worst_f);
   }
 }
 
-TEST_CASE("beyond the last Table 2 point the uniaxial curve follows the last segment", "[j2][table2]") {
+TEST_CASE("beyond the last Table 2 point the uniaxial curve follows the last segment",
+          "[j2][table2]") {
   const PiecewiseLinearJ2 law(paper_plate_material());
   const double H_last = (495.0 - 462.2) / (0.08906 - 0.06635);
   for (double ep : {0.1, 0.15, 0.3}) {
@@ -380,15 +405,18 @@ TEST_CASE("equibiaxial plane stress reaches sigma = sigma_y", "[j2][ps]") {
       }
     }
     worst = std::max(worst, std::abs(st.stress[0] - t.stress[k]));
-    worst_e33 = std::max(worst_e33, std::abs(e33 - (-2 * kNu * t.stress[k] / kE - t.plastic_strain[k])));
+    worst_e33 =
+        std::max(worst_e33, std::abs(e33 - (-2 * kNu * t.stress[k] / kE - t.plastic_strain[k])));
     CHECK(st.eps_p == Approx(t.plastic_strain[k]).margin(1e-13));
   }
   CHECK(seen_plastic);
   CHECK(worst <= 1e-8);
   CHECK(worst_e33 <= 1e-13);
   CHECK(worst_f <= 1e-10);
-  std::printf("[j2] PS equibiaxial: max |s - Table2| = %.3g MPa, max |e33 - closed form| = %.3g, "
-              "max yield residual = %.3g\n", worst, worst_e33, worst_f);
+  std::printf(
+      "[j2] PS equibiaxial: max |s - Table2| = %.3g MPa, max |e33 - closed form| = %.3g, "
+      "max yield residual = %.3g\n",
+      worst, worst_e33, worst_f);
 }
 
 TEST_CASE("pure shear yields at tau = sigma_y / sqrt(3)", "[j2][ps][3d]") {
@@ -424,16 +452,19 @@ TEST_CASE("pure shear yields at tau = sigma_y / sqrt(3)", "[j2][ps][3d]") {
   }
   CHECK(worst_ps <= 1e-8);
   CHECK(worst_3d <= 1e-8);
-  std::printf("[j2] pure shear: max |tau - sigma_y/sqrt3| PS = %.3g MPa, 3D = %.3g MPa\n", worst_ps, worst_3d);
+  std::printf("[j2] pure shear: max |tau - sigma_y/sqrt3| PS = %.3g MPa, 3D = %.3g MPa\n", worst_ps,
+              worst_3d);
 }
 
 // Random non-proportional paths: every plastic step lands on the yield surface, every step
 // whose trial state is inside is purely elastic, and the plane-stress return equals the 3-D
 // return with sigma33 = 0 iterated.
-TEST_CASE("random paths: yield surface, elastic steps, plane stress == 3-D with sigma33 = 0", "[j2][random]") {
+TEST_CASE("random paths: yield surface, elastic steps, plane stress == 3-D with sigma33 = 0",
+          "[j2][random]") {
   std::mt19937 rng(20070101);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const HardeningTable convex{{0.0, 0.01, 0.02, 0.05}, {200.0, 210.0, 240.0, 400.0}};  // increasing slopes
+  const HardeningTable convex{{0.0, 0.01, 0.02, 0.05},
+                              {200.0, 210.0, 240.0, 400.0}};  // increasing slopes
   const HardeningTable perfect{{0.0}, {250.0}};
   double worst_f3 = 0.0, worst_fps = 0.0, worst_s = 0.0, worst_ep = 0.0, worst_e33 = 0.0;
   int max_it3 = 0, max_itps = 0, n_plastic = 0, n_elastic = 0;
@@ -447,7 +478,8 @@ TEST_CASE("random paths: yield surface, elastic steps, plane stress == 3-D with 
       for (int step = 0; step < 60; ++step) {
         // Increments up to 3e-3 (several yield strains: crosses kinks), sometimes tiny.
         const double mag = (step % 7 == 3) ? 1e-5 : 3e-3;
-        const V6 d6{mag * u(rng), mag * u(rng), mag * u(rng), mag * u(rng), mag * u(rng), mag * u(rng)};
+        const V6 d6{mag * u(rng), mag * u(rng), mag * u(rng),
+                    mag * u(rng), mag * u(rng), mag * u(rng)};
 
         // 3-D, general increment.
         const J2Result3D r = law.update_3d(s3, d6);
@@ -492,7 +524,8 @@ TEST_CASE("random paths: yield surface, elastic steps, plane stress == 3-D with 
         }
         REQUIRE(std::abs(r3.stress[2]) <= 1e-10);
         const double scale = ref_sigma_y(tab, q.eps_p);
-        worst_s = std::max(worst_s, max_abs(V3{r3.stress[0], r3.stress[1], r3.stress[3]} - q.stress) / scale);
+        worst_s = std::max(
+            worst_s, max_abs(V3{r3.stress[0], r3.stress[1], r3.stress[3]} - q.stress) / scale);
         worst_ep = std::max(worst_ep, std::abs(r3.eps_p - q.eps_p));
         worst_e33 = std::max(worst_e33, std::abs(de[2] - q.deps33));
         ps = q.state();
@@ -510,9 +543,10 @@ TEST_CASE("random paths: yield surface, elastic steps, plane stress == 3-D with 
   CHECK(worst_e33 <= 1e-12);
   CHECK(n_plastic > 1000);
   CHECK(n_elastic > 100);
-  std::printf("[j2] random paths (%d plastic / %d elastic PS steps): yield residual 3D %.3g, PS %.3g; "
-              "PS vs 3D(s33=0): stress %.3g rel, ep %.3g, de33 %.3g; max iterations 3D %d, PS %d\n",
-              n_plastic, n_elastic, worst_f3, worst_fps, worst_s, worst_ep, worst_e33, max_it3, max_itps);
+  std::printf(
+      "[j2] random paths (%d plastic / %d elastic PS steps): yield residual 3D %.3g, PS %.3g; "
+      "PS vs 3D(s33=0): stress %.3g rel, ep %.3g, de33 %.3g; max iterations 3D %d, PS %d\n",
+      n_plastic, n_elastic, worst_f3, worst_fps, worst_s, worst_ep, worst_e33, max_it3, max_itps);
 }
 
 TEST_CASE("elastic unloading from a plastic state is elastic, with the elastic tangent", "[j2]") {
@@ -536,7 +570,8 @@ TEST_CASE("elastic unloading from a plastic state is elastic, with the elastic t
 // 4e-8 of E. Both inside 1e-6. Steps whose end state (or a perturbed
 // one) sits in a different hardening segment are skipped: there the map is only one-sided
 // differentiable.
-TEST_CASE("consistent tangents equal central finite differences of the return maps", "[j2][tangent]") {
+TEST_CASE("consistent tangents equal central finite differences of the return maps",
+          "[j2][tangent]") {
   const PiecewiseLinearJ2 law(paper_plate_material());
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -559,19 +594,22 @@ TEST_CASE("consistent tangents equal central finite differences of the return ma
         dp[j] += h;
         dm[j] -= h;
         const J2Result3D rp = law.update_3d(s0, dp, false), rm = law.update_3d(s0, dm, false);
-        same_seg = same_seg && rp.plastic && rm.plastic && law.segment(rp.eps_p) == law.segment(r.eps_p) &&
+        same_seg = same_seg && rp.plastic && rm.plastic &&
+                   law.segment(rp.eps_p) == law.segment(r.eps_p) &&
                    law.segment(rm.eps_p) == law.segment(r.eps_p);
         fd.col(j) = (rp.stress - rm.stress) / (2 * h);
       }
       if (same_seg) {
         ++n3;
         worst3 = std::max(worst3, max_abs(r.tangent - fd) / max_abs(r.tangent));
-        worst_sym3 = std::max(worst_sym3, max_abs(r.tangent - r.tangent.transpose()) / max_abs(r.tangent));
+        worst_sym3 =
+            std::max(worst_sym3, max_abs(r.tangent - r.tangent.transpose()) / max_abs(r.tangent));
       }
     }
 
     const V3 dir3 = V3{dir[0], dir[1], dir[3]}.normalized();
-    const PlaneStressState p0 = law.update_plane_stress(PlaneStressState{}, pre * dir3, false).state();
+    const PlaneStressState p0 =
+        law.update_plane_stress(PlaneStressState{}, pre * dir3, false).state();
     const V3 d3 = 2e-3 * V3{u(rng), u(rng), u(rng)};
     const PlaneStressResult q = law.update_plane_stress(p0, d3);
     if (q.plastic) {
@@ -581,15 +619,18 @@ TEST_CASE("consistent tangents equal central finite differences of the return ma
         V3 dp = d3, dm = d3;
         dp[j] += h;
         dm[j] -= h;
-        const PlaneStressResult qp = law.update_plane_stress(p0, dp, false), qm = law.update_plane_stress(p0, dm, false);
-        same_seg = same_seg && qp.plastic && qm.plastic && law.segment(qp.eps_p) == law.segment(q.eps_p) &&
+        const PlaneStressResult qp = law.update_plane_stress(p0, dp, false),
+                                qm = law.update_plane_stress(p0, dm, false);
+        same_seg = same_seg && qp.plastic && qm.plastic &&
+                   law.segment(qp.eps_p) == law.segment(q.eps_p) &&
                    law.segment(qm.eps_p) == law.segment(q.eps_p);
         fd.col(j) = (qp.stress - qm.stress) / (2 * h);
       }
       if (same_seg) {
         ++nps;
         worstps = std::max(worstps, max_abs(q.tangent - fd) / max_abs(q.tangent));
-        worst_symps = std::max(worst_symps, max_abs(q.tangent - q.tangent.transpose()) / max_abs(q.tangent));
+        worst_symps =
+            std::max(worst_symps, max_abs(q.tangent - q.tangent.transpose()) / max_abs(q.tangent));
       }
     }
   }
@@ -600,8 +641,10 @@ TEST_CASE("consistent tangents equal central finite differences of the return ma
   // Associative flow: the consistent tangents are symmetric (to round-off).
   CHECK(worst_sym3 <= 1e-13);
   CHECK(worst_symps <= 1e-13);
-  std::printf("[j2] tangent vs central FD (h = 1e-8): 3D %.3g over %d states, PS %.3g over %d states; "
-              "asymmetry 3D %.3g, PS %.3g\n", worst3, n3, worstps, nps, worst_sym3, worst_symps);
+  std::printf(
+      "[j2] tangent vs central FD (h = 1e-8): 3D %.3g over %d states, PS %.3g over %d states; "
+      "asymmetry 3D %.3g, PS %.3g\n",
+      worst3, n3, worstps, nps, worst_sym3, worst_symps);
 }
 
 TEST_CASE("one huge step across every Table 2 kink converges onto the surface", "[j2][robust]") {
@@ -616,7 +659,7 @@ TEST_CASE("one huge step across every Table 2 kink converges onto the surface", 
     const double sy3 = ref_sigma_y(t, r.eps_p);
     CHECK(std::abs(ref_q3(r.stress) - sy3) / sy3 <= 1e-10);
     CHECK(r.iterations <= 30);
-    std::printf("[j2] one step to |e| = %g: iterations PS %d (ep %.4f), 3D %d (ep %.4f)\n", e, q.iterations, q.eps_p,
-                r.iterations, r.eps_p);
+    std::printf("[j2] one step to |e| = %g: iterations PS %d (ep %.4f), 3D %d (ep %.4f)\n", e,
+                q.iterations, q.eps_p, r.iterations, r.eps_p);
   }
 }

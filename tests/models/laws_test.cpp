@@ -66,8 +66,10 @@ template <class Law> Mat6<double> tangent_by_fd(const Law& law, const M3& C, dou
   for (int q = 0; q < 6; ++q) {
     const int k = kVoigtPairs[q][0], l = kVoigtPairs[q][1];
     M3 dC = M3::Zero();
-    if (k == l) dC(k, k) = 2.0;
-    else dC(k, l) = dC(l, k) = 1.0;
+    if (k == l)
+      dC(k, k) = 2.0;
+    else
+      dC(k, l) = dC(l, k) = 1.0;
     const Vec6<double> Sp = to_voigt_stress(law.pk2(C + h * dC));
     const Vec6<double> Sm = to_voigt_stress(law.pk2(C - h * dC));
     D.col(q) = (Sp - Sm) / (2.0 * h);
@@ -134,7 +136,8 @@ TEST_CASE("Cauchy equals J^-1 F S F^T", "[models][laws]") {
 // round-off ~eps |S| / h, both <~1e-9 relative to max|D|; tolerance 1e-6 relative.
 // MAT_027 closed form vs Jet: same function, two exact routes -> round-off, 1e-11 relative
 // (the volumetric terms reach ~1e3 x the shear terms, hence not 1e-14).
-TEST_CASE("Jet tangent equals FD tangent, MAT_027 closed-form tangent equals Jet tangent", "[models][laws]") {
+TEST_CASE("Jet tangent equals FD tangent, MAT_027 closed-form tangent equals Jet tangent",
+          "[models][laws]") {
   const Laws L;
   double worst_fd = 0.0, worst_cf = 0.0;
   auto check_fd = [&](const auto& law) {
@@ -160,7 +163,8 @@ TEST_CASE("Jet tangent equals FD tangent, MAT_027 closed-form tangent equals Jet
       worst_cf = std::max(worst_cf, rel);
       CHECK(rel < 1e-11);
     }
-  std::printf("[laws] Jet vs FD tangent: max rel err %.2e; MAT_027 closed form vs Jet: %.2e\n", worst_fd, worst_cf);
+  std::printf("[laws] Jet vs FD tangent: max rel err %.2e; MAT_027 closed form vs Jet: %.2e\n",
+              worst_fd, worst_cf);
 }
 
 // W(RF) = W(F) and S(RF) = S(F) (C is unchanged in exact arithmetic); the only error is
@@ -194,7 +198,8 @@ TEST_CASE("Objectivity: energy and PK2 invariant under F -> R F", "[models][laws
   std::printf("[laws] objectivity: max rel change %.2e\n", worst);
 }
 
-TEST_CASE("Reference state is stress free and the paper's derived constants (1.2)", "[models][laws]") {
+TEST_CASE("Reference state is stress free and the paper's derived constants (1.2)",
+          "[models][laws]") {
   const Laws L;
   CHECK(max_abs(L.m027_paper.pk2(M3::Identity())) < 1e-13);
   CHECK(max_abs(L.split_paper.pk2(M3::Identity())) < 1e-13);
@@ -242,8 +247,8 @@ TEST_CASE("Small-strain Poisson ratio equals PR, Young's modulus 2G(1+nu)", "[mo
       const auto st = homogeneous_compressible(Mode::uniaxial, law, 1.0 + eps);
       const double nu_eff = -(st.l2 - 1.0) / eps;
       const double E_eff = st.P / eps;
-      std::printf("[laws] nu=%.3f: nu_lin %.12f  nu(eps=1e-6) %.9f  E %.6f (2G(1+nu) = %.6f)\n", nu, nu_lin, nu_eff,
-                  E_eff, 2.0 * 9.4 * (1.0 + nu));
+      std::printf("[laws] nu=%.3f: nu_lin %.12f  nu(eps=1e-6) %.9f  E %.6f (2G(1+nu) = %.6f)\n", nu,
+                  nu_lin, nu_eff, E_eff, 2.0 * 9.4 * (1.0 + nu));
       CHECK(nu_eff == Approx(nu).epsilon(1e-5));
       CHECK(E_eff == Approx(2.0 * 9.4 * (1.0 + nu)).epsilon(1e-5));
     };

@@ -69,13 +69,14 @@ fs::path script(const fs::path& dir, const std::string& name, const std::string&
 
 }  // namespace
 
-TEST_CASE("deck: nodes, C3D8 connectivity in LS-DYNA order, sets, material, step", "[calculix][deck]") {
+TEST_CASE("deck: nodes, C3D8 connectivity in LS-DYNA order, sets, material, step",
+          "[calculix][deck]") {
   const cx::Deck d = one_element_deck();
   // LS-DYNA order of the block hex (mesh.hpp) is ccx's C3D8 order: 1-4 counter-clockwise on the
   // bottom face seen from +z, 5-8 above 1-4 (CalculiX manual, "Eight-node brick element").
   const auto& h = d.hexes[0];
-  const std::array<std::array<double, 3>, 8> expected{{{0, 0, 0}, {2, 0, 0}, {2, 3, 0}, {0, 3, 0},
-                                                       {0, 0, 4}, {2, 0, 4}, {2, 3, 4}, {0, 3, 4}}};
+  const std::array<std::array<double, 3>, 8> expected{
+      {{0, 0, 0}, {2, 0, 0}, {2, 3, 0}, {0, 3, 0}, {0, 0, 4}, {2, 0, 4}, {2, 3, 4}, {0, 3, 4}}};
   for (int a = 0; a < 8; ++a) CHECK(d.coordinates[h[a]] == expected[a]);
 
   const std::string t = cx::deck_text(d);
@@ -102,7 +103,8 @@ TEST_CASE("deck: nodes, C3D8 connectivity in LS-DYNA order, sets, material, step
   CHECK(std::abs(d1 - d.law.D1) <= 5e-13 * d.law.D1);
   CHECK(lines_after(t, "*DENSITY") == std::vector<std::string>{"0.00102"});
   CHECK(t.find("*STEP, NLGEOM, INC=1000\n*STATIC\n0.05, 1., 1.e-06, 0.05\n") != std::string::npos);
-  CHECK(lines_after(t, "*BOUNDARY") == std::vector<std::string>{"BASE, 1, 3, 0.", "TOP, 3, 3, -1.25"});
+  CHECK(lines_after(t, "*BOUNDARY") ==
+        std::vector<std::string>{"BASE, 1, 3, 0.", "TOP, 3, 3, -1.25"});
   CHECK(lines_after(t, "*NODE PRINT, NSET=TOP, TOTALS=ONLY") == std::vector<std::string>{"RF"});
   CHECK(t.substr(t.size() - 10) == "*END STEP\n");
 }
@@ -133,17 +135,26 @@ TEST_CASE("deck: invalid descriptions are refused before anything is written", "
     return d;
   };
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.fixed[0].nset = "NOPE"; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.reaction_output = {"NOPE"}; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets[0].name = "base"; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets[1].name = "BASE"; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets[0].nodes.clear(); })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets[0].nodes.push_back(8); })), cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.reaction_output = {"NOPE"}; })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets[0].name = "base"; })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets[1].name = "BASE"; })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets[0].nodes.clear(); })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets[0].nodes.push_back(8); })),
+                  cx::DeckError);
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.hexes[0][3] = -1; })), cx::DeckError);
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.prescribed[0].dof = 4; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.fixed[0].first_dof = 3, d.fixed[0].last_dof = 1; })), cx::DeckError);
-  // D1 = 0 would silently become ccx's own default (nu = 0.475, manual "Hyperelastic ... materials").
+  CHECK_THROWS_AS(
+      cx::deck_text(bad([](cx::Deck& d) { d.fixed[0].first_dof = 3, d.fixed[0].last_dof = 1; })),
+      cx::DeckError);
+  // D1 = 0 would silently become ccx's own default (nu = 0.475, manual "Hyperelastic ...
+  // materials").
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.law.D1 = 0.0; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.increments.maximum = 0.01; })), cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.increments.maximum = 0.01; })),
+                  cx::DeckError);
   CHECK_NOTHROW(cx::deck_text(one_element_deck()));
 }
 
@@ -178,8 +189,24 @@ cx::Deck platen_deck() {
   d.node_sets = {};
   d.fixed = {};
   d.prescribed = {};
-  d.platens = {{.name = "PB", .z = 0.0, .facing = +1, .x0 = -1, .x1 = 3, .y0 = -1, .y1 = 4, .divisions = 2, .thickness = 0.5},
-               {.name = "PT", .z = 4.0, .facing = -1, .x0 = -1, .x1 = 3, .y0 = -1, .y1 = 4, .divisions = 2, .thickness = 0.5,
+  d.platens = {{.name = "PB",
+                .z = 0.0,
+                .facing = +1,
+                .x0 = -1,
+                .x1 = 3,
+                .y0 = -1,
+                .y1 = 4,
+                .divisions = 2,
+                .thickness = 0.5},
+               {.name = "PT",
+                .z = 4.0,
+                .facing = -1,
+                .x0 = -1,
+                .x1 = 3,
+                .y0 = -1,
+                .y1 = 4,
+                .divisions = 2,
+                .thickness = 0.5,
                 .displacement = -1.25}};
   d.contact = cx::Contact{.penalty = 1e5, .tension = 0.01, .friction = 0.778, .stick_slope = 1e4};
   d.reaction_output = {"PT", "PB"};
@@ -195,7 +222,8 @@ std::vector<double> numbers(const std::string& line) {
 
 }  // namespace
 
-TEST_CASE("deck: rigid platens, exterior slave surface, penalty contact with friction", "[calculix][deck]") {
+TEST_CASE("deck: rigid platens, exterior slave surface, penalty contact with friction",
+          "[calculix][deck]") {
   const cx::Deck d = platen_deck();
   const std::string t = cx::deck_text(d);
   // Platen nodes follow the 8 specimen nodes: 2 layers of 3 x 3, the bottom platen's top layer
@@ -212,32 +240,39 @@ TEST_CASE("deck: rigid platens, exterior slave surface, penalty contact with fri
   const auto eb = lines_after(t, "*ELEMENT, TYPE=C3D8, ELSET=E_PB");
   REQUIRE(eb.size() == 4);
   CHECK(eb[0] == "2, 9, 10, 13, 12, 18, 19, 22, 21");
-  CHECK(lines_after(t, "*ELEMENT, TYPE=C3D8, ELSET=E_PT").at(0).rfind("6, 27, 28, 31, 30,", 0) == 0);
+  CHECK(lines_after(t, "*ELEMENT, TYPE=C3D8, ELSET=E_PT").at(0).rfind("6, 27, 28, 31, 30,", 0) ==
+        0);
   CHECK(lines_after(t, "*SOLID SECTION, ELSET=E_PT, MATERIAL=PLATEN").empty());
   CHECK(t.find("*MATERIAL, NAME=PLATEN\n*ELASTIC\n210000., 0.3\n") != std::string::npos);
   // Slave: the six faces of the one hex; masters: the top (S2) of PB, the bottom (S1) of PT.
   CHECK(lines_after(t, "*SURFACE, NAME=S_EXTERIOR, TYPE=ELEMENT") ==
         std::vector<std::string>{"1, S1", "1, S2", "1, S3", "1, S4", "1, S5", "1, S6"});
-  CHECK(lines_after(t, "*SURFACE, NAME=M_PB, TYPE=ELEMENT") == std::vector<std::string>{"2, S2", "3, S2", "4, S2", "5, S2"});
-  CHECK(lines_after(t, "*SURFACE, NAME=M_PT, TYPE=ELEMENT") == std::vector<std::string>{"6, S1", "7, S1", "8, S1", "9, S1"});
+  CHECK(lines_after(t, "*SURFACE, NAME=M_PB, TYPE=ELEMENT") ==
+        std::vector<std::string>{"2, S2", "3, S2", "4, S2", "5, S2"});
+  CHECK(lines_after(t, "*SURFACE, NAME=M_PT, TYPE=ELEMENT") ==
+        std::vector<std::string>{"6, S1", "7, S1", "8, S1", "9, S1"});
   const auto beh = lines_after(t, "*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR");
   REQUIRE(beh.size() == 1);
   CHECK(numbers(beh[0]) == std::vector<double>{1e5, 0.01, 1e-3});
   const auto fr = lines_after(t, "*FRICTION");
   REQUIRE(fr.size() == 1);
   CHECK(numbers(fr[0]) == std::vector<double>{0.778, 1e4});
-  CHECK(t.find("*SURFACE INTERACTION, NAME=PLATEN_CONTACT\n*SURFACE BEHAVIOR") != std::string::npos);
+  CHECK(t.find("*SURFACE INTERACTION, NAME=PLATEN_CONTACT\n*SURFACE BEHAVIOR") !=
+        std::string::npos);
   CHECK(t.find("*CONTACT PAIR, INTERACTION=PLATEN_CONTACT, TYPE=NODE TO SURFACE\nS_EXTERIOR, M_PB\n"
-               "*CONTACT PAIR, INTERACTION=PLATEN_CONTACT, TYPE=NODE TO SURFACE\nS_EXTERIOR, M_PT\n*STEP") != std::string::npos);
+               "*CONTACT PAIR, INTERACTION=PLATEN_CONTACT, TYPE=NODE TO SURFACE\nS_EXTERIOR, "
+               "M_PT\n*STEP") != std::string::npos);
   // Every platen node: x, y held, z prescribed (ramped).
-  CHECK(lines_after(t, "*BOUNDARY") == std::vector<std::string>{"PB, 1, 2, 0.", "PB, 3, 3, 0.", "PT, 1, 2, 0.", "PT, 3, 3, -1.25"});
+  CHECK(lines_after(t, "*BOUNDARY") == std::vector<std::string>{"PB, 1, 2, 0.", "PB, 3, 3, 0.",
+                                                                "PT, 1, 2, 0.", "PT, 3, 3, -1.25"});
   CHECK(lines_after(t, "*NODE PRINT, NSET=PT, TOTALS=ONLY") == std::vector<std::string>{"RF"});
   // Surface-to-surface: no sigma_inf, c0 on the LINEAR line; frictionless: no *FRICTION.
   cx::Deck s2s = d;
   s2s.contact->type = cx::Contact::Type::surface_to_surface;
   s2s.contact->friction = 0.0;
   const std::string t2 = cx::deck_text(s2s);
-  CHECK(numbers(lines_after(t2, "*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR").at(0)) == std::vector<double>{1e5});
+  CHECK(numbers(lines_after(t2, "*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR").at(0)) ==
+        std::vector<double>{1e5});
   CHECK(t2.find("*FRICTION") == std::string::npos);
   CHECK(t2.find("TYPE=SURFACE TO SURFACE\nS_EXTERIOR, M_PT") != std::string::npos);
   // No contact: platens alone, no surfaces.
@@ -246,7 +281,8 @@ TEST_CASE("deck: rigid platens, exterior slave surface, penalty contact with fri
   CHECK(cx::deck_text(bare).find("*SURFACE") == std::string::npos);
 }
 
-TEST_CASE("deck: symmetry planes hold their nodes in the normal DOF and are no contact slaves", "[calculix][deck]") {
+TEST_CASE("deck: symmetry planes hold their nodes in the normal DOF and are no contact slaves",
+          "[calculix][deck]") {
   // A 2 x 2 x 1 block [0,2] x [0,2] x [0,1] standing for the quarter x >= 0, y >= 0 of a 4 x 4 x 1
   // block: planes x = 0 and y = 0.
   fe::Nodes nodes;
@@ -279,10 +315,14 @@ TEST_CASE("deck: symmetry planes hold their nodes in the normal DOF and are no c
     return b;
   };
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& b) { b.symmetry[0].axis = 0; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& b) { b.symmetry[0].tolerance = 0.0; })), cx::DeckError);
-  CHECK_THROWS_WITH(cx::deck_text(bad([](cx::Deck& b) { b.symmetry[1].coordinate = 0.5; })),
-                    Catch::Contains("symmetry plane 2 (y = 0.5") && Catch::Contains("holds no node"));
-  CHECK_THROWS_WITH(cx::deck_text(bad([&](cx::Deck& b) { b.node_sets = {{"SYM_1", blk.face(fe::Face::zmax)}}; })),
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& b) { b.symmetry[0].tolerance = 0.0; })),
+                  cx::DeckError);
+  CHECK_THROWS_WITH(
+      cx::deck_text(bad([](cx::Deck& b) { b.symmetry[1].coordinate = 0.5; })),
+      Catch::Contains("symmetry plane 2 (y = 0.5") && Catch::Contains("holds no node"));
+  CHECK_THROWS_WITH(cx::deck_text(bad([&](cx::Deck& b) {
+                      b.node_sets = {{"SYM_1", blk.face(fe::Face::zmax)}};
+                    })),
                     Catch::Contains("'SYM_1' is reserved"));
 }
 
@@ -295,21 +335,39 @@ TEST_CASE("deck: invalid platens and contact are refused", "[calculix][deck]") {
   CHECK_NOTHROW(cx::deck_text(platen_deck()));
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[1].name = "PB"; })), cx::DeckError);
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[0].name = "pb"; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets = {{"PB", {0}}}; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets = {{"E_PB", {0}}}; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.node_sets = {{"S_EXTERIOR", {0}}}; })), cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) {
+                    d.node_sets = {{"PB", {0}}};
+                  })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) {
+                    d.node_sets = {{"E_PB", {0}}};
+                  })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) {
+                    d.node_sets = {{"S_EXTERIOR", {0}}};
+                  })),
+                  cx::DeckError);
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[0].facing = 0; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[0].x1 = d.platens[0].x0; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[0].divisions = 0; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[0].thickness = 0.0; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[1].displacement = NAN; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens.clear(), d.reaction_output.clear(); })), cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[0].x1 = d.platens[0].x0; })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[0].divisions = 0; })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[0].thickness = 0.0; })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.platens[1].displacement = NAN; })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(
+      cx::deck_text(bad([](cx::Deck& d) { d.platens.clear(), d.reaction_output.clear(); })),
+      cx::DeckError);
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.contact->penalty = 0.0; })), cx::DeckError);
   // ccx would silently put its own value in place of a zero tension at large clearances.
   CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.contact->tension = 0.0; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.contact->friction = -0.1; })), cx::DeckError);
-  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.contact->stick_slope = 0.0; })), cx::DeckError);
-  CHECK_NOTHROW(cx::deck_text(bad([](cx::Deck& d) { d.contact->friction = 0.0, d.contact->stick_slope = 0.0; })));
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.contact->friction = -0.1; })),
+                  cx::DeckError);
+  CHECK_THROWS_AS(cx::deck_text(bad([](cx::Deck& d) { d.contact->stick_slope = 0.0; })),
+                  cx::DeckError);
+  CHECK_NOTHROW(cx::deck_text(
+      bad([](cx::Deck& d) { d.contact->friction = 0.0, d.contact->stick_slope = 0.0; })));
   CHECK_NOTHROW(cx::deck_text(bad([](cx::Deck& d) {
     d.contact->type = cx::Contact::Type::surface_to_surface, d.contact->tension = 0.0;
   })));
@@ -332,7 +390,8 @@ TEST_CASE("deck: write_deck is atomic and validates first", "[calculix][deck]") 
   CHECK(s2.str() == ss.str());  // the old deck is untouched
 }
 
-TEST_CASE("dat: reaction totals and nodal displacements per increment are parsed", "[calculix][dat]") {
+TEST_CASE("dat: reaction totals and nodal displacements per increment are parsed",
+          "[calculix][dat]") {
   // Verbatim layout of ccx 2.20 *NODE PRINT output (job.dat).
   const std::string dat =
       "\n"
@@ -360,16 +419,20 @@ TEST_CASE("dat: reaction totals and nodal displacements per increment are parsed
   REQUIRE(r.displacements.at("CORNER").at(7).size() == 2);
   CHECK(r.displacements.at("CORNER").at(7)[1].value[1] == -0.2747473);
   CHECK(r.displacements.at("CORNER").at(8).size() == 1);
-  CHECK_THROWS(cx::parse_dat(" total force (fx,fy,fz) for set XMAX and time  0.1E+00\n\n 1.0 2.0\n"));
-  CHECK_THROWS(cx::parse_dat(" total force (fx,fy,fz) for set XMAX and time  abc\n\n 1.0 2.0 3.0\n"));
+  CHECK_THROWS(
+      cx::parse_dat(" total force (fx,fy,fz) for set XMAX and time  0.1E+00\n\n 1.0 2.0\n"));
+  CHECK_THROWS(
+      cx::parse_dat(" total force (fx,fy,fz) for set XMAX and time  abc\n\n 1.0 2.0 3.0\n"));
 }
 
-TEST_CASE("dat: set forces put back what the ties pass to their hosts (RF of TIED_RF)", "[calculix][dat]") {
+TEST_CASE("dat: set forces put back what the ties pass to their hosts (RF of TIED_RF)",
+          "[calculix][dat]") {
   // One hex; node 8 tied to the four xmax nodes (1, 2, 5, 6 in calib's numbering: xmax face of
   // the unit block) with weights 0.1, 0.2, 0.3, 0.4, and node 9 to xmin node 0 and xmax node 1
   // half and half. XMAX's force = its RF total + 1.0 RF_8 + 0.5 RF_9; XMIN's = total + 0.5 RF_9.
   fe::Nodes nodes;
-  const auto blk = fe::add_block(nodes, {.nx = 1, .ny = 1, .nz = 1, .lx = 1.0, .ly = 1.0, .lz = 1.0});
+  const auto blk =
+      fe::add_block(nodes, {.nx = 1, .ny = 1, .nz = 1, .lx = 1.0, .ly = 1.0, .lz = 1.0});
   const fe::NodeSet xmax = blk.face(fe::Face::xmax), xmin = blk.face(fe::Face::xmin);
   REQUIRE(xmax.size() == 4);
   const fe::Index b8 = nodes.add(1.0, 0.5, 0.5), b9 = nodes.add(0.5, 0.0, 0.0);
@@ -377,20 +440,27 @@ TEST_CASE("dat: set forces put back what the ties pass to their hosts (RF of TIE
   d.coordinates = cx::coordinates_of(nodes);
   d.hexes = blk.hexes;
   d.springs = {{"CORD", {{b8, b9}}, 10.0}};
-  d.ties = {{b8, {{xmax[0], 0.1}, {xmax[1], 0.2}, {xmax[2], 0.3}, {xmax[3], 0.4}}}, {b9, {{xmin[0], 0.5}, {xmax[0], 0.5}}}};
+  d.ties = {{b8, {{xmax[0], 0.1}, {xmax[1], 0.2}, {xmax[2], 0.3}, {xmax[3], 0.4}}},
+            {b9, {{xmin[0], 0.5}, {xmax[0], 0.5}}}};
   d.node_sets = {{"XMAX", xmax}, {"XMIN", xmin}};
   d.fixed = {{"XMIN", 1, 3}};
   d.prescribed = {{"XMAX", 1, 0.1}};
   d.reaction_output = {"XMAX", "XMIN"};
   const std::string text = cx::deck_text(d);
-  CHECK(lines_after(text, "*NSET, NSET=TIED_RF") == std::vector<std::string>{std::to_string(b8 + 1) + "," + std::to_string(b9 + 1)});
+  CHECK(lines_after(text, "*NSET, NSET=TIED_RF") ==
+        std::vector<std::string>{std::to_string(b8 + 1) + "," + std::to_string(b9 + 1)});
   const std::string id8 = std::to_string(b8 + 1), id9 = std::to_string(b9 + 1);
   const std::string dat =
-      " total force (fx,fy,fz) for set XMAX and time  0.1000000E+01\n\n  1.000000E+01  0.000000E+00  0.000000E+00\n\n"
-      " total force (fx,fy,fz) for set XMIN and time  0.1000000E+01\n\n -1.000000E+01  0.000000E+00  0.000000E+00\n\n"
+      " total force (fx,fy,fz) for set XMAX and time  0.1000000E+01\n\n  1.000000E+01  "
+      "0.000000E+00  0.000000E+00\n\n"
+      " total force (fx,fy,fz) for set XMIN and time  0.1000000E+01\n\n -1.000000E+01  "
+      "0.000000E+00  0.000000E+00\n\n"
       " forces (fx,fy,fz) for set TIED_RF and time  0.1000000E+01\n\n"
-      "  " + id8 + "  4.000000E+00  1.000000E+00  0.000000E+00\n"
-      "  " + id9 + " -4.000000E+00 -1.000000E+00  0.000000E+00\n";
+      "  " +
+      id8 +
+      "  4.000000E+00  1.000000E+00  0.000000E+00\n"
+      "  " +
+      id9 + " -4.000000E+00 -1.000000E+00  0.000000E+00\n";
   const cx::DatResults r = cx::parse_dat(dat);
   REQUIRE(r.forces.at("TIED_RF").at(b8 + 1).size() == 1);
   const auto f = cx::set_forces(d, r);
@@ -407,7 +477,8 @@ TEST_CASE("dat: set forces put back what the ties pass to their hosts (RF of TIE
   CHECK(cx::set_forces(d, r).at("XMAX")[0].value[0] == 10.0);
 }
 
-TEST_CASE("run: missing, failing, stopping and hanging ccx give clear errors", "[calculix][runner]") {
+TEST_CASE("run: missing, failing, stopping and hanging ccx give clear errors",
+          "[calculix][runner]") {
   TempDir tmp;
   const cx::Deck d = one_element_deck();
   SECTION("missing executable") {
@@ -419,26 +490,34 @@ TEST_CASE("run: missing, failing, stopping and hanging ccx give clear errors", "
     }
   }
   SECTION("*ERROR in the log although the exit status is 0 (ccx 2.20 does that)") {
-    const auto exe = script(tmp.p, "ccx", "echo 'reading deck'\necho ' *ERROR reading *ELEMENT: C3D8H is an unknown element type'\nexit 0\n");
+    const auto exe = script(tmp.p, "ccx",
+                            "echo 'reading deck'\necho ' *ERROR reading *ELEMENT: C3D8H is an "
+                            "unknown element type'\nexit 0\n");
     try {
       cx::run(d, {.ccx = exe});
       FAIL("no error");
     } catch (const cx::RunError& e) {
-      CHECK_THAT(e.what(), Catch::Contains("*ERROR") && Catch::Contains("C3D8H is an unknown element type"));
+      CHECK_THAT(e.what(),
+                 Catch::Contains("*ERROR") && Catch::Contains("C3D8H is an unknown element type"));
     }
   }
   SECTION("non-zero exit, and the environment and arguments ccx sees") {
-    const auto exe = script(tmp.p, "ccx", "echo \"args $* threads $OMP_NUM_THREADS\"; test -f job.inp && echo has-deck; exit 3\n");
+    const auto exe = script(
+        tmp.p, "ccx",
+        "echo \"args $* threads $OMP_NUM_THREADS\"; test -f job.inp && echo has-deck; exit 3\n");
     try {
       cx::run(d, {.ccx = exe, .threads = 3});
       FAIL("no error");
     } catch (const cx::RunError& e) {
-      CHECK_THAT(e.what(), Catch::Contains("status 3") && Catch::Contains("args -i job threads 3") && Catch::Contains("has-deck"));
+      CHECK_THAT(e.what(), Catch::Contains("status 3") &&
+                               Catch::Contains("args -i job threads 3") &&
+                               Catch::Contains("has-deck"));
     }
   }
   SECTION("the step did not reach its end") {
     const auto exe = script(tmp.p, "ccx",
-                            "printf ' total force (fx,fy,fz) for set TOP and time  0.4000000E+00\\n\\n 1.0 2.0 3.0\\n' > job.dat\n");
+                            "printf ' total force (fx,fy,fz) for set TOP and time  "
+                            "0.4000000E+00\\n\\n 1.0 2.0 3.0\\n' > job.dat\n");
     try {
       cx::run(d, {.ccx = exe});
       FAIL("no error");
@@ -449,7 +528,8 @@ TEST_CASE("run: missing, failing, stopping and hanging ccx give clear errors", "
   SECTION("accept_incomplete: an early stop with totals is returned, not thrown") {
     // What ccx 2.20 does when contact stops converging: *ERROR, exit 201, partial job.dat.
     const auto exe = script(tmp.p, "ccx",
-                            "printf ' total force (fx,fy,fz) for set TOP and time  0.4000000E+00\\n\\n 1.0 2.0 3.0\\n' > job.dat\n"
+                            "printf ' total force (fx,fy,fz) for set TOP and time  "
+                            "0.4000000E+00\\n\\n 1.0 2.0 3.0\\n' > job.dat\n"
                             "echo ' *ERROR: increment size smaller than minimum'\nexit 201\n");
     CHECK_THROWS_AS(cx::run(d, {.ccx = exe}), cx::RunError);
     const cx::RunResult r = cx::run(d, {.ccx = exe, .accept_incomplete = true});
@@ -462,7 +542,8 @@ TEST_CASE("run: missing, failing, stopping and hanging ccx give clear errors", "
   }
   SECTION("a complete run is parsed, and keep_dir keeps the files") {
     const auto exe = script(tmp.p, "ccx",
-                            "printf ' total force (fx,fy,fz) for set TOP and time  0.1000000E+01\\n\\n 1.0 2.0 -3.5\\n' > job.dat\n");
+                            "printf ' total force (fx,fy,fz) for set TOP and time  "
+                            "0.1000000E+01\\n\\n 1.0 2.0 -3.5\\n' > job.dat\n");
     const cx::RunResult r = cx::run(d, {.ccx = exe, .keep_dir = tmp.p / "kept"});
     CHECK(r.final_time == 1.0);
     CHECK(r.completed);

@@ -25,7 +25,8 @@ namespace {
 
 constexpr double kE = 250.0, kCA = 2.6, kAngle = 22.0 * std::numbers::pi / 180.0;
 // Deformation gradient at the end of the step (row-major); the step ramps u linearly in time.
-constexpr std::array<std::array<double, 3>, 3> kF{{{1.3, 0.15, 0.0}, {0.0, 0.85, 0.0}, {0.0, 0.0, 0.95}}};
+constexpr std::array<std::array<double, 3>, 3> kF{
+    {{1.3, 0.15, 0.0}, {0.0, 0.85, 0.0}, {0.0, 0.0, 0.95}}};
 
 struct TwoHexCord {
   fe::Nodes nodes;
@@ -48,7 +49,8 @@ TwoHexCord two_hex_cord() {
 std::array<std::array<double, 3>, 3> F_at(double t) {
   std::array<std::array<double, 3>, 3> F{};
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) F[i][j] = (i == j ? 1.0 : 0.0) + t * (kF[i][j] - (i == j ? 1.0 : 0.0));
+    for (int j = 0; j < 3; ++j)
+      F[i][j] = (i == j ? 1.0 : 0.0) + t * (kF[i][j] - (i == j ? 1.0 : 0.0));
   return F;
 }
 
@@ -73,7 +75,8 @@ cx::Deck deck(const TwoHexCord& m, bool with_cord) {
   if (with_cord) {
     cx::SpringGroup g;
     g.elset = "CORD";
-    for (std::size_t k = 0; k + 1 < m.cord.size(); ++k) g.ends.push_back({m.cord[k], m.cord[k + 1]});
+    for (std::size_t k = 0; k + 1 < m.cord.size(); ++k)
+      g.ends.push_back({m.cord[k], m.cord[k + 1]});
     const double L0 = 0.5 / std::cos(kAngle);
     g.stiffness = kE * kCA / L0;
     d.springs = {g};
@@ -109,8 +112,10 @@ cx::Deck deck(const TwoHexCord& m, bool with_cord) {
 
 }  // namespace
 
-TEST_CASE("ccx: an embedded cord under homogeneous deformation loads the grip with E CA (lambda - 1) F a0 / lambda",
-          "[calculix][embedded]") {
+TEST_CASE(
+    "ccx: an embedded cord under homogeneous deformation loads the grip with E CA (lambda - 1) F "
+    "a0 / lambda",
+    "[calculix][embedded]") {
   const auto exe = calib::test::ccx::ccx_or_skip();
   if (!exe) return;
   const TwoHexCord m = two_hex_cord();
@@ -141,9 +146,12 @@ TEST_CASE("ccx: an embedded cord under homogeneous deformation loads the grip wi
       // what its *EQUATION passes on, calculix.hpp), the defect set_forces() corrects.
       CHECK(grip_raw[i].value[d] == Approx(rubber[i].value[d]).margin(1e-5 * Fn));
     }
-    std::printf("t %.2f: cord force (%.4f, %.4f, %.4f) N closed form (%.4f, %.4f, %.4f); ccx's own RF total %.4f of %.4f N in x\n",
-                grip[i].time, grip[i].value[0] - rubber[i].value[0], grip[i].value[1] - rubber[i].value[1],
-                grip[i].value[2] - rubber[i].value[2], Fc[0], Fc[1], Fc[2], grip_raw[i].value[0], grip[i].value[0]);
+    std::printf(
+        "t %.2f: cord force (%.4f, %.4f, %.4f) N closed form (%.4f, %.4f, %.4f); ccx's own RF "
+        "total %.4f of %.4f N in x\n",
+        grip[i].time, grip[i].value[0] - rubber[i].value[0], grip[i].value[1] - rubber[i].value[1],
+        grip[i].value[2] - rubber[i].value[2], Fc[0], Fc[1], Fc[2], grip_raw[i].value[0],
+        grip[i].value[0]);
   }
   CHECK(cord_force(1.0)[0] > 150.0);  // the case is not trivial: lambda_c = 1.30 at the end
 }

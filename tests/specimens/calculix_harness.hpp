@@ -29,21 +29,26 @@ namespace cx = calib::specimens::calculix;
 inline std::optional<std::filesystem::path> ccx_or_skip() {
   auto exe = cx::find_ccx();
   if (!exe) {
-    if (std::getenv("CALIB_REQUIRE_CCX")) FAIL("ccx not found on PATH (or $CALIB_CCX) and CALIB_REQUIRE_CCX is set");
-    std::printf("CALIB_SKIP: CalculiX ccx is not installed (apt-get install calculix-ccx); cross-check not run\n");
+    if (std::getenv("CALIB_REQUIRE_CCX"))
+      FAIL("ccx not found on PATH (or $CALIB_CCX) and CALIB_REQUIRE_CCX is set");
+    std::printf(
+        "CALIB_SKIP: CalculiX ccx is not installed (apt-get install calculix-ccx); cross-check not "
+        "run\n");
   }
   return exe;
 }
 
 struct Curve {
-  std::vector<double> u, F;  // displacement of the loaded set (mm), its reaction (N), same sign convention
+  std::vector<double> u,
+      F;  // displacement of the loaded set (mm), its reaction (N), same sign convention
 };
 
 // One load case, solver-neutral. DOF masks use calib's kDofX/Y/Z bits.
 struct Problem {
   fe::Nodes nodes;
   fe::HexConnectivity hexes;
-  models::MooneyRivlinSplit<double> law = models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495);
+  models::MooneyRivlinSplit<double> law =
+      models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495);
   double density = 1.02e-3;
   std::vector<std::pair<fe::NodeSet, unsigned>> fixed;  // held at zero displacement
   fe::NodeSet loaded;                                   // moved by `displacement` along `dof`
@@ -81,7 +86,8 @@ struct CcxCurve {
 };
 
 // u(t) = displacement * t: ramp amplitude of a *STATIC step (CalculiX manual, "Loading").
-inline CcxCurve run_ccx(const Problem& p, const std::filesystem::path& exe, cx::Element element, double max_increment) {
+inline CcxCurve run_ccx(const Problem& p, const std::filesystem::path& exe, cx::Element element,
+                        double max_increment) {
   const cx::RunResult r = cx::run(to_deck(p, element, max_increment), {.ccx = exe, .threads = 2});
   CcxCurve c;
   c.wall_seconds = r.wall_seconds;
@@ -104,7 +110,8 @@ struct ExplicitCurve {
 // Reaction = force the prescribed motion exerts on the model (model.hpp), the same quantity
 // as ccx's RF on the loaded set. Bulk viscosity off: it only acts in dynamics and would bias
 // a quasi-static comparison in compression.
-inline ExplicitCurve run_explicit(const Problem& p, double speed, double t_ramp, int samples = 200) {
+inline ExplicitCurve run_explicit(const Problem& p, double speed, double t_ramp,
+                                  int samples = 200) {
   fe::Model model;
   model.nodes() = p.nodes;
   model.add_hexes("rubber", p.hexes, p.law, p.density, fe::BulkViscosity{0.0, 0.0});
@@ -152,7 +159,8 @@ struct Submesh {
   fe::HexConnectivity hexes;
 };
 template <class Keep>
-Submesh submesh(const std::vector<std::array<double, 3>>& X, const fe::HexConnectivity& hexes, Keep keep) {
+Submesh submesh(const std::vector<std::array<double, 3>>& X, const fe::HexConnectivity& hexes,
+                Keep keep) {
   std::vector<fe::Index> renumber(X.size(), -1);
   Submesh out;
   for (const auto& h : hexes) {
@@ -164,7 +172,8 @@ Submesh submesh(const std::vector<std::array<double, 3>>& X, const fe::HexConnec
     for (fe::Index n : h) renumber[static_cast<std::size_t>(n)] = 0;
   }
   for (std::size_t i = 0; i < X.size(); ++i)
-    if (renumber[i] == 0) renumber[i] = static_cast<fe::Index>(out.coordinates.size()), out.coordinates.push_back(X[i]);
+    if (renumber[i] == 0)
+      renumber[i] = static_cast<fe::Index>(out.coordinates.size()), out.coordinates.push_back(X[i]);
   for (auto& h : out.hexes)
     for (fe::Index& n : h) n = renumber[static_cast<std::size_t>(n)];
   return out;

@@ -18,15 +18,15 @@ namespace cx = calib::specimens::calculix;
 namespace {
 
 struct HomResult {
-  double max_P_err = 0.0;    // max |P/P_law - 1|
-  double max_J_err = 0.0;    // max |(J-1)/(J_law-1) - 1|
-  double max_u_err = 0.0;    // max |u_probe - lambda_ramp| (displacement ramp check), mm
+  double max_P_err = 0.0;  // max |P/P_law - 1|
+  double max_J_err = 0.0;  // max |(J-1)/(J_law-1) - 1|
+  double max_u_err = 0.0;  // max |u_probe - lambda_ramp| (displacement ramp check), mm
   int samples = 0;
   double wall = 0.0;
 };
 
-HomResult run_homogeneous(const std::filesystem::path& exe, int nx, int ny, int nz, double lam_end, double nu,
-                          cx::Element element) {
+HomResult run_homogeneous(const std::filesystem::path& exe, int nx, int ny, int nz, double lam_end,
+                          double nu, cx::Element element) {
   const double L = 2.0, W = 2.0, H = 1.5;
   fe::Nodes nodes;
   const auto blk = fe::add_block(nodes, {.nx = nx, .ny = ny, .nz = nz, .lx = L, .ly = W, .lz = H});
@@ -35,9 +35,12 @@ HomResult run_homogeneous(const std::filesystem::path& exe, int nx, int ny, int 
   d.hexes = blk.hexes;
   d.element = element;
   d.law = models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, nu);
-  const fe::Index corner = blk.node(nx, ny, nz);  // on xmax, ymax, zmax: u = (u1, u2, u3) of the state
-  d.node_sets = {{"XMIN", blk.face(fe::Face::xmin)}, {"YMIN", blk.face(fe::Face::ymin)},
-                 {"ZMIN", blk.face(fe::Face::zmin)}, {"XMAX", blk.face(fe::Face::xmax)},
+  const fe::Index corner =
+      blk.node(nx, ny, nz);  // on xmax, ymax, zmax: u = (u1, u2, u3) of the state
+  d.node_sets = {{"XMIN", blk.face(fe::Face::xmin)},
+                 {"YMIN", blk.face(fe::Face::ymin)},
+                 {"ZMIN", blk.face(fe::Face::zmin)},
+                 {"XMAX", blk.face(fe::Face::xmax)},
                  {"CORNER", {corner}}};
   d.fixed = {{"XMIN", 1, 1}, {"YMIN", 2, 2}, {"ZMIN", 3, 3}};
   d.prescribed = {{"XMAX", 1, (lam_end - 1.0) * L}};
@@ -54,7 +57,8 @@ HomResult run_homogeneous(const std::filesystem::path& exe, int nx, int ny, int 
     REQUIRE(uc[i].time == rf[i].time);
     const double lam = 1.0 + uc[i].value[0] / L;
     // The prescribed value is ramped linearly in step time (CalculiX manual, "Loading").
-    res.max_u_err = std::max(res.max_u_err, std::abs(uc[i].value[0] - rf[i].time * (lam_end - 1.0) * L));
+    res.max_u_err =
+        std::max(res.max_u_err, std::abs(uc[i].value[0] - rf[i].time * (lam_end - 1.0) * L));
     const double l2 = 1.0 + uc[i].value[1] / W, l3 = 1.0 + uc[i].value[2] / H;
     const auto st = models::homogeneous_compressible(models::Mode::uniaxial, d.law, lam);
     const double P = rf[i].value[0] / (W * H);
@@ -63,31 +67,37 @@ HomResult run_homogeneous(const std::filesystem::path& exe, int nx, int ny, int 
     res.max_J_err = std::max(res.max_J_err, std::abs((J - 1.0) / (J_law - 1.0) - 1.0));
     ++res.samples;
     if (std::getenv("CALIB_TEST_VERBOSE"))
-      std::printf("  lam %.4f P %.6f P_law %.6f l2 %.6f l3 %.6f l_law %.6f J-1 %.4e J_law-1 %.4e\n", lam, P, st.P, l2, l3,
-                  st.l2, J - 1.0, J_law - 1.0);
+      std::printf("  lam %.4f P %.6f P_law %.6f l2 %.6f l3 %.6f l_law %.6f J-1 %.4e J_law-1 %.4e\n",
+                  lam, P, st.P, l2, l3, st.l2, J - 1.0, J_law - 1.0);
   }
   return res;
 }
 
 }  // namespace
 
-TEST_CASE("ccx: one element and a block in homogeneous uniaxial stress follow the split-MR closed form",
-          "[calculix][homogeneous]") {
+TEST_CASE(
+    "ccx: one element and a block in homogeneous uniaxial stress follow the split-MR closed form",
+    "[calculix][homogeneous]") {
   const auto exe = test::ccx::ccx_or_skip();
   if (!exe) return;
-  struct Case { int nx, ny, nz; double lam, nu; cx::Element el; };
+  struct Case {
+    int nx, ny, nz;
+    double lam, nu;
+    cx::Element el;
+  };
   const Case cases[] = {
       {1, 1, 1, 2.0, 0.495, cx::Element::C3D8},  {1, 1, 1, 2.0, 0.495, cx::Element::C3D8I},
       {1, 1, 1, 2.0, 0.495, cx::Element::C3D8R}, {1, 1, 1, 0.5, 0.495, cx::Element::C3D8I},
       {1, 1, 1, 2.0, 0.45, cx::Element::C3D8I},  {4, 3, 2, 2.0, 0.495, cx::Element::C3D8I},
-      {4, 3, 2, 0.5, 0.495, cx::Element::C3D8I},  {4, 3, 2, 2.0, 0.45, cx::Element::C3D8},
+      {4, 3, 2, 0.5, 0.495, cx::Element::C3D8I}, {4, 3, 2, 2.0, 0.45, cx::Element::C3D8},
   };
   for (const Case& c : cases) {
     const HomResult r = run_homogeneous(*exe, c.nx, c.ny, c.nz, c.lam, c.nu, c.el);
-    std::printf("ccx homogeneous %s %dx%dx%d to %.1f nu %.3f: %d increments, max |P/P_law-1| %.2e, "
-                "max |(J-1)/(J_law-1)-1| %.2e, ramp error %.1e mm, ccx %.2f s\n",
-                std::string(cx::to_string(c.el)).c_str(), c.nx, c.ny, c.nz, c.lam, c.nu, r.samples, r.max_P_err,
-                r.max_J_err, r.max_u_err, r.wall);
+    std::printf(
+        "ccx homogeneous %s %dx%dx%d to %.1f nu %.3f: %d increments, max |P/P_law-1| %.2e, "
+        "max |(J-1)/(J_law-1)-1| %.2e, ramp error %.1e mm, ccx %.2f s\n",
+        std::string(cx::to_string(c.el)).c_str(), c.nx, c.ny, c.nz, c.lam, c.nu, r.samples,
+        r.max_P_err, r.max_J_err, r.max_u_err, r.wall);
     CHECK(r.samples >= 10);
     CHECK(r.max_u_err < 1e-6);
     CHECK(r.max_P_err < 1e-4);  // measured 2e-6: the 7 digits ccx prints

@@ -32,8 +32,9 @@ models::MaterialSet rubber_only() {
 
 }  // namespace
 
-TEST_CASE("tension_y rubber only: specimens::simulate vs ccx C3D8I within 2 % of peak stress to 110 %",
-          "[calculix][specimens][validation]") {
+TEST_CASE(
+    "tension_y rubber only: specimens::simulate vs ccx C3D8I within 2 % of peak stress to 110 %",
+    "[calculix][specimens][validation]") {
   const auto exe = ccx_or_skip();
   if (!exe) return;
   sp::Setup setup = sp::Setup::fast(sp::Test::tension_y);
@@ -62,16 +63,19 @@ TEST_CASE("tension_y rubber only: specimens::simulate vs ccx C3D8I within 2 % of
   }
   // Equilibrium of the ccx solution: both grips carry the same force.
   const auto& sup = r.reactions("SUPPORT");
-  CHECK(std::abs(sup.back().value[1] + r.reactions("LOAD").back().value[1]) < 1e-3 * std::abs(sup.back().value[1]));
+  CHECK(std::abs(sup.back().value[1] + r.reactions("LOAD").back().value[1]) <
+        1e-3 * std::abs(sup.back().value[1]));
 
   const sp::Result res = sp::simulate(mat, setup);
   Curve cal{res.curve.column("strain").values, res.curve.column("stress").values};
   const Comparison c = compare(ref, cal);
   print_curves("tension_y", ref, cal);
-  std::printf("tension_y rubber only: calib vs ccx C3D8I: max |d sigma| = %.3f %% of peak %.4f MPa at strain %.3f "
-              "(%d points); calib %ld steps %.1f s KE/IE %.2e; ccx %.1f s (%zu increments, %zu hexes)\n",
-              100 * c.max_diff_of_peak, c.peak, c.at_u, c.points, res.stats.steps, res.stats.wall_seconds,
-              res.stats.kinetic_internal_max, r.wall_seconds, r.reactions("LOAD").size(), p.hexes.size());
+  std::printf(
+      "tension_y rubber only: calib vs ccx C3D8I: max |d sigma| = %.3f %% of peak %.4f MPa at "
+      "strain %.3f "
+      "(%d points); calib %ld steps %.1f s KE/IE %.2e; ccx %.1f s (%zu increments, %zu hexes)\n",
+      100 * c.max_diff_of_peak, c.peak, c.at_u, c.points, res.stats.steps, res.stats.wall_seconds,
+      res.stats.kinetic_internal_max, r.wall_seconds, r.reactions("LOAD").size(), p.hexes.size());
   CHECK(c.points >= 15);
   CHECK(cal.u.back() >= 0.99 * setup.max_strain);
   CHECK(res.stats.kinetic_internal_max < 0.01);
@@ -96,8 +100,10 @@ TEST_CASE("tension_y rubber only: specimens::simulate vs ccx C3D8I within 2 % of
 // deck error; the bonded edges make the force mesh-sensitive and calib's F-bar hex is the
 // stiffer of the two on this coarse mesh (the bonded block above converges toward C3D8R under
 // refinement). The Done-when 2 % for the prism needs a finer prism mesh, not a looser tolerance.
-TEST_CASE("expected to fail: prism rubber only with bonded platens: calib vs ccx C3D8R within 2 % of peak stress to 30 %",
-          "[calculix][specimens][long][!shouldfail]") {
+TEST_CASE(
+    "expected to fail: prism rubber only with bonded platens: calib vs ccx C3D8R within 2 % of "
+    "peak stress to 30 %",
+    "[calculix][specimens][long][!shouldfail]") {
   const auto exe = ccx_or_skip();
   if (!exe) return;
   sp::Setup setup = sp::Setup::fast(sp::Test::compression_prism);
@@ -112,8 +118,8 @@ TEST_CASE("expected to fail: prism rubber only with bonded platens: calib vs ccx
   p.hexes = b.rubber->connectivity();
   p.law = models::MooneyRivlinSplit<double>::from_nu(mat.A1, mat.A2, mat.nu);
   p.density = b.rubber->density();
-  p.fixed = {{b.support_nodes, fe::kDofAll}};   // bonded to the support
-  p.loaded = b.load_nodes;                      // bonded to the platen
+  p.fixed = {{b.support_nodes, fe::kDofAll}};  // bonded to the support
+  p.loaded = b.load_nodes;                     // bonded to the platen
   p.dof = 2;
   p.displacement = -strain * b.gauge_length;
   p.loaded_fixed = fe::kDofX | fe::kDofY;
@@ -132,10 +138,14 @@ TEST_CASE("expected to fail: prism rubber only with bonded platens: calib vs ccx
     const Comparison c = compare(ref_s, cal_s);
     const Relative rel = compare_relative(ref_s, cal_s);
     print_curves("prism", ref_s, cal_s);
-    std::printf("prism bonded rubber only: %scalib vs ccx %s: max |d sigma| = %.3f %% of peak %.4f MPa at strain %.3f "
-                "(%d points), pointwise %+.2f %% at strain %.3f; calib %ld steps %.1f s KE/IE %.2e; ccx %.1f s (%zu hexes)\n",
-                checked ? "" : "(info) ", std::string(cx::to_string(el)).c_str(), 100 * c.max_diff_of_peak, c.peak, c.at_u,
-                c.points, 100 * rel.max_rel, rel.at_u, ex.steps, ex.wall_seconds, ex.max_ke_ratio, ref.wall_seconds, p.hexes.size());
+    std::printf(
+        "prism bonded rubber only: %scalib vs ccx %s: max |d sigma| = %.3f %% of peak %.4f MPa at "
+        "strain %.3f "
+        "(%d points), pointwise %+.2f %% at strain %.3f; calib %ld steps %.1f s KE/IE %.2e; ccx "
+        "%.1f s (%zu hexes)\n",
+        checked ? "" : "(info) ", std::string(cx::to_string(el)).c_str(), 100 * c.max_diff_of_peak,
+        c.peak, c.at_u, c.points, 100 * rel.max_rel, rel.at_u, ex.steps, ex.wall_seconds,
+        ex.max_ke_ratio, ref.wall_seconds, p.hexes.size());
     if (!checked) continue;
     CHECK(c.points >= 15);
     CHECK(ex.max_ke_ratio < 0.01);
@@ -172,9 +182,10 @@ TEST_CASE("expected to fail: prism rubber only with bonded platens: calib vs ccx
 // once the elements are halved. The other ccx bricks on the paper mesh are further off, not
 // closer (one thread each): C3D8I 24.7 % of its peak to 30 % strain and its Newton
 // stops at 30.7 % (93 s); C3D8 22.8 % to 30 % (volumetric locking at nu 0.495), stopping at
-// 50.8 % (111 s). C3D8R is the ccx element that follows calib's F-bar hex here. The paper-mesh case keeps the 2 % and is KNOWN TO FAIL (a
-// statement about the paper mesh's discretisation error, not a deck error); the halved case is
-// the Done-when check. Both are [validation]: ~16 min for the halved case on one core.
+// 50.8 % (111 s). C3D8R is the ccx element that follows calib's F-bar hex here. The paper-mesh case
+// keeps the 2 % and is KNOWN TO FAIL (a statement about the paper mesh's discretisation error, not
+// a deck error); the halved case is the Done-when check. Both are [validation]: ~16 min for the
+// halved case on one core.
 namespace {
 
 struct FrictionalPrism {
@@ -216,9 +227,16 @@ FrictionalPrism frictional_prism(int refine, bool quarter, double max_strain = 0
   // quarter's platens reach 2 mm past the symmetry planes, so that the slave nodes on the cut
   // faces are inside the master surface, not on its edge.
   const double m = 10.0;
-  cx::Platen bottom{.name = "BOTTOM", .z = 0.0, .facing = +1, .x0 = -m, .x1 = setup.lx + m, .y0 = -m, .y1 = setup.ly + m};
+  cx::Platen bottom{.name = "BOTTOM",
+                    .z = 0.0,
+                    .facing = +1,
+                    .x0 = -m,
+                    .x1 = setup.lx + m,
+                    .y0 = -m,
+                    .y1 = setup.ly + m};
   if (quarter) {
-    const auto q = submesh(deck.coordinates, deck.hexes, [&](const std::array<double, 3>& c) { return c[0] > xc && c[1] > yc; });
+    const auto q = submesh(deck.coordinates, deck.hexes,
+                           [&](const std::array<double, 3>& c) { return c[0] > xc && c[1] > yc; });
     REQUIRE(4 * q.hexes.size() == deck.hexes.size());  // the mid-planes are element faces
     deck.coordinates = q.coordinates;
     deck.hexes = q.hexes;
@@ -232,14 +250,16 @@ FrictionalPrism frictional_prism(int refine, bool quarter, double max_strain = 0
   cx::Platen top = bottom;
   top.name = "TOP", top.z = setup.lz, top.facing = -1, top.displacement = -d;
   deck.platens = {bottom, top};
-  deck.contact = cx::Contact{.penalty = 1e5, .tension = 1e-2, .friction = setup.friction, .stick_slope = 1e4};
+  deck.contact =
+      cx::Contact{.penalty = 1e5, .tension = 1e-2, .friction = setup.friction, .stick_slope = 1e4};
   deck.reaction_output = {"TOP", "BOTTOM"};
   // 0.02 of the step: 1.5 % strain to 75 %; a run stopped at max_strain takes 0.04 (1.2 % to 30 %).
   deck.increments.initial = deck.increments.maximum = max_strain > 0 ? 0.04 : 0.02;
   deck.increments.minimum = 1e-6;
   deck.increments.max_increments = 2000;
   const double timeout = refine > 1 && !quarter ? 7200.0 : 1800.0;
-  const cx::RunResult r = cx::run(deck, {.ccx = *exe, .threads = 1, .timeout_seconds = timeout, .accept_incomplete = true});
+  const cx::RunResult r = cx::run(
+      deck, {.ccx = *exe, .threads = 1, .timeout_seconds = timeout, .accept_incomplete = true});
   const double parts = quarter ? 4.0 : 1.0;
   Curve ref;  // nominal strain, nominal stress (compression > 0); u(t) = d t / period
   for (const auto& s : r.reactions("TOP")) {
@@ -248,7 +268,8 @@ FrictionalPrism frictional_prism(int refine, bool quarter, double max_strain = 0
   }
   REQUIRE(!ref.u.empty());
   const auto& sup = r.reactions("BOTTOM");
-  CHECK(std::abs(sup.back().value[2] + r.reactions("TOP").back().value[2]) < 1e-3 * std::abs(sup.back().value[2]));
+  CHECK(std::abs(sup.back().value[2] + r.reactions("TOP").back().value[2]) <
+        1e-3 * std::abs(sup.back().value[2]));
 
   const sp::Result res = sp::simulate(mat, setup);
   Curve cal{res.curve.column("strain").values, res.curve.column("stress").values};
@@ -261,16 +282,23 @@ FrictionalPrism frictional_prism(int refine, bool quarter, double max_strain = 0
   out.pointwise = compare_relative(ref, cal, kPointwiseFloor);
   print_curves("prism friction", ref, cal);
   const Comparison& c = out.all;
-  std::printf("prism frictional rubber only (refined %d%s): calib vs ccx C3D8R: max |d sigma| = %.3f %% of peak %.4f MPa at strain %.3f "
-              "(%d points, ccx %s at strain %.3f); to 30 %%: %.3f %% of its peak %.4f MPa at %.3f; calib %ld steps %.1f s "
-              "KE/IE %.2e; ccx %.1f s (%zu increments, %zu hexes)\n",
-              refine, quarter ? ", ccx on the quarter by symmetry" : "", 100 * c.max_diff_of_peak, c.peak, c.at_u, c.points,
-              r.completed ? "completed" : "stopped", ref.u.back(), 100 * out.to30.max_diff_of_peak, out.to30.peak, out.to30.at_u,
-              res.stats.steps, res.stats.wall_seconds, res.stats.kinetic_internal_max, r.wall_seconds, r.reactions("TOP").size(),
-              deck.hexes.size());
-  std::printf("prism frictional rubber only (refined %d): pointwise calib / ccx - 1: %+.2f %% at strain %.3f (%d points "
-              "above %.1f MPa)\n",
-              refine, 100 * out.pointwise.max_rel, out.pointwise.at_u, out.pointwise.points, kPointwiseFloor);
+  std::printf(
+      "prism frictional rubber only (refined %d%s): calib vs ccx C3D8R: max |d sigma| = %.3f %% of "
+      "peak %.4f MPa at strain %.3f "
+      "(%d points, ccx %s at strain %.3f); to 30 %%: %.3f %% of its peak %.4f MPa at %.3f; calib "
+      "%ld steps %.1f s "
+      "KE/IE %.2e; ccx %.1f s (%zu increments, %zu hexes)\n",
+      refine, quarter ? ", ccx on the quarter by symmetry" : "", 100 * c.max_diff_of_peak, c.peak,
+      c.at_u, c.points, r.completed ? "completed" : "stopped", ref.u.back(),
+      100 * out.to30.max_diff_of_peak, out.to30.peak, out.to30.at_u, res.stats.steps,
+      res.stats.wall_seconds, res.stats.kinetic_internal_max, r.wall_seconds,
+      r.reactions("TOP").size(), deck.hexes.size());
+  std::printf(
+      "prism frictional rubber only (refined %d): pointwise calib / ccx - 1: %+.2f %% at strain "
+      "%.3f (%d points "
+      "above %.1f MPa)\n",
+      refine, 100 * out.pointwise.max_rel, out.pointwise.at_u, out.pointwise.points,
+      kPointwiseFloor);
   CHECK(c.points >= 15);
   CHECK(res.stats.kinetic_internal_max < 0.01);
   return out;
@@ -286,16 +314,20 @@ FrictionalPrism frictional_prism(int refine, bool quarter, double max_strain = 0
 // calib is above ccx: 3.92 % of the 22.39 MPa peak and +4.21 % pointwise, both at 28.8 %
 // (ccx 75 s, calib 5 s on a loaded 2-core machine: [long]); with 0.6 % increments +4.48 % at
 // 29.4 %; the pointwise difference passes 2 % between 22.2 % (+1.91 %) and 22.8 % (+2.08 %).
-TEST_CASE("expected to fail: prism rubber only with friction 0.778 on the paper mesh: simulate vs ccx C3D8R within 2 % of peak",
-          "[calculix][specimens][validation][!shouldfail]") {
+TEST_CASE(
+    "expected to fail: prism rubber only with friction 0.778 on the paper mesh: simulate vs ccx "
+    "C3D8R within 2 % of peak",
+    "[calculix][specimens][validation][!shouldfail]") {
   const FrictionalPrism p = frictional_prism(1, false);
   CHECK(p.ccx_reached >= 0.5);
   CHECK(p.all.max_diff_of_peak < 0.02);
   CHECK(p.pointwise.worst() < 0.02);
 }
 
-TEST_CASE("expected to fail: prism rubber only with friction 0.778 on the paper mesh to 30 %: simulate vs ccx C3D8R within 2 % pointwise",
-          "[calculix][specimens][long][!shouldfail]") {
+TEST_CASE(
+    "expected to fail: prism rubber only with friction 0.778 on the paper mesh to 30 %: simulate "
+    "vs ccx C3D8R within 2 % pointwise",
+    "[calculix][specimens][long][!shouldfail]") {
   const FrictionalPrism p = frictional_prism(1, false, 0.30);
   CHECK(p.ccx_reached >= 0.29);
   CHECK(p.all.max_diff_of_peak < 0.02);
@@ -307,8 +339,10 @@ TEST_CASE("expected to fail: prism rubber only with friction 0.778 on the paper 
 // Measured (the comment above the helper): over 0-30 % calib is 3.5 % of that range's 21.6 MPa
 // peak above ccx, so at least 3.5 % pointwise there (the stress there is below that peak),
 // against 2 %. ~16 min on one core, no cheaper form that still shows it: [validation].
-TEST_CASE("expected to fail: prism rubber only with friction 0.778 on halved elements: simulate vs ccx C3D8R (quarter) within 2 % of peak and pointwise",
-          "[calculix][specimens][validation][!shouldfail]") {
+TEST_CASE(
+    "expected to fail: prism rubber only with friction 0.778 on halved elements: simulate vs ccx "
+    "C3D8R (quarter) within 2 % of peak and pointwise",
+    "[calculix][specimens][validation][!shouldfail]") {
   const FrictionalPrism p = frictional_prism(2, true);
   if (p.all.points == 0) return;  // ccx not installed (skipped, see ccx_or_skip)
   CHECK(p.ccx_reached >= 0.5);

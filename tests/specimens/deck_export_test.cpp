@@ -47,7 +47,8 @@ struct CcxRun {
   std::size_t springs = 0, ties = 0;
 };
 
-CcxRun run_both(const models::MaterialSet& m, const sp::Setup& s, const char* label, const sp::CalculixDeckOptions& o = {}) {
+CcxRun run_both(const models::MaterialSet& m, const sp::Setup& s, const char* label,
+                const sp::CalculixDeckOptions& o = {}) {
   const cx::Deck deck = sp::calculix_specimen_deck(m, s, o);
   const auto exe = cx::find_ccx();
   REQUIRE(exe);
@@ -60,17 +61,22 @@ CcxRun run_both(const models::MaterialSet& m, const sp::Setup& s, const char* la
   out.final_time = r.final_time;
   for (const auto& g : deck.springs) out.springs += g.ends.size();
   out.ties = deck.ties.size();
-  std::printf("%s: exported CalculiX deck (%zu hexes %s, %zu SPRINGA cords in %zu groups, %zu tied nodes) vs calib: "
-              "max |d sigma| = %.3f %% of peak %.4f MPa at strain %.3f (%d increments, ccx %.1f s)\n",
-              label, deck.hexes.size(), std::string(cx::to_string(deck.element)).c_str(), out.springs, deck.springs.size(),
-              out.ties, 100 * out.diff.max_of_peak, out.diff.peak, out.diff.at, out.diff.points, out.ccx_seconds);
+  std::printf(
+      "%s: exported CalculiX deck (%zu hexes %s, %zu SPRINGA cords in %zu groups, %zu tied nodes) "
+      "vs calib: "
+      "max |d sigma| = %.3f %% of peak %.4f MPa at strain %.3f (%d increments, ccx %.1f s)\n",
+      label, deck.hexes.size(), std::string(cx::to_string(deck.element)).c_str(), out.springs,
+      deck.springs.size(), out.ties, 100 * out.diff.max_of_peak, out.diff.peak, out.diff.at,
+      out.diff.points, out.ccx_seconds);
   return out;
 }
 
 }  // namespace
 
-TEST_CASE("calculix_specimen_deck: cords become tension-only SPRINGA groups, embedded nodes *EQUATION ties",
-          "[calculix][decks]") {
+TEST_CASE(
+    "calculix_specimen_deck: cords become tension-only SPRINGA groups, embedded nodes *EQUATION "
+    "ties",
+    "[calculix][decks]") {
   const models::MaterialSet m;  // Table 1
   sp::Setup s = sp::Setup::fast(sp::Test::tension_x);
   const sp::Built b = sp::build(m, s);
@@ -82,7 +88,8 @@ TEST_CASE("calculix_specimen_deck: cords become tension-only SPRINGA groups, emb
     // K = E CA / L0 of every cable in the group (formulations.md 3.1).
     for (const auto& e : g.ends) {
       const auto& X = b.model.nodes().X;
-      const double L0 = std::hypot(X[0][e[1]] - X[0][e[0]], X[1][e[1]] - X[1][e[0]], X[2][e[1]] - X[2][e[0]]);
+      const double L0 =
+          std::hypot(X[0][e[1]] - X[0][e[0]], X[1][e[1]] - X[1][e[0]], X[2][e[1]] - X[2][e[0]]);
       CHECK(g.stiffness == Approx(m.cord_E * m.cord_area / L0).epsilon(1e-10));
     }
   }
@@ -108,9 +115,11 @@ TEST_CASE("calculix_specimen_deck: cords become tension-only SPRINGA groups, emb
   // One equation per DOF: the node and its hosts with a weight of at least 1e-12 (a cord node
   // on a hex face has 4, one inside a hex 8).
   const std::string te = cx::deck_text(de);
-  CHECK((te.find("*EQUATION\n5\n") != std::string::npos || te.find("*EQUATION\n9\n") != std::string::npos));
+  CHECK((te.find("*EQUATION\n5\n") != std::string::npos ||
+         te.find("*EQUATION\n9\n") != std::string::npos));
   // Impacts are explicit dynamics: no CalculiX deck.
-  CHECK_THROWS_AS(sp::calculix_specimen_deck(m, sp::Setup::fast(sp::Test::drop_hammer)), cx::DeckError);
+  CHECK_THROWS_AS(sp::calculix_specimen_deck(m, sp::Setup::fast(sp::Test::drop_hammer)),
+                  cx::DeckError);
 }
 
 namespace {
@@ -118,9 +127,12 @@ namespace {
 // Every quasi-static test with every cord placement (the cylinder has no cords: one deck).
 std::vector<std::pair<sp::Test, sp::CordPlacement>> every_ccx_deck() {
   std::vector<std::pair<sp::Test, sp::CordPlacement>> out;
-  for (sp::Test t : {sp::Test::tension_x, sp::Test::tension_y, sp::Test::compression_prism, sp::Test::compression_cylinder})
-    for (sp::CordPlacement c : {sp::CordPlacement::none, sp::CordPlacement::shared_node, sp::CordPlacement::embedded})
-      if (t != sp::Test::compression_cylinder || c == sp::CordPlacement::none) out.emplace_back(t, c);
+  for (sp::Test t : {sp::Test::tension_x, sp::Test::tension_y, sp::Test::compression_prism,
+                     sp::Test::compression_cylinder})
+    for (sp::CordPlacement c :
+         {sp::CordPlacement::none, sp::CordPlacement::shared_node, sp::CordPlacement::embedded})
+      if (t != sp::Test::compression_cylinder || c == sp::CordPlacement::none)
+        out.emplace_back(t, c);
   return out;
 }
 
@@ -133,7 +145,8 @@ models::MaterialSet finding_material() {
 
 // The longest data field of a ccx deck: every comma-separated field of every line that is
 // neither a keyword line (*...), a comment (**...) nor the *HEADING title, trimmed.
-std::pair<std::size_t, std::string> longest_data_field(const std::string& deck, std::size_t& fields) {
+std::pair<std::size_t, std::string> longest_data_field(const std::string& deck,
+                                                       std::size_t& fields) {
   std::pair<std::size_t, std::string> out{0, ""};
   std::istringstream in(deck);
   std::string line;
@@ -158,7 +171,8 @@ std::pair<std::size_t, std::string> longest_data_field(const std::string& deck, 
 
 }  // namespace
 
-TEST_CASE("every exported CalculiX deck: every data field within ccx's 20 characters", "[calculix][decks]") {
+TEST_CASE("every exported CalculiX deck: every data field within ccx's 20 characters",
+          "[calculix][decks]") {
   // ccx reads each real field from its first 20 characters (calculix.hpp field_width): a longer
   // one is cut, e.g. "1.1267239964212556E-15" for a coordinate 0 of an embedded cord node,
   // which stopped ccx (status 201). Table 1 and the embedded finding's material.
@@ -167,14 +181,16 @@ TEST_CASE("every exported CalculiX deck: every data field within ccx's 20 charac
       sp::Setup s = sp::Setup::fast(t);
       s.cords = c;
       std::size_t fields = 0;
-      const auto [len, field] = longest_data_field(cx::deck_text(sp::calculix_specimen_deck(m, s)), fields);
+      const auto [len, field] =
+          longest_data_field(cx::deck_text(sp::calculix_specimen_deck(m, s)), fields);
       CAPTURE(sp::to_string(t), sp::to_string(c), field, fields);
       CHECK(fields > 1000);
       CHECK(len <= cx::field_width);
     }
 }
 
-TEST_CASE("every exported CalculiX deck is read and run by ccx (one increment to 1 % strain)", "[calculix][decks][long]") {
+TEST_CASE("every exported CalculiX deck is read and run by ccx (one increment to 1 % strain)",
+          "[calculix][decks][long]") {
   if (!calib::test::ccx::ccx_or_skip()) return;
   const auto exe = cx::find_ccx();
   const models::MaterialSet m = finding_material();
@@ -185,8 +201,9 @@ TEST_CASE("every exported CalculiX deck is read and run by ccx (one increment to
     const cx::Deck d = sp::calculix_specimen_deck(m, s, {.increment = 1.0});
     const cx::RunResult r = cx::run(d, {.ccx = *exe, .threads = 2});
     const sp::Curve ccx = sp::curve_from_calculix(r, m, s);
-    std::printf("%s, cords %s: ccx %.1f s, stress %.4f MPa at strain %.3f\n", sp::to_string(t), sp::to_string(c),
-                r.wall_seconds, ccx.column("stress").values.back(), ccx.column("strain").values.back());
+    std::printf("%s, cords %s: ccx %.1f s, stress %.4f MPa at strain %.3f\n", sp::to_string(t),
+                sp::to_string(c), r.wall_seconds, ccx.column("stress").values.back(),
+                ccx.column("strain").values.back());
     CAPTURE(sp::to_string(t), sp::to_string(c));
     CHECK(r.final_time == Approx(1.0));
     // Positive nominal stress at 1 %: at least the rubber's small-strain E eps / 2 = 3 mu eps / 2
@@ -195,10 +212,13 @@ TEST_CASE("every exported CalculiX deck is read and run by ccx (one increment to
   }
 }
 
-TEST_CASE("exported CalculiX tension_y deck (Table 1, shared-node cords) run by ccx: calib's curve within 2 % of peak to 110 %",
-          "[calculix][decks][verify]") {
+TEST_CASE(
+    "exported CalculiX tension_y deck (Table 1, shared-node cords) run by ccx: calib's curve "
+    "within 2 % of peak to 110 %",
+    "[calculix][decks][verify]") {
   if (!calib::test::ccx::ccx_or_skip()) return;
-  const models::MaterialSet m;  // Table 1: A1 0.5, A2 4.2, nu 0.495, E 250, CA 3 (MAT_027 form in calib)
+  const models::MaterialSet
+      m;  // Table 1: A1 0.5, A2 4.2, nu 0.495, E 250, CA 3 (MAT_027 form in calib)
   const sp::Setup s = sp::Setup::fast(sp::Test::tension_y);
   const CcxRun r = run_both(m, s, "tension_y");
   CHECK(r.final_time == Approx(1.0));
@@ -215,12 +235,15 @@ TEST_CASE("exported CalculiX tension_y deck (Table 1, shared-node cords) run by 
 // strain, relative to calib's peak. Measured: 2.41 % of the 11.31 MPa peak at 15 % with the
 // deck's own 0.02 increments (51 points; ccx 403 s on a loaded 2-core machine), and the same
 // 2.41 % with the 0.1 increments used here (11 points, ccx 90 s: the largest difference is at
-// the end, so the coarser sampling still shows it). Why: not diagnosed. ccx's Newton also stalls on this deck at 18.6-30.5 %
-// strain (path-dependent, increments cut below 1e-6) with the tension-only SPRINGA cords but
-// converges with cords linear in compression too: the cord forces enter the C3D8I hexes at
-// single nodes (about 250 N per cord at 35 %), which distorts the grip-side elements; hence 15 %.
-TEST_CASE("expected to fail: exported CalculiX tension_x deck with shared-node cords run by ccx: calib's curve within 2 % of peak to 15 %",
-          "[calculix][decks][long][!shouldfail]") {
+// the end, so the coarser sampling still shows it). Why: not diagnosed. ccx's Newton also stalls on
+// this deck at 18.6-30.5 % strain (path-dependent, increments cut below 1e-6) with the tension-only
+// SPRINGA cords but converges with cords linear in compression too: the cord forces enter the C3D8I
+// hexes at single nodes (about 250 N per cord at 35 %), which distorts the grip-side elements;
+// hence 15 %.
+TEST_CASE(
+    "expected to fail: exported CalculiX tension_x deck with shared-node cords run by ccx: calib's "
+    "curve within 2 % of peak to 15 %",
+    "[calculix][decks][long][!shouldfail]") {
   if (!calib::test::ccx::ccx_or_skip()) return;
   const models::MaterialSet m;
   sp::Setup s = sp::Setup::fast(sp::Test::tension_x);
@@ -238,8 +261,10 @@ TEST_CASE("expected to fail: exported CalculiX tension_x deck with shared-node c
 // tension_y 1.62 % of 9.43 MPa at 4.4 % (export-deck --run-ccx, 50 increments each, ccx
 // ~90 s CPU each). Without the ties' forces ccx read about 30 % of the cords' share
 // (tension_x 3.5 / 11.1 MPa at 10 / 39 % where calib gives 6.1 / 18.9).
-TEST_CASE("exported CalculiX decks with embedded cords run by ccx: calib's tension_x and tension_y within 3 % of peak",
-          "[calculix][decks][verify]") {
+TEST_CASE(
+    "exported CalculiX decks with embedded cords run by ccx: calib's tension_x and tension_y "
+    "within 3 % of peak",
+    "[calculix][decks][verify]") {
   if (!calib::test::ccx::ccx_or_skip()) return;
   const models::MaterialSet m = finding_material();
   for (sp::Test t : {sp::Test::tension_x, sp::Test::tension_y}) {
@@ -275,7 +300,8 @@ struct KeywordBlocks {
   }
   const std::vector<std::string>& one(const std::string& kw) const {
     const auto r = all(kw);
-    if (r.size() != 1) throw std::runtime_error("*" + kw + ": " + std::to_string(r.size()) + " blocks, expected 1");
+    if (r.size() != 1)
+      throw std::runtime_error("*" + kw + ": " + std::to_string(r.size()) + " blocks, expected 1");
     return *r.front();
   }
 };
@@ -306,11 +332,13 @@ double field(const std::string& card, int i, int w = 10) {
 
 }  // namespace
 
-TEST_CASE("lsdyna_specimen_deck: material cards of calib/io, build()'s mesh, the specimen's motion, fields in 80 columns",
-          "[decks]") {
+TEST_CASE(
+    "lsdyna_specimen_deck: material cards of calib/io, build()'s mesh, the specimen's motion, "
+    "fields in 80 columns",
+    "[decks]") {
   const models::MaterialSet m;
-  for (sp::Test t : {sp::Test::tension_x, sp::Test::tension_y, sp::Test::compression_prism, sp::Test::compression_cylinder,
-                     sp::Test::drop_hammer, sp::Test::gas_gun}) {
+  for (sp::Test t : {sp::Test::tension_x, sp::Test::tension_y, sp::Test::compression_prism,
+                     sp::Test::compression_cylinder, sp::Test::drop_hammer, sp::Test::gas_gun}) {
     INFO(sp::to_string(t));
     const sp::Setup s = sp::Setup::fast(t);
     const sp::Built b = sp::build(m, s);
@@ -318,7 +346,8 @@ TEST_CASE("lsdyna_specimen_deck: material cards of calib/io, build()'s mesh, the
     // Material block: exactly calib/io's cards, and they read back to the material.
     const auto model_start = deck.find("*TITLE");
     REQUIRE(model_start != std::string::npos);
-    const io::LsDynaDeck cards = io::parse_lsdyna_keyword(deck.substr(0, model_start) + "*END\n", "deck");
+    const io::LsDynaDeck cards =
+        io::parse_lsdyna_keyword(deck.substr(0, model_start) + "*END\n", "deck");
     REQUIRE(cards.rubber);
     CHECK(cards.rubber->a == Approx(m.A1).epsilon(1e-7));
     CHECK(cards.rubber->b == Approx(m.A2).epsilon(1e-7));
@@ -338,7 +367,8 @@ TEST_CASE("lsdyna_specimen_deck: material cards of calib/io, build()'s mesh, the
     for (std::size_t i = 0; i < b.model.nodes().size(); ++i) {
       const std::string& l = node_lines[i];
       REQUIRE(std::stol(l.substr(0, 8)) == long(i) + 1);
-      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(std::stod(l.substr(8 + 16 * c, 16)) - X[c][i]));
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(std::stod(l.substr(8 + 16 * c, 16)) - X[c][i]));
     }
     CHECK(worst < 1e-9);
     CHECK(blocks.joined("ELEMENT_SOLID").size() == b.rubber->size());
@@ -349,27 +379,34 @@ TEST_CASE("lsdyna_specimen_deck: material cards of calib/io, build()'s mesh, the
       REQUIRE(pts.size() >= 2);
       const std::string& last = pts.back();
       CHECK(std::stod(last.substr(0, 20)) == Approx(b.t_end).epsilon(1e-7));
-      CHECK(std::stod(last.substr(20, 20)) == Approx(b.prescribed_displacement(b.t_end)).epsilon(1e-7));
+      CHECK(std::stod(last.substr(20, 20)) ==
+            Approx(b.prescribed_displacement(b.t_end)).epsilon(1e-7));
     } else {
       CHECK(blocks.all("INITIAL_VELOCITY_GENERATION").size() == 1);
     }
-    CHECK(blocks.all(sp::is_tension(t) ? "BOUNDARY_PRESCRIBED_MOTION_SET" : "CONTACT_AUTOMATIC_NODES_TO_SURFACE").size() == 1);
+    CHECK(blocks
+              .all(sp::is_tension(t) ? "BOUNDARY_PRESCRIBED_MOTION_SET"
+                                     : "CONTACT_AUTOMATIC_NODES_TO_SURFACE")
+              .size() == 1);
   }
   sp::Setup e = sp::Setup::fast(sp::Test::tension_x);
   e.cords = sp::CordPlacement::embedded;
   CHECK_THROWS_AS(sp::lsdyna_specimen_deck(m, e), cx::DeckError);
 }
 
-
 // The plate impact deck read back against build_plate_impact()'s model: every node, element and
 // set, the masses, the initial velocity, the contact and the controls. Checked for the section 7
 // ribbon and for section 8's full-scale fragment (1335 g, 114 m/s, flat face down).
-TEST_CASE("lsdyna_plate_impact_deck: build_plate_impact()'s model read back field by field, mass, velocity, contact",
-          "[decks]") {
+TEST_CASE(
+    "lsdyna_plate_impact_deck: build_plate_impact()'s model read back field by field, mass, "
+    "velocity, contact",
+    "[decks]") {
   models::MaterialSet m;
   for (const bool full : {false, true}) {
-    sp::PlateImpactSetup s = full ? sp::PlateImpactSetup::full_scale() : sp::PlateImpactSetup::paper();
-    if (full) m.cord_area = 3.0 * 28.572 / 9.365;  // section 8, Eq. 6 (as the [validation] full-scale test)
+    sp::PlateImpactSetup s =
+        full ? sp::PlateImpactSetup::full_scale() : sp::PlateImpactSetup::paper();
+    if (full)
+      m.cord_area = 3.0 * 28.572 / 9.365;  // section 8, Eq. 6 (as the [validation] full-scale test)
     INFO((full ? "full-scale" : "ribbon"));
     const sp::PlateImpactModel b = sp::build_plate_impact(m, s);
     const std::string deck = sp::lsdyna_plate_impact_deck(m, s);
@@ -380,7 +417,8 @@ TEST_CASE("lsdyna_plate_impact_deck: build_plate_impact()'s model read back fiel
     // Material block: calib/io's cards, read back.
     const auto model_start = deck.find("*TITLE");
     REQUIRE(model_start != std::string::npos);
-    const io::LsDynaDeck cards = io::parse_lsdyna_keyword(deck.substr(0, model_start) + "*END\n", "deck");
+    const io::LsDynaDeck cards =
+        io::parse_lsdyna_keyword(deck.substr(0, model_start) + "*END\n", "deck");
     REQUIRE(cards.rubber);
     REQUIRE(cards.cord);
     REQUIRE(cards.cord_section);
@@ -405,7 +443,9 @@ TEST_CASE("lsdyna_plate_impact_deck: build_plate_impact()'s model read back fiel
     double worst = 0.0;
     for (std::size_t i = 0; i < n.size(); ++i) {
       REQUIRE(std::stol(node_lines[i].substr(0, 8)) == long(i) + 1);
-      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(std::stod(node_lines[i].substr(8 + 16 * c, 16)) - n.X[c][i]));
+      for (int c = 0; c < 3; ++c)
+        worst =
+            std::max(worst, std::abs(std::stod(node_lines[i].substr(8 + 16 * c, 16)) - n.X[c][i]));
     }
     CHECK(worst < 1e-9);
 
@@ -420,7 +460,8 @@ TEST_CASE("lsdyna_plate_impact_deck: build_plate_impact()'s model read back fiel
     std::size_t wrong = 0;
     for (std::size_t e = 0; e < b.hexes.size(); ++e) {
       const auto ids = nodes_of(solids[e], 8);
-      for (int q = 0; q < 8; ++q) wrong += ids[std::size_t(q)] != long(b.hexes[e][std::size_t(q)]) + 1;
+      for (int q = 0; q < 8; ++q)
+        wrong += ids[std::size_t(q)] != long(b.hexes[e][std::size_t(q)]) + 1;
       wrong += std::stol(solids[e].substr(8, 8)) != 1;
     }
     const auto& beams = k.one("ELEMENT_BEAM");
@@ -435,14 +476,16 @@ TEST_CASE("lsdyna_plate_impact_deck: build_plate_impact()'s model read back fiel
     const long shell_eid0 = long(b.hexes.size() + beams.size()) + 1;
     for (std::size_t e = 0; e < shells.size(); ++e) {
       const auto ids = nodes_of(shells[e], 4);
-      for (int q = 0; q < 4; ++q) wrong += ids[std::size_t(q)] != long(b.quads[e][std::size_t(q)]) + 1;
+      for (int q = 0; q < 4; ++q)
+        wrong += ids[std::size_t(q)] != long(b.quads[e][std::size_t(q)]) + 1;
       wrong += std::stol(shells[e].substr(0, 8)) != shell_eid0 + long(e);
       wrong += std::stol(shells[e].substr(8, 8)) != 3;
     }
     CHECK(wrong == 0);
 
     // Mass the deck gives the ribbon: rho V of the hexes + rho VOL of the cables = the setup's.
-    const double ribbon_mass = cards.rubber->ro * b.rubber_volume + cards.cord->ro * cards.cord_section->vol * double(beams.size());
+    const double ribbon_mass = cards.rubber->ro * b.rubber_volume +
+                               cards.cord->ro * cards.cord_section->vol * double(beams.size());
     CHECK(ribbon_mass == Approx(s.ribbon_mass).epsilon(2e-6));
 
     // Node sets 1 (ribbon), 2 (contact slaves), 3 (clamped) = the model's.
@@ -466,7 +509,9 @@ TEST_CASE("lsdyna_plate_impact_deck: build_plate_impact()'s model read back fiel
     // The clamped set is the plate's border, and only it.
     const double hx = 0.5 * s.plate_span, hy = 0.5 * s.plate_span_along_y();
     std::size_t border = 0;
-    for (fe::Index i : b.plate_nodes) border += std::abs(std::abs(n.X[0][i]) - hx) < 1e-9 || std::abs(std::abs(n.X[1][i]) - hy) < 1e-9;
+    for (fe::Index i : b.plate_nodes)
+      border +=
+          std::abs(std::abs(n.X[0][i]) - hx) < 1e-9 || std::abs(std::abs(n.X[1][i]) - hy) < 1e-9;
     CHECK(sets[3].size() == border);
     const auto& spc = k.one("BOUNDARY_SPC_SET");
     REQUIRE(spc.size() == 1);
@@ -504,16 +549,21 @@ TEST_CASE("lsdyna_plate_impact_deck: build_plate_impact()'s model read back fiel
     const auto& hs = k.one("DATABASE_HISTORY_SHELL");
     REQUIRE(hs.size() == 1);
     const double eps = 1e-3, x_far = hx - 100.75;
-    const std::array<std::array<double, 2>, 4> at{{{eps, -eps}, {eps, eps}, {x_far, -eps}, {x_far, eps}}};
+    const std::array<std::array<double, 2>, 4> at{
+        {{eps, -eps}, {eps, eps}, {x_far, -eps}, {x_far, eps}}};
     for (int g = 0; g < 4; ++g) {
       const long eid = long(field(hs[0], g));
       REQUIRE(eid >= shell_eid0);
       REQUIRE(std::size_t(eid - shell_eid0) < shells.size());
       double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
       for (long id : nodes_of(shells[std::size_t(eid - shell_eid0)], 4))
-        for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], n.X[c][std::size_t(id - 1)]), hi[c] = std::max(hi[c], n.X[c][std::size_t(id - 1)]);
+        for (int c = 0; c < 2; ++c)
+          lo[c] = std::min(lo[c], n.X[c][std::size_t(id - 1)]),
+          hi[c] = std::max(hi[c], n.X[c][std::size_t(id - 1)]);
       INFO("SG" << g + 1);
-      for (int c = 0; c < 2; ++c) CHECK((lo[c] < at[std::size_t(g)][std::size_t(c)] && at[std::size_t(g)][std::size_t(c)] < hi[c]));
+      for (int c = 0; c < 2; ++c)
+        CHECK((lo[c] < at[std::size_t(g)][std::size_t(c)] &&
+               at[std::size_t(g)][std::size_t(c)] < hi[c]));
     }
   }
 }

@@ -21,14 +21,18 @@ using namespace calib::specimens;
 namespace {
 
 // Runs shared between test cases (one process): keyed by a label the caller chooses.
-const Result& run(const std::string& key, const Setup& s, calib::models::MaterialSet m = table1_material()) {
+const Result& run(const std::string& key, const Setup& s,
+                  calib::models::MaterialSet m = table1_material()) {
   static std::map<std::string, Result> cache;
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   Result r = simulate(m, s);
-  std::printf("[run] %-28s steps %7ld  wall %6.2f s  energy error %.2e  KE/IE excess %.2e (raw %.2e)  r %.4f  rho %.4f rho0\n",
-              key.c_str(), r.stats.steps, r.stats.wall_seconds, r.stats.energy_error, r.stats.kinetic_internal_max,
-              r.stats.kinetic_internal_raw_max, r.stats.volume_fraction, r.stats.reduced_density / m.rho0);
+  std::printf(
+      "[run] %-28s steps %7ld  wall %6.2f s  energy error %.2e  KE/IE excess %.2e (raw %.2e)  r "
+      "%.4f  rho %.4f rho0\n",
+      key.c_str(), r.stats.steps, r.stats.wall_seconds, r.stats.energy_error,
+      r.stats.kinetic_internal_max, r.stats.kinetic_internal_raw_max, r.stats.volume_fraction,
+      r.stats.reduced_density / m.rho0);
   return cache.emplace(key, std::move(r)).first->second;
 }
 
@@ -39,7 +43,8 @@ double peak(const Curve& c, const std::string& y) {
 }
 
 // max |a(x) - b(x)| over b's x values in (0, x_max], a interpolated.
-double max_difference(const Curve& a, const Curve& b, const std::string& x, const std::string& y, double x_max) {
+double max_difference(const Curve& a, const Curve& b, const std::string& x, const std::string& y,
+                      double x_max) {
   double d = 0;
   const auto& bx = b.column(x).values;
   const auto& by = b.column(y).values;
@@ -55,7 +60,8 @@ Setup without_cords(Setup s) {
 
 }  // namespace
 
-TEST_CASE("tension_y: the cords carry no force up to 110 % strain (§4, Fig. 5)", "[specimens][findings][long]") {
+TEST_CASE("tension_y: the cords carry no force up to 110 % strain (§4, Fig. 5)",
+          "[specimens][findings][long]") {
   const Result& r = run("tension_y fast", Setup::fast(Test::tension_y));
   const auto& strain = r.curve.column("strain").values;
   const auto& F = r.curve.column("force").values;
@@ -63,22 +69,31 @@ TEST_CASE("tension_y: the cords carry no force up to 110 % strain (§4, Fig. 5)"
   REQUIRE(strain.back() > 1.05);
   double worst = 0;
   for (std::size_t i = 1; i < F.size(); ++i) worst = std::max(worst, Fc[i] / F[i]);
-  std::printf("tension_y: cord share of the mid-section force, max over 0..%.0f %% strain: %.3g; largest single cable "
-              "force anywhere %.3g N; stress at 110 %% %.3f MPa\n",
-              100 * strain.back(), worst, r.stats.cord_force_max, r.curve.interpolate("strain", "stress", 1.10));
+  std::printf(
+      "tension_y: cord share of the mid-section force, max over 0..%.0f %% strain: %.3g; largest "
+      "single cable "
+      "force anywhere %.3g N; stress at 110 %% %.3f MPa\n",
+      100 * strain.back(), worst, r.stats.cord_force_max,
+      r.curve.interpolate("strain", "stress", 1.10));
   CHECK(worst < 1e-3);
   CHECK(r.stats.kinetic_internal_max < 0.01);
 }
 
-TEST_CASE("tension_x is dominated by the cords (§4, Fig. 4, Fig. 6a)", "[specimens][findings][long]") {
+TEST_CASE("tension_x is dominated by the cords (§4, Fig. 4, Fig. 6a)",
+          "[specimens][findings][long]") {
   const Result& with = run("tension_x fast", Setup::fast(Test::tension_x));
-  const Result& rubber = run("tension_x fast no cords", without_cords(Setup::fast(Test::tension_x)));
+  const Result& rubber =
+      run("tension_x fast no cords", without_cords(Setup::fast(Test::tension_x)));
   const double s_with = with.curve.interpolate("strain", "stress", 0.35);
   const double s_rubber = rubber.curve.interpolate("strain", "stress", 0.35);
-  std::printf("tension_x at 35 %%: cord share of the mid-section force %.3f; stress %.3f MPa with cords, %.3f MPa rubber "
-              "only; tension_y/tension_x stress at 35 %% %.3f\n",
-              with.stats.cord_force_share, s_with, s_rubber,
-              run("tension_y fast", Setup::fast(Test::tension_y)).curve.interpolate("strain", "stress", 0.35) / s_with);
+  std::printf(
+      "tension_x at 35 %%: cord share of the mid-section force %.3f; stress %.3f MPa with cords, "
+      "%.3f MPa rubber "
+      "only; tension_y/tension_x stress at 35 %% %.3f\n",
+      with.stats.cord_force_share, s_with, s_rubber,
+      run("tension_y fast", Setup::fast(Test::tension_y))
+              .curve.interpolate("strain", "stress", 0.35) /
+          s_with);
   CHECK(with.stats.cord_force_share > 0.5);
   CHECK(s_rubber < 0.5 * s_with);
   CHECK(with.stats.kinetic_internal_max < 0.01);
@@ -88,21 +103,25 @@ TEST_CASE("tension_x is dominated by the cords (§4, Fig. 4, Fig. 6a)", "[specim
 // agree. Measures the largest stress difference to 40 % strain between embedded and
 // shared-node cords on tension_x (Setup::fast, Table 1), relative to the shared-node peak,
 // against the a-priori 5 %. Measured: 10.91 % of peak, embedded stiffer (cord share at 35 %
-// 0.815 vs 0.779); 34 s for both runs on a loaded 2-core machine, so [long]. Why: the embedded cords
-// are tied to the rubber every ~2.2 mm (one tie per host hex crossed), the shared-node cords
+// 0.815 vs 0.779); 34 s for both runs on a loaded 2-core machine, so [long]. Why: the embedded
+// cords are tied to the rubber every ~2.2 mm (one tie per host hex crossed), the shared-node cords
 // only at mesh nodes every 3 cells (7.2 mm), so the rubber between shared-node ties stretches
 // less than the embedded cords make it.
-TEST_CASE("expected to fail: tension_x: embedded cords give the shared-node curve within 5 % of peak",
-          "[findings][long][!shouldfail]") {
+TEST_CASE(
+    "expected to fail: tension_x: embedded cords give the shared-node curve within 5 % of peak",
+    "[findings][long][!shouldfail]") {
   Setup s = Setup::fast(Test::tension_x);
   const Result& shared = run("tension_x fast", s);
   s.cords = CordPlacement::embedded;
   auto m = table1_material();
   m.cord_angle_deg = shared.stats.cord_angle_deg;
   const Result& emb = run("tension_x fast embedded", s, m);
-  const double d = max_difference(emb.curve, shared.curve, "strain", "stress", 0.40) / peak(shared.curve, "stress");
-  std::printf("tension_x embedded vs shared-node: max difference %.2f %% of peak; cord share %.3f vs %.3f\n", 100 * d,
-              emb.stats.cord_force_share, shared.stats.cord_force_share);
+  const double d = max_difference(emb.curve, shared.curve, "strain", "stress", 0.40) /
+                   peak(shared.curve, "stress");
+  std::printf(
+      "tension_x embedded vs shared-node: max difference %.2f %% of peak; cord share %.3f vs "
+      "%.3f\n",
+      100 * d, emb.stats.cord_force_share, shared.stats.cord_force_share);
   CHECK(d < 0.05);
 }
 
@@ -110,12 +129,15 @@ TEST_CASE("expected to fail: tension_x: embedded cords give the shared-node curv
 // cut cord ends on the lateral faces pulled their full tension on single free-face nodes (see the
 // "cut cord ends" regression below): those point loads, not the F-bar element or compressed
 // cords (the law is tension-only), made the difference.
-TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)", "[specimens][findings][long]") {
+TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)",
+          "[specimens][findings][long]") {
   const Result& with = run("prism fast", Setup::fast(Test::compression_prism));
-  const Result& rubber = run("prism fast no cords", without_cords(Setup::fast(Test::compression_prism)));
+  const Result& rubber =
+      run("prism fast no cords", without_cords(Setup::fast(Test::compression_prism)));
   const double a = with.curve.interpolate("strain", "stress", 0.50);
   const double b = rubber.curve.interpolate("strain", "stress", 0.50);
-  std::printf("prism at 50 %%: %.3f MPa with cords, %.3f MPa rubber only: cords add %.2f %%\n", a, b, 100 * (a / b - 1));
+  std::printf("prism at 50 %%: %.3f MPa with cords, %.3f MPa rubber only: cords add %.2f %%\n", a,
+              b, 100 * (a / b - 1));
   CHECK(std::abs(a / b - 1) < 0.10);
 }
 
@@ -131,22 +153,29 @@ TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)"
 // cylinder over 10-70 %.
 // With frictionless walls (homogeneous compression) the coarse meshes agree within 0.7 %.
 // Both halved runs together take ~2-4 minutes: [validation].
-TEST_CASE("prism and cylinder agree within 5 % up to 70 % strain (Fig. 8), halved meshes", "[validation][findings]") {
-  const Result& prism = run("prism fast no cords refined", without_cords(Setup::fast(Test::compression_prism)).refined(2));
-  const Result& cyl = run("cylinder fast refined", Setup::fast(Test::compression_cylinder).refined(2));
+TEST_CASE("prism and cylinder agree within 5 % up to 70 % strain (Fig. 8), halved meshes",
+          "[validation][findings]") {
+  const Result& prism = run("prism fast no cords refined",
+                            without_cords(Setup::fast(Test::compression_prism)).refined(2));
+  const Result& cyl =
+      run("cylinder fast refined", Setup::fast(Test::compression_cylinder).refined(2));
   double worst = 0, at = 0;
   const auto& x = cyl.curve.column("strain").values;
   const auto& y = cyl.curve.column("stress").values;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] < 0.05 || x[i] > 0.70) continue;  // below 5 % both stresses are ~0 (relative error meaningless)
+    if (x[i] < 0.05 || x[i] > 0.70)
+      continue;  // below 5 % both stresses are ~0 (relative error meaningless)
     const double p = prism.curve.interpolate("strain", "stress", x[i]);
     const double rel = std::abs(p - y[i]) / y[i];
     if (rel > worst) worst = rel, at = x[i];
   }
-  std::printf("prism vs cylinder (rubber only, halved meshes: %zu / %zu hexes), 5..70 %%: max relative difference %.2f %% "
-              "at strain %.3f; at 70 %%: %.2f vs %.2f MPa\n",
-              prism.stats.hexes, cyl.stats.hexes, 100 * worst, at, prism.curve.interpolate("strain", "stress", 0.70),
-              cyl.curve.interpolate("strain", "stress", 0.70));
+  std::printf(
+      "prism vs cylinder (rubber only, halved meshes: %zu / %zu hexes), 5..70 %%: max relative "
+      "difference %.2f %% "
+      "at strain %.3f; at 70 %%: %.2f vs %.2f MPa\n",
+      prism.stats.hexes, cyl.stats.hexes, 100 * worst, at,
+      prism.curve.interpolate("strain", "stress", 0.70),
+      cyl.curve.interpolate("strain", "stress", 0.70));
   CHECK(prism.curve.column("strain").values.back() > 0.70);
   CHECK(cyl.curve.column("strain").values.back() > 0.70);
   CHECK(worst < 0.05);
@@ -193,10 +222,12 @@ TEST_CASE("expected to fail: impact loads exceed the static load at equal displa
     CHECK(fh > fs);
     CHECK(fg > fh);
   }
-  std::printf("impacts: hammer reached %.2f mm (peak %.1f kN), gas gun %.2f mm (peak %.1f kN); energy errors %.2e, %.2e\n",
-              hammer.curve.column("displacement").values.back(), peak(hammer.curve, "load"),
-              gun.curve.column("displacement").values.back(), peak(gun.curve, "load"), hammer.stats.energy_error,
-              gun.stats.energy_error);
+  std::printf(
+      "impacts: hammer reached %.2f mm (peak %.1f kN), gas gun %.2f mm (peak %.1f kN); energy "
+      "errors %.2e, %.2e\n",
+      hammer.curve.column("displacement").values.back(), peak(hammer.curve, "load"),
+      gun.curve.column("displacement").values.back(), peak(gun.curve, "load"),
+      hammer.stats.energy_error, gun.stats.energy_error);
   CHECK(hammer.curve.column("displacement").values.back() > 10.0);
 }
 
@@ -206,8 +237,9 @@ TEST_CASE("expected to fail: impact loads exceed the static load at equal displa
 // 4 mm, the claim being static < 7 m/s < 50 m/s. Measured: static 7.046 kN, 7 m/s 6.929 kN
 // (-1.67 %), 50 m/s 3.541 kN (-49.75 %, the compression wave's start); 5 s in Release. Why: see
 // the test above (the figures there are the 14 mm runs', whose output bins are 3x wider).
-TEST_CASE("expected to fail: at 4 mm the 7 m/s and 50 m/s impact loads exceed the static load (Fig. 10)",
-          "[findings][!shouldfail]") {
+TEST_CASE(
+    "expected to fail: at 4 mm the 7 m/s and 50 m/s impact loads exceed the static load (Fig. 10)",
+    "[findings][!shouldfail]") {
   Setup st = Setup::fast(Test::compression_prism);
   st.max_strain = 4.5 / st.lz;  // 25 % of the 18 mm prism
   Setup hs = Setup::paper(Test::drop_hammer), gs = Setup::paper(Test::gas_gun);
@@ -218,20 +250,24 @@ TEST_CASE("expected to fail: at 4 mm the 7 m/s and 50 m/s impact loads exceed th
   const double fs = stat.curve.interpolate("displacement", "force", 4.0) / 1e3;
   const double fh = hammer.curve.interpolate("displacement", "load", 4.0);
   const double fg = gun.curve.interpolate("displacement", "load", 4.0);
-  std::printf("load at 4.0 mm: static %.3f kN, 7 m/s %.3f kN (%+.2f %%), 50 m/s %.3f kN (%+.2f %%)\n", fs, fh,
-              100 * (fh / fs - 1), fg, 100 * (fg / fs - 1));
+  std::printf(
+      "load at 4.0 mm: static %.3f kN, 7 m/s %.3f kN (%+.2f %%), 50 m/s %.3f kN (%+.2f %%)\n", fs,
+      fh, 100 * (fh / fs - 1), fg, 100 * (fg / fs - 1));
   CHECK(fh > fs);
   CHECK(fg > fh);
 }
 
-TEST_CASE("explicit at the paper's 0.5 m/s and the fast ramp agree within 2 % of peak", "[validation]") {
+TEST_CASE("explicit at the paper's 0.5 m/s and the fast ramp agree within 2 % of peak",
+          "[validation]") {
   for (Test t : {Test::tension_x, Test::tension_y, Test::compression_prism}) {
     const Result& fast = run(std::string(to_string(t)) + " fast", Setup::fast(t));
     const Result& paper = run(std::string(to_string(t)) + " 0.5 m/s", Setup::paper(t));
     const double xmax = Setup::paper(t).max_strain * 0.97;
-    const double d = max_difference(fast.curve, paper.curve, "strain", "stress", xmax) / peak(paper.curve, "stress");
-    std::printf("%s: fast (%.1f m/s, %.2f s) vs 0.5 m/s (%.2f s): max difference %.2f %% of peak\n", to_string(t),
-                Setup::fast(t).speed, fast.stats.wall_seconds, paper.stats.wall_seconds, 100 * d);
+    const double d = max_difference(fast.curve, paper.curve, "strain", "stress", xmax) /
+                     peak(paper.curve, "stress");
+    std::printf("%s: fast (%.1f m/s, %.2f s) vs 0.5 m/s (%.2f s): max difference %.2f %% of peak\n",
+                to_string(t), Setup::fast(t).speed, fast.stats.wall_seconds,
+                paper.stats.wall_seconds, 100 * d);
     CHECK(d < 0.02);
   }
 }
@@ -239,17 +275,22 @@ TEST_CASE("explicit at the paper's 0.5 m/s and the fast ramp agree within 2 % of
 TEST_CASE("halving the element size changes tension_y and the prism by < 2 %", "[validation]") {
   for (Test t : {Test::tension_y, Test::compression_prism}) {
     const Result& coarse = run(std::string(to_string(t)) + " fast", Setup::fast(t));
-    const Result& fine = run(std::string(to_string(t)) + " fast refined", Setup::fast(t).refined(2));
+    const Result& fine =
+        run(std::string(to_string(t)) + " fast refined", Setup::fast(t).refined(2));
     const double xmax = Setup::fast(t).max_strain * 0.97;
-    const double d = max_difference(fine.curve, coarse.curve, "strain", "stress", xmax) / peak(fine.curve, "stress");
+    const double d = max_difference(fine.curve, coarse.curve, "strain", "stress", xmax) /
+                     peak(fine.curve, "stress");
     // Pointwise too, where the stress is not small: the relative change.
     double rel = 0;
     const auto& x = coarse.curve.column("strain").values;
     const auto& y = coarse.curve.column("stress").values;
     for (std::size_t i = 0; i < x.size(); ++i)
-      if (x[i] > 0.1 && x[i] <= xmax) rel = std::max(rel, std::abs(fine.curve.interpolate("strain", "stress", x[i]) / y[i] - 1));
-    std::printf("%s: halved elements (%zu hexes, %.1f s): max change %.2f %% of peak, %.2f %% pointwise above 10 %% strain\n",
-                to_string(t), fine.stats.hexes, fine.stats.wall_seconds, 100 * d, 100 * rel);
+      if (x[i] > 0.1 && x[i] <= xmax)
+        rel = std::max(rel, std::abs(fine.curve.interpolate("strain", "stress", x[i]) / y[i] - 1));
+    std::printf(
+        "%s: halved elements (%zu hexes, %.1f s): max change %.2f %% of peak, %.2f %% pointwise "
+        "above 10 %% strain\n",
+        to_string(t), fine.stats.hexes, fine.stats.wall_seconds, 100 * d, 100 * rel);
     CHECK(d < 0.02);
   }
 }
@@ -259,7 +300,8 @@ TEST_CASE("halving the element size changes tension_y and the prism by < 2 %", "
 // ending there carried its full E A eps (~400 N) as a point load on one free-face node, the
 // face wrinkled between the cord layers and the folds snapped (KE/IE excess 3 % at 64 %, the
 // halved mesh aborted on the energy balance at 61 %). Now such segments keep their mass only.
-TEST_CASE("prism: cut cord ends carry no force, keep their mass, no energy event to 75 %", "[specimens][findings][long]") {
+TEST_CASE("prism: cut cord ends carry no force, keep their mass, no energy event to 75 %",
+          "[specimens][findings][long]") {
   const auto m = table1_material();
   const Setup s = Setup::fast(Test::compression_prism);
   const Built b = build(m, s);
@@ -277,15 +319,19 @@ TEST_CASE("prism: cut cord ends carry no force, keep their mass, no energy event
   for (double mi : b.model.nodes().m) mass += mi;
   if (mass == 0) {  // masses are lumped by initialize(); sum the sets instead
     for (const auto& set : b.model.sets())
-      if (const auto* c = dynamic_cast<const calib::fe::CableSet*>(set.get())) mass += c->total_mass();
+      if (const auto* c = dynamic_cast<const calib::fe::CableSet*>(set.get()))
+        mass += c->total_mass();
     mass += b.reduced_density * b.rubber_volume;
   }
   CHECK(mass == Approx(m.rho0 * b.rubber_volume).epsilon(1e-9));
   CHECK(b.reduced_density / m.rho0 == Approx(0.737).margin(0.002));
 
   const Result& r = run("prism fast", s);
-  std::printf("prism with cords to 75 %%: KE/IE excess max %.3g (raw %.3g), energy error %.2e, %zu load-carrying cables\n",
-              r.stats.kinetic_internal_max, r.stats.kinetic_internal_raw_max, r.stats.energy_error, r.stats.cables);
+  std::printf(
+      "prism with cords to 75 %%: KE/IE excess max %.3g (raw %.3g), energy error %.2e, %zu "
+      "load-carrying cables\n",
+      r.stats.kinetic_internal_max, r.stats.kinetic_internal_raw_max, r.stats.energy_error,
+      r.stats.cables);
   CHECK(r.curve.column("strain").values.back() > 0.74);
   CHECK(r.stats.kinetic_internal_max < 0.01);
 }
@@ -299,10 +345,11 @@ TEST_CASE("prism: cut cord ends carry no force, keep their mass, no energy event
 // shared-node cords (2x the layers, half the spacing, a quarter of the area) element 4013 at
 // 6.11 ms. Since Setup::cord_cut_length (the force-free length fixed at the paper mesh's 7.79 mm,
 // about the cords' shear-lag length) the halved prism runs to 75 %.
-TEST_CASE("prism with cords, halved mesh: runs to 75 % without an energy event", "[validation][findings]") {
+TEST_CASE("prism with cords, halved mesh: runs to 75 % without an energy event",
+          "[validation][findings]") {
   const Result& r = run("prism fast refined", Setup::fast(Test::compression_prism).refined(2));
-  std::printf("refined prism with cords: KE/IE excess max %.3g, energy error %.2e\n", r.stats.kinetic_internal_max,
-              r.stats.energy_error);
+  std::printf("refined prism with cords: KE/IE excess max %.3g, energy error %.2e\n",
+              r.stats.kinetic_internal_max, r.stats.energy_error);
   CHECK(r.curve.column("strain").values.back() > 0.74);
   CHECK(r.stats.kinetic_internal_max < 0.01);
 }
@@ -311,7 +358,8 @@ TEST_CASE("prism with cords, halved mesh: runs to 75 % without an energy event",
 // the last bit (forces are gathered per node in a fixed order, hex8.cpp gather_forces), and the
 // caller's OpenMP team size is restored. The compression run also checks the support column:
 // quasi-statically the support carries the platen's force (to the inertia of a 2 m/s ramp).
-TEST_CASE("one run on two threads: the same curve, support force = platen force quasi-statically", "[specimens][long]") {
+TEST_CASE("one run on two threads: the same curve, support force = platen force quasi-statically",
+          "[specimens][long]") {
 #ifdef _OPENMP
   const int before = omp_get_max_threads();
 #endif
@@ -323,15 +371,19 @@ TEST_CASE("one run on two threads: the same curve, support force = platen force 
     two_threads.threads = 2;
     const Result two = simulate(table1_material(), s, two_threads);
     REQUIRE(one.curve.columns.size() == two.curve.columns.size());
-    for (std::size_t c = 0; c < one.curve.columns.size(); ++c) CHECK(one.curve.columns[c].values == two.curve.columns[c].values);
+    for (std::size_t c = 0; c < one.curve.columns.size(); ++c)
+      CHECK(one.curve.columns[c].values == two.curve.columns[c].values);
     CHECK(one.stats.steps == two.stats.steps);
     if (t == Test::compression_prism) {
       const auto& F = one.curve.column("force").values;
       const auto& S = one.curve.column("support_force").values;
       REQUIRE(F.size() == S.size());
       double worst = 0;
-      for (std::size_t i = F.size() / 2; i < F.size(); ++i) worst = std::max(worst, std::abs(S[i] - F[i]) / F[i]);
-      std::printf("prism to 15 %%: support vs platen force, 7.5-15 %%: max relative difference %.2e\n", worst);
+      for (std::size_t i = F.size() / 2; i < F.size(); ++i)
+        worst = std::max(worst, std::abs(S[i] - F[i]) / F[i]);
+      std::printf(
+          "prism to 15 %%: support vs platen force, 7.5-15 %%: max relative difference %.2e\n",
+          worst);
       CHECK(worst < 0.01);
     }
   }
@@ -340,5 +392,6 @@ TEST_CASE("one run on two threads: the same curve, support force = platen force 
 #endif
   SimulateOptions bad;
   bad.threads = -1;
-  CHECK_THROWS_AS(simulate(table1_material(), Setup::fast(Test::tension_y), bad), std::invalid_argument);
+  CHECK_THROWS_AS(simulate(table1_material(), Setup::fast(Test::tension_y), bad),
+                  std::invalid_argument);
 }

@@ -13,7 +13,8 @@ using namespace calib;
 using specimens::PlateImpactSetup;
 
 TEST_CASE("plate impact study: the runs of section 7.4", "[plate_impact]") {
-  const auto v = specimens::plate_impact_study_setups(specimens::Study::velocity, PlateImpactSetup::paper());
+  const auto v =
+      specimens::plate_impact_study_setups(specimens::Study::velocity, PlateImpactSetup::paper());
   REQUIRE(v.size() == 4u);
   const double vel[4] = {55, 75, 95, 135};  // 7.4.1
   for (int k = 0; k < 4; ++k) {
@@ -21,7 +22,8 @@ TEST_CASE("plate impact study: the runs of section 7.4", "[plate_impact]") {
     CHECK(v[k].friction == 0.778);
     CHECK(v[k].angle_deg == 30.0);
   }
-  const auto f = specimens::plate_impact_study_setups(specimens::Study::friction, PlateImpactSetup::paper());
+  const auto f =
+      specimens::plate_impact_study_setups(specimens::Study::friction, PlateImpactSetup::paper());
   REQUIRE(f.size() == 3u);
   const double mu[3] = {0.6, 0.778, 0.95};  // 7.4.2
   for (int k = 0; k < 3; ++k) {
@@ -39,7 +41,8 @@ TEST_CASE("full-scale case (section 8): fragment, cords and the assumed panel", 
   CHECK(b.ribbon_mass == Approx(1335.0).epsilon(0.01));
   CHECK(b.hexes.size() == 57u * 14u * 8u);
   CHECK(b.rubber_volume == Approx(57 * 7.46 * 14 * 7.2 * 28.0).epsilon(1e-9));
-  CHECK(b.cord_angle_deg == Approx(std::atan(7.2 / (3 * 7.46)) * 180 / std::numbers::pi).margin(1e-6));
+  CHECK(b.cord_angle_deg ==
+        Approx(std::atan(7.2 / (3 * 7.46)) * 180 / std::numbers::pi).margin(1e-6));
   CHECK(b.cord_angle_deg == Approx(17.7).margin(0.2));
   REQUIRE(b.cords != nullptr);
   CHECK(b.cords->size() % 7 == 0);
@@ -56,7 +59,8 @@ TEST_CASE("full-scale case (section 8): fragment, cords and the assumed panel", 
   CHECK(zmin == Approx(1.0 + s.gap));
 }
 
-TEST_CASE("plate impact: ribbon_refined(2) keeps the ribbon, its mass and its cord lines", "[plate_impact]") {
+TEST_CASE("plate impact: ribbon_refined(2) keeps the ribbon, its mass and its cord lines",
+          "[plate_impact]") {
   const PlateImpactSetup s = PlateImpactSetup::paper(), f = s.ribbon_refined(2);
   CHECK(f.ribbon_nx == 48);
   CHECK(f.ribbon_ny == 12);
@@ -64,7 +68,8 @@ TEST_CASE("plate impact: ribbon_refined(2) keeps the ribbon, its mass and its co
   CHECK(f.ribbon_dz == Approx(0.825));
   CHECK(f.cord_stride == 6);
   const models::MaterialSet m;
-  const specimens::PlateImpactModel a = specimens::build_plate_impact(m, s), b = specimens::build_plate_impact(m, f);
+  const specimens::PlateImpactModel a = specimens::build_plate_impact(m, s),
+                                    b = specimens::build_plate_impact(m, f);
   CHECK(b.hexes.size() == 8 * a.hexes.size());
   CHECK(b.rubber_volume == Approx(a.rubber_volume).epsilon(1e-12));
   CHECK(b.ribbon_mass == Approx(28.0).epsilon(1e-9));
@@ -77,15 +82,18 @@ TEST_CASE("plate impact: ribbon_refined(2) keeps the ribbon, its mass and its co
   CHECK_THROWS(s.ribbon_refined(0));
 }
 
-TEST_CASE("plate impact study table: two 0.05 ms runs, the paper's statements beside them", "[plate_impact]") {
+TEST_CASE("plate impact study table: two 0.05 ms runs, the paper's statements beside them",
+          "[plate_impact]") {
   PlateImpactSetup base = PlateImpactSetup::paper();
   base.t_end = 0.05;
   base.vtu_times.clear();
   auto setups = specimens::plate_impact_study_setups(specimens::Study::friction, base);
   setups.resize(2);
   std::vector<specimens::PlateImpactResult> runs;
-  for (const auto& s : setups) runs.push_back(specimens::run_plate_impact(models::MaterialSet{}, s));
-  const std::string md = specimens::plate_impact_study_md(specimens::Study::friction, runs, {1.0, 2.0});
+  for (const auto& s : setups)
+    runs.push_back(specimens::run_plate_impact(models::MaterialSet{}, s));
+  const std::string md =
+      specimens::plate_impact_study_md(specimens::Study::friction, runs, {1.0, 2.0});
   CHECK(md.find("| mu 0.600 |") != std::string::npos);
   CHECK(md.find("| mu 0.778 |") != std::string::npos);
   CHECK(md.find("Maximum plastic strains 0.028 and 0.023") != std::string::npos);  // 7.4.2, quoted
@@ -100,15 +108,17 @@ TEST_CASE("plate impact study table: two 0.05 ms runs, the paper's statements be
   CHECK(runs[1].friction_end > runs[0].friction_end);
   const nlohmann::json j = specimens::plate_impact_study_json(specimens::Study::friction, runs);
   REQUIRE(j["runs"].size() == 2u);
-  for (const char* key : {"contact_intervals_ms", "energy_J", "peak_strain", "max_plastic_strain_distal", "max_plastic_strain_near",
-                          "energy_error", "wall_s"})
+  for (const char* key :
+       {"contact_intervals_ms", "energy_J", "peak_strain", "max_plastic_strain_distal",
+        "max_plastic_strain_near", "energy_error", "wall_s"})
     CHECK(j["runs"][0].contains(key));
   const std::string rep = specimens::plate_impact_report(runs[0]);
   CHECK(rep.find("of which friction work") != std::string::npos);
   CHECK(rep.find("dynasupport.com") != std::string::npos);
 }
 
-TEST_CASE("full-scale case (section 8): 5 ms of the 114 m/s fragment on the assumed panel", "[plate_impact][validation]") {
+TEST_CASE("full-scale case (section 8): 5 ms of the 114 m/s fragment on the assumed panel",
+          "[plate_impact][validation]") {
   // Measured (this machine, one thread, branch issue6-impact): ~42 s CPU; energy error 0.025 %,
   // penetration 8.88 % of the 2 mm panel at SLSFAC 0.2 (the fragment's nodes are ~20 times heavier
   // than the ribbon's), flat face down (full_scale()). Before the contact's convex-edge gap

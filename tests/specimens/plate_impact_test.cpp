@@ -49,7 +49,11 @@ TEST_CASE("plate impact model: masses, impact energy, mesh, clamped edges", "[pl
   }
   CHECK(zmin == Approx(0.8 + s.gap));
   // Aim::trajectory: the centroid's line of flight meets the upper face Z = 0.8 at X = 0.
-  const double cz = [&] { double z = 0; for (fe::Index i : b.ribbon_nodes) z += n.X[2][i] / b.ribbon_nodes.size(); return z; }();
+  const double cz = [&] {
+    double z = 0;
+    for (fe::Index i : b.ribbon_nodes) z += n.X[2][i] / b.ribbon_nodes.size();
+    return z;
+  }();
   CHECK(cx + (cz - 0.8) * b.direction[0] / -b.direction[2] == Approx(0.0).margin(1e-9));
   CHECK(cy == Approx(0.0).margin(1e-9));
   // Gauge elements (Fig. 12): centres (3.25, -3.25), (3.25, 3.25), (29.25, -3.25), (29.25, 3.25).
@@ -64,12 +68,16 @@ TEST_CASE("plate impact model: masses, impact energy, mesh, clamped edges", "[pl
   }
 }
 
-TEST_CASE("plate impact: 0.05 ms of the 135 m/s event balances energy and keeps the ribbon out of the plate", "[plate_impact]") {
+TEST_CASE(
+    "plate impact: 0.05 ms of the 135 m/s event balances energy and keeps the ribbon out of the "
+    "plate",
+    "[plate_impact]") {
   PlateImpactSetup s = PlateImpactSetup::paper();
   s.t_end = 0.05;
   s.vtu_times.clear();
   const auto r = specimens::run_plate_impact(models::MaterialSet{}, s);
-  INFO("steps " << r.steps << ", dt " << r.dt_first << " / " << r.dt_smallest << " ms, wall " << r.wall_seconds << " s");
+  INFO("steps " << r.steps << ", dt " << r.dt_first << " / " << r.dt_smallest << " ms, wall "
+                << r.wall_seconds << " s");
   INFO("energy error " << r.energy_error << ", penetration " << r.max_penetration_ratio);
   CHECK(r.first_contact > 0.0);
   CHECK(r.first_contact < 0.01);
@@ -80,7 +88,8 @@ TEST_CASE("plate impact: 0.05 ms of the 135 m/s event balances energy and keeps 
   CHECK(r.history.sliding.back() >= 0.0);
 }
 
-TEST_CASE("plate impact: the full 135 m/s, 3.5 ms event of section 7.3 against the paper", "[plate_impact][validation]") {
+TEST_CASE("plate impact: the full 135 m/s, 3.5 ms event of section 7.3 against the paper",
+          "[plate_impact][validation]") {
   const auto r = specimens::run_plate_impact(models::MaterialSet{}, PlateImpactSetup::paper());
   std::cout << specimens::plate_impact_report(r) << std::endl;
   // Done-when (issue 5/7): energy balance error < 2 % over the impact, penetration < 5 % of t.

@@ -19,16 +19,20 @@ using namespace calib::specimens;
 
 namespace {
 
-const Result& run(const std::string& key, const Setup& s, calib::models::MaterialSet m = table1_material()) {
+const Result& run(const std::string& key, const Setup& s,
+                  calib::models::MaterialSet m = table1_material()) {
   static std::map<std::string, Result> cache;
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   Result r = simulate(m, s);
   const auto& v = r.stats.verdict;
-  std::printf("[guard] %-34s KE/IE excess max %.4g (limit %.3g: margin %.3gx), quasi-static %s", key.c_str(),
-              r.stats.kinetic_internal_max, QuasiStaticLimits{}.kinetic_internal,
-              QuasiStaticLimits{}.kinetic_internal / r.stats.kinetic_internal_max, v.quasi_static ? "yes" : "NO");
-  if (!v.quasi_static) std::printf(" from strain %.4g (%s: %s)", v.lost_at_strain, to_string(v.reason), v.detail.c_str());
+  std::printf("[guard] %-34s KE/IE excess max %.4g (limit %.3g: margin %.3gx), quasi-static %s",
+              key.c_str(), r.stats.kinetic_internal_max, QuasiStaticLimits{}.kinetic_internal,
+              QuasiStaticLimits{}.kinetic_internal / r.stats.kinetic_internal_max,
+              v.quasi_static ? "yes" : "NO");
+  if (!v.quasi_static)
+    std::printf(" from strain %.4g (%s: %s)", v.lost_at_strain, to_string(v.reason),
+                v.detail.c_str());
   std::printf(", wall %.2f s\n", r.stats.wall_seconds);
   return cache.emplace(key, std::move(r)).first->second;
 }
@@ -48,7 +52,8 @@ double largest_drop(const Curve& c) {
 
 }  // namespace
 
-TEST_CASE("judge_quasi_static trips at the first output point past each limit", "[specimens][quasi_static]") {
+TEST_CASE("judge_quasi_static trips at the first output point past each limit",
+          "[specimens][quasi_static]") {
   // A rising curve sampled at 81 points to 50 % strain.
   std::vector<double> e, s, ke;
   for (int i = 0; i <= 80; ++i) {
@@ -70,7 +75,8 @@ TEST_CASE("judge_quasi_static trips at the first output point past each limit", 
   // rounding, not below it).
   {
     auto f = s;
-    for (std::size_t i = 61; i < f.size(); ++i) f[i] = s[60] * (1.0 - 0.01 * static_cast<double>(i - 60));
+    for (std::size_t i = 61; i < f.size(); ++i)
+      f[i] = s[60] * (1.0 - 0.01 * static_cast<double>(i - 60));
     const auto v = judge_quasi_static(e, f, ke, max_strain);
     CHECK_FALSE(v.quasi_static);
     CHECK(v.reason == QuasiStaticLoss::load_drop);
@@ -93,7 +99,8 @@ TEST_CASE("judge_quasi_static trips at the first output point past each limit", 
   // The same fall inside the first 10 % of the run (the ramp's transient) is not judged.
   {
     auto f = s;
-    for (std::size_t i = 4; i <= 7; ++i) f[i] = 0.5 * s[3];  // points 4-7 of 80: strain < 10 % of the run's
+    for (std::size_t i = 4; i <= 7; ++i)
+      f[i] = 0.5 * s[3];  // points 4-7 of 80: strain < 10 % of the run's
     CHECK(judge_quasi_static(e, f, ke, max_strain).quasi_static);
   }
   // Kinetic energy above 2 % at point 40, a load drop later: the verdict names the first.
@@ -119,8 +126,9 @@ TEST_CASE("judge_quasi_static trips at the first output point past each limit", 
 // transits): the grips' inertia and the stress wave make the curve dynamic. Independent check of
 // the verdict: at the strain it names, the curve is off the quasi-static one (Setup::fast's, itself
 // within 2 % of 0.5 m/s, specimen.cpp) by more than 2 %.
-TEST_CASE("tension_x at 20 m/s with a short ramp is flagged where its curve leaves the quasi-static one",
-          "[specimens][quasi_static]") {
+TEST_CASE(
+    "tension_x at 20 m/s with a short ramp is flagged where its curve leaves the quasi-static one",
+    "[specimens][quasi_static]") {
   Setup bad = Setup::fast(Test::tension_x);
   bad.speed = 20.0, bad.ramp_time = 0.02, bad.max_strain = 0.2, bad.output_points = 41;
   const Result& r = run("tension_x 20 m/s, 0.02 ms ramp", bad);
@@ -135,9 +143,12 @@ TEST_CASE("tension_x at 20 m/s with a short ramp is flagged where its curve leav
   // transient (KE/IE 0.018 measured there, against 0.0086 over 4-40 %).
   const Result& q = run("tension_x fast", Setup::fast(Test::tension_x));
   REQUIRE(q.stats.verdict.quasi_static);
-  const double off = r.curve.interpolate("strain", "stress", v.lost_at_strain) / q.curve.interpolate("strain", "stress", v.lost_at_strain) - 1.0;
-  std::printf("tension_x 20 m/s: stress %.4g against the quasi-static curve at strain %.4g (%+.2f %%)\n",
-              r.curve.interpolate("strain", "stress", v.lost_at_strain), v.lost_at_strain, 100 * off);
+  const double off = r.curve.interpolate("strain", "stress", v.lost_at_strain) /
+                         q.curve.interpolate("strain", "stress", v.lost_at_strain) -
+                     1.0;
+  std::printf(
+      "tension_x 20 m/s: stress %.4g against the quasi-static curve at strain %.4g (%+.2f %%)\n",
+      r.curve.interpolate("strain", "stress", v.lost_at_strain), v.lost_at_strain, 100 * off);
   CHECK(std::abs(off) > 0.02);
 }
 
@@ -148,15 +159,17 @@ TEST_CASE("Setup::fast tension_x is quasi-static", "[specimens][quasi_static]") 
   const Result& r = run("tension_x fast", Setup::fast(Test::tension_x));
   INFO(r.stats.verdict.detail);
   CHECK(r.stats.verdict.quasi_static);
-  std::printf("  largest stress fall below its peak: %.3g (limit %.3g)\n", largest_drop(r.curve), QuasiStaticLimits{}.load_drop);
+  std::printf("  largest stress fall below its peak: %.3g (limit %.3g)\n", largest_drop(r.curve),
+              QuasiStaticLimits{}.load_drop);
 }
 
-TEST_CASE("Setup::fast tension_y, compression_prism and compression_cylinder are quasi-static", "[specimens][quasi_static][long]") {
+TEST_CASE("Setup::fast tension_y, compression_prism and compression_cylinder are quasi-static",
+          "[specimens][quasi_static][long]") {
   for (Test t : {Test::tension_y, Test::compression_prism, Test::compression_cylinder}) {
     const Result& r = run(std::string(to_string(t)) + " fast", Setup::fast(t));
     INFO(to_string(t) << ": " << r.stats.verdict.detail);
     CHECK(r.stats.verdict.quasi_static);
-    std::printf("  largest stress fall below its peak: %.3g (limit %.3g)\n", largest_drop(r.curve), QuasiStaticLimits{}.load_drop);
+    std::printf("  largest stress fall below its peak: %.3g (limit %.3g)\n", largest_drop(r.curve),
+                QuasiStaticLimits{}.load_drop);
   }
 }
-

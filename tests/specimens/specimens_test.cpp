@@ -11,7 +11,8 @@
 
 using namespace calib::specimens;
 
-TEST_CASE("tension meshes have the paper's element size and an ~18 deg shared-node cord angle", "[specimens]") {
+TEST_CASE("tension meshes have the paper's element size and an ~18 deg shared-node cord angle",
+          "[specimens]") {
   const auto m = table1_material();
   const Built bx = build(m, Setup::paper(Test::tension_x));
   // [KM07] §3: 2.22 x 2.27 x 1.67 mm -> 75/33 x 20/9 x 10/6.
@@ -30,7 +31,8 @@ TEST_CASE("tension meshes have the paper's element size and an ~18 deg shared-no
   CHECK(bx.reduced_density / m.rho0 == Approx(1.0 / (1.0 + bx.volume_fraction)));
 
   const Built by = build(m, Setup::paper(Test::tension_y));
-  CHECK(by.cord_angle_deg == Approx(std::atan((75.0 / 33) / (3 * 20.0 / 9)) * 180 / std::numbers::pi));
+  CHECK(by.cord_angle_deg ==
+        Approx(std::atan((75.0 / 33) / (3 * 20.0 / 9)) * 180 / std::numbers::pi));
   CHECK(by.cord_angle_deg < 19.0);
   CHECK(by.volume_fraction == Approx(0.56).epsilon(0.03));
 }
@@ -45,7 +47,8 @@ TEST_CASE("the prism reproduces the paper's 18.4 deg and 0.737 rho0", "[specimen
   CHECK(b.area0 == Approx(std::numbers::pi * 12.5 * 12.5).epsilon(1e-9));
 }
 
-TEST_CASE("O-grid cylinder: volume of the 25 mm x 18 mm cylinder, positive Jacobians", "[specimens]") {
+TEST_CASE("O-grid cylinder: volume of the 25 mm x 18 mm cylinder, positive Jacobians",
+          "[specimens]") {
   calib::fe::Nodes nodes;
   const CylinderMesh c = add_cylinder(nodes, 12.5, 18.0, 8, 3, 11);
   double v = 0;
@@ -69,7 +72,8 @@ TEST_CASE("cord layers: equal z spacing, snapped to node planes for shared nodes
   CHECK_THROWS(layer_planes(2, 4));
 }
 
-TEST_CASE("embedded cords: same spacing, same volume fraction, the material's angle", "[specimens]") {
+TEST_CASE("embedded cords: same spacing, same volume fraction, the material's angle",
+          "[specimens]") {
   auto m = table1_material();
   Setup s = Setup::paper(Test::tension_x);
   const Built shared = build(m, s);
@@ -84,7 +88,8 @@ TEST_CASE("embedded cords: same spacing, same volume fraction, the material's an
   CHECK(build(m, s).cord_angle_deg == Approx(25.0));
 }
 
-TEST_CASE("refined() halves the elements and keeps the cords (shared-node and embedded)", "[specimens]") {
+TEST_CASE("refined() halves the elements and keeps the cords (shared-node and embedded)",
+          "[specimens]") {
   const auto m = table1_material();
   for (Test t : {Test::tension_y, Test::compression_prism}) {
     for (CordPlacement c : {CordPlacement::shared_node, CordPlacement::embedded}) {
@@ -107,14 +112,16 @@ TEST_CASE("refined() halves the elements and keeps the cords (shared-node and em
 // placement's no more. Before (only the segment ending on a face cut: 7.79 mm of cord per end on
 // the paper's shared-node mesh, 3.89 mm halved, <= 2.5 mm embedded) the halved and the
 // embedded prisms pulled on nodes closer to the free faces and inverted an element at 66-70 %.
-TEST_CASE("prism: the force-free cut cord ends are the same length on every mesh and placement", "[specimens]") {
+TEST_CASE("prism: the force-free cut cord ends are the same length on every mesh and placement",
+          "[specimens]") {
   const auto m = table1_material();
   const auto carrying = [](const Built& b) {
     const auto& X = b.model.nodes().X;
     double L = 0;
     for (std::size_t e = 0; e < b.cords->size(); ++e) {
       const auto p = b.cords->node1(e), q = b.cords->node2(e);
-      L += std::sqrt(std::pow(X[0][q] - X[0][p], 2) + std::pow(X[1][q] - X[1][p], 2) + std::pow(X[2][q] - X[2][p], 2));
+      L += std::sqrt(std::pow(X[0][q] - X[0][p], 2) + std::pow(X[1][q] - X[1][p], 2) +
+                     std::pow(X[2][q] - X[2][p], 2));
     }
     return L;
   };
@@ -132,13 +139,16 @@ TEST_CASE("prism: the force-free cut cord ends are the same length on every mesh
       Setup old = r;
       old.cord_cut_length = 0;  // the rule before: only the segments that end on a face
       const double L_old = carrying(build(m, old));
-      std::printf("prism %s x%d: load-carrying cord length %.1f mm (paper mesh %.1f), %.1f mm with only the end segments cut\n",
-                  to_string(c), f, L, ref, L_old);
+      std::printf(
+          "prism %s x%d: load-carrying cord length %.1f mm (paper mesh %.1f), %.1f mm with only "
+          "the end segments cut\n",
+          to_string(c), f, L, ref, L_old);
       // Shared-node: the same lines cut at the same length, to round-off. Embedded: the same
       // lines, but the cut falls on whole cord segments (node spacing min(dx, dy), 2.5 mm on the
       // paper mesh): up to one segment per cord end, ~10 %.
       CHECK(L == Approx(ref).epsilon(c == CordPlacement::shared_node ? 1e-9 : 0.10));
-      // The mesh dependence removed: halved shared-node 2.3x, embedded 2.5-3x the load-carrying length.
+      // The mesh dependence removed: halved shared-node 2.3x, embedded 2.5-3x the load-carrying
+      // length.
       if (f == 2 || c == CordPlacement::embedded) CHECK(L_old > 2 * ref);
     }
   }
@@ -162,7 +172,8 @@ TEST_CASE("bad set-ups are rejected", "[specimens]") {
 
 TEST_CASE("Curve interpolation and columns", "[specimens]") {
   Curve c;
-  c.columns = {{"strain", "strain", "-", {0.0, 0.1, 0.2}}, {"stress", "stress", "MPa", {0.0, 1.0, 4.0}}};
+  c.columns = {{"strain", "strain", "-", {0.0, 0.1, 0.2}},
+               {"stress", "stress", "MPa", {0.0, 1.0, 4.0}}};
   CHECK(c.interpolate("strain", "stress", 0.15) == Approx(2.5));
   CHECK(c.interpolate("strain", "stress", 1.0) == Approx(4.0));
   CHECK_THROWS_AS(c.column("load"), std::out_of_range);

@@ -52,17 +52,20 @@ Setup static_of(Setup s) {
 
 Result run_static(Test t) {
   Result r = simulate(table1_material(), static_of(Setup::paper(t)));
-  std::printf("[static]   %-20s %4ld load steps, %3ld cut, %5ld Newton iterations, %4ld tangents, wall %7.2f s\n",
-              to_string(t), r.stats.steps, r.stats.step_cuts, r.stats.newton_iterations, r.stats.tangent_assemblies,
-              r.stats.wall_seconds);
+  std::printf(
+      "[static]   %-20s %4ld load steps, %3ld cut, %5ld Newton iterations, %4ld tangents, wall "
+      "%7.2f s\n",
+      to_string(t), r.stats.steps, r.stats.step_cuts, r.stats.newton_iterations,
+      r.stats.tangent_assemblies, r.stats.wall_seconds);
   return r;
 }
 
 Result run_explicit(const std::string& label, const Setup& s) {
   Result r = simulate(table1_material(), s);
-  std::printf("[explicit] %-20s %-10s %8ld steps, wall %7.2f s, energy error %.2e, KE/IE excess %.2e\n",
-              to_string(s.test), label.c_str(), r.stats.steps, r.stats.wall_seconds, r.stats.energy_error,
-              r.stats.kinetic_internal_max);
+  std::printf(
+      "[explicit] %-20s %-10s %8ld steps, wall %7.2f s, energy error %.2e, KE/IE excess %.2e\n",
+      to_string(s.test), label.c_str(), r.stats.steps, r.stats.wall_seconds, r.stats.energy_error,
+      r.stats.kinetic_internal_max);
   return r;
 }
 
@@ -72,21 +75,24 @@ Result run_explicit(const std::string& label, const Setup& s) {
 double compare(const char* what, Test t, const Result& stat, const Result& expl, double x_max) {
   const Difference d = stress_difference(stat.curve, expl.curve, x_max);
   const double rel = d.max / peak(expl.curve, "stress");
-  std::printf("%s %s: max difference %.3f MPa = %.2f %% of peak %.3f MPa (at strain %.3f, to %.2f); "
-              "wall %.2f s vs %.2f s\n",
-              to_string(t), what, d.max, 100 * rel, peak(expl.curve, "stress"), d.at, x_max, stat.stats.wall_seconds,
-              expl.stats.wall_seconds);
+  std::printf(
+      "%s %s: max difference %.3f MPa = %.2f %% of peak %.3f MPa (at strain %.3f, to %.2f); "
+      "wall %.2f s vs %.2f s\n",
+      to_string(t), what, d.max, 100 * rel, peak(expl.curve, "stress"), d.at, x_max,
+      stat.stats.wall_seconds, expl.stats.wall_seconds);
   return rel;
 }
 
 }  // namespace
 
-TEST_CASE("static path: same curve columns and statistics as the explicit run", "[specimens][static]") {
+TEST_CASE("static path: same curve columns and statistics as the explicit run",
+          "[specimens][static]") {
   Setup s = static_of(Setup::fast(Test::tension_y));
   s.max_strain = 0.2, s.output_points = 11;
   const Result r = simulate(table1_material(), s);
   REQUIRE(r.curve.size() == 11);
-  for (const char* c : {"strain", "stress", "force", "displacement", "time", "cord_force", "kinetic_internal"})
+  for (const char* c :
+       {"strain", "stress", "force", "displacement", "time", "cord_force", "kinetic_internal"})
     CHECK_NOTHROW(r.curve.column(c));
   CHECK(r.curve.column("strain").values.back() == Approx(0.2).epsilon(1e-9));
   CHECK(r.curve.column("stress").values.back() > 0);
@@ -95,14 +101,17 @@ TEST_CASE("static path: same curve columns and statistics as the explicit run", 
   CHECK(r.stats.newton_iterations >= r.stats.steps);
   CHECK(r.stats.wall_seconds > 0);
   // Impacts are dynamic.
-  CHECK_THROWS_AS(simulate(table1_material(), static_of(Setup::paper(Test::drop_hammer))), std::invalid_argument);
+  CHECK_THROWS_AS(simulate(table1_material(), static_of(Setup::paper(Test::drop_hammer))),
+                  std::invalid_argument);
 }
 
 // Measured: tension_y 0.30 % of peak at 4.9 % strain (inside the fast run's velocity ramp, whose
 // inertia the recorded force excludes, specimen.cpp: what is left is the ramp's free wave; the
 // same static curve is within 0.07 % of the 0.5 m/s run), tension_x 0.11 % at 2.4 %. ~2 min
 // (the static runs: 40-80 s each on a loaded machine).
-TEST_CASE("static and the fast-ramp explicit run agree within 2 % of peak on tension_y and tension_x", "[specimens][static][verify]") {
+TEST_CASE(
+    "static and the fast-ramp explicit run agree within 2 % of peak on tension_y and tension_x",
+    "[specimens][static][verify]") {
   for (Test t : {Test::tension_y, Test::tension_x}) {
     const Result stat = run_static(t);
     const Result fast = run_explicit("fast", Setup::fast(t));
@@ -110,7 +119,8 @@ TEST_CASE("static and the fast-ramp explicit run agree within 2 % of peak on ten
   }
 }
 
-TEST_CASE("static and the explicit run at the paper's 0.5 m/s agree within 2 % of peak", "[validation][static]") {
+TEST_CASE("static and the explicit run at the paper's 0.5 m/s agree within 2 % of peak",
+          "[validation][static]") {
   for (Test t : {Test::tension_x, Test::tension_y, Test::compression_prism}) {
     const Result stat = run_static(t);
     const Result paper = run_explicit("0.5 m/s", Setup::paper(t));
@@ -129,7 +139,8 @@ TEST_CASE("static and the explicit run at the paper's 0.5 m/s agree within 2 % o
 // prism energy event (60-65 %, being investigated in specimens/ and calib/fe/rigid_wall.*), so
 // the no-slip check stops at 60 %. The static stick solution is path dependent at ~2 % near
 // 75 % (modified Newton, 10 cuts: 254.4 kN at the end; full Newton, 1 cut: 248.7 kN).
-TEST_CASE("prism: stick walls (static) vs Coulomb 0.778 and no-slip explicit walls", "[validation][static]") {
+TEST_CASE("prism: stick walls (static) vs Coulomb 0.778 and no-slip explicit walls",
+          "[validation][static]") {
   const Test t = Test::compression_prism;
   const Result stat = run_static(t);
   const double x_max = 0.97 * Setup::paper(t).max_strain;
@@ -138,7 +149,8 @@ TEST_CASE("prism: stick walls (static) vs Coulomb 0.778 and no-slip explicit wal
     const char* speed = paper ? "0.5 m/s" : "fast";
     const Result coulomb = run_explicit(speed, base);
     Setup noslip = base;
-    noslip.friction = 1.0;  // RigidWall: mu >= 1 is no slip (LS-DYNA FRIC = 1), the static path's stick
+    noslip.friction =
+        1.0;  // RigidWall: mu >= 1 is no slip (LS-DYNA FRIC = 1), the static path's stick
     const Result stick = run_explicit(std::string(speed) + " mu=1", noslip);
     std::printf("-- explicit at %s --\n", speed);
     compare("mu 0.778", t, stat, coulomb, x_max);
@@ -161,7 +173,8 @@ TEST_CASE("prism: stick walls (static) vs Coulomb 0.778 and no-slip explicit wal
 // cut, 426 iterations to 75 %. Measured: 0.73 % of the 508.7 MPa peak at 72.6 %
 // against the no-slip explicit run; static 611 s, explicit 34.8 s (loaded machine). [validation]:
 // the static run takes ~10 min, the 0.5 m/s one ~4.
-TEST_CASE("cylinder: the static path reaches 75 % and agrees with the explicit runs", "[validation][static]") {
+TEST_CASE("cylinder: the static path reaches 75 % and agrees with the explicit runs",
+          "[validation][static]") {
   const Test t = Test::compression_cylinder;
   const Result stat = run_static(t);
   CHECK(stat.curve.column("strain").values.back() == Approx(Setup::paper(t).max_strain));
@@ -178,7 +191,8 @@ TEST_CASE("cylinder: the static path reaches 75 % and agrees with the explicit r
 
 namespace {
 // Largest |explicit - static| / |static| at the static curve's strains in [from, to].
-double max_relative(const Curve& expl, const Curve& stat, double from, double to, double* at = nullptr) {
+double max_relative(const Curve& expl, const Curve& stat, double from, double to,
+                    double* at = nullptr) {
   double worst = 0;
   const auto& x = stat.column("strain").values;
   const auto& y = stat.column("stress").values;
@@ -203,7 +217,8 @@ double max_relative(const Curve& expl, const Curve& stat, double from, double to
 // effective mass is exact only for the affine field), measured 2.1 % at 3.2 % strain and 0.65 %
 // from 5 %; the uncorrected curve is 14.4 % off at 3.2 %. Compared from 3 % strain, below
 // which the wave of the first transits dominates.
-TEST_CASE("fast tension_y: the ramp's inertia is not in the recorded stress (static path from 3 %)", "[specimens][static][long]") {
+TEST_CASE("fast tension_y: the ramp's inertia is not in the recorded stress (static path from 3 %)",
+          "[specimens][static][long]") {
   calib::models::MaterialSet m = table1_material();
   m.form = calib::models::RubberForm::split;
   Setup fast = Setup::fast(Test::tension_y);
@@ -212,8 +227,10 @@ TEST_CASE("fast tension_y: the ramp's inertia is not in the recorded stress (sta
   const Result stat = simulate(m, static_of(fast));
   double at = 0;
   const double rel = max_relative(expl.curve, stat.curve, 0.03, 0.29, &at);
-  std::printf("tension_y fast vs static, rubber only: max relative difference %.2f %% at strain %.3f (from 3 %%)\n",
-              100 * rel, at);
+  std::printf(
+      "tension_y fast vs static, rubber only: max relative difference %.2f %% at strain %.3f (from "
+      "3 %%)\n",
+      100 * rel, at);
   CHECK(rel < 0.03);
   // Past the ramp (from 25 %) the correction is zero and the curves agree to the bin averaging.
   CHECK(max_relative(expl.curve, stat.curve, 0.25, 0.29) < 0.005);

@@ -2,9 +2,9 @@
 // code as it is: the calibration tests recover Table 1 from these files, so a model change that
 // is not followed by a regeneration would make them measure the model change, not the fit
 // (session 2 found the prism curves 12 % stale after the cut-cord-end fix). Same recipe as
-// calib/cli/cmd_make_synthetic.cpp: Setup::fast, kSyntheticPoints (401) points, seed 20070201 + file index, 2 %
-// multiplicative noise; compared with the committed CSV to 1e-6 of the curve's peak (the CSV
-// keeps 10 significant digits; FMA contraction differs between CPUs at ~1e-12).
+// calib/cli/cmd_make_synthetic.cpp: Setup::fast, kSyntheticPoints (401) points, seed 20070201 +
+// file index, 2 % multiplicative noise; compared with the committed CSV to 1e-6 of the curve's peak
+// (the CSV keeps 10 significant digits; FMA contraction differs between CPUs at ~1e-12).
 #include "specimens/specimen.hpp"
 #include "specimens/synthetic.hpp"
 
@@ -23,7 +23,8 @@ using namespace calib::specimens;
 namespace {
 
 // Columns 0 and 1 of a calib-written CSV (one header row, '#' comments).
-std::pair<std::vector<double>, std::vector<double>> read_two_columns(const std::filesystem::path& p) {
+std::pair<std::vector<double>, std::vector<double>> read_two_columns(
+    const std::filesystem::path& p) {
   std::ifstream in(p);
   REQUIRE(in.good());
   std::string line;
@@ -65,8 +66,10 @@ void check_file(const std::filesystem::path& csv, const Setup& s, std::uint32_t 
 
 }  // namespace
 
-TEST_CASE("experiments/tyre_synthetic is what make-synthetic makes from the current code", "[specimens][synthetic][long]") {
-  const std::filesystem::path dir = std::filesystem::path(CALIB_SOURCE_DIR) / "experiments/tyre_synthetic";
+TEST_CASE("experiments/tyre_synthetic is what make-synthetic makes from the current code",
+          "[specimens][synthetic][long]") {
+  const std::filesystem::path dir =
+      std::filesystem::path(CALIB_SOURCE_DIR) / "experiments/tyre_synthetic";
   std::uint32_t seed = 20070201;
   for (Test t : synthetic_tests()) {
     Setup s = Setup::fast(t);
@@ -75,10 +78,12 @@ TEST_CASE("experiments/tyre_synthetic is what make-synthetic makes from the curr
   }
 }
 
-TEST_CASE("experiments/tyre_synthetic_embedded: embedded cords and the 45 deg specimen are current", "[specimens][synthetic][long]") {
+TEST_CASE("experiments/tyre_synthetic_embedded: embedded cords and the 45 deg specimen are current",
+          "[specimens][synthetic][long]") {
   // `calib make-synthetic --cords embedded --angle-test 45`: tension_x is the 1st file (seed + 0),
   // tension_x_at_45 the 6th (seed + 5).
-  const std::filesystem::path dir = std::filesystem::path(CALIB_SOURCE_DIR) / "experiments/tyre_synthetic_embedded";
+  const std::filesystem::path dir =
+      std::filesystem::path(CALIB_SOURCE_DIR) / "experiments/tyre_synthetic_embedded";
   Setup s = Setup::fast(Test::tension_x);
   s.output_points = kSyntheticPoints;
   s.cords = CordPlacement::embedded;

@@ -17,7 +17,8 @@
 // (quasi_static_end below), whichever comes first.
 //
 // Usage:
-//   verify_matrix [--specimen NAME]... [--subset default|all] [--out FILE.md] [--ccx-threads N] [--verbose]
+//   verify_matrix [--specimen NAME]... [--subset default|all] [--out FILE.md] [--ccx-threads N]
+//   [--verbose]
 // Prints the table (markdown) and exits 1 if a row is outside its tolerance.
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
@@ -58,13 +59,18 @@ struct Row {
 };
 
 const char* name(Loading l) { return l == Loading::fast ? "fast" : "paper"; }
-const char* name(sp::Solver s) { return s == sp::Solver::explicit_dynamics ? "explicit" : "static"; }
+const char* name(sp::Solver s) {
+  return s == sp::Solver::explicit_dynamics ? "explicit" : "static";
+}
 
-bool compression(sp::Test t) { return t == sp::Test::compression_prism || t == sp::Test::compression_cylinder; }
+bool compression(sp::Test t) {
+  return t == sp::Test::compression_prism || t == sp::Test::compression_cylinder;
+}
 
 Reference reference_of(const Row& r) {
-  return compression(r.test) && r.friction == 0.0 && r.cords == sp::CordPlacement::none ? Reference::closed_form
-                                                                                          : Reference::ccx;
+  return compression(r.test) && r.friction == 0.0 && r.cords == sp::CordPlacement::none
+             ? Reference::closed_form
+             : Reference::ccx;
 }
 
 // The matrix's material: [KM07] Table 1 in the split form, the form the CalculiX deck writes
@@ -97,7 +103,9 @@ double interpolate(const Series& s, double x) {
   return s.stress[i - 1] + t * (s.stress[i] - s.stress[i - 1]);
 }
 
-Series series_of(const sp::Curve& c) { return {c.column("strain").values, c.column("stress").values}; }
+Series series_of(const sp::Curve& c) {
+  return {c.column("strain").values, c.column("stress").values};
+}
 
 // The homogeneous closed form at the specimen's strains: nominal stress of uniaxial compression
 // (stretch 1 - strain), positive in compression as the specimens' curves.
@@ -123,8 +131,8 @@ struct CcxReference {
 // increment: ccx's *STATIC increment (step time 0..1 over the range), also the reference's
 // point spacing: 0.01 for the whole matrix, 0.05 for the default suite's subset (5x cheaper,
 // 15-19 points in the compared range).
-CcxReference run_ccx(const md::MaterialSet& m, const sp::Setup& setup, const std::filesystem::path& exe, int threads,
-                     double increment) {
+CcxReference run_ccx(const md::MaterialSet& m, const sp::Setup& setup,
+                     const std::filesystem::path& exe, int threads, double increment) {
   sp::CalculixDeckOptions o;
   o.element = compression(setup.test) ? cx::Element::C3D8R : cx::Element::C3D8I;
   o.increment = increment;
@@ -146,8 +154,9 @@ CcxReference run_ccx(const md::MaterialSet& m, const sp::Setup& setup, const std
       deck.node_sets.push_back({"FREE", free_nodes});
       deck.displacement_output.push_back("FREE");
     }
-    const cx::RunResult r = cx::run(deck, {.ccx = exe, .threads = threads, .timeout_seconds = 1800.0,
-                                           .accept_incomplete = true});
+    const cx::RunResult r = cx::run(
+        deck,
+        {.ccx = exe, .threads = threads, .timeout_seconds = 1800.0, .accept_incomplete = true});
     const sp::Curve c = sp::curve_from_calculix(r, m, setup);
     out.curve = series_of(c);
     out.final_strain = setup.max_strain * r.final_time;
@@ -202,15 +211,15 @@ constexpr double kStart = 0.10;
 struct Outcome {
   Row row;
   std::string reference;
-  double compared_to = 0.0;   // strain
-  double valid_to = 0.0;      // strain where the calib run is quasi-static up to
-  double ref_to = 0.0;        // strain the reference reaches
+  double compared_to = 0.0;  // strain
+  double valid_to = 0.0;     // strain where the calib run is quasi-static up to
+  double ref_to = 0.0;       // strain the reference reaches
   double max_rel = 0.0, at = 0.0;
-  double startup_rel = 0.0;   // largest difference below kStart of the range (not asserted)
+  double startup_rel = 0.0;  // largest difference below kStart of the range (not asserted)
   double tolerance = 0.0;
   double calib_seconds = 0.0, ref_seconds = 0.0;
   std::string note;
-  bool pass = false;        // within tolerance
+  bool pass = false;                       // within tolerance
   const char* expected_failure = nullptr;  // known_failures() entry of the row
   bool ok() const { return expected_failure ? !pass : pass; }
 };
@@ -227,7 +236,8 @@ struct Outcome {
 //     calib 2550 / 2378 / 2306 N and C3D8R 2317 / 2244 / 2192 N on 4x4x5 / 8x8x10 / 12x12x15
 //     blocks converge toward each other, 6 % apart on the middle mesh).
 double tolerance_of(const Row& r) {
-  if (reference_of(r) == Reference::closed_form) return r.solver == sp::Solver::static_equilibrium ? 0.005 : 0.02;
+  if (reference_of(r) == Reference::closed_form)
+    return r.solver == sp::Solver::static_equilibrium ? 0.005 : 0.02;
   return compression(r.test) ? 0.05 : 0.03;
 }
 
@@ -268,7 +278,8 @@ Outcome evaluate(const Row& r, const CcxReference* ccx, bool verbose) {
     o.ref_to = ccx->final_strain;
     o.ref_seconds = ccx->wall_seconds;
     if (ccx->crossed)
-      o.note += std::string(o.note.empty() ? "" : "; ") + "ccx reference ends where a free face crosses a bonded platen's plane";
+      o.note += std::string(o.note.empty() ? "" : "; ") +
+                "ccx reference ends where a free face crosses a bonded platen's plane";
   }
   o.compared_to = std::min(o.valid_to, o.ref_to);
   double peak = 0.0;
@@ -279,13 +290,15 @@ Outcome evaluate(const Row& r, const CcxReference* ccx, bool verbose) {
   for (std::size_t i = 0; i < ref.strain.size(); ++i) {
     const double e = ref.strain[i];
     if (e <= 0.0 || e > o.compared_to + 1e-12) continue;
-    const double d = std::abs(interpolate(cal, e) - ref.stress[i]) / std::max(std::abs(ref.stress[i]), floor);
+    const double d =
+        std::abs(interpolate(cal, e) - ref.stress[i]) / std::max(std::abs(ref.stress[i]), floor);
     if (e < kStart * setup.max_strain) {
       o.startup_rel = std::max(o.startup_rel, d);
       continue;
     }
     if (verbose)
-      std::fprintf(stderr, "  strain %.4f ref %.5g calib %.5g rel %.3f %%\n", e, ref.stress[i], interpolate(cal, e), 100 * d);
+      std::fprintf(stderr, "  strain %.4f ref %.5g calib %.5g rel %.3f %%\n", e, ref.stress[i],
+                   interpolate(cal, e), 100 * d);
     ++points;
     if (d > o.max_rel) o.max_rel = d, o.at = e;
   }
@@ -311,34 +324,43 @@ const std::vector<KnownFailure>& known_failures() {
   static const std::vector<KnownFailure> k{
       // Measured 5.88 % at 30 % (fast), growing with strain like the prism's 4.78 %: the
       // coarse O-grid in bonded-edge compression, Coulomb walls against ccx's bonded faces.
-      {sp::Test::compression_cylinder, 0.778, sp::CordPlacement::none, sp::Solver::explicit_dynamics,
+      {sp::Test::compression_cylinder, 0.778, sp::CordPlacement::none,
+       sp::Solver::explicit_dynamics,
        "coarse O-grid in bonded-edge compression: above ccx C3D8R by more than 5 % at 30 %"},
       // Measured 5.09 % (fast), 5.11 % (paper) and 5.11 % (static, stick walls: the same
       // boundary conditions as ccx's bonded faces) at 29.2 %; without cords 4.78-4.80 %, with
       // embedded cords 4.87-4.91 %. The static row shows it is the elements (F-bar hex against
       // C3D8R on the paper's coarse prism in bonded-edge compression), not the friction.
-      {sp::Test::compression_prism, 0.778, sp::CordPlacement::shared_node, sp::Solver::explicit_dynamics,
+      {sp::Test::compression_prism, 0.778, sp::CordPlacement::shared_node,
+       sp::Solver::explicit_dynamics,
        "F-bar hex vs C3D8R on the coarse prism in bonded-edge compression: 5.1 % at 29 %"},
-      {sp::Test::compression_prism, 0.778, sp::CordPlacement::shared_node, sp::Solver::static_equilibrium,
+      {sp::Test::compression_prism, 0.778, sp::CordPlacement::shared_node,
+       sp::Solver::static_equilibrium,
        "F-bar hex vs C3D8R on the coarse prism in bonded-edge compression: 5.1 % at 29 %"},
   };
   return k;
 }
 const KnownFailure* known_failure(const Row& r) {
   for (const auto& k : known_failures())
-    if (k.test == r.test && k.friction == r.friction && k.cords == r.cords && k.solver == r.solver) return &k;
+    if (k.test == r.test && k.friction == r.friction && k.cords == r.cords && k.solver == r.solver)
+      return &k;
   return nullptr;
 }
 
 std::vector<Row> rows_of(sp::Test t) {
   std::vector<Row> rows;
-  const std::vector<double> frictions = compression(t) ? std::vector<double>{0.0, 0.778} : std::vector<double>{0.778};
-  std::vector<sp::CordPlacement> cords{sp::CordPlacement::none, sp::CordPlacement::shared_node, sp::CordPlacement::embedded};
-  if (t == sp::Test::compression_cylinder) cords = {sp::CordPlacement::none};  // the O-grid has no cord layers
+  const std::vector<double> frictions =
+      compression(t) ? std::vector<double>{0.0, 0.778} : std::vector<double>{0.778};
+  std::vector<sp::CordPlacement> cords{sp::CordPlacement::none, sp::CordPlacement::shared_node,
+                                       sp::CordPlacement::embedded};
+  if (t == sp::Test::compression_cylinder)
+    cords = {sp::CordPlacement::none};  // the O-grid has no cord layers
   for (double f : frictions)
     for (auto c : cords) {
-      for (auto l : {Loading::fast, Loading::paper}) rows.push_back({t, f, c, l, sp::Solver::explicit_dynamics});
-      if (t != sp::Test::compression_cylinder) rows.push_back({t, f, c, Loading::fast, sp::Solver::static_equilibrium});
+      for (auto l : {Loading::fast, Loading::paper})
+        rows.push_back({t, f, c, l, sp::Solver::explicit_dynamics});
+      if (t != sp::Test::compression_cylinder)
+        rows.push_back({t, f, c, Loading::fast, sp::Solver::static_equilibrium});
     }
   return rows;
 }
@@ -359,24 +381,29 @@ std::vector<Row> default_rows() {
 }
 
 std::string result_of(const Outcome& o) {
-  if (o.expected_failure) return o.pass ? "FAIL: expected to fail, passes" : std::string("expected failure: ") + o.expected_failure;
+  if (o.expected_failure)
+    return o.pass ? "FAIL: expected to fail, passes"
+                  : std::string("expected failure: ") + o.expected_failure;
   return o.pass ? "pass" : "FAIL";
 }
 
 std::string table(const std::vector<Outcome>& out) {
   std::string s =
-      "| specimen | friction | cords | loading | solver | reference | calib valid to | reference to | compared to | "
+      "| specimen | friction | cords | loading | solver | reference | calib valid to | reference "
+      "to | compared to | "
       "max rel. diff | at strain | tolerance | result | start-up diff | calib s | ref s |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& o : out) {
     const auto& r = o.row;
-    const std::string friction = compression(r.test) ? fmt::format("{}", r.friction) : std::string("-");
-    s += fmt::format("| {} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} % | {:.3f} | {:.1f} % | {} | {:.2f} % | {:.1f} | {:.1f} |\n",
-                     sp::to_string(r.test), friction, sp::to_string(r.cords), name(r.loading), name(r.solver),
-                     o.reference, o.valid_to, o.ref_to, o.compared_to, 100 * o.max_rel, o.at, 100 * o.tolerance,
-                     result_of(o) + (o.note.empty() ? std::string() : "; " + o.note),
-                     100 * o.startup_rel, o.calib_seconds,
-                     o.ref_seconds);
+    const std::string friction =
+        compression(r.test) ? fmt::format("{}", r.friction) : std::string("-");
+    s += fmt::format(
+        "| {} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} % | {:.3f} | {:.1f} % | "
+        "{} | {:.2f} % | {:.1f} | {:.1f} |\n",
+        sp::to_string(r.test), friction, sp::to_string(r.cords), name(r.loading), name(r.solver),
+        o.reference, o.valid_to, o.ref_to, o.compared_to, 100 * o.max_rel, o.at, 100 * o.tolerance,
+        result_of(o) + (o.note.empty() ? std::string() : "; " + o.note), 100 * o.startup_rel,
+        o.calib_seconds, o.ref_seconds);
   }
   return s;
 }
@@ -394,13 +421,20 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--specimen") tests.push_back(sp::test_from_string(next()));
-    else if (a == "--subset") subset = next();
-    else if (a == "--out") out_file = next();
-    else if (a == "--ccx-threads") ccx_threads = std::stoi(next());
-    else if (a == "--verbose") verbose = true;
+    if (a == "--specimen")
+      tests.push_back(sp::test_from_string(next()));
+    else if (a == "--subset")
+      subset = next();
+    else if (a == "--out")
+      out_file = next();
+    else if (a == "--ccx-threads")
+      ccx_threads = std::stoi(next());
+    else if (a == "--verbose")
+      verbose = true;
     else {
-      std::fprintf(stderr, "usage: verify_matrix [--specimen NAME]... [--subset default|all] [--out FILE.md] [--ccx-threads N] [--verbose]\n");
+      std::fprintf(stderr,
+                   "usage: verify_matrix [--specimen NAME]... [--subset default|all] [--out "
+                   "FILE.md] [--ccx-threads N] [--verbose]\n");
       return 2;
     }
   }
@@ -409,7 +443,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (tests.empty())
-    tests = {sp::Test::tension_x, sp::Test::tension_y, sp::Test::compression_prism, sp::Test::compression_cylinder};
+    tests = {sp::Test::tension_x, sp::Test::tension_y, sp::Test::compression_prism,
+             sp::Test::compression_cylinder};
 
   std::vector<Row> rows;
   if (subset == "default") {
@@ -438,7 +473,9 @@ int main(int argc, char** argv) {
       if (it == refs.end()) {
         sp::Setup s = setup_of(r);
         s.solver = sp::Solver::explicit_dynamics;
-        it = refs.emplace(key, run_ccx(material(), s, *exe, ccx_threads, subset == "default" ? 0.05 : 0.01)).first;
+        it = refs.emplace(key, run_ccx(material(), s, *exe, ccx_threads,
+                                       subset == "default" ? 0.05 : 0.01))
+                 .first;
       }
       ref = &it->second;
     }
@@ -446,10 +483,12 @@ int main(int argc, char** argv) {
     Outcome& o = out.back();
     if (const KnownFailure* k = known_failure(r)) o.expected_failure = k->why;
     all_pass = all_pass && o.ok();
-    std::fprintf(stderr, "%s friction %.3f cords %s %s %s: %s %.2f %% at %.3f (to %.3f; tol %.1f %%) %s %s\n",
-                 sp::to_string(r.test), r.friction, sp::to_string(r.cords), name(r.loading), name(r.solver),
-                 o.reference.c_str(), 100 * o.max_rel, o.at, o.compared_to, 100 * o.tolerance, result_of(o).c_str(),
-                 o.note.c_str());
+    std::fprintf(
+        stderr,
+        "%s friction %.3f cords %s %s %s: %s %.2f %% at %.3f (to %.3f; tol %.1f %%) %s %s\n",
+        sp::to_string(r.test), r.friction, sp::to_string(r.cords), name(r.loading), name(r.solver),
+        o.reference.c_str(), 100 * o.max_rel, o.at, o.compared_to, 100 * o.tolerance,
+        result_of(o).c_str(), o.note.c_str());
   }
   const std::string t = table(out);
   std::fputs(t.c_str(), stdout);

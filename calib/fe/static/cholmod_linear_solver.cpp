@@ -6,9 +6,13 @@ namespace calib::fe {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
-CholmodLinearSolver* self(SUNLinearSolver S) { return static_cast<CholmodLinearSolver*>(S->content); }
+CholmodLinearSolver* self(SUNLinearSolver S) {
+  return static_cast<CholmodLinearSolver*>(S->content);
+}
 
 // Shell SUNMatrix ops: KINSOL's DIRECT path calls SUNMatZero before the Jacobian function
 // (kinsol_ls.c kinLsSetup) and SUNMatGetID in kinLsInitialize; nothing else touches it.
@@ -17,7 +21,8 @@ int shell_zero(SUNMatrix) { return 0; }
 void shell_destroy(SUNMatrix A) { SUNMatFreeEmpty(A); }
 }  // namespace
 
-CholmodLinearSolver::CholmodLinearSolver(SUNContext ctx, const SpMat* matrix, StaticFactorization kind)
+CholmodLinearSolver::CholmodLinearSolver(SUNContext ctx, const SpMat* matrix,
+                                         StaticFactorization kind)
     : A_(matrix), kind_(kind) {
   // SUNLinSolNewEmpty allocates the generic object and a zeroed ops table (SUNLinearSolver API:
   // "implementing a custom SUNLinearSolver"); content points back at this C++ object, which is
@@ -143,7 +148,9 @@ bool CholmodLinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) co
 }
 
 // --- SUNLinearSolver ops (SUNDIALS 6.4 SUNLinearSolver API, return codes SUNLS_*) ---------
-SUNLinearSolver_Type CholmodLinearSolver::op_gettype(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_Type CholmodLinearSolver::op_gettype(SUNLinearSolver) {
+  return SUNLINEARSOLVER_DIRECT;
+}
 SUNLinearSolver_ID CholmodLinearSolver::op_getid(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 int CholmodLinearSolver::op_initialize(SUNLinearSolver S) {
   self(S)->last_flag_ = SUNLS_SUCCESS;

@@ -55,17 +55,18 @@ struct StickWall {
   std::array<double, 3> n{}, p{};
   int axis = -1;  // frictionless: the normal's axis; -1: stick (all three DOFs)
   std::vector<Index> slaves;
-  std::vector<char> tied;                      // per slave
-  std::vector<std::array<double, 3>> anchor;   // position when tied
-  std::vector<double> d_anchor;                // wall displacement when tied
-  std::function<double(double)> velocity;      // along n; empty for a fixed wall
+  std::vector<char> tied;                     // per slave
+  std::vector<std::array<double, 3>> anchor;  // position when tied
+  std::vector<double> d_anchor;               // wall displacement when tied
+  std::function<double(double)> velocity;     // along n; empty for a fixed wall
 
   // Wall displacement along n at pseudo-time t (3-point Gauss panels, as for the BCs).
   double displacement(double t) const {
     if (!velocity || !(t > 0)) return 0.0;
     const int np = std::clamp(static_cast<int>(std::ceil(t / 1e-3)), 8, 4096);
     const double h = t / np;
-    const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)},
+                 gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
     double s = 0.0;
     for (int k = 0; k < np; ++k)
       for (int q = 0; q < 3; ++q) s += 0.5 * h * gw[q] * velocity(h * (k + 0.5 + 0.5 * gx[q]));
@@ -81,7 +82,8 @@ struct StickWall {
 // DOFs of the 3-2-1 support of a body between frictionless walls (see solve_static_path), or
 // none: no frictionless wall, walls of different normals, or a boundary condition already on a
 // tangential DOF.
-std::vector<long> frictionless_rigid_pins(const StaticSystem& sys, const std::vector<StickWall>& walls) {
+std::vector<long> frictionless_rigid_pins(const StaticSystem& sys,
+                                          const std::vector<StickWall>& walls) {
   int axis = -1;
   for (const auto& w : walls) {
     if (w.axis < 0) return {};  // a stick wall holds the body
@@ -150,7 +152,8 @@ int kin_jacobian(N_Vector u, N_Vector, SUNMatrix, void* user, N_Vector, N_Vector
   const long n = N_VGetLength(u);
   // KINSOL sets up at the accepted iterate uu, whose residual was the last one evaluated
   // (the line search ends on the accepted point; kinsol.c KINLineSearch).
-  if (k->info && !k->info->residual_history.empty()) k->info->iterate_residuals.push_back(k->info->residual_history.back());
+  if (k->info && !k->info->residual_history.empty())
+    k->info->iterate_residuals.push_back(k->info->residual_history.back());
   const Vec uu = Eigen::Map<const Vec>(N_VGetArrayPointer(u), n);
   return k->sys->assemble_tangent(uu) ? 0 : 1;
 }
@@ -159,7 +162,8 @@ void kin_silent(int, const char*, const char*, char*, void*) {}
 
 }  // namespace
 
-StaticStats solve_static_path(Model& model, const StaticOptions& opt, const StaticCallback& callback) {
+StaticStats solve_static_path(Model& model, const StaticOptions& opt,
+                              const StaticCallback& callback) {
   const auto wall0 = Clock::now();
   StaticSystem sys(model, opt);
   Nodes& nd = model.nodes();
@@ -187,13 +191,15 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
       for (int k = 0; k < 3; ++k)
         if (k != s.axis && std::abs(s.n[k]) > 1e-12) s.axis = -2;
       if (s.axis < 0)
-        throw SimulationFailure(SimulationFailure::Kind::setup, w->name(), -1, 0.0,
-                                "static path: frictionless wall '" + w->name() + "' must have an axis-aligned normal");
+        throw SimulationFailure(
+            SimulationFailure::Kind::setup, w->name(), -1, 0.0,
+            "static path: frictionless wall '" + w->name() + "' must have an axis-aligned normal");
     }
     switch (w->options().motion) {
       case RigidWall::Motion::fixed: break;
       case RigidWall::Motion::prescribed_velocity:
-        if (w->options().velocity_of_time) s.velocity = w->options().velocity_of_time;
+        if (w->options().velocity_of_time)
+          s.velocity = w->options().velocity_of_time;
         else {
           const double v = w->options().velocity;
           s.velocity = [v](double) { return v; };
@@ -201,12 +207,14 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
         break;
       case RigidWall::Motion::free_mass:
         throw SimulationFailure(SimulationFailure::Kind::setup, w->name(), -1, 0.0,
-                                "static path: free-mass wall '" + w->name() + "' is an impact, not a quasi-static load");
+                                "static path: free-mass wall '" + w->name() +
+                                    "' is an impact, not a quasi-static load");
     }
     for (Index i : s.slaves)
       if (sys.is_dependent(i))
-        throw SimulationFailure(SimulationFailure::Kind::setup, w->name(), i, 0.0,
-                                "static path: wall slave node " + std::to_string(i) + " is an embedded node");
+        throw SimulationFailure(
+            SimulationFailure::Kind::setup, w->name(), i, 0.0,
+            "static path: wall slave node " + std::to_string(i) + " is an embedded node");
     walls.push_back(std::move(s));
   }
   // Frictionless walls leave the rigid motions in their plane free (two translations and the
@@ -255,22 +263,27 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
   kin.sys = &sys;
   sundials::check(KINInit(kmem.get(), kin_residual, u.get()), "KINInit");
   sundials::check(KINSetUserData(kmem.get(), &kin), "KINSetUserData");
-  sundials::check(KINSetLinearSolver(kmem.get(), ls.get(), ls.shell_matrix()), "KINSetLinearSolver");
+  sundials::check(KINSetLinearSolver(kmem.get(), ls.get(), ls.shell_matrix()),
+                  "KINSetLinearSolver");
   sundials::check(KINSetJacFn(kmem.get(), kin_jacobian), "KINSetJacFn");
   sundials::check(KINSetFuncNormTol(kmem.get(), opt.force_tol), "KINSetFuncNormTol");
-  sundials::check(KINSetScaledStepTol(kmem.get(), 1e-15), "KINSetScaledStepTol");  // stagnation guard only
+  sundials::check(KINSetScaledStepTol(kmem.get(), 1e-15),
+                  "KINSetScaledStepTol");  // stagnation guard only
   sundials::check(KINSetNumMaxIters(kmem.get(), opt.max_newton_iterations), "KINSetNumMaxIters");
-  sundials::check(KINSetMaxSetupCalls(kmem.get(), std::max(1, opt.max_setup_calls)), "KINSetMaxSetupCalls");
+  sundials::check(KINSetMaxSetupCalls(kmem.get(), std::max(1, opt.max_setup_calls)),
+                  "KINSetMaxSetupCalls");
   // Modified Newton: check progress every iteration and refactor unless the residual dropped
   // by 1 / residual_monitor (default 3x; KINSOL's residual monitoring, KINSetResMonConstValue;
   // its default omega up to 0.9 would accept nearly stalled iterations).
   sundials::check(KINSetMaxSubSetupCalls(kmem.get(), 1), "KINSetMaxSubSetupCalls");
-  sundials::check(KINSetResMonConstValue(kmem.get(), opt.residual_monitor), "KINSetResMonConstValue");
+  sundials::check(KINSetResMonConstValue(kmem.get(), opt.residual_monitor),
+                  "KINSetResMonConstValue");
   // Newton steps are displacement increments; KINSOL's default cap (1000 ||u||, >= 1 scaled
   // unit) would throttle the first step from u = 0.
   sundials::check(KINSetMaxNewtonStep(kmem.get(), 1e12), "KINSetMaxNewtonStep");
   sundials::check(KINSetPrintLevel(kmem.get(), opt.print_level), "KINSetPrintLevel");
-  if (opt.print_level == 0) sundials::check(KINSetErrHandlerFn(kmem.get(), kin_silent, nullptr), "KINSetErrHandlerFn");
+  if (opt.print_level == 0)
+    sundials::check(KINSetErrHandlerFn(kmem.get(), kin_silent, nullptr), "KINSetErrHandlerFn");
 
   StaticStats st;
   st.colors = sys.colors();
@@ -314,7 +327,9 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
     state.step_ = info;
     if (callback) callback(model, state);
   };
-  if (!sys.net_force(un, g)) throw SimulationFailure(SimulationFailure::Kind::setup, "static", -1, 0.0, "static path: invalid initial state");
+  if (!sys.net_force(un, g))
+    throw SimulationFailure(SimulationFailure::Kind::setup, "static", -1, 0.0,
+                            "static path: invalid initial state");
   // F_ref: the largest |net force| seen so far (reaction-sized once loading starts).
   kin.fref = g.lpNorm<Eigen::Infinity>();
   report(0.0, StaticStepInfo{});
@@ -322,7 +337,8 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
   // Output times.
   std::vector<double> outs;
   if (opt.output_dt > 0)
-    for (int k = 1; k * opt.output_dt < opt.t_end * (1 - 1e-12); ++k) outs.push_back(k * opt.output_dt);
+    for (int k = 1; k * opt.output_dt < opt.t_end * (1 - 1e-12); ++k)
+      outs.push_back(k * opt.output_dt);
   outs.push_back(opt.t_end);
 
   Vec guess(N), w(N), gp(N), gm(N), du(N);
@@ -341,7 +357,8 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
     for (long k = 0; k < N; ++k)
       if (sys.constrained()[k]) w[k] = sys.target()[k] - un[k];
     guess = un + w;
-    if (sys.counters().tangent_assemblies == 0 && !sys.assemble_tangent(un)) return false;  // sets the scale
+    if (sys.counters().tangent_assemblies == 0 && !sys.assemble_tangent(un))
+      return false;  // sets the scale
     const double wmax = w.lpNorm<Eigen::Infinity>();
     if (opt.tangent_predictor && wmax > 0) {
       bool ok = true;
@@ -363,7 +380,8 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
           if (sys.net_force(trial, gp) && sys.net_force(guess, gm)) {
             double rt = 0.0, rg = 0.0;
             for (long k = 0; k < N; ++k)
-              if (!sys.constrained()[k]) rt = std::max(rt, std::abs(gp[k])), rg = std::max(rg, std::abs(gm[k]));
+              if (!sys.constrained()[k])
+                rt = std::max(rt, std::abs(gp[k])), rg = std::max(rg, std::abs(gm[k]));
             if (rt < rg) guess = trial;
           }
         }
@@ -380,11 +398,13 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
       // Floor: the nodal force of a 1e-3 strain (mean free tangent diagonal x node spacing), so
       // that the relative test stays above round-off when the loads are tiny (the first steps
       // of a smooth ramp move the grip by 1e-7 mm).
-      kin.fref = std::max({kin.fref, gc > 0 ? gc : gf, 1e-3 * sys.constraint_scale() * sys.length_scale()});
+      kin.fref = std::max(
+          {kin.fref, gc > 0 ? gc : gf, 1e-3 * sys.constraint_scale() * sys.length_scale()});
       N_VConst(1.0 / kin.fref, fscale.get());
       Eigen::Map<Vec>(N_VGetArrayPointer(u.get()), N) = guess;
       kin.info = &info;
-      sundials::check(KINSetNoInitSetup(kmem.get(), opt.max_setup_calls > 1 && factor_current && !opt.setup_each_step),
+      sundials::check(KINSetNoInitSetup(kmem.get(), opt.max_setup_calls > 1 && factor_current &&
+                                                        !opt.setup_each_step),
                       "KINSetNoInitSetup");
       const int flag = KINSol(kmem.get(), u.get(), KIN_LINESEARCH, uscale.get(), fscale.get());
       kin.info = nullptr;
@@ -474,9 +494,10 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
         dt *= 0.5;
         if (dt < dt_min) {
           std::ostringstream msg;
-          msg << "static path: load step fell below " << dt_min << " ms at t = " << tn << " ms (KINSOL flag "
-              << last_flag << ", " << KINGetReturnFlagName(last_flag) << ")";
-          throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, "static", -1, tn, msg.str());
+          msg << "static path: load step fell below " << dt_min << " ms at t = " << tn
+              << " ms (KINSOL flag " << last_flag << ", " << KINGetReturnFlagName(last_flag) << ")";
+          throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, "static", -1, tn,
+                                  msg.str());
         }
         sys.net_force(un, g);
       }
@@ -487,7 +508,8 @@ StaticStats solve_static_path(Model& model, const StaticOptions& opt, const Stat
     state.positive_definite.reset();
     if (opt.check_stability) {
       std::vector<long> dofs;
-      state.positive_definite = sys.assemble_tangent(un) && is_positive_definite(free_block(sys, dofs));
+      state.positive_definite =
+          sys.assemble_tangent(un) && is_positive_definite(free_block(sys, dofs));
       factor_current = false;
     }
     // Model state and reactions at the converged un.

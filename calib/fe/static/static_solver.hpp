@@ -76,10 +76,10 @@ enum class StaticTangent { exact, finite_difference };
 using ElementGraphHook = std::function<bool(const ForceSet&, std::vector<std::vector<Index>>&)>;
 
 struct StaticOptions {
-  double t_end = 1.0;      // pseudo-time of the last state (ms, the model's loading time)
-  double output_dt = 0.0;  // callback every output_dt (0: only at t_end); always also at t = 0
-  int initial_substeps = 1;   // load steps per output interval to try first
-  int max_step_halvings = 12; // a step cut below (output interval) / 2^this fails the path
+  double t_end = 1.0;          // pseudo-time of the last state (ms, the model's loading time)
+  double output_dt = 0.0;      // callback every output_dt (0: only at t_end); always also at t = 0
+  int initial_substeps = 1;    // load steps per output interval to try first
+  int max_step_halvings = 12;  // a step cut below (output interval) / 2^this fails the path
 
   // Newton (KINSOL). Convergence: ||g_free||_inf <= force_tol * F_ref, F_ref = the largest
   // |net force| seen at any constrained DOF so far on the path (a reaction-level force), but
@@ -118,11 +118,11 @@ struct StaticOptions {
 struct StaticStepInfo {
   double t = 0.0;
   double dt = 0.0;
-  int newton_iterations = 0;   // KINSOL nni
-  int tangent_setups = 0;      // factorisations (KINSOL lsetup calls)
+  int newton_iterations = 0;     // KINSOL nni
+  int tangent_setups = 0;        // factorisations (KINSOL lsetup calls)
   int residual_evaluations = 0;  // KINSOL nfe (excluding the tangent's FD evaluations)
   int contact_passes = 0;
-  double residual = 0.0;       // final ||g_free||_inf / F_ref
+  double residual = 0.0;                 // final ||g_free||_inf / F_ref
   std::vector<double> residual_history;  // ||g_free||_inf / F_ref after each residual evaluation
   // ||g_free||_inf / F_ref at each accepted Newton iterate where the tangent was rebuilt, and at
   // the converged one: with max_setup_calls = 1 (full Newton) one entry per iteration.
@@ -130,24 +130,26 @@ struct StaticStepInfo {
 };
 
 struct StaticStats {
-  int steps = 0;          // converged load steps
-  int failed_steps = 0;   // cut and retried
+  int steps = 0;         // converged load steps
+  int failed_steps = 0;  // cut and retried
   int newton_iterations = 0;
   int tangent_assemblies = 0;
-  int factorizations = 0;       // numeric
+  int factorizations = 0;  // numeric
   int symbolic_analyses = 0;
   int residual_evaluations = 0;  // all, including FD tangents and predictors
-  int tangent_residual_evaluations = 0;  // of those, inside the tangent (0 for hexes + cables, exact)
-  int colors = 0;                // colour groups of the node graph (FD columns = 6 * colors)
+  int tangent_residual_evaluations =
+      0;           // of those, inside the tangent (0 for hexes + cables, exact)
+  int colors = 0;  // colour groups of the node graph (FD columns = 6 * colors)
   long free_dofs = 0, constrained_dofs = 0, dependent_dofs = 0;
   double wall_seconds = 0.0;
-  double tangent_seconds = 0.0;    // tangent assembly (exact or FD, FD residuals included)
+  double tangent_seconds = 0.0;  // tangent assembly (exact or FD, FD residuals included)
   double symbolic_seconds = 0.0;
-  double numeric_seconds = 0.0;    // numeric factorisations
-  double solve_seconds = 0.0;      // triangular solves
-  double residual_seconds = 0.0;   // residual evaluations by KINSOL and predictors (FD tangent's included)
+  double numeric_seconds = 0.0;  // numeric factorisations
+  double solve_seconds = 0.0;    // triangular solves
+  double residual_seconds =
+      0.0;  // residual evaluations by KINSOL and predictors (FD tangent's included)
   bool used_ldlt_fallback = false;
-  int ldlt_factorizations = 0;     // of the numeric ones, LDL^T after a failed LLT (not SPD)
+  int ldlt_factorizations = 0;  // of the numeric ones, LDL^T after a failed LLT (not SPD)
   std::vector<StaticStepInfo> step_info;
 };
 
@@ -188,6 +190,7 @@ using StaticCallback = std::function<void(Model&, const StaticState&)>;
 // time. Leaves the model at the last converged state (nodes.x, v = 0, nodes.f = net force).
 // Throws SimulationFailure (time_step_too_small: the load step fell below the halving limit;
 // setup: an unsupported constraint / BC) naming the time and the last KINSOL flag.
-StaticStats solve_static_path(Model& model, const StaticOptions& options, const StaticCallback& callback = {});
+StaticStats solve_static_path(Model& model, const StaticOptions& options,
+                              const StaticCallback& callback = {});
 
 }  // namespace calib::fe

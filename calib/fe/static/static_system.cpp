@@ -18,7 +18,9 @@ namespace calib::fe {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 [[noreturn]] void setup_failure(const std::string& where, const std::string& what) {
   throw SimulationFailure(SimulationFailure::Kind::setup, where, -1, 0.0, "static path: " + what);
@@ -37,7 +39,8 @@ StaticSystem::StaticSystem(Model& model, const StaticOptions& options) : model_(
       embedded_.push_back(e);
       for (std::size_t b = 0; b < e->size(); ++b) slot_[e->node(b)] = -1;
     } else if (!dynamic_cast<const RigidWall*>(c.get())) {
-      setup_failure(c->name(), "constraint '" + c->name() + "' has no static treatment (EmbeddedCords and RigidWall do)");
+      setup_failure(c->name(), "constraint '" + c->name() +
+                                   "' has no static treatment (EmbeddedCords and RigidWall do)");
     }
   }
   for (std::size_t i = 0; i < n; ++i)
@@ -61,8 +64,9 @@ StaticSystem::StaticSystem(Model& model, const StaticOptions& options) : model_(
     }
   }
   const double vol = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
-  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double diag =
+      std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                (hi[2] - lo[2]) * (hi[2] - lo[2]));
   const double ns = std::max<double>(1.0, static_cast<double>(slot_node_.size()));
   L_ = vol > 0 ? std::cbrt(vol / ns) : diag / std::cbrt(ns);
   if (!(L_ > 0)) L_ = 1.0;
@@ -91,7 +95,8 @@ void StaticSystem::probe_boundary_conditions() {
   }
   probe_.m.assign(n, 1.0);
   auto run = [&](double t, int unit) {
-    for (int d = 0; d < 3; ++d) std::fill(probe_.v[d].begin(), probe_.v[d].end(), unit == d ? 1.0 : 0.0);
+    for (int d = 0; d < 3; ++d)
+      std::fill(probe_.v[d].begin(), probe_.v[d].end(), unit == d ? 1.0 : 0.0);
     model_.bc().apply(probe_, t, 1.0, probe_R_);
     return probe_.v;
   };
@@ -105,18 +110,25 @@ void StaticSystem::probe_boundary_conditions() {
         const double expect_free = d == u ? 1.0 : 0.0;
         const bool constrained_here = mask[d][i] != 0;
         if (d != u && lin != 0.0)
-          setup_failure("boundary", "node " + std::to_string(i) + " has an oblique symmetry plane (only axis-aligned planes are supported)");
+          setup_failure(
+              "boundary",
+              "node " + std::to_string(i) +
+                  " has an oblique symmetry plane (only axis-aligned planes are supported)");
         if (d == u && !(lin == 0.0 || lin == expect_free))
-          setup_failure("boundary", "node " + std::to_string(i) + " has a boundary condition that is not DOF-wise");
+          setup_failure("boundary", "node " + std::to_string(i) +
+                                        " has a boundary condition that is not DOF-wise");
         if (d == u && constrained_here != (lin == 0.0))
-          setup_failure("boundary", "node " + std::to_string(i) + ": constrained mask and apply() disagree");
+          setup_failure("boundary",
+                        "node " + std::to_string(i) + ": constrained mask and apply() disagree");
       }
   }
   for (std::size_t i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d)
       if (mask[d][i]) {
         if (slot_[i] < 0)
-          setup_failure("boundary", "node " + std::to_string(i) + " is an embedded (dependent) node with a boundary condition");
+          setup_failure("boundary",
+                        "node " + std::to_string(i) +
+                            " is an embedded (dependent) node with a boundary condition");
         bc_mask_[dof(static_cast<Index>(i), d)] = 1;
       }
 }
@@ -132,7 +144,8 @@ void StaticSystem::integrate_bc(double t0, double t1, Eigen::VectorXd& disp) con
   const int panels = std::max(8, static_cast<int>(std::ceil((t1 - t0) / 1e-3)));  // <= 1 us panels
   const int np = std::min(panels, 4096);
   const double hp = (t1 - t0) / np;
-  const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)},
+               gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
   for (int p = 0; p < np; ++p)
     for (int q = 0; q < 3; ++q) {
       const double t = t0 + hp * (p + 0.5 + 0.5 * gx[q]);
@@ -180,7 +193,8 @@ void StaticSystem::build_graph(const StaticOptions& options) {
     } else {
       std::vector<std::vector<Index>> lists;
       if (!options.element_graph || !options.element_graph(*s, lists))
-        setup_failure(s->name(), "set '" + s->name() + "' has no element graph (give StaticOptions::element_graph)");
+        setup_failure(s->name(), "set '" + s->name() +
+                                     "' has no element graph (give StaticOptions::element_graph)");
       for (const auto& l : lists) add_element(l.data(), l.size());
     }
   }
@@ -206,8 +220,10 @@ void StaticSystem::build_graph(const StaticOptions& options) {
     std::sort(forbidden.begin(), forbidden.end());
     int col = 0;
     for (int f : forbidden) {
-      if (f == col) ++col;
-      else if (f > col) break;
+      if (f == col)
+        ++col;
+      else if (f > col)
+        break;
     }
     color[a] = col;
     ncolor_ = std::max(ncolor_, col + 1);
@@ -285,7 +301,9 @@ bool StaticSystem::force_of(const Eigen::VectorXd& u, Eigen::VectorXd& g, bool f
   return ok;
 }
 
-bool StaticSystem::net_force(const Eigen::VectorXd& u, Eigen::VectorXd& g) { return force_of(u, g, false); }
+bool StaticSystem::net_force(const Eigen::VectorXd& u, Eigen::VectorXd& g) {
+  return force_of(u, g, false);
+}
 
 bool StaticSystem::residual(const Eigen::VectorXd& u, Eigen::VectorXd& F) {
   if (!net_force(u, F)) return false;
@@ -303,13 +321,15 @@ std::pair<int, int> StaticSystem::block(Index r, Index c) const {
   const int* first = inner + outer[col];
   const int* last = inner + outer[col + 1];
   const int* p = std::lower_bound(first, last, static_cast<int>(3L * r));
-  if (p == last || *p != 3L * r) setup_failure("tangent", "element block outside the sparsity pattern");
+  if (p == last || *p != 3L * r)
+    setup_failure("tangent", "element block outside the sparsity pattern");
   return {static_cast<int>(p - inner), outer[col + 1] - outer[col]};
 }
 
 void StaticSystem::build_exact_plan() {
   // Embedded node -> (its EmbeddedCords, index) for the host stencils.
-  std::vector<std::pair<const EmbeddedCords*, std::size_t>> dep(model_.nodes().size(), {nullptr, 0});
+  std::vector<std::pair<const EmbeddedCords*, std::size_t>> dep(model_.nodes().size(),
+                                                                {nullptr, 0});
   for (const auto* e : embedded_)
     for (std::size_t b = 0; b < e->size(); ++b) dep[e->node(b)] = {e, b};
   for (const auto& s : model_.sets()) {
@@ -321,7 +341,8 @@ void StaticSystem::build_exact_plan() {
       p.stride.resize(8 * conn.size());
       for (std::size_t e = 0; e < conn.size(); ++e)
         for (int b = 0; b < 8; ++b) {
-          if (slot_[conn[e][b]] < 0) setup_failure(h->name(), "a hex node is an embedded (dependent) node");
+          if (slot_[conn[e][b]] < 0)
+            setup_failure(h->name(), "a hex node is an embedded (dependent) node");
           for (int a = 0; a < 8; ++a) {
             const auto [base, stride] = block(slot_[conn[e][a]], slot_[conn[e][b]]);
             p.base[64 * e + 8 * a + b] = base;
@@ -362,7 +383,8 @@ void StaticSystem::build_exact_plan() {
             for (int k = 0; k < ends[i].n; ++k)
               for (int l = 0; l < ends[j].n; ++l) {
                 const auto [base, stride] = block(ends[i].slot[k], ends[j].slot[l]);
-                p.entries.push_back({base, stride, (i == j ? 1.0 : -1.0) * ends[i].w[k] * ends[j].w[l]});
+                p.entries.push_back(
+                    {base, stride, (i == j ? 1.0 : -1.0) * ends[i].w[k] * ends[j].w[l]});
               }
         p.ptr.push_back(static_cast<int>(p.entries.size()));
       }
@@ -431,7 +453,8 @@ bool StaticSystem::fd_columns(const Eigen::VectorXd& u, bool fd_sets_only) {
       for (Index a : group) {
         const long j = 3L * a + d;
         if (constrained_[j]) continue;
-        for (int k = outer[j]; k < outer[j + 1]; ++k) val[k] += (gp_[inner[k]] - gm_[inner[k]]) * inv2h;
+        for (int k = outer[j]; k < outer[j + 1]; ++k)
+          val[k] += (gp_[inner[k]] - gm_[inner[k]]) * inv2h;
       }
     }
   }

@@ -140,7 +140,7 @@ class StaticSystem {
   };
   struct CableEntry {
     int base, stride;
-    double coef;   // +-N_I(xi_b) N_J(xi_c): sign + for (end, end), - for the two cross blocks
+    double coef;  // +-N_I(xi_b) N_J(xi_c): sign + for (end, end), - for the two cross blocks
   };
   struct CablePlan {
     const CableSet* set = nullptr;

@@ -45,7 +45,9 @@ using Matrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
 using Kinsol = std::unique_ptr<void, KinsolDeleter>;
 
 inline void check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("SUNDIALS: ") + what + " failed (flag " + std::to_string(flag) + ")");
+  if (flag < 0)
+    throw std::runtime_error(std::string("SUNDIALS: ") + what + " failed (flag " +
+                             std::to_string(flag) + ")");
 }
 
 inline Context make_context() {

@@ -22,9 +22,12 @@ Inertia inertia_of(const Eigen::VectorXd& d, double zero_tol) {
   Inertia in;
   const double big = d.size() > 0 ? d.cwiseAbs().maxCoeff() : 0.0;
   for (long k = 0; k < d.size(); ++k) {
-    if (std::abs(d[k]) <= zero_tol * big) ++in.zero;
-    else if (d[k] < 0) ++in.negative;
-    else ++in.positive;
+    if (std::abs(d[k]) <= zero_tol * big)
+      ++in.zero;
+    else if (d[k] < 0)
+      ++in.negative;
+    else
+      ++in.positive;
   }
   return in;
 }
@@ -56,13 +59,15 @@ bool is_positive_definite(const SpMat& A) {
 
 Spectrum lowest_eigenpairs(const SpMat& A0, const Eigen::VectorXd& w, const SpectrumOptions& opt) {
   const long n = A0.rows();
-  if (A0.cols() != n || (w.size() != 0 && w.size() != n)) throw std::invalid_argument("lowest_eigenpairs: size mismatch");
+  if (A0.cols() != n || (w.size() != 0 && w.size() != n))
+    throw std::invalid_argument("lowest_eigenpairs: size mismatch");
   if (n == 0) return {};
   // Symmetric scaling A = W^-1/2 A0 W^-1/2: same inertia, standard problem (A x = lambda x,
   // phi = W^-1/2 x).
   Eigen::VectorXd s = Eigen::VectorXd::Ones(n);
   if (w.size() == n) {
-    if (!(w.minCoeff() > 0)) throw std::invalid_argument("lowest_eigenpairs: weights must be positive");
+    if (!(w.minCoeff() > 0))
+      throw std::invalid_argument("lowest_eigenpairs: weights must be positive");
     s = w.cwiseSqrt().cwiseInverse();
   }
   SpMat A = s.asDiagonal() * SpMat(A0.selfadjointView<Eigen::Lower>()) * s.asDiagonal();
@@ -114,7 +119,8 @@ Spectrum lowest_eigenpairs(const SpMat& A0, const Eigen::VectorXd& w, const Spec
     X = Q * S;
     const Eigen::MatrixXd ZS = Z * S;
     double worst = 0.0;
-    for (int j = 0; j < want; ++j) worst = std::max(worst, (ZS.col(j) - theta[j] * X.col(j)).norm() / std::abs(theta[j]));
+    for (int j = 0; j < want; ++j)
+      worst = std::max(worst, (ZS.col(j) - theta[j] * X.col(j)).norm() / std::abs(theta[j]));
     out.iterations = it;
     out.max_residual = worst;
     if (worst <= opt.tol) {
@@ -147,17 +153,20 @@ SpMat free_block(const StaticSystem& sys, std::vector<long>& dofs) {
   for (long j = 0; j < K.outerSize(); ++j) {
     if (row[j] < 0) continue;
     for (SpMat::InnerIterator it(K, j); it; ++it)
-      if (row[it.row()] >= row[j]) t.emplace_back(row[it.row()], row[j], it.value());  // lower triangle
+      if (row[it.row()] >= row[j])
+        t.emplace_back(row[it.row()], row[j], it.value());  // lower triangle
   }
   SpMat F(static_cast<long>(dofs.size()), static_cast<long>(dofs.size()));
   F.setFromTriplets(t.begin(), t.end());
   return F;
 }
 
-TangentStability tangent_stability(StaticSystem& sys, const Eigen::VectorXd& u, const SpectrumOptions& opt) {
+TangentStability tangent_stability(StaticSystem& sys, const Eigen::VectorXd& u,
+                                   const SpectrumOptions& opt) {
   if (!sys.assemble_tangent(u))
-    throw SimulationFailure(SimulationFailure::Kind::setup, "tangent_stability", -1, 0.0,
-                            "tangent_stability: invalid state (inverted element or non-finite tangent)");
+    throw SimulationFailure(
+        SimulationFailure::Kind::setup, "tangent_stability", -1, 0.0,
+        "tangent_stability: invalid state (inverted element or non-finite tangent)");
   std::vector<long> dofs;
   const SpMat K = free_block(sys, dofs);
   const auto& m = sys.model().nodes().m;

@@ -44,17 +44,19 @@ struct Inertia {
 
 // Inertia of the symmetric matrix A (both triangles stored or only the lower one: the lower is
 // read). A pivot |d| <= zero_tol * max |d| counts as zero. std::nullopt if the factorisation fails.
-std::optional<Inertia> sylvester_inertia(const Eigen::SparseMatrix<double>& A, double zero_tol = 1e-13);
+std::optional<Inertia> sylvester_inertia(const Eigen::SparseMatrix<double>& A,
+                                         double zero_tol = 1e-13);
 
 // Whether the symmetric A (lower triangle read) is positive definite: CHOLMOD's supernodal
 // Cholesky succeeds (every pivot > 0). Several times faster than the simplicial LDLT of
-// sylvester_inertia() on a specimen tangent, for a yes/no guard or a bisection on the critical load.
+// sylvester_inertia() on a specimen tangent, for a yes/no guard or a bisection on the critical
+// load.
 bool is_positive_definite(const Eigen::SparseMatrix<double>& A);
 
 struct SpectrumOptions {
-  int count = 1;              // lowest eigenpairs wanted
-  int max_iterations = 200;   // subspace iterations
-  double tol = 1e-9;          // relative residual ||A x - lambda W x|| / (|lambda - sigma| ||W x||)
+  int count = 1;             // lowest eigenpairs wanted
+  int max_iterations = 200;  // subspace iterations
+  double tol = 1e-9;         // relative residual ||A x - lambda W x|| / (|lambda - sigma| ||W x||)
 };
 
 struct Spectrum {
@@ -63,22 +65,24 @@ struct Spectrum {
   std::vector<Eigen::VectorXd> vectors;  // W-normalised: x^T W x = 1
   double shift = 0.0;                    // sigma used
   int iterations = 0;
-  double max_residual = 0.0;             // of the returned pairs, in the measure of `tol`
+  double max_residual = 0.0;  // of the returned pairs, in the measure of `tol`
   bool converged = false;
 };
 
 // Lowest eigenpairs of A phi = lambda diag(w) phi. Throws std::runtime_error if A (or a shifted
 // copy) cannot be factorised at all.
-Spectrum lowest_eigenpairs(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& w, const SpectrumOptions& opt = {});
+Spectrum lowest_eigenpairs(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& w,
+                           const SpectrumOptions& opt = {});
 
 // The free-free block of the tangent in sys.matrix() (constrained rows and columns dropped);
 // `dofs` receives the system DOF of each row.
 Eigen::SparseMatrix<double> free_block(const StaticSystem& sys, std::vector<long>& dofs);
 
 struct TangentStability {
-  Inertia inertia;                     // of the free block
-  std::vector<double> omega2;          // lowest eigenvalues of K_ff phi = omega^2 M_ff phi, ascending
-  std::vector<Eigen::VectorXd> modes;  // system-sized (sys.size()), zero on constrained DOFs, M-normalised
+  Inertia inertia;             // of the free block
+  std::vector<double> omega2;  // lowest eigenvalues of K_ff phi = omega^2 M_ff phi, ascending
+  std::vector<Eigen::VectorXd>
+      modes;  // system-sized (sys.size()), zero on constrained DOFs, M-normalised
   long free_dofs = 0;
   bool converged = false;
 };
@@ -87,6 +91,7 @@ struct TangentStability {
 // returns its inertia and `opt.count` lowest mass-weighted eigenpairs (lumped masses of
 // model().nodes().m; a node without mass gets the mean). Throws SimulationFailure if the state is
 // invalid (inverted element).
-TangentStability tangent_stability(StaticSystem& sys, const Eigen::VectorXd& u, const SpectrumOptions& opt = {});
+TangentStability tangent_stability(StaticSystem& sys, const Eigen::VectorXd& u,
+                                   const SpectrumOptions& opt = {});
 
 }  // namespace calib::fe
