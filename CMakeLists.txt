@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
 project(calib VERSION 0.1.0 LANGUAGES CXX)
 
-# One project; every folder below is a library target or an executable (docs/DESIGN.md).
+# One project; every folder below is a library target or an executable (docs/design.md).
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

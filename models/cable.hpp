@@ -1,5 +1,5 @@
 // Tension-only cable law of LS-DYNA *MAT_CABLE_DISCRETE_BEAM (MAT_071) on *SECTION_BEAM
-// ELFORM = 6 (formulations.md 3.1). The cords of [KM07]: E = 250 MPa, CA = 3 mm^2, no F0, no
+// ELFORM = 6 (docs/theory.md 3.1). The cords of [KM07]: E = 250 MPa, CA = 3 mm^2, no F0, no
 // OFFSET.
 //
 //   L0' = L0 - OFFSET           OFFSET > 0: initial tension; OFFSET < 0: slack length
@@ -60,7 +60,7 @@ template <class T> struct CableLaw {
 
   T rest_length(const T& L0) const { return L0 - offset; }
 
-  // Axial stiffness K of the linear law (formulations.md 3.1).
+  // Axial stiffness K of the linear law (docs/theory.md 3.1).
   T stiffness(const T& L0) const { return E > T(0.0) ? E * area / rest_length(L0) : -E; }
 
   // Largest tangent stiffness the cable can show (sets its stable step, 3.3): K for the linear

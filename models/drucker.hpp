@@ -1,8 +1,8 @@
-// Drucker stability of incompressible hyperelastic constants (formulations.md section 2).
+// Drucker stability of incompressible hyperelastic constants (docs/theory.md section 2).
 //
 // Drucker: d tau : d eps > 0 for every increment of logarithmic strain. With incompressibility
 // (eps3 = -eps1 - eps2) and the pressure eliminated this is positive definiteness of the 2x2
-// matrix D = d(tau_i - tau_3)/d eps_j, i,j = 1,2 (formulations.md 2.1). Since
+// matrix D = d(tau_i - tau_3)/d eps_j, i,j = 1,2 (docs/theory.md 2.1). Since
 // tau_i - tau_3 = dW^/d eps_i for W^(eps1, eps2) = W(e^eps1, e^eps2, e^(-eps1-eps2)), D is the
 // Hessian of W^ and hence symmetric; stable <=> tr D > 0 and det D > 0.
 //
@@ -59,7 +59,7 @@ struct DruckerReport {
   std::optional<double> paper_criterion_first_unstable_strain_compression;
 };
 
-// Scan settings (formulations.md 2.1: Abaqus checks stretch 0.1 ... 10 in nominal-strain steps
+// Scan settings (docs/theory.md 2.1: Abaqus checks stretch 0.1 ... 10 in nominal-strain steps
 // of 0.01, (M)). tol is the bisection width used to refine each first unstable point.
 struct DruckerWindow {
   double strain_min = -0.9;
@@ -68,7 +68,7 @@ struct DruckerWindow {
   double tol = 1e-6;
 };
 
-// Principal stretches (l1, l2, l3) of the incompressible paths (formulations.md 1.4 / 2.1).
+// Principal stretches (l1, l2, l3) of the incompressible paths (docs/theory.md 1.4 / 2.1).
 inline Vec3<double> path_stretches(Mode m, double lambda) {
   switch (m) {
     case Mode::uniaxial: return {lambda, 1.0 / std::sqrt(lambda), 1.0 / std::sqrt(lambda)};
@@ -78,7 +78,7 @@ inline Vec3<double> path_stretches(Mode m, double lambda) {
   return {1.0, 1.0, 1.0};
 }
 
-// Closed forms of formulations.md 2.2 (derived there with sympy) for the two-term MR: they give
+// Closed forms of docs/theory.md 2.2 (derived there with sympy) for the two-term MR: they give
 // trace and determinant of D (which is all the test needs), not its entries.
 struct TraceDet {
   double trace, det;
@@ -103,7 +103,7 @@ inline TraceDet mooney_rivlin_trace_det(Mode m, double c10, double c01, double l
   return {0.0, 0.0};
 }
 
-// Generic route (formulations.md 2.4) for any deviatoric energy W(l1, l2, l3) callable with
+// Generic route (docs/theory.md 2.4) for any deviatoric energy W(l1, l2, l3) callable with
 // ceres::Jet<double, 2> arguments (write constants as plain doubles or T(x)). The gradient
 // tau_i - tau_3 = dW^/d eps_i is exact (Jet); D is its central difference in eps with
 // h = 1e-5: truncation ~h^2 |W^''''| and round-off ~1e-16/h, both ~1e-10 relative, far below
@@ -173,7 +173,7 @@ DruckerReport drucker_scan(const Pred& stable_at_mode, const DruckerWindow& w) {
 }
 }  // namespace detail
 
-// [KM07] section 4 criterion (formulations.md 2.3): dP/dlambda > 0 on the uniaxial nominal curve,
+// [KM07] section 4 criterion (docs/theory.md 2.3): dP/dlambda > 0 on the uniaxial nominal curve,
 //   dP/dlambda = 2 C10 (1 + 2 l^-3) + 6 C01 l^-4 > 0  <=>  C10 (l^4 + 2 l) + 3 C01 > 0.
 inline bool paper_criterion_stable(double c10, double c01, double l) {
   return c10 * (l * l * l * l + 2.0 * l) + 3.0 * c01 > 0.0;
@@ -204,7 +204,7 @@ template <class Energy> DruckerReport drucker_report(const Energy& W, const Druc
 }
 
 // Two-term MR deviatoric energy for the generic route, W = C10 (I1 - 3) + C01 (I2 - 3) on
-// isochoric stretches (formulations.md 2.2); a cross-check of the closed forms.
+// isochoric stretches (docs/theory.md 2.2); a cross-check of the closed forms.
 struct MooneyRivlinDeviatoric {
   double c10, c01;
   template <class T> T operator()(const T& l1, const T& l2, const T& l3) const {

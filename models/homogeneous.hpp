@@ -1,8 +1,8 @@
 // Closed-form and semi-closed-form homogeneous responses of the rubber laws
-// (formulations.md 1.4 and 1.7 "homogeneous verification").
+// (docs/theory.md 1.4 and 1.7 "homogeneous verification").
 //
 //   nominal_stress_incompressible  incompressible two-term Mooney-Rivlin, nominal (1st PK) stress
-//       in the loading direction, for the three Abaqus/LS-DYNA fitting modes (formulations.md 1.4):
+//       in the loading direction, for the three Abaqus/LS-DYNA fitting modes (docs/theory.md 1.4):
 //         uniaxial    (l, l^-1/2, l^-1/2):  P = 2 (l - l^-2) (C10 + C01/l)
 //         equibiaxial (l, l, l^-2):         P = 2 (l - l^-5) (C10 + l^2 C01)
 //         planar      (l, 1, 1/l):          P = 2 (l - l^-3) (C10 + C01)
@@ -63,7 +63,7 @@ inline double value_of(double x) { return x; }
 template <class T, int N> double value_of(const ceres::Jet<T, N>& x) { return value_of(x.a); }
 
 // Linear basis of the incompressible two-term MR nominal stress: P = c10 phi1 + c01 phi2
-// (formulations.md 1.4; expand the factored forms above).
+// (docs/theory.md 1.4; expand the factored forms above).
 template <class T> void incompressible_basis(Mode m, const T& lambda, T& phi1, T& phi2) {
   const T& l = lambda;
   const T l2 = l * l;
@@ -149,7 +149,7 @@ HomogeneousState<T> homogeneous_compressible(Mode m, const Law& law, const T& la
     const Mat3<T> F = diag_stretch(lambda, l2_of(s), s);
     return law_t.pk2(F.transpose() * F)(2, 2);
   };
-  // Incompressible starting guess (formulations.md 1.4 paths).
+  // Incompressible starting guess (docs/theory.md 1.4 paths).
   double s0 = 1.0;
   switch (m) {
     case Mode::uniaxial: s0 = 1.0 / std::sqrt(lv); break;

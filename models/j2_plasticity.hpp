@@ -1,5 +1,5 @@
 // LS-DYNA *MAT_PIECEWISE_LINEAR_PLASTICITY (MAT_024): small-strain J2 (von Mises) plasticity
-// with isotropic hardening, the plate material of [KM07] (formulations.md 5.7).
+// with isotropic hardening, the plate material of [KM07] (docs/theory.md 5.7).
 //
 //   PiecewiseLinearJ2 law(paper_plate_material());        // E, nu + Table 2 hardening
 //   PiecewiseLinearJ2 bl(72e3, 0.33, BilinearHardening{276.0, 1000.0});   // SIGY, ETAN form
@@ -15,7 +15,7 @@
 //   p = q.state();  thickness strain increment q.deps33, consistent 3x3 tangent q.tangent.
 //
 // Hardening: sigma_y(eps_p) interpolated linearly in the (plastic strain, stress) table; beyond
-// the last point the last segment is extrapolated (LS-DYNA behaviour, formulations.md 5.7 (M)).
+// the last point the last segment is extrapolated (LS-DYNA behaviour, docs/theory.md 5.7 (M)).
 // Below the first point (eps_p < 0 never occurs) the first segment would be used. At a kink the
 // hardening modulus is the slope of the segment to the right (the one plastic flow enters).
 // A one-point table is perfectly plastic. The bilinear alternative (no table: SIGY + ETAN)
@@ -27,7 +27,7 @@
 //                        [SH98] ch. 3 (J2 flow theory, radial return and its consistent
 //                        elastoplastic moduli), with a general (tabulated) hardening law.
 //   update_plane_stress  Simo & Taylor, CMAME 1986 / [SH98] ch. 3 (plane-stress return),
-//                        exactly as restated in formulations.md 5.7: Newton on the squared
+//                        exactly as restated in docs/theory.md 5.7: Newton on the squared
 //                        consistency function f(dgamma) in the eigenbasis of P.
 // Both scalar equations are solved by a bracketed (safeguarded) Newton iteration: the tabulated
 // sigma_y has kinks, where plain Newton may overshoot; a bracket [lo, hi] with f(lo) > 0 > f(hi)
@@ -86,7 +86,7 @@ struct PlaneStressResult {
   Mat3<double> tangent = Mat3<double>::Zero();  // d stress_{n+1} / d (de11, de22, dgamma12),
                                                 // MPa; zero when not requested
   double delta_eps_p = 0.0;
-  double dgamma = 0.0;  // plastic multiplier of [SH98] / formulations.md 5.7, 1/MPa
+  double dgamma = 0.0;  // plastic multiplier of [SH98] / docs/theory.md 5.7, 1/MPa
   int iterations = 0;
   bool plastic = false;
   PlaneStressState state() const { return {stress, eps_p}; }
@@ -244,7 +244,7 @@ class PiecewiseLinearJ2 {
     return r;
   }
 
-  // Plane-stress return (Simo & Taylor 1986; [SH98] ch. 3; formulations.md 5.7).
+  // Plane-stress return (Simo & Taylor 1986; [SH98] ch. 3; docs/theory.md 5.7).
   // With P = 1/3 [[2,-1,0],[-1,2,0],[0,0,6]] (so sigma^T P sigma = 2/3 q^2) and Cps the
   // plane-stress moduli, backward Euler gives sigma = Xi sigma_tr, Xi = (I + dgamma Cps P)^-1,
   // diagonal in the common eigenbasis of Cps and P:
@@ -255,7 +255,7 @@ class PiecewiseLinearJ2 {
   // with xi(dgamma) = A/(1 + a1 dgamma)^2 + B/(1 + a2 dgamma)^2,
   //   A = (s11+s22)_tr^2 / 6,  B = (s22-s11)_tr^2 / 2 + 2 s12_tr^2,  a1 = E/(3(1-nu)), a2 = 2G.
   // Thickness strain: de33 = -nu/(1-nu) (de11 + de22)_elastic - (dep11 + dep22), the plastic
-  // in-plane strains being dgamma P sigma_{n+1} (formulations.md 5.7).
+  // in-plane strains being dgamma P sigma_{n+1} (docs/theory.md 5.7).
   // Consistent tangent: linearisation of these same discrete equations (same structure as the
   // [SH98] plane-stress consistent moduli; derivation: dsigma = Xm (deps - d(dgamma) n), and
   // the linearised consistency condition gives d(dgamma)):

@@ -9,7 +9,7 @@
 
 namespace calib::models {
 
-// Which Mooney-Rivlin form the rubber uses (formulations.md 1.2 vs 1.5, open point 10.1):
+// Which Mooney-Rivlin form the rubber uses (docs/theory.md 1.2 vs 1.5, open point 10.1):
 // MAT_027 for LS-DYNA parity, the split form for Abaqus/CalculiX.
 enum class RubberForm { mat027, split };
 
@@ -46,7 +46,7 @@ struct HardeningTable {
 
 struct J2Material {
   double E = 72.0e3;    // MPa ([KM07] section 7.2)
-  double nu = 0.33;     // assumed: not in the paper (formulations.md 10.7)
+  double nu = 0.33;     // assumed: not in the paper (docs/theory.md 10.7)
   double rho = 2.7e-3;  // g/mm^3, assumed 2700 kg/m^3: not in the paper
   HardeningTable hardening;
 };

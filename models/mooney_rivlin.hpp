@@ -1,4 +1,4 @@
-// Mooney-Rivlin rubber in the two forms calib needs (formulations.md section 1).
+// Mooney-Rivlin rubber in the two forms calib needs (docs/theory.md section 1).
 //
 //   MooneyRivlin027<T>  LS-DYNA *MAT_MOONEY-RIVLIN_RUBBER (MAT_027): coupled invariants of C,
 //       W = A (I1-3) + B (I2-3) + C (I3^-2 - 1) + D (I3-1)^2,
@@ -28,7 +28,7 @@
 
 namespace calib::models {
 
-// Small-strain moduli shared by both forms (formulations.md 1.2, 1.5).
+// Small-strain moduli shared by both forms (docs/theory.md 1.2, 1.5).
 template <class T> T shear_modulus(const T& a1, const T& a2) { return T(2.0) * (a1 + a2); }
 template <class T> T bulk_modulus_from_nu(const T& mu0, const T& nu) {
   return T(2.0) * mu0 * (T(1.0) + nu) / (T(3.0) * (T(1.0) - T(2.0) * nu));
@@ -69,7 +69,7 @@ template <class T> struct MooneyRivlin027 {
   T W3(const T& I3) const { return T(-2.0) * C() / (I3 * I3 * I3) + T(2.0) * D() * (I3 - T(1.0)); }
   T W33(const T& I3) const { return T(6.0) * C() / (I3 * I3 * I3 * I3) + T(2.0) * D(); }
 
-  // S = 2 [ (W1 + I1 W2) I - W2 C + I3 W3 C^-1 ]   (formulations.md 1.3)
+  // S = 2 [ (W1 + I1 W2) I - W2 C + I3 W3 C^-1 ]   (docs/theory.md 1.3)
   Mat3<T> pk2(const Mat3<T>& Cg) const {
     const auto inv = invariants(Cg);
     return T(2.0) *
@@ -86,7 +86,7 @@ template <class T> struct MooneyRivlin027 {
   }
 
   // Closed-form material tangent dS/dE = 4 d2W/dCdC in Voigt form (engineering shears):
-  //   4 [ W2 (I(x)I - II) + I3 (W3 + I3 W33) Ci(x)Ci - I3 W3 (Ci (.) Ci) ]   (formulations.md 1.3)
+  //   4 [ W2 (I(x)I - II) + I3 (W3 + I3 W33) Ci(x)Ci - I3 W3 (Ci (.) Ci) ]   (docs/theory.md 1.3)
   Mat6<T> tangent(const Mat3<T>& Cg) const {
     const auto inv = invariants(Cg);
     const Mat3<T> Ci = Cg.inverse();
@@ -116,7 +116,7 @@ template <class T> struct MooneyRivlinSplit {
 
   template <class U> MooneyRivlinSplit<U> cast() const { return {U(C10), U(C01), U(D1)}; }
 
-  // D1 from the small-strain Poisson ratio (formulations.md 1.5): D1 = 3(1-2nu) / [mu0 (1+nu)].
+  // D1 from the small-strain Poisson ratio (docs/theory.md 1.5): D1 = 3(1-2nu) / [mu0 (1+nu)].
   static MooneyRivlinSplit from_nu(const T& c10, const T& c01, const T& nu) {
     const T mu0 = models::shear_modulus(c10, c01);
     return {c10, c01, T(3.0) * (T(1.0) - T(2.0) * nu) / (mu0 * (T(1.0) + nu))};
@@ -135,7 +135,7 @@ template <class T> struct MooneyRivlinSplit {
   }
 
   // S = J p C^-1 + J^-2/3 DEV(Sbar),  Sbar = 2[(C10 + C01 I1bar) I - C01 Cbar],
-  // DEV(X) = X - (X:C)/3 C^-1,  p = 2 (J-1)/D1   (formulations.md 1.5)
+  // DEV(X) = X - (X:C)/3 C^-1,  p = 2 (J-1)/D1   (docs/theory.md 1.5)
   Mat3<T> pk2(const Mat3<T>& Cg) const {
     using std::pow;
     const auto inv = invariants(Cg);

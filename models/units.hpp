@@ -4,7 +4,7 @@
 //   energy mJ (N mm), velocity mm/ms (= m/s), density g/mm^3.
 //
 // Inputs declare their units and are converted to these on reading (calib/io); exported
-// cards state the system they are written in. Source: formulations.md preamble.
+// cards state the system they are written in. Source: docs/theory.md preamble.
 #pragma once
 
 namespace calib::units {

@@ -521,7 +521,7 @@ std::string deck_text(const Deck& d) {
       os << "\n";
     }
   }
-  // "*HYPERELASTIC": MOONEY-RIVLIN data line C10, C01, D1 (split form, formulations.md 8.1).
+  // "*HYPERELASTIC": MOONEY-RIVLIN data line C10, C01, D1 (split form, docs/theory.md 8.1).
   os << "*MATERIAL, NAME=RUBBER\n"
      << "*DENSITY\n"
      << num(d.density) << "\n"

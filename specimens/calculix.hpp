@@ -17,7 +17,7 @@
 //       (one point + hourglass control) is available.
 //   *MATERIAL, *DENSITY, *HYPERELASTIC, MOONEY-RIVLIN with C10, C01, D1: U = C10 (I1b-3) +
 //       C01 (I2b-3) + (J-1)^2/D1 ("*HYPERELASTIC"), i.e. models::MooneyRivlinSplit exactly
-//       (formulations.md 1.5, 8.1), D1 = 3(1-2nu)/(mu0(1+nu)).
+//       (docs/theory.md 1.5, 8.1), D1 = 3(1-2nu)/(mu0(1+nu)).
 //   *SOLID SECTION; *STEP, NLGEOM, INC=; *STATIC with initial/period/min/max increment;
 //   *BOUNDARY: fixed DOF ranges and prescribed displacements; in a *STATIC step without
 //       *AMPLITUDE a prescribed value is ramped linearly over the step time ("*STEP",
@@ -130,7 +130,7 @@ struct Increments {
 // cords of calib/fe/cable.hpp as ccx can carry them. A SPRINGA force acts along the current
 // line of its two nodes and is a function of the elongation L - L0 ("*SPRING": force-elongation
 // pairs for NONLINEAR), so the linear tension-only cable F = K max(L - L0, 0), K = E CA / L0
-// (formulations.md 3.1), is the table (-reach, 0), (0, 0), (reach, K reach): exactly linear
+// (docs/theory.md 3.1), is the table (-reach, 0), (0, 0), (reach, K reach): exactly linear
 // in tension, exactly zero when slack, within +-reach of elongation. All springs of one group
 // share one K (write one group per distinct K).
 struct SpringGroup {

@@ -257,7 +257,7 @@ void motion_curve(Keyword& k, int lcid, const Built& b) {
 }
 
 // The material cards of calib/io for a model whose rubber and cords both have the reduced
-// density `rho` (formulations.md 3.5), without their *END: the model follows.
+// density `rho` (docs/theory.md 3.5), without their *END: the model follows.
 std::string material_cards(io::CardSet cs, double rho, const fe::CableSet* cords,
                            double cord_length) {
   cs.rubber_density = cs.cord_density = rho;

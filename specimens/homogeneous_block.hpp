@@ -3,7 +3,7 @@
 // stress vs stretch. It is the FE twin of the closed-form responses in models/homogeneous.hpp:
 // the calibration loop is checked against the direct fits (calib/fit/curve_fit.hpp) through it,
 // at a cost of milliseconds per curve (serac's material-point drivers as the cheapest residual,
-// docs/examples-to-follow.md).
+// docs/design.md).
 //
 // Model (one octant by symmetry): the block [0,L]^3 has symmetry planes x = 0, y = 0, z = 0
 // (normal DOF fixed) and

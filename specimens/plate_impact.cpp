@@ -183,7 +183,7 @@ PlateImpactModel build_plate_impact(const models::MaterialSet& material,
   b.direction = ex;
   for (const auto& h : b.hexes) b.rubber_volume += fe::hex_volume(nodes, h);
 
-  // --- Cords (section 7.2, Fig. 11; formulations.md 3.4): shared-node cables in 8 layers.
+  // --- Cords (section 7.2, Fig. 11; docs/theory.md 3.4): shared-node cables in 8 layers.
   const models::CableLaw<double> cord_law{material.cord_E, material.cord_area};
   std::vector<std::pair<fe::Index, fe::Index>> pairs;
   if (s.cord_layers > 0) {
@@ -202,7 +202,7 @@ PlateImpactModel build_plate_impact(const models::MaterialSet& material,
         180.0 / std::numbers::pi;
   }
   b.cord_count = static_cast<int>(pairs.size());
-  // Reduced density of both parts (formulations.md 3.5) such that the ribbon weighs 28 g
+  // Reduced density of both parts (docs/theory.md 3.5) such that the ribbon weighs 28 g
   // (section 7.1): rho = m / (V_rubber (1 + r)), r = V_cords / V_rubber.
   b.volume_fraction = b.cord_length * material.cord_area / b.rubber_volume;
   b.reduced_density = s.ribbon_mass / (b.rubber_volume * (1.0 + b.volume_fraction));
@@ -238,7 +238,7 @@ PlateImpactModel build_plate_impact(const models::MaterialSet& material,
   b.gauge_elements = {plate.element(nc, ncy - 1), plate.element(nc, ncy),
                       plate.element(i_far, ncy - 1), plate.element(i_far, ncy)};
 
-  // --- Contact (section 7.2; formulations.md 7.1-7.4): all ribbon surface nodes on the shells.
+  // --- Contact (section 7.2; docs/theory.md 7.1-7.4): all ribbon surface nodes on the shells.
   fe::NodeSet slaves;
   for (fe::Face f : {fe::Face::xmin, fe::Face::xmax, fe::Face::ymin, fe::Face::ymax, fe::Face::zmin,
                      fe::Face::zmax})
@@ -660,7 +660,7 @@ nlohmann::json plate_impact_json(const PlateImpactResult& r) {
 std::string plate_impact_strain_csv(const PlateImpactResult& r) {
   const auto& H = r.history;
   std::string s =
-      "# [KM07] Fig. 12 / 17: distal-surface total strain (formulations.md 5.7 end); SG1, SG3 x "
+      "# [KM07] Fig. 12 / 17: distal-surface total strain (docs/theory.md 5.7 end); SG1, SG3 x "
       "strain, SG2, SG4 y strain\n"
       "t_ms,SG1,SG2,SG3,SG4\n";
   for (std::size_t k = 0; k < H.t.size(); ++k)

@@ -1,5 +1,5 @@
 // The validation event of [KM07] section 7: a 28 g tyre ribbon hits a clamped 2024 aluminium
-// plate at 30 deg and 135 m/s (formulations.md table 9, rows 30-60).
+// plate at 30 deg and 135 m/s (docs/theory.md table 9, rows 30-60).
 //
 // Model (section 7.2):
 //   ribbon  60 long x 15 wide x 29.7 deep mm (x', y', z' of the ribbon), 24 x 6 x 18 hexes of
@@ -8,10 +8,10 @@
 //           diagonal family (i, j) -> (i + 3, j + 1) every third line: 18.43 deg to x', cord
 //           spacing one cell (2.5 mm) in y' ([KM07] section 8: (dy fz)_fine = 9.365 mm^2).
 //           Reduced density rho = m / (V_rubber (1 + r)) for both parts so that the ribbon
-//           weighs the measured 28 g (section 7.1; formulations.md 3.5 with the mass given).
+//           weighs the measured 28 g (section 7.1; docs/theory.md 3.5 with the mass given).
 //   plate   260 x 260 x 1.6 mm free span in the global (X, Y) plane, mid-surface Z = 0,
 //           40 x 40 Belytschko-Tsay shells of 6.5 mm, 5 Gauss points, MAT_024 with Table 2,
-//           E = 72 GPa (nu 0.33, rho 2700 kg/m^3 assumed, formulations.md 10.7), all six DOFs
+//           E = 72 GPa (nu 0.33, rho 2700 kg/m^3 assumed, docs/theory.md 10.7), all six DOFs
 //           of the boundary nodes fixed (clamped, 5.8).
 //   contact *CONTACT_NODES_TO_SURFACE: every ribbon surface node a slave, the plate's shell
 //           segments the master, both faces (+-t/2), Coulomb mu = 0.778 (section 7.2, 7.3).
@@ -19,7 +19,7 @@
 //           penalty_scale) - the rubber's own
 //           nodal stiffness is ~90 times softer and lets the ribbon sink a quarter of the
 //           plate thickness into it; the contact springs enter the stable step (6.3).
-//   step    TSSFAC 0.45 = half the LS-DYNA default 0.9 (section 7.2; formulations.md 6.3).
+//   step    TSSFAC 0.45 = half the LS-DYNA default 0.9 (section 7.2; docs/theory.md 6.3).
 //
 // Impact geometry (our reading of "(0, 0, 30 deg)" and of section 7.3, see the report): the
 // ribbon flies along its long axis x', which is inclined at 30 deg to the plate and lies in the
@@ -93,7 +93,7 @@ struct PlateImpactSetup {
   double penalty_scale = 2.0;
   bool contact_limits_step = true;
   // Run.
-  double tssfac = 0.45;      // formulations.md 6.3, open point 10.2
+  double tssfac = 0.45;      // docs/theory.md 6.3, open point 10.2
   double t_end = 3.5;        // ms (Fig. 16)
   double sample_dt = 0.002;  // ms between history samples
   std::vector<double> vtu_times{0.0, 0.3, 0.6, 0.68, 0.8, 1.16, 2.0, 3.5};  // ms (Figs. 14, 15)
@@ -234,7 +234,7 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material,
                                    const PlateImpactSetup& setup,
                                    const PlateImpactRunOptions& options = {});
 
-// The paper's numbers (formulations.md table 9) and ours, as text.
+// The paper's numbers (docs/theory.md table 9) and ours, as text.
 std::string plate_impact_energy_csv(const PlateImpactResult& r);  // J
 std::string plate_impact_strain_csv(const PlateImpactResult& r);
 std::string plate_impact_report(const PlateImpactResult& r);  // markdown

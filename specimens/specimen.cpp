@@ -307,7 +307,7 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   for (const auto& h : hexes) b.rubber_volume += fe::hex_volume(nodes, h);
   b.gauge_length = s.test == Test::tension_x ? s.lx : s.test == Test::tension_y ? s.ly : s.lz;
 
-  // --- Cords (formulations.md 3.4): the node pairs first, so that the reduced density (3.5),
+  // --- Cords (docs/theory.md 3.4): the node pairs first, so that the reduced density (3.5),
   // which the CableSet takes at construction, follows from the cords actually built.
   std::vector<CordPair> pairs;
   const models::CableLaw<double> cord_law{material.cord_E, material.cord_area};

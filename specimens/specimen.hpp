@@ -19,13 +19,13 @@
 //   drop_hammer          prism on a fixed wall, hit by a 12 kg rigid wall at 7 m/s (§5, Fig. 9a).
 //   gas_gun              same, 0.385 kg at 50 m/s (§5, Fig. 9b).
 //
-// Cords (formulations.md 3.4): shared_node = two-node cables between hex nodes along the
+// Cords (docs/theory.md 3.4): shared_node = two-node cables between hex nodes along the
 // diagonal family (i, j) -> (i + 3, j + 1) of each cord layer, every `cord_stride`-th line
 // (stride 3 gives the cord spacing dy = one cell, the paper's bookkeeping of §8, and r = 0.567
 // for the tension specimens); the angle is then set by the mesh and MaterialSet::cord_angle_deg
 // is not used. embedded = straight cords at MaterialSet::cord_angle_deg with the same
 // perpendicular spacing and exact equal z spacing, tied to the hexes (EmbeddedCords).
-// Reduced density (formulations.md 3.5): rho = rho0 / (1 + r), r = sum(L0) * area / V_rubber
+// Reduced density (docs/theory.md 3.5): rho = rho0 / (1 + r), r = sum(L0) * area / V_rubber
 // from the cords actually built; rubber and cords both get rho.
 //
 // Quasi-static by explicit dynamics: a smooth velocity ramp (fe::smooth_ramp) then constant

@@ -1,4 +1,4 @@
-// calib drucker: Drucker stability of two-term Mooney-Rivlin constants (formulations.md 2).
+// calib drucker: Drucker stability of two-term Mooney-Rivlin constants (docs/theory.md 2).
 #include "calib/cli/command.hpp"
 #include "calib/cli/drucker_output.hpp"
 #include "models/mooney_rivlin.hpp"
@@ -75,7 +75,7 @@ Action add_drucker(CLI::App& app) {
     j["A1"] = a->a1;
     j["A2"] = a->a2;
     if (a->nu) {
-      // Abaqus's volumetric check for U = (J-1)^2/D1 needs only D1 > 0 (formulations.md 2.1);
+      // Abaqus's volumetric check for U = (J-1)^2/D1 needs only D1 > 0 (docs/theory.md 2.1);
       // D1 = 3(1-2nu)/(mu0(1+nu)) is positive iff mu0 > 0 for nu < 1/2.
       const auto split = models::MooneyRivlinSplit<double>::from_nu(a->a1, a->a2, *a->nu);
       j["nu"] = *a->nu;

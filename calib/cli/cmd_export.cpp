@@ -67,7 +67,7 @@ int run(const ExportArgs& a, const CommonFlags& flags) {
         "--plate-id {} is also the rubber's or the cords' material id", a.ids.plate_mid));
 
   if (a.rho0_kg_m3) m.rho0 = *a.rho0_kg_m3 * units::kg_per_m3;
-  // Both parts get the reduced density rho0/(1+r) ([KM07] section 3, formulations.md 3.5): r and
+  // Both parts get the reduced density rho0/(1+r) ([KM07] section 3, docs/theory.md 3.5): r and
   // L0 from the flags (the user's mesh) or, as `calib fit` writes them, of the tension_x
   // specimen with this material (calib/fit/report.hpp card_cords: why that one).
   io::CardSet s = fit::tyre_cards(m, a.name);

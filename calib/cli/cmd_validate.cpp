@@ -1,6 +1,6 @@
 // calib validate plate-impact --params FILE: the validation event of [KM07] section 7 (tyre
 // ribbon at 30 deg / 135 m/s on a clamped 2024 aluminium plate, specimens/plate_impact.hpp),
-// written as DIR/report.md (paper side by side, formulations.md table 9 rows 30-60), report.html
+// written as DIR/report.md (paper side by side, docs/theory.md table 9 rows 30-60), report.html
 // (the same with the plots inline, calib/io/html.hpp), energies.csv, strains.csv, energies,
 // strains and contact_force as .svg and .png, result.json and VTU frames.
 // The plots are drawn here because specimens may not depend on calib/fit.

@@ -1,4 +1,4 @@
-// Kinematic boundary conditions applied to the half-step velocities v^(n+1/2) (formulations.md
+// Kinematic boundary conditions applied to the half-step velocities v^(n+1/2) (docs/theory.md
 // 6.1): prescribed velocity histories on node sets, symmetry planes, fixed DOFs, applied in
 // that order (a fixed DOF wins). Each records the reaction force it needs,
 //   R = m (v_bc - v_free) / dt_avg   (v_free: the velocity the unconstrained update gave),

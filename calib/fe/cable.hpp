@@ -1,5 +1,5 @@
 // Two-node tension-only cables (LS-DYNA *ELEMENT_BEAM with *SECTION_BEAM ELFORM = 6 and
-// *MAT_CABLE_DISCRETE_BEAM, formulations.md 3.1-3.3): the nylon cords of [KM07].
+// *MAT_CABLE_DISCRETE_BEAM, docs/theory.md 3.1-3.3): the nylon cords of [KM07].
 //
 // A CableSet is one part: one law (models::CableLaw), one density, many elements, stored as
 // structure of arrays. Each cycle it adds the axial forces f1 = +F n, f2 = -F n
@@ -107,7 +107,7 @@ class CableSet final : public ForceSet {
 };
 
 // Cords along a diagonal family of a structured in-plane grid (the paper's shared-node layout,
-// formulations.md 3.4): segment (i, j) -> (i + k, j + 1) for every grid node with the far end
+// docs/theory.md 3.4): segment (i, j) -> (i + k, j + 1) for every grid node with the far end
 // inside the grid, i.e. straight cords of slope 1/k in index space through every node. With
 // `stride` > 1 only the lines c = i - k j with c % stride == 0 are kept (coarser cord spacing);
 // `mirror` gives the -theta family (i, j) -> (i - k, j + 1).

@@ -1,4 +1,4 @@
-// *CONTACT_NODES_TO_SURFACE, penalty form, with Coulomb friction (formulations.md 7.1-7.4):
+// *CONTACT_NODES_TO_SURFACE, penalty form, with Coulomb friction (docs/theory.md 7.1-7.4):
 // slave nodes against bilinear master segments of shells, contact on either side of the shell
 // with the thickness offset +-t/2 (7.1 step 3).
 //

@@ -1,6 +1,6 @@
 // Cord nodes embedded in host hexahedra: the interpolation constraint behind LS-DYNA
 // *CONSTRAINED_LAGRANGE_IN_SOLID (CTYPE = 2) and *CONSTRAINED_BEAM_IN_SOLID, implemented as
-// formulations.md 3.4 "Embedding algorithm". It frees the cord angle from the mesh ([KM07] §1, §8
+// docs/theory.md 3.4 "Embedding algorithm". It frees the cord angle from the mesh ([KM07] §1, §8
 // name the shared-node layout's limitation): cords may run at any angle through any hex mesh.
 //
 // Each embedded node b is a material point of one host hex e with fixed natural coordinates

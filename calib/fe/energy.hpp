@@ -1,4 +1,4 @@
-// Energy bookkeeping of an explicit run (formulations.md 6.5, LS-DYNA glstat conventions).
+// Energy bookkeeping of an explicit run (docs/theory.md 6.5, LS-DYNA glstat conventions).
 // All quantities in mJ, all at the integer time t^n once a cycle has finished:
 //   kinetic   1/2 m |v_mean|^2 with v_mean = (v^(n-1/2) + v^(n+1/2)) / 2, consistent with the
 //             trapezoidal work sums below (balance exact to O(dt^2));

@@ -1,4 +1,4 @@
-// The F-bar / mean-dilatation hex kernel (formulations.md 4.5, 6.3, 6.4).
+// The F-bar / mean-dilatation hex kernel (docs/theory.md 4.5, 6.3, 6.4).
 //
 // Internal force, derived as the exact gradient of Pi = sum_g w detJ0 W(C_bar_g) with
 // F_bar = alpha F, alpha = (theta/J)^(1/3), theta = v / V0 (de Souza Neto et al. 1996):
@@ -39,7 +39,7 @@ constexpr int NB = HexSet::kBatch;
 using hex8_detail::kGauss;
 using hex8_detail::kSign;
 using hex8_detail::ShapeTable;
-// Faces in LS-DYNA order (for the characteristic length L = V / A_max, formulations.md 6.3).
+// Faces in LS-DYNA order (for the characteristic length L = V / A_max, docs/theory.md 6.3).
 constexpr int kFace[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
                              {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
 constexpr const ShapeTable& kT = hex8_detail::kShapeTable;
@@ -110,7 +110,7 @@ inline void adjugate_sym(const double c[6], double a[6]) {
 }
 
 // Law kernels: element constants from theta (det C_bar = theta^2 exactly), then S_bar(C_bar).
-// Written from formulations.md 1.3 / 1.5 in plain doubles; tests compare them with models/.
+// Written from docs/theory.md 1.3 / 1.5 in plain doubles; tests compare them with models/.
 struct Mr027Kernel {
   double A, B, Cc, D, K, G;
   explicit Mr027Kernel(const models::MooneyRivlin027<double>& m)
@@ -651,7 +651,7 @@ void HexSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) 
       law_);
   gather_forces();
 
-  // Work of the internal forces over the last step, trapezoidal (formulations.md 6.5), and the
+  // Work of the internal forces over the last step, trapezoidal (docs/theory.md 6.5), and the
   // force into the nodal accumulator. Serial: a fixed summation order for any thread count.
   const std::size_t nn = node_list_.size();
   double work = 0.0;

@@ -1,7 +1,7 @@
-// HexSet: 8-node hexahedra for the near-incompressible rubber (formulations.md 4.5).
+// HexSet: 8-node hexahedra for the near-incompressible rubber (docs/theory.md 4.5).
 //
 //   * total Lagrangian: the stress of a hyperelastic law is a function of the total F
-//     (formulations.md 1.7, 4.5), so F = dx/dX is formed from current coordinates and
+//     (docs/theory.md 1.7, 4.5), so F = dx/dX is formed from current coordinates and
 //     reference-configuration gradients that never change; those (the inverse reference
 //     Jacobian and the weight w det J0 at each Gauss point) are computed once at construction
 //     and no objective rate is ever needed;
@@ -12,11 +12,11 @@
 //   * internal forces are the exact derivative of the discrete energy
 //       Pi = sum_g w_g detJ0_g W(C_bar_g)
 //     (consistent F-bar linearisation, see hex8.cpp), so energy is conserved to O(dt^2);
-//   * bulk viscosity q = rho L (Q1 L eps_kk^2 - Q2 c eps_kk) in compression (formulations.md
+//   * bulk viscosity q = rho L (Q1 L eps_kk^2 - Q2 c eps_kk) in compression (docs/theory.md
 //     6.4), applied as an element pressure, its work counted in the internal energy and also
 //     reported on its own;
 //   * stable step dt_e = L / (Q + sqrt(Q^2 + c^2)), c = sqrt((K + 4G/3) / rho) with the
-//     small-strain moduli and the current density (formulations.md 6.3); L from StepEstimate
+//     small-strain moduli and the current density (docs/theory.md 6.3); L from StepEstimate
 //     below (default: the element eigenvalue bound, because LS-DYNA's V / A_max is not
 //     conservative for this element).
 //
@@ -47,13 +47,13 @@ namespace calib::fe {
 
 using RubberLaw = std::variant<models::MooneyRivlin027<double>, models::MooneyRivlinSplit<double>>;
 
-// LS-DYNA *CONTROL_BULK_VISCOSITY defaults (formulations.md 6.4). q1 = q2 = 0 switches it off.
+// LS-DYNA *CONTROL_BULK_VISCOSITY defaults (docs/theory.md 6.4). q1 = q2 = 0 switches it off.
 struct BulkViscosity {
   double q1 = 1.5;
   double q2 = 0.06;
 };
 
-// Characteristic length for the stable step (formulations.md 6.3).
+// Characteristic length for the stable step (docs/theory.md 6.3).
 //   element_bound: L = v / sqrt(2 sum_a |dv/dx_a|^2), the Flanagan-Belytschko (1981) bound on
 //                  the element's largest eigenvalue (exact for the dilatational mode, 0.577 h
 //                  for a cube). Never above the true critical step (Irons' element bound).
@@ -87,7 +87,7 @@ struct GlobalStepOptions {
   double retrigger = 0.05;  // re-run when min dt_element moved by this fraction since the last run
 };
 
-// Trilinear shape functions at natural coordinates (formulations.md 4.1), LS-DYNA node order.
+// Trilinear shape functions at natural coordinates (docs/theory.md 4.1), LS-DYNA node order.
 std::array<double, 8> hex_shape_functions(const std::array<double, 3>& xi);
 
 // Natural coordinates of point p in hex h (Newton on the trilinear map, reference coordinates

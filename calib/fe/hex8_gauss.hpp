@@ -1,6 +1,6 @@
 // The 2x2x2 Gauss rule of the 8-node hex and its shape-function derivatives, shared by the
 // explicit kernel (hex8.cpp) and the static path's element stiffness (hex8_stiffness.cpp), so
-// that both integrate at the same points in the same order (formulations.md 4.1: trilinear
+// that both integrate at the same points in the same order (docs/theory.md 4.1: trilinear
 // shape functions, LS-DYNA node order). Internal to calib/fe.
 #pragma once
 

@@ -20,16 +20,16 @@
 // and the element rank-two term -p_bar v m_ai m_bj. The m-columns of Q are summed over the Gauss
 // points first (u = sum_g w q6 . eps) and added as u m^T + m u^T + (sum_g w q77 - p_bar v) m m^T.
 //
-// Laws (Kirchhoff stress and spatial tangent at F_bar, formulations.md 1.3 and 1.5):
+// Laws (Kirchhoff stress and spatial tangent at F_bar, docs/theory.md 1.3 and 1.5):
 //   MAT_027:  tau = 2 [(A + I1 B) b - B b^2 + I3 W3 I],  I3 = theta^2 (det b = theta^2 exactly)
 //             c   = 4 [B (b (x) b - b (.) b) + I3 (W3 + I3 W33) I (x) I - I3 W3 II]
-//             (the push-forward of formulations.md 1.3: C^-1 -> I, I -> b, II -> b (.) b)
+//             (the push-forward of docs/theory.md 1.3: C^-1 -> I, I -> b, II -> b (.) b)
 //   split:    tau = theta p I + dev tau~,  tau~ = 2 [(C10 + C01 I1~) b~ - C01 b~^2],  b~ =
 //   theta^-2/3 b
 //             c   = theta [p~ I (x) I - 2 p II] + PP : c~ : PP + (2/3) tr(tau~) PP
 //                   - (2/3) (I (x) dev tau~ + dev tau~ (x) I),  c~ = 4 C01 [b~ (x) b~ - b~ (.) b~]
 //             p = 2 (theta - 1) / D1, p~ = p + theta dp/dtheta = 2 (2 theta - 1) / D1,
-//             PP = II - (1/3) I (x) I (Holzapfel 2000, 6.6-6.7; formulations.md 1.5).
+//             PP = II - (1/3) I (x) I (Holzapfel 2000, 6.6-6.7; docs/theory.md 1.5).
 #include "calib/fe/hex8_stiffness.hpp"
 #include "calib/fe/hex8_gauss.hpp"
 

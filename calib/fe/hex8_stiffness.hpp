@@ -1,4 +1,4 @@
-// Consistent (exact) tangent stiffness of the F-bar 8-node hex of HexSet (formulations.md 4.5):
+// Consistent (exact) tangent stiffness of the F-bar 8-node hex of HexSet (docs/theory.md 4.5):
 // K = d f_int / d x, the Hessian of the discrete energy Pi = sum_g w_g W(C_bar_g) whose gradient
 // is the internal force of HexSet::add_forces (hex8.cpp), for both RubberLaw variants, at the
 // current configuration, without bulk viscosity (v = 0: the static path of calib/fe/static).

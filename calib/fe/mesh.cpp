@@ -8,7 +8,7 @@
 namespace calib::fe {
 
 namespace {
-// Reference-configuration natural-coordinate signs of the 8 nodes (formulations.md 4.1).
+// Reference-configuration natural-coordinate signs of the 8 nodes (docs/theory.md 4.1).
 constexpr int kSign[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
                              {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
 }  // namespace

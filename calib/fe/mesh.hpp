@@ -2,7 +2,7 @@
 //
 // A block is nx x ny x nz trilinear hexes on a box lx x ly x lz at `origin`, appended to an
 // existing Nodes (so several blocks, cords and walls can share one model). Connectivity is in
-// LS-DYNA node order (formulations.md 4.1): nodes 1-4 the bottom face (zeta = -1) counter-
+// LS-DYNA node order (docs/theory.md 4.1): nodes 1-4 the bottom face (zeta = -1) counter-
 // clockwise seen from +z, nodes 5-8 above them. Node (i,j,k) of the block is
 //   first_node + i + (nx+1) * (j + (ny+1) * k),   i along x, j along y, k along z.
 //

@@ -1,4 +1,4 @@
-// Model: the explicit central-difference integrator (formulations.md 6.1) that owns the nodes,
+// Model: the explicit central-difference integrator (docs/theory.md 6.1) that owns the nodes,
 // element sets, constraints and boundary conditions of one FE model and advances it in time.
 //
 // One cycle (the order of calib/fe/nodes.hpp, steps 5-6 and 8 added here):

@@ -4,7 +4,7 @@
 // Structure of arrays: x[0][i], x[1][i], x[2][i] are the coordinates of node i, so that element
 // kernels gather and scatter with unit stride per component. Units: calib::units (mm, ms, g, N).
 //
-// One explicit cycle (central differences, formulations.md 6.1), as the integrator runs it:
+// One explicit cycle (central differences, docs/theory.md 6.1), as the integrator runs it:
 //   1. f = 0; every ForceSet adds f_ext - f_int into f (and its internal-energy increment);
 //   2. every Constraint::transfer_forces() moves dependent-node forces to their masters
 //      (embedded cords), then a = f / m on free nodes;

@@ -1,6 +1,6 @@
 // Planar rigid wall, LS-DYNA *RIGIDWALL_PLANAR (fixed) and *RIGIDWALL_PLANAR_MOVING (a wall of
 // mass M with initial velocity V0 along its normal), as a kinematic constraint with momentum
-// exchange (formulations.md 7.5). The drop hammer (M = 12 kg, V0 = 7 m/s) and the gas-gun
+// exchange (docs/theory.md 7.5). The drop hammer (M = 12 kg, V0 = 7 m/s) and the gas-gun
 // impactor (0.385 kg, 50 m/s) of [KM07] §5; the specimen rests on a fixed wall at the far face.
 // Both faces of a compression specimen can be walls (fixed bottom, moving top): two objects.
 //
@@ -27,7 +27,7 @@
 // displacement() = integral of V dt, velocity().
 // Energies: the impulses are forces R_i = m_i (v_new - v_trial)/dt_avg at t^n, and their work is
 // booked with the trapezoidal rule over [t^(n-1), t^n] like every other force in the integrator
-// (formulations.md 6.5, calib/fe/energy.hpp), so the balance stays O(dt^2) in sustained contact:
+// (docs/theory.md 6.5, calib/fe/energy.hpp), so the balance stays O(dt^2) in sustained contact:
 //   W_nodes = sum_i 1/2 (R_i^(n-1) + R_i^n) . v_i^(n-1/2) dt^(n-1/2)   work of the wall on the
 //   nodes W_in    = 1/2 (Rn^(n-1) + Rn^n) V^(n-1/2) dt^(n-1/2)           work done by the moving
 //   wall external += W_in (0 for a fixed wall)    contact += W_in - W_nodes (dissipated, incl.

@@ -67,7 +67,7 @@ ShellRotationState::ShellRotationState(std::size_t n) : inertia(n, 0.0), fixed(n
 // ----- shell set ---------------------------------------------------------------------------------
 namespace {
 
-// Through-thickness rules of formulations.md 5.3 on zeta in [-1, 1], ascending zeta.
+// Through-thickness rules of docs/theory.md 5.3 on zeta in [-1, 1], ascending zeta.
 void thickness_rule(ThicknessRule rule, int nip, std::array<double, 5>& z,
                     std::array<double, 5>& w) {
   if (rule == ThicknessRule::gauss) {
@@ -318,7 +318,7 @@ std::array<double, 3> ShellSet::surface_strain(Index e, int side) const {
   return {comp(r1x, r2x, r1x, r2x), comp(r1y, r2y, r1y, r2y), 2.0 * comp(r1x, r2x, r1y, r2y)};
 }
 
-// The kernel (formulations.md 5.1-5.5). One pass over elements writes each element's local
+// The kernel (docs/theory.md 5.1-5.5). One pass over elements writes each element's local
 // results into fe_ (no scatter conflicts, so the loop is OpenMP-parallel), a second pass
 // scatters them to the nodes.
 void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) {

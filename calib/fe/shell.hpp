@@ -1,5 +1,5 @@
 // Belytschko-Tsay shells (LS-DYNA ELFORM 2, [BLT84], [LST Belytschko-Tsay shell]) with MAT_024
-// plane-stress J2 plasticity at NIP points through the thickness (formulations.md 5.1-5.8), and
+// plane-stress J2 plasticity at NIP points through the thickness (docs/theory.md 5.1-5.8), and
 // the nodal rotational degrees of freedom they need.
 //
 // The integrator (model.hpp, nodes.hpp) has translational DOFs only. The rotations live here:

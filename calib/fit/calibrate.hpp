@@ -9,7 +9,7 @@
 // fd_step * max(|z|, 1); one-sided at a bound or
 // when one side fails), all columns x experiments run in one OpenMP loop inside a ceres
 // EvaluationCallback, and every simulation is cached by parameter vector so that the value and
-// the Jacobian at a point share runs (ceres evaluation_callback.h, docs/examples-to-follow.md).
+// the Jacobian at a point share runs (ceres evaluation_callback.h, docs/design.md).
 // A trial point where any experiment throws (fe::SimulationFailure: element inversion, ...)
 // makes its cost function return false: Ceres rejects the step and shrinks the trust region;
 // the result counts these points (failed_points).

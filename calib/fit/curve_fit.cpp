@@ -62,7 +62,7 @@ void fill_statistics(const std::vector<CurveData>& curves, std::optional<double>
 }
 
 // LS-DYNA's MAT_027 fit: unconstrained linear least squares on the uniaxial basis
-// phi1 = 2(l - l^-2), phi2 = 2(1 - l^-3) (formulations.md 1.4), solved by a rank-revealing QR
+// phi1 = 2(l - l^-2), phi2 = 2(1 - l^-3) (docs/theory.md 1.4), solved by a rank-revealing QR
 // rather than the normal equations (same minimiser, better conditioned).
 CurveFitResult fit_lsdyna(const std::vector<CurveData>& curves) {
   Eigen::Index n = 0;

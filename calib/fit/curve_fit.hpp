@@ -1,7 +1,7 @@
 // Direct fits of Mooney-Rivlin constants to homogeneous test curves, no finite elements:
 // what LS-DYNA's MAT_027 curve fit and Abaqus's "evaluate material" do, and more.
 //
-//   Method::lsdyna  LS-DYNA's own procedure (formulations.md 1.4): unconstrained linear least
+//   Method::lsdyna  LS-DYNA's own procedure (docs/theory.md 1.4): unconstrained linear least
 //                   squares of A, B on the incompressible uniaxial nominal-stress law
 //                   P = A*2(l - l^-2) + B*2(1 - l^-3), absolute residuals. Uniaxial curves only.
 //   Method::ceres   a Ceres trust-region fit over any mix of uniaxial / equibiaxial / planar

@@ -1,5 +1,5 @@
 // The one parameter table of a calibration (FEBio's named parameter lists, ceres'
-// SetParameterLower/UpperBound; docs/examples-to-follow.md): the optimiser, the global search,
+// SetParameterLower/UpperBound; docs/design.md): the optimiser, the global search,
 // the identifiability analysis, the report and the card writer all read the same rows.
 //
 // Names and what they set in models::MaterialSet:

@@ -2,7 +2,7 @@
 // factory that turns the experiment's "settings" object into a Simulator
 //   MaterialSet -> simulated y at the requested abscissae (+ run statistics),
 // so that the closed-form homogeneous responses, the FE homogeneous block and the paper's
-// virtual tests (specimens/specimen.hpp) plug into the fit loop the same way (DESIGN.md:
+// virtual tests (specimens/specimen.hpp) plug into the fit loop the same way (docs/design.md:
 // "a specimen knows nothing of Ceres").
 //
 // Contract of a Simulator:

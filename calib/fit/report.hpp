@@ -32,7 +32,7 @@ std::string report_html(const FitResult& r, const FitDefinition& def,
                         const std::vector<WrittenPlot>& figures);
 nlohmann::json params_json(const FitResult& r);
 
-// The cord bookkeeping a material's cards are written for (formulations.md 3.2, 3.5).
+// The cord bookkeeping a material's cards are written for (docs/theory.md 3.2, 3.5).
 //
 // Rubber and cords overlap in the model, so both get the reduced density rho0 / (1 + r),
 // r = V_cords / V_rubber ([KM07] section 3), and each cable carries rho * VOL, VOL = CA * L0.

@@ -1,5 +1,5 @@
 # calib/io: curve CSVs with units, atomic output files, material-card export and read-back.
-# Used by calib/fit and calib/cli; depends only on models (docs/DESIGN.md dependency direction).
+# Used by calib/fit and calib/cli; depends only on models (docs/design.md dependency direction).
 add_library(calib_io STATIC
   csv.cpp
   nominal.cpp

@@ -1,5 +1,5 @@
 // Material-card writers and strict readers; see cards.hpp. Field layouts are (V) from the
-// OpenRadioss LS-DYNA cfg files cited in formulations.md section 8:
+// OpenRadioss LS-DYNA cfg files cited in docs/theory.md section 8:
 //   hm_cfg_files/config/CFG/Keyword971/MAT/mat_027.cfg       *MAT_MOONEY-RIVLIN_RUBBER
 //   hm_cfg_files/config/CFG/Keyword971_R7.1/MAT/mat_071.cfg  *MAT_CABLE_DISCRETE_BEAM
 //   hm_cfg_files/config/CFG/Keyword971/PROPERTY/SectBeam.cfg *SECTION_BEAM
@@ -290,7 +290,7 @@ std::string density_note(const CardSet& s, const char* what) {
   if (!s.volume_fraction)
     return fmt::format(
         "{} as used by the model ({} g/mm^3; reduced rho0/(1+r) where the caller chose so, "
-        "formulations.md 3.5)",
+        "docs/theory.md 3.5)",
         what, s.rubber_density);
   return fmt::format(
       "{} = rho0/(1+r) = {} / (1 + {:.6f}) = {:.6g} g/mm^3 ([KM07] section 3: rubber and cords "
@@ -487,11 +487,11 @@ LsDynaDeck lsdyna_deck(const CardSet& s) {
   validate(s);
   LsDynaDeck d;
   d.units = units::kSystemName;
-  // MAT_027: A = A1 = C10, B = A2 = C01, PR = small-strain Poisson ratio (formulations.md 1.2).
+  // MAT_027: A = A1 = C10, B = A2 = C01, PR = small-strain Poisson ratio (docs/theory.md 1.2).
   // REF = 0 (no *INITIAL_FOAM_REFERENCE_GEOMETRY); card 2 all zero: A, B given, no curve fit.
   d.rubber = Mat027{
       s.ids.rubber_mid, s.rubber_density, s.tyre.nu, s.tyre.A1, s.tyre.A2, 0.0, 0.0, 0.0, 0.0, 0};
-  // MAT_071 with E > 0 (a modulus, K = E*CA/L0), no curve, no preload (formulations.md 3.1).
+  // MAT_071 with E > 0 (a modulus, K = E*CA/L0), no curve, no preload (docs/theory.md 3.1).
   if (s.cords) {
     d.cord = Mat071{s.ids.cord_mid, s.cord_density, s.tyre.cord_E, 0, 0.0, 0.0, 0.0, 0};
     SectionBeam sb;
@@ -613,7 +613,7 @@ std::string lsdyna_keyword(const CardSet& s) {
     notes.push_back(
         "constants fitted with the split (Abaqus) form; MAT_027 is the coupled form: same "
         "small-strain "
-        "moduli, differs under finite volume change (formulations.md 1.2 vs 1.5)");
+        "moduli, differs under finite volume change (docs/theory.md 1.2 vs 1.5)");
   if (!s.cords) {
     notes.push_back("rubber only: no cord cards (calib export --no-cords)");
   } else {
@@ -629,7 +629,7 @@ std::string lsdyna_keyword(const CardSet& s) {
       notes.push_back(fmt::format(
           "VOL = CA * L0 = {:.6g} mm^3 with L0 = {:.6g} mm, the mean cable length of {}: mass "
           "RO*VOL "
-          "per cable, so RO*(V_rubber + n*VOL) = rho0*V_rubber on that mesh (formulations.md 3.2); "
+          "per cable, so RO*(V_rubber + n*VOL) = rho0*V_rubber on that mesh (docs/theory.md 3.2); "
           "on another mesh set VOL = CA * L0 of its cables",
           s.tyre.cord_area * *s.cord_element_length, *s.cord_element_length,
           same_mesh                      ? std::string("the same mesh")
@@ -638,7 +638,7 @@ std::string lsdyna_keyword(const CardSet& s) {
     else
       notes.push_back(
           "VOL = 0: cable element length unknown, cord mass NOT included; set VOL = CA * L0 "
-          "(formulations.md 3.2)");
+          "(docs/theory.md 3.2)");
   }
   if (s.plate)
     notes.push_back(
@@ -843,17 +843,17 @@ AbaqusDeck abaqus_deck(const CardSet& s) {
     AbaqusMaterial m;
     m.name = s.ids.rubber_name;
     m.density = s.rubber_density;
-    // Split form, D1 from nu: D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(C10+C01) (formulations.md 1.5).
+    // Split form, D1 from nu: D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(C10+C01) (docs/theory.md 1.5).
     const auto mr = models::MooneyRivlinSplit<double>::from_nu(s.tyre.A1, s.tyre.A2, s.tyre.nu);
     m.mooney_rivlin = std::array<double, 3>{mr.C10, mr.C01, mr.D1};
     m.notes.push_back(
         fmt::format("{}: split Mooney-Rivlin C10 = A1, C01 = A2, D1 = 3(1-2nu)/(mu0(1+nu)), "
-                    "mu0 = 2(C10+C01), nu = {} (formulations.md 1.5)",
+                    "mu0 = 2(C10+C01), nu = {} (docs/theory.md 1.5)",
                     m.name, s.tyre.nu));
     if (s.tyre.form == models::RubberForm::mat027)
       m.notes.push_back(
           "constants fitted with LS-DYNA's MAT_027 (coupled) form: same small-strain moduli, "
-          "differs under finite volume change (formulations.md 1.2)");
+          "differs under finite volume change (docs/theory.md 1.2)");
     d.materials.push_back(std::move(m));
   }
   if (s.cords) {
@@ -867,7 +867,7 @@ AbaqusDeck abaqus_deck(const CardSet& s) {
     m.notes.push_back(
         "CalculiX has no *NO COMPRESSION: this linear elastic truss also carries compression, "
         "unlike "
-        "LS-DYNA MAT_071 (formulations.md 8.1). Abaqus/Standard: add *NO COMPRESSION after "
+        "LS-DYNA MAT_071 (docs/theory.md 8.1). Abaqus/Standard: add *NO COMPRESSION after "
         "*ELASTIC.");
     d.materials.push_back(std::move(m));
   }
@@ -880,7 +880,7 @@ AbaqusDeck abaqus_deck(const CardSet& s) {
       m.plastic.emplace_back(s.plate->hardening.stress[i], s.plate->hardening.plastic_strain[i]);
     m.notes.push_back(fmt::format(
         "{}: Abaqus holds the last yield stress constant beyond plastic strain {}; LS-DYNA "
-        "extrapolates the last segment (formulations.md 8.1): add a far point if parity is wanted",
+        "extrapolates the last segment (docs/theory.md 8.1): add a far point if parity is wanted",
         m.name, abaqus_number(s.plate->hardening.plastic_strain.back())));
     d.materials.push_back(std::move(m));
   }
@@ -1331,7 +1331,7 @@ std::string radioss_inc(const CardSet& s) {
     notes.push_back(
         "constants fitted with LS-DYNA's MAT_027 (coupled) form; LAW42 splits isochoric and "
         "volumetric parts: "
-        "same small-strain moduli, differs under finite volume change (formulations.md 1.2 vs "
+        "same small-strain moduli, differs under finite volume change (docs/theory.md 1.2 vs "
         "1.5)");
   notes.push_back(density_note(s, "RHO_I"));
   return write_radioss(radioss_deck(s), notes);

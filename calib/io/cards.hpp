@@ -1,7 +1,7 @@
 // Material-card export (LS-DYNA keyword, Abaqus/CalculiX .inp, OpenRadioss /MAT/LAW42) and strict
 // read-back.
 //
-// What is written (formulations.md section 8; field order and widths from the OpenRadioss
+// What is written (docs/theory.md section 8; field order and widths from the OpenRadioss
 // LS-DYNA cfg files named there):
 //   .k   *KEYWORD
 //        *MAT_MOONEY-RIVLIN_RUBBER        MID RO PR A B REF / SGL SW ST LCID      [mat_027.cfg]
@@ -28,7 +28,7 @@
 // densities O(1e-4..1e-2) g/mm^3, areas, strains) are therefore kept to a relative 5e-6 or
 // better (densities) and 5e-8 (moduli in fixed notation).
 //
-// Reduced densities (rho0 / (1 + r), formulations.md 3.5) and the cable length behind VOL are
+// Reduced densities (rho0 / (1 + r), docs/theory.md 3.5) and the cable length behind VOL are
 // the caller's choice (calib fit and calib export take them from calib::fit::card_cords(): the
 // tension_x specimen); CardSet takes the densities the model uses, and with volume_fraction set
 // every file's comments state RO = rho0/(1+r), the r and where it comes from.
@@ -78,12 +78,12 @@ struct CardIds {
 
 struct CardSet {
   models::MaterialSet tyre;     // A1, A2, nu, cord E and area (cord_nu for Abaqus *ELASTIC)
-  double rubber_density = 0.0;  // g/mm^3 as used by the model (reduced, formulations.md 3.5)
+  double rubber_density = 0.0;  // g/mm^3 as used by the model (reduced, docs/theory.md 3.5)
   double cord_density = 0.0;    // g/mm^3 (the paper: equal to the rubber's)
   std::optional<models::J2Material> plate;
   std::string title = "calib";
   // Mean initial length of the cable elements (mm). *SECTION_BEAM VOL = CA * L0 so that
-  // LS-DYNA's lumped cable mass rho*VOL equals calib's rho*CA*L0 (formulations.md 3.2, open
+  // LS-DYNA's lumped cable mass rho*VOL equals calib's rho*CA*L0 (docs/theory.md 3.2, open
   // point 10.5); over n cables rho*n*VOL = rho*CA*sum(L0) exactly. Unknown (nullopt): VOL is
   // written 0 and a comment says the cord mass is missing.
   std::optional<double> cord_element_length;
@@ -204,10 +204,10 @@ AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path = "<i
 // Law: W = sum_p mu_p/alpha_p (l1^ap + l2^ap + l3^ap - 3) on the isochoric stretches, plus a
 // bulk term with K = (sum_p mu_p alpha_p)(1 + nu) / (3(1 - 2nu)); the starter computes K from
 // Nu (a blank or zero Nu means 0.495) and needs sum_p mu_p alpha_p > 0.
-// Mooney-Rivlin in Ogden form (formulations.md 1.4; same incompressible response):
+// Mooney-Rivlin in Ogden form (docs/theory.md 1.4; same incompressible response):
 //   mu_1 = 2 C10, alpha_1 = 2, mu_2 = -2 C01, alpha_2 = -2,
 // so sum mu_p alpha_p = 4 (C10 + C01) = 2 mu0 and K = 2 mu0 (1 + nu) / (3 (1 - 2 nu)), the same
-// initial bulk modulus as the Abaqus split form's 2 / D1 (formulations.md 1.5).
+// initial bulk modulus as the Abaqus split form's 2 / D1 (docs/theory.md 1.5).
 // Use (Reference Guide "#include", "/UNIT"): the file is a Starter include of whole blocks, read
 // by the line "#include <file>" of a block-format deck (Runname_0000.rad) after its /BEGIN.
 // /MAT/LAW42/mat_ID/unit_ID with /UNIT/unit_ID (g, mm, ms) lets the starter convert the material

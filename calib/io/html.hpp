@@ -4,7 +4,7 @@
 // images or network), so it opens the same in any browser, mail client or archive. One place
 // for the fit report (calib/fit/report.cpp) and the validation reports
 // (calib/cli/cmd_validate.cpp): calib/io is below both in the dependency direction
-// (docs/DESIGN.md).
+// (docs/design.md).
 //
 // Markdown understood (what calib's reports use): "#".."####" headings, paragraphs (a line
 // ending in two spaces breaks the line), "- " lists, pipe tables with a "|---|" row under the

@@ -18,7 +18,7 @@
 //                                      specimen is A = A0 / lambda (A L = A0 L0), so
 //                                      sigma = F / A = lambda F / A0 = lambda P. This holds for
 //                                      uniaxial tension and compression only: calib refuses
-//                                      it for any other mode (formulations.md 1.4).
+//                                      it for any other mode (docs/theory.md 1.4).
 // Geometry comes from the metadata JSON beside the CSV (csv.hpp: <file>.json or
 // <stem>.meta.json),
 //     {"specimen": {"gauge_length_mm": 75, "area_mm2": 200}}

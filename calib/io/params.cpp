@@ -58,7 +58,7 @@ models::MaterialSet read_material_params(const std::string& file, bool require_r
   const auto bad = [&](const char* key, const std::string& rule) {
     throw InputError(file, 0, prefix + key, InputRule::bad_parameter, rule);
   };
-  // formulations.md 1.2: mu0 = 2(A1 + A2) is the small-strain shear modulus of both forms.
+  // docs/theory.md 1.2: mu0 = 2(A1 + A2) is the small-strain shear modulus of both forms.
   if (!(m.A1 + m.A2 > 0.0))
     bad("A2", fmt::format("A1 + A2 = {} must be > 0 (shear modulus 2(A1 + A2))", m.A1 + m.A2));
   if (!(m.nu > -1.0 && m.nu < 0.5)) bad("nu", fmt::format("{} is outside (-1, 0.5)", m.nu));

@@ -78,7 +78,7 @@ TEST_CASE(
     "fit-curve --method lsdyna on Treloar uniaxial equals an independent linear least squares",
     "[cli]") {
   // Independent reference: normal equations of P = A phi1 + B phi2, phi1 = 2(l - l^-2),
-  // phi2 = 2(1 - l^-3) (formulations.md 1.4), solved by Cramer's rule.
+  // phi2 = 2(1 - l^-3) (docs/theory.md 1.4), solved by Cramer's rule.
   double s11 = 0, s12 = 0, s22 = 0, b1 = 0, b2 = 0;
   for (const auto& [l, p] : read_two_columns("experiments/treloar/uniaxial.csv")) {
     const double f1 = 2.0 * (l - 1.0 / (l * l)), f2 = 2.0 * (1.0 - 1.0 / (l * l * l));
@@ -156,7 +156,7 @@ TEST_CASE("drucker verdicts match the closed-form limits", "[cli]") {
       CHECK(j[k].is_null());
   }
   {
-    // C10 = -0.3, C01 = 6.9 (formulations.md 2.2): equibiaxial tension fails where
+    // C10 = -0.3, C01 = 6.9 (docs/theory.md 2.2): equibiaxial tension fails where
     // C10 l^4 + C01 = 0, l = (6.9/0.3)^(1/4); uniaxial compression where C10 + C01 l^2 = 0.
     const auto r = run_calib("drucker --json --A1 -0.3 --A2 6.9");
     REQUIRE(r.exit_code == 0);
@@ -230,7 +230,7 @@ TEST_CASE("export writes cards that read back to the same numbers, and nothing o
   const auto inp = calib::io::parse_abaqus_inp(slurp(out / "tyre_abaqus.inp"), "tyre_abaqus.inp");
   REQUIRE_FALSE(inp.materials.empty());
   REQUIRE(inp.materials[0].mooney_rivlin);
-  // D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(A1+A2) = 9.4 MPa (formulations.md 1.5): 2.1348e-3 /MPa.
+  // D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(A1+A2) = 9.4 MPa (docs/theory.md 1.5): 2.1348e-3 /MPa.
   CHECK((*inp.materials[0].mooney_rivlin)[2] == Approx(3.0 * 0.01 / (9.4 * 1.495)).epsilon(1e-9));
 
   const fs::path out2 = out / "bad";
@@ -563,7 +563,7 @@ double rubber_volume(const DeckMesh& m) {
 }
 
 // The mass LS-DYNA gives the mesh with these cards: RO x hex volumes (MAT_027) plus, per
-// cable, RO x VOL (MAT_071 on SECTION_BEAM ELFORM 6, formulations.md 3.2).
+// cable, RO x VOL (MAT_071 on SECTION_BEAM ELFORM 6, docs/theory.md 3.2).
 double card_mass(const calib::io::LsDynaDeck& cards, const DeckMesh& m) {
   return cards.rubber->ro * rubber_volume(m) +
          cards.cord->ro * cards.cord_section->vol * double(m.beams);
@@ -580,7 +580,7 @@ fs::path small_fit(const fs::path& dir) {
   for (int k = 0; k <= 20; ++k) {
     const double l = 1.0 + 0.05 * k;
     csv << l << "," << 2.0 * (l - 1.0 / (l * l)) * (0.5 + 4.2 / l)
-        << "\n";  // incompressible MR, formulations.md 1.4
+        << "\n";  // incompressible MR, docs/theory.md 1.4
   }
   const nlohmann::json def{
       {"name", "cards_fit"},
@@ -661,7 +661,7 @@ TEST_CASE(
   REQUIRE(mesh.beams > 0);
   const double V = rubber_volume(mesh);
   const double rho0 = 1.1e-3;
-  // r of the mesh, independently: sum of cable lengths x CA / V_rubber (formulations.md 3.5).
+  // r of the mesh, independently: sum of cable lengths x CA / V_rubber (docs/theory.md 3.5).
   const double r = double(mesh.beams) * deck_cards.cord_section->vol / V;
   const double r_json = nlohmann::json::parse(e.out)["volume_fraction"].get<double>();
   CHECK(r_json == Approx(r).epsilon(1e-6));

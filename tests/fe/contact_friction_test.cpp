@@ -1,4 +1,4 @@
-// Node-to-surface penalty contact with Coulomb friction (formulations.md 7.1-7.4).
+// Node-to-surface penalty contact with Coulomb friction (docs/theory.md 7.1-7.4).
 //   1. Point masses sliding on a clamped shell plate under (scaled) gravity decelerate at mu g
 //      (within 2 %), on the +z face at +t/2 (thickness offset) and, with gravity reversed, on the
 //      -z face at -t/2; friction work = lost kinetic energy; the energy balance closes.

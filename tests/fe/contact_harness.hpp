@@ -1,5 +1,5 @@
 // Point masses under a body force for the contact tests: a ForceSet that adds lumped masses and
-// m g with its external work booked trapezoidally (formulations.md 6.5).
+// m g with its external work booked trapezoidally (docs/theory.md 6.5).
 #pragma once
 
 #include "calib/fe/nodes.hpp"

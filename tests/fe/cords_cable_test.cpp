@@ -1,5 +1,5 @@
 // CableSet (calib/fe/cable.hpp): forces, mass, stable step, energy and the diagonal-grid builder
-// against hand formulas (formulations.md 3.1-3.3) and a closed-form two-mass motion.
+// against hand formulas (docs/theory.md 3.1-3.3) and a closed-form two-mass motion.
 #include "calib/fe/cable.hpp"
 #include "cords_harness.hpp"
 

@@ -1,4 +1,4 @@
-// EmbeddedCords (calib/fe/embedded.hpp, formulations.md 3.4): inverse trilinear map, host search,
+// EmbeddedCords (calib/fe/embedded.hpp, docs/theory.md 3.4): inverse trilinear map, host search,
 // mass/momentum preservation, and embedded == shared-node cords when the cord nodes coincide with
 // mesh nodes (the same problem solved two ways).
 #include "calib/fe/embedded.hpp"
@@ -341,7 +341,7 @@ namespace {
 // constant velocity (F - I) X / T, so at time t the hex nodes sit at F(t) X, F(t) = I + (t / T)
 // (F - I), and the trilinear interpolation (exact for an affine field) puts every cord node at
 // F(t) X_b: every segment has the stretch lambda_c = |F(t) a0| of the cord direction a0 and,
-// with the linear cable law F = (E CA / L0) (L - L0) (formulations.md 3.1), the force
+// with the linear cable law F = (E CA / L0) (L - L0) (docs/theory.md 3.1), the force
 // E CA (lambda_c - 1), which the xmax face must carry along F a0 / lambda_c beyond the rubber's
 // part (the same run without the cord: the hex motion is prescribed, so the rubber's forces are
 // the same). The ccx side of the same case: tests/specimens/calculix_embedded_test.cpp.

@@ -1,4 +1,4 @@
-// The MAT_071 cable law (models/cable.hpp, formulations.md 3.1) against hand values and an
+// The MAT_071 cable law (models/cable.hpp, docs/theory.md 3.1) against hand values and an
 // independent numerical integral of the force.
 #include "calib/fe/cable.hpp"
 #include "models/cable.hpp"

@@ -1,4 +1,4 @@
-// RigidWall (calib/fe/rigid_wall.hpp, formulations.md 7.5): momentum exchange and friction on
+// RigidWall (calib/fe/rigid_wall.hpp, docs/theory.md 7.5): momentum exchange and friction on
 // free nodes against hand-computed impulses; an elastic bar on a fixed wall (contact time 2L/c,
 // energy); a moving wall with mass hitting a rubber block (momentum and energy).
 #include "calib/fe/mesh.hpp"

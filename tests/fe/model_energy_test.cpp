@@ -1,4 +1,4 @@
-// Energy balance of a free vibration (formulations.md 6.5): a cantilever block released with a
+// Energy balance of a free vibration (docs/theory.md 6.5): a cantilever block released with a
 // bending velocity field. Checked two ways: the model's own bookkeeping (balance error), and
 // independently kinetic energy + stored energy from the law's energy() (models/) against the
 // initial kinetic energy, with bulk viscosity off (then nothing may dissipate).

@@ -1,6 +1,6 @@
 // 1-D dilatational wave: a laterally constrained bar (uniaxial strain) driven by a smooth
 // velocity pulse at one end; the pulse peak must travel at c = sqrt((K + 4G/3) / rho)
-// (formulations.md 6.3) within 1 %.
+// (docs/theory.md 6.3) within 1 %.
 #include "calib/fe/model.hpp"
 
 #include <catch2/catch.hpp>

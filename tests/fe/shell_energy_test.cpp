@@ -1,4 +1,4 @@
-// Energy balance of a vibrating clamped plate (formulations.md 6.5): no damping, initial
+// Energy balance of a vibrating clamped plate (docs/theory.md 6.5): no damping, initial
 // velocity field, translational + rotational kinetic, internal and hourglass energies must
 // balance the initial kinetic energy within 1 % over several periods, elastic and
 // elastic-plastic; the run uses the default TSSFAC 0.9 with the membrane step (the scaled

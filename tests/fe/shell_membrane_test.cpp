@@ -1,5 +1,5 @@
 // Elastic-plastic membrane: uniaxial in-plane stretch of a plate strip made of the [KM07]
-// Table 2 aluminium (MAT_024, formulations.md 5.7). The x velocity of every node is prescribed,
+// Table 2 aluminium (MAT_024, docs/theory.md 5.7). The x velocity of every node is prescribed,
 // v_x = edot X (homogeneous stretch, no waves), y is free except on one edge, so the strip is in
 // uniaxial plane stress; every through-thickness point must follow Table 2: sigma_xx(eps_p)
 // through the table points, sigma_yy ~ 0, uniform through the thickness.

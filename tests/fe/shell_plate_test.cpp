@@ -2,7 +2,7 @@
 // Kirchhoff solution w_c = 0.00126 q a^4 / D (nu = 0.3; Timoshenko & Woinowsky-Krieger,
 // Theory of Plates and Shells, 2nd ed., Table 35), by dynamic relaxation (mass-proportional
 // damping on translations and rotations, slow smooth pressure ramp). Also: lumped mass and the
-// shell stable step of formulations.md 6.3 (ISDO 0 / 1).
+// shell stable step of docs/theory.md 6.3 (ISDO 0 / 1).
 #include "calib/fe/model.hpp"
 #include "calib/fe/shell.hpp"
 
@@ -72,7 +72,7 @@ TEST_CASE("shell lumped mass and stable step (ISDO 0 and 1)", "[shell][timestep]
     // 6.5 mm squares: L_s = A / side = 6.5 (ISDO 0), A / diagonal = 6.5 / sqrt 2 (ISDO 1).
     const double Ls = isdo == 0 ? 6.5 : 6.5 / std::sqrt(2.0);
     CHECK(sh.set.stable_dt(model.nodes()) == Approx(Ls / c).epsilon(1e-12));
-    // formulations.md 6.3: 1.19 us (ISDO 0), 0.84 us (ISDO 1) for the paper's mesh.
+    // docs/theory.md 6.3: 1.19 us (ISDO 0), 0.84 us (ISDO 1) for the paper's mesh.
     CHECK(sh.set.stable_dt(model.nodes()) * 1e3 == Approx(isdo == 0 ? 1.19 : 0.84).margin(0.01));
   }
 }

@@ -4,7 +4,7 @@
 // in homogeneous uniaxial tension to +50 % and compression to -30 % (symmetry planes on three
 // faces, lateral faces free), and ccx's nominal stress and volume change are compared with the
 // closed-form homogeneous response of the split Mooney-Rivlin law the card states,
-// C10 = A1, C01 = A2, D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(C10+C01) (formulations.md 1.5;
+// C10 = A1, C01 = A2, D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(C10+C01) (docs/theory.md 1.5;
 // models/homogeneous.hpp solves the free lateral stretch). ccx's *HYPERELASTIC, MOONEY-RIVLIN
 // is U = C10 (I1b-3) + C01 (I2b-3) + (J-1)^2/D1 (CalculiX 2.20 manual "*HYPERELASTIC"): the
 // same D1 convention, which the J - 1 check below would show otherwise (D1 doubled on the card:

@@ -1,4 +1,4 @@
-// Material cards: the 10-character formatter, the layout of a known card (formulations.md 8's
+// Material cards: the 10-character formatter, the layout of a known card (docs/theory.md 8's
 // MAT_027 example), write -> read-back of every card, and the readers' strictness.
 #include <catch2/catch.hpp>
 
@@ -22,7 +22,7 @@ using Catch::Matchers::StartsWith;
 namespace {
 
 // The paper's set ([KM07] Table 1 / section 7.2), rho = 0.67 * 1020 kg/m^3 as in the example
-// of formulations.md 8.
+// of docs/theory.md 8.
 CardSet paper_set() {
   CardSet s;
   s.tyre = calib::models::MaterialSet{};
@@ -41,10 +41,10 @@ CardSet fitted_set() {
   s.tyre.A2 = 4.18765432198765;
   s.tyre.nu = 0.49537;
   s.tyre.form = calib::models::RubberForm::split;
-  s.rubber_density = 1.02e-3 / 1.567;  // reduced, r = 0.567 (formulations.md 3.5): 6.509253e-4
+  s.rubber_density = 1.02e-3 / 1.567;  // reduced, r = 0.567 (docs/theory.md 3.5): 6.509253e-4
   s.cord_density = s.rubber_density;
   s.tyre.cord_E = 251.234567891;
-  s.tyre.cord_area = 3.0 * 3.047;                 // coarse-mesh beta scaling (formulations.md 3.5)
+  s.tyre.cord_area = 3.0 * 3.047;                 // coarse-mesh beta scaling (docs/theory.md 3.5)
   s.cord_element_length = 2.5 * std::sqrt(10.0);  // a mesh diagonal, 7.9057 mm
   // 12-point hardening table: more than the 8 EPS/ES pairs, so LCSS + *DEFINE_CURVE.
   calib::models::HardeningTable h;
@@ -143,12 +143,12 @@ TEST_CASE("format_real precision bound by magnitude", "[cards][format]") {
   }
 }
 
-// formulations.md 8, *MAT_MOONEY-RIVLIN_RUBBER example for the paper's set:
+// docs/theory.md 8, *MAT_MOONEY-RIVLIN_RUBBER example for the paper's set:
 //            1 6.834e-04     0.495       0.5       4.2       0.0
 //          0.0       0.0       0.0         0
 // We write 6.834e-4 (one character shorter, same number); every field must end in the same
 // column (10, 20, ...) and hold the same number.
-TEST_CASE("MAT_027 card matches the formulations.md example layout", "[cards][layout]") {
+TEST_CASE("MAT_027 card matches the docs/theory.md example layout", "[cards][layout]") {
   const std::string k = calib::io::lsdyna_keyword(paper_set());
   const std::string card1 = line_after(k, "*MAT_MOONEY-RIVLIN_RUBBER", 1);
   const std::string card2 = line_after(k, "*MAT_MOONEY-RIVLIN_RUBBER", 3);
@@ -202,7 +202,7 @@ TEST_CASE("LS-DYNA deck of the paper's set reads back exactly", "[cards][lsdyna]
   CHECK(d.cord_section->secid == 2);
   CHECK(d.cord_section->elform == 6);
   CHECK(d.cord_section->ca == 3.0);
-  CHECK(d.cord_section->vol == 7.5);  // CA * L0 = 3 mm^2 * 2.5 mm (formulations.md 3.2)
+  CHECK(d.cord_section->vol == 7.5);  // CA * L0 = 3 mm^2 * 2.5 mm (docs/theory.md 3.2)
   CHECK(d.cord_section->offset == 0.0);
   REQUIRE(d.plate);
   CHECK(d.plate->mid == 3);
@@ -298,7 +298,7 @@ TEST_CASE("Abaqus/CalculiX deck reads back exactly, D1 from nu", "[cards][abaqus
       CHECK(p.plastic[i].second == s.plate->hardening.plastic_strain[i]);
     }
   }
-  // formulations.md 1.5: paper values give D1 = 2.135e-3 1/MPa (printed to 4 digits).
+  // docs/theory.md 1.5: paper values give D1 = 2.135e-3 1/MPa (printed to 4 digits).
   const auto d = calib::io::parse_abaqus_inp(calib::io::abaqus_inp(paper_set()));
   CHECK((*d.materials[0].mooney_rivlin)[2] == Approx(2.135e-3).epsilon(5e-4));
   CHECK_THAT(calib::io::abaqus_inp(paper_set()),

@@ -25,7 +25,7 @@ CardSet fitted_rubber(double a1, double a2, double nu) {
   s.tyre.A1 = a1;
   s.tyre.A2 = a2;
   s.tyre.nu = nu;
-  s.rubber_density = 1.02e-3 / 1.567;  // reduced density, r = 0.567 (formulations.md 3.5)
+  s.rubber_density = 1.02e-3 / 1.567;  // reduced density, r = 0.567 (docs/theory.md 3.5)
   s.cord_density = s.rubber_density;
   s.title = "radioss test";
   return s;
@@ -94,7 +94,7 @@ TEST_CASE("LAW42 card read back reproduces the Mooney-Rivlin nominal stress to 1
       }
     }
     // Initial bulk modulus the starter computes from Nu equals the Abaqus split form's 2/D1
-    // (formulations.md 1.5): K = (sum mu alpha)(1+nu)/(3(1-2nu)).
+    // (docs/theory.md 1.5): K = (sum mu alpha)(1+nu)/(3(1-2nu)).
     double gs = 0.0;
     for (std::size_t p = 0; p < 10; ++p) gs += m.mu[p] * m.alpha[p];
     const double K = gs * (1.0 + m.nu) / (3.0 * (1.0 - 2.0 * m.nu));

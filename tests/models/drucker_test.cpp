@@ -1,4 +1,4 @@
-// Drucker stability (models/drucker.hpp, formulations.md section 2) against hand derivations.
+// Drucker stability (models/drucker.hpp, docs/theory.md section 2) against hand derivations.
 #include "models/drucker.hpp"
 
 #include <catch2/catch.hpp>
@@ -61,7 +61,7 @@ TEST_CASE("Paper constants are Drucker stable in every mode (2.2)", "[models][dr
   }
 }
 
-// Hand derivation for C10 = -0.3, C01 = 6.9 (formulations.md 2.2 factors; tr > 0 on all these
+// Hand derivation for C10 = -0.3, C01 = 6.9 (docs/theory.md 2.2 factors; tr > 0 on all these
 // points because its C01 terms dominate, so the determinant factors decide):
 //   equibiaxial tension:  C10 l^4 + C01 = 0          -> l = (C01/|C10|)^(1/4) = 23^(1/4) = 2.18993
 //   uniaxial compression: C10 + C01 l^2 = 0          -> l = sqrt(|C10|/C01) = 0.208514
@@ -117,7 +117,7 @@ TEST_CASE("C10 < 0 is flagged at the hand-derived strains (C10 = -0.3, C01 = 6.9
 }
 
 TEST_CASE("C01 < 0 is flagged (C10 = 1, C01 = -0.2)", "[models][drucker]") {
-  // formulations.md 2.2: uniaxial tension lateral factor C10 + C01 l^2 < 0 beyond sqrt(C10/|C01|)
+  // docs/theory.md 2.2: uniaxial tension lateral factor C10 + C01 l^2 < 0 beyond sqrt(C10/|C01|)
   // = sqrt(5) = 2.236; the other uniaxial factor C10(2l^4 + l) + C01(l^3 + 2) stays positive
   // there (l = 2.236: 1*(50+2.236) - 0.2*(11.18+2) = 49.6 > 0), so the lateral factor decides
   // unless trace or the other factor fails first: scan says 1.23607 = sqrt(5) - 1.

@@ -1,4 +1,4 @@
-// Homogeneous responses (models/homogeneous.hpp, formulations.md 1.4 and 1.7).
+// Homogeneous responses (models/homogeneous.hpp, docs/theory.md 1.4 and 1.7).
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
 
@@ -78,7 +78,7 @@ TEST_CASE("Incompressible closed forms equal the laws with the pressure eliminat
       incompressible_basis(m, l, phi1, phi2);
       CHECK(c10 * phi1 + c01 * phi2 == Approx(P).epsilon(1e-13).margin(1e-13));
     }
-  // formulations.md 1.4 factored forms at one point, written out by hand: lambda = 2
+  // docs/theory.md 1.4 factored forms at one point, written out by hand: lambda = 2
   CHECK(nominal_stress_incompressible(Mode::uniaxial, c10, c01, 2.0) ==
         Approx(2 * (2 - 0.25) * (c10 + c01 / 2)));
   CHECK(nominal_stress_incompressible(Mode::equibiaxial, c10, c01, 2.0) ==

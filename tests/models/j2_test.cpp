@@ -1,10 +1,10 @@
-// Verification of models/j2_plasticity.hpp (MAT_024, formulations.md 5.7).
+// Verification of models/j2_plasticity.hpp (MAT_024, docs/theory.md 5.7).
 //
 // Every check is against something the return map does not compute itself: the [KM07] Table 2
 // numbers, closed-form homogeneous states (uniaxial, equibiaxial, pure shear), the yield
 // function written out here in principal-difference form, the table interpolated here with
 // its own loop, central finite differences of the map, and the 3-D return with sigma33 = 0
-// iterated (formulations.md 5.7: "simpler, also acceptable"), which solves the same discrete
+// iterated (docs/theory.md 5.7: "simpler, also acceptable"), which solves the same discrete
 // equations by a different algorithm.
 //
 // Why the Table 2 tolerances are tiny: on a proportional (radial) path the backward-Euler

@@ -1,4 +1,4 @@
-// Mooney-Rivlin laws (formulations.md 1.2, 1.3, 1.5) against independent references:
+// Mooney-Rivlin laws (docs/theory.md 1.2, 1.3, 1.5) against independent references:
 // finite differences of the energy and of the stress, push-forward identities, rotations,
 // and the small-strain moduli stated in 1.2 / 1.5.
 #include "models/homogeneous.hpp"
@@ -203,7 +203,7 @@ TEST_CASE("Reference state is stress free and the paper's derived constants (1.2
   const Laws L;
   CHECK(max_abs(L.m027_paper.pk2(M3::Identity())) < 1e-13);
   CHECK(max_abs(L.split_paper.pk2(M3::Identity())) < 1e-13);
-  // formulations.md 1.2 (sympy): G = 9.4, K = 936.9, E0 = 28.11, C = 4.45, D = 105.3 (4 digits)
+  // docs/theory.md 1.2 (sympy): G = 9.4, K = 936.9, E0 = 28.11, C = 4.45, D = 105.3 (4 digits)
   CHECK(L.m027_paper.shear_modulus() == Approx(9.4).epsilon(1e-14));
   CHECK(L.m027_paper.bulk_modulus() == Approx(936.9).epsilon(1e-4));
   CHECK(L.m027_paper.C() == Approx(4.45).epsilon(1e-14));

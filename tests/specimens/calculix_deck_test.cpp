@@ -89,7 +89,7 @@ TEST_CASE("deck: nodes, C3D8 connectivity in LS-DYNA order, sets, material, step
   const auto node_lines = lines_after(t, "*NODE, NSET=NALL");
   REQUIRE(node_lines.size() == 8);
   CHECK(node_lines[h[6]] == std::to_string(h[6] + 1) + ", 2., 3., 4.");
-  // D1 = 3 (1 - 2 nu) / (mu0 (1 + nu)) (formulations.md 1.5): 2.1348e-3 for the paper set.
+  // D1 = 3 (1 - 2 nu) / (mu0 (1 + nu)) (docs/theory.md 1.5): 2.1348e-3 for the paper set.
   CHECK(d.law.D1 == Approx(3.0 * 0.01 / (9.4 * 1.495)).epsilon(1e-14));
   const auto hyper = lines_after(t, "*HYPERELASTIC, MOONEY-RIVLIN");
   REQUIRE(hyper.size() == 1);

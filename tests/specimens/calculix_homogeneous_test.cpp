@@ -1,7 +1,7 @@
 // Sanity of the deck itself against closed forms: homogeneous uniaxial stress of one element and
 // of a small block (symmetry planes on three faces, lateral faces free), solved by ccx, vs the
 // compressible split Mooney-Rivlin response with the free lateral stretch solved by Newton
-// (models/homogeneous.hpp, formulations.md 1.5 / 1.7). The nominal stress checks C10, C01 and
+// (models/homogeneous.hpp, docs/theory.md 1.5 / 1.7). The nominal stress checks C10, C01 and
 // the node order (a wrong order stops ccx with a negative Jacobian); the volume change
 // J - 1 = lambda l2^2 - 1 checks D1 (the force barely depends on it at nu = 0.495: a factor 2
 // in D1 moves P by < 0.1 % but J - 1 by ~50 %), here also at nu = 0.45 where J - 1 is larger.

@@ -1,5 +1,5 @@
 // Slip to rolling of a cylinder on the clamped shell plate: the friction of the node-to-surface
-// contact (calib/fe/contact.hpp, formulations.md 7.3-7.4) through the transition from sliding to
+// contact (calib/fe/contact.hpp, docs/theory.md 7.3-7.4) through the transition from sliding to
 // sticking, which the ribbon's contact patch goes through in the [KM07] section 7 impact and
 // which the sliding-block tests (tests/fe/contact_friction_test.cpp) never reach.
 //

@@ -85,7 +85,7 @@ TEST_CASE(
   for (const auto& g : d.springs) {
     springs += g.ends.size();
     CHECK(g.tension_only);
-    // K = E CA / L0 of every cable in the group (formulations.md 3.1).
+    // K = E CA / L0 of every cable in the group (docs/theory.md 3.1).
     for (const auto& e : g.ends) {
       const auto& X = b.model.nodes().X;
       const double L0 =

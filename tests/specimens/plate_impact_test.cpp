@@ -22,7 +22,7 @@ TEST_CASE("plate impact model: masses, impact energy, mesh, clamped edges", "[pl
   CHECK(b.ribbon_mass == Approx(28.0).epsilon(0.01));
   CHECK(b.kinetic_energy0 == Approx(0.5 * 28.0 * 135.0 * 135.0).epsilon(0.01));
   CHECK(1e-3 * b.kinetic_energy0 == Approx(255.15).epsilon(0.01));
-  // Plate: 260 x 260 x 1.6 mm at 2700 kg/m^3 (assumed, formulations.md 10.7) = 292.0 g.
+  // Plate: 260 x 260 x 1.6 mm at 2700 kg/m^3 (assumed, docs/theory.md 10.7) = 292.0 g.
   CHECK(b.plate_mass == Approx(2.7e-3 * 260.0 * 260.0 * 1.6).epsilon(1e-9));
   // Fig. 11 / section 7.2: 24 x 6 x 18 hexes of 2.5 x 2.5 x 1.65 mm; 40 x 40 shells of 6.5 mm.
   CHECK(b.hexes.size() == 24u * 6u * 18u);

@@ -84,7 +84,7 @@ TEST_CASE("embedded cords: same spacing, same volume fraction, the material's an
   CHECK(!emb.cord_nodes.empty());
   CHECK(emb.cord_angle_deg == Approx(shared.cord_angle_deg));
   CHECK(emb.volume_fraction == Approx(shared.volume_fraction).epsilon(0.05));
-  m.cord_angle_deg = 25.0;  // any angle: the point of embedding (formulations.md 3.4)
+  m.cord_angle_deg = 25.0;  // any angle: the point of embedding (docs/theory.md 3.4)
   CHECK(build(m, s).cord_angle_deg == Approx(25.0));
 }
 

@@ -5,7 +5,7 @@
 //
 // Why a custom solver: Debian's KINSOL offers SUNSparseMatrix + SUNLinSol_KLU, and KLU (made
 // for circuit matrices) takes ~0.6 s per factorisation of the 7 350-dof tension_x tangent
-// against ~0.1 s for CHOLMOD supernodal LLT (DESIGN.md "What sets the speed").
+// against ~0.1 s for CHOLMOD supernodal LLT (docs/design.md "What sets the speed").
 //
 // Why type SUNLINEARSOLVER_DIRECT with an empty shell SUNMatrix, not a matrix-free type:
 // kinsol_ls.c (v6.4.1) rejects MATRIX_EMBEDDED solvers in KINSetLinearSolver, and any

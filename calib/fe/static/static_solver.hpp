@@ -1,4 +1,4 @@
-// Static equilibrium path of an explicit-engine Model (DESIGN.md "Quasi-static tests"): the
+// Static equilibrium path of an explicit-engine Model (docs/design.md "Quasi-static tests"): the
 // same specimen, built for Model::run, solved as a sequence of equilibrium states instead of a
 // slow explicit run (the paper ran its quasi-static tests at 0.5 m/s "because slower loading
 // cost too much time").

@@ -7,7 +7,7 @@
 // nodes are eliminated: their positions follow from the hosts (EmbeddedCords::
 // constrain_position) and their forces are moved to the hosts (transfer_forces), exactly the
 // explicit cycle's operations (calib/fe/nodes.hpp), so the residual is that of the reduced
-// system u_b = N(xi_b) u_hosts (formulations.md 3.4).
+// system u_b = N(xi_b) u_hosts (docs/theory.md 3.4).
 // Constrained DOFs (prescribed, fixed, symmetry, tied to a wall) stay in the vector with the
 // residual row s (u_c - target_c) and tangent row/column s e_c (s: a stiffness-sized scale):
 // the pattern, its symbolic factorisation and KINSOL's vector length then never change when
