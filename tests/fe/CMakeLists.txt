@@ -10,17 +10,26 @@ add_executable(fe_tests
 target_link_libraries(fe_tests PRIVATE calib_fe calib_catch_main)
 catch_discover_tests(fe_tests EXTRA_ARGS -w NoTests)
 
-# Cords / walls / output tests written by the other half of the FE work: built when present.
-file(GLOB CORD_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/cords_*_test.cpp)
-if(CORD_TESTS)
-  add_executable(fe_cords_tests ${CORD_TESTS})
-  target_link_libraries(fe_cords_tests PRIVATE calib_fe calib_catch_main)
-  catch_discover_tests(fe_cords_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[validation]")
-  catch_discover_tests(fe_cords_tests EXTRA_ARGS -w NoTests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
-                       PROPERTIES LABELS validation)
-endif()
+# Cords, rigid walls and VTU output.
+add_executable(fe_cords_tests
+  cords_cable_test.cpp
+  cords_embedded_test.cpp
+  cords_law_test.cpp
+  cords_vtu_test.cpp
+  cords_wall_test.cpp)
+target_link_libraries(fe_cords_tests PRIVATE calib_fe calib_catch_main)
+catch_discover_tests(fe_cords_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[validation]")
+catch_discover_tests(fe_cords_tests EXTRA_ARGS -w NoTests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
+                     PROPERTIES LABELS validation)
 
-# Shell and contact tests (tests/fe/shell.cmake: fe_shell_tests).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shell.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/shell.cmake)
-endif()
+# Belytschko-Tsay shells and node-to-surface contact. Fast by default (each < ~20 s); the kernel
+# timing [bench] gets the ctest label bench, out of the default suite (tests/README.md).
+add_executable(fe_shell_tests
+  contact_friction_test.cpp
+  shell_cantilever_test.cpp
+  shell_energy_test.cpp
+  shell_membrane_test.cpp
+  shell_plate_test.cpp)
+target_link_libraries(fe_shell_tests PRIVATE calib_fe calib_catch_main)
+catch_discover_tests(fe_shell_tests EXTRA_ARGS -w NoTests TEST_SPEC "~[bench]")
+catch_discover_tests(fe_shell_tests EXTRA_ARGS -w NoTests TEST_SPEC "[bench]" PROPERTIES LABELS bench)

@@ -5,4 +5,8 @@ add_executable(models_tests
   drucker_test.cpp)
 target_link_libraries(models_tests PRIVATE calib_models calib_catch_main)
 catch_discover_tests(models_tests EXTRA_ARGS -w NoTests)
-include(CMakeLists.j2.cmake)
+
+# J2 plasticity (MAT_024) tests, ctest names prefixed "j2:".
+add_executable(j2_tests j2_test.cpp)
+target_link_libraries(j2_tests PRIVATE calib_models calib_catch_main)
+catch_discover_tests(j2_tests EXTRA_ARGS -w NoTests TEST_PREFIX "j2:")
