@@ -14,6 +14,7 @@ option(CALIB_NATIVE "Tune for the build machine (-march=native); the hex kernel 
 option(CALIB_BUILD_TESTS "Build the Catch2 test suite and benchmarks" ON)
 option(CALIB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CALIB_MPI "Spread the simulations of calib fit over MPI ranks (OpenMPI from Debian; calib/fit/mpi_pool.hpp)" OFF)
+option(CALIB_PCH "Precompile the heaviest third-party headers (CLI11, Ceres, Catch2, Eigen) once per room" ON)
 option(CALIB_FUZZ "Build the libFuzzer targets of tests/fuzz (Clang only; use with CALIB_SANITIZE)" OFF)
 
 add_compile_options(-Wall -Wextra)

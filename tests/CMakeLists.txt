@@ -7,7 +7,24 @@
 # is listed in tests/README.md.
 include(Catch)
 add_library(calib_catch_main STATIC catch_main.cpp)
-target_link_libraries(calib_catch_main PUBLIC Catch2::Catch2)
+target_link_libraries(calib_catch_main PUBLIC Catch2::Catch2 OpenMP::OpenMP_CXX)
+# Every test source includes catch2/catch.hpp and most reach Eigen through calib/fe: the two are
+# precompiled once, in calib_test_pch, and reused by every test executable (calib_reuse_test_pch
+# below). GCC takes a precompiled header only under the same flags, so every test links OpenMP
+# through the Catch2 main, as calib/fe's users do. catch_main.cpp defines CATCH_CONFIG_MAIN
+# before its include, so it cannot use it.
+if(CALIB_PCH)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp
+       CONTENT "// Anchor of the test suite's precompiled header (tests/CMakeLists.txt).\n")
+  add_library(calib_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp)
+  target_link_libraries(calib_test_pch PUBLIC Catch2::Catch2 Eigen3::Eigen OpenMP::OpenMP_CXX)
+  target_precompile_headers(calib_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Dense>)
+endif()
+
+# Benchmarks and hand-run tools stay out of the default build (the test job builds what the suite
+# runs): `cmake --build build --target calib_bench` / `calib_tools` builds them.
+add_custom_target(calib_bench)
+add_custom_target(calib_tools)
 
 add_subdirectory(models)
 add_subdirectory(io)
@@ -18,3 +35,19 @@ add_subdirectory(fit)
 add_subdirectory(cli)
 add_subdirectory(bench)
 add_subdirectory(verify)
+
+# Each executable of the rooms above that links the Catch2 main reuses its precompiled header.
+function(calib_reuse_test_pch dir)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS targets)
+    get_target_property(libs ${t} LINK_LIBRARIES)
+    if(libs MATCHES "calib_catch_main")
+      target_precompile_headers(${t} REUSE_FROM calib_test_pch)
+    endif()
+  endforeach()
+endfunction()
+if(CALIB_PCH)
+  foreach(room models io fe fe_static specimens fit cli bench verify)
+    calib_reuse_test_pch(${room})
+  endforeach()
+endif()

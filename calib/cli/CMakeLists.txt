@@ -18,3 +18,13 @@ if(CALIB_MPI)
   set_target_properties(calib_mpi PROPERTIES OUTPUT_NAME calib-mpi)
   target_link_libraries(calib_mpi PRIVATE calib_cli_commands calib_fit_mpi)
 endif()
+
+# CLI11 2.1 is header-only (about 12 s per translation unit at -O3) and every command includes it
+# through command.hpp: it is precompiled once for the commands and reused by both executables.
+if(CALIB_PCH)
+  target_precompile_headers(calib_cli_commands PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/core.h>)
+  target_precompile_headers(calib REUSE_FROM calib_cli_commands)
+  if(CALIB_MPI)
+    target_precompile_headers(calib_mpi REUSE_FROM calib_cli_commands)
+  endif()
+endif()

@@ -20,3 +20,8 @@ target_compile_options(calib_fe PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shell.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/shell.cmake)
 endif()
+
+# Eigen is the heavy header of this room: precompiled once for it.
+if(CALIB_PCH)
+  target_precompile_headers(calib_fe PRIVATE <Eigen/Dense>)
+endif()

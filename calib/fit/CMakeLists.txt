@@ -28,3 +28,8 @@ if(CALIB_MPI)
   target_link_libraries(calib_fit_mpi PUBLIC calib_fit MPI::MPI_CXX)
   target_compile_definitions(calib_fit_mpi PUBLIC CALIB_HAVE_MPI=1)
 endif()
+
+# Ceres, nlohmann::json and Eigen are the heavy headers of this room: precompiled once for it.
+if(CALIB_PCH)
+  target_precompile_headers(calib_fit PRIVATE <ceres/ceres.h> <nlohmann/json.hpp> <Eigen/Dense>)
+endif()

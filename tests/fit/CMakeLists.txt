@@ -32,5 +32,6 @@ endif()
 # The generator of experiments/peer_calculix (scripts/make-peer-curves builds and runs it): calib's
 # specimen meshes as CalculiX decks, solved by ccx, written as the CSVs that tests/fit's
 # peer_calculix_test fits. Not run by ctest (ccx takes minutes per case).
-add_executable(make_peer_curves ${PROJECT_SOURCE_DIR}/scripts/make_peer_curves.cpp)
+add_executable(make_peer_curves EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/scripts/make_peer_curves.cpp)
+add_dependencies(calib_tools make_peer_curves)
 target_link_libraries(make_peer_curves PRIVATE calib_specimen_decks calib_calculix calib_specimens calib_io fmt::fmt)
