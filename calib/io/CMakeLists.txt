@@ -5,7 +5,14 @@ add_library(calib_io STATIC
   nominal.cpp
   atomic_file.cpp
   params.cpp
-  cards.cpp
+  text.cpp
+  fixed_format.cpp
+  inp_number.cpp
+  deck_text.cpp
+  card_set.cpp
+  lsdyna_cards.cpp
+  abaqus_cards.cpp
+  radioss_cards.cpp
   html.cpp
 )
 target_include_directories(calib_io PUBLIC ${PROJECT_SOURCE_DIR})

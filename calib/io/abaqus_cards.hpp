@@ -1,0 +1,48 @@
+// Abaqus / CalculiX material cards: what `calib export` writes as <name>_abaqus.inp and the
+// strict reader of them.
+//
+// What is written (docs/theory.md section 8):
+//   *MATERIAL, NAME=RUBBER  *DENSITY  *HYPERELASTIC, MOONEY-RIVLIN  C10, C01, D1
+//   *MATERIAL, NAME=CORD    *DENSITY  *ELASTIC  E, nu   (+ note: no *NO COMPRESSION in CalculiX)
+//   *MATERIAL, NAME=PLATE   *DENSITY  *ELASTIC  *PLASTIC  stress, plastic strain per line
+// The file starts with "** units: mm-ms-g-N-MPa-mJ" (models/units.hpp); reals are spelled by
+// calib/io/inp_number.hpp (shortest exact text, with a decimal point).
+//
+// Example
+//   calib::io::write_file_atomically("out/tyre_abaqus.inp", calib::io::abaqus_inp(s));
+//   auto back = calib::io::parse_abaqus_inp(calib::io::abaqus_inp(s), "out/tyre_abaqus.inp");
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "calib/io/card_set.hpp"
+#include "calib/io/error.hpp"
+
+namespace calib::io {
+
+struct AbaqusMaterial {
+  std::string name;
+  std::optional<double> density;
+  std::optional<std::array<double, 3>> mooney_rivlin;  // C10, C01, D1
+  std::optional<std::pair<double, double>> elastic;    // E, nu
+  std::vector<std::pair<double, double>> plastic;      // (yield stress, plastic strain)
+  std::vector<std::string> notes;                      // '**' lines written before *MATERIAL
+};
+struct AbaqusDeck {
+  std::string units;
+  std::vector<AbaqusMaterial> materials;
+};
+
+AbaqusDeck abaqus_deck(const CardSet& s);
+std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>& notes = {});
+std::string abaqus_inp(const CardSet& s);
+// Reads *MATERIAL blocks with *DENSITY, *HYPERELASTIC (MOONEY-RIVLIN or POLYNOMIAL, N=1),
+// *ELASTIC, *PLASTIC. Strict on value counts per line; InputError(bad_card) otherwise.
+AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path = "<inp>");
+
+}  // namespace calib::io
