@@ -47,6 +47,54 @@ std::vector<cx::SpringGroup> springs_of(const fe::CableSet& cords, const std::st
   return out;
 }
 
+// Every embedded cord node tied to its host hex by *EQUATION with the trilinear weights.
+void tie_embedded_cords(cx::Deck& d, const Built& b, const fe::Nodes& nodes) {
+  const std::vector<fe::Index> conn = flat_connectivity(b.rubber->connectivity());
+  const fe::EmbeddedCords tie(nodes, conn, b.cord_nodes);
+  for (std::size_t k = 0; k < tie.size(); ++k) {
+    cx::LinearTie t{tie.node(k), {}};
+    const auto& hn = tie.host_nodes(k);
+    const auto& w = tie.weights(k);
+    double sum = 0.0;
+    for (int i = 0; i < 8; ++i) sum += w[i];
+    // The trilinear weights sum to 1 exactly in exact arithmetic; renormalise the rounding.
+    for (int i = 0; i < 8; ++i)
+      if (w[i] != 0.0) t.terms.emplace_back(hn[i], w[i] / sum);
+    d.ties.push_back(std::move(t));
+  }
+}
+
+// Frictionless (lubricated) platens: the contact faces are held in z only and slide freely in x
+// and y. The in-plane rigid motion is removed at two support nodes: A, the one nearest the
+// face's centroid, held in x and y, and B, the node farthest from A on A's line y = y_A, held
+// in y. Any lateral expansion about A satisfies both, so the homogeneous state has no lateral
+// reaction.
+void frictionless_platens(cx::Deck& d, const Setup& setup, const Built& b, const fe::Nodes& nodes) {
+  d.fixed = {{"SUPPORT", 3, 3}};
+  d.prescribed = {{"LOAD", 3, -setup.max_strain * b.gauge_length}};
+  double cx0 = 0.0, cy0 = 0.0;
+  for (fe::Index n : b.support_nodes) cx0 += nodes.X[0][n], cy0 += nodes.X[1][n];
+  cx0 /= double(b.support_nodes.size()), cy0 /= double(b.support_nodes.size());
+  fe::Index a = b.support_nodes.front();
+  for (fe::Index n : b.support_nodes)
+    if (std::hypot(nodes.X[0][n] - cx0, nodes.X[1][n] - cy0) <
+        std::hypot(nodes.X[0][a] - cx0, nodes.X[1][a] - cy0))
+      a = n;
+  std::optional<fe::Index> far;
+  for (fe::Index n : b.support_nodes)
+    if (n != a &&
+        std::abs(nodes.X[1][n] - nodes.X[1][a]) < 1e-9 * (1.0 + std::abs(nodes.X[1][a])) &&
+        (!far ||
+         std::abs(nodes.X[0][n] - nodes.X[0][a]) > std::abs(nodes.X[0][*far] - nodes.X[0][a])))
+      far = n;
+  if (!far)
+    throw cx::DeckError("calculix specimen deck: no second support node on the centre node's line");
+  d.node_sets.push_back({"PIN_XY", {a}});
+  d.node_sets.push_back({"PIN_Y", {*far}});
+  d.fixed.push_back({"PIN_XY", 1, 2});
+  d.fixed.push_back({"PIN_Y", 2, 2});
+}
+
 }  // namespace
 
 cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup& setup,
@@ -71,21 +119,7 @@ cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup
   d.law = models::MooneyRivlinSplit<double>::from_nu(material.A1, material.A2, material.nu);
   d.density = b.reduced_density;
   if (b.cords) d.springs = springs_of(*b.cords, "CORD");
-  if (setup.cords == CordPlacement::embedded && b.cords) {
-    const std::vector<fe::Index> conn = flat_connectivity(b.rubber->connectivity());
-    const fe::EmbeddedCords tie(nodes, conn, b.cord_nodes);
-    for (std::size_t k = 0; k < tie.size(); ++k) {
-      cx::LinearTie t{tie.node(k), {}};
-      const auto& hn = tie.host_nodes(k);
-      const auto& w = tie.weights(k);
-      double sum = 0.0;
-      for (int i = 0; i < 8; ++i) sum += w[i];
-      // The trilinear weights sum to 1 exactly in exact arithmetic; renormalise the rounding.
-      for (int i = 0; i < 8; ++i)
-        if (w[i] != 0.0) t.terms.emplace_back(hn[i], w[i] / sum);
-      d.ties.push_back(std::move(t));
-    }
-  }
+  if (setup.cords == CordPlacement::embedded && b.cords) tie_embedded_cords(d, b, nodes);
   d.node_sets = {{"LOAD", b.load_nodes}, {"SUPPORT", b.support_nodes}};
   const int dof = b.load_dof + 1;
   if (is_tension(setup.test)) {
@@ -96,35 +130,7 @@ cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup
         if (other != dof) d.fixed.push_back({set, other, other});
     d.prescribed = {{"LOAD", dof, half}, {"SUPPORT", dof, -half}};
   } else if (setup.friction == 0.0) {
-    // Frictionless (lubricated) platens: the contact faces are held in z only and slide freely
-    // in x and y. The in-plane rigid motion is removed at two support nodes: A, the one nearest
-    // the face's centroid, held in x and y, and B, the node farthest from A on A's line y =
-    // y_A, held in y. Any lateral expansion about A satisfies both, so the homogeneous state
-    // has no lateral reaction.
-    d.fixed = {{"SUPPORT", 3, 3}};
-    d.prescribed = {{"LOAD", 3, -setup.max_strain * b.gauge_length}};
-    double cx0 = 0.0, cy0 = 0.0;
-    for (fe::Index n : b.support_nodes) cx0 += nodes.X[0][n], cy0 += nodes.X[1][n];
-    cx0 /= double(b.support_nodes.size()), cy0 /= double(b.support_nodes.size());
-    fe::Index a = b.support_nodes.front();
-    for (fe::Index n : b.support_nodes)
-      if (std::hypot(nodes.X[0][n] - cx0, nodes.X[1][n] - cy0) <
-          std::hypot(nodes.X[0][a] - cx0, nodes.X[1][a] - cy0))
-        a = n;
-    std::optional<fe::Index> far;
-    for (fe::Index n : b.support_nodes)
-      if (n != a &&
-          std::abs(nodes.X[1][n] - nodes.X[1][a]) < 1e-9 * (1.0 + std::abs(nodes.X[1][a])) &&
-          (!far ||
-           std::abs(nodes.X[0][n] - nodes.X[0][a]) > std::abs(nodes.X[0][*far] - nodes.X[0][a])))
-        far = n;
-    if (!far)
-      throw cx::DeckError(
-          "calculix specimen deck: no second support node on the centre node's line");
-    d.node_sets.push_back({"PIN_XY", {a}});
-    d.node_sets.push_back({"PIN_Y", {*far}});
-    d.fixed.push_back({"PIN_XY", 1, 2});
-    d.fixed.push_back({"PIN_Y", 2, 2});
+    frictionless_platens(d, setup, b, nodes);
   } else {
     // Bonded platens: the support face held, the loaded face moved down by max_strain * H.
     d.fixed = {{"SUPPORT", 1, 3}, {"LOAD", 1, 2}};
@@ -159,31 +165,10 @@ Curve curve_from_calculix(const cx::RunResult& run, const models::MaterialSet& m
 
 namespace {
 
-// Fixed-width card writer: each field right-justified in its width (LS-DYNA fixed format).
-class Card {
- public:
-  Card& i(long long v, int w = 10) {
-    s_ += io::format_int(v, w);
-    return *this;
-  }
-  Card& r(double v, int w = 10) {
-    s_ += io::format_real(v, w);
-    return *this;
-  }
-  Card& blank(int w = 10) {
-    s_ += std::string(std::size_t(w), ' ');
-    return *this;
-  }
-  std::string str() const {
-    std::string t = s_;
-    while (!t.empty() && t.back() == ' ') t.pop_back();
-    return t;
-  }
+using io::FixedCard;
 
- private:
-  std::string s_;
-};
-
+// A keyword deck being written: keyword lines, wrapped '$' comments, field-name lines and
+// cards (calib/io/fixed_format.hpp).
 class Keyword {
  public:
   void kw(const std::string& name) { out_ += "*" + name + "\n"; }
@@ -204,7 +189,7 @@ class Keyword {
     if (!header.empty()) header[0] = '$';
     out_ += header + "\n";
   }
-  void card(const Card& c) { out_ += c.str() + "\n"; }
+  void card(const io::FixedCard& c) { out_ += c.str() + "\n"; }
   void raw(const std::string& s) { out_ += s; }
   std::string& text() { return out_; }
 
@@ -228,9 +213,9 @@ void node_set(Keyword& k, int sid, const fe::NodeSet& nodes, const std::string& 
   k.comment(title);
   k.kw("SET_NODE_LIST");
   k.fields("       SID       DA1       DA2       DA3       DA4");
-  k.card(Card().i(sid));
+  k.card(FixedCard().i(sid));
   for (std::size_t j = 0; j < nodes.size(); j += 8) {
-    Card c;
+    FixedCard c;
     for (std::size_t m = j; m < std::min(nodes.size(), j + 8); ++m) c.i(nodes[m] + 1);
     k.card(c);
   }
@@ -244,15 +229,15 @@ void motion_curve(Keyword& k, int lcid, const Built& b) {
       "speed");
   k.kw("DEFINE_CURVE");
   k.fields("      LCID      SIDR       SFA       SFO      OFFA      OFFO    DATTYP");
-  k.card(Card().i(lcid).i(0).r(1.0).r(1.0).r(0.0).r(0.0).i(0));
+  k.card(FixedCard().i(lcid).i(0).r(1.0).r(1.0).r(0.0).r(0.0).i(0));
   const double tr = std::min(b.ramp_time, b.t_end);
   const int n_ramp = tr > 0.0 ? 40 : 0;
-  if (n_ramp == 0) k.card(Card().r(0.0, 20).r(b.prescribed_displacement(0.0), 20));
+  if (n_ramp == 0) k.card(FixedCard().r(0.0, 20).r(b.prescribed_displacement(0.0), 20));
   for (int i = 0; n_ramp > 0 && i <= n_ramp; ++i) {
     const double t = tr * i / n_ramp;
-    k.card(Card().r(t, 20).r(b.prescribed_displacement(t), 20));
+    k.card(FixedCard().r(t, 20).r(b.prescribed_displacement(t), 20));
   }
-  if (b.t_end > tr) k.card(Card().r(b.t_end, 20).r(b.prescribed_displacement(b.t_end), 20));
+  if (b.t_end > tr) k.card(FixedCard().r(b.t_end, 20).r(b.prescribed_displacement(b.t_end), 20));
   // Beyond the last point LS-DYNA extrapolates the last segment: the constant speed goes on.
 }
 
@@ -277,11 +262,15 @@ long nodes_solids_cables(Keyword& k, const fe::Nodes& nodes, const fe::HexConnec
   k.kw("NODE");
   k.fields("   NID               X               Y               Z      TC      RC");
   for (std::size_t i = 0; i < nodes.size(); ++i)
-    k.card(Card().i(long(i) + 1, 8).r(nodes.X[0][i], 16).r(nodes.X[1][i], 16).r(nodes.X[2][i], 16));
+    k.card(FixedCard()
+               .i(long(i) + 1, 8)
+               .r(nodes.X[0][i], 16)
+               .r(nodes.X[1][i], 16)
+               .r(nodes.X[2][i], 16));
   k.kw("ELEMENT_SOLID");
   k.fields("   EID     PID      N1      N2      N3      N4      N5      N6      N7      N8");
   for (std::size_t e = 0; e < hexes.size(); ++e) {
-    Card c;
+    FixedCard c;
     c.i(long(e) + 1, 8).i(pid_rubber, 8);
     for (fe::Index n : hexes[e]) c.i(n + 1, 8);
     k.card(c);
@@ -291,7 +280,7 @@ long nodes_solids_cables(Keyword& k, const fe::Nodes& nodes, const fe::HexConnec
     k.kw("ELEMENT_BEAM");
     k.fields("   EID     PID      N1      N2");
     for (std::size_t e = 0; e < cords->size(); ++e)
-      k.card(Card()
+      k.card(FixedCard()
                  .i(next_eid++, 8)
                  .i(pid_cord, 8)
                  .i(cords->node1(e) + 1, 8)
@@ -300,30 +289,16 @@ long nodes_solids_cables(Keyword& k, const fe::Nodes& nodes, const fe::HexConnec
   return next_eid;
 }
 
-}  // namespace
+// Ids of the specimen decks' parts, sections, materials and curves.
+struct SpecimenIds {
+  int pid_rubber = 1, pid_cord = 2, pid_top = 3, pid_bottom = 4;
+  int secid_solid = 1, secid_shell = 10, mid_top = 10, mid_bottom = 11;
+  int lcid_motion = 1;
+};
 
-std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setup& setup) {
-  if (setup.cords == CordPlacement::embedded)
-    throw cx::DeckError(
-        "lsdyna specimen deck: embedded cords are not written for LS-DYNA (use --cords "
-        "shared_node, "
-        "or the CalculiX deck, which ties embedded cord nodes by *EQUATION)");
-  const Built b = build(material, setup);
-  const fe::Nodes& nodes = b.model.nodes();
-  const bool impact = is_impact(setup.test), tension = is_tension(setup.test);
-
-  // Material cards (calib/io/cards.hpp), without their *END: the model follows.
-  io::CardSet cs;
-  cs.tyre = material;
-  cs.title = std::string("specimen ") + to_string(setup.test);
-  Keyword k;
-  k.raw(material_cards(cs, b.reduced_density, b.cords, b.cord_length));
-  const int pid_rubber = 1, pid_cord = 2, pid_top = 3, pid_bottom = 4;
-  const int secid_solid = 1, secid_shell = 10, mid_top = 10, mid_bottom = 11;
-  const int lcid_motion = 1;
-  const double t_end = b.t_end;
-  const double dt_out = t_end / std::max(1, setup.output_points - 1);
-
+// *TITLE and the comments on what the deck is and measures.
+void specimen_title(Keyword& k, const Setup& setup, const Built& b, const SpecimenIds& id) {
+  const bool tension = is_tension(setup.test);
   k.kw("TITLE");
   k.raw(
       fmt::format("calib {} specimen ({} cords)\n", to_string(setup.test), to_string(setup.cords)));
@@ -342,179 +317,195 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
     k.comment(
         fmt::format("measured: platen force (RCFORC, contact with part {}) / {:.6g} mm^2 vs platen "
                     "travel / {:.6g} mm",
-                    pid_top, b.area0, b.gauge_length));
+                    id.pid_top, b.area0, b.gauge_length));
   if (!tension && b.cords)
     k.comment(
         "the traction-free cut cord ends of the compression specimen (no force in calib) are not "
         "written");
+}
 
+// Termination, time step, energies and the output databases of a specimen deck.
+void specimen_controls(Keyword& k, const Setup& setup, double t_end) {
+  const double dt_out = t_end / std::max(1, setup.output_points - 1);
   k.kw("CONTROL_TERMINATION");
   k.fields("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");
-  k.card(Card().r(t_end));
+  k.card(FixedCard().r(t_end));
   k.kw("CONTROL_TIMESTEP");
   k.fields("    DTINIT    TSSFAC      ISDO    TSLIMT     DT2MS      LCTM     ERODE     MS1ST");
-  k.card(Card().r(0.0).r(setup.tssfac));
+  k.card(FixedCard().r(0.0).r(setup.tssfac));
   k.kw("CONTROL_ENERGY");
   k.fields("      HGEN      RWEN    SLNTEN     RYLEN");
-  k.card(Card().i(2).i(2).i(2).i(2));
+  k.card(FixedCard().i(2).i(2).i(2).i(2));
   for (const char* db : {"DATABASE_GLSTAT", "DATABASE_MATSUM"}) {
     k.kw(db);
-    k.card(Card().r(dt_out));
+    k.card(FixedCard().r(dt_out));
   }
-  k.kw(tension ? "DATABASE_NODFOR" : "DATABASE_RCFORC");
-  k.card(Card().r(dt_out));
+  k.kw(is_tension(setup.test) ? "DATABASE_NODFOR" : "DATABASE_RCFORC");
+  k.card(FixedCard().r(dt_out));
   k.kw("DATABASE_BINARY_D3PLOT");
-  k.card(Card().r(t_end / 20.0));
+  k.card(FixedCard().r(t_end / 20.0));
+}
 
-  // Parts and sections.
+// *PART and *SECTION_SOLID of the rubber, *PART of the cords if any.
+void specimen_parts(Keyword& k, const io::CardIds& cards, const Built& b, const SpecimenIds& id) {
   k.kw("PART");
   k.raw("rubber (Mooney-Rivlin)\n");
   k.fields("       PID     SECID       MID");
-  k.card(Card().i(pid_rubber).i(secid_solid).i(cs.ids.rubber_mid));
+  k.card(FixedCard().i(id.pid_rubber).i(id.secid_solid).i(cards.rubber_mid));
   k.kw("SECTION_SOLID");
   k.fields("     SECID    ELFORM       AET");
-  k.card(Card().i(secid_solid).i(2));
+  k.card(FixedCard().i(id.secid_solid).i(2));
   if (b.cords && b.cords->size() > 0) {
     k.kw("PART");
     k.raw("cords (tension-only cable)\n");
     k.fields("       PID     SECID       MID");
-    k.card(Card().i(pid_cord).i(cs.ids.cord_secid).i(cs.ids.cord_mid));
+    k.card(FixedCard().i(id.pid_cord).i(cards.cord_secid).i(cards.cord_mid));
   }
-
-  // Nodes and elements.
-  const long next_eid =
-      nodes_solids_cables(k, nodes, b.rubber->connectivity(), pid_rubber, b.cords, pid_cord);
-
-  if (tension) {
-    node_set(k, 1, b.load_nodes, "load face (+ end): moved +u(t), force measured here");
-    node_set(k, 2, b.support_nodes, "support face (- end): moved -u(t)");
-    motion_curve(k, lcid_motion, b);
-    const int dof = b.load_dof + 1;
-    k.kw("BOUNDARY_PRESCRIBED_MOTION_SET");
-    k.fields("      NSID       DOF       VAD      LCID        SF");
-    k.card(Card().i(1).i(dof).i(2).i(lcid_motion).r(1.0));
-    k.card(Card().i(2).i(dof).i(2).i(lcid_motion).r(-1.0));
-    k.kw("BOUNDARY_SPC_SET");
-    k.fields("      NSID       CID      DOFX      DOFY      DOFZ     DOFRX     DOFRY     DOFRZ");
-    for (int sid : {1, 2}) {
-      Card c;
-      c.i(sid).i(0);
-      for (int q = 1; q <= 3; ++q) c.i(q == dof ? 0 : 1);
-      k.card(c);
-    }
-    k.kw("DATABASE_NODAL_FORCE_GROUP");
-    k.fields("      NSID       CID");
-    k.card(Card().i(1).i(0));
-  } else {
-    // Rigid shell platens. Automatic contact offsets a shell's contact surface by half its
-    // thickness, so the mid-surfaces sit t/2 outside the specimen faces (zero initial gap).
-    const Box box = bounds(nodes);
-    const double t = 1.0;
-    const double cx0 = 0.5 * (box.lo[0] + box.hi[0]), cy0 = 0.5 * (box.lo[1] + box.hi[1]);
-    const double half =
-        std::max(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1]);  // platens twice the specimen
-    const double area = 4.0 * half * half;
-    const long n0 = long(nodes.size());
-    const double z_top = box.hi[2] + 0.5 * t, z_bottom = box.lo[2] - 0.5 * t;
-    k.kw("NODE");
-    k.fields("   NID               X               Y               Z");
-    for (int p = 0; p < 2; ++p) {
-      const double z = p == 0 ? z_top : z_bottom;
-      const double xs[4] = {cx0 - half, cx0 + half, cx0 + half, cx0 - half};
-      const double ys[4] = {cy0 - half, cy0 - half, cy0 + half, cy0 + half};
-      for (int q = 0; q < 4; ++q)
-        k.card(Card().i(n0 + 4 * p + q + 1, 8).r(xs[q], 16).r(ys[q], 16).r(z, 16));
-    }
-    k.kw("ELEMENT_SHELL");
-    k.fields("   EID     PID      N1      N2      N3      N4");
-    k.card(Card().i(next_eid, 8).i(pid_top, 8).i(n0 + 1, 8).i(n0 + 2, 8).i(n0 + 3, 8).i(n0 + 4, 8));
-    k.card(Card()
-               .i(next_eid + 1, 8)
-               .i(pid_bottom, 8)
-               .i(n0 + 5, 8)
-               .i(n0 + 6, 8)
-               .i(n0 + 7, 8)
-               .i(n0 + 8, 8));
-    k.kw("SECTION_SHELL");
-    k.fields("     SECID    ELFORM      SHRF       NIP");
-    k.card(Card().i(secid_shell).i(2).r(1.0).i(2));
-    k.fields("        T1        T2        T3        T4");
-    k.card(Card().r(t).r(t).r(t).r(t));
-    // *MAT_RIGID: RO sets the platen mass (impactor: its mass over the shell volume); E, PR
-    // only size the contact stiffness (steel). CMO = 1: CON1 global translations, CON2
-    // rotations held (4 = x and y, 7 = all).
-    const double steel_e = 210.0e3, steel_rho = 7.85e-3;
-    for (int p = 0; p < 2; ++p) {
-      const bool top = p == 0;
-      const double ro = top && impact ? setup.impactor_mass / (area * t) : steel_rho;
-      k.kw("MAT_RIGID");
-      k.comment(top ? (impact ? fmt::format("impactor platen: {} g", setup.impactor_mass)
-                              : std::string("loading platen"))
-                    : std::string("support platen (fixed)"));
-      k.fields("       MID        RO         E        PR         N    COUPLE         M     ALIAS");
-      k.card(Card().i(top ? mid_top : mid_bottom).r(ro).r(steel_e).r(0.3));
-      k.fields("       CMO      CON1      CON2");
-      k.card(Card().r(1.0).r(top ? 4.0 : 7.0).r(7.0));
-      k.fields("    LCO/A1        A2        A3        V1        V2        V3");
-      k.card(Card());
-      k.kw("PART");
-      k.raw(top ? "top platen (rigid)\n" : "bottom platen (rigid)\n");
-      k.fields("       PID     SECID       MID");
-      k.card(Card().i(top ? pid_top : pid_bottom).i(secid_shell).i(top ? mid_top : mid_bottom));
-    }
-    k.kw("SET_PART_LIST");
-    k.fields("       SID");
-    k.card(Card().i(1));
-    k.card(Card().i(pid_top).i(pid_bottom));
-    // Rubber nodes (part 1) against both platens, Coulomb friction ([KM07] section 5).
-    k.kw("CONTACT_AUTOMATIC_NODES_TO_SURFACE");
-    k.fields("      SSID      MSID     SSTYP     MSTYP");
-    k.card(Card().i(pid_rubber).i(1).i(3).i(2));
-    k.fields("        FS        FD        DC        VC");
-    k.card(Card().r(setup.friction).r(setup.friction));
-    k.fields("       SFS       SFM       SST       MST");
-    k.card(Card());
-    if (impact) {
-      k.kw("INITIAL_VELOCITY_GENERATION");
-      k.fields("        ID      STYP     OMEGA        VX        VY        VZ");
-      k.card(Card().i(pid_top).i(2).r(0.0).r(0.0).r(0.0).r(-setup.speed));
-      k.fields("        XC        YC        ZC        NX        NY        NZ     PHASE    IRIGID");
-      k.card(Card().r(0.0).r(0.0).r(0.0).r(0.0).r(0.0).r(0.0).i(0).i(0));
-    } else {
-      motion_curve(k, lcid_motion, b);
-      k.kw("BOUNDARY_PRESCRIBED_MOTION_RIGID");
-      k.fields("       PID       DOF       VAD      LCID        SF");
-      k.card(Card().i(pid_top).i(3).i(2).i(lcid_motion).r(-1.0));
-    }
-  }
-  k.kw("END");
-  return std::move(k.text());
 }
 
-std::string lsdyna_plate_impact_deck(const models::MaterialSet& material,
-                                     const PlateImpactSetup& setup) {
-  const PlateImpactModel b = build_plate_impact(material, setup);
-  const fe::Nodes& nodes = b.model.nodes();
-  // The settings are read off the built model, so that the deck cannot drift from it.
+// Tension: both grip faces moved +-u(t) along the load, the other DOFs held, the load face's
+// force written (*DATABASE_NODAL_FORCE_GROUP).
+void tension_grips(Keyword& k, const Built& b, const SpecimenIds& id) {
+  node_set(k, 1, b.load_nodes, "load face (+ end): moved +u(t), force measured here");
+  node_set(k, 2, b.support_nodes, "support face (- end): moved -u(t)");
+  motion_curve(k, id.lcid_motion, b);
+  const int dof = b.load_dof + 1;
+  k.kw("BOUNDARY_PRESCRIBED_MOTION_SET");
+  k.fields("      NSID       DOF       VAD      LCID        SF");
+  k.card(FixedCard().i(1).i(dof).i(2).i(id.lcid_motion).r(1.0));
+  k.card(FixedCard().i(2).i(dof).i(2).i(id.lcid_motion).r(-1.0));
+  k.kw("BOUNDARY_SPC_SET");
+  k.fields("      NSID       CID      DOFX      DOFY      DOFZ     DOFRX     DOFRY     DOFRZ");
+  for (int sid : {1, 2}) {
+    FixedCard c;
+    c.i(sid).i(0);
+    for (int q = 1; q <= 3; ++q) c.i(q == dof ? 0 : 1);
+    k.card(c);
+  }
+  k.kw("DATABASE_NODAL_FORCE_GROUP");
+  k.fields("      NSID       CID");
+  k.card(FixedCard().i(1).i(0));
+}
+
+// The two rigid platens as one shell each, twice the specimen's width. Automatic contact
+// offsets a shell's contact surface by half its thickness, so the mid-surfaces sit t/2 outside
+// the specimen faces (zero initial gap). Returns the platens' area (mm^2).
+double platen_shells(Keyword& k, const fe::Nodes& nodes, long next_eid, double t,
+                     const SpecimenIds& id) {
+  const Box box = bounds(nodes);
+  const double cx0 = 0.5 * (box.lo[0] + box.hi[0]), cy0 = 0.5 * (box.lo[1] + box.hi[1]);
+  const double half =
+      std::max(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1]);  // platens twice the specimen
+  const double area = 4.0 * half * half;
+  const long n0 = long(nodes.size());
+  const double z_top = box.hi[2] + 0.5 * t, z_bottom = box.lo[2] - 0.5 * t;
+  k.kw("NODE");
+  k.fields("   NID               X               Y               Z");
+  for (int p = 0; p < 2; ++p) {
+    const double z = p == 0 ? z_top : z_bottom;
+    const double xs[4] = {cx0 - half, cx0 + half, cx0 + half, cx0 - half};
+    const double ys[4] = {cy0 - half, cy0 - half, cy0 + half, cy0 + half};
+    for (int q = 0; q < 4; ++q)
+      k.card(FixedCard().i(n0 + 4 * p + q + 1, 8).r(xs[q], 16).r(ys[q], 16).r(z, 16));
+  }
+  k.kw("ELEMENT_SHELL");
+  k.fields("   EID     PID      N1      N2      N3      N4");
+  k.card(FixedCard()
+             .i(next_eid, 8)
+             .i(id.pid_top, 8)
+             .i(n0 + 1, 8)
+             .i(n0 + 2, 8)
+             .i(n0 + 3, 8)
+             .i(n0 + 4, 8));
+  k.card(FixedCard()
+             .i(next_eid + 1, 8)
+             .i(id.pid_bottom, 8)
+             .i(n0 + 5, 8)
+             .i(n0 + 6, 8)
+             .i(n0 + 7, 8)
+             .i(n0 + 8, 8));
+  k.kw("SECTION_SHELL");
+  k.fields("     SECID    ELFORM      SHRF       NIP");
+  k.card(FixedCard().i(id.secid_shell).i(2).r(1.0).i(2));
+  k.fields("        T1        T2        T3        T4");
+  k.card(FixedCard().r(t).r(t).r(t).r(t));
+  return area;
+}
+
+// *MAT_RIGID and *PART of both platens. RO sets the platen mass (impactor: its mass over the
+// shell volume); E, PR only size the contact stiffness (steel). CMO = 1: CON1 global
+// translations, CON2 rotations held (4 = x and y, 7 = all).
+void platen_materials(Keyword& k, const Setup& setup, double area, double t,
+                      const SpecimenIds& id) {
+  const bool impact = is_impact(setup.test);
+  const double steel_e = 210.0e3, steel_rho = 7.85e-3;
+  for (int p = 0; p < 2; ++p) {
+    const bool top = p == 0;
+    const double ro = top && impact ? setup.impactor_mass / (area * t) : steel_rho;
+    k.kw("MAT_RIGID");
+    k.comment(top ? (impact ? fmt::format("impactor platen: {} g", setup.impactor_mass)
+                            : std::string("loading platen"))
+                  : std::string("support platen (fixed)"));
+    k.fields("       MID        RO         E        PR         N    COUPLE         M     ALIAS");
+    k.card(FixedCard().i(top ? id.mid_top : id.mid_bottom).r(ro).r(steel_e).r(0.3));
+    k.fields("       CMO      CON1      CON2");
+    k.card(FixedCard().r(1.0).r(top ? 4.0 : 7.0).r(7.0));
+    k.fields("    LCO/A1        A2        A3        V1        V2        V3");
+    k.card(FixedCard());
+    k.kw("PART");
+    k.raw(top ? "top platen (rigid)\n" : "bottom platen (rigid)\n");
+    k.fields("       PID     SECID       MID");
+    k.card(FixedCard()
+               .i(top ? id.pid_top : id.pid_bottom)
+               .i(id.secid_shell)
+               .i(top ? id.mid_top : id.mid_bottom));
+  }
+}
+
+// The rubber nodes (part 1) against both platens with Coulomb friction ([KM07] section 5); the
+// top platen given the impactor's speed or driven by the motion curve.
+void platen_contact_and_drive(Keyword& k, const Setup& setup, const Built& b,
+                              const SpecimenIds& id) {
+  k.kw("SET_PART_LIST");
+  k.fields("       SID");
+  k.card(FixedCard().i(1));
+  k.card(FixedCard().i(id.pid_top).i(id.pid_bottom));
+  k.kw("CONTACT_AUTOMATIC_NODES_TO_SURFACE");
+  k.fields("      SSID      MSID     SSTYP     MSTYP");
+  k.card(FixedCard().i(id.pid_rubber).i(1).i(3).i(2));
+  k.fields("        FS        FD        DC        VC");
+  k.card(FixedCard().r(setup.friction).r(setup.friction));
+  k.fields("       SFS       SFM       SST       MST");
+  k.card(FixedCard());
+  if (is_impact(setup.test)) {
+    k.kw("INITIAL_VELOCITY_GENERATION");
+    k.fields("        ID      STYP     OMEGA        VX        VY        VZ");
+    k.card(FixedCard().i(id.pid_top).i(2).r(0.0).r(0.0).r(0.0).r(-setup.speed));
+    k.fields("        XC        YC        ZC        NX        NY        NZ     PHASE    IRIGID");
+    k.card(FixedCard().r(0.0).r(0.0).r(0.0).r(0.0).r(0.0).r(0.0).i(0).i(0));
+  } else {
+    motion_curve(k, id.lcid_motion, b);
+    k.kw("BOUNDARY_PRESCRIBED_MOTION_RIGID");
+    k.fields("       PID       DOF       VAD      LCID        SF");
+    k.card(FixedCard().i(id.pid_top).i(3).i(2).i(id.lcid_motion).r(-1.0));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The plate impact deck's pieces.
+
+// Ids of the plate impact deck's parts, sections, hourglass card and node sets.
+struct PlateImpactIds {
+  int pid_rubber = 1, pid_cord = 2, pid_plate = 3;
+  int secid_solid = 1, secid_shell = 3, hgid_plate = 1;
+  int nsid_ribbon = 1, nsid_slaves = 2, nsid_clamped = 3;
+};
+
+// *TITLE and the comments on what the deck is, what to compare and what differs.
+void plate_impact_title(Keyword& k, const PlateImpactSetup& setup, const PlateImpactModel& b,
+                        const std::array<double, 3>& v) {
   const fe::ShellOptions& so = b.plate->options();
   const fe::ContactOptions& co = b.contact->options();
-
-  // Material cards (calib/io/cards.hpp): rubber, cords and the plate's MAT_024, without *END.
-  io::CardSet cs;
-  cs.tyre = material;
-  cs.tyre.cord_layers = setup.cord_layers;
-  cs.tyre.cord_angle_deg = b.cord_angle_deg;
-  cs.plate = b.plate->material();
-  cs.title = setup.title;
-  const bool with_cords = b.cords != nullptr && b.cords->size() > 0;
-  Keyword k;
-  k.raw(material_cards(cs, b.reduced_density, b.cords, b.cord_length));
-  const int pid_rubber = 1, pid_cord = 2, pid_plate = 3;
-  const int secid_solid = 1, secid_shell = 3, hgid_plate = 1;
-  const int nsid_ribbon = 1, nsid_slaves = 2, nsid_clamped = 3;
-  const std::array<double, 3> v{setup.velocity * b.direction[0], setup.velocity * b.direction[1],
-                                setup.velocity * b.direction[2]};
-
   k.kw("TITLE");
   const std::string title = "calib " + setup.title;
   k.raw(title.substr(0, 80) + "\n");  // *TITLE is one 80-column line
@@ -552,110 +543,184 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material,
                   "(calib/fe/shell.hpp), LS-DYNA its "
                   "defaults",
                   so.hg_bending));
+}
 
+// Termination, time step, energies, bulk viscosity, contact penalty and the output databases,
+// as calib runs them.
+void plate_impact_controls(Keyword& k, const PlateImpactSetup& setup, const PlateImpactModel& b) {
+  const fe::ShellOptions& so = b.plate->options();
+  const fe::ContactOptions& co = b.contact->options();
   k.kw("CONTROL_TERMINATION");
   k.fields("    ENDTIM    ENDCYC     DTMIN    ENDENG    ENDMAS");
-  k.card(Card().r(setup.t_end));
+  k.card(FixedCard().r(setup.t_end));
   k.kw("CONTROL_TIMESTEP");
   k.fields("    DTINIT    TSSFAC      ISDO    TSLIMT     DT2MS      LCTM     ERODE     MS1ST");
-  k.card(Card().r(0.0).r(setup.tssfac).i(so.isdo));
+  k.card(FixedCard().r(0.0).r(setup.tssfac).i(so.isdo));
   k.kw("CONTROL_ENERGY");
   k.fields("      HGEN      RWEN    SLNTEN     RYLEN");
-  k.card(Card().i(2).i(2).i(2).i(2));
+  k.card(FixedCard().i(2).i(2).i(2).i(2));
   // The hexes' bulk viscosity (LS-DYNA's defaults unless changed: calib/fe/hex8.hpp BulkViscosity).
   const fe::BulkViscosity bv = b.rubber->bulk_viscosity();
   k.kw("CONTROL_BULK_VISCOSITY");
   k.fields("        Q1        Q2      TYPE");
-  k.card(Card().r(bv.q1).r(bv.q2).i(1));
+  k.card(FixedCard().r(bv.q1).r(bv.q2).i(1));
   k.kw("CONTROL_CONTACT");
   k.fields("    SLSFAC    RWPNAL    ISLCHK    SHLTHK    PENOPT    THKCHG     ORIEN    ENMASS");
-  k.card(Card().r(co.slsfac));
+  k.card(FixedCard().r(co.slsfac));
   const double dt_out = setup.sample_dt;
   for (const char* db : {"DATABASE_GLSTAT", "DATABASE_MATSUM", "DATABASE_SLEOUT", "DATABASE_RCFORC",
                          "DATABASE_ELOUT"}) {
     k.kw(db);
-    k.card(Card().r(dt_out));
+    k.card(FixedCard().r(dt_out));
   }
   k.kw("DATABASE_BINARY_D3PLOT");
-  k.card(Card().r(0.05));
+  k.card(FixedCard().r(0.05));
   k.kw("DATABASE_EXTENT_BINARY");
   k.fields("     NEIPH     NEIPS    MAXINT    STRFLG    SIGFLG    EPSFLG    RLTFLG    ENGFLG");
-  k.card(Card().i(0).i(0).i(so.nip).i(1));
+  k.card(FixedCard().i(0).i(0).i(so.nip).i(1));
+}
 
-  // Parts and sections.
+// Parts and sections of the ribbon's rubber and cords and of the plate, with its hourglass card.
+void plate_impact_parts(Keyword& k, const io::CardIds& cards, const fe::ShellOptions& so,
+                        bool with_cords, const PlateImpactIds& id) {
   k.kw("PART");
   k.raw("ribbon rubber (Mooney-Rivlin)\n");
   k.fields("       PID     SECID       MID     EOSID      HGID");
-  k.card(Card().i(pid_rubber).i(secid_solid).i(cs.ids.rubber_mid));
+  k.card(FixedCard().i(id.pid_rubber).i(id.secid_solid).i(cards.rubber_mid));
   k.kw("SECTION_SOLID");
   k.fields("     SECID    ELFORM       AET");
-  k.card(Card()
-             .i(secid_solid)
+  k.card(FixedCard()
+             .i(id.secid_solid)
              .i(2));  // fully integrated, selectively reduced ([KM07] 7.2: "fully integrated")
   if (with_cords) {
     k.kw("PART");
     k.raw("ribbon cords (tension-only cable)\n");
     k.fields("       PID     SECID       MID");
-    k.card(Card().i(pid_cord).i(cs.ids.cord_secid).i(cs.ids.cord_mid));
+    k.card(FixedCard().i(id.pid_cord).i(cards.cord_secid).i(cards.cord_mid));
   }
   k.kw("PART");
   k.raw("plate (2024 aluminium, Table 2)\n");
   k.fields("       PID     SECID       MID     EOSID      HGID");
-  k.card(Card().i(pid_plate).i(secid_shell).i(cs.ids.plate_mid).i(0).i(hgid_plate));
+  k.card(FixedCard().i(id.pid_plate).i(id.secid_shell).i(cards.plate_mid).i(0).i(id.hgid_plate));
   k.kw("SECTION_SHELL");
   k.fields("     SECID    ELFORM      SHRF       NIP     PROPT   QR/IRID     ICOMP     SETYP");
-  k.card(Card().i(secid_shell).i(2).r(so.shear_factor).i(so.nip).r(1.0).r(0.0));
+  k.card(FixedCard().i(id.secid_shell).i(2).r(so.shear_factor).i(so.nip).r(1.0).r(0.0));
   k.fields("        T1        T2        T3        T4");
   const double t = so.thickness;
-  k.card(Card().r(t).r(t).r(t).r(t));
+  k.card(FixedCard().r(t).r(t).r(t).r(t));
   k.kw("HOURGLASS");
   k.fields("      HGID       IHQ        QM");
-  k.card(Card().i(hgid_plate).i(4).r(so.hg_bending));
+  k.card(FixedCard().i(id.hgid_plate).i(4).r(so.hg_bending));
+}
 
-  // Nodes and elements (calib node i -> id i + 1; LS-DYNA corner order = calib's; the shells'
-  // normals point to +Z, towards the ribbon).
-  long next_eid = nodes_solids_cables(k, nodes, b.hexes, pid_rubber, b.cords, pid_cord);
-  const long shell_eid0 = next_eid;
-  k.kw("ELEMENT_SHELL");
-  k.fields("   EID     PID      N1      N2      N3      N4");
-  for (const auto& q : b.quads)
-    k.card(Card()
-               .i(next_eid++, 8)
-               .i(pid_plate, 8)
-               .i(q[0] + 1, 8)
-               .i(q[1] + 1, 8)
-               .i(q[2] + 1, 8)
-               .i(q[3] + 1, 8));
-
-  node_set(k, nsid_ribbon, b.ribbon_nodes, "ribbon nodes (rubber and cords): initial velocity");
-  node_set(k, nsid_slaves, b.slaves, "ribbon surface nodes: the contact's slaves");
-  node_set(k, nsid_clamped, b.clamped,
+// The clamped plate boundary, the ribbon's initial velocity and the ribbon surface nodes'
+// contact on the plate's shells, both faces (automatic contact, thickness offset), Coulomb
+// friction FS = FD ([KM07] 7.2), penalty SLSFAC from *CONTROL_CONTACT on the master.
+void plate_impact_loading(Keyword& k, const PlateImpactModel& b, const std::array<double, 3>& v,
+                          const PlateImpactIds& id) {
+  const fe::ContactOptions& co = b.contact->options();
+  node_set(k, id.nsid_ribbon, b.ribbon_nodes, "ribbon nodes (rubber and cords): initial velocity");
+  node_set(k, id.nsid_slaves, b.slaves, "ribbon surface nodes: the contact's slaves");
+  node_set(k, id.nsid_clamped, b.clamped,
            "plate boundary nodes: clamped, all six DOFs ([KM07] 7.1: bolted frame, 260 x 260 mm "
            "opening)");
   k.kw("BOUNDARY_SPC_SET");
   k.fields("      NSID       CID      DOFX      DOFY      DOFZ     DOFRX     DOFRY     DOFRZ");
-  k.card(Card().i(nsid_clamped).i(0).i(1).i(1).i(1).i(1).i(1).i(1));
+  k.card(FixedCard().i(id.nsid_clamped).i(0).i(1).i(1).i(1).i(1).i(1).i(1));
   k.kw("INITIAL_VELOCITY");
   k.fields("      NSID    NSIDEX     BOXID    IRIGID       ICID");
-  k.card(Card().i(nsid_ribbon));
+  k.card(FixedCard().i(id.nsid_ribbon));
   k.fields("        VX        VY        VZ       VXR       VYR       VZR");
-  k.card(Card().r(v[0]).r(v[1]).r(v[2]).r(0.0).r(0.0).r(0.0));
-
-  // Ribbon surface nodes on the plate's shells, both faces (automatic contact, thickness offset),
-  // Coulomb friction FS = FD ([KM07] 7.2), penalty SLSFAC from *CONTROL_CONTACT on the master.
+  k.card(FixedCard().r(v[0]).r(v[1]).r(v[2]).r(0.0).r(0.0).r(0.0));
   k.kw("CONTACT_AUTOMATIC_NODES_TO_SURFACE");
   k.fields("      SSID      MSID     SSTYP     MSTYP    SBOXID    MBOXID       SPR       MPR");
-  k.card(Card().i(nsid_slaves).i(pid_plate).i(4).i(3).i(0).i(0).i(1).i(1));
+  k.card(FixedCard().i(id.nsid_slaves).i(id.pid_plate).i(4).i(3).i(0).i(0).i(1).i(1));
   k.fields("        FS        FD        DC        VC       VDC    PENCHK        BT        DT");
-  k.card(Card().r(co.fs).r(co.fd).r(co.dc).r(co.vc).r(co.vdc));
+  k.card(FixedCard().r(co.fs).r(co.fd).r(co.dc).r(co.vc).r(co.vdc));
   k.fields("       SFS       SFM       SST       MST      SFST      SFMT       FSF       VSF");
-  k.card(Card());
+  k.card(FixedCard());
+}
+
+}  // namespace
+
+std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setup& setup) {
+  if (setup.cords == CordPlacement::embedded)
+    throw cx::DeckError(
+        "lsdyna specimen deck: embedded cords are not written for LS-DYNA (use --cords "
+        "shared_node, "
+        "or the CalculiX deck, which ties embedded cord nodes by *EQUATION)");
+  const Built b = build(material, setup);
+  const fe::Nodes& nodes = b.model.nodes();
+
+  // Material cards (calib/io/cards.hpp), without their *END: the model follows.
+  io::CardSet cs;
+  cs.tyre = material;
+  cs.title = std::string("specimen ") + to_string(setup.test);
+  Keyword k;
+  k.raw(material_cards(cs, b.reduced_density, b.cords, b.cord_length));
+  const SpecimenIds id;
+  specimen_title(k, setup, b, id);
+  specimen_controls(k, setup, b.t_end);
+  specimen_parts(k, cs.ids, b, id);
+  const long next_eid =
+      nodes_solids_cables(k, nodes, b.rubber->connectivity(), id.pid_rubber, b.cords, id.pid_cord);
+  if (is_tension(setup.test)) {
+    tension_grips(k, b, id);
+  } else {
+    const double t = 1.0;  // platen shell thickness, mm
+    const double area = platen_shells(k, nodes, next_eid, t, id);
+    platen_materials(k, setup, area, t, id);
+    platen_contact_and_drive(k, setup, b, id);
+  }
+  k.kw("END");
+  return std::move(k.text());
+}
+
+std::string lsdyna_plate_impact_deck(const models::MaterialSet& material,
+                                     const PlateImpactSetup& setup) {
+  const PlateImpactModel b = build_plate_impact(material, setup);
+  // The settings are read off the built model (b.plate->options(), b.contact->options()), so
+  // that the deck cannot drift from it.
+
+  // Material cards (calib/io/cards.hpp): rubber, cords and the plate's MAT_024, without *END.
+  io::CardSet cs;
+  cs.tyre = material;
+  cs.tyre.cord_layers = setup.cord_layers;
+  cs.tyre.cord_angle_deg = b.cord_angle_deg;
+  cs.plate = b.plate->material();
+  cs.title = setup.title;
+  const bool with_cords = b.cords != nullptr && b.cords->size() > 0;
+  Keyword k;
+  k.raw(material_cards(cs, b.reduced_density, b.cords, b.cord_length));
+  const PlateImpactIds id;
+  const std::array<double, 3> v{setup.velocity * b.direction[0], setup.velocity * b.direction[1],
+                                setup.velocity * b.direction[2]};
+  plate_impact_title(k, setup, b, v);
+  plate_impact_controls(k, setup, b);
+  plate_impact_parts(k, cs.ids, b.plate->options(), with_cords, id);
+
+  // Nodes and elements (calib node i -> id i + 1; LS-DYNA corner order = calib's; the shells'
+  // normals point to +Z, towards the ribbon).
+  long next_eid =
+      nodes_solids_cables(k, b.model.nodes(), b.hexes, id.pid_rubber, b.cords, id.pid_cord);
+  const long shell_eid0 = next_eid;
+  k.kw("ELEMENT_SHELL");
+  k.fields("   EID     PID      N1      N2      N3      N4");
+  for (const auto& q : b.quads)
+    k.card(FixedCard()
+               .i(next_eid++, 8)
+               .i(id.pid_plate, 8)
+               .i(q[0] + 1, 8)
+               .i(q[1] + 1, 8)
+               .i(q[2] + 1, 8)
+               .i(q[3] + 1, 8));
+  plate_impact_loading(k, b, v, id);
 
   // Strain gauges (Fig. 12): SG1 and SG3 x strain, SG2 and SG4 y strain, distal (-Z) surface.
   k.kw("DATABASE_HISTORY_SHELL");
   k.comment("SG1, SG2, SG3, SG4: x, y, x, y strain at the lower (distal) surface");
   {
-    Card c;
+    FixedCard c;
     for (fe::Index g : b.gauge_elements) c.i(shell_eid0 + g);
     k.card(c);
   }

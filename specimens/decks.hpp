@@ -1,6 +1,6 @@
 // Runnable input decks of the virtual tests, with the calibrated material, so that a user can
-// rerun the laboratory test of a fit in their own solver (issue "6/7 Users' world"): the same
-// mesh, cords, loading and measured quantity as specimens::build() (specimen.hpp), written as
+// rerun the laboratory test of a fit in their own solver: the same mesh, cords, loading and
+// measured quantity as specimens::build() (specimen.hpp), written as
 //
 //   CalculiX / Abaqus .inp (quasi-static tests: tension_x, tension_y, compression_prism,
 //     compression_cylinder): one *STATIC, NLGEOM step along the prescribed motion; rubber
