@@ -3,6 +3,7 @@
 #include "specimens/calculix.hpp"
 
 #include "calib/io/atomic_file.hpp"
+#include "calib/io/inp_number.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -10,7 +11,6 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
@@ -45,26 +45,12 @@ bool valid_name(const std::string& s) {
 // *SPRING, ...): a longer field is cut, and a cut exponent ("1.1267239964212556E-" of
 // "...E-15") stops ccx. Thirteen significant digits in %g form take at most 20 characters
 // ("-1.234567890123e-100"), a relative rounding of at most 5e-13, far below any tolerance of
-// the cross-check. A real always carries a decimal point: *SPRING tells a DOF line from a data
-// line by it (manual "*SPRING"), so 1e15 is written "1.e+15" and 3 as "3.".
+// the cross-check; io::inp_number gives every real its decimal point, which *SPRING needs.
 constexpr int kSignificantDigits = 13;
 static_assert(kSignificantDigits + 7 <= static_cast<int>(field_width),
               "sign, point, E-100 and the digits fit one field");
 
-std::string num(double x) {
-  if (x == 0.0) return "0.";  // also -0
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", kSignificantDigits, x);
-  std::string s(buf);
-  if (s.find('.') == std::string::npos) {
-    const auto e = s.find('e');
-    if (e == std::string::npos)
-      s += ".";
-    else
-      s.insert(e, ".");
-  }
-  return s;
-}
+std::string num(double x) { return io::inp_number(x, kSignificantDigits); }
 
 // Coordinates: a value within 1e-12 of the deck's largest coordinate magnitude from zero is
 // round-off of a zero (e.g. 1.1e-15 mm for a node on x = 0 interpolated along a cord) and is
@@ -74,7 +60,10 @@ double clean(double x, double scale) { return std::abs(x) < 1e-12 * scale ? 0.0 
 // Name of the set of tied nodes whose own RF set_forces() needs (see calculix.hpp).
 constexpr const char* kTiedRfSet = "TIED_RF";
 
-void validate(const Deck& d) {
+using SetNames = std::set<std::string>;
+
+// Nodes, hexes, coordinates, rubber constants and density.
+void validate_mesh(const Deck& d) {
   const auto nn = static_cast<fe::Index>(d.coordinates.size());
   if (nn == 0) throw DeckError("calculix deck: no nodes");
   if (d.hexes.empty()) throw DeckError("calculix deck: no elements");
@@ -90,7 +79,12 @@ void validate(const Deck& d) {
     throw DeckError(
         "calculix deck: need C10 + C01 > 0 and D1 > 0 (ccx replaces D1 = 0 by its own nu = 0.475)");
   if (!(d.density > 0.0)) throw DeckError("calculix deck: density must be positive");
-  std::set<std::string> names;
+}
+
+// The node sets: valid, distinct, non-empty names of model nodes. Returns their names.
+SetNames validate_node_sets(const Deck& d) {
+  const auto nn = static_cast<fe::Index>(d.coordinates.size());
+  SetNames names;
   for (const auto& s : d.node_sets) {
     if (!valid_name(s.name))
       throw DeckError("calculix deck: set name '" + s.name + "': use [A-Z][A-Z0-9_]*");
@@ -102,23 +96,34 @@ void validate(const Deck& d) {
         throw DeckError("calculix deck: set '" + s.name + "' has node " + std::to_string(n) +
                         " out of range");
   }
-  auto need = [&](const std::string& n, const char* where) {
-    if (!names.count(n))
-      throw DeckError(std::string("calculix deck: ") + where + " uses undefined set '" + n + "'");
-  };
+  return names;
+}
+
+void need_set(const SetNames& names, const std::string& n, const char* where) {
+  if (!names.count(n))
+    throw DeckError(std::string("calculix deck: ") + where + " uses undefined set '" + n + "'");
+}
+
+// Fixed and prescribed DOFs: of defined sets, DOFs 1..3, finite values.
+void validate_boundary(const Deck& d, const SetNames& names) {
   auto dof_ok = [](int d) { return d >= 1 && d <= 3; };
   for (const auto& f : d.fixed) {
-    need(f.nset, "*BOUNDARY (fixed)");
+    need_set(names, f.nset, "*BOUNDARY (fixed)");
     if (!dof_ok(f.first_dof) || !dof_ok(f.last_dof) || f.first_dof > f.last_dof)
       throw DeckError("calculix deck: fixed DOF range " + std::to_string(f.first_dof) + ".." +
                       std::to_string(f.last_dof));
   }
   for (const auto& p : d.prescribed) {
-    need(p.nset, "*BOUNDARY (prescribed)");
+    need_set(names, p.nset, "*BOUNDARY (prescribed)");
     if (!dof_ok(p.dof)) throw DeckError("calculix deck: prescribed DOF " + std::to_string(p.dof));
     if (!std::isfinite(p.value))
       throw DeckError("calculix deck: non-finite prescribed displacement");
   }
+}
+
+// Spring groups: their element set names join `names`.
+void validate_springs(const Deck& d, SetNames& names) {
+  const auto nn = static_cast<fe::Index>(d.coordinates.size());
   for (const auto& g : d.springs) {
     if (!valid_name(g.elset) || names.count(g.elset))
       throw DeckError("calculix deck: spring set name '" + g.elset +
@@ -134,6 +139,12 @@ void validate(const Deck& d) {
           throw DeckError("calculix deck: spring set '" + g.elset + "' has node " +
                           std::to_string(n) + " out of range");
   }
+}
+
+// Ties: each node tied once to other nodes with finite weights summing to 1, and no tied node
+// in a constrained set.
+void validate_ties(const Deck& d) {
+  const auto nn = static_cast<fe::Index>(d.coordinates.size());
   std::set<fe::Index> tied;
   for (const auto& t : d.ties) {
     if (t.node < 0 || t.node >= nn || !tied.insert(t.node).second)
@@ -160,6 +171,10 @@ void validate(const Deck& d) {
                        [&](const PrescribedDisplacement& p) { return p.nset == s.name; })))
         throw DeckError("calculix deck: tied node " + std::to_string(n) +
                         " is in constrained set '" + s.name + "'");
+}
+
+// Platens: their node set names join `names`; the generated E_/M_ names must be free.
+void validate_platens(const Deck& d, SetNames& names) {
   for (const auto& p : d.platens) {
     if (!valid_name(p.name) || p.name.size() > 70 || !names.insert(p.name).second)
       throw DeckError("calculix deck: platen name '" + p.name +
@@ -178,24 +193,29 @@ void validate(const Deck& d) {
       if (names.count(g))
         throw DeckError("calculix deck: set name '" + g + "' is reserved for platen '" + p.name +
                         "'");
-  if (d.contact) {
-    const Contact& c = *d.contact;
-    if (d.platens.empty())
-      throw DeckError("calculix deck: contact needs at least one platen (the master surfaces)");
-    if (names.count("S_EXTERIOR"))
-      throw DeckError(
-          "calculix deck: set name 'S_EXTERIOR' is reserved for the contact slave surface");
-    if (!(c.penalty > 0 && std::isfinite(c.penalty)))
-      throw DeckError("calculix deck: contact penalty slope K must be positive");
-    if (c.type == Contact::Type::node_to_surface && !(c.tension > 0 && std::isfinite(c.tension)))
-      throw DeckError(
-          "calculix deck: node-to-surface contact needs a tension at large clearances > 0 (ccx "
-          "replaces 0 by its own)");
-    if (!(c.friction >= 0 && std::isfinite(c.friction)) ||
-        (c.friction > 0 && !(c.stick_slope > 0 && std::isfinite(c.stick_slope))))
-      throw DeckError(
-          "calculix deck: contact needs friction >= 0 and, with friction, a stick slope > 0");
-  }
+}
+
+void validate_contact(const Deck& d, const SetNames& names) {
+  const Contact& c = *d.contact;
+  if (d.platens.empty())
+    throw DeckError("calculix deck: contact needs at least one platen (the master surfaces)");
+  if (names.count("S_EXTERIOR"))
+    throw DeckError(
+        "calculix deck: set name 'S_EXTERIOR' is reserved for the contact slave surface");
+  if (!(c.penalty > 0 && std::isfinite(c.penalty)))
+    throw DeckError("calculix deck: contact penalty slope K must be positive");
+  if (c.type == Contact::Type::node_to_surface && !(c.tension > 0 && std::isfinite(c.tension)))
+    throw DeckError(
+        "calculix deck: node-to-surface contact needs a tension at large clearances > 0 (ccx "
+        "replaces 0 by its own)");
+  if (!(c.friction >= 0 && std::isfinite(c.friction)) ||
+      (c.friction > 0 && !(c.stick_slope > 0 && std::isfinite(c.stick_slope))))
+    throw DeckError(
+        "calculix deck: contact needs friction >= 0 and, with friction, a stick slope > 0");
+}
+
+// Symmetry planes: their SYM_k set names join `names`.
+void validate_symmetry(const Deck& d, SetNames& names) {
   for (std::size_t k = 0; k < d.symmetry.size(); ++k) {
     const SymmetryPlane& sp = d.symmetry[k];
     const std::string name = "SYM_" + std::to_string(k + 1);
@@ -212,11 +232,22 @@ void validate(const Deck& d) {
                       ") holds no node");
     names.insert(name);
   }
+}
+
+void validate(const Deck& d) {
+  validate_mesh(d);
+  SetNames names = validate_node_sets(d);
+  validate_boundary(d, names);
+  validate_springs(d, names);
+  validate_ties(d);
+  validate_platens(d, names);
+  if (d.contact) validate_contact(d, names);
+  validate_symmetry(d, names);
   if (names.count(kTiedRfSet))
     throw DeckError(std::string("calculix deck: set name '") + kTiedRfSet +
                     "' is reserved for the tied nodes' RF output");
-  for (const auto& s : d.reaction_output) need(s, "*NODE PRINT RF");
-  for (const auto& s : d.displacement_output) need(s, "*NODE PRINT U");
+  for (const auto& s : d.reaction_output) need_set(names, s, "*NODE PRINT RF");
+  for (const auto& s : d.displacement_output) need_set(names, s, "*NODE PRINT U");
   const auto& in = d.increments;
   if (!(in.initial > 0 && in.period > 0 && in.minimum > 0 && in.maximum >= in.initial &&
         in.initial <= in.period && in.minimum <= in.initial && in.max_increments > 0))
@@ -427,20 +458,21 @@ std::vector<std::pair<fe::Index, int>> exterior_faces(
   return out;
 }
 
-std::string deck_text(const Deck& d) {
-  validate(d);
-  std::ostringstream os;
-  os << "** " << d.heading << "\n"
-     << "** written by calib (specimens/calculix.cpp); units mm, N, MPa, g/mm^3, step time "
-        "0..period\n"
-     << "*HEADING\n"
-     << d.heading << "\n";
-  double scale = 0.0;  // largest coordinate magnitude (model and platens), for clean()
+namespace {
+
+// Largest coordinate magnitude of the model and the platens: the scale of clean().
+double coordinate_scale(const Deck& d) {
+  double scale = 0.0;
   for (const auto& c : d.coordinates)
     for (double x : c) scale = std::max(scale, std::abs(x));
   for (const auto& p : d.platens)
     scale = std::max({scale, std::abs(p.x0), std::abs(p.x1), std::abs(p.y0), std::abs(p.y1),
                       std::abs(p.z) + p.thickness});
+  return scale;
+}
+
+// The model's nodes, hexes and springs; returns the next free element id.
+std::size_t write_model_mesh(std::ostream& os, const Deck& d, double scale) {
   auto coord = [&](double x) { return num(clean(x, scale)); };
   os << "*NODE, NSET=NALL\n";
   for (std::size_t i = 0; i < d.coordinates.size(); ++i)
@@ -458,9 +490,16 @@ std::string deck_text(const Deck& d) {
     os << "*ELEMENT, TYPE=SPRINGA, ELSET=" << g.elset << "\n";
     for (const auto& e : g.ends) os << next_id++ << ", " << e[0] + 1 << ", " << e[1] + 1 << "\n";
   }
-  // Platens: (n+1)^2 nodes on each of two layers, lower layer first; C3D8 in the same order.
+  return next_id;
+}
+
+// Platens: (n+1)^2 nodes on each of two layers, lower layer first; C3D8 in the same order.
+// Returns the ccx id of each platen's first element.
+std::vector<std::size_t> write_platens(std::ostream& os, const Deck& d, double scale,
+                                       std::size_t next_id) {
+  auto coord = [&](double x) { return num(clean(x, scale)); };
   std::size_t next_node = d.coordinates.size() + 1;
-  std::vector<std::size_t> platen_first_element;  // ccx id of each platen's first element
+  std::vector<std::size_t> platen_first_element;
   for (const auto& p : d.platens) {
     const int n = p.divisions;
     const double z_lo = p.facing > 0 ? p.z - p.thickness : p.z;
@@ -484,6 +523,11 @@ std::string deck_text(const Deck& d) {
            << id(i + 1, j + 1, 0) << ", " << id(i, j + 1, 0) << ", " << id(i, j, 1) << ", "
            << id(i + 1, j, 1) << ", " << id(i + 1, j + 1, 1) << ", " << id(i, j + 1, 1) << "\n";
   }
+  return platen_first_element;
+}
+
+// The node sets, the symmetry planes' sets and the TIED_RF set (if any ties need it).
+void write_node_sets(std::ostream& os, const Deck& d, const fe::NodeSet& tied_rf) {
   for (const auto& s : d.node_sets) {
     os << "*NSET, NSET=" << s.name << "\n";
     write_id_list(os, s.nodes);
@@ -492,7 +536,6 @@ std::string deck_text(const Deck& d) {
     os << "*NSET, NSET=SYM_" << k + 1 << "\n";
     write_id_list(os, nodes_on(d.symmetry[k], d.coordinates));
   }
-  const fe::NodeSet tied_rf = tied_rf_nodes(d);
   if (!tied_rf.empty()) {
     os << "** " << kTiedRfSet
        << ": tied nodes with hosts in a reaction set. ccx's RF of a host node leaves out the "
@@ -504,10 +547,13 @@ std::string deck_text(const Deck& d) {
        << "*NSET, NSET=" << kTiedRfSet << "\n";
     write_id_list(os, tied_rf);
   }
-  // "*EQUATION": number of terms, then node, DOF, coefficient triples (exactly four per line
-  // but the last); the first term is the dependent DOF: u_b - sum_k w_k u_k = 0. A weight below
-  // 1e-12 (the round-off of a zero shape function, e.g. -6.4e-16 on the far face of the host)
-  // is left out.
+}
+
+// "*EQUATION": number of terms, then node, DOF, coefficient triples (exactly four per line
+// but the last); the first term is the dependent DOF: u_b - sum_k w_k u_k = 0. A weight below
+// 1e-12 (the round-off of a zero shape function, e.g. -6.4e-16 on the far face of the host)
+// is left out.
+void write_equations(std::ostream& os, const Deck& d) {
   if (!d.ties.empty()) os << "*EQUATION\n";
   for (const auto& t : d.ties) {
     std::vector<std::pair<fe::Index, double>> terms;
@@ -521,6 +567,10 @@ std::string deck_text(const Deck& d) {
       os << "\n";
     }
   }
+}
+
+// Rubber, spring tables and the platens' material.
+void write_materials(std::ostream& os, const Deck& d) {
   // "*HYPERELASTIC": MOONEY-RIVLIN data line C10, C01, D1 (split form, docs/theory.md 8.1).
   os << "*MATERIAL, NAME=RUBBER\n"
      << "*DENSITY\n"
@@ -541,34 +591,41 @@ std::string deck_text(const Deck& d) {
   if (!d.platens.empty()) os << "*MATERIAL, NAME=PLATEN\n*ELASTIC\n210000., 0.3\n";
   for (const auto& p : d.platens)
     os << "*SOLID SECTION, ELSET=E_" << p.name << ", MATERIAL=PLATEN\n";
-  if (d.contact) {
-    const Contact& c = *d.contact;
-    os << "*SURFACE, NAME=S_EXTERIOR, TYPE=ELEMENT\n";
-    for (const auto& [e, f] : exterior_faces(d.hexes, d.coordinates, d.symmetry))
-      os << e + 1 << ", S" << f << "\n";
-    // Master faces: the top (S2) of a platen below the specimen, the bottom (S1) of one above.
-    for (std::size_t k = 0; k < d.platens.size(); ++k) {
-      const auto& p = d.platens[k];
-      const std::size_t first = platen_first_element[k];
-      const std::size_t count =
-          static_cast<std::size_t>(p.divisions) * static_cast<std::size_t>(p.divisions);
-      os << "*SURFACE, NAME=M_" << p.name << ", TYPE=ELEMENT\n";
-      for (std::size_t e = first; e < first + count; ++e)
-        os << e << ", S" << (p.facing > 0 ? 2 : 1) << "\n";
-    }
-    const bool n2s = c.type == Contact::Type::node_to_surface;
-    os << "*SURFACE INTERACTION, NAME=PLATEN_CONTACT\n"
-       << "*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n"
-       << num(c.penalty);
-    if (n2s) os << ", " << num(c.tension) << ", 0.001";
-    os << "\n";
-    if (c.friction > 0)
-      os << "*FRICTION\n" << num(c.friction) << ", " << num(c.stick_slope) << "\n";
-    for (const auto& p : d.platens)
-      os << "*CONTACT PAIR, INTERACTION=PLATEN_CONTACT, TYPE="
-         << (n2s ? "NODE TO SURFACE" : "SURFACE TO SURFACE") << "\n"
-         << "S_EXTERIOR, M_" << p.name << "\n";
+}
+
+// The slave surface (every exterior face off the symmetry planes), one master surface per
+// platen, the interaction and the contact pairs.
+void write_contact(std::ostream& os, const Deck& d,
+                   const std::vector<std::size_t>& platen_first_element) {
+  const Contact& c = *d.contact;
+  os << "*SURFACE, NAME=S_EXTERIOR, TYPE=ELEMENT\n";
+  for (const auto& [e, f] : exterior_faces(d.hexes, d.coordinates, d.symmetry))
+    os << e + 1 << ", S" << f << "\n";
+  // Master faces: the top (S2) of a platen below the specimen, the bottom (S1) of one above.
+  for (std::size_t k = 0; k < d.platens.size(); ++k) {
+    const auto& p = d.platens[k];
+    const std::size_t first = platen_first_element[k];
+    const std::size_t count =
+        static_cast<std::size_t>(p.divisions) * static_cast<std::size_t>(p.divisions);
+    os << "*SURFACE, NAME=M_" << p.name << ", TYPE=ELEMENT\n";
+    for (std::size_t e = first; e < first + count; ++e)
+      os << e << ", S" << (p.facing > 0 ? 2 : 1) << "\n";
   }
+  const bool n2s = c.type == Contact::Type::node_to_surface;
+  os << "*SURFACE INTERACTION, NAME=PLATEN_CONTACT\n"
+     << "*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n"
+     << num(c.penalty);
+  if (n2s) os << ", " << num(c.tension) << ", 0.001";
+  os << "\n";
+  if (c.friction > 0) os << "*FRICTION\n" << num(c.friction) << ", " << num(c.stick_slope) << "\n";
+  for (const auto& p : d.platens)
+    os << "*CONTACT PAIR, INTERACTION=PLATEN_CONTACT, TYPE="
+       << (n2s ? "NODE TO SURFACE" : "SURFACE TO SURFACE") << "\n"
+       << "S_EXTERIOR, M_" << p.name << "\n";
+}
+
+// The *STATIC step: increments, boundary conditions, printed output.
+void write_step(std::ostream& os, const Deck& d, const fe::NodeSet& tied_rf) {
   const auto& in = d.increments;
   os << "*STEP, NLGEOM, INC=" << in.max_increments << "\n"
      << "*STATIC\n"
@@ -587,6 +644,27 @@ std::string deck_text(const Deck& d) {
   if (!tied_rf.empty()) os << "*NODE PRINT, NSET=" << kTiedRfSet << "\nRF\n";
   for (const auto& s : d.displacement_output) os << "*NODE PRINT, NSET=" << s << "\nU\n";
   os << "*END STEP\n";
+}
+
+}  // namespace
+
+std::string deck_text(const Deck& d) {
+  validate(d);
+  std::ostringstream os;
+  os << "** " << d.heading << "\n"
+     << "** written by calib (specimens/calculix.cpp); units mm, N, MPa, g/mm^3, step time "
+        "0..period\n"
+     << "*HEADING\n"
+     << d.heading << "\n";
+  const double scale = coordinate_scale(d);
+  const std::size_t next_id = write_model_mesh(os, d, scale);
+  const std::vector<std::size_t> platen_first_element = write_platens(os, d, scale, next_id);
+  const fe::NodeSet tied_rf = tied_rf_nodes(d);
+  write_node_sets(os, d, tied_rf);
+  write_equations(os, d);
+  write_materials(os, d);
+  if (d.contact) write_contact(os, d, platen_first_element);
+  write_step(os, d, tied_rf);
   return os.str();
 }
 

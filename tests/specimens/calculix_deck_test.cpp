@@ -97,8 +97,9 @@ TEST_CASE("deck: nodes, C3D8 connectivity in LS-DYNA order, sets, material, step
   REQUIRE(std::sscanf(hyper[0].c_str(), "%lf, %lf, %lf", &c10, &c01, &d1) == 3);
   CHECK(c10 == 0.5);
   CHECK(c01 == 4.2);
-  // 13 significant digits (ccx reads 20 characters a field; calculix.cpp num()): D1 rounded
-  // to 13 digits, within half a unit of the 13th (relative 5e-13).
+  // 13 significant digits (ccx reads 20 characters a field; calculix.cpp num() =
+  // io::inp_number(x, 13)): D1 rounded to 13 digits, within half a unit of the 13th (relative
+  // 5e-13).
   CHECK(hyper[0] == "0.5, 4.2, 0.002134775492777");
   CHECK(std::abs(d1 - d.law.D1) <= 5e-13 * d.law.D1);
   CHECK(lines_after(t, "*DENSITY") == std::vector<std::string>{"0.00102"});
