@@ -13,6 +13,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "calib/io/text.hpp"
 #include "models/units.hpp"
 
 namespace calib::io {
@@ -38,15 +39,6 @@ std::string quoted(std::string_view s) {
   std::string r;
   r.reserve(s.size() + 2);
   return r.append(1, '"').append(s).append(1, '"');
-}
-
-std::string_view trim(std::string_view s) {
-  const auto ws = [](char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
-  };
-  while (!s.empty() && ws(s.front())) s.remove_prefix(1);
-  while (!s.empty() && ws(s.back())) s.remove_suffix(1);
-  return s;
 }
 
 // A cell with one pair of surrounding double quotes loses them (spreadsheets quote headers).

@@ -97,7 +97,9 @@ const std::string* closest_spelling(const std::vector<std::string>& cand, double
   return best;
 }
 
-std::string rtrim(std::string s) {
+// The card text without its trailing blank fields (blanks only: a card holds no other white
+// space).
+std::string without_trailing_blanks(std::string s) {
   while (!s.empty() && s.back() == ' ') s.pop_back();
   return s;
 }
@@ -156,7 +158,7 @@ FixedCard& FixedCard::blank(int width) {
   text_ += std::string(std::size_t(width), ' ');
   return *this;
 }
-std::string FixedCard::str() const { return rtrim(text_); }
+std::string FixedCard::str() const { return without_trailing_blanks(text_); }
 
 std::string names_line(FixedLayout layout, char mark) {
   std::string s;
@@ -170,7 +172,7 @@ std::string layout_card(FixedLayout layout, const std::vector<FieldValue>& value
     throw std::logic_error("layout_card: value count does not match the layout");
   std::string s;
   for (std::size_t k = 0; k < values.size(); ++k) s += field_text(values[k], layout[k]);
-  return rtrim(s);
+  return without_trailing_blanks(s);
 }
 
 std::vector<std::optional<double>> read_fixed_card(const std::string& path, std::size_t line,

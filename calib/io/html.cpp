@@ -3,17 +3,12 @@
 #include <algorithm>
 #include <sstream>
 
+#include "calib/io/text.hpp"
+
 namespace calib::io {
 namespace {
 
 bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
 
 // **bold** and `code` spans; the text between and inside them is escaped. An unmatched marker
 // stays as literal text.
