@@ -3,6 +3,7 @@
 
 #include "calib/fe/mesh.hpp"
 #include "calib/fe/vtu.hpp"
+#include "calib/io/atomic_file.hpp"
 #include "specimens/meshes.hpp"
 
 #include <fmt/format.h>
@@ -11,7 +12,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -46,21 +46,6 @@ std::array<double, 2> quad_centre(const fe::Nodes& nodes, const fe::Quad& q) {
   for (fe::Index i : q)
     for (int d = 0; d < 2; ++d) c[d] += 0.25 * nodes.X[d][i];
   return c;
-}
-
-// Same temporary + rename discipline as calib/fe/vtu.cpp (no reader sees a partial file).
-void write_text_atomically(const std::filesystem::path& file, const std::string& text) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  std::filesystem::path tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("plate_impact: cannot open " + tmp.string());
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("plate_impact: write failed for " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
 }
 
 // The plate as VTK_QUAD (9) cells: fe::VtuFrame writes hexes and lines only.
@@ -410,9 +395,9 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
       if (b.cords) frame.add_cables(*b.cords);
       r.vtu_files.push_back(ribbon_series->add(t, frame).string());
       const std::string name = fmt::format("plate_{:06d}.vtu", plate_frames.size());
-      write_text_atomically(*options.vtu_dir / name, plate_vtu(b));
+      io::write_file_atomically(*options.vtu_dir / name, plate_vtu(b));
       plate_frames.emplace_back(t, name);
-      write_text_atomically(*options.vtu_dir / "plate.pvd", pvd(plate_frames));
+      io::write_file_atomically(*options.vtu_dir / "plate.pvd", pvd(plate_frames));
       r.vtu_files.push_back((*options.vtu_dir / name).string());
     }
     if (options.progress && t >= next_progress) {
@@ -560,7 +545,7 @@ PlateImpactResult run_plate_impact(const models::MaterialSet& material, const Pl
       r.phases[best].max_plastic_near =
           std::max(r.phases[best].max_plastic_near, b.plate->surface_plastic_strain(id, 1));
     }
-  if (options.vtu_dir) write_text_atomically(*options.vtu_dir / "plate.pvd", pvd(plate_frames));
+  if (options.vtu_dir) io::write_file_atomically(*options.vtu_dir / "plate.pvd", pvd(plate_frames));
   return r;
 }
 

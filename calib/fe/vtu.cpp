@@ -1,8 +1,9 @@
 #include "calib/fe/vtu.hpp"
 
+#include "calib/io/atomic_file.hpp"
+
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <iterator>
 #include <string_view>
 #include <stdexcept>
@@ -10,21 +11,6 @@
 namespace calib::fe {
 
 namespace {
-
-// Writes `text` to file.tmp, then renames it over `file` (atomic on POSIX within a directory).
-void write_atomically(const std::filesystem::path& file, const std::string& text) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  std::filesystem::path tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("vtu: cannot open " + tmp.string());
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) throw std::runtime_error("vtu: write failed for " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
-}
 
 // std::to_chars without a precision is the shortest text that reads back to the same double:
 // exact and compact (calib_fe takes no formatting-library dependency for this).
@@ -198,7 +184,7 @@ void write_vtu(const std::filesystem::path& file, const VtuFrame& frame) {
   s += "</DataArray>\n";
   s += "</Cells>\n";
   s += "</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
-  write_atomically(file, s);
+  io::write_file_atomically(file, s);
 }
 
 PvdSeries::PvdSeries(std::filesystem::path dir, std::string base)
@@ -221,7 +207,7 @@ std::filesystem::path PvdSeries::add(double time, const VtuFrame& frame) {
     s += "\" group=\"\" part=\"0\" file=\"" + files_[k] + "\"/>\n";
   }
   s += "</Collection>\n</VTKFile>\n";
-  write_atomically(pvd_path(), s);
+  io::write_file_atomically(pvd_path(), s);
   return file;
 }
 

@@ -1,7 +1,8 @@
 // ParaView output: one VTK XML UnstructuredGrid file (.vtu, ASCII) per frame plus a .pvd
 // collection indexing the frames by time. Hexes are VTK_HEXAHEDRON (12) in LS-DYNA / VTK corner
-// order, cables VTK_LINE (3). Every file is written to "<name>.tmp" and renamed into place, so a
-// reader (ParaView polling a running job) never sees a half-written file.
+// order, cables VTK_LINE (3). Every file is written by calib/io/atomic_file.hpp (a temporary
+// beside it, fsync'ed, renamed into place), so a reader (ParaView polling a running job) never
+// sees a half-written file.
 //
 // Point data: displacement (x - X) and velocity always, plus any extra point fields. Cell data:
 // named fields with a value per hex and per line (a side left empty is written as zeros), e.g.
