@@ -8,6 +8,9 @@ add_executable(io_tests
   nominal_test.cpp
   radioss_test.cpp
   html_test.cpp
+  fixed_format_test.cpp
+  inp_number_test.cpp
+  text_test.cpp
 )
 target_link_libraries(io_tests PRIVATE calib_io calib_catch_main)
 target_compile_definitions(io_tests PRIVATE

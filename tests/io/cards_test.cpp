@@ -443,3 +443,32 @@ TEST_CASE("export rejects values that cannot be a valid card", "[cards]") {
   CHECK_THAT(k, Contains("$ VOL = 0: cable element length unknown, cord mass NOT included"));
   CHECK(calib::io::parse_lsdyna_keyword(k).cord_section->vol == 0.0);
 }
+
+TEST_CASE("card readers reject a vertical tab or form feed in a card line", "[cards][strict]") {
+  const std::string k = calib::io::lsdyna_keyword(paper_set());
+  const std::string card1 = "         1  6.834e-4     0.495       0.5       4.2       0.0";
+  // A form feed where a blank was: not white space to trim, but an error naming the line.
+  for (const char* c : {"\f", "\v"}) {
+    INFO(int(c[0]));
+    std::string shifted = card1;
+    shifted[0] = c[0];
+    CHECK_THAT(input_error([&] {
+                 calib::io::parse_lsdyna_keyword(replace_line(k, card1, shifted), "k.k");
+               }),
+               Contains("vertical tab or form feed"));
+    CHECK_THAT(input_error([&] {
+                 calib::io::parse_lsdyna_keyword(replace_line(k, "*END", std::string("*END") + c),
+                                                 "k.k");
+               }),
+               Contains("vertical tab or form feed"));
+  }
+  const std::string inp = calib::io::abaqus_inp(paper_set());
+  CHECK_THAT(input_error([&] {
+               calib::io::parse_abaqus_inp(replace_line(inp, "\n*DENSITY\n", "\n*DENSITY\f\n"),
+                                           "t.inp");
+             }),
+             Contains("vertical tab or form feed"));
+  // In a comment it is only text.
+  CHECK_NOTHROW(
+      calib::io::parse_abaqus_inp(replace_line(inp, "** units:", "**\f units:"), "t.inp"));
+}

@@ -169,3 +169,18 @@ TEST_CASE("LAW42 reader is strict and export refuses what LAW42 cannot hold",
   CHECK_THROWS_AS(calib::io::radioss_inc(fitted_rubber(-4.2, 4.2, 0.495)),
                   std::invalid_argument);  // sum mu alpha = 0
 }
+
+TEST_CASE("LAW42 reader rejects a vertical tab or form feed in a card line",
+          "[cards][radioss][strict]") {
+  std::string t = calib::io::radioss_inc(fitted_rubber(0.5, 4.2, 0.495));
+  const auto k = t.find("/MAT/LAW42/1/1");
+  REQUIRE(k != std::string::npos);
+  t.insert(k + 14, "\f");
+  try {
+    calib::io::parse_radioss(t, "x.inc");
+    FAIL("no InputError");
+  } catch (const InputError& e) {
+    CHECK(e.rule() == InputRule::bad_card);
+    CHECK_THAT(e.what(), Contains("vertical tab or form feed"));
+  }
+}
