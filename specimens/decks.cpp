@@ -2,7 +2,7 @@
 #include "specimens/decks.hpp"
 
 #include "calib/fe/embedded.hpp"
-#include "calib/io/cards.hpp"
+#include "calib/io/lsdyna_cards.hpp"
 #include "models/mooney_rivlin.hpp"
 #include "models/units.hpp"
 
@@ -652,7 +652,7 @@ std::string lsdyna_specimen_deck(const models::MaterialSet& material, const Setu
   const Built b = build(material, setup);
   const fe::Nodes& nodes = b.model.nodes();
 
-  // Material cards (calib/io/cards.hpp), without their *END: the model follows.
+  // Material cards (calib/io/lsdyna_cards.hpp), without their *END: the model follows.
   io::CardSet cs;
   cs.tyre = material;
   cs.title = std::string("specimen ") + to_string(setup.test);
@@ -682,7 +682,8 @@ std::string lsdyna_plate_impact_deck(const models::MaterialSet& material,
   // The settings are read off the built model (b.plate->options(), b.contact->options()), so
   // that the deck cannot drift from it.
 
-  // Material cards (calib/io/cards.hpp): rubber, cords and the plate's MAT_024, without *END.
+  // Material cards (calib/io/lsdyna_cards.hpp): rubber, cords and the plate's MAT_024, without
+  // *END.
   io::CardSet cs;
   cs.tyre = material;
   cs.tyre.cord_layers = setup.cord_layers;

@@ -16,7 +16,7 @@
 //     nodes that a homogeneous lateral expansion leaves in place). Reaction totals of LOAD and
 //     SUPPORT per increment in job.dat. Impacts are dynamic and not written (ccx's implicit
 //     *DYNAMIC is not the explicit test): use the LS-DYNA deck.
-//   LS-DYNA keyword .k (every test): the material cards of calib/io/cards.hpp (MAT_027,
+//   LS-DYNA keyword .k (every test): the material cards of calib/io/lsdyna_cards.hpp (MAT_027,
 //     MAT_071 + SECTION_BEAM ELFORM 6) and *NODE, *ELEMENT_SOLID (ELFORM 2, the selectively
 //     reduced hex, closest to calib's F-bar hex), *ELEMENT_BEAM for shared-node cords,
 //     *ELEMENT_MASS for the traction-free cut cord ends of compression specimens (their mass,
