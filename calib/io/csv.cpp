@@ -487,12 +487,18 @@ json read_metadata(const fs::path& file) {
   return j;
 }
 
-Curve parse_curve(std::string_view text, const std::string& path, const CurveSpec& spec,
-                  const std::optional<json>& meta, const std::string& meta_path) {
-  // Lines, 1-based, with comments and blank lines dropped but numbering kept.
-  std::vector<RowRef> rows;
+namespace {
+
+// The header row and the data rows of `text`, 1-based line numbers kept, comments ('#') and
+// blank lines dropped; the separator is the header's.
+struct Rows {
   std::optional<RowRef> header;
+  std::vector<RowRef> rows;
   Sep sep = Sep::comma;
+};
+
+Rows read_rows(std::string_view text) {
+  Rows r;
   std::size_t line_no = 0, pos = 0;
   if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 BOM from spreadsheet exports
   while (pos <= text.size()) {
@@ -506,73 +512,56 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
       if (nl == text.size()) break;
       continue;
     }
-    if (!header) {
-      sep = detect_separator(t);
-      header = RowRef{line_no, split_header(t, sep)};
+    if (!r.header) {
+      r.sep = detect_separator(t);
+      r.header = RowRef{line_no, split_header(t, r.sep)};
     } else {
-      rows.push_back(RowRef{line_no, split(t, sep)});
+      r.rows.push_back(RowRef{line_no, split(t, r.sep)});
     }
     if (nl == text.size()) break;
   }
-  if (!header)
-    throw InputError(path, 0, "", InputRule::empty, "no header row (only blank or '#' lines)");
+  return r;
+}
 
+// The header's columns with their names and units; empty and duplicate names are errors.
+std::vector<Column> header_columns(const RowRef& header, const std::string& path) {
   std::vector<Column> cols;
-  for (std::size_t i = 0; i < header->cells.size(); ++i) {
+  for (std::size_t i = 0; i < header.cells.size(); ++i) {
     Column c;
-    c.info.header = header->cells[i];
+    c.info.header = header.cells[i];
     c.index = i;
     if (trim(c.info.header).empty())
-      throw InputError(path, header->line, "column " + std::to_string(i + 1),
+      throw InputError(path, header.line, "column " + std::to_string(i + 1),
                        InputRule::missing_column, "empty header cell");
     split_name_unit(c);
     for (const auto& prev : cols)
       if (lower(prev.info.name) == lower(c.info.name))
-        throw InputError(path, header->line, column_field(c.info.name, i + 1),
+        throw InputError(path, header.line, column_field(c.info.name, i + 1),
                          InputRule::duplicate_column,
                          "same name as column " + std::to_string(prev.index + 1));
     cols.push_back(std::move(c));
   }
-  if (meta)
-    apply_metadata(cols, *meta, meta_path.empty() ? path + ".json" : meta_path, header->line, path);
+  return cols;
+}
 
-  const std::size_t ix = select_column(cols, spec.x, path, header->line, "abscissa");
-  const std::size_t iy = select_column(cols, spec.y, path, header->line, "ordinate");
-  if (ix == iy)
-    throw InputError(path, header->line, column_field(cols[ix].info.name, ix + 1),
-                     InputRule::ambiguous_column,
-                     "the same column would be both abscissa and ordinate");
-  const std::string mp = meta_path.empty() ? path + ".json" : meta_path;
-  resolve_unit(cols[ix], path, header->line, mp);
-  resolve_unit(cols[iy], path, header->line, mp);
-
-  Curve c;
-  c.path = path;
-  c.x_name = cols[ix].info.name;
-  c.y_name = cols[iy].info.name;
-  c.x_quantity = cols[ix].info.quantity;
-  c.y_quantity = cols[iy].info.quantity;
-  c.meta = meta ? *meta : json::object();
-  c.header_line = header->line;
-  c.x_column = ix + 1;
-  c.y_column = iy + 1;
-  c.x_unit = cols[ix].info.unit;
-  c.y_unit = cols[iy].info.unit;
-  c.meta_path = meta ? mp : std::string();
+// The x and y values of every row, in the curve's units; ragged rows, too few points and (if
+// required) a non-increasing abscissa are errors.
+void read_values(Curve& c, const Rows& r, const std::vector<Column>& cols, std::size_t ix,
+                 std::size_t iy, const CurveSpec& spec, const std::string& path) {
   const std::size_t n = cols.size();
-  for (const auto& r : rows) {
-    if (r.cells.size() != n) {
-      const std::string d = std::to_string(r.cells.size()) + " cells, header has " +
-                            std::to_string(n) + " (separator " + sep_name(sep) + ")";
+  for (const auto& row : r.rows) {
+    if (row.cells.size() != n) {
+      const std::string d = std::to_string(row.cells.size()) + " cells, header has " +
+                            std::to_string(n) + " (separator " + sep_name(r.sep) + ")";
       const std::string field =
-          r.cells.size() > n
+          row.cells.size() > n
               ? "column " + std::to_string(n + 1) + " (extra)"
-              : column_field(cols[r.cells.size()].info.name, r.cells.size() + 1) + " (missing)";
-      throw InputError(path, r.line, field, InputRule::ragged_row, d);
+              : column_field(cols[row.cells.size()].info.name, row.cells.size() + 1) + " (missing)";
+      throw InputError(path, row.line, field, InputRule::ragged_row, d);
     }
-    c.x.push_back(scaled(r.cells[ix], path, r.line, cols[ix], sep));
-    c.y.push_back(scaled(r.cells[iy], path, r.line, cols[iy], sep));
-    c.lines.push_back(r.line);
+    c.x.push_back(scaled(row.cells[ix], path, row.line, cols[ix], r.sep));
+    c.y.push_back(scaled(row.cells[iy], path, row.line, cols[iy], r.sep));
+    c.lines.push_back(row.line);
   }
   if (c.x.size() < spec.min_points)
     throw InputError(path, 0, "", InputRule::too_few_points,
@@ -581,10 +570,48 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
   if (spec.require_increasing_x)
     for (std::size_t i = 1; i < c.x.size(); ++i)
       if (!(c.x[i] > c.x[i - 1]))
-        throw InputError(path, rows[i].line, column_field(cols[ix].info.name, ix + 1),
+        throw InputError(path, r.rows[i].line, column_field(cols[ix].info.name, ix + 1),
                          InputRule::not_increasing,
-                         rows[i].cells[ix] + " after " + rows[i - 1].cells[ix] + " (line " +
-                             std::to_string(rows[i - 1].line) + ")");
+                         r.rows[i].cells[ix] + " after " + r.rows[i - 1].cells[ix] + " (line " +
+                             std::to_string(r.rows[i - 1].line) + ")");
+}
+
+}  // namespace
+
+Curve parse_curve(std::string_view text, const std::string& path, const CurveSpec& spec,
+                  const std::optional<json>& meta, const std::string& meta_path) {
+  const Rows r = read_rows(text);
+  if (!r.header)
+    throw InputError(path, 0, "", InputRule::empty, "no header row (only blank or '#' lines)");
+  const RowRef& header = *r.header;
+  std::vector<Column> cols = header_columns(header, path);
+  if (meta)
+    apply_metadata(cols, *meta, meta_path.empty() ? path + ".json" : meta_path, header.line, path);
+
+  const std::size_t ix = select_column(cols, spec.x, path, header.line, "abscissa");
+  const std::size_t iy = select_column(cols, spec.y, path, header.line, "ordinate");
+  if (ix == iy)
+    throw InputError(path, header.line, column_field(cols[ix].info.name, ix + 1),
+                     InputRule::ambiguous_column,
+                     "the same column would be both abscissa and ordinate");
+  const std::string mp = meta_path.empty() ? path + ".json" : meta_path;
+  resolve_unit(cols[ix], path, header.line, mp);
+  resolve_unit(cols[iy], path, header.line, mp);
+
+  Curve c;
+  c.path = path;
+  c.x_name = cols[ix].info.name;
+  c.y_name = cols[iy].info.name;
+  c.x_quantity = cols[ix].info.quantity;
+  c.y_quantity = cols[iy].info.quantity;
+  c.meta = meta ? *meta : json::object();
+  c.header_line = header.line;
+  c.x_column = ix + 1;
+  c.y_column = iy + 1;
+  c.x_unit = cols[ix].info.unit;
+  c.y_unit = cols[iy].info.unit;
+  c.meta_path = meta ? mp : std::string();
+  read_values(c, r, cols, ix, iy, spec, path);
   return c;
 }
 

@@ -148,13 +148,13 @@ bool is_uniaxial_mode(std::string_view m) {
   return m == "uniaxial" || m == "uniaxial_tension" || m == "uniaxial_compression";
 }
 
-Curve to_nominal(Curve c, const NominalSpec& spec) {
-  json notes = json::array();
-  const std::string xcol = column_text(c.x_name, c.x_unit), ycol = column_text(c.y_name, c.y_unit);
-  const std::string xfield = column_field(c.x_name, c.x_column),
-                    yfield = column_field(c.y_name, c.y_column);
+namespace {
 
-  // Abscissa first: the true-stress conversion needs the stretch.
+// The abscissa as stretch or nominal strain (from displacement or true strain), with a note of
+// the conversion in `notes`.
+void nominal_abscissa(Curve& c, const NominalSpec& spec, json& notes) {
+  const std::string xcol = column_text(c.x_name, c.x_unit);
+  const std::string xfield = column_field(c.x_name, c.x_column);
   if (c.x_quantity == "displacement") {
     const auto L0 = gauge_length(c, spec);
     if (!L0)
@@ -187,7 +187,14 @@ Curve to_nominal(Curve c, const NominalSpec& spec) {
                          (c.x_quantity.empty() ? std::string("unknown") : c.x_quantity) +
                          ", not stretch, strain, true strain or displacement");
   }
+}
 
+// The ordinate as nominal stress (from force or uniaxial true stress), with a note of the
+// conversion in `notes`; needs the abscissa already converted.
+void nominal_ordinate(Curve& c, const NominalSpec& spec, json& notes) {
+  const std::string ycol = column_text(c.y_name, c.y_unit);
+  const std::string xfield = column_field(c.x_name, c.x_column),
+                    yfield = column_field(c.y_name, c.y_column);
   if (c.y_quantity == "force") {
     const auto A0 = area(c, spec);
     if (!A0)
@@ -242,6 +249,15 @@ Curve to_nominal(Curve c, const NominalSpec& spec) {
                          (c.y_quantity.empty() ? std::string("unknown") : c.y_quantity) +
                          ", not stress, true stress or force");
   }
+}
+
+}  // namespace
+
+Curve to_nominal(Curve c, const NominalSpec& spec) {
+  json notes = json::array();
+  // Abscissa first: the true-stress conversion needs the stretch.
+  nominal_abscissa(c, spec, notes);
+  nominal_ordinate(c, spec, notes);
   if (!notes.empty()) {
     if (!c.meta.is_object()) c.meta = json::object();
     c.meta["conversion"] = notes;
