@@ -1,7 +1,7 @@
 // CalculiX (ccx 2.20) cross-check: a deck writer from a solver-neutral description of a small
-// rubber model, a runner for `ccx -i job` in a private temporary directory, and a parser of
-// the reaction totals ccx prints into job.dat. CalculiX is the free independent peer against
-// which every calib element is verified (issue "3/7 Virtual laboratory").
+// rubber model (calculix.cpp), a runner for `ccx -i job` in a private temporary directory and
+// a parser of the reaction totals ccx prints into job.dat (calculix_run.cpp). CalculiX is the
+// free independent peer against which every calib element is verified.
 //
 // What is written (CalculiX 2.20 User's Manual, keyword sections cited by name):
 //   *NODE, *ELEMENT TYPE=C3D8|C3D8I|C3D8R  node order as calib/fe/mesh.hpp (LS-DYNA order):
@@ -89,7 +89,7 @@ enum class Element { C3D8, C3D8I, C3D8R };
 
 // ccx reads a real data field from its first 20 characters (Fortran '(f20.0)', e.g. nodes.f,
 // equations.f, springs.f of ccx 2.20): every number deck_text() writes fits in it (13
-// significant digits, round-off zeros written as 0; see num() in calculix.cpp).
+// significant digits, round-off zeros written as 0; num() in calculix.cpp, io::inp_number).
 inline constexpr std::size_t field_width = 20;
 std::string_view to_string(Element e);
 
