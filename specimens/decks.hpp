@@ -1,6 +1,6 @@
 // Runnable input decks of the virtual tests, with the calibrated material, so that a user can
-// rerun the laboratory test of a fit in their own solver (issue "6/7 Users' world"): the same
-// mesh, cords, loading and measured quantity as specimens::build() (specimen.hpp), written as
+// rerun the laboratory test of a fit in their own solver: the same mesh, cords, loading and
+// measured quantity as specimens::build() (specimen.hpp), written as
 //
 //   CalculiX / Abaqus .inp (quasi-static tests: tension_x, tension_y, compression_prism,
 //     compression_cylinder): one *STATIC, NLGEOM step along the prescribed motion; rubber
@@ -16,7 +16,7 @@
 //     nodes that a homogeneous lateral expansion leaves in place). Reaction totals of LOAD and
 //     SUPPORT per increment in job.dat. Impacts are dynamic and not written (ccx's implicit
 //     *DYNAMIC is not the explicit test): use the LS-DYNA deck.
-//   LS-DYNA keyword .k (every test): the material cards of calib/io/cards.hpp (MAT_027,
+//   LS-DYNA keyword .k (every test): the material cards of calib/io/lsdyna_cards.hpp (MAT_027,
 //     MAT_071 + SECTION_BEAM ELFORM 6) and *NODE, *ELEMENT_SOLID (ELFORM 2, the selectively
 //     reduced hex, closest to calib's F-bar hex), *ELEMENT_BEAM for shared-node cords,
 //     *ELEMENT_MASS for the traction-free cut cord ends of compression specimens (their mass,
