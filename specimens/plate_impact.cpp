@@ -821,7 +821,8 @@ std::string plate_impact_report(const PlateImpactResult& r) {
   o += "\n(each plate element is assigned to the nearest penetration-weighted contact-phase "
        "centre)\n\n";
 
-  // The measurements behind the differences over 20 % (specimens/plate_impact.md explains them).
+  // The measurements behind the differences over 20 % (explained in
+  // docs/validation-plate-impact.md).
   const double it = std::hypot(r.impulse[0], r.impulse[1]);
   o += "## Differences over 20 % from the paper: the measurements\n\n";
   o += "### Sliding energy\n\n";
@@ -865,7 +866,7 @@ std::string plate_impact_report(const PlateImpactResult& r) {
       fmt::format("| mean from contact loss to the end | {:.1f} |\n", 1e-3 * r.ke_plate_mean_after);
   o += fmt::format("| at the end ({:.2f} ms) | {:.1f} |\n", s.t_end, 1e-3 * r.ke_plate_end);
   o += fmt::format("| rotary part, peak | {:.2f} |\n\n", 1e-3 * r.ke_plate_rot_peak);
-  // The explanations (measured in specimens/plate_impact.md, section "differences over 20 %").
+  // The explanations: docs/validation-plate-impact.md "The differences over 20 %".
   o += "### Explanations\n\n";
   o += fmt::format(
       "- Sliding: same definition as LS-DYNA's (above); the penalty part is {:.1f} % of it, so the "
@@ -874,7 +875,7 @@ std::string plate_impact_report(const PlateImpactResult& r) {
       "mean slip speed = "
       "{:.0f} N ms x {:.1f} m/s; 30 J with these impulses needs a slip speed of {:.1f} m/s. "
       "Measured sensitivities "
-      "(specimens/plate_impact.md): SLSFAC 0.1 -14 %; mu 0.6 / 0.95 within +5 %.\n",
+      "(docs/validation-plate-impact.md): SLSFAC 0.1 -14 %; mu 0.6 / 0.95 within +5 %.\n",
       r.sliding_end > 0 ? 100 * r.normal_end / r.sliding_end : 0.0, it,
       it > 0 ? r.friction_end / it : 0.0, it > 0 ? 30e3 / it : 0.0);
   o += fmt::format(

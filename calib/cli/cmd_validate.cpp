@@ -45,12 +45,11 @@ struct ValidateArgs {
   std::optional<double> velocity, friction, tssfac, t_end;
   // Degrees between the ribbon's long axis (= its velocity) and the plate; unset: the case's own
   // (30, PlateImpactSetup::angle_deg). [KM07]'s "(0, 0, 30 deg)" read the other way (30 deg to
-  // the plate normal) is --angle 60 (specimens/plate_impact.md, "Sliding energy" item 6).
+  // the plate normal) is --angle 60 (docs/validation-plate-impact.md, "Impact angle").
   std::optional<double> angle;
   // Unset: the case's own orientation (plate-impact: width, PlateImpactSetup::paper(); full-scale:
-  // depth, full_scale()). A "width" default here used to override full_scale()'s depth, so
-  // `calib validate full-scale` ran the fragment edge-on while its setup and the [validation]
-  // test hit flat face down (specimens/plate_impact.md, full-scale case).
+  // depth, full_scale()), so that `calib validate full-scale` runs the fragment flat face down as
+  // its setup and the [validation] test do (docs/validation-plate-impact.md, "Full-scale case").
   std::optional<std::string> plane;
   std::string aim = "trajectory";
   std::optional<double> penalty_scale;

@@ -23,7 +23,8 @@ if(TARGET calib_fe)
   add_test(NAME bench_cable CONFIGURATIONS bench COMMAND bench_cable 7 2000)
   set_tests_properties(bench_cable PROPERTIES LABELS bench)
 endif()
-# The [KM07] section 7 plate impact to a given end time (profiling; specimens/plate_impact.md "Cost").
+# The [KM07] section 7 plate impact to a given end time (profiling;
+# docs/validation-plate-impact.md "Cost").
 if(TARGET calib_specimens AND EXISTS ${PROJECT_SOURCE_DIR}/specimens/plate_impact.cpp)
   add_executable(bench_plate_impact bench_plate_impact.cpp)
   target_link_libraries(bench_plate_impact PRIVATE calib_specimens)

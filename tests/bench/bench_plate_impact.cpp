@@ -6,9 +6,9 @@
 //                                                            valgrind has no AVX-512)
 //   bench_plate_impact [t_end_ms=3.5] [model]
 // Prints steps, CPU and wall seconds (the machine is shared: CPU and instruction counts are the
-// figures to compare, specimens/plate_impact.md "Cost"), and the energy error and penetration.
-// `model`: the bare fe::Model::run of the built model instead (no per-cycle history callback),
-// also printing how often the contact search grid was rebuilt.
+// figures to compare, docs/validation-plate-impact.md "Cost"), and the energy error and
+// penetration. `model`: the bare fe::Model::run of the built model instead (no per-cycle history
+// callback), also printing how often the contact search grid was rebuilt.
 #include "specimens/plate_impact.hpp"
 
 #include <cstdio>

@@ -1,9 +1,9 @@
 // Where and how the largest contact penetration of the [KM07] section 8 full-scale case arises
-// (specimens/plate_impact.md, full-scale case): runs PlateImpactSetup::full_scale() (cord area
-// 3 x 28.572 / 9.365, as the [validation] test) to t_end, records every slave's penetration every
-// cycle, and prints the worst slave, its penetration over the 40 cycles before and 20 after its
-// maximum (a one-cycle jump = a search miss; a build-up over cycles = the penalty response) and how
-// many slave-cycles exceed 0.3 mm.
+// (docs/validation-plate-impact.md, "Full-scale case"): runs PlateImpactSetup::full_scale() (cord
+// area 3 x 28.572 / 9.365, as the [validation] test) to t_end, records every slave's penetration
+// every cycle, and prints the worst slave, its penetration over the 40 cycles before and 20 after
+// its maximum (a one-cycle jump = a search miss; a build-up over cycles = the penalty response) and
+// how many slave-cycles exceed 0.3 mm.
 //   trace_penetration [depth|width = ImpactPlane, default depth] [t_end_ms = 0.15]
 #include "specimens/plate_impact.hpp"
 

@@ -241,10 +241,10 @@ TEST_CASE("export writes cards that read back to the same numbers, and nothing o
 }
 
 TEST_CASE("validate runs each case in its own orientation unless --plane is given", "[cli]") {
-  // Regression: --plane defaulted to "width" and overrode PlateImpactSetup::full_scale()'s depth
-  // (flat face down), so `calib validate full-scale` ran the fragment edge-on (10.7 % of t
-  // penetration, the number in specimens/plate_impact.md) while the [validation] test ran it
-  // flat face down (38.0 %). 0.001 ms: a model build and a few steps, enough to read the setup.
+  // Regression: a --plane default of "width" would override PlateImpactSetup::full_scale()'s
+  // depth (flat face down), so `calib validate full-scale` would run the fragment edge-on while the
+  // [validation] test runs it flat face down (docs/validation-plate-impact.md, "Full-scale
+  // case"). 0.001 ms: a model build and a few steps, enough to read the setup.
   const fs::path out = scratch_with_params("validate");
   auto plane = [&](const std::string& args) {
     const RunResult r =

@@ -205,7 +205,7 @@ TEST_CASE("node dropped on the 1.6 mm plate at 67.5 m/s penetrates < 5 % of the 
 TEST_CASE(
     "a node dropped exactly over a convex edge between two segments is caught, not let through",
     "[contact][penetration]") {
-  // Regression (section 8 full-scale case, specimens/plate_impact.md): a slave over a convex
+  // Regression (section 8 full-scale case, docs/validation-plate-impact.md): a slave over a convex
   // edge - here a ridge of 2 deg per side along the node row x = 32.5 mm, held rigid - projects
   // just outside both segments. Before the gap fallback it got no contact, sank into the shell
   // and was pushed out 0.76 mm deep in the fragment run; here it fell through the 1.6 mm plate.

@@ -1,6 +1,6 @@
-# libFuzzer targets for calib's input readers (README "Sanitizers and fuzzing"). Configured
-# only with -DCALIB_FUZZ=ON and Clang (top-level CMakeLists.txt); meant to be built together
-# with -DCALIB_SANITIZE=ON so that the readers themselves carry ASan + UBSan checks.
+# libFuzzer targets for calib's input readers (docs/testing.md "Sanitizers and fuzzing").
+# Configured only with -DCALIB_FUZZ=ON and Clang (top-level CMakeLists.txt); meant to be built
+# together with -DCALIB_SANITIZE=ON so that the readers themselves carry ASan + UBSan checks.
 #
 # libFuzzer steers by coverage, so the code under test must be instrumented too, not only the
 # harness: the reader libraries get -fsanitize=fuzzer-no-link (coverage counters, no fuzzer

@@ -119,11 +119,10 @@ TEST_CASE("plate impact study table: two 0.05 ms runs, the paper's statements be
 
 TEST_CASE("full-scale case (section 8): 5 ms of the 114 m/s fragment on the assumed panel",
           "[plate_impact][validation]") {
-  // Measured (this machine, one thread, branch issue6-impact): ~42 s CPU; energy error 0.025 %,
-  // penetration 8.88 % of the 2 mm panel at SLSFAC 0.2 (the fragment's nodes are ~20 times heavier
-  // than the ribbon's), flat face down (full_scale()). Before the contact's convex-edge gap
-  // fallback: 38.0 %, one slave missed by the search for 28 cycles (specimens/plate_impact.md).
-  // The 10.7 % once quoted here was `calib validate full-scale` running edge-on (--plane default).
+  // Measured (one thread): ~42 s CPU; energy error 0.025 %, penetration 8.88 % of the 2 mm panel
+  // at SLSFAC 0.2 (the fragment's nodes are ~20 times heavier than the ribbon's), flat face down
+  // (full_scale()). Without the contact's convex-edge gap fallback one slave is missed by the
+  // search for 28 cycles and sinks 38 % of t (docs/validation-plate-impact.md, "Full-scale case").
   PlateImpactSetup s = PlateImpactSetup::full_scale();
   s.vtu_times.clear();
   models::MaterialSet m;
