@@ -107,9 +107,9 @@ struct Setup {
   // the cord) of one, carry no force (they keep their mass). A physical length, not a number of
   // segments, so that refined() and the embedded placement cut the same cord length as the
   // paper's shared-node mesh. paper(): one shared-node segment of the paper's prism,
-  // hypot(3 dx, dy) = 7.79 mm, i.e. exactly the segments cut before this length existed, and
-  // about the shear-lag (ineffective) length of a 1.95 mm nylon cord in this rubber (Cox:
-  // 2.3 / beta ~ 7 mm, specimen.cpp). 0: only the segments that end on a face.
+  // hypot(3 dx, dy) = 7.79 mm, i.e. exactly the segments whose midpoint is within one segment of
+  // a face, and about the shear-lag (ineffective) length of a 1.95 mm nylon cord in this rubber
+  // (Cox: 2.3 / beta ~ 7 mm, specimen.cpp). 0: only the segments that end on a face.
   double cord_cut_length = 0.0;
   // Loading. Quasi-static tests: speed of each pulled end (tension, each end moves at +-speed)
   // or of the platen (compression), mm/ms = m/s, reached by a smooth ramp of ramp_time ms.

@@ -1,7 +1,7 @@
 // How a subcommand plugs into the `calib` executable.
 //
 // Each subcommand registers its options on a CLI11 sub-app and returns the action to run once
-// parsing succeeded. Conventions every subcommand keeps (docs/design.md, issue 6/7):
+// parsing succeeded. Conventions every subcommand keeps (docs/design.md, "Core interfaces"):
 //   --json   the result is printed as exactly one JSON object on stdout, nothing else there;
 //   --quiet  no human-readable progress on stderr;
 //   exit codes: 0 ok, 1 did not converge / simulation failed, 2 bad input

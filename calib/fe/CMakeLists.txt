@@ -16,7 +16,7 @@ target_link_libraries(calib_fe PUBLIC calib_models OpenMP::OpenMP_CXX)
 # only drops errno writes so that sqrt vectorises inside the element loops.
 target_compile_options(calib_fe PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno)
 
-# Belytschko-Tsay shells and node-to-surface contact (plate impact, issue 5/7).
+# Belytschko-Tsay shells and node-to-surface contact (the plate impact).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shell.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/shell.cmake)
 endif()

@@ -1,5 +1,5 @@
 # calib/fit: parameters, residuals and fits. The direct (closed-form) curve fits (curve_fit.cpp)
-# and the FE-specimen calibration framework (issue 4/7).
+# and the FE-specimen calibration framework.
 add_library(calib_fit STATIC curve_fit.cpp
   parameters.cpp definition.cpp registry.cpp calibrate.cpp report.cpp plot.cpp svg.cpp png.cpp)
 target_include_directories(calib_fit PUBLIC ${PROJECT_SOURCE_DIR})

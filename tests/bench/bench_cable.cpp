@@ -1,4 +1,4 @@
-// Cost per cable element-cycle (issue 2/7 benchmark): the 20x20x20 block of the hex benchmark
+// Cost per cable element-cycle: the 20x20x20 block of the hex benchmark
 // with the paper's shared-node cords — diagonal families (i,j) -> (i+3, j+1) in every node
 // layer, about 8 600 two-node tension-only cables — stretched 20 % so that every cord is taut,
 // CableSet::add_forces() alone, 1 and 2 threads, median of repeats, CPU and wall time.

@@ -10,8 +10,8 @@
 // element-cycle that is ~23 Gflop/s and ~7 GB/s: compute-bound (reference data stream from L3,
 // the 8000-element working set of ~12 MB exceeds L2), limited by the non-FMA share of the
 // arithmetic, divisions/square roots and the 24 indirect loads per element, not by memory.
-// CPU time is printed next to wall time because the machine is shared (load 10-20 while the
-// other rooms build): wall time then measures the neighbours as much as the kernel.
+// CPU time is printed next to wall time because a shared machine (load 10-20 while other builds
+// run) makes wall time measure the neighbours as much as the kernel.
 #include "calib/fe/model.hpp"
 
 #include <omp.h>

@@ -176,7 +176,7 @@ TEST_CASE("embedding straight cords at 30 deg in a distorted mesh: hosts, mass, 
   CHECK(max_cord > 1.0);
   for (int d = 0; d < 3; ++d) CHECK(std::abs(p1[d] - p0[d]) < 1e-12 * pscale);
   // (The Model's energy balance here is dominated by the hex set's own O(dt^2) error, which
-  // is fe-core's to test; the embedding's share is isolated in the next test.)
+  // is tested with the hex set (tests/fe); the embedding's share is isolated in the next test.)
 }
 
 TEST_CASE("embedding does no work: cords on mass-only hosts keep kinetic + cord energy",

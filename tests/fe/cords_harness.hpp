@@ -1,6 +1,6 @@
 // A bare central-difference loop over ForceSets and Constraints in the documented cycle order of
 // calib/fe/nodes.hpp, for the cord tests that need no hex element (cable networks, embedding
-// transfer, wall momentum exchange on free nodes). Whole-model tests use fe-core's Model.
+// transfer, wall momentum exchange on free nodes). Whole-model tests use fe::Model.
 #pragma once
 
 #include "calib/fe/nodes.hpp"

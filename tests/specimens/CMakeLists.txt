@@ -18,7 +18,7 @@ if(TARGET calib_specimens)
   set_tests_properties(bench_specimens PROPERTIES LABELS bench)
 endif()
 
-# The CalculiX cross-check tests (another room's; tests/specimens/calculix.cmake).
+# The CalculiX cross-check tests (tests/specimens/calculix.cmake).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calculix.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/calculix.cmake)
 endif()

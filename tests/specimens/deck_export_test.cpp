@@ -1,7 +1,7 @@
 // The runnable specimen decks (specimens/decks.hpp), checked two ways:
 //   * the CalculiX deck exactly as `calib export-deck` writes it, run by ccx, against calib's own
 //     virtual test (specimens::simulate) on the same mesh: the independent peer solver
-//     reproduces the curve (issue 6/7 Done-when: tension_y within 2 % of peak; with embedded
+//     reproduces the curve (tension_y within 2 % of peak; with embedded
 //     cords tension_x and tension_y within 3 %, the grips' force read with the ties' forces
 //     put back, calculix.hpp set_forces); the shared-node tension_x, where the cords carry the
 //     load, is an expected failure (below);

@@ -92,7 +92,7 @@ TEST_CASE("plate impact: the full 135 m/s, 3.5 ms event of section 7.3 against t
           "[plate_impact][validation]") {
   const auto r = specimens::run_plate_impact(models::MaterialSet{}, PlateImpactSetup::paper());
   std::cout << specimens::plate_impact_report(r) << std::endl;
-  // Done-when (issue 5/7): energy balance error < 2 % over the impact, penetration < 5 % of t.
+  // Energy balance error < 2 % over the impact, penetration < 5 % of t.
   CHECK(r.energy_error < 0.02);
   CHECK(r.max_penetration_ratio < 0.05);
   // The last sample is the force evaluation at t^n = 3.5 ms - dt (fe::Model::output_time()).

@@ -95,9 +95,9 @@ TEST_CASE("refined() halves the elements and keeps the cords (shared-node and em
     for (CordPlacement c : {CordPlacement::shared_node, CordPlacement::embedded}) {
       Setup s = Setup::paper(t);
       s.cords = c;
-      // Embedded on the halved tension_y: every cord node near y = 72.7 mm used to be rejected
-      // ("lies in no hex": the natural-coordinate residual test was below the coordinates'
-      // round-off there; calib/fe/embedded.cpp).
+      // Embedded on the halved tension_y: every cord node near y = 72.7 mm must find its host
+      // hex, although the natural-coordinate residual there is at the coordinates' round-off
+      // (the tolerance of calib/fe/embedded.cpp).
       const Built a = build(m, s), b = build(m, s.refined(2));
       CHECK(b.rubber->size() == 8 * a.rubber->size());
       CHECK(b.cord_angle_deg == Approx(a.cord_angle_deg));

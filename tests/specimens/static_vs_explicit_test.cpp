@@ -162,14 +162,12 @@ TEST_CASE("prism: stick walls (static) vs Coulomb 0.778 and no-slip explicit wal
   }
 }
 
-// The rubber-only cylinder (Fig. 8's). It was a KNOWN FAILURE until session 8: the static path
-// stalled at 35.5 % strain cutting steps. A per-step trace showed why: every load step converges
-// in 2-14 full Newton iterations except the one where a contact pass ties side nodes that have
-// rolled onto a wall; there each full step raised the residual ~60x and the line search kept a
-// few per cent of it, so the pass needed 37 iterations at 34 % and 82 at 37 %, beyond the cap of
-// 30, and cutting the step did not help (the difficulty is the tie, not the increment). A jump
-// predictor for the tied nodes and a diagonally shifted Cholesky on indefinite tangents did not
-// change that; the compression cap of 200 iterations (static_simulate.cpp) did: 80 steps, none
+// The rubber-only cylinder (Fig. 8's). Every load step of the static path converges in 2-14 full
+// Newton iterations except the one where a contact pass ties side nodes that have rolled onto a
+// wall; there each full step raises the residual ~60x and the line search keeps a few per cent
+// of it, so the pass needs 37 iterations at 34 % and 82 at 37 %, and cutting the step does not
+// help (the difficulty is the tie, not the increment). Hence the compression cap of 200
+// iterations (static_simulate.cpp; with a cap of 30 the path stalls at 35.5 %): 80 steps, none
 // cut, 426 iterations to 75 %. Measured: 0.73 % of the 508.7 MPa peak at 72.6 %
 // against the no-slip explicit run; static 611 s, explicit 34.8 s (loaded machine). [validation]:
 // the static run takes ~10 min, the 0.5 m/s one ~4.

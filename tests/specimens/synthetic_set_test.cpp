@@ -1,7 +1,7 @@
 // experiments/tyre_synthetic (and _embedded) must be what `calib make-synthetic` makes from the
 // code as it is: the calibration tests recover Table 1 from these files, so a model change that
-// is not followed by a regeneration would make them measure the model change, not the fit
-// (session 2 found the prism curves 12 % stale after the cut-cord-end fix). Same recipe as
+// is not followed by a regeneration would make them measure the model change, not the fit (a
+// change of the cut cord ends moves the prism curves by 12 %). Same recipe as
 // calib/cli/cmd_make_synthetic.cpp: Setup::fast, kSyntheticPoints (401) points, seed 20070201 +
 // file index, 2 % multiplicative noise; compared with the committed CSV to 1e-6 of the curve's peak
 // (the CSV keeps 10 significant digits; FMA contraction differs between CPUs at ~1e-12).
