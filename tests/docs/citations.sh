@@ -6,7 +6,7 @@
 #
 # Over the tracked files (git ls-files; without git, every file under SOURCE_DIR):
 #   1. a cited path ending in .md whose directory is in the tree (docs/theory.md,
-#      specimens/x.md, ...; also a relative markdown link in a .md file) must be a tracked file;
+#      tests/README.md, ...; also a relative markdown link in a .md file) must be a tracked file;
 #      a bare name starting with a capital (README.md) must exist beside the citing file or at the
 #      top. Paths into directories the tree does not have (fits/out/..., DIR/report.md) are
 #      outputs, and FILE.md a usage line's placeholder: neither is checked.
