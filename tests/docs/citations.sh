@@ -57,9 +57,11 @@ path_re='(^|[^A-Za-z0-9_./-])(([A-Za-z0-9_.-]+/)*[A-Za-z0-9_][A-Za-z0-9_.-]*\.md
 # check_tail WHERE DOC TAIL: the section numbers, "preamble" or quoted heading right after a
 # citation of DOC.
 check_tail() {
-  local where=$1 doc=$2 t=$3 n
+  local where=$1 doc=$2 t=$3 n q
+  # (has_heading runs its own [[ =~ ]]: copy BASH_REMATCH before calling it.)
   if [[ $t =~ ^[,:]?\ *(section\ |sections\ |table\ |§)?\ *\"([^\"]+)\" ]]; then
-    has_heading "$doc" "${BASH_REMATCH[2]}" || fail "$where: $doc has no heading \"${BASH_REMATCH[2]}\""
+    q=${BASH_REMATCH[2]}
+    has_heading "$doc" "$q" || fail "$where: $doc has no heading \"$q\""
     return
   fi
   if [[ $t =~ ^\ +preamble ]]; then
@@ -130,9 +132,9 @@ while IFS= read -r hit; do
     if [[ $doc == docs/theory.md ]]; then
       open=$tail
       while [[ $open =~ open\ point\ ($num) ]]; do
-        has_heading "$doc" "${BASH_REMATCH[1]}" ||
-          fail "$f:$line: $doc has no section ${BASH_REMATCH[1]} (open point)"
+        n=${BASH_REMATCH[1]}
         open=${open#*"${BASH_REMATCH[0]}"}
+        has_heading "$doc" "$n" || fail "$f:$line: $doc has no section $n (open point)"
       done
     fi
   done
