@@ -186,10 +186,10 @@ TEST_CASE("Treloar through the FE block agrees with the direct fit within 1 %",
 // --- fits/table1.json as `calib fit` runs it, on the committed experiments/tyre_synthetic: the
 // issue's line, A1, A2 and cord area within 3 % of Table 1 from the paper's start (A1 0, A2 6.8).
 // With 401 points per curve (specimens/synthetic.hpp: kSyntheticPoints) A1's standard error is
-// ~1.3 %, so 3 % is ~2.4 standard errors of the data's noise; with the 41 points before it was
-// 3.8 % and the line a coin flip (+1.3 % on that set). The 95 % intervals are printed, not
-// asserted: each misses the truth in one realisation of the noise in twenty, and on this set the
-// cord area's does. Session 7: A1 -1.10 %, A2 +0.19 %, area -0.72 % (2.5 standard errors). The
+// ~1.3 %, so 3 % is ~2.4 standard errors of the data's noise; with 41 points it would be 3.8 %
+// and the line a coin flip. The 95 % intervals are printed, not asserted: each misses the truth
+// in one realisation of the noise in twenty, and on this set the cord area's does. `calib fit
+// fits/table1.json`: A1 -0.95 %, A2 +0.16 %, area -0.60 % (2.2 standard errors). The
 // cost at Table 1 exceeds the minimum by 2 dC / sigma^2 = 7.8, for 3 parameters the edge of the
 // joint 95 % region; the noise of tension_x alone averages -0.21 %, 2 standard errors of its
 // mean. ~95 s on 2 threads.
