@@ -66,8 +66,8 @@ enum class StaticFactorization {
 //                      CableSet::stiffness_block), embedded cord nodes eliminated exactly
 //                      (T^T K T with the fixed shape-function weights); coloured central
 //                      differences only for force sets the static path does not know;
-//   finite_difference: coloured central differences of the whole residual (the previous
-//                      default; kept to compare the two).
+//   finite_difference: coloured central differences of the whole residual (kept to compare
+//                      the two).
 enum class StaticTangent { exact, finite_difference };
 
 // Element node lists of a ForceSet the static path does not know (HexSet and CableSet are
