@@ -234,8 +234,8 @@ SpecimenKind paper_kind(specimens::Test test) {
       // output_points): each output point is a bin average, and linear interpolation between
       // bins coarser than the data misses the curvature of the loading's start. With 81 bins
       // against the 401 points of experiments/tyre_synthetic the first points of each curve
-      // were 5-90 % off in relative terms, the residual scatter came out 2.4 % for 2 % noise,
-      // and on noise-free curves the fit moved the cord area by +0.5 %. Explicit
+      // are 5-90 % off in relative terms, the residual scatter comes out 2.4 % for 2 % noise,
+      // and on noise-free curves the fit moves the cord area by +0.5 %. Explicit
       // only: for the static solver the output points are its load steps (Newton solves).
       if (!points_given && run.solver == specimens::Solver::explicit_dynamics)
         run.output_points = std::max(run.output_points, static_cast<int>(x.size()));

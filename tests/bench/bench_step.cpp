@@ -1,8 +1,8 @@
 // Full Model::step cost outside the hex kernel: (a) a single hex (the fit's homogeneous block,
 // 1 element) and (b) the tension_x specimen (33 x 9 x 6 hexes + shared-node cords, Setup::fast).
 // Prints CPU and wall time per step (median of repeats), the kernel-only share (HexSet::add_forces)
-// and the 1-minute load average, because the machine is shared: decisions were made on callgrind
-// instruction counts (valgrind --tool=callgrind bench_step hex1 2000 1) and CPU time.
+// and the 1-minute load average, because the machine is shared: compare callgrind instruction
+// counts (valgrind --tool=callgrind bench_step hex1 2000 1) and CPU time.
 //   bench_step [which=all|hex1|block] [steps=2000] [repeats=5]
 #include "calib/fe/model.hpp"
 #include "specimens/specimen.hpp"

@@ -259,9 +259,9 @@ TEST_CASE("table1.json on noise-free synthetic curves returns Table 1 within 1 %
 // separates angle from area (the identifiability report of fits/table1_angle.json): the issue's
 // "a fits/ definition that adds that virtual test then recovers all of them", 3 % on each.
 // Measured (401 points per curve, 2 threads, 258 s): angle +0.02 %, area -0.56 %, A2
-// +0.15 %, A1 -1.05 % (95 % interval [0.481, 0.509]). With the 41 points before A1
-// was +5.7 %, inside its +-8 % interval: the data's noise, not the fit (on those curves without
-// noise A1 -0.37 %). A1 is also held to its own 95 % interval, as before.
+// +0.15 %, A1 -1.05 % (95 % interval [0.481, 0.509]). With 41 points per curve A1's interval
+// is about +-8 %, wide enough for the data's noise alone to move A1 past 3 %. A1 is also held
+// to its own 95 % interval.
 TEST_CASE("table1_angle_45.json recovers angle area A2 and A1 within 3 %",
           "[validation][fit][table1]") {
   const auto res = run_committed_fit("table1_angle_45.json", "table1_angle_45");

@@ -129,7 +129,7 @@ TEST_CASE("bad input stops before any simulation with a clear message", "[fit][v
                    "method 'mulrtitast' is neither none, multistart nor an NLopt algorithm name");
   }
   {
-    // Integers out of int range were converted by static_cast (UBSan "1e+300 is outside the
+    // Integers out of int range must not go through static_cast (UBSan "1e+300 is outside the
     // range of representable values of type 'int'", found by tests/fuzz/fuzz_fit_definition),
     // in the definition and in a specimen's settings alike.
     json j = good;

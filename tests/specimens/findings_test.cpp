@@ -125,10 +125,10 @@ TEST_CASE(
   CHECK(d < 0.05);
 }
 
-// The cords add 3.7 % at 50 % (they are stretched by the lateral bulge). It was 13.4 % while the
-// cut cord ends on the lateral faces pulled their full tension on single free-face nodes (see the
-// "cut cord ends" regression below): those point loads, not the F-bar element or compressed
-// cords (the law is tension-only), made the difference.
+// The cords add 3.7 % at 50 % (they are stretched by the lateral bulge). Cut cord ends that pulled
+// their full tension on single free-face nodes would make it 13.4 % (see the "cut cord ends"
+// regression below): those point loads, not the F-bar element or compressed cords (the law is
+// tension-only), would make the difference.
 TEST_CASE("the cords change the compression stress little (§4: < 10 % at 50 %)",
           "[specimens][findings][long]") {
   const Result& with = run("prism fast", Setup::fast(Test::compression_prism));
