@@ -25,7 +25,7 @@ struct SvgSeries {
   bool markers = false;  // markers only (measured) vs polyline (model)
 };
 
-// The plot description (the name predates the PNG back-end; both use it).
+// The plot description, shared by the SVG and the PNG back-ends.
 struct SvgPlot {
   std::string title, xlabel, ylabel;
   bool log_y = false;
