@@ -141,9 +141,8 @@ struct Setup {
   // Every element size divided by `factor`; the cords stay the same (stride scaled with the
   // cells; same layers and area; cord_cut_length is a length and stays). Note for shared-node
   // cords: [KM07] §8 (Eq. 6) instead changes the cords with the mesh (more, thinner layers);
-  // tried for the halved prism with cords (before cord_cut_length), it inverted an element at
-  // 66 % strain (6.11 ms), where these same cords then did at 70 % (6.47 ms); these now run to 75
-  // %.
+  // on the halved prism with uncut cord ends that inverts an element at 66 % strain (6.11 ms),
+  // these same cords at 70 % (6.47 ms); with cord_cut_length these same cords run to 75 %.
   Setup refined(int factor) const;
 };
 

@@ -272,9 +272,9 @@ TEST_CASE(
   }
   // Island of 0.05 (the first step is ~1.4 long and ends 0.14 from the minimum): no neighbour of
   // the first trial point, however short, can run. Ceres accepts it and then cannot evaluate its
-  // Jacobian (before: termination "Residual and Jacobian evaluation failed", the stage unconverged
-  // at that point); now the solve restarts from the start with a quarter of the radius and still
-  // reaches the minimum.
+  // Jacobian; rather than terminating ("Residual and Jacobian evaluation failed", the stage
+  // unconverged at that point) the solve restarts from the start with a quarter of the radius and
+  // still reaches the minimum.
   {
     auto [kind, state] = poisoned_first_trial(0.0, 0.05);
     const auto r = run_fit(def, registry_with(kind), {});

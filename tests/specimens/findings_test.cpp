@@ -297,9 +297,9 @@ TEST_CASE("halving the element size changes tension_y and the prism by < 2 %", "
 
 // Regression (energy event of the cord-reinforced prism at 60-65 % strain): the shared-node
 // cords are cut at the prism's four lateral faces, where their tension must vanish; a segment
-// ending there carried its full E A eps (~400 N) as a point load on one free-face node, the
-// face wrinkled between the cord layers and the folds snapped (KE/IE excess 3 % at 64 %, the
-// halved mesh aborted on the energy balance at 61 %). Now such segments keep their mass only.
+// ending there that carried its full E A eps (~400 N) as a point load on one free-face node
+// would wrinkle the face between the cord layers until the folds snap (KE/IE excess 3 % at 64 %,
+// the halved mesh aborting on the energy balance at 61 %). Such segments keep their mass only.
 TEST_CASE("prism: cut cord ends carry no force, keep their mass, no energy event to 75 %",
           "[specimens][findings][long]") {
   const auto m = table1_material();
