@@ -11,7 +11,7 @@
 #      top. Paths into directories the tree does not have (fits/out/..., DIR/report.md) are
 #      outputs, and FILE.md a usage line's placeholder: neither is checked.
 #   2. what follows a cited document must be one of its headings:
-#        a section number or a list / range of them  docs/theory.md 3.5 | section 6.3 | 7.1-7.4 |
+#        a section number or a list / range of them  docs/theory.md 3.5 | , section 6.3 | 7.1-7.4 |
 #                                                     table 9 | 1.2 vs 1.5 | 1.4 / 2.1 | 4.5, 6.3
 #        "open point N" anywhere on such a line       heading N of docs/theory.md
 #        preamble                                     a heading containing "Preamble"
@@ -68,7 +68,7 @@ check_tail() {
     has_heading "$doc" preamble || fail "$where: $doc has no preamble heading"
     return
   fi
-  [[ $t =~ ^\ +(section\ |sections\ |table\ |§)?($num) ]] || return
+  [[ $t =~ ^,?\ +(section\ |sections\ |table\ |§)?($num) ]] || return
   n=${BASH_REMATCH[2]}
   t=${t:${#BASH_REMATCH[0]}}
   while :; do
