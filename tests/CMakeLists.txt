@@ -35,6 +35,7 @@ add_subdirectory(fit)
 add_subdirectory(cli)
 add_subdirectory(bench)
 add_subdirectory(verify)
+add_subdirectory(docs)
 
 # Each executable of the rooms above that links the Catch2 main reuses its precompiled header.
 function(calib_reuse_test_pch dir)

@@ -21,7 +21,8 @@ target_compile_options(bench_cable PRIVATE -O3)
 add_test(NAME bench_cable CONFIGURATIONS bench COMMAND bench_cable 7 2000)
 set_tests_properties(bench_cable PROPERTIES LABELS bench)
 
-# The [KM07] section 7 plate impact to a given end time.
+# The [KM07] section 7 plate impact to a given end time (profiling;
+# docs/validation-plate-impact.md "Cost").
 add_executable(bench_plate_impact EXCLUDE_FROM_ALL bench_plate_impact.cpp)
 target_link_libraries(bench_plate_impact PRIVATE calib_specimens)
 add_test(NAME bench_plate_impact CONFIGURATIONS bench COMMAND bench_plate_impact 0.3)

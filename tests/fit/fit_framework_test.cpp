@@ -129,7 +129,7 @@ TEST_CASE("bad input stops before any simulation with a clear message", "[fit][v
                    "method 'mulrtitast' is neither none, multistart nor an NLopt algorithm name");
   }
   {
-    // Integers out of int range were converted by static_cast (UBSan "1e+300 is outside the
+    // Integers out of int range must not go through static_cast (UBSan "1e+300 is outside the
     // range of representable values of type 'int'", found by tests/fuzz/fuzz_fit_definition),
     // in the definition and in a specimen's settings alike.
     json j = good;
@@ -272,9 +272,9 @@ TEST_CASE(
   }
   // Island of 0.05 (the first step is ~1.4 long and ends 0.14 from the minimum): no neighbour of
   // the first trial point, however short, can run. Ceres accepts it and then cannot evaluate its
-  // Jacobian (before: termination "Residual and Jacobian evaluation failed", the stage unconverged
-  // at that point); now the solve restarts from the start with a quarter of the radius and still
-  // reaches the minimum.
+  // Jacobian; rather than terminating ("Residual and Jacobian evaluation failed", the stage
+  // unconverged at that point) the solve restarts from the start with a quarter of the radius and
+  // still reaches the minimum.
   {
     auto [kind, state] = poisoned_first_trial(0.0, 0.05);
     const auto r = run_fit(def, registry_with(kind), {});
