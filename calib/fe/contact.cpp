@@ -249,17 +249,26 @@ void NodeToSurfaceContact::build_grid(const Nodes& nodes, double h, double pre, 
   }
 }
 
-void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyIncrement& de) {
-  const std::size_t n = nodes.size(), ns = master_.segments.size();
-  if (fc_prev_[0].size() != n)
-    for (int d = 0; d < 3; ++d) {
-      fc_prev_[d].assign(n, 0.0);
-      fc_now_[d].assign(n, 0.0);
-    }
-  if (dt > 0 && dt0_ == 0.0) dt0_ = dt;
-  // Master stiffness from the current segment (7.2, shell: K A / max diagonal).
+// The stages of a cycle, in add_forces' order: segment stiffness and boxes, the grid check,
+// per slave the search and the response, then the work of the contact forces. The per-slave
+// stages are always inlined: the slave loop runs 1370 times a cycle in the plate impact, and a
+// call per stage and slave costs ~8 % of add_forces there.
+struct NodeToSurfaceContact::Hit {
+  int seg = -1;          // segment holding the slave, -1: none
+  Projection P;          // the slave's foot point on it
+  bool via_gap = false;  // found by the convex-edge gap fallback
+};
+
+struct NodeToSurfaceContact::CycleSums {
+  double w_fric = 0.0, spring_dt = 1e300;
+  int active = 0;
+};
+
+// Master stiffness from the current segment (7.2, shell: K A / max diagonal), the segment boxes,
+// the largest box side h and the reach t/2 + release depth.
+void NodeToSurfaceContact::update_segments(const Nodes& nodes, double& h, double& reach) {
+  const std::size_t ns = master_.segments.size();
   km_.resize(ns);
-  double h = 0.0, reach = 0.0;
   box_.resize(ns);
   for (std::size_t s = 0; s < ns; ++s) {
     const Quad& q = master_.segments[s];
@@ -282,222 +291,254 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
         opt_.release_depth > 0 ? opt_.release_depth : (tm > 0 ? tm : 0.5 * std::sqrt(A));
     reach = std::max(reach, 0.5 * tm + rel);
   }
+}
+
+// True when the grid no longer lists a superset of the segments within `pre` of each cell
+// (see add_forces): never built, pre grown, or a master node moved more than the skin.
+bool NodeToSurfaceContact::grid_stale(const Nodes& nodes, double pre) const {
+  if (!grid_valid_ || pre > grid_pre_ || grid_x_[0].size() != master_nodes_.size()) return true;
+  for (int d = 0; d < 3; ++d) {
+    const double* x = nodes.x[d].data();
+    const double* x0 = grid_x_[d].data();
+    double m = 0.0;
+    for (std::size_t k = 0; k < master_nodes_.size(); ++k)
+      m = std::max(m, std::abs(x[master_nodes_[k]] - x0[k]));
+    if (m > grid_skin_) return true;
+  }
+  return false;
+}
+
+// Candidate segments of the cell holding x: [first, last) into cell_seg_.
+[[gnu::always_inline]] inline void NodeToSurfaceContact::candidates(const double x[3],
+                                                                    const int*& first,
+                                                                    const int*& last) const {
+  const double cell = grid_cell_;
+  long long ijk[3];
+  for (int d = 0; d < 3; ++d) ijk[d] = static_cast<long long>(std::floor(x[d] / cell));
+  first = last = nullptr;
+  if (dense_) {
+    for (int d = 0; d < 3; ++d)
+      if (ijk[d] < glo_[d] || ijk[d] >= glo_[d] + gn_[d]) return;
+    const auto c = static_cast<std::size_t>(
+        ((ijk[2] - glo_[2]) * gn_[1] + (ijk[1] - glo_[1])) * gn_[0] + (ijk[0] - glo_[0]));
+    first = cell_seg_.data() + cell_ptr_[c];
+    last = cell_seg_.data() + cell_ptr_[c + 1];
+    return;
+  }
+  auto range = std::equal_range(grid_.begin(), grid_.end(),
+                                std::pair<long long, int>{cell_key(ijk[0], ijk[1], ijk[2]), -1},
+                                [](const auto& a, const auto& b) { return a.first < b.first; });
+  first = cell_seg_.data() + (range.first - grid_.begin());
+  last = cell_seg_.data() + (range.second - grid_.begin());
+}
+
+// The segment holding slave position xs (7.1 step 2): of the candidates whose box inflated by
+// pre holds it, the one with the smallest |distance| among those it projects inside; if none,
+// the gap fallback (header: kGapExcess).
+[[gnu::always_inline]] inline NodeToSurfaceContact::Hit NodeToSurfaceContact::find_segment(
+    const Nodes& nodes, const double xs[3], double pre) const {
+  const int *first = nullptr, *last = nullptr;
+  candidates(xs, first, last);
+  Hit hit;
+  double best_abs = 1e300;
+  // Gap fallback: the candidate whose projection overshoots only across interior edges, by the
+  // least (see below).
+  int gap = -1;
+  double gap_excess = kGapExcess, gap_xi = 0, gap_eta = 0;
+  double gapX[4][3];
+  for (const int* it = first; it != last; ++it) {
+    const int s = *it;
+    // Box test before the Newton projection: a segment can hold the slave in contact only if
+    // |dist| < t/2 + release <= reach, and then the slave lies within reach of the foot point,
+    // which is in the segment's box (|xi|, |eta| <= 1 + 1e-6); 1.25 reach covers the 1e-6
+    // extrapolation and an unconverged tangential residual. Skipped segments could only have
+    // been the nearest of segments all out of reach (no contact either way; the slave's side
+    // is then re-taken when it comes within reach, at least reach - t/2 before touching, far
+    // more than one cycle's motion). Most cell candidates fail it (cells are > 2 pre wide).
+    const auto& bx = box_[s];
+    if (xs[0] < bx[0] - pre || xs[0] > bx[3] + pre || xs[1] < bx[1] - pre || xs[1] > bx[4] + pre ||
+        xs[2] < bx[2] - pre || xs[2] > bx[5] + pre)
+      continue;
+    double X[4][3];
+    for (int I = 0; I < 4; ++I)
+      for (int d = 0; d < 3; ++d) X[I][d] = nodes.x[d][master_.segments[s][I]];
+    const Projection P = project(xs, X);
+    if (!P.inside) {
+      // A slave over a convex edge between two segments (a ridge, however slight: the plate
+      // bent under the impact, or a slave row exactly over a node row) projects just outside
+      // both, by about dist tan(kink / 2); found by neither it gets no force and its side is
+      // reset, and it sinks (section 8 case: a slave over the panel's Y = 0 node row, missed for
+      // 28 cycles by < 0.0006 in eta, found again 0.76 mm = 38 % of t deep; specimens/
+      // plate_impact.md). Remember the candidate that overshoots the least, if only across
+      // interior edges.
+      const double ex = std::max(std::abs(P.xi), std::abs(P.eta)) - 1.0;
+      const std::size_t e0 = 4 * static_cast<std::size_t>(s);
+      const bool across_interior =
+          (P.eta >= -1.0 || interior_edge_[e0 + 0]) && (P.xi <= 1.0 || interior_edge_[e0 + 1]) &&
+          (P.eta <= 1.0 || interior_edge_[e0 + 2]) && (P.xi >= -1.0 || interior_edge_[e0 + 3]);
+      if (across_interior && ex < gap_excess) {
+        gap_excess = ex;
+        gap = s;
+        gap_xi = P.xi, gap_eta = P.eta;
+        std::copy(&X[0][0], &X[0][0] + 12, &gapX[0][0]);
+      }
+      continue;
+    }
+    const double r[3] = {xs[0] - P.p[0], xs[1] - P.p[1], xs[2] - P.p[2]};
+    const double dist = dot3(r, P.n);
+    // The projection must be (nearly) along the normal: the node is over this segment.
+    if (std::abs(dist) < best_abs) {
+      best_abs = std::abs(dist);
+      hit.seg = s;
+      hit.P = P;
+    }
+  }
+  // No segment holds the slave: take the gap candidate, with the foot point clamped onto its
+  // edge (or corner), i.e. contact with the edge, normal of the segment there (7.1 step 2).
+  hit.via_gap = hit.seg < 0 && gap >= 0;
+  if (hit.via_gap) {
+    hit.seg = gap;
+    hit.P = evaluate(gapX, std::clamp(gap_xi, -1.0, 1.0), std::clamp(gap_eta, -1.0, 1.0));
+  }
+  return hit;
+}
+
+// Penalty stiffness of slave k on segment `best` (7.2) and the mass m* of SOFT = 1 and VDC.
+[[gnu::always_inline]] inline NodeToSurfaceContact::Penalty NodeToSurfaceContact::penalty(
+    std::size_t k, int best, const double N[4], const Nodes& nodes) const {
+  const Index sn = slaves_[k];
+  double kk = km_[best];
+  const bool have_slave = !ks_.empty() && ks_[k] > 0;
+  const double kslave = have_slave ? opt_.slsfac * opt_.sfs * ks_[k] : 0.0;
+  if (have_slave) {
+    if (opt_.side == PenaltySide::slave)
+      kk = kslave;
+    else if (opt_.side == PenaltySide::min)
+      kk = std::min(kk, kslave);
+  }
+  double mm = 0.0;
+  for (int I = 0; I < 4; ++I) mm += N[I] * nodes.m[master_.segments[best][I]];
+  const double mstar = std::min(nodes.m[sn], mm > 0 ? mm : nodes.m[sn]);
+  if (opt_.soft == 1 && dt0_ > 0) kk = std::max(kk, opt_.sofscl * 0.5 * mstar / (dt0_ * dt0_));
+  return {kk, mstar};
+}
+
+// Slave k at xs over segment hit.seg: the gap (7.1 step 3) and, in contact, the normal force,
+// VDC, friction (7.3) and their scatter to the slave and the segment's nodes (7.1 step 4).
+[[gnu::always_inline]] inline void NodeToSurfaceContact::respond(std::size_t k, const Nodes& nodes,
+                                                                 const double xs[3], const Hit& hit,
+                                                                 double dt, CycleSums& sums) {
+  const Index sn = slaves_[k];
+  SlaveState& S = state_[k];
+  const int best = hit.seg;
+  const Projection& P = hit.P;
+  const double r[3] = {xs[0] - P.p[0], xs[1] - P.p[1], xs[2] - P.p[2]};
+  const double dist = dot3(r, P.n);
+  const double tm = opt_.ignore_thickness ? 0.0 : master_.thickness[best];
+  const double rel =
+      opt_.release_depth > 0
+          ? opt_.release_depth
+          : (tm > 0 ? tm : 0.5 * std::sqrt(quad_area(nodes, master_.segments[best])));
+  if (S.side == 0) S.side = dist >= 0 ? 1 : -1;
+  const double g = S.side * dist - 0.5 * tm;
+  if (g >= 0.0) {
+    S.side = dist >= 0 ? 1 : -1;  // outside: remember which side
+    S.ft[0] = S.ft[1] = S.ft[2] = 0.0;
+    return;
+  }
+  if (g <= -rel) {  // too deep: released (PENMAX-like)
+    S.ft[0] = S.ft[1] = S.ft[2] = 0.0;
+    return;
+  }
+  ++sums.active;
+  if (hit.via_gap) ++gap_contacts_;
+  S.pen = -g;
+  max_pen_ = std::max(max_pen_, -g);
+  if (tm > 0) max_pen_ratio_ = std::max(max_pen_ratio_, -g / tm);
+  const auto [kk, mstar] = penalty(k, best, P.N, nodes);
+  if (nodes.m[sn] > 0) sums.spring_dt = std::min(sums.spring_dt, 2.0 * std::sqrt(nodes.m[sn] / kk));
+  const double fn = kk * (-g);
+  double fn_total = fn;  // with VDC damping
+  double nn[3];
+  for (int d = 0; d < 3; ++d) nn[d] = S.side * P.n[d];
+  // Friction (7.3).
+  double vrel[3];
+  for (int d = 0; d < 3; ++d) {
+    vrel[d] = nodes.v[d][sn];
+    for (int I = 0; I < 4; ++I) vrel[d] -= P.N[I] * nodes.v[d][master_.segments[best][I]];
+  }
+  const double vn = dot3(vrel, nn);
+  if (opt_.vdc > 0)
+    fn_total = std::max(0.0, fn - 0.01 * opt_.vdc * 2.0 * std::sqrt(kk * mstar) * vn);
+  double vt[3] = {vrel[0] - vn * nn[0], vrel[1] - vn * nn[1], vrel[2] - vn * nn[2]};
+  const double vtm = std::sqrt(dot3(vt, vt));
+  double ft[3] = {0, 0, 0};
+  bool sticking = false;
+  if (opt_.fs > 0 || opt_.fd > 0) {
+    const double mu = opt_.fd + (opt_.fs - opt_.fd) * std::exp(-opt_.dc * vtm);
+    double Fy = mu * fn_total;
+    if (opt_.vc > 0) Fy = std::min(Fy, opt_.vc * quad_area(nodes, master_.segments[best]));
+    const FrictionUpdate fr = update_friction(S.ft, nn, vt, kk, dt, Fy);
+    for (int d = 0; d < 3; ++d) ft[d] = fr.force[d];
+    sticking = fr.sticking;
+    sums.w_fric -= fr.work;
+  }
+  for (int d = 0; d < 3; ++d) S.ft[d] = ft[d];
+  fn_all_ += fn_total;
+  if (sticking) fn_stick_ += fn_total;
+  slip_w_ += fn_total * vtm;
+  for (int d = 0; d < 3; ++d) {
+    fnsum_[d] += fn_total * nn[d];
+    ftsum_[d] += ft[d];
+    const double f = fn_total * nn[d] + ft[d];
+    fc_now_[d][sn] += f;
+    fsum_[d] += f;
+    for (int I = 0; I < 4; ++I) fc_now_[d][master_.segments[best][I]] -= P.N[I] * f;
+  }
+}
+
+void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyIncrement& de) {
+  const std::size_t n = nodes.size();
+  if (fc_prev_[0].size() != n)
+    for (int d = 0; d < 3; ++d) {
+      fc_prev_[d].assign(n, 0.0);
+      fc_now_[d].assign(n, 0.0);
+    }
+  if (dt > 0 && dt0_ == 0.0) dt0_ = dt;
+  double h = 0.0, reach = 0.0;
+  update_segments(nodes, h, reach);
   // Search grid (7.1 step 1): each segment box inflated by pre + skin goes into every cell it
   // overlaps; a slave looks only in its own cell. A slave is tested against a segment only if it
-  // lies in the segment's CURRENT box inflated by pre = 1.25 reach (box test in the slave loop
-  // below), so the grid only has to list a superset of those segments per cell: built with boxes
-  // inflated by pre + skin, it stays such a superset while no master node has moved more than
-  // `skin` along any axis since the build (a box face moves at most as far as its nodes) and pre
-  // has not grown. Checked every cycle (one pass over the master nodes), rebuilt when violated:
-  // with skin = reach / 2 (1.2 mm for the 1.6 mm plate) the 135 m/s ribbon case builds it 68
-  // times in 13 003 cycles (tests/bench/bench_plate_impact 3.5 model). Stored as a
-  // dense bucket grid over the covered cells (the per-cycle std::sort of a (key, segment) list was
+  // lies in the segment's CURRENT box inflated by pre = 1.25 reach (box test in find_segment), so
+  // the grid only has to list a superset of those segments per cell: built with boxes inflated
+  // by pre + skin, it stays such a superset while no master node has moved more than `skin`
+  // along any axis since the build (a box face moves at most as far as its nodes) and pre has
+  // not grown. Checked every cycle (grid_stale, one pass over the master nodes), rebuilt when
+  // violated: with skin = reach / 2 (1.2 mm for the 1.6 mm plate) the 135 m/s ribbon case builds
+  // it 68 times in 13 003 cycles (tests/bench/bench_plate_impact 3.5 model). Stored as a dense
+  // bucket grid over the covered cells (the per-cycle std::sort of a (key, segment) list was
   // ~30 % of the plate-impact run): cells filled in ascending segment order, so each list is
   // ordered as the sorted list's equal range was.
   const double pre = 1.25 * reach;
-  bool rebuild = !grid_valid_ || pre > grid_pre_ || grid_x_[0].size() != master_nodes_.size();
-  if (!rebuild)
-    for (int d = 0; d < 3 && !rebuild; ++d) {
-      const double* x = nodes.x[d].data();
-      const double* x0 = grid_x_[d].data();
-      double m = 0.0;
-      for (std::size_t k = 0; k < master_nodes_.size(); ++k)
-        m = std::max(m, std::abs(x[master_nodes_[k]] - x0[k]));
-      rebuild = m > grid_skin_;
-    }
-  if (rebuild) build_grid(nodes, h, pre, 0.5 * reach);
-  const double cell = grid_cell_;
-  // Candidate segments of the cell holding x: [first, last) into cell_seg_ or grid_.
-  auto candidates = [&](const double x[3], const int*& first, const int*& last) {
-    long long ijk[3];
-    for (int d = 0; d < 3; ++d) ijk[d] = static_cast<long long>(std::floor(x[d] / cell));
-    first = last = nullptr;
-    if (dense_) {
-      for (int d = 0; d < 3; ++d)
-        if (ijk[d] < glo_[d] || ijk[d] >= glo_[d] + gn_[d]) return;
-      const auto c = static_cast<std::size_t>(
-          ((ijk[2] - glo_[2]) * gn_[1] + (ijk[1] - glo_[1])) * gn_[0] + (ijk[0] - glo_[0]));
-      first = cell_seg_.data() + cell_ptr_[c];
-      last = cell_seg_.data() + cell_ptr_[c + 1];
-      return;
-    }
-    auto range = std::equal_range(grid_.begin(), grid_.end(),
-                                  std::pair<long long, int>{cell_key(ijk[0], ijk[1], ijk[2]), -1},
-                                  [](const auto& a, const auto& b) { return a.first < b.first; });
-    first = cell_seg_.data() + (range.first - grid_.begin());
-    last = cell_seg_.data() + (range.second - grid_.begin());
-  };
+  if (grid_stale(nodes, pre)) build_grid(nodes, h, pre, 0.5 * reach);
 
   for (Index i : touched_)
     for (int d = 0; d < 3; ++d) fc_now_[d][i] = 0.0;
-  double w_fric = 0.0, spring_dt = 1e300;
-  int active = 0;
+  CycleSums sums;
   fsum_ = fnsum_ = ftsum_ = {0, 0, 0};
   fn_stick_ = fn_all_ = slip_w_ = 0.0;
   for (std::size_t k = 0; k < slaves_.size(); ++k) {
     const Index sn = slaves_[k];
     SlaveState& S = state_[k];
     const double xs[3] = {nodes.x[0][sn], nodes.x[1][sn], nodes.x[2][sn]};
-    const int *first = nullptr, *last = nullptr;
-    candidates(xs, first, last);
-    int best = -1;
-    double best_abs = 1e300;
-    Projection bestP;
-    // Gap fallback: the candidate whose projection overshoots only across interior edges, by the
-    // least (see below).
-    int gap = -1;
-    double gap_excess = kGapExcess, gap_xi = 0, gap_eta = 0;
-    double gapX[4][3];
-    for (const int* it = first; it != last; ++it) {
-      const int s = *it;
-      // Box test before the Newton projection: a segment can hold the slave in contact only if
-      // |dist| < t/2 + release <= reach, and then the slave lies within reach of the foot point,
-      // which is in the segment's box (|xi|, |eta| <= 1 + 1e-6); 1.25 reach covers the 1e-6
-      // extrapolation and an unconverged tangential residual. Skipped segments could only have
-      // been the nearest of segments all out of reach (no contact either way; the slave's side
-      // is then re-taken when it comes within reach, at least reach - t/2 before touching, far
-      // more than one cycle's motion). Most cell candidates fail it (cells are > 2 pre wide).
-      const auto& bx = box_[s];
-      if (xs[0] < bx[0] - pre || xs[0] > bx[3] + pre || xs[1] < bx[1] - pre ||
-          xs[1] > bx[4] + pre || xs[2] < bx[2] - pre || xs[2] > bx[5] + pre)
-        continue;
-      double X[4][3];
-      for (int I = 0; I < 4; ++I)
-        for (int d = 0; d < 3; ++d) X[I][d] = nodes.x[d][master_.segments[s][I]];
-      const Projection P = project(xs, X);
-      if (!P.inside) {
-        // A slave over a convex edge between two segments (a ridge, however slight: the plate
-        // bent under the impact, or a slave row exactly over a node row) projects just outside
-        // both, by about dist tan(kink / 2); found by neither it gets no force and its side is
-        // reset, and it sinks (section 8 case: a slave over the panel's Y = 0 node row, missed for
-        // 28 cycles by < 0.0006 in eta, found again 0.76 mm = 38 % of t deep; specimens/
-        // plate_impact.md). Remember the candidate that overshoots the least, if only across
-        // interior edges.
-        const double ex = std::max(std::abs(P.xi), std::abs(P.eta)) - 1.0;
-        const std::size_t e0 = 4 * static_cast<std::size_t>(s);
-        const bool across_interior =
-            (P.eta >= -1.0 || interior_edge_[e0 + 0]) && (P.xi <= 1.0 || interior_edge_[e0 + 1]) &&
-            (P.eta <= 1.0 || interior_edge_[e0 + 2]) && (P.xi >= -1.0 || interior_edge_[e0 + 3]);
-        if (across_interior && ex < gap_excess) {
-          gap_excess = ex;
-          gap = s;
-          gap_xi = P.xi, gap_eta = P.eta;
-          std::copy(&X[0][0], &X[0][0] + 12, &gapX[0][0]);
-        }
-        continue;
-      }
-      const double r[3] = {xs[0] - P.p[0], xs[1] - P.p[1], xs[2] - P.p[2]};
-      const double dist = dot3(r, P.n);
-      // The projection must be (nearly) along the normal: the node is over this segment.
-      if (std::abs(dist) < best_abs) {
-        best_abs = std::abs(dist);
-        best = s;
-        bestP = P;
-      }
-    }
-    // No segment holds the slave: take the gap candidate, with the foot point clamped onto its
-    // edge (or corner), i.e. contact with the edge, normal of the segment there (7.1 step 2).
-    const bool via_gap = best < 0 && gap >= 0;
-    if (via_gap) {
-      best = gap;
-      bestP = evaluate(gapX, std::clamp(gap_xi, -1.0, 1.0), std::clamp(gap_eta, -1.0, 1.0));
-    }
+    const Hit hit = find_segment(nodes, xs, pre);
     S.pen = 0.0;
-    if (best < 0) {
+    if (hit.seg < 0) {
       S.side = 0;
       S.ft[0] = S.ft[1] = S.ft[2] = 0.0;
       continue;
     }
-    const Projection& P = bestP;
-    const double r[3] = {xs[0] - P.p[0], xs[1] - P.p[1], xs[2] - P.p[2]};
-    const double dist = dot3(r, P.n);
-    const double tm = opt_.ignore_thickness ? 0.0 : master_.thickness[best];
-    const double rel =
-        opt_.release_depth > 0
-            ? opt_.release_depth
-            : (tm > 0 ? tm : 0.5 * std::sqrt(quad_area(nodes, master_.segments[best])));
-    if (S.side == 0) S.side = dist >= 0 ? 1 : -1;
-    const double g = S.side * dist - 0.5 * tm;
-    if (g >= 0.0) {
-      S.side = dist >= 0 ? 1 : -1;  // outside: remember which side
-      S.ft[0] = S.ft[1] = S.ft[2] = 0.0;
-      continue;
-    }
-    if (g <= -rel) {  // too deep: released (PENMAX-like)
-      S.ft[0] = S.ft[1] = S.ft[2] = 0.0;
-      continue;
-    }
-    ++active;
-    if (via_gap) ++gap_contacts_;
-    S.pen = -g;
-    max_pen_ = std::max(max_pen_, -g);
-    if (tm > 0) max_pen_ratio_ = std::max(max_pen_ratio_, -g / tm);
-    // Penalty stiffness (7.2).
-    double kk = km_[best];
-    const bool have_slave = !ks_.empty() && ks_[k] > 0;
-    const double kslave = have_slave ? opt_.slsfac * opt_.sfs * ks_[k] : 0.0;
-    if (have_slave) {
-      if (opt_.side == PenaltySide::slave)
-        kk = kslave;
-      else if (opt_.side == PenaltySide::min)
-        kk = std::min(kk, kslave);
-    }
-    double mm = 0.0;
-    for (int I = 0; I < 4; ++I) mm += P.N[I] * nodes.m[master_.segments[best][I]];
-    const double mstar = std::min(nodes.m[sn], mm > 0 ? mm : nodes.m[sn]);
-    if (opt_.soft == 1 && dt0_ > 0) kk = std::max(kk, opt_.sofscl * 0.5 * mstar / (dt0_ * dt0_));
-    if (nodes.m[sn] > 0) spring_dt = std::min(spring_dt, 2.0 * std::sqrt(nodes.m[sn] / kk));
-    const double fn = kk * (-g);
-    double fn_total = fn;  // with VDC damping
-    double nn[3];
-    for (int d = 0; d < 3; ++d) nn[d] = S.side * P.n[d];
-    // Friction (7.3).
-    double vrel[3];
-    for (int d = 0; d < 3; ++d) {
-      vrel[d] = nodes.v[d][sn];
-      for (int I = 0; I < 4; ++I) vrel[d] -= P.N[I] * nodes.v[d][master_.segments[best][I]];
-    }
-    const double vn = dot3(vrel, nn);
-    if (opt_.vdc > 0)
-      fn_total = std::max(0.0, fn - 0.01 * opt_.vdc * 2.0 * std::sqrt(kk * mstar) * vn);
-    double vt[3] = {vrel[0] - vn * nn[0], vrel[1] - vn * nn[1], vrel[2] - vn * nn[2]};
-    const double vtm = std::sqrt(dot3(vt, vt));
-    double ft[3] = {0, 0, 0};
-    bool sticking = false;
-    if (opt_.fs > 0 || opt_.fd > 0) {
-      const double mu = opt_.fd + (opt_.fs - opt_.fd) * std::exp(-opt_.dc * vtm);
-      double Fy = mu * fn_total;
-      if (opt_.vc > 0) Fy = std::min(Fy, opt_.vc * quad_area(nodes, master_.segments[best]));
-      // Old tangential force rotated into the current tangent plane, length kept.
-      const double old_len = std::sqrt(dot3(S.ft, S.ft));
-      double fo[3];
-      const double fon = dot3(S.ft, nn);
-      for (int d = 0; d < 3; ++d) fo[d] = S.ft[d] - fon * nn[d];
-      const double lo = std::sqrt(dot3(fo, fo));
-      if (lo > 0)
-        for (double& c : fo) c *= old_len / lo;
-      for (int d = 0; d < 3; ++d) ft[d] = fo[d] - kk * vt[d] * dt;
-      const double lf = std::sqrt(dot3(ft, ft));
-      sticking = !(lf > Fy);
-      if (lf > Fy && lf > 0)
-        for (double& c : ft) c *= Fy / lf;
-      // Friction work on the relative tangential motion over this step (7.4).
-      double fsum[3];
-      for (int d = 0; d < 3; ++d) fsum[d] = 0.5 * (fo[d] + ft[d]);
-      w_fric -= dot3(fsum, vt) * dt;
-    }
-    for (int d = 0; d < 3; ++d) S.ft[d] = ft[d];
-    fn_all_ += fn_total;
-    if (sticking) fn_stick_ += fn_total;
-    slip_w_ += fn_total * vtm;
-    for (int d = 0; d < 3; ++d) {
-      fnsum_[d] += fn_total * nn[d];
-      ftsum_[d] += ft[d];
-      const double f = fn_total * nn[d] + ft[d];
-      fc_now_[d][sn] += f;
-      fsum_[d] += f;
-      for (int I = 0; I < 4; ++I) fc_now_[d][master_.segments[best][I]] -= P.N[I] * f;
-    }
+    respond(k, nodes, xs, hit, dt, sums);
   }
   // Work of the contact forces on the nodes (trapezoidal, 6.5); the contact energy is its negative.
   double w = 0.0;
@@ -508,10 +549,10 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
     }
   std::swap(fc_prev_, fc_now_);
   e_total_ -= w;
-  e_fric_ += w_fric;
+  e_fric_ += sums.w_fric;
   de.contact -= w;
-  active_ = active;
-  spring_dt_ = spring_dt;
+  active_ = sums.active;
+  spring_dt_ = sums.spring_dt;
 }
 
 }  // namespace calib::fe

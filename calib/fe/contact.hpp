@@ -38,6 +38,7 @@
 #include "calib/fe/shell.hpp"
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,42 @@ std::vector<double> solid_face_stiffness(const Nodes& nodes, const NodeSet& slav
                                          const QuadConnectivity& faces,
                                          const std::vector<double>& face_volume,
                                          double bulk_modulus);
+
+// The tangential force update of 7.3 for one slave in contact: the previous tangential force
+// ft_old rotated into the current tangent plane (unit normal nn) with its length kept, minus the
+// elastic trial k vt dt of the tangential spring (vt: relative tangential velocity), scaled back
+// onto the Coulomb limit fy when longer.
+struct FrictionUpdate {
+  double rotated[3];      // ft_old in the current tangent plane, |ft_old| long
+  double force[3];        // the new tangential force
+  bool sticking = false;  // the trial force stayed inside the cone (|f*| <= fy)
+  double work = 0.0;      // 1/2 (rotated + force) . vt dt: its work on the relative motion (7.4)
+};
+
+inline FrictionUpdate update_friction(const double ft_old[3], const double nn[3],
+                                      const double vt[3], double k, double dt, double fy) {
+  auto dot = [](const double* a, const double* b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
+  FrictionUpdate u;
+  const double old_len = std::sqrt(dot(ft_old, ft_old));
+  double* fo = u.rotated;
+  const double fon = dot(ft_old, nn);
+  for (int d = 0; d < 3; ++d) fo[d] = ft_old[d] - fon * nn[d];
+  const double lo = std::sqrt(dot(fo, fo));
+  if (lo > 0)
+    for (int d = 0; d < 3; ++d) fo[d] *= old_len / lo;
+  double* ft = u.force;
+  for (int d = 0; d < 3; ++d) ft[d] = fo[d] - k * vt[d] * dt;
+  const double lf = std::sqrt(dot(ft, ft));
+  u.sticking = !(lf > fy);
+  if (lf > fy && lf > 0)
+    for (int d = 0; d < 3; ++d) ft[d] *= fy / lf;
+  double fsum[3];
+  for (int d = 0; d < 3; ++d) fsum[d] = 0.5 * (fo[d] + ft[d]);
+  u.work = dot(fsum, vt) * dt;
+  return u;
+}
 
 class NodeToSurfaceContact final : public ForceSet {
  public:
@@ -139,6 +176,20 @@ class NodeToSurfaceContact final : public ForceSet {
   NodeSet touched_;         // slaves + master nodes
   std::array<std::vector<double>, 3> fc_prev_, fc_now_;
   void build_grid(const Nodes& nodes, double h, double pre, double skin);
+
+  // The stages of add_forces (contact.cpp).
+  struct Hit;
+  struct CycleSums;
+  struct Penalty {
+    double k, mstar;
+  };
+  void update_segments(const Nodes& nodes, double& h, double& reach);
+  bool grid_stale(const Nodes& nodes, double pre) const;
+  void candidates(const double x[3], const int*& first, const int*& last) const;
+  Hit find_segment(const Nodes& nodes, const double xs[3], double pre) const;
+  Penalty penalty(std::size_t k, int best, const double N[4], const Nodes& nodes) const;
+  void respond(std::size_t k, const Nodes& nodes, const double xs[3], const Hit& hit, double dt,
+               CycleSums& sums);
 
   // Search grid (rebuilt into these buffers when the skin is used up; see add_forces).
   std::vector<std::array<double, 6>> box_;     // per segment, current: min xyz, max xyz

@@ -52,24 +52,22 @@ void Model::initialize() {
   initialized_ = true;
 }
 
-double Model::step(double dt_cap) {
-  if (!initialized_) initialize();
+// 1. forces at x^n (sets also scan their stable step here); 2. dependent-node forces to their
+// masters, then the finiteness check of the net force.
+[[gnu::always_inline]] inline EnergyIncrement Model::evaluate_forces() {
   const std::size_t n = nodes_.size();
   auto& f = nodes_.f;
-
-  // 1. forces at x^n (sets also scan their stable step here).
   for (auto& comp : f) std::fill(comp.begin(), comp.end(), 0.0);
-  double dE_int = 0.0, dE_hg = 0.0, dE_ext = 0.0, dE_contact = 0.0;
+  EnergyIncrement cycle;
   for (std::size_t k = 0; k < sets_.size(); ++k) {
     EnergyIncrement de;
     sets_[k]->add_forces(nodes_, t_, dt_, de);
     energy_.internal_per_set[k] += de.internal;
-    dE_int += de.internal;
-    dE_hg += de.hourglass;
-    dE_ext += de.external;
-    dE_contact += de.contact;
+    cycle.internal += de.internal;
+    cycle.hourglass += de.hourglass;
+    cycle.external += de.external;
+    cycle.contact += de.contact;
   }
-  // 2. dependent-node forces to their masters.
   for (auto& c : constraints_) c->transfer_forces(nodes_);
   for (int d = 0; d < 3; ++d) f_last_[d] = f[d];
   for (std::size_t i = 0; i < n; ++i)
@@ -81,10 +79,14 @@ double Model::step(double dt_cap) {
         throw SimulationFailure(SimulationFailure::Kind::not_finite, "nodes",
                                 static_cast<std::int64_t>(i), t_, msg.str());
       }
+  return cycle;
+}
 
-  // 3. step and velocity update. The name of the controlling set / constraint is only built
-  // when a failure is reported: s->name() and stable_dt_detail() format strings (std::to_string)
-  // and cost more than the rest of the step for a one-element model.
+// 3. the stable step tssfac * min over sets and constraints (capped by dt_max), checked against
+// the limits. The name of the controlling set / constraint is only built when a failure is
+// reported: s->name() and stable_dt_detail() format strings (std::to_string) and cost more than
+// the rest of the step for a one-element model.
+[[gnu::always_inline]] inline double Model::stable_step() {
   double dt_new = opt_.dt_max;
   int who_set = -1, who_con = -1;
   for (std::size_t k = 0; k < sets_.size(); ++k) {
@@ -124,10 +126,14 @@ double Model::step(double dt_cap) {
         << " ms; controlled by " << w;
     throw SimulationFailure(SimulationFailure::Kind::time_step_too_small, w, -1, t_, msg.str());
   }
-  const double dt_stable = dt_new;
-  dt_new = std::min(dt_new, dt_cap);
-  const double dt_avg = nsteps_ == 0 ? dt_new : 0.5 * (dt_ + dt_new);  // v^(-1/2) = v^0 (6.1)
-  const double cd = opt_.mass_damping * dt_avg * 0.5;
+  return dt_new;
+}
+
+// 3. v^(n+1/2) = v^(n-1/2) + dt_avg f / m, with the implicit mass-proportional damping of
+// ModelOptions::mass_damping (cd = c dt_avg / 2) on the unconstrained DOFs.
+[[gnu::always_inline]] inline void Model::update_velocities(double dt_avg, double cd) {
+  const std::size_t n = nodes_.size();
+  const auto& f = nodes_.f;
   const double damp_a = 1.0 / (1.0 + cd), damp_b = (1.0 - cd);
   for (int d = 0; d < 3; ++d) {
     auto& v = nodes_.v[d];
@@ -143,20 +149,28 @@ double Model::step(double dt_cap) {
         v[i] += dt_avg * acc;
     }
   }
-  // 4. boundary conditions (with reactions), then constraints.
+}
+
+// 4. boundary conditions (with reactions), then constraints; their energy increments join the
+// cycle's.
+[[gnu::always_inline]] inline void Model::apply_constraints(double dt, double dt_avg,
+                                                            EnergyIncrement& cycle) {
   for (int d = 0; d < 3; ++d) std::fill(R_[d].begin(), R_[d].end(), 0.0);
-  bc_.apply(nodes_, t_ + 0.5 * dt_new, dt_avg, R_);
+  bc_.apply(nodes_, t_ + 0.5 * dt, dt_avg, R_);
   for (std::size_t k = 0; k < constraints_.size(); ++k) {
     EnergyIncrement de;
-    constraints_[k]->constrain_velocity(nodes_, t_, dt_new, de);
+    constraints_[k]->constrain_velocity(nodes_, t_, dt, de);
     energy_.contact_per_constraint[k] += de.contact + de.external;
-    dE_contact += de.contact;
-    dE_ext += de.external;
-    dE_hg += de.hourglass;
-    dE_int += de.internal;
+    cycle.contact += de.contact;
+    cycle.external += de.external;
+    cycle.hourglass += de.hourglass;
+    cycle.internal += de.internal;
   }
+}
 
-  // 5. energies at t^n: trapezoidal work over [t^(n-1), t^n] with du = v^(n-1/2) dt^(n-1/2).
+// 5. energies at t^n: trapezoidal work over [t^(n-1), t^n] with du = v^(n-1/2) dt^(n-1/2).
+[[gnu::always_inline]] inline void Model::book_energies(const EnergyIncrement& cycle, double cd) {
+  const std::size_t n = nodes_.size();
   double ek = 0.0, w_reac = 0.0, w_damp = 0.0;
   for (int d = 0; d < 3; ++d) {
     const auto& v = nodes_.v[d];
@@ -176,10 +190,10 @@ double Model::step(double dt_cap) {
     w_damp = 0.0;
   }
   energy_.kinetic = ek;
-  energy_.internal += dE_int;
-  energy_.hourglass += dE_hg;
-  energy_.contact += dE_contact;
-  energy_.external += dE_ext + w_reac;
+  energy_.internal += cycle.internal;
+  energy_.hourglass += cycle.hourglass;
+  energy_.contact += cycle.contact;
+  energy_.external += cycle.external + w_reac;
   energy_.damping += w_damp;
   energy_.scale =
       std::max({energy_.scale,
@@ -188,16 +202,33 @@ double Model::step(double dt_cap) {
                 std::abs(energy_.external)});
   std::swap(R_prev_, R_);
   std::swap(fd_prev_, fd_);
+}
 
-  check_state();
-
-  // 6. positions.
+// 6. x^(n+1) = x^n + dt v^(n+1/2), then the constraints' position corrections.
+[[gnu::always_inline]] inline void Model::advance_positions(double dt) {
+  const std::size_t n = nodes_.size();
   for (int d = 0; d < 3; ++d) {
     auto& x = nodes_.x[d];
     const auto& v = nodes_.v[d];
-    for (std::size_t i = 0; i < n; ++i) x[i] += v[i] * dt_new;
+    for (std::size_t i = 0; i < n; ++i) x[i] += v[i] * dt;
   }
   for (auto& c : constraints_) c->constrain_position(nodes_);
+}
+
+// One cycle: the stages above in order (the cycle at the top of model.hpp), inlined so that a
+// one-element model (the fit's homogeneous block) pays no call per stage.
+double Model::step(double dt_cap) {
+  if (!initialized_) initialize();
+  EnergyIncrement cycle = evaluate_forces();
+  const double dt_stable = stable_step();
+  const double dt_new = std::min(dt_stable, dt_cap);
+  const double dt_avg = nsteps_ == 0 ? dt_new : 0.5 * (dt_ + dt_new);  // v^(-1/2) = v^0 (6.1)
+  const double cd = opt_.mass_damping * dt_avg * 0.5;
+  update_velocities(dt_avg, cd);
+  apply_constraints(dt_new, dt_avg, cycle);
+  book_energies(cycle, cd);
+  check_state();
+  advance_positions(dt_new);
   t_ += dt_new;
   dt_ = dt_new;
   dt_smallest_ = nsteps_ == 0 ? dt_stable : std::min(dt_smallest_, dt_stable);

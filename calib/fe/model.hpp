@@ -140,6 +140,13 @@ class Model {
   std::array<double, 3> net_force(const NodeSet& nodes) const;
 
  private:
+  // The stages of step(), in its order (the cycle at the top of this file).
+  EnergyIncrement evaluate_forces();                                         // 1-2
+  double stable_step();                                                      // 3, checked
+  void update_velocities(double dt_avg, double cd);                          // 3
+  void apply_constraints(double dt, double dt_avg, EnergyIncrement& cycle);  // 4
+  void book_energies(const EnergyIncrement& cycle, double cd);               // 5
+  void advance_positions(double dt);                                         // 6
   void check_state() const;
 
   Nodes nodes_;

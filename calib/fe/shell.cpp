@@ -2,6 +2,7 @@
 
 #include "calib/fe/failure.hpp"
 #include "calib/fe/model.hpp"
+#include "calib/fe/shell_kernel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -114,39 +115,6 @@ void thickness_rule(ThicknessRule rule, int nip, std::array<double, 5>& z,
                               " for this rule (Gauss 1,2,3,5; Lobatto 3,5)");
 }
 
-// Local frame of 5.1: e3 from the diagonals, e1 along side 1-2 projected, e2 = e3 x e1.
-// Returns false for a degenerate element.
-struct Frame {
-  double e[3][3];  // rows e1, e2, e3
-};
-
-inline bool make_frame(const double x[4][3], Frame& F) {
-  double r31[3], r42[3], r21[3];
-  for (int d = 0; d < 3; ++d) {
-    r31[d] = x[2][d] - x[0][d];
-    r42[d] = x[3][d] - x[1][d];
-    r21[d] = x[1][d] - x[0][d];
-  }
-  double n[3] = {r31[1] * r42[2] - r31[2] * r42[1], r31[2] * r42[0] - r31[0] * r42[2],
-                 r31[0] * r42[1] - r31[1] * r42[0]};
-  const double ln = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  if (!(ln > 0)) return false;
-  for (double& c : n) c /= ln;
-  const double p = r21[0] * n[0] + r21[1] * n[1] + r21[2] * n[2];
-  double s[3] = {r21[0] - p * n[0], r21[1] - p * n[1], r21[2] - p * n[2]};
-  const double ls = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-  if (!(ls > 0)) return false;
-  for (double& c : s) c /= ls;
-  for (int d = 0; d < 3; ++d) {
-    F.e[0][d] = s[d];
-    F.e[2][d] = n[d];
-  }
-  F.e[1][0] = n[1] * s[2] - n[2] * s[1];
-  F.e[1][1] = n[2] * s[0] - n[0] * s[2];
-  F.e[1][2] = n[0] * s[1] - n[1] * s[0];
-  return true;
-}
-
 // Characteristic length of 6.3 (ISDO 0: area / longest side; 1: area / longest diagonal).
 inline double shell_length(const double x[4][3], double area, int isdo) {
   auto dist2 = [&](int a, int b) {
@@ -235,7 +203,7 @@ void ShellSet::scan_geometry(const Nodes& nodes) {
     double x[4][3];
     for (int I = 0; I < 4; ++I)
       for (int d = 0; d < 3; ++d) x[I][d] = nodes.x[d][quads_[e][I]];
-    Frame F;
+    ShellFrame F;
     if (!make_frame(x, F)) {
       std::ostringstream msg;
       msg << "shell set '" << name_ << "': degenerate element " << e;
@@ -318,224 +286,209 @@ std::array<double, 3> ShellSet::surface_strain(Index e, int side) const {
   return {comp(r1x, r2x, r1x, r2x), comp(r1y, r2y, r1y, r2y), 2.0 * comp(r1x, r2x, r1y, r2y)};
 }
 
+ShellSet::KernelConstants ShellSet::kernel_constants(double t) const {
+  const double th = opt_.thickness, E = mat_.E, nu = mat_.nu, G = E / (2.0 * (1.0 + nu)),
+               kappa = opt_.shear_factor;
+  KernelConstants C;
+  C.p = pressure_ ? pressure_(t) : 0.0;
+  C.kGt = kappa * G * th;
+  C.cB = opt_.hg_bending * E * th * th * th / 192.0;
+  C.cW = opt_.hg_transverse * kappa * G * th * th * th / 12.0;
+  C.cM = opt_.hg_membrane * E * th / 8.0;
+  C.nu_el = law_.poisson_ratio();
+  C.c0_el = law_.youngs_modulus() / (1.0 - C.nu_el * C.nu_el);
+  C.G_el = law_.shear_modulus();
+  return C;
+}
+
+// Through-thickness integration (5.3) and resultants (5.4): N = sum sigma w t/2,
+// M = sum z sigma w t/2 (M conjugate to kappa: power = A (N.d_m + M.kappa + Q.gamma)).
+// Elastic points (most of the plate, most of the time) are done here: the trial stress and
+// yield test are PiecewiseLinearJ2::update_plane_stress's own expressions (same result to
+// the bit), with sigma_y(eps_p) cached per point (sy_, it changes only on a plastic step)
+// instead of a table search, a call and a zero-initialised result with a 3x3 tangent per
+// point; plastic points go through the law's return map.
+[[gnu::always_inline]] inline void ShellSet::integrate_thickness(std::size_t e, const ShellRates& r,
+                                                                 double dt,
+                                                                 const KernelConstants& C,
+                                                                 double N[3], double M[3]) {
+  const double th = opt_.thickness;
+  for (int g = 0; g < nip_; ++g) {
+    const std::size_t k = e * nip_ + g;
+    const double z = 0.5 * th * zeta_[g], wt = 0.5 * th * weight_[g];
+    const double de0 = (r.dxx + z * r.kxx) * dt, de1 = (r.dyy + z * r.kyy) * dt,
+                 de2 = (r.gxy + z * r.kxy) * dt;
+    const double t0 = s11_[k] + C.c0_el * (de0 + C.nu_el * de1),
+                 t1 = s22_[k] + C.c0_el * (C.nu_el * de0 + de1), t2 = s12_[k] + C.G_el * de2;
+    const double sum_tr = t0 + t1, dif_tr = t1 - t0, sy = sy_[k];
+    const double a_tr = sum_tr * sum_tr / 6.0, b_tr = 0.5 * dif_tr * dif_tr + 2.0 * t2 * t2;
+    double sig[3] = {t0, t1, t2};
+    if (!(0.5 * (a_tr + b_tr) - sy * sy / 3.0 <= 0.0)) {
+      const models::PlaneStressState st{models::Vec3<double>(s11_[k], s22_[k], s12_[k]), ep_[k]};
+      const auto res = law_.update_plane_stress(st, models::Vec3<double>(de0, de1, de2), false);
+      for (int c = 0; c < 3; ++c) sig[c] = res.stress[c];
+      ep_[k] = res.eps_p;
+      sy_[k] = law_.yield_stress(res.eps_p);
+    }
+    s11_[k] = sig[0];
+    s22_[k] = sig[1];
+    s12_[k] = sig[2];
+    for (int c = 0; c < 3; ++c) {
+      N[c] += wt * sig[c];
+      M[c] += wt * z * sig[c];
+    }
+  }
+}
+
+// Hourglass control (5.5): gamma projection [FB81 eq. 72], stiffness form; the hourglass
+// stresses of element e advanced by dt and their forces added to fl, ml.
+[[gnu::always_inline]] inline void ShellSet::hourglass_forces(std::size_t e, const ShellElement& el,
+                                                              const KernelConstants& KC, double dt,
+                                                              double fl[4][3], double ml[4][3],
+                                                              double& hg_work) {
+  const double A = el.A, th = opt_.thickness, kappa = opt_.shear_factor;
+  const double(*vl)[3] = el.vl;
+  const double(*wl)[3] = el.wl;
+  double gam[4], BB;
+  hourglass_shape(el.xl, el.yl, el.B1, el.B2, gam, BB);
+  double qd[5] = {0, 0, 0, 0, 0};
+  for (int I = 0; I < 4; ++I) {
+    qd[0] += gam[I] * wl[I][0];
+    qd[1] += gam[I] * wl[I][1];
+    qd[2] += gam[I] * vl[I][2];
+    qd[3] += gam[I] * vl[I][0];
+    qd[4] += gam[I] * vl[I][1];
+  }
+  const double chiang = opt_.chiang_bending ? 1.0 + 2.0 * kappa * A / (3.0 * th * th) : 1.0;
+  const double C[5] = {KC.cB * A * BB * chiang, KC.cB * A * BB * chiang, KC.cW * BB, KC.cM * A * BB,
+                       KC.cM * A * BB};
+  double Qh[5];
+  for (int c = 0; c < 5; ++c) {
+    const double old = hg_[c][e];
+    Qh[c] = old + dt * C[c] * qd[c];
+    hg_[c][e] = Qh[c];
+    hg_work += 0.5 * (old + Qh[c]) * qd[c] * dt;
+  }
+  for (int I = 0; I < 4; ++I) {
+    ml[I][0] += gam[I] * Qh[0];
+    ml[I][1] += gam[I] * Qh[1];
+    fl[I][2] += gam[I] * Qh[2];
+    fl[I][0] += gam[I] * Qh[3];
+    fl[I][1] += gam[I] * Qh[4];
+  }
+}
+
+// Drilling stabilisation (see ShellOptions::drill): relative drilling rate w3_I - Omega.
+[[gnu::always_inline]] inline void ShellSet::drilling_forces(std::size_t e, const ShellElement& el,
+                                                             double dt, double fl[4][3],
+                                                             double ml[4][3], double& hg_work) {
+  const double* B1 = el.B1;
+  const double* B2 = el.B2;
+  const double(*vl)[3] = el.vl;
+  const double(*wl)[3] = el.wl;
+  double Om = 0.0;
+  for (int I = 0; I < 4; ++I) Om += 0.5 * (B1[I] * vl[I][1] - B2[I] * vl[I][0]);
+  double msum = 0.0;
+  for (int I = 0; I < 4; ++I) {
+    const double rate = wl[I][2] - Om, old = hg_[5 + I][e];
+    const double mz = old + dt * kdrill_[e] * rate;
+    hg_[5 + I][e] = mz;
+    hg_work += 0.5 * (old + mz) * rate * dt;
+    ml[I][2] += mz;
+    msum += mz;
+  }
+  // Power sum_I m_I (w3_I - Omega): the -msum Omega part acts on the translations.
+  for (int I = 0; I < 4; ++I) {
+    fl[I][0] += 0.5 * msum * B2[I];
+    fl[I][1] -= 0.5 * msum * B1[I];
+  }
+}
+
+// Element e at x^n with v^(n-1/2), w^(n-1/2): its stages in order, results into fe_, R_, area_,
+// dt_e_. Returns false (nothing updated) for a degenerate or inverted element. C by value: a
+// local copy the compiler knows no store in the loop can touch, so it keeps the constants in
+// registers and compiles the loop as with plain locals (a reference reloads them after every
+// store to a double array, and the schedule, and with it the FMA contractions, changes).
+[[gnu::always_inline]] inline bool ShellSet::element_forces(std::size_t e, const Nodes& nodes,
+                                                            double dt, const KernelConstants C,
+                                                            double& hg_work, double& warp,
+                                                            int& warped) {
+  const Quad& q = quads_[e];
+  const auto& W = rot_->w;
+  double x[4][3], v[4][3], w[4][3];
+  for (int I = 0; I < 4; ++I)
+    for (int d = 0; d < 3; ++d) {
+      x[I][d] = nodes.x[d][q[I]];
+      v[I][d] = nodes.v[d][q[I]];
+      w[I][d] = W[d][q[I]];
+    }
+  ShellFrame F;
+  if (!make_frame(x, F)) return false;
+  double xl[4], yl[4], zl[4], vl[4][3], wl[4][3];
+  to_local(x, v, w, F, xl, yl, zl, vl, wl);
+  double A, B1[4], B2[4];
+  if (!shape_gradients(xl, yl, A, B1, B2)) return false;
+  const ShellRates r = shell_rates(B1, B2, vl, wl);
+  const ShellElement el{A, xl, yl, B1, B2, vl, wl};
+
+  // Transverse shear: elastic, constant through the thickness, resultant Q = kappa G t gamma
+  // (kappa applied once, to the resultant).
+  qx_[e] += C.kGt * r.gxz * dt;
+  qy_[e] += C.kGt * r.gyz * dt;
+  strain_[0][e] += r.dxx * dt;
+  strain_[1][e] += r.dyy * dt;
+  strain_[2][e] += r.gxy * dt;
+  strain_[3][e] += r.kxx * dt;
+  strain_[4][e] += r.kyy * dt;
+  strain_[5][e] += r.kxy * dt;
+  double N[3] = {0, 0, 0}, M[3] = {0, 0, 0};
+  integrate_thickness(e, r, dt, C, N, M);
+  double fl[4][3], ml[4][3];
+  resultant_forces(A, B1, B2, N, M, qx_[e], qy_[e], fl, ml);
+  hourglass_forces(e, el, C, dt, fl, ml, hg_work);
+  if (kdrill_[e] > 0) drilling_forces(e, el, dt, fl, ml, hg_work);
+
+  // Back to global: f = R^T f_local. Pressure p A/4 along e3.
+  const auto& R = F.e;
+  double* out = &fe_[e * 36];
+  for (int I = 0; I < 4; ++I) {
+    for (int d = 0; d < 3; ++d) {
+      out[9 * I + d] = R[0][d] * fl[I][0] + R[1][d] * fl[I][1] + R[2][d] * fl[I][2];
+      out[9 * I + 3 + d] = R[0][d] * ml[I][0] + R[1][d] * ml[I][1] + R[2][d] * ml[I][2];
+      out[9 * I + 6 + d] = 0.25 * C.p * A * R[2][d];
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+    for (int d = 0; d < 3; ++d) R_[3 * a + d][e] = R[a][d];
+  area_[e] = A;
+  dt_e_[e] = shell_length(x, A, opt_.isdo) / c_ * rot_ratio_[e];
+  const double wmax =
+      std::max({std::abs(zl[0]), std::abs(zl[1]), std::abs(zl[2]), std::abs(zl[3])}) / std::sqrt(A);
+  warp = std::max(warp, wmax);
+  if (wmax > opt_.warp_tolerance) ++warped;
+  return true;
+}
+
 // The kernel (docs/theory.md 5.1-5.5). One pass over elements writes each element's local
 // results into fe_ (no scatter conflicts, so the loop is OpenMP-parallel), a second pass
 // scatters them to the nodes.
 void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) {
   const std::size_t ne = quads_.size();
-  const double th = opt_.thickness, E = mat_.E, nu = mat_.nu, G = E / (2.0 * (1.0 + nu)),
-               kappa = opt_.shear_factor;
-  const double p = pressure_ ? pressure_(t) : 0.0;
-  const double kGt = kappa * G * th;
-  const double cB = opt_.hg_bending * E * th * th * th / 192.0,
-               cW = opt_.hg_transverse * kappa * G * th * th * th / 12.0,
-               cM = opt_.hg_membrane * E * th / 8.0;
-  const double h[4] = {1.0, -1.0, 1.0, -1.0};
-  const double nu_el = law_.poisson_ratio(), c0_el = law_.youngs_modulus() / (1.0 - nu_el * nu_el),
-               G_el = law_.shear_modulus();
-  const auto& W = rot_->w;
-  double dtmin = 1e300, hg_work = 0.0, warp = 0.0;
-  Index who = -1;
+  const KernelConstants C = kernel_constants(t);
+  double hg_work = 0.0, warp = 0.0;
   int warped = 0;
   bool bad = false;
   Index bad_e = -1;
 
 #pragma omp parallel for schedule(static) reduction(+ : hg_work, warped) reduction(max : warp) if (ne > 4000)
   for (std::size_t e = 0; e < ne; ++e) {
-    const Quad& q = quads_[e];
-    double x[4][3], v[4][3], w[4][3];
-    for (int I = 0; I < 4; ++I)
-      for (int d = 0; d < 3; ++d) {
-        x[I][d] = nodes.x[d][q[I]];
-        v[I][d] = nodes.v[d][q[I]];
-        w[I][d] = W[d][q[I]];
-      }
-    Frame F;
-    if (!make_frame(x, F)) {
+    if (!element_forces(e, nodes, dt, C, hg_work, warp, warped)) {
 #pragma omp critical
       {
         bad = true;
         bad_e = static_cast<Index>(e);
       }
-      continue;
     }
-    const auto& R = F.e;
-    double xc[3] = {0, 0, 0};
-    for (int I = 0; I < 4; ++I)
-      for (int d = 0; d < 3; ++d) xc[d] += 0.25 * x[I][d];
-    double xl[4], yl[4], zl[4], vl[4][3], wl[4][3];
-    for (int I = 0; I < 4; ++I) {
-      const double r[3] = {x[I][0] - xc[0], x[I][1] - xc[1], x[I][2] - xc[2]};
-      xl[I] = R[0][0] * r[0] + R[0][1] * r[1] + R[0][2] * r[2];
-      yl[I] = R[1][0] * r[0] + R[1][1] * r[1] + R[1][2] * r[2];
-      zl[I] = R[2][0] * r[0] + R[2][1] * r[1] + R[2][2] * r[2];
-      for (int a = 0; a < 3; ++a)
-        vl[I][a] = R[a][0] * v[I][0] + R[a][1] * v[I][1] + R[a][2] * v[I][2];
-      for (int a = 0; a < 3; ++a)
-        wl[I][a] = R[a][0] * w[I][0] + R[a][1] * w[I][1] + R[a][2] * w[I][2];
-    }
-    const double A2 = (xl[2] - xl[0]) * (yl[3] - yl[1]) - (xl[3] - xl[1]) * (yl[2] - yl[0]);
-    if (!(A2 > 0)) {
-#pragma omp critical
-      {
-        bad = true;
-        bad_e = static_cast<Index>(e);
-      }
-      continue;
-    }
-    const double A = 0.5 * A2, inv2A = 1.0 / A2;
-    // B1I = dN_I/dx, B2I = dN_I/dy at the centre (5.2).
-    const double B1[4] = {(yl[1] - yl[3]) * inv2A, (yl[2] - yl[0]) * inv2A, (yl[3] - yl[1]) * inv2A,
-                          (yl[0] - yl[2]) * inv2A};
-    const double B2[4] = {(xl[3] - xl[1]) * inv2A, (xl[0] - xl[2]) * inv2A, (xl[1] - xl[3]) * inv2A,
-                          (xl[2] - xl[0]) * inv2A};
-
-    // Membrane rates, curvature rates (d(z) = d_m + z kappa), transverse shear rates (5.2).
-    double dxx = 0, dyy = 0, gxy = 0, kxx = 0, kyy = 0, kxy = 0, gxz = 0, gyz = 0, swx = 0, swy = 0;
-    for (int I = 0; I < 4; ++I) {
-      dxx += B1[I] * vl[I][0];
-      dyy += B2[I] * vl[I][1];
-      gxy += B2[I] * vl[I][0] + B1[I] * vl[I][1];
-      kxx += B1[I] * wl[I][1];
-      kyy -= B2[I] * wl[I][0];
-      kxy += B2[I] * wl[I][1] - B1[I] * wl[I][0];
-      gxz += B1[I] * vl[I][2];
-      gyz += B2[I] * vl[I][2];
-      swx += wl[I][0];
-      swy += wl[I][1];
-    }
-    gxz += 0.25 * swy;
-    gyz -= 0.25 * swx;
-
-    // Transverse shear: elastic, constant through the thickness, resultant Q = kappa G t gamma
-    // (kappa applied once, to the resultant).
-    qx_[e] += kGt * gxz * dt;
-    qy_[e] += kGt * gyz * dt;
-    strain_[0][e] += dxx * dt;
-    strain_[1][e] += dyy * dt;
-    strain_[2][e] += gxy * dt;
-    strain_[3][e] += kxx * dt;
-    strain_[4][e] += kyy * dt;
-    strain_[5][e] += kxy * dt;
-
-    // Through-thickness integration (5.3) and resultants (5.4): N = sum sigma w t/2,
-    // M = sum z sigma w t/2 (M conjugate to kappa: power = A (N.d_m + M.kappa + Q.gamma)).
-    // Elastic points (most of the plate, most of the time) are done here: the trial stress and
-    // yield test are PiecewiseLinearJ2::update_plane_stress's own expressions (same result to
-    // the bit), with sigma_y(eps_p) cached per point (sy_, it changes only on a plastic step)
-    // instead of a table search, a call and a zero-initialised result with a 3x3 tangent per
-    // point; plastic points go through the law's return map.
-    double N[3] = {0, 0, 0}, M[3] = {0, 0, 0};
-    for (int g = 0; g < nip_; ++g) {
-      const std::size_t k = e * nip_ + g;
-      const double z = 0.5 * th * zeta_[g], wt = 0.5 * th * weight_[g];
-      const double de0 = (dxx + z * kxx) * dt, de1 = (dyy + z * kyy) * dt,
-                   de2 = (gxy + z * kxy) * dt;
-      const double t0 = s11_[k] + c0_el * (de0 + nu_el * de1),
-                   t1 = s22_[k] + c0_el * (nu_el * de0 + de1), t2 = s12_[k] + G_el * de2;
-      const double sum_tr = t0 + t1, dif_tr = t1 - t0, sy = sy_[k];
-      const double a_tr = sum_tr * sum_tr / 6.0, b_tr = 0.5 * dif_tr * dif_tr + 2.0 * t2 * t2;
-      double sig[3] = {t0, t1, t2};
-      if (!(0.5 * (a_tr + b_tr) - sy * sy / 3.0 <= 0.0)) {
-        const models::PlaneStressState st{models::Vec3<double>(s11_[k], s22_[k], s12_[k]), ep_[k]};
-        const auto r = law_.update_plane_stress(st, models::Vec3<double>(de0, de1, de2), false);
-        for (int c = 0; c < 3; ++c) sig[c] = r.stress[c];
-        ep_[k] = r.eps_p;
-        sy_[k] = law_.yield_stress(r.eps_p);
-      }
-      s11_[k] = sig[0];
-      s22_[k] = sig[1];
-      s12_[k] = sig[2];
-      for (int c = 0; c < 3; ++c) {
-        N[c] += wt * sig[c];
-        M[c] += wt * z * sig[c];
-      }
-    }
-    const double Qx = qx_[e], Qy = qy_[e];
-    // Internal nodal forces/moments in the local frame: transpose of the rate operator.
-    double fl[4][3], ml[4][3];
-    for (int I = 0; I < 4; ++I) {
-      fl[I][0] = A * (B1[I] * N[0] + B2[I] * N[2]);
-      fl[I][1] = A * (B2[I] * N[1] + B1[I] * N[2]);
-      fl[I][2] = A * (B1[I] * Qx + B2[I] * Qy);
-      ml[I][0] = A * (-B2[I] * M[1] - B1[I] * M[2] - 0.25 * Qy);
-      ml[I][1] = A * (B1[I] * M[0] + B2[I] * M[2] + 0.25 * Qx);
-      ml[I][2] = 0.0;
-    }
-
-    // Hourglass control (5.5): gamma projection [FB81 eq. 72], stiffness form.
-    double hx = 0, hy = 0, BB = 0;
-    for (int I = 0; I < 4; ++I) {
-      hx += h[I] * xl[I];
-      hy += h[I] * yl[I];
-      BB += B1[I] * B1[I] + B2[I] * B2[I];
-    }
-    double gam[4];
-    for (int I = 0; I < 4; ++I) gam[I] = 0.25 * (h[I] - hx * B1[I] - hy * B2[I]);
-    double qd[5] = {0, 0, 0, 0, 0};
-    for (int I = 0; I < 4; ++I) {
-      qd[0] += gam[I] * wl[I][0];
-      qd[1] += gam[I] * wl[I][1];
-      qd[2] += gam[I] * vl[I][2];
-      qd[3] += gam[I] * vl[I][0];
-      qd[4] += gam[I] * vl[I][1];
-    }
-    const double chiang = opt_.chiang_bending ? 1.0 + 2.0 * kappa * A / (3.0 * th * th) : 1.0;
-    const double C[5] = {cB * A * BB * chiang, cB * A * BB * chiang, cW * BB, cM * A * BB,
-                         cM * A * BB};
-    double Qh[5];
-    for (int c = 0; c < 5; ++c) {
-      const double old = hg_[c][e];
-      Qh[c] = old + dt * C[c] * qd[c];
-      hg_[c][e] = Qh[c];
-      hg_work += 0.5 * (old + Qh[c]) * qd[c] * dt;
-    }
-    for (int I = 0; I < 4; ++I) {
-      ml[I][0] += gam[I] * Qh[0];
-      ml[I][1] += gam[I] * Qh[1];
-      fl[I][2] += gam[I] * Qh[2];
-      fl[I][0] += gam[I] * Qh[3];
-      fl[I][1] += gam[I] * Qh[4];
-    }
-
-    // Drilling stabilisation (see ShellOptions::drill): relative drilling rate w3_I - Omega.
-    if (kdrill_[e] > 0) {
-      double Om = 0.0;
-      for (int I = 0; I < 4; ++I) Om += 0.5 * (B1[I] * vl[I][1] - B2[I] * vl[I][0]);
-      double msum = 0.0;
-      for (int I = 0; I < 4; ++I) {
-        const double rate = wl[I][2] - Om, old = hg_[5 + I][e];
-        const double mz = old + dt * kdrill_[e] * rate;
-        hg_[5 + I][e] = mz;
-        hg_work += 0.5 * (old + mz) * rate * dt;
-        ml[I][2] += mz;
-        msum += mz;
-      }
-      // Power sum_I m_I (w3_I - Omega): the -msum Omega part acts on the translations.
-      for (int I = 0; I < 4; ++I) {
-        fl[I][0] += 0.5 * msum * B2[I];
-        fl[I][1] -= 0.5 * msum * B1[I];
-      }
-    }
-
-    // Back to global: f = R^T f_local. Pressure p A/4 along e3.
-    double* out = &fe_[e * 36];
-    for (int I = 0; I < 4; ++I) {
-      for (int d = 0; d < 3; ++d) {
-        out[9 * I + d] = R[0][d] * fl[I][0] + R[1][d] * fl[I][1] + R[2][d] * fl[I][2];
-        out[9 * I + 3 + d] = R[0][d] * ml[I][0] + R[1][d] * ml[I][1] + R[2][d] * ml[I][2];
-        out[9 * I + 6 + d] = 0.25 * p * A * R[2][d];
-      }
-    }
-    for (int a = 0; a < 3; ++a)
-      for (int d = 0; d < 3; ++d) R_[3 * a + d][e] = R[a][d];
-    area_[e] = A;
-    dt_e_[e] = shell_length(x, A, opt_.isdo) / c_ * rot_ratio_[e];
-    const double wmax =
-        std::max({std::abs(zl[0]), std::abs(zl[1]), std::abs(zl[2]), std::abs(zl[3])}) /
-        std::sqrt(A);
-    warp = std::max(warp, wmax);
-    if (wmax > opt_.warp_tolerance) ++warped;
   }
   if (bad) {
     std::ostringstream msg;
@@ -543,6 +496,8 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
         << " degenerate or inverted at t = " << t << " ms";
     throw SimulationFailure(SimulationFailure::Kind::negative_jacobian, name_, bad_e, t, msg.str());
   }
+  double dtmin = 1e300;
+  Index who = -1;
   for (std::size_t e = 0; e < ne; ++e)
     if (dt_e_[e] < dtmin) {
       dtmin = dt_e_[e];
@@ -552,8 +507,13 @@ void ShellSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de
   dt_elem_ = who;
   n_warped_ = warped;
   max_warp_ = std::max(max_warp_, warp);
+  scatter(nodes, dt, hg_work, de);
+}
 
-  // Scatter, then the trapezoidal work sums of 6.5 over the set's nodes.
+// Scatter of fe_ to the set's nodes, then the trapezoidal work sums of 6.5 over them.
+void ShellSet::scatter(Nodes& nodes, double dt, double hg_work, EnergyIncrement& de) {
+  const std::size_t ne = quads_.size();
+  const auto& W = rot_->w;
   for (Index i : touched_) {
     for (auto& a : f_now_) a[i] = 0.0;
     for (auto& a : fx_now_) a[i] = 0.0;

@@ -29,8 +29,8 @@
 //     rotational kinetic energy for per-part reports (Fig. 16 of [KM07]: add it to plate KE).
 //     Initial angular velocities are allowed; their kinetic energy is then not in
 //     energies().initial, only its change is booked (the balance still closes).
-//   The clean alternative (for the lead): rotational DOFs in Nodes/Model, see the final note of
-//   the room (Nodes::w, Nodes::mom, Nodes::inertia, rotational BC masks, kinetic incl. rotary).
+//   Rotational DOFs in Nodes/Model (Nodes::w, Nodes::mom, Nodes::inertia, rotational BC masks,
+//   a kinetic energy with the rotary part) would make this bookkeeping unnecessary.
 //
 // Example (clamped square plate, 1.6 mm 2024 aluminium):
 //   Model model;
@@ -54,6 +54,7 @@
 namespace calib::fe {
 
 class Model;
+struct ShellRates;
 
 using Quad = std::array<Index, 4>;  // counter-clockwise seen from the +normal side
 using QuadConnectivity = std::vector<Quad>;
@@ -218,6 +219,28 @@ class ShellSet final : public ForceSet {
   double c_ = 0.0;  // plate wave speed sqrt(E / (rho (1 - nu^2)))
 
   void scan_geometry(const Nodes& nodes);
+
+  // The stages of add_forces with element history (shell.cpp; the others in shell_kernel.hpp).
+  struct KernelConstants {
+    double p, kGt, cB, cW, cM;  // pressure, shear resultant and hourglass stiffness factors
+    double nu_el, c0_el, G_el;  // elastic plane-stress constants of the law
+  };
+  // The element in its frame as pointers to element_forces' local arrays (shell_kernel.hpp).
+  struct ShellElement {
+    double A;
+    const double *xl, *yl, *B1, *B2;
+    const double (*vl)[3], (*wl)[3];
+  };
+  KernelConstants kernel_constants(double t) const;
+  bool element_forces(std::size_t e, const Nodes& nodes, double dt, KernelConstants C,
+                      double& hg_work, double& warp, int& warped);
+  void integrate_thickness(std::size_t e, const ShellRates& r, double dt, const KernelConstants& C,
+                           double N[3], double M[3]);
+  void hourglass_forces(std::size_t e, const ShellElement& el, const KernelConstants& C, double dt,
+                        double fl[4][3], double ml[4][3], double& hg_work);
+  void drilling_forces(std::size_t e, const ShellElement& el, double dt, double fl[4][3],
+                       double ml[4][3], double& hg_work);
+  void scatter(Nodes& nodes, double dt, double hg_work, EnergyIncrement& de);
 };
 
 // ----- rotational integrator ----------------------------------------------------------------

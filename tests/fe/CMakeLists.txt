@@ -28,6 +28,7 @@ add_executable(fe_shell_tests
   contact_friction_test.cpp
   shell_cantilever_test.cpp
   shell_energy_test.cpp
+  shell_kernel_test.cpp
   shell_membrane_test.cpp
   shell_plate_test.cpp)
 target_link_libraries(fe_shell_tests PRIVATE calib_fe calib_catch_main)

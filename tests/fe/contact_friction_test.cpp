@@ -5,6 +5,10 @@
 //   2. A node dropped on the 1.6 mm [KM07] plate at 135 m/s x sin 30 deg = 67.5 m/s: with the
 //      master (plate) penalty the penetration stays below 5 % of the thickness; it rebounds and
 //      it rebounds no faster than it came (TSSFAC 0.45, [KM07]'s halved step).
+//   3. update_friction (7.3) in closed form: inside the cone the spring sticks (f = -k vt dt);
+//      outside it slides on the cone (|f| = mu f_n, opposite to vt); the previous force is
+//      rotated into the new tangent plane with its length kept; the work is the trapezoidal
+//      1/2 (f_old + f_new) . vt dt.
 #include "calib/fe/contact.hpp"
 #include "calib/fe/model.hpp"
 #include "calib/fe/shell.hpp"
@@ -246,4 +250,34 @@ TEST_CASE(
   const auto outside = drop(-0.5);
   CHECK(outside.gaps == 0);
   CHECK(outside.vz == Approx(-v));  // fell past the free border untouched
+}
+
+TEST_CASE("friction update: stick inside the cone, slide on it, old force rotated",
+          "[contact][friction]") {
+  // Exact binary fractions except 0.1: 1e-15 relative covers the round-off of a few products.
+  const double nn[3] = {0, 0, 1}, vt[3] = {1, 0, 0}, none[3] = {0, 0, 0};
+  const double k = 2.0, dt = 0.1;
+  const FrictionUpdate stick = update_friction(none, nn, vt, k, dt, 1.0);
+  CHECK(stick.sticking);
+  CHECK(stick.force[0] == Approx(-0.2).epsilon(1e-15));
+  CHECK(stick.force[1] == 0.0);
+  CHECK(stick.force[2] == 0.0);
+  CHECK(stick.work == Approx(0.5 * -0.2 * 1.0 * dt).epsilon(1e-15));
+
+  const FrictionUpdate slip = update_friction(none, nn, vt, k, dt, 0.05);
+  CHECK_FALSE(slip.sticking);
+  CHECK(slip.force[0] == Approx(-0.05).epsilon(1e-15));
+  CHECK(slip.work == Approx(0.5 * -0.05 * 1.0 * dt).epsilon(1e-15));
+
+  // |ft_old| = 0.5 with a normal part 0.4: rotated onto e_x, length 0.5; capped at 0.25.
+  const double old[3] = {0.3, 0.0, 0.4};
+  const FrictionUpdate turned = update_friction(old, nn, none, k, dt, 1.0);
+  CHECK(turned.sticking);
+  CHECK(turned.rotated[0] == Approx(0.5).epsilon(1e-15));
+  CHECK(turned.rotated[2] == Approx(0.0).margin(1e-16));
+  CHECK(turned.force[0] == Approx(0.5).epsilon(1e-15));
+  const FrictionUpdate capped = update_friction(old, nn, none, k, dt, 0.25);
+  CHECK_FALSE(capped.sticking);
+  CHECK(capped.force[0] == Approx(0.25).epsilon(1e-15));
+  CHECK(capped.work == 0.0);  // no relative motion
 }

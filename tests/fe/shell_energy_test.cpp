@@ -97,7 +97,7 @@ TEST_CASE("shell kernel cost per element-cycle", "[shell][bench]") {
   const double us = 1e6 * s / (reps * static_cast<double>(sh.set.size()));
   std::cout << "shell kernel: " << us
             << " us per element-cycle (1600 elements, 5 points, elastic)\n";
-  // A timing is printed, not asserted (ctest label bench, tests/fe/shell.cmake). What is
+  // A timing is printed, not asserted (ctest label bench, tests/fe/CMakeLists.txt). What is
   // asserted is what the timed calls must have computed: internal forces of a free plate are
   // self-equilibrated, so each translational component sums to zero over the nodes (to the
   // round-off of the 200 accumulated cycles). The velocity field is transverse, so the forces
