@@ -14,8 +14,14 @@ add_library(calib_fe STATIC
   shell.cpp
   contact.cpp)
 target_include_directories(calib_fe PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(calib_fe PUBLIC calib_models OpenMP::OpenMP_CXX)
+# calib_io for its atomic file writer (vtu.cpp): io sits beside fe, one floor above models.
+target_link_libraries(calib_fe PUBLIC calib_models calib_io OpenMP::OpenMP_CXX)
 # The hex kernel is compute-bound and vectorised across elements (hex8.cpp); -O3 even in
 # RelWithDebInfo. No -ffast-math: the failure checks rely on NaN semantics; -fno-math-errno
 # only drops errno writes so that sqrt vectorises inside the element loops.
 target_compile_options(calib_fe PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno)
+
+# Eigen is the heavy header of this room: precompiled once for it.
+if(CALIB_PCH)
+  target_precompile_headers(calib_fe PRIVATE <Eigen/Dense>)
+endif()

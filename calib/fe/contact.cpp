@@ -368,9 +368,9 @@ bool NodeToSurfaceContact::grid_stale(const Nodes& nodes, double pre) const {
       // bent under the impact, or a slave row exactly over a node row) projects just outside
       // both, by about dist tan(kink / 2); found by neither it gets no force and its side is
       // reset, and it sinks (section 8 case: a slave over the panel's Y = 0 node row, missed for
-      // 28 cycles by < 0.0006 in eta, found again 0.76 mm = 38 % of t deep; specimens/
-      // plate_impact.md). Remember the candidate that overshoots the least, if only across
-      // interior edges.
+      // 28 cycles by < 0.0006 in eta, found again 0.76 mm = 38 % of t deep;
+      // docs/validation-plate-impact.md). Remember the candidate that overshoots the least, if only
+      // across interior edges.
       const double ex = std::max(std::abs(P.xi), std::abs(P.eta)) - 1.0;
       const std::size_t e0 = 4 * static_cast<std::size_t>(s);
       const bool across_interior =
