@@ -1,7 +1,11 @@
 # calib/fit: parameters, residuals and fits. The direct (closed-form) curve fits (curve_fit.cpp)
 # and the FE-specimen calibration framework (issue 4/7).
 add_library(calib_fit STATIC curve_fit.cpp
-  parameters.cpp definition.cpp registry.cpp calibrate.cpp report.cpp plot.cpp svg.cpp png.cpp)
+  parameters.cpp definition.cpp registry.cpp report.cpp plot.cpp svg.cpp png.cpp
+  # the calibration loop (calibrate.hpp), one concept per file
+  calibrate.cpp prepare_stages.cpp evaluator.cpp local_fit.cpp global_start.cpp
+  latin_hypercube.cpp student_t.cpp identifiability.cpp quasi_static_guard.cpp
+  stage_statistics.cpp checkpoint.cpp result_json.cpp)
 target_include_directories(calib_fit PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(calib_fit PUBLIC calib_models Ceres::ceres calib_specimens calib_io NLopt::nlopt
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -14,6 +14,12 @@
 // makes its cost function return false: Ceres rejects the step and shrinks the trust region;
 // the result counts these points (failed_points).
 //
+// The loop's pieces, one file each: prepare_stages.cpp (input to PreparedExperiment),
+// evaluator.hpp (simulation cache, finite differences), experiment_cost.hpp (the Ceres blocks),
+// local_fit.hpp (Levenberg-Marquardt), global_start.hpp (multistart / NLopt), latin_hypercube.hpp,
+// quasi_static_guard.hpp, stage_statistics.hpp, identifiability.hpp, student_t.hpp,
+// checkpoint.hpp, result_json.cpp, and calibrate.cpp (run_fit's stages).
+//
 // Example:
 //   auto def = calib::fit::load_definition("fits/table1.json");
 //   auto res = calib::fit::run_fit(def, calib::fit::default_registry(), {});
@@ -21,6 +27,7 @@
 #pragma once
 
 #include "calib/fit/definition.hpp"
+#include "calib/fit/identifiability.hpp"
 #include "calib/fit/parameters.hpp"
 #include "calib/fit/registry.hpp"
 #include "calib/fit/simulation_pool.hpp"
@@ -98,18 +105,6 @@ struct ExperimentFit {
   double weighted_rms = 0.0;
 };
 
-struct Identifiability {
-  std::vector<std::string> names;       // free parameters
-  std::vector<double> singular_values;  // of J in log-scaled parameters (d r / d ln p), descending
-  std::vector<double> relative_singular;             // / the largest
-  std::vector<std::vector<double>> null_directions;  // right singular vectors of flagged values
-  Eigen::MatrixXd covariance, correlation;           // physical units; NaN where not determined
-  std::vector<double> std_error, ci_low, ci_high;    // 95 % (Student t), NaN where not determined
-  double sigma2 = 0.0;                               // residual variance 2 cost / (m - n)
-  std::vector<std::string> flags;  // human-readable findings (empty: all determined)
-  bool determined = true;
-};
-
 struct GlobalStart {
   std::vector<double> start, end;  // free physical values
   double cost = 0.0;
@@ -184,11 +179,6 @@ FitResult run_fit(const FitDefinition& def, const SpecimenRegistry& reg, const R
 FitResult run_fit(const FitDefinition& def,
                   const std::vector<std::vector<PreparedExperiment>>& prepared,
                   const RunOptions& options);
-
-// Identifiability from a Jacobian in physical units (rows residuals, columns `names`).
-Identifiability analyse_identifiability(const Eigen::MatrixXd& J_physical,
-                                        const std::vector<std::string>& names,
-                                        const std::vector<double>& values, double cost);
 
 DruckerVerdict drucker_verdict(double A1, double A2);
 

@@ -112,7 +112,7 @@ struct OptimizerOptions {
   // prism: forward and backward differences at h = 5e-4 differ by 2e-3 MPa at 58.6 MPa, 45 %
   // strain), and a difference quotient's error is ~noise / h + h: best h ~ sqrt(noise) ~ 6e-3
   // forward, noise^(1/3) ~ 0.03 central. fits/table1.json uses 1e-2 forward: with 1e-3 central
-  // (and the plain trust-region step of calibrate.cpp) its rubber stage stopped at cost 0.030,
+  // (and the plain trust-region step of local_fit.cpp) its rubber stage stopped at cost 0.030,
   // every Levenberg-Marquardt step from A1 -0.016, A2 5.05 going uphill, where 1e-2 reaches the
   // minimum 0.0049.
   double fd_step = 1e-4;

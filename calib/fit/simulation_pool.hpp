@@ -1,4 +1,4 @@
-// Where the simulations of a fit run. The calibration loop (calibrate.cpp) gathers every
+// Where the simulations of a fit run. The calibration loop (evaluator.hpp) gathers every
 // simulation one Ceres evaluation needs (all experiments at the point and at its finite-
 // difference neighbours, or all multi-start points) into one batch of tasks and hands the batch
 // to a SimulationPool:
