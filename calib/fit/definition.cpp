@@ -115,6 +115,153 @@ void parse_optimizer(const json& j, OptimizerOptions& o, const std::string& wher
         where + ": need max_iterations >= 0, 0 < fd_step < 0.1, initial_trust_region_radius > 0");
 }
 
+void parse_material(const json& m, models::MaterialSet& material, const std::string& W) {
+  check_keys(m, {"form", "rho0", "cord_layers", "cord_nu"}, W);
+  const std::string form = get_or<std::string>(m, "form", "mat027", W);
+  if (form == "mat027")
+    material.form = models::RubberForm::mat027;
+  else if (form == "split")
+    material.form = models::RubberForm::split;
+  else
+    throw std::invalid_argument(W + ": form must be mat027 or split");
+  material.rho0 = number(m, "rho0", material.rho0, W);
+  material.cord_layers = get_or<int>(m, "cord_layers", material.cord_layers, W);
+  material.cord_nu = number(m, "cord_nu", material.cord_nu, W);
+}
+
+void parse_parameters(const json& ps, ParameterTable& table, const std::string& W) {
+  if (!ps.is_object()) throw std::invalid_argument(W + ": must be an object");
+  for (const auto& [name, row] : ps.items()) {
+    const std::string w = W + "." + name;
+    if (!table.has(name))
+      throw std::invalid_argument(w +
+                                  ": unknown parameter (known: A1, A2, nu, cord_E, cord_area, "
+                                  "cord_angle_deg, density_factor)");
+    check_keys(row, {"value", "lower", "upper", "free", "scale", "unit"}, w);
+    Parameter& p = table.at(name);
+    p.value = number(row, "value", p.value, w);
+    p.lower = number(row, "lower", p.lower, w);
+    p.upper = number(row, "upper", p.upper, w);
+    p.free = get_or<bool>(row, "free", p.free, w);
+    p.scale = number(row, "scale", p.scale, w);
+    if (row.contains("unit") && get<std::string>(row, "unit", w) != p.unit)
+      throw std::invalid_argument(w + ": unit must be " + p.unit +
+                                  " (calib's internal units, models/units.hpp)");
+  }
+}
+
+// The "quasi_static" key of object o (the definition or an experiment), `def` if absent.
+ExperimentDef::QuasiStatic guard_policy(const json& o, ExperimentDef::QuasiStatic def,
+                                        const std::string& w) {
+  if (!o.contains("quasi_static")) return def;
+  const std::string v = get_or<std::string>(o, "quasi_static", "", w);
+  if (v == "stop") return ExperimentDef::QuasiStatic::stop;
+  if (v == "valid_range") return ExperimentDef::QuasiStatic::valid_range;
+  throw std::invalid_argument(w + ": quasi_static must be \"stop\" or \"valid_range\", not \"" + v +
+                              "\"");
+}
+
+// The residual's form: weight, normalize, residual, relative_floor.
+void parse_residual(const json& e, ExperimentDef& x, const std::string& w) {
+  x.weight = number(e, "weight", 1.0, w);
+  if (!(x.weight > 0.0) || !std::isfinite(x.weight))
+    throw std::invalid_argument(w + ": weight must be > 0");
+  x.normalize = get_or<bool>(e, "normalize", false, w);
+  const std::string residual = get_or<std::string>(e, "residual", "absolute", w);
+  if (residual == "relative")
+    x.residual = ExperimentDef::Residual::relative;
+  else if (residual != "absolute")
+    throw std::invalid_argument(w + ": residual must be \"absolute\" or \"relative\", not \"" +
+                                residual + "\"");
+  if (e.contains("relative_floor")) {
+    if (x.residual != ExperimentDef::Residual::relative)
+      throw std::invalid_argument(w + ": relative_floor needs residual \"relative\"");
+    x.relative_floor = number(e, "relative_floor", x.relative_floor, w);
+    if (!(x.relative_floor > 0.0 && x.relative_floor < 1.0))
+      throw std::invalid_argument(w + ": relative_floor must be in (0, 1)");
+  }
+  if (x.normalize && x.residual == ExperimentDef::Residual::relative)
+    throw std::invalid_argument(w +
+                                ": normalize and residual \"relative\" exclude each other "
+                                "(relative residuals are already dimensionless)");
+}
+
+// Experiment e (index in d.experiments so far); its name must be new to `names`.
+ExperimentDef parse_experiment(const json& e, const FitDefinition& d,
+                               ExperimentDef::QuasiStatic guard_default,
+                               std::set<std::string>& names, const std::string& W) {
+  std::string w = W + ".experiments[" + std::to_string(d.experiments.size()) + "]";
+  check_keys(e,
+             {"name", "csv", "x", "y", "specimen", "settings", "range", "weight", "normalize",
+              "residual", "relative_floor", "quasi_static"},
+             w);
+  ExperimentDef x;
+  x.name = get<std::string>(e, "name", w);
+  w += " (" + x.name + ")";
+  if (!names.insert(x.name).second) throw std::invalid_argument(w + ": duplicate experiment name");
+  x.csv = d.base_dir / get<std::string>(e, "csv", w);
+  if (e.contains("x")) x.x_columns = string_list(e, "x", w);
+  if (e.contains("y")) x.y_columns = string_list(e, "y", w);
+  x.specimen = get<std::string>(e, "specimen", w);
+  if (e.contains("settings")) {
+    x.settings = e["settings"];
+    if (!x.settings.is_object()) throw std::invalid_argument(w + ": settings must be an object");
+  }
+  if (e.contains("range")) {
+    const json& r = e["range"];
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
+        !(r[0].get<double>() < r[1].get<double>()))
+      throw std::invalid_argument(w + ": range must be [lo, hi] with lo < hi");
+    x.range = std::pair{r[0].get<double>(), r[1].get<double>()};
+  }
+  parse_residual(e, x, w);
+  x.quasi_static = guard_policy(e, guard_default, w);
+  return x;
+}
+
+// A stage's "set": parameter values inside their bounds.
+void parse_stage_set(const json& set, const ParameterTable& table, StageDef& st,
+                     const std::string& w) {
+  if (!set.is_object()) throw std::invalid_argument(w + ": set must be an object");
+  for (const auto& [n, v] : set.items()) {
+    if (!table.has(n)) throw std::invalid_argument(w + ": unknown parameter '" + n + "' in set");
+    if (!v.is_number()) throw std::invalid_argument(w + ": set." + n + " must be a number");
+    const Parameter& p = table.at(n);
+    const double val = v.get<double>();
+    if (val < p.lower || val > p.upper)
+      throw std::invalid_argument(w + ": set." + n + " = " + std::to_string(val) +
+                                  " outside its bounds");
+    st.set[n] = val;
+  }
+}
+
+// Stage s (index in d.stages so far) over the experiments in `names`.
+StageDef parse_stage(const json& s, const FitDefinition& d, const std::set<std::string>& names,
+                     const std::string& W) {
+  std::string w = W + ".stages[" + std::to_string(d.stages.size()) + "]";
+  check_keys(s, {"name", "experiments", "free", "set", "settings", "optimizer"}, w);
+  StageDef st;
+  st.name = get_or<std::string>(s, "name", "stage" + std::to_string(d.stages.size() + 1), w);
+  w += " (" + st.name + ")";
+  if (s.contains("experiments")) st.experiments = string_list(s, "experiments", w);
+  for (const auto& n : st.experiments)
+    if (!names.count(n)) throw std::invalid_argument(w + ": unknown experiment '" + n + "'");
+  if (s.contains("free")) {
+    st.free = string_list(s, "free", w);
+    for (const auto& n : *st.free)
+      if (!d.parameters.has(n))
+        throw std::invalid_argument(w + ": unknown parameter '" + n + "' in free");
+  }
+  if (s.contains("set")) parse_stage_set(s["set"], d.parameters, st, w);
+  if (s.contains("settings")) {
+    st.settings = s["settings"];
+    if (!st.settings.is_object()) throw std::invalid_argument(w + ": settings must be an object");
+  }
+  st.optimizer = d.optimizer;
+  if (s.contains("optimizer")) parse_optimizer(s["optimizer"], st.optimizer, w + ".optimizer");
+  return st;
+}
+
 }  // namespace
 
 FitDefinition parse_definition(const json& j, const std::filesystem::path& base_dir) {
@@ -133,44 +280,8 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
   d.output_dir = base_dir / (j.contains("output_dir")
                                  ? std::filesystem::path(get<std::string>(j, "output_dir", W))
                                  : std::filesystem::path("out") / d.name);
-
-  if (j.contains("material")) {
-    const json& m = j["material"];
-    check_keys(m, {"form", "rho0", "cord_layers", "cord_nu"}, W + ".material");
-    const std::string form = get_or<std::string>(m, "form", "mat027", W + ".material");
-    if (form == "mat027")
-      d.material.form = models::RubberForm::mat027;
-    else if (form == "split")
-      d.material.form = models::RubberForm::split;
-    else
-      throw std::invalid_argument(W + ".material: form must be mat027 or split");
-    d.material.rho0 = number(m, "rho0", d.material.rho0, W + ".material");
-    d.material.cord_layers = get_or<int>(m, "cord_layers", d.material.cord_layers, W + ".material");
-    d.material.cord_nu = number(m, "cord_nu", d.material.cord_nu, W + ".material");
-  }
-
-  if (j.contains("parameters")) {
-    const json& ps = j["parameters"];
-    if (!ps.is_object()) throw std::invalid_argument(W + ".parameters: must be an object");
-    for (const auto& [name, row] : ps.items()) {
-      const std::string w = W + ".parameters." + name;
-      if (!d.parameters.has(name))
-        throw std::invalid_argument(w +
-                                    ": unknown parameter (known: A1, A2, nu, cord_E, cord_area, "
-                                    "cord_angle_deg, density_factor)");
-      check_keys(row, {"value", "lower", "upper", "free", "scale", "unit"}, w);
-      Parameter& p = d.parameters.at(name);
-      p.value = number(row, "value", p.value, w);
-      p.lower = number(row, "lower", p.lower, w);
-      p.upper = number(row, "upper", p.upper, w);
-      p.free = get_or<bool>(row, "free", p.free, w);
-      p.scale = number(row, "scale", p.scale, w);
-      if (row.contains("unit") && get<std::string>(row, "unit", w) != p.unit)
-        throw std::invalid_argument(w + ": unit must be " + p.unit +
-                                    " (calib's internal units, models/units.hpp)");
-    }
-  }
-
+  if (j.contains("material")) parse_material(j["material"], d.material, W + ".material");
+  if (j.contains("parameters")) parse_parameters(j["parameters"], d.parameters, W + ".parameters");
   if (j.contains("drucker")) {
     check_keys(j["drucker"], {"constrain"}, W + ".drucker");
     d.drucker_constrain = get_or<bool>(j["drucker"], "constrain", false, W + ".drucker");
@@ -181,116 +292,20 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
       p.lower = std::max(p.lower, 0.0);
     }
   d.parameters.validate();
-
   if (j.contains("optimizer")) parse_optimizer(j["optimizer"], d.optimizer, W + ".optimizer");
 
-  const auto guard_policy = [](const json& o, ExperimentDef::QuasiStatic def,
-                               const std::string& w) {
-    if (!o.contains("quasi_static")) return def;
-    const std::string v = get_or<std::string>(o, "quasi_static", "", w);
-    if (v == "stop") return ExperimentDef::QuasiStatic::stop;
-    if (v == "valid_range") return ExperimentDef::QuasiStatic::valid_range;
-    throw std::invalid_argument(w + ": quasi_static must be \"stop\" or \"valid_range\", not \"" +
-                                v + "\"");
-  };
   const ExperimentDef::QuasiStatic guard_default =
       guard_policy(j, ExperimentDef::QuasiStatic::stop, W);
-
   if (!j.contains("experiments") || !j["experiments"].is_array() || j["experiments"].empty())
     throw std::invalid_argument(W + ": 'experiments' must be a non-empty array");
   std::set<std::string> names;
-  for (const auto& e : j["experiments"]) {
-    std::string w = W + ".experiments[" + std::to_string(d.experiments.size()) + "]";
-    check_keys(e,
-               {"name", "csv", "x", "y", "specimen", "settings", "range", "weight", "normalize",
-                "residual", "relative_floor", "quasi_static"},
-               w);
-    ExperimentDef x;
-    x.name = get<std::string>(e, "name", w);
-    w += " (" + x.name + ")";
-    if (!names.insert(x.name).second)
-      throw std::invalid_argument(w + ": duplicate experiment name");
-    x.csv = base_dir / get<std::string>(e, "csv", w);
-    if (e.contains("x")) x.x_columns = string_list(e, "x", w);
-    if (e.contains("y")) x.y_columns = string_list(e, "y", w);
-    x.specimen = get<std::string>(e, "specimen", w);
-    if (e.contains("settings")) {
-      x.settings = e["settings"];
-      if (!x.settings.is_object()) throw std::invalid_argument(w + ": settings must be an object");
-    }
-    if (e.contains("range")) {
-      const json& r = e["range"];
-      if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
-          !(r[0].get<double>() < r[1].get<double>()))
-        throw std::invalid_argument(w + ": range must be [lo, hi] with lo < hi");
-      x.range = std::pair{r[0].get<double>(), r[1].get<double>()};
-    }
-    x.weight = number(e, "weight", 1.0, w);
-    if (!(x.weight > 0.0) || !std::isfinite(x.weight))
-      throw std::invalid_argument(w + ": weight must be > 0");
-    x.normalize = get_or<bool>(e, "normalize", false, w);
-    const std::string residual = get_or<std::string>(e, "residual", "absolute", w);
-    if (residual == "relative")
-      x.residual = ExperimentDef::Residual::relative;
-    else if (residual != "absolute")
-      throw std::invalid_argument(w + ": residual must be \"absolute\" or \"relative\", not \"" +
-                                  residual + "\"");
-    if (e.contains("relative_floor")) {
-      if (x.residual != ExperimentDef::Residual::relative)
-        throw std::invalid_argument(w + ": relative_floor needs residual \"relative\"");
-      x.relative_floor = number(e, "relative_floor", x.relative_floor, w);
-      if (!(x.relative_floor > 0.0 && x.relative_floor < 1.0))
-        throw std::invalid_argument(w + ": relative_floor must be in (0, 1)");
-    }
-    if (x.normalize && x.residual == ExperimentDef::Residual::relative)
-      throw std::invalid_argument(w +
-                                  ": normalize and residual \"relative\" exclude each other "
-                                  "(relative residuals are already dimensionless)");
-    x.quasi_static = guard_policy(e, guard_default, w);
-    d.experiments.push_back(std::move(x));
-  }
+  for (const auto& e : j["experiments"])
+    d.experiments.push_back(parse_experiment(e, d, guard_default, names, W));
 
   if (j.contains("stages")) {
     if (!j["stages"].is_array() || j["stages"].empty())
       throw std::invalid_argument(W + ": 'stages' must be a non-empty array");
-    for (const auto& s : j["stages"]) {
-      std::string w = W + ".stages[" + std::to_string(d.stages.size()) + "]";
-      check_keys(s, {"name", "experiments", "free", "set", "settings", "optimizer"}, w);
-      StageDef st;
-      st.name = get_or<std::string>(s, "name", "stage" + std::to_string(d.stages.size() + 1), w);
-      w += " (" + st.name + ")";
-      if (s.contains("experiments")) st.experiments = string_list(s, "experiments", w);
-      for (const auto& n : st.experiments)
-        if (!names.count(n)) throw std::invalid_argument(w + ": unknown experiment '" + n + "'");
-      if (s.contains("free")) {
-        st.free = string_list(s, "free", w);
-        for (const auto& n : *st.free)
-          if (!d.parameters.has(n))
-            throw std::invalid_argument(w + ": unknown parameter '" + n + "' in free");
-      }
-      if (s.contains("set")) {
-        if (!s["set"].is_object()) throw std::invalid_argument(w + ": set must be an object");
-        for (const auto& [n, v] : s["set"].items()) {
-          if (!d.parameters.has(n))
-            throw std::invalid_argument(w + ": unknown parameter '" + n + "' in set");
-          if (!v.is_number()) throw std::invalid_argument(w + ": set." + n + " must be a number");
-          const Parameter& p = d.parameters.at(n);
-          const double val = v.get<double>();
-          if (val < p.lower || val > p.upper)
-            throw std::invalid_argument(w + ": set." + n + " = " + std::to_string(val) +
-                                        " outside its bounds");
-          st.set[n] = val;
-        }
-      }
-      if (s.contains("settings")) {
-        st.settings = s["settings"];
-        if (!st.settings.is_object())
-          throw std::invalid_argument(w + ": settings must be an object");
-      }
-      st.optimizer = d.optimizer;
-      if (s.contains("optimizer")) parse_optimizer(s["optimizer"], st.optimizer, w + ".optimizer");
-      d.stages.push_back(std::move(st));
-    }
+    for (const auto& s : j["stages"]) d.stages.push_back(parse_stage(s, d, names, W));
   } else {
     StageDef st;
     st.name = "fit";
