@@ -43,8 +43,8 @@ T per_curve(const std::vector<T>& v, std::size_t i, std::size_t n, const T& fall
   return v[i];
 }
 
-int run(const FitCurveArgs& a, const CommonFlags& flags) {
-  using models::Mode;
+// The fit's options: method, formulation, bounds and start.
+fit::CurveFitOptions options_from(const FitCurveArgs& a) {
   fit::CurveFitOptions opt;
   if (a.method == "lsdyna")
     opt.method = fit::CurveFitOptions::Method::lsdyna;
@@ -70,60 +70,63 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
     opt.start[0] = a.start[0];
     opt.start[1] = a.start[1];
   }
+  return opt;
+}
 
-  std::vector<fit::CurveData> curves;
+// CSV file i as a nominal stretch-stress curve with its fit mode and weight, inside the stretch
+// window; `conversion` receives the metadata's conversion record.
+fit::CurveData read_curve_data(const FitCurveArgs& a, std::size_t i, nlohmann::json& conversion) {
   const std::size_t n = a.csv.size();
-  std::vector<nlohmann::json> conversions;
-  for (std::size_t i = 0; i < n; ++i) {
-    io::NominalSpec ns;
-    std::string mode_name = per_curve<std::string>(a.modes, i, n, "", "--mode");
-    if (!mode_name.empty()) ns.mode = mode_name;
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    if (const double g = per_curve<double>(a.gauge_lengths, i, n, nan, "--gauge-length");
-        !std::isnan(g))
-      ns.gauge_length_mm = g;
-    if (const double ar = per_curve<double>(a.areas, i, n, nan, "--area"); !std::isnan(ar))
-      ns.area_mm2 = ar;
-    // Test-machine files (force-displacement, true stress-strain) become nominal here.
-    const io::Curve c = io::read_nominal_curve(a.csv[i], ns);
-    fit::CurveData d;
-    d.label = a.csv[i];
-    // read_nominal_curve has checked that a metadata "mode" is a string.
-    if (mode_name.empty()) mode_name = c.meta.value("mode", std::string("uniaxial"));
-    // make-synthetic and lab metadata say which way the uniaxial test went; the fit mode is
-    // uniaxial.
-    const std::string fit_mode =
-        io::is_uniaxial_mode(mode_name) ? std::string("uniaxial") : mode_name;
-    if (!models::parse_mode(fit_mode, d.mode)) {
-      const std::string where = a.modes.empty()
-                                    ? (c.meta_path.empty() ? a.csv[i] : c.meta_path + ": /mode")
-                                    : a.csv[i] + ": --mode";
-      throw std::invalid_argument(
-          where + ": mode '" + mode_name +
-          "' is not uniaxial (uniaxial_tension, uniaxial_compression), equibiaxial or planar");
-    }
-    d.weight = per_curve<double>(a.weights, i, n, 1.0, "--weight");
-    if (!(d.weight > 0.0)) throw std::invalid_argument(a.csv[i] + ": --weight must be positive");
-    const std::vector<double> lambda = c.stretch();
-    for (std::size_t k = 0; k < lambda.size(); ++k) {
-      if (lambda[k] <= 0.0)
-        throw io::InputError(
-            a.csv[i], k < c.lines.size() ? c.lines[k] : 0, io::column_field(c.x_name, c.x_column),
-            io::InputRule::bad_conversion,
-            fmt::format("stretch {} is not positive (nominal strain <= -100 %)", lambda[k]));
-      if (lambda[k] > a.max_stretch || lambda[k] < a.min_stretch) continue;
-      d.stretch.push_back(lambda[k]);
-      d.stress.push_back(c.y[k]);
-    }
-    if (d.stretch.size() < 2)
-      throw std::invalid_argument(a.csv[i] + ": fewer than 2 points inside the stretch window");
-    curves.push_back(std::move(d));
-    conversions.push_back(c.meta.value("conversion", nlohmann::json::array()));
+  io::NominalSpec ns;
+  std::string mode_name = per_curve<std::string>(a.modes, i, n, "", "--mode");
+  if (!mode_name.empty()) ns.mode = mode_name;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (const double g = per_curve<double>(a.gauge_lengths, i, n, nan, "--gauge-length");
+      !std::isnan(g))
+    ns.gauge_length_mm = g;
+  if (const double ar = per_curve<double>(a.areas, i, n, nan, "--area"); !std::isnan(ar))
+    ns.area_mm2 = ar;
+  // Test-machine files (force-displacement, true stress-strain) become nominal here.
+  const io::Curve c = io::read_nominal_curve(a.csv[i], ns);
+  fit::CurveData d;
+  d.label = a.csv[i];
+  // read_nominal_curve has checked that a metadata "mode" is a string.
+  if (mode_name.empty()) mode_name = c.meta.value("mode", std::string("uniaxial"));
+  // make-synthetic and lab metadata say which way the uniaxial test went; the fit mode is
+  // uniaxial.
+  const std::string fit_mode =
+      io::is_uniaxial_mode(mode_name) ? std::string("uniaxial") : mode_name;
+  if (!models::parse_mode(fit_mode, d.mode)) {
+    const std::string where = a.modes.empty()
+                                  ? (c.meta_path.empty() ? a.csv[i] : c.meta_path + ": /mode")
+                                  : a.csv[i] + ": --mode";
+    throw std::invalid_argument(
+        where + ": mode '" + mode_name +
+        "' is not uniaxial (uniaxial_tension, uniaxial_compression), equibiaxial or planar");
   }
+  d.weight = per_curve<double>(a.weights, i, n, 1.0, "--weight");
+  if (!(d.weight > 0.0)) throw std::invalid_argument(a.csv[i] + ": --weight must be positive");
+  const std::vector<double> lambda = c.stretch();
+  for (std::size_t k = 0; k < lambda.size(); ++k) {
+    if (lambda[k] <= 0.0)
+      throw io::InputError(
+          a.csv[i], k < c.lines.size() ? c.lines[k] : 0, io::column_field(c.x_name, c.x_column),
+          io::InputRule::bad_conversion,
+          fmt::format("stretch {} is not positive (nominal strain <= -100 %)", lambda[k]));
+    if (lambda[k] > a.max_stretch || lambda[k] < a.min_stretch) continue;
+    d.stretch.push_back(lambda[k]);
+    d.stress.push_back(c.y[k]);
+  }
+  if (d.stretch.size() < 2)
+    throw std::invalid_argument(a.csv[i] + ": fewer than 2 points inside the stretch window");
+  conversion = c.meta.value("conversion", nlohmann::json::array());
+  return d;
+}
 
-  const fit::CurveFitResult r = fit::fit_mooney_rivlin(curves, opt);
-  const models::DruckerReport dr = models::drucker_mooney_rivlin(r.A1, r.A2);
-
+// The result object (--json, --out): constants, R^2 by mode, per-curve statistics, Drucker.
+nlohmann::json result_json(const FitCurveArgs& a, const std::vector<fit::CurveData>& curves,
+                           const std::vector<nlohmann::json>& conversions,
+                           const fit::CurveFitResult& r, const models::DruckerReport& dr) {
   nlohmann::json j;
   j["A1"] = r.A1;
   j["A2"] = r.A2;
@@ -152,26 +155,44 @@ int run(const FitCurveArgs& a, const CommonFlags& flags) {
   j["solver_message"] = r.message;
   j["drucker"] = drucker_to_json(dr);
   j["units"] = "MPa";
+  return j;
+}
 
+// The human-readable result on stdout.
+void print_text(const FitCurveArgs& a, const std::string& formulation,
+                const std::vector<fit::CurveData>& curves,
+                const std::vector<nlohmann::json>& conversions, const fit::CurveFitResult& r,
+                const models::DruckerReport& dr) {
+  fmt::print("fit-curve ({}, {}): A1 = {:.6g} MPa, A2 = {:.6g} MPa  (mu0 = {:.6g} MPa)\n", a.method,
+             formulation, r.A1, r.A2, 2.0 * (r.A1 + r.A2));
+  for (std::size_t i = 0; i < curves.size(); ++i)
+    fmt::print(
+        "  {:<12} {:<40} {:3d} points, stretch {:.3g}..{:.3g}: R^2 = {:.5f}, rms = {:.4g} MPa\n",
+        models::to_string(curves[i].mode), curves[i].label, curves[i].stretch.size(),
+        curves[i].stretch.front(), curves[i].stretch.back(), r.r2[i], r.rms[i]);
+  for (std::size_t i = 0; i < curves.size(); ++i)
+    for (const auto& cv : conversions[i])
+      fmt::print("  {}: {} -> {}: {}\n", curves[i].label, cv.value("column", std::string()),
+                 cv.value("to", std::string()), cv.value("rule", std::string()));
+  print_drucker_text(dr);
+  if (!a.out.empty()) fmt::print("  written: {}\n", a.out);
+}
+
+int run(const FitCurveArgs& a, const CommonFlags& flags) {
+  const fit::CurveFitOptions opt = options_from(a);
+  std::vector<fit::CurveData> curves;
+  std::vector<nlohmann::json> conversions(a.csv.size());
+  for (std::size_t i = 0; i < a.csv.size(); ++i)
+    curves.push_back(read_curve_data(a, i, conversions[i]));
+
+  const fit::CurveFitResult r = fit::fit_mooney_rivlin(curves, opt);
+  const models::DruckerReport dr = models::drucker_mooney_rivlin(r.A1, r.A2);
+  const nlohmann::json j = result_json(a, curves, conversions, r, dr);
   if (!a.out.empty()) io::write_file_atomically(a.out, j.dump(2) + "\n");
-
-  if (flags.json) {
+  if (flags.json)
     print_json(j);
-  } else if (!flags.quiet) {
-    fmt::print("fit-curve ({}, {}): A1 = {:.6g} MPa, A2 = {:.6g} MPa  (mu0 = {:.6g} MPa)\n",
-               a.method, j["formulation"].get<std::string>(), r.A1, r.A2, 2.0 * (r.A1 + r.A2));
-    for (std::size_t i = 0; i < curves.size(); ++i)
-      fmt::print(
-          "  {:<12} {:<40} {:3d} points, stretch {:.3g}..{:.3g}: R^2 = {:.5f}, rms = {:.4g} MPa\n",
-          models::to_string(curves[i].mode), curves[i].label, curves[i].stretch.size(),
-          curves[i].stretch.front(), curves[i].stretch.back(), r.r2[i], r.rms[i]);
-    for (std::size_t i = 0; i < curves.size(); ++i)
-      for (const auto& cv : conversions[i])
-        fmt::print("  {}: {} -> {}: {}\n", curves[i].label, cv.value("column", std::string()),
-                   cv.value("to", std::string()), cv.value("rule", std::string()));
-    print_drucker_text(dr);
-    if (!a.out.empty()) fmt::print("  written: {}\n", a.out);
-  }
+  else if (!flags.quiet)
+    print_text(a, j["formulation"].get<std::string>(), curves, conversions, r, dr);
   return r.converged ? kOk : kNotConverged;
 }
 
