@@ -26,114 +26,137 @@ struct SyntheticArgs {
   std::vector<double>
       angle_tests;  // extra tension_x specimens cut at these angles (embedded cords)
 };
-}  // namespace
 
-Action add_make_synthetic(CLI::App& app) {
-  auto a = std::make_shared<SyntheticArgs>();
-  app.add_option("--out", a->out, "output directory")->capture_default_str();
-  app.add_option("--seed", a->seed, "noise seed (test i uses seed + i)")->capture_default_str();
-  app.add_option("--noise", a->noise, "relative standard deviation of the multiplicative noise")
+// The options of `calib make-synthetic` into a.
+void add_make_synthetic_options(CLI::App& app, SyntheticArgs& a) {
+  app.add_option("--out", a.out, "output directory")->capture_default_str();
+  app.add_option("--seed", a.seed, "noise seed (test i uses seed + i)")->capture_default_str();
+  app.add_option("--noise", a.noise, "relative standard deviation of the multiplicative noise")
       ->capture_default_str();
-  app.add_option("--points", a->points, "points per curve")
+  app.add_option("--points", a.points, "points per curve")
       ->check(CLI::Range(3, 10000))
       ->capture_default_str();
   app.add_option(
-         "--cords", a->cords,
+         "--cords", a.cords,
          "cord placement of every test: shared_node (paper, angle set by the mesh) | embedded")
       ->check(CLI::IsMember({"shared_node", "embedded"}))
       ->capture_default_str();
   app.add_option(
-      "--angle-test", a->angle_tests,
+      "--angle-test", a.angle_tests,
       "also a tension_x specimen cut at this angle (deg) from the tyre direction, written as "
       "tension_x_at_<deg>.csv (needs --cords embedded; repeatable)");
   app.footer(
       "Example:\n  calib make-synthetic --out experiments/tyre_synthetic\n"
       "  calib make-synthetic --cords embedded --angle-test 45 --out "
       "experiments/tyre_synthetic_embedded");
-  return [a](const CommonFlags& flags) {
-    using namespace calib::specimens;
-    const models::MaterialSet m = table1_material();
-    const CordPlacement cords = placement_from_string(a->cords);
-    if (!a->angle_tests.empty() && cords != CordPlacement::embedded) {
-      fmt::print(stderr,
-                 "calib make-synthetic: --angle-test needs --cords embedded (shared-node cords "
-                 "follow the mesh)\n");
-      return static_cast<int>(kBadInput);
-    }
-    std::string command =
-        fmt::format("calib make-synthetic --out {} --seed {} --noise {} --points {}", a->out,
-                    a->seed, a->noise, a->points);
-    if (cords != CordPlacement::shared_node) command += " --cords " + a->cords;
-    for (double ang : a->angle_tests) command += fmt::format(" --angle-test {}", ang);
-    struct Item {
-      Test test;
-      double specimen_angle;
-    };
-    std::vector<Item> items;
-    for (Test t : synthetic_tests()) items.push_back({t, 0.0});
-    for (double ang : a->angle_tests) items.push_back({Test::tension_x, ang});
-    nlohmann::json summary{{"ok", true},
-                           {"out", a->out},
-                           {"generated_by", command},
-                           {"files", nlohmann::json::array()}};
-    unsigned index = 0;
-    for (const Item& item : items) {
-      const Test t = item.test;
-      Setup s = Setup::fast(t);
-      s.output_points = a->points;
-      s.cords = cords;
-      s.specimen_angle_deg = item.specimen_angle;
-      const std::string stem = item.specimen_angle != 0.0
-                                   ? fmt::format("{}_at_{}", to_string(t), item.specimen_angle)
-                                   : std::string(to_string(t));
-      if (!flags.quiet && !flags.json) fmt::print(stderr, "make-synthetic: {} ...\n", stem);
-      Result r = simulate(m, s);
-      const unsigned seed = a->seed + index++;
-      const std::string y = measured_column(t);
-      add_multiplicative_noise(r.curve, y, a->noise, seed);
-      const std::vector<std::string> cols = synthetic_columns(t);
-      const std::filesystem::path csv = std::filesystem::path(a->out) / (stem + ".csv");
-      io::write_file_atomically(csv, curve_csv(r.curve, cols));
-      nlohmann::json meta{
-          {"columns", curve_columns_json(r.curve, cols)},
-          {"specimen", setup_json(s)},
-          {"mode",
-           is_impact(t) ? "impact" : (is_tension(t) ? "uniaxial_tension" : "uniaxial_compression")},
-          {"synthetic", true},
-          {"measured", false},
-          {"provenance",
-           "SYNTHETIC: simulated by calib's explicit virtual laboratory with [KM07] Table 1 and "
-           "seeded "
-           "multiplicative Gaussian noise on '" +
-               y + "'; not a measurement"},
-          {"generated_by", command},
-          {"seed", seed},
-          {"noise",
-           {{"kind", "multiplicative_gaussian"},
-            {"relative_sigma", a->noise},
-            {"column", y},
-            {"rng", "std::mt19937 + Box-Muller (specimens/synthetic.hpp)"}}},
-          {"parameters",
-           {{"A1", m.A1},
-            {"A2", m.A2},
-            {"nu", m.nu},
-            {"cord_E", m.cord_E},
-            {"cord_area", m.cord_area},
-            {"cord_angle_deg", m.cord_angle_deg},
-            {"rho0_kg_per_m3", m.rho0 * 1e6},
-            {"form", models::to_string(m.form)}}},
-          {"run", stats_json(r.stats)}};
-      meta["run"].erase("wall_seconds");  // keeps regenerated files byte-identical
-      meta["run"].erase("build_seconds");
-      io::write_file_atomically(csv.string() + ".json", meta.dump(2) + "\n");
-      summary["files"].push_back(csv.string());
-      if (!flags.quiet && !flags.json)
-        fmt::print(stderr, "  wrote {} ({} points, {} steps, {:.1f} s)\n", csv.string(),
-                   r.curve.size(), r.stats.steps, r.stats.wall_seconds);
-    }
-    if (flags.json) print_json(summary);
-    return static_cast<int>(kOk);
+}
+
+// The command line that remakes the set, recorded in every metadata file.
+std::string generating_command(const SyntheticArgs& a, specimens::CordPlacement cords) {
+  std::string command =
+      fmt::format("calib make-synthetic --out {} --seed {} --noise {} --points {}", a.out, a.seed,
+                  a.noise, a.points);
+  if (cords != specimens::CordPlacement::shared_node) command += " --cords " + a.cords;
+  for (double ang : a.angle_tests) command += fmt::format(" --angle-test {}", ang);
+  return command;
+}
+
+// One CSV's metadata: what it is (synthetic, never measured), how it was made (set-up, material,
+// noise, seed, command) and the run's statistics without its timings.
+nlohmann::json synthetic_metadata(const specimens::Result& r, const specimens::Setup& s,
+                                  specimens::Test t, const models::MaterialSet& m,
+                                  const std::vector<std::string>& cols, const std::string& y,
+                                  const std::string& command, unsigned seed, double noise) {
+  using namespace calib::specimens;
+  nlohmann::json meta{
+      {"columns", curve_columns_json(r.curve, cols)},
+      {"specimen", setup_json(s)},
+      {"mode",
+       is_impact(t) ? "impact" : (is_tension(t) ? "uniaxial_tension" : "uniaxial_compression")},
+      {"synthetic", true},
+      {"measured", false},
+      {"provenance",
+       "SYNTHETIC: simulated by calib's explicit virtual laboratory with [KM07] Table 1 and "
+       "seeded "
+       "multiplicative Gaussian noise on '" +
+           y + "'; not a measurement"},
+      {"generated_by", command},
+      {"seed", seed},
+      {"noise",
+       {{"kind", "multiplicative_gaussian"},
+        {"relative_sigma", noise},
+        {"column", y},
+        {"rng", "std::mt19937 + Box-Muller (specimens/synthetic.hpp)"}}},
+      {"parameters",
+       {{"A1", m.A1},
+        {"A2", m.A2},
+        {"nu", m.nu},
+        {"cord_E", m.cord_E},
+        {"cord_area", m.cord_area},
+        {"cord_angle_deg", m.cord_angle_deg},
+        {"rho0_kg_per_m3", m.rho0 * 1e6},
+        {"form", models::to_string(m.form)}}},
+      {"run", stats_json(r.stats)}};
+  meta["run"].erase("wall_seconds");  // keeps regenerated files byte-identical
+  meta["run"].erase("build_seconds");
+  return meta;
+}
+
+int run_make_synthetic(const SyntheticArgs& a, const CommonFlags& flags) {
+  using namespace calib::specimens;
+  const models::MaterialSet m = table1_material();
+  const CordPlacement cords = placement_from_string(a.cords);
+  if (!a.angle_tests.empty() && cords != CordPlacement::embedded) {
+    fmt::print(stderr,
+               "calib make-synthetic: --angle-test needs --cords embedded (shared-node cords "
+               "follow the mesh)\n");
+    return static_cast<int>(kBadInput);
+  }
+  const std::string command = generating_command(a, cords);
+  struct Item {
+    Test test;
+    double specimen_angle;
   };
+  std::vector<Item> items;
+  for (Test t : synthetic_tests()) items.push_back({t, 0.0});
+  for (double ang : a.angle_tests) items.push_back({Test::tension_x, ang});
+  nlohmann::json summary{
+      {"ok", true}, {"out", a.out}, {"generated_by", command}, {"files", nlohmann::json::array()}};
+  unsigned index = 0;
+  for (const Item& item : items) {
+    const Test t = item.test;
+    Setup s = Setup::fast(t);
+    s.output_points = a.points;
+    s.cords = cords;
+    s.specimen_angle_deg = item.specimen_angle;
+    const std::string stem = item.specimen_angle != 0.0
+                                 ? fmt::format("{}_at_{}", to_string(t), item.specimen_angle)
+                                 : std::string(to_string(t));
+    if (!flags.quiet && !flags.json) fmt::print(stderr, "make-synthetic: {} ...\n", stem);
+    Result r = simulate(m, s);
+    const unsigned seed = a.seed + index++;
+    const std::string y = measured_column(t);
+    add_multiplicative_noise(r.curve, y, a.noise, seed);
+    const std::vector<std::string> cols = synthetic_columns(t);
+    const std::filesystem::path csv = std::filesystem::path(a.out) / (stem + ".csv");
+    io::write_file_atomically(csv, curve_csv(r.curve, cols));
+    const nlohmann::json meta = synthetic_metadata(r, s, t, m, cols, y, command, seed, a.noise);
+    io::write_file_atomically(csv.string() + ".json", meta.dump(2) + "\n");
+    summary["files"].push_back(csv.string());
+    if (!flags.quiet && !flags.json)
+      fmt::print(stderr, "  wrote {} ({} points, {} steps, {:.1f} s)\n", csv.string(),
+                 r.curve.size(), r.stats.steps, r.stats.wall_seconds);
+  }
+  if (flags.json) print_json(summary);
+  return static_cast<int>(kOk);
+}
+
+}  // namespace
+
+Action add_make_synthetic(CLI::App& app) {
+  auto a = std::make_shared<SyntheticArgs>();
+  add_make_synthetic_options(app, *a);
+  return [a](const CommonFlags& flags) { return run_make_synthetic(*a, flags); };
 }
 
 }  // namespace calib::cli
