@@ -35,7 +35,8 @@ struct ExportArgs {
   std::vector<std::string> formats{"lsdyna", "abaqus", "openradioss"};
 };
 
-int run(const ExportArgs& a, const CommonFlags& flags) {
+// The material: the params file (if any) with the flags' overrides.
+models::MaterialSet material_from(const ExportArgs& a) {
   models::MaterialSet m;
   // A1/A2 may come from the flags instead of the file; then the file need not have them.
   if (!a.params.empty()) m = io::read_material_params(a.params, !(a.a1 && a.a2));
@@ -44,6 +45,11 @@ int run(const ExportArgs& a, const CommonFlags& flags) {
   if (a.nu) m.nu = *a.nu;
   if (a.cord_e) m.cord_E = *a.cord_e;
   if (a.cord_area) m.cord_area = *a.cord_area;
+  return m;
+}
+
+// Options and material checked before any card is built (exit 2, nothing written).
+void check_options(const ExportArgs& a, const models::MaterialSet& m) {
   if (!(m.nu > -1.0 && m.nu < 0.5))
     throw std::invalid_argument(fmt::format("--nu {} must lie in (-1, 0.5)", m.nu));
   if (!(m.A1 + m.A2 > 0.0))
@@ -65,8 +71,10 @@ int run(const ExportArgs& a, const CommonFlags& flags) {
       (a.ids.plate_mid == a.ids.rubber_mid || (!a.no_cords && a.ids.plate_mid == a.ids.cord_mid)))
     throw std::invalid_argument(fmt::format(
         "--plate-id {} is also the rubber's or the cords' material id", a.ids.plate_mid));
+}
 
-  if (a.rho0_kg_m3) m.rho0 = *a.rho0_kg_m3 * units::kg_per_m3;
+// The card set of material m with the flags' mesh data, parts and ids.
+io::CardSet card_set(const ExportArgs& a, const models::MaterialSet& m) {
   // Both parts get the reduced density rho0/(1+r) ([KM07] section 3, docs/theory.md 3.5): r and
   // L0 from the flags (the user's mesh) or, as `calib fit` writes them, of the tension_x
   // specimen with this material (calib/fit/report.hpp card_cords: why that one).
@@ -83,24 +91,12 @@ int run(const ExportArgs& a, const CommonFlags& flags) {
   s.cords = !a.no_cords;
   if (a.plate) s.plate = models::paper_plate_material();
   s.ids = a.ids;
+  return s;
+}
 
-  namespace fs = std::filesystem;
-  // Build every text before writing any, so a validation error leaves no file behind.
-  std::vector<std::pair<fs::path, std::string>> files;
-  for (const auto& f : a.formats) {
-    if (f == "lsdyna")
-      files.emplace_back(fs::path(a.out) / (a.name + ".k"), io::lsdyna_keyword(s));
-    else if (f == "abaqus")
-      files.emplace_back(fs::path(a.out) / (a.name + "_abaqus.inp"), io::abaqus_inp(s));
-    else if (f == "openradioss")
-      files.emplace_back(fs::path(a.out) / (a.name + "_openradioss.inc"), io::radioss_inc(s));
-  }
-  nlohmann::json names = nlohmann::json::array();
-  for (const auto& [path, text] : files) {
-    io::write_file_atomically(path, text);
-    names.push_back(path.string());
-  }
-
+// The --json object: the files, the constants and densities written, the ids.
+nlohmann::json export_json(const nlohmann::json& names, const models::MaterialSet& m,
+                           const io::CardSet& s) {
   nlohmann::json j{{"files", names},
                    {"units", units::kSystemName},
                    {"A1", m.A1},
@@ -121,8 +117,33 @@ int run(const ExportArgs& a, const CommonFlags& flags) {
     j["cord_element_length"] = *s.cord_element_length;
     j["cord_vol"] = *s.cord_element_length * m.cord_area;
   }
+  return j;
+}
+
+int run(const ExportArgs& a, const CommonFlags& flags) {
+  models::MaterialSet m = material_from(a);
+  check_options(a, m);
+  if (a.rho0_kg_m3) m.rho0 = *a.rho0_kg_m3 * units::kg_per_m3;
+  const io::CardSet s = card_set(a, m);
+
+  namespace fs = std::filesystem;
+  // Build every text before writing any, so a validation error leaves no file behind.
+  std::vector<std::pair<fs::path, std::string>> files;
+  for (const auto& f : a.formats) {
+    if (f == "lsdyna")
+      files.emplace_back(fs::path(a.out) / (a.name + ".k"), io::lsdyna_keyword(s));
+    else if (f == "abaqus")
+      files.emplace_back(fs::path(a.out) / (a.name + "_abaqus.inp"), io::abaqus_inp(s));
+    else if (f == "openradioss")
+      files.emplace_back(fs::path(a.out) / (a.name + "_openradioss.inc"), io::radioss_inc(s));
+  }
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& [path, text] : files) {
+    io::write_file_atomically(path, text);
+    names.push_back(path.string());
+  }
   if (flags.json) {
-    print_json(j);
+    print_json(export_json(names, m, s));
   } else if (!flags.quiet) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n.get<std::string>();
