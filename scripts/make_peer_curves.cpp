@@ -29,9 +29,9 @@
 // Usage: make_peer_curves [--out DIR] [--ccx PATH] [CASE ...]     (default: every case)
 #include "calib/io/atomic_file.hpp"
 #include "models/material_set.hpp"
-#include "specimens/calculix.hpp"
+#include "decks/calculix.hpp"
 #include "specimens/curve_text.hpp"
-#include "specimens/decks.hpp"
+#include "decks/decks.hpp"
 #include "specimens/specimen.hpp"
 
 #include <fmt/core.h>

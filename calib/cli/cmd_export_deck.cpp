@@ -6,7 +6,7 @@
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/params.hpp"
 #include "specimens/curve_text.hpp"
-#include "specimens/decks.hpp"
+#include "decks/decks.hpp"
 
 #include <fmt/core.h>
 

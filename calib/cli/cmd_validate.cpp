@@ -23,7 +23,7 @@
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/html.hpp"
 #include "calib/io/params.hpp"
-#include "specimens/decks.hpp"
+#include "decks/decks.hpp"
 #include "specimens/plate_impact.hpp"
 
 #include <fmt/core.h>

@@ -10,12 +10,6 @@ target_link_libraries(calib_fit PUBLIC calib_models Ceres::ceres calib_specimens
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(calib_fit PUBLIC PkgConfig::CAIRO)
-# The FE homogeneous block lives in specimens/ (homogeneous_block.cmake); until
-# specimens/CMakeLists.txt includes it, compile it here so the registry links.
-get_target_property(_calib_spec_sources calib_specimens SOURCES)
-if(NOT _calib_spec_sources MATCHES "homogeneous_block")
-  target_sources(calib_fit PRIVATE ${PROJECT_SOURCE_DIR}/specimens/homogeneous_block.cpp)
-endif()
 # Where the simulations of a batch run (simulation_pool.hpp): here, or over MPI ranks with
 # -DCALIB_MPI=ON (mpi_pool.hpp; OpenMPI from Debian).
 target_sources(calib_fit PRIVATE simulation_pool.cpp)

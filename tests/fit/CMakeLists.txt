@@ -33,4 +33,4 @@ endif()
 # specimen meshes as CalculiX decks, solved by ccx, written as the CSVs that tests/fit's
 # peer_calculix_test fits. Not run by ctest (ccx takes minutes per case).
 add_executable(make_peer_curves ${PROJECT_SOURCE_DIR}/scripts/make_peer_curves.cpp)
-target_link_libraries(make_peer_curves PRIVATE calib_specimen_decks calib_calculix calib_specimens calib_io fmt::fmt)
+target_link_libraries(make_peer_curves PRIVATE calib_decks calib_calculix calib_specimens calib_io fmt::fmt)

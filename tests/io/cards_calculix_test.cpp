@@ -17,7 +17,7 @@
 #include "calib/fe/mesh.hpp"
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
-#include "specimens/calculix.hpp"
+#include "decks/calculix.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -18,11 +18,6 @@ if(TARGET calib_specimens)
   set_tests_properties(bench_specimens PROPERTIES LABELS bench)
 endif()
 
-# The CalculiX cross-check tests (another room's; tests/specimens/calculix.cmake).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calculix.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/calculix.cmake)
-endif()
-
 # [KM07] section 7 plate impact (specimens/plate_impact.*): bookkeeping and a 0.05 ms run in the
 # default suite, the full 3.5 ms event under LABEL validation; and the contact's slip-to-roll
 # check on the same shells (contact_rolling_test.cpp, 3 s: it needs the cylinder mesh of specimens).

@@ -3,7 +3,7 @@
 # matrix is LABEL verify (scripts/calib-run verify, one ctest test per specimen); the subset that
 # touches every specimen and both frictions at fast loading is in the default suite.
 add_executable(verify_matrix verify_matrix.cpp)
-target_link_libraries(verify_matrix PRIVATE calib_specimen_decks)
+target_link_libraries(verify_matrix PRIVATE calib_decks)
 foreach(specimen tension_x tension_y compression_prism compression_cylinder)
   add_test(NAME verify:matrix:${specimen}
            COMMAND verify_matrix --specimen ${specimen} --out ${CMAKE_CURRENT_BINARY_DIR}/${specimen}.md)

@@ -22,8 +22,8 @@
 // Prints the table (markdown) and exits 1 if a row is outside its tolerance.
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
-#include "specimens/calculix.hpp"
-#include "specimens/decks.hpp"
+#include "decks/calculix.hpp"
+#include "decks/decks.hpp"
 #include "specimens/specimen.hpp"
 #include "calib/io/atomic_file.hpp"
 

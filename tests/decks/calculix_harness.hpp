@@ -9,7 +9,7 @@
 #pragma once
 
 #include "calib/fe/model.hpp"
-#include "specimens/calculix.hpp"
+#include "decks/calculix.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,5 @@
 // See decks.hpp.
-#include "specimens/decks.hpp"
+#include "decks/decks.hpp"
 
 #include "calib/fe/embedded.hpp"
 #include "calib/io/cards.hpp"

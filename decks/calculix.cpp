@@ -1,6 +1,6 @@
 // See calculix.hpp. The runner uses fork/execve directly (no shell): paths need no quoting and
 // the child only calls async-signal-safe functions between fork and exec.
-#include "specimens/calculix.hpp"
+#include "decks/calculix.hpp"
 
 #include "calib/io/atomic_file.hpp"
 

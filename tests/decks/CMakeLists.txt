@@ -1,34 +1,16 @@
-# calculix_tests: the CalculiX (ccx) cross-check (specimens/calculix.hpp). Included from
-# tests/specimens/CMakeLists.txt with include(calculix.cmake). Needs the calib_calculix target
-# (specimens/calculix.cmake).
+# calculix_tests: the CalculiX (ccx) cross-check (decks/calculix.hpp) and the runnable specimen
+# decks (decks/decks.hpp) run by ccx.
 #
 # Catch tags -> ctest: tests tagged [validation] (the full-size tension_y and prism runs, tens
 # of seconds of ccx each on 2 cores) get the ctest LABEL "validation" and stay out of the quick
 # default selection (ctest -LE validation); everything else is the default suite (LABEL calculix).
 # A test prints "CALIB_SKIP: ..." and passes only when ccx is not installed; ctest shows it as
 # skipped. Set CALIB_REQUIRE_CCX=1 (CI) to turn a missing ccx into a failure.
-add_executable(calculix_tests
-  ${CMAKE_CURRENT_LIST_DIR}/calculix_deck_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/calculix_homogeneous_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/calculix_embedded_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/calculix_block_test.cpp)
-if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/calculix_specimens_test.cpp AND TARGET calib_specimens)
-  target_sources(calculix_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/calculix_specimens_test.cpp)
-  target_link_libraries(calculix_tests PRIVATE calib_specimens)
-endif()
-# The runnable specimen decks (specimens/decks.hpp) run by ccx.
-if(TARGET calib_specimen_decks)
-  target_sources(calculix_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/deck_export_test.cpp)
-  target_link_libraries(calculix_tests PRIVATE calib_specimen_decks)
-endif()
-# The runner lives in calib_calculix (specimens/calculix.cmake) or, if the specimens room compiles
-# calculix.cpp into calib_specimens instead, there; it needs calib_io (atomic deck writing).
-if(TARGET calib_calculix)
-  target_link_libraries(calculix_tests PRIVATE calib_calculix)
-else()
-  target_link_libraries(calculix_tests PRIVATE calib_specimens calib_io)
-endif()
-target_link_libraries(calculix_tests PRIVATE calib_fe calib_catch_main)
+add_executable(calculix_tests calculix_deck_test.cpp calculix_homogeneous_test.cpp
+                              calculix_embedded_test.cpp calculix_block_test.cpp
+                              calculix_specimens_test.cpp deck_export_test.cpp)
+target_link_libraries(calculix_tests PRIVATE calib_decks calib_calculix calib_specimens calib_fe
+                                             calib_catch_main)
 # OMP_NUM_THREADS=1 for calib's explicit runs: on these small meshes, with ccx and other tests
 # sharing 2 cores, OpenMP threads wait on each other (tension block: 24 s with 2 threads, 1.7 s
 # with 1). ccx itself gets RunOptions::threads (2), which the runner sets for the child only.

@@ -41,7 +41,7 @@
 //   calib::specimens::lsdyna_specimen_deck(material, setup));
 #pragma once
 
-#include "specimens/calculix.hpp"
+#include "decks/calculix.hpp"
 #include "specimens/plate_impact.hpp"
 #include "specimens/specimen.hpp"
 

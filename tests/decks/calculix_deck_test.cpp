@@ -1,7 +1,7 @@
 // Deck writer, job.dat parser and runner error paths of specimens/calculix.hpp. No ccx needed:
 // the runner's failure modes are exercised with small stand-in executables (shell scripts)
 // that behave like a failing ccx.
-#include "specimens/calculix.hpp"
+#include "decks/calculix.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -10,7 +10,7 @@
 #include "calculix_harness.hpp"
 
 #include "calib/io/cards.hpp"
-#include "specimens/decks.hpp"
+#include "decks/decks.hpp"
 
 #include <map>
 #include <sstream>
