@@ -8,4 +8,4 @@ target_link_libraries(calib_calculix PUBLIC calib_fe calib_io)
 
 add_library(calib_decks STATIC decks.cpp)
 target_include_directories(calib_decks PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(calib_decks PUBLIC calib_specimens calib_calculix calib_io fmt::fmt)
+target_link_libraries(calib_decks PUBLIC calib_validation calib_specimens calib_calculix calib_io fmt::fmt)

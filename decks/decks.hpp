@@ -42,8 +42,8 @@
 #pragma once
 
 #include "decks/calculix.hpp"
-#include "specimens/plate_impact.hpp"
 #include "specimens/specimen.hpp"
+#include "validation/plate_impact.hpp"
 
 #include <string>
 

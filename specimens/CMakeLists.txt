@@ -3,7 +3,7 @@
 # (Solver::static_equilibrium, calib/fe/static), and the FE homogeneous block that calib/fit
 # checks its loop with.
 add_library(calib_specimens STATIC specimen.cpp static_simulate.cpp meshes.cpp curve_text.cpp
-                                   homogeneous_block.cpp synthetic.cpp plate_impact.cpp)
+                                   homogeneous_block.cpp)
 target_include_directories(calib_specimens PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(calib_specimens PUBLIC CALIB_HAVE_FE_STATIC=1)
 # fmt after calib_fe: calib/fe/vtu.cpp uses fmt but calib_fe does not link it; a static

@@ -5,7 +5,7 @@
 add_library(calib_cli_commands OBJECT cmd_fit_curve.cpp cmd_drucker.cpp cmd_export.cpp cmd_export_deck.cpp cmd_simulate.cpp
                                       cmd_make_synthetic.cpp cmd_scale_cords.cpp cmd_validate.cpp
                                       progress.cpp)  # the progress bar of simulate / fit / validate; tests/cli compiles it on its own
-target_link_libraries(calib_cli_commands PUBLIC calib_fit calib_decks calib_specimens calib_io CLI11::CLI11 fmt::fmt
+target_link_libraries(calib_cli_commands PUBLIC calib_fit calib_decks calib_validation calib_synthetic calib_specimens calib_io CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json glog::glog)  # main() quiets Ceres's logger (main.cpp); found with Ceres
 
 add_executable(calib main.cpp cmd_fit.cpp)

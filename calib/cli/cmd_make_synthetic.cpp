@@ -6,7 +6,7 @@
 #include "calib/io/atomic_file.hpp"
 #include "specimens/curve_text.hpp"
 #include "specimens/specimen.hpp"
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <fmt/core.h>
 

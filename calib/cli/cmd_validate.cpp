@@ -24,7 +24,7 @@
 #include "calib/io/html.hpp"
 #include "calib/io/params.hpp"
 #include "decks/decks.hpp"
-#include "specimens/plate_impact.hpp"
+#include "validation/plate_impact.hpp"
 
 #include <fmt/core.h>
 

@@ -9,7 +9,7 @@
 // figures to compare, specimens/plate_impact.md "Cost"), and the energy error and penetration.
 // `model`: the bare fe::Model::run of the built model instead (no per-cycle history callback),
 // also printing how often the contact search grid was rebuilt.
-#include "specimens/plate_impact.hpp"
+#include "validation/plate_impact.hpp"
 
 #include <cstdio>
 #include <cstdlib>

@@ -6,7 +6,7 @@
 // Each configuration runs `repeats` times; the median wall time is printed (noisy machines).
 // Usage: bench_specimens [--repeats N] [--no-paper] [--no-static] [test ...]
 #include "specimens/specimen.hpp"
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -5,7 +5,7 @@
 // maximum (a one-cycle jump = a search miss; a build-up over cycles = the penalty response) and how
 // many slave-cycles exceed 0.3 mm.
 //   trace_penetration [depth|width = ImpactPlane, default depth] [t_end_ms = 0.15]
-#include "specimens/plate_impact.hpp"
+#include "validation/plate_impact.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -18,7 +18,7 @@ if(TARGET calib_fe_static)
 
   if(TARGET calib_specimens)
     add_executable(bench_static_tangent bench_tangent.cpp)
-    target_link_libraries(bench_static_tangent PRIVATE calib_fe_static calib_specimens)
+    target_link_libraries(bench_static_tangent PRIVATE calib_fe_static calib_synthetic)
     add_test(NAME bench_static_tangent COMMAND bench_static_tangent)
     set_tests_properties(bench_static_tangent PROPERTIES LABELS bench)
     # The eigenvalue table of docs/prism-bifurcation.md (run by hand; no ctest entry).

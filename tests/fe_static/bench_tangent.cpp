@@ -5,7 +5,7 @@
 // CPU seconds (this process), so a loaded machine shows the cost, not the wait. LABEL bench.
 #include "calib/fe/static/static_system.hpp"
 #include "specimens/specimen.hpp"
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <Eigen/CholmodSupport>
 

@@ -11,7 +11,7 @@
 #include "models/mooney_rivlin.hpp"
 #include "specimens/curve_text.hpp"
 #include "specimens/homogeneous_block.hpp"
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <catch2/catch.hpp>
 

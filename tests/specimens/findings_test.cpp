@@ -2,7 +2,7 @@
 // Default set: fast smooth-ramp quasi-static runs and the two impacts. [validation]: the
 // paper's 0.5 m/s and the mesh halving (minutes). Every measured number is printed.
 #include "specimens/specimen.hpp"
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -5,7 +5,7 @@
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
 #include "specimens/specimen.hpp"
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -2,7 +2,7 @@
 // helpers, synthetic noise. Instant (no time integration).
 #include "specimens/meshes.hpp"
 #include "specimens/specimen.hpp"
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -8,7 +8,7 @@
 // start-up ramp, relative to the static curve point by point from 3 % strain. Every measured
 // number is printed.
 #include "specimens/specimen.hpp"
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,5 @@
 // [KM07] section 7: tyre ribbon on a clamped aluminium plate (see plate_impact.hpp).
-#include "specimens/plate_impact.hpp"
+#include "validation/plate_impact.hpp"
 
 #include "calib/fe/mesh.hpp"
 #include "calib/fe/vtu.hpp"

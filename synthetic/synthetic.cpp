@@ -1,4 +1,4 @@
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <cmath>
 #include <numbers>

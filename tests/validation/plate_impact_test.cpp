@@ -2,7 +2,7 @@
 // Default suite: model bookkeeping and a 0.05 ms run; [validation]: the full 135 m/s, 3.5 ms
 // event with the Done-when checks (energy balance < 2 %, penetration < 5 % of t) and the paper
 // comparison printed.
-#include "specimens/plate_impact.hpp"
+#include "validation/plate_impact.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -6,7 +6,7 @@
 // file index, 2 % multiplicative noise; compared with the committed CSV to 1e-6 of the curve's peak
 // (the CSV keeps 10 significant digits; FMA contraction differs between CPUs at ~1e-12).
 #include "specimens/specimen.hpp"
-#include "specimens/synthetic.hpp"
+#include "synthetic/synthetic.hpp"
 
 #include <catch2/catch.hpp>
 
