@@ -2,10 +2,10 @@
 # drop hammer, gas gun) on the explicit engine, their static-equilibrium path
 # (Solver::static_equilibrium, calib/fe/static), and the FE homogeneous block that calib/fit
 # checks its loop with.
-add_library(calib_specimens STATIC specimen.cpp static_simulate.cpp meshes.cpp curve_text.cpp
-                                   homogeneous_block.cpp)
+add_library(calib_specimens STATIC specimen.cpp specimen_build.cpp specimen_simulate.cpp
+                                   specimen_measures.cpp static_simulate.cpp quasi_static.cpp
+                                   corded_rubber.cpp meshes.cpp curve_text.cpp homogeneous_block.cpp)
 target_include_directories(calib_specimens PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(calib_specimens PUBLIC CALIB_HAVE_FE_STATIC=1)
 # fmt after calib_fe: calib/fe/vtu.cpp uses fmt but calib_fe does not link it; a static
 # library's dependencies must follow it on the link line.
 target_link_libraries(calib_specimens PUBLIC calib_fe_static calib_fe fmt::fmt

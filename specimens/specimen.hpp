@@ -38,7 +38,7 @@
 //
 // Inertia: during the ramp the recorded force (tension: end reaction; compression: platen
 // force) is the quasi-static one: the measured force less the effective mass of the
-// accelerating affine velocity field times the ramp's acceleration (specimen.cpp,
+// accelerating affine velocity field times the ramp's acceleration (specimen_simulate.cpp,
 // affine_effective_mass); the compression support_force column and the impacts are recorded
 // as measured.
 //
@@ -53,6 +53,8 @@
 #include "calib/fe/model.hpp"
 #include "calib/fe/rigid_wall.hpp"
 #include "models/material_set.hpp"
+#include "specimens/corded_rubber.hpp"
+#include "specimens/quasi_static.hpp"
 
 #include <array>
 #include <filesystem>
@@ -80,8 +82,8 @@ const char* to_string(CordPlacement c);
 // Parses "tension_x", ... (also "tension-x"); throws std::invalid_argument.
 Test test_from_string(const std::string& s);
 CordPlacement placement_from_string(const std::string& s);
-bool is_impact(Test t);
-bool is_tension(Test t);
+inline bool is_impact(Test t) { return t == Test::drop_hammer || t == Test::gas_gun; }
+inline bool is_tension(Test t) { return t == Test::tension_x || t == Test::tension_y; }
 
 struct Setup {
   Test test = Test::tension_x;
@@ -109,7 +111,7 @@ struct Setup {
   // paper's shared-node mesh. paper(): one shared-node segment of the paper's prism,
   // hypot(3 dx, dy) = 7.79 mm, i.e. exactly the segments cut before this length existed, and
   // about the shear-lag (ineffective) length of a 1.95 mm nylon cord in this rubber (Cox:
-  // 2.3 / beta ~ 7 mm, specimen.cpp). 0: only the segments that end on a face.
+  // 2.3 / beta ~ 7 mm, specimen_build.cpp). 0: only the segments that end on a face.
   double cord_cut_length = 0.0;
   // Loading. Quasi-static tests: speed of each pulled end (tension, each end moves at +-speed)
   // or of the platen (compression), mm/ms = m/s, reached by a smooth ramp of ramp_time ms.
@@ -160,76 +162,6 @@ struct Curve {
   double interpolate(const std::string& x, const std::string& y, double at) const;
 };
 
-// Whether a quasi-static run stayed quasi-static, and if not from which output point on
-// (judge_quasi_static below; impacts are dynamic and always carry the default verdict).
-enum class QuasiStaticLoss {
-  none,
-  kinetic_energy,      // excess KE / IE above QuasiStaticLimits::kinetic_internal
-  load_drop,           // nominal stress fell while the strain rose (the homogeneous response rises)
-  newton_failure,      // static path: a load step could not be converged (the curve ends there)
-  tangent_indefinite,  // static path: the tangent lost positive definiteness (set by
-                       // calib/fe/static's check)
-  // A rubber-only specimen between frictionless walls, whose fundamental state is homogeneous:
-  // the nominal stress left the homogeneous closed form (models/homogeneous.hpp) by more than
-  // QuasiStaticLimits::homogeneous_path, i.e. the run follows a bifurcated branch
-  // (docs/prism-bifurcation.md), which can rise and stay slow, so that neither criterion above sees
-  // it.
-  left_homogeneous_path,
-};
-const char* to_string(QuasiStaticLoss l);
-
-struct QuasiStaticVerdict {
-  bool quasi_static = true;
-  QuasiStaticLoss reason = QuasiStaticLoss::none;
-  double lost_at_strain =
-      0.0;             // nominal strain of the first output point at which the criterion trips
-  std::string detail;  // the measured value against its limit, human-readable
-  // Records a loss at `strain` unless an earlier one (smaller strain) is already recorded: the
-  // verdict names the first criterion that trips along the loading.
-  void lose(QuasiStaticLoss why, double strain, std::string what);
-};
-
-// Limits of judge_quasi_static(), with their measured margins (Table 1 material,
-// `calib simulate <test> --json`, tests/specimens/quasi_static_guard_test.cpp prints them):
-//   kinetic_internal 0.02 (RunStats::kinetic_internal_max's measure: KE of the velocity minus the
-//     prescribed affine field, over IE, sampled every 10 steps; here the largest sample of each
-//     output bin). Setup::fast runs: tension_x 0.0086 (2.3x below), tension_y 0.0016,
-//     compression_prism 0.0019, compression_cylinder 0.0018 (>= 10x below); tension_x's 0.0086
-//     goes with a curve within 2 % of the 0.5 m/s one. Dynamic runs: tension_x at 20 m/s (4-transit
-//     ramp) 0.032 with its curve 5-8 % above the quasi-static one at 4-10 % strain; the rubber-only
-//     frictionless prism (C10 0.8, C01 3.1, nu 0.495, split) at 0.5 m/s 0.064 overall and 0.021 at
-//     the first output point that leaves the homogeneous closed form (48.2 %: 26 % below it).
-//   load_drop 0.02: the nominal stress at a point below (1 - 0.02) x the largest one before it,
-//     from load_drop_from x max strain on, and not back at that peak within the next
-//     load_drop_points points. Measured noise: Setup::fast curves of the four tests never fall
-//     below their running peak at 81 points; the frictional prism at A1 0, A2 6.8
-//     (fits/table1.json's start) sampled at 401 points dips 1.06 % at 61 % strain (side nodes
-//     folding onto the platen) and is above the peak again at the next point. The frictionless
-//     prism of the dynamic case above falls 21 % and stays down. Every quasi-static test here has a
-//     homogeneous response that rises monotonically with strain (Mooney-Rivlin with Drucker-stable
-//     constants, tension-only cords), so a sustained fall is the specimen giving way (buckling,
-//     a bifurcated or inertial state), not the material. Against the running maximum, not the
-//     previous point: a bin-to-bin wiggle of an explicit curve (time-averaged bins, ~1e-4 of the
-//     value) never accumulates into 2 %, while a real fall does within a few points.
-struct QuasiStaticLimits {
-  double kinetic_internal = 0.02;
-  double load_drop = 0.02;
-  double load_drop_from = 0.10;  // fraction of the run's max strain (the ramp's transient before)
-  int load_drop_points = 2;      // a fall must last this many more output points (or to the end)
-  // |stress / closed form - 1| beyond which a frictionless rubber-only compression run has left
-  // its homogeneous path (judged from load_drop_from x max strain on). On the path the explicit
-  // prism and cylinder agree with the closed form to 0.12 % and 0.6 %
-  // (docs/verification-matrix.md); past the bifurcation they fall 10-40 % below it.
-  double homogeneous_path = 0.02;
-};
-
-// The verdict of a quasi-static curve (columns strain, stress and, for the KE criterion,
-// `ke_ie`: per output point the largest excess KE / IE sampled in its bin; empty = not judged).
-QuasiStaticVerdict judge_quasi_static(const std::vector<double>& strain,
-                                      const std::vector<double>& stress,
-                                      const std::vector<double>& ke_ie, double max_strain,
-                                      const QuasiStaticLimits& limits = {});
-
 struct RunStats {
   Solver solver = Solver::explicit_dynamics;
   long steps = 0;  // explicit: time steps; static: converged load steps
@@ -270,12 +202,10 @@ struct Result {
 // The model of one test, for simulate(), for the static solver (fe/static: solve equilibrium
 // along the prescribed motion of `model`), for the CalculiX cross-check (mesh) and for VTU.
 // Observers (non-owning) point into `model`, whose sets live on the heap: moving Built is fine.
-struct Built {
+struct Built : CordedRubber {
   Built(fe::Model m, const Setup& s) : model(std::move(m)), setup(s) {}
   fe::Model model;
   Setup setup;
-  fe::HexSet* rubber = nullptr;
-  fe::CableSet* cords = nullptr;         // nullptr without cords
   fe::RigidWall* top_wall = nullptr;     // compression: platen / impactor; tension: nullptr
   fe::RigidWall* bottom_wall = nullptr;  // compression: fixed support
   fe::NodeSet load_nodes;     // tension: +end face (reaction measured here); compression: top face
@@ -285,9 +215,7 @@ struct Built {
   double t_end = 0.0;                      // ms (quasi-static: time to reach max_strain)
   double ramp_time = 0.0;                  // ms actually used
   double transit_time = 0.0;               // ms, length / bar-wave speed
-  double volume_fraction = 0.0, reduced_density = 0.0, cord_angle_deg = 0.0, cord_length = 0.0;
-  double rubber_volume = 0.0;
-  std::vector<fe::Index> cord_nodes;  // embedded placement: the dependent nodes
+  std::vector<fe::Index> cord_nodes;       // embedded placement: the dependent nodes
   // Loading displacement (mm, >= 0) of the prescribed motion at model time t (ms), each end.
   double prescribed_displacement(double t) const;
 };

@@ -1,38 +1,34 @@
-// Static-equilibrium path of the virtual laboratory (see static_simulate.hpp).
+// Static-equilibrium path of the virtual laboratory (see static_simulate.hpp): the solver's
+// settings, the observer of every converged state, the diagnostics print-out and the verdict.
 #include "specimens/static_simulate.hpp"
 
 #include "calib/fe/static/static_solver.hpp"
+#include "specimens/specimen_measures.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace calib::specimens::detail {
 
-Result simulate_static(const models::MaterialSet& material, const Setup& setup,
-                       const SimulateOptions& options) {
-  if (is_impact(setup.test))
-    throw std::invalid_argument(std::string("specimens::simulate: ") + to_string(setup.test) +
-                                " is an impact (a free-mass wall): the static path has no inertia; "
-                                "use the explicit solver");
-  const auto t0 = std::chrono::steady_clock::now();
-  Built b = build(material, setup);
-  fe::Model& model = b.model;
-  // (fe::StaticSystem calls Model::initialize() itself: in wall_seconds here, in build_seconds
-  // explicitly.)
-  const double build_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+namespace {
 
-  const bool tension = is_tension(setup.test);
-  const int np = setup.output_points;
+// Elongation (tension: both ends move) or platen travel at pseudo-time t.
+double loading_displacement(const Built& b, bool tension, double t) {
+  return tension ? 2.0 * b.prescribed_displacement(t) : b.prescribed_displacement(t);
+}
+
+// The solver settings: the explicit curve's strain sampling, Newton settings per test, the
+// diagnostics read from the environment and the stability check.
+fe::StaticOptions static_options(const Built& b, bool tension) {
   fe::StaticOptions opt;
   opt.t_end = b.t_end;
-  opt.output_dt = b.t_end / (np - 1);  // the explicit curve's bin width: same strain sampling
+  opt.output_dt = b.t_end / (b.setup.output_points - 1);  // the explicit curve's bin width
   // Newton settings, re-measured with the exact tangent (StaticTangent::exact, 16 ms per tangent
   // on tension_x against 101 ms for the coloured FD one, CPU; tests/fe_static/bench_tangent.cpp).
   // The numeric Cholesky (~100 ms CPU for the 7 140-DOF tension tangents with METIS ordering and
@@ -76,71 +72,95 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup,
   if (const char* e = std::getenv("CALIB_STATIC_RESMON")) opt.residual_monitor = std::atof(e);
   if (const char* e = std::getenv("CALIB_STATIC_SETUP_EACH_STEP"))
     opt.setup_each_step = std::atoi(e) != 0;
-
-  std::vector<double> c_time, c_disp, c_force, c_cord, c_support;
-  double cord_share = 0, cord_force_max = 0;
-  bool share_taken = false;
-  const double share_disp = setup.cord_share_strain * b.gauge_length;
-  double prev_disp = 0, prev_force = 0, prev_cord = 0;
-  const std::vector<fe::Index> conn =
-      options.vtu_dir ? flat_connectivity(b.rubber->connectivity()) : std::vector<fe::Index>{};
-  std::optional<fe::PvdSeries> series;
-  if (options.vtu_dir) series.emplace(*options.vtu_dir, to_string(setup.test));
-  const double frame_dt = b.t_end / std::max(1, options.vtu_frames - 1);
-  double next_frame = 0.0;
-
   // The quasi-static guard's stability check (fe::StaticOptions::check_stability): the first
   // output state whose tangent is not positive definite, where the equilibrium path has passed
   // a bifurcation or limit point (docs/prism-bifurcation.md).
   opt.check_stability = true;
-  std::optional<double> indefinite_at;
-  auto measure = [&](fe::Model&, const fe::StaticState& s) {
+  return opt;
+}
+
+// The observer of every converged output state, with the same definitions as the explicit run
+// (specimen_simulate.cpp): tension = elongation (both ends move) and the reaction at the +end
+// face along the load; compression = platen travel and the normal force on the platen.
+class StaticRecorder {
+ public:
+  StaticRecorder(const Built& b, const SimulateOptions& options)
+      : b_(b),
+        tension_(is_tension(b.setup.test)),
+        share_disp_(b.setup.cord_share_strain * b.gauge_length),
+        conn_(options.vtu_dir ? flat_connectivity(b.rubber->connectivity())
+                              : std::vector<fe::Index>{}),
+        frame_dt_(b.t_end / std::max(1, options.vtu_frames - 1)) {
+    if (options.vtu_dir) series_.emplace(*options.vtu_dir, to_string(b.setup.test));
+  }
+
+  void operator()(fe::Model&, const fe::StaticState& s) {
     const double t = s.time();
-    if (s.positive_definite && !*s.positive_definite && !indefinite_at)
-      indefinite_at =
-          (tension ? 2.0 * b.prescribed_displacement(t) : b.prescribed_displacement(t)) /
-          b.gauge_length;
-    // Same definitions as the explicit run (specimen.cpp simulate()): tension = elongation (both
-    // ends move) and the reaction at the +end face along the load; compression = platen travel
-    // and the normal force on the platen.
-    const double disp = tension ? 2.0 * b.prescribed_displacement(t) : b.prescribed_displacement(t);
-    const double force = tension ? s.reaction(b.load_nodes)[b.load_dof] : s.wall_force(*b.top_wall);
-    const double cord = tension ? cord_mid_section_force(b) : 0.0;
-    const double support = tension ? 0.0 : s.wall_force(*b.bottom_wall);  // = force at equilibrium
-    if (b.cords)
-      for (double F : b.cords->forces()) cord_force_max = std::max(cord_force_max, F);
-    if (tension && !share_taken && disp >= share_disp) {
+    if (s.positive_definite && !*s.positive_definite && !indefinite_at_)
+      indefinite_at_ = loading_displacement(b_, tension_, t) / b_.gauge_length;
+    const double disp = loading_displacement(b_, tension_, t);
+    const double force =
+        tension_ ? s.reaction(b_.load_nodes)[b_.load_dof] : s.wall_force(*b_.top_wall);
+    const double cord = tension_ ? cord_mid_section_force(b_) : 0.0;
+    const double support =
+        tension_ ? 0.0 : s.wall_force(*b_.bottom_wall);  // = force at equilibrium
+    if (b_.cords)
+      for (double F : b_.cords->forces()) cord_force_max_ = std::max(cord_force_max_, F);
+    if (tension_ && !share_taken_ && disp >= share_disp_) {
       // Interpolated to cord_share_strain between the two states around it (the explicit run
       // takes the first step past it, which is the same point within its dt).
-      share_taken = true;
-      const double w = disp > prev_disp ? (share_disp - prev_disp) / (disp - prev_disp) : 1.0;
-      const double Fi = prev_force + w * (force - prev_force),
-                   Ci = prev_cord + w * (cord - prev_cord);
-      cord_share = Fi != 0 ? Ci / Fi : 0.0;
+      share_taken_ = true;
+      const double w = disp > prev_disp_ ? (share_disp_ - prev_disp_) / (disp - prev_disp_) : 1.0;
+      const double Fi = prev_force_ + w * (force - prev_force_),
+                   Ci = prev_cord_ + w * (cord - prev_cord_);
+      cord_share_ = Fi != 0 ? Ci / Fi : 0.0;
     }
-    prev_disp = disp, prev_force = force, prev_cord = cord;
-    c_time.push_back(t);
-    c_disp.push_back(disp);
-    c_force.push_back(force);
-    c_cord.push_back(cord);
-    c_support.push_back(support);
-    if (series && t >= next_frame - 1e-9 * frame_dt) {
-      write_vtu_frame(*series, b, conn, t);
-      next_frame += frame_dt;
+    prev_disp_ = disp, prev_force_ = force, prev_cord_ = cord;
+    c_time_.push_back(t);
+    c_disp_.push_back(disp);
+    c_force_.push_back(force);
+    c_cord_.push_back(cord);
+    c_support_.push_back(support);
+    if (series_ && t >= next_frame_ - 1e-9 * frame_dt_) {
+      write_vtu_frame(*series_, b_, conn_, t);
+      next_frame_ += frame_dt_;
     }
-  };
-  // A load step that cannot be converged (KINSOL fails down to the smallest step) ends the
-  // equilibrium path there: the curve up to the last converged state is returned with the
-  // verdict newton_failure at the first output point not reached, so that a caller sees how far
-  // the static curve is valid instead of no curve. Other failures (setup) still throw.
-  fe::StaticStats ss;
-  std::optional<fe::SimulationFailure> newton_failure;
-  try {
-    ss = fe::solve_static_path(model, opt, measure);
-  } catch (const fe::SimulationFailure& f) {
-    if (f.kind() != fe::SimulationFailure::Kind::time_step_too_small || c_time.size() < 2) throw;
-    newton_failure = f;
   }
+
+  std::size_t states() const { return c_time_.size(); }
+  double last_time() const { return c_time_.back(); }
+  const std::optional<double>& indefinite_at() const { return indefinite_at_; }
+
+  // No inertia on the static path: the quasi-static check column is identically 0.
+  Curve curve() const {
+    return quasi_static_curve(b_, c_time_, c_disp_, c_force_, c_cord_, c_support_,
+                              std::vector<double>(c_time_.size(), 0.0));
+  }
+
+  void record(RunStats& st) const {
+    st.t_end = c_time_.empty() ? 0.0 : c_time_.back();
+    st.cord_force_share = cord_share_;
+    st.cord_force_max = cord_force_max_;
+  }
+
+ private:
+  const Built& b_;
+  const bool tension_;
+  const double share_disp_;
+  const std::vector<fe::Index> conn_;
+  const double frame_dt_;
+  std::optional<fe::PvdSeries> series_;
+  double next_frame_ = 0.0;
+  std::vector<double> c_time_, c_disp_, c_force_, c_cord_, c_support_;
+  double cord_share_ = 0, cord_force_max_ = 0;
+  bool share_taken_ = false;
+  double prev_disp_ = 0, prev_force_ = 0, prev_cord_ = 0;
+  std::optional<double> indefinite_at_;
+};
+
+// CALIB_STATIC_STATS = 1: the StaticStats time split to stderr; 2: and every step.
+void print_static_stats(const Setup& setup, const fe::StaticOptions& opt,
+                        const fe::StaticStats& ss) {
   if (std::getenv("CALIB_STATIC_STATS"))
     std::fprintf(
         stderr,
@@ -163,65 +183,81 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup,
       for (double rr : si.residual_history) std::fprintf(stderr, " %.0e", rr);
       std::fprintf(stderr, "\n");
     }
+}
 
-  Result r;
-  std::vector<double> strain(c_disp.size()), stress(c_force.size());
-  for (std::size_t i = 0; i < strain.size(); ++i) {
-    strain[i] = c_disp[i] / b.gauge_length;
-    stress[i] = c_force[i] / b.area0;
-  }
-  r.curve.columns = {{"strain", "strain", "-", strain},
-                     {"stress", "stress", "MPa", stress},
-                     {"force", "force", "N", c_force},
-                     {"displacement", "displacement", "mm", c_disp},
-                     {"time", "time", "ms", c_time}};
-  if (tension)
-    r.curve.columns.push_back({"cord_force", "force", "N", c_cord});
-  else
-    r.curve.columns.push_back({"support_force", "force", "N", c_support});
-  // No inertia on the static path: the quasi-static check column is identically 0.
-  r.curve.columns.push_back(
-      {"kinetic_internal", "ratio", "-", std::vector<double>(c_time.size(), 0.0)});
-
-  RunStats& st = r.stats;
-  st.verdict = judge_quasi_static(strain, stress, {}, setup.max_strain);
+// The verdict of the static curve: the quasi-static criteria without the KE one, then where the
+// path ended (Newton failure at the first output point not reached) or turned unstable.
+QuasiStaticVerdict static_verdict(const Built& b, const Curve& curve, const StaticRecorder& rec,
+                                  const fe::StaticOptions& opt,
+                                  const std::optional<fe::SimulationFailure>& newton_failure) {
+  const bool tension = is_tension(b.setup.test);
+  QuasiStaticVerdict v = judge_quasi_static(curve.column("strain").values,
+                                            curve.column("stress").values, {}, b.setup.max_strain);
   if (newton_failure) {
     // The first output point the path did not reach (output points at k * output_dt).
-    const double t_fail =
-        std::min(b.t_end, (std::floor(c_time.back() / opt.output_dt + 1e-9) + 1.0) * opt.output_dt);
-    const double d_fail =
-        tension ? 2.0 * b.prescribed_displacement(t_fail) : b.prescribed_displacement(t_fail);
-    st.verdict.lose(QuasiStaticLoss::newton_failure, d_fail / b.gauge_length,
-                    newton_failure->what());
+    const double t_fail = std::min(
+        b.t_end, (std::floor(rec.last_time() / opt.output_dt + 1e-9) + 1.0) * opt.output_dt);
+    v.lose(QuasiStaticLoss::newton_failure,
+           loading_displacement(b, tension, t_fail) / b.gauge_length, newton_failure->what());
   }
   // A tangent that is no longer positive definite: past a bifurcation or limit point the path
   // goes on as an unstable equilibrium (the fundamental path an implicit peer follows), which a
   // real specimen leaves.
-  if (indefinite_at)
-    st.verdict.lose(QuasiStaticLoss::tangent_indefinite, *indefinite_at,
-                    "the tangent stiffness of the free DOFs is not positive definite: the "
-                    "equilibrium path has passed a "
-                    "bifurcation or limit point (the states past it are unstable)");
+  if (rec.indefinite_at())
+    v.lose(QuasiStaticLoss::tangent_indefinite, *rec.indefinite_at(),
+           "the tangent stiffness of the free DOFs is not positive definite: the "
+           "equilibrium path has passed a "
+           "bifurcation or limit point (the states past it are unstable)");
+  return v;
+}
+
+}  // namespace
+
+Result simulate_static(const models::MaterialSet& material, const Setup& setup,
+                       const SimulateOptions& options) {
+  if (is_impact(setup.test))
+    throw std::invalid_argument(std::string("specimens::simulate: ") + to_string(setup.test) +
+                                " is an impact (a free-mass wall): the static path has no inertia; "
+                                "use the explicit solver");
+  const auto t0 = std::chrono::steady_clock::now();
+  Built b = build(material, setup);
+  fe::Model& model = b.model;
+  // (fe::StaticSystem calls Model::initialize() itself: in wall_seconds here, in build_seconds
+  // explicitly.)
+  const double build_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const fe::StaticOptions opt = static_options(b, is_tension(setup.test));
+  StaticRecorder recorder(b, options);
+  // A load step that cannot be converged (KINSOL fails down to the smallest step) ends the
+  // equilibrium path there: the curve up to the last converged state is returned with the
+  // verdict newton_failure at the first output point not reached, so that a caller sees how far
+  // the static curve is valid instead of no curve. Other failures (setup) still throw.
+  fe::StaticStats ss;
+  std::optional<fe::SimulationFailure> newton_failure;
+  try {
+    ss = fe::solve_static_path(model, opt,
+                               [&](fe::Model& m, const fe::StaticState& s) { recorder(m, s); });
+  } catch (const fe::SimulationFailure& f) {
+    if (f.kind() != fe::SimulationFailure::Kind::time_step_too_small || recorder.states() < 2)
+      throw;
+    newton_failure = f;
+  }
+  print_static_stats(setup, opt, ss);
+
+  Result r;
+  r.curve = recorder.curve();
+  RunStats& st = r.stats;
+  st.verdict = static_verdict(b, r.curve, recorder, opt, newton_failure);
   st.solver = Solver::static_equilibrium;
-  st.steps = newton_failure ? static_cast<long>(c_time.size()) - 1 : ss.steps;
+  st.steps = newton_failure ? static_cast<long>(recorder.states()) - 1 : ss.steps;
   st.newton_iterations = ss.newton_iterations;
   st.step_cuts = ss.failed_steps;
   st.tangent_assemblies = ss.tangent_assemblies;
   st.wall_seconds = ss.wall_seconds;
   st.build_seconds = build_seconds;
-  st.t_end = c_time.empty() ? 0.0 : c_time.back();
-  st.cord_force_share = cord_share;
-  st.cord_force_max = cord_force_max;
-  st.volume_fraction = b.volume_fraction;
-  st.reduced_density = b.reduced_density;
-  st.cord_angle_deg = b.cord_angle_deg;
-  st.hexes = b.rubber->size();
-  st.cables = b.cords ? b.cords->size() : 0;
-  st.nodes = model.nodes().size();
-  st.cord_length = b.cord_length;
-  st.rubber_volume = b.rubber_volume;
-  st.area0 = b.area0;
-  st.gauge_length = b.gauge_length;
+  recorder.record(st);
+  record_model(b, st);
   return r;
 }
 

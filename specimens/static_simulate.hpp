@@ -9,20 +9,13 @@
 // explicit run, by construction: no inertia (no grip-node inertia in the tension reaction, no
 // kinetic energy: the kinetic_internal column is 0) and STICK wall contact (the explicit walls
 // have Coulomb friction Setup::friction = 0.778, [KM07] §5); Setup::friction = 0 gives
-// frictionless walls on both paths (calib/fe/static/static_solver.hpp).
+// frictionless walls on both paths (calib/fe/static/static_solver.hpp). What both paths measure
+// alike is specimen_measures.hpp.
 #pragma once
 
-#include "calib/fe/vtu.hpp"
 #include "specimens/specimen.hpp"
 
-#include <vector>
-
 namespace calib::specimens::detail {
-
-// Defined in specimen.cpp (shared by both solvers, so that the curves have one definition).
-double cord_mid_section_force(const Built& b);
-void write_vtu_frame(fe::PvdSeries& series, const Built& b, const std::vector<fe::Index>& conn,
-                     double t);
 
 // Quasi-static tests only (impacts are dynamic: std::invalid_argument).
 Result simulate_static(const models::MaterialSet& material, const Setup& setup,
