@@ -43,7 +43,7 @@
 
 #include "decks/calculix.hpp"
 #include "specimens/specimen.hpp"
-#include "validation/plate_impact.hpp"
+#include "validation/plate_impact_model.hpp"
 
 #include <string>
 

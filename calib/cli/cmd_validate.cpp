@@ -24,7 +24,10 @@
 #include "calib/io/html.hpp"
 #include "calib/io/params.hpp"
 #include "decks/decks.hpp"
+#include "validation/full_scale.hpp"
 #include "validation/plate_impact.hpp"
+#include "validation/plate_impact_report.hpp"
+#include "validation/plate_impact_study.hpp"
 
 #include <fmt/core.h>
 

@@ -1,7 +1,9 @@
 // [KM07] section 7.4 studies and the section 8 full-scale case (specimens/plate_impact.hpp).
 // Default suite: the study definitions, the full-scale model bookkeeping, and the study table of
 // two 0.05 ms runs; [validation]: the full-scale run (about 5 ms of a 1.335 kg fragment).
-#include "validation/plate_impact.hpp"
+#include "validation/full_scale.hpp"
+#include "validation/plate_impact_report.hpp"
+#include "validation/plate_impact_study.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -3,6 +3,7 @@
 // event with the Done-when checks (energy balance < 2 %, penetration < 5 % of t) and the paper
 // comparison printed.
 #include "validation/plate_impact.hpp"
+#include "validation/plate_impact_report.hpp"
 
 #include <catch2/catch.hpp>
 
