@@ -109,9 +109,9 @@ struct Setup {
   // the cord) of one, carry no force (they keep their mass). A physical length, not a number of
   // segments, so that refined() and the embedded placement cut the same cord length as the
   // paper's shared-node mesh. paper(): one shared-node segment of the paper's prism,
-  // hypot(3 dx, dy) = 7.79 mm, i.e. exactly the segments cut before this length existed, and
-  // about the shear-lag (ineffective) length of a 1.95 mm nylon cord in this rubber (Cox:
-  // 2.3 / beta ~ 7 mm, specimen_build.cpp). 0: only the segments that end on a face.
+  // hypot(3 dx, dy) = 7.79 mm, i.e. exactly the segments whose midpoint is within one segment of
+  // a face, and about the shear-lag (ineffective) length of a 1.95 mm nylon cord in this rubber
+  // (Cox: 2.3 / beta ~ 7 mm, specimen_build.cpp). 0: only the segments that end on a face.
   double cord_cut_length = 0.0;
   // Loading. Quasi-static tests: speed of each pulled end (tension, each end moves at +-speed)
   // or of the platen (compression), mm/ms = m/s, reached by a smooth ramp of ramp_time ms.
@@ -143,9 +143,8 @@ struct Setup {
   // Every element size divided by `factor`; the cords stay the same (stride scaled with the
   // cells; same layers and area; cord_cut_length is a length and stays). Note for shared-node
   // cords: [KM07] §8 (Eq. 6) instead changes the cords with the mesh (more, thinner layers);
-  // tried for the halved prism with cords (before cord_cut_length), it inverted an element at
-  // 66 % strain (6.11 ms), where these same cords then did at 70 % (6.47 ms); these now run to 75
-  // %.
+  // on the halved prism with uncut cord ends that inverts an element at 66 % strain (6.11 ms),
+  // these same cords at 70 % (6.47 ms); with cord_cut_length these same cords run to 75 %.
   Setup refined(int factor) const;
 };
 

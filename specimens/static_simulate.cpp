@@ -29,10 +29,10 @@ fe::StaticOptions static_options(const Built& b, bool tension) {
   fe::StaticOptions opt;
   opt.t_end = b.t_end;
   opt.output_dt = b.t_end / (b.setup.output_points - 1);  // the explicit curve's bin width
-  // Newton settings, re-measured with the exact tangent (StaticTangent::exact, 16 ms per tangent
+  // Newton settings, measured with the exact tangent (StaticTangent::exact, 16 ms per tangent
   // on tension_x against 101 ms for the coloured FD one, CPU; tests/fe_static/bench_tangent.cpp).
   // The numeric Cholesky (~100 ms CPU for the 7 140-DOF tension tangents with METIS ordering and
-  // Debian's ATLAS BLAS, ~35 ms for the prism) is now the dominant cost, so the fewer
+  // Debian's ATLAS BLAS, ~35 ms for the prism) is the dominant cost, so the fewer
   // factorisations the better:
   //   tension: modified Newton (msbset 10, refactorise unless the residual drops 3x): tension_x
   //     80 steps, 370 iterations, 68 factorisations, 13.2 s CPU; full Newton 160 iterations but

@@ -5,6 +5,6 @@ add_library(calib_validation STATIC plate_impact_model.cpp plate_impact.cpp plat
                                     plate_impact_vtu.cpp plate_impact_report.cpp
                                     plate_impact_study.cpp full_scale.cpp)
 target_include_directories(calib_validation PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(calib_validation PUBLIC calib_specimens calib_fe fmt::fmt
+target_link_libraries(calib_validation PUBLIC calib_specimens calib_fe calib_io fmt::fmt
                                               nlohmann_json::nlohmann_json)
 target_compile_options(calib_validation PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)

@@ -3,6 +3,7 @@
 #include "validation/plate_impact.hpp"
 
 #include "calib/fe/vtu.hpp"
+#include "calib/io/atomic_file.hpp"
 #include "validation/plate_impact_vtu.hpp"
 
 #include <fmt/format.h>
@@ -109,7 +110,7 @@ class ImpactRecorder {
     if (in_contact_) raw_.emplace_back(t_on_, t_end);
   }
   void write_plate_collection() const {
-    detail::write_text_atomically(*options_.vtu_dir / "plate.pvd", detail::pvd(plate_frames_));
+    io::write_file_atomically(*options_.vtu_dir / "plate.pvd", detail::pvd(plate_frames_));
   }
 
   double ribbon_internal(const fe::EnergyReport& E) const {
@@ -212,7 +213,7 @@ class ImpactRecorder {
     if (b_.cords) frame.add_cables(*b_.cords);
     r_.vtu_files.push_back(ribbon_series_->add(t, frame).string());
     const std::string name = fmt::format("plate_{:06d}.vtu", plate_frames_.size());
-    detail::write_text_atomically(*options_.vtu_dir / name, detail::plate_vtu(b_));
+    io::write_file_atomically(*options_.vtu_dir / name, detail::plate_vtu(b_));
     plate_frames_.emplace_back(t, name);
     write_plate_collection();
     r_.vtu_files.push_back((*options_.vtu_dir / name).string());

@@ -26,8 +26,8 @@ struct ContactPhase {
   // (mJ), the share of the normal impulse carried by sticking slaves (trial force inside the
   // Coulomb cone), and the normal-force-weighted slip speed |v_t| over the phase's first and
   // last 0.02 ms (m/s). Rigid-body impact theory: once slip stops, the tangential impulse and
-  // the friction loss are set by the kinematics, not by mu (whether it stops: plate_impact.md,
-  // "Sliding energy" item 5).
+  // the friction loss are set by the kinematics, not by mu (whether it stops:
+  // docs/validation-plate-impact.md, "Sliding energy" item 5).
   double normal_impulse = 0, tangential_impulse = 0, friction_work = 0, stick_share = 0;
   double slip_speed_start = 0, slip_speed_end = 0;
 };

@@ -288,7 +288,8 @@ void report_plastic(std::string& o, const PlateImpactResult& r) {
 void report_differences(std::string& o, const PlateImpactResult& r) {
   const auto& s = r.setup;
   const double t0 = r.first_contact;
-  // The measurements behind the differences over 20 % (specimens/plate_impact.md explains them).
+  // The measurements behind the differences over 20 % (explained in
+  // docs/validation-plate-impact.md).
   const double it = std::hypot(r.impulse[0], r.impulse[1]);
   o += "## Differences over 20 % from the paper: the measurements\n\n";
   o += "### Sliding energy\n\n";
@@ -338,7 +339,7 @@ void report_differences(std::string& o, const PlateImpactResult& r) {
 void report_explanations(std::string& o, const PlateImpactResult& r) {
   const PaperPlateImpact P;
   const double it = std::hypot(r.impulse[0], r.impulse[1]);
-  // The explanations (measured in specimens/plate_impact.md, section "differences over 20 %").
+  // The explanations: docs/validation-plate-impact.md "The differences over 20 %".
   o += "### Explanations\n\n";
   o += fmt::format(
       "- Sliding: same definition as LS-DYNA's (above); the penalty part is {:.1f} % of it, so the "
@@ -347,7 +348,7 @@ void report_explanations(std::string& o, const PlateImpactResult& r) {
       "mean slip speed = "
       "{:.0f} N ms x {:.1f} m/s; 30 J with these impulses needs a slip speed of {:.1f} m/s. "
       "Measured sensitivities "
-      "(specimens/plate_impact.md): SLSFAC 0.1 -14 %; mu 0.6 / 0.95 within +5 %.\n",
+      "(docs/validation-plate-impact.md): SLSFAC 0.1 -14 %; mu 0.6 / 0.95 within +5 %.\n",
       r.sliding_end > 0 ? 100 * r.normal_end / r.sliding_end : 0.0, it,
       it > 0 ? r.friction_end / it : 0.0, it > 0 ? 30e3 / it : 0.0);
   o += fmt::format(

@@ -3,25 +3,7 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <stdexcept>
-
 namespace calib::specimens::detail {
-
-// Same temporary + rename discipline as calib/fe/vtu.cpp (no reader sees a partial file).
-void write_text_atomically(const std::filesystem::path& file, const std::string& text) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  std::filesystem::path tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("plate_impact: cannot open " + tmp.string());
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("plate_impact: write failed for " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
-}
 
 // The plate as VTK_QUAD (9) cells: fe::VtuFrame writes hexes and lines only.
 std::string plate_vtu(const PlateImpactModel& b) {
