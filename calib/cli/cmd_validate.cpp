@@ -23,8 +23,11 @@
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/html.hpp"
 #include "calib/io/params.hpp"
-#include "specimens/decks.hpp"
-#include "specimens/plate_impact.hpp"
+#include "decks/decks.hpp"
+#include "validation/full_scale.hpp"
+#include "validation/plate_impact.hpp"
+#include "validation/plate_impact_report.hpp"
+#include "validation/plate_impact_study.hpp"
 
 #include <fmt/core.h>
 

@@ -24,13 +24,13 @@ set_tests_properties(bench_cable PROPERTIES LABELS bench)
 # The [KM07] section 7 plate impact to a given end time (profiling;
 # docs/validation-plate-impact.md "Cost").
 add_executable(bench_plate_impact EXCLUDE_FROM_ALL bench_plate_impact.cpp)
-target_link_libraries(bench_plate_impact PRIVATE calib_specimens)
+target_link_libraries(bench_plate_impact PRIVATE calib_validation)
 add_test(NAME bench_plate_impact CONFIGURATIONS bench COMMAND bench_plate_impact 0.3)
 set_tests_properties(bench_plate_impact PROPERTIES LABELS bench)
 
 # Per-cycle penetration trace of the section 8 full-scale case (a tool run by hand, no ctest entry).
 add_executable(trace_penetration EXCLUDE_FROM_ALL trace_penetration.cpp)
-target_link_libraries(trace_penetration PRIVATE calib_specimens)
+target_link_libraries(trace_penetration PRIVATE calib_validation)
 
 add_dependencies(calib_bench bench_hex bench_step bench_cable bench_plate_impact)
 add_dependencies(calib_tools trace_penetration)

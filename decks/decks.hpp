@@ -41,9 +41,9 @@
 //   calib::specimens::lsdyna_specimen_deck(material, setup));
 #pragma once
 
-#include "specimens/calculix.hpp"
-#include "specimens/plate_impact.hpp"
+#include "decks/calculix.hpp"
 #include "specimens/specimen.hpp"
+#include "validation/plate_impact_model.hpp"
 
 #include <string>
 

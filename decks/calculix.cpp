@@ -1,6 +1,6 @@
 // See calculix.hpp: the deck writer (validation, the .inp text) and the reaction totals with
 // the ties' corrections; the ccx runner and the job.dat reader are in calculix_run.cpp.
-#include "specimens/calculix.hpp"
+#include "decks/calculix.hpp"
 
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/inp_number.hpp"
