@@ -17,13 +17,10 @@ target_compile_definitions(io_tests PRIVATE
   CALIB_IO_BAD_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bad"
   CALIB_TRELOAR_DIR="${PROJECT_SOURCE_DIR}/experiments/treloar")
 catch_discover_tests(io_tests EXTRA_ARGS -w NoTests)
-# The exported Abaqus card run by CalculiX (cards_calculix_test.cpp): the ccx runner's deck
-# writer and job.dat parser live in calib_calculix (specimens/calculix.cmake). Same ctest
-# conventions as tests/specimens/calculix.cmake: prefix "calculix:", label calculix, skipped
-# (CALIB_SKIP) without ccx.
-if(TARGET calib_calculix)
-  add_executable(io_calculix_tests cards_calculix_test.cpp)
-  target_link_libraries(io_calculix_tests PRIVATE calib_calculix calib_io calib_models calib_catch_main)
-  catch_discover_tests(io_calculix_tests EXTRA_ARGS -w NoTests TEST_PREFIX "calculix:"
-    PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 300 LABELS calculix ENVIRONMENT OMP_NUM_THREADS=1)
-endif()
+# The exported Abaqus card run by CalculiX (cards_calculix_test.cpp): the ccx runner and job.dat
+# parser live in calib_calculix (decks/calculix.hpp). Same ctest conventions as tests/decks:
+# prefix "calculix:", label calculix, skipped (CALIB_SKIP) without ccx.
+add_executable(io_calculix_tests cards_calculix_test.cpp)
+target_link_libraries(io_calculix_tests PRIVATE calib_calculix calib_io calib_models calib_catch_main)
+catch_discover_tests(io_calculix_tests EXTRA_ARGS -w NoTests TEST_PREFIX "calculix:"
+  PROPERTIES SKIP_REGULAR_EXPRESSION "CALIB_SKIP:" TIMEOUT 300 LABELS calculix ENVIRONMENT OMP_NUM_THREADS=1)
