@@ -511,7 +511,7 @@ void plate_impact_title(Keyword& k, const PlateImpactSetup& setup, const PlateIm
   k.raw(title.substr(0, 80) + "\n");  // *TITLE is one 80-column line
   if (title.size() > 80) k.comment(title);
   k.comment(
-      "the model of calib validate (specimens/plate_impact.hpp, build_plate_impact()): same nodes, "
+      "the model of calib validate (validation/plate_impact_model.hpp, build_plate_impact()): same nodes, "
       "elements, cords, "
       "contact, clamping and initial velocity");
   k.comment(fmt::format(

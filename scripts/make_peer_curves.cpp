@@ -8,7 +8,7 @@
 // each case is.
 //
 // The decks:
-//   tension_x / tension_y: specimens::calculix_specimen_deck() (specimens/decks.hpp), i.e. what
+//   tension_x / tension_y: specimens::calculix_specimen_deck() (decks/decks.hpp), i.e. what
 //     `calib export-deck <test> --format calculix` writes: the specimen's mesh, grips moved
 //     +-U/2 along the load with the lateral DOFs held, shared-node cords as tension-only
 //     SPRINGA springs; the element chosen per case; the strain read by curve_from_calculix().
@@ -20,8 +20,8 @@
 //     plane that frictionless platens leave free; the homogeneous state satisfies them with
 //     zero reaction.
 //   compression_prism, frictional: two rigid C3D8 platens in node-to-surface penalty contact
-//     with Coulomb friction (specimens/calculix.hpp Platen, Contact) with every exterior face
-//     of the prism as slave, the settings of tests/specimens/calculix_specimens_test.cpp's
+//     with Coulomb friction (decks/calculix.hpp Platen, Contact) with every exterior face
+//     of the prism as slave, the settings of tests/decks/calculix_specimens_test.cpp's
 //     frictional prism (penalty 1e5 N/mm^3, stick slope 1e4 N/mm^3, platens 10 mm wider than
 //     the prism); the platen force is the stress.
 // No noise is added: the curves are noise-free peer-solver results (the "noise" field says so).

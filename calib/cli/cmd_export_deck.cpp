@@ -1,5 +1,5 @@
 // calib export-deck <test> --params FILE: the virtual test as a runnable LS-DYNA keyword deck
-// and CalculiX/Abaqus .inp with the calibrated material (specimens/decks.hpp), so the test can
+// and CalculiX/Abaqus .inp with the calibrated material (decks/decks.hpp), so the test can
 // be rerun in the user's own solver; --run-ccx runs the CalculiX deck here and compares its
 // curve with calib's own.
 #include "calib/cli/command.hpp"

@@ -1,5 +1,5 @@
 // calib validate plate-impact --params FILE: the validation event of [KM07] section 7 (tyre
-// ribbon at 30 deg / 135 m/s on a clamped 2024 aluminium plate, specimens/plate_impact.hpp),
+// ribbon at 30 deg / 135 m/s on a clamped 2024 aluminium plate, validation/plate_impact.hpp),
 // written as DIR/report.md (paper side by side, docs/theory.md table 9 rows 30-60), report.html
 // (the same with the plots inline, calib/io/html.hpp), energies.csv, strains.csv, energies,
 // strains and contact_force as .svg and .png, result.json and VTU frames.
@@ -14,7 +14,7 @@
 // 30 deg on an ASSUMED flat clamped 600 x 400 x 2 mm panel (PlateImpactSetup::full_scale()).
 //
 // Every single run also writes DIR/<case>.k, the LS-DYNA keyword deck of the same model
-// (specimens/decks.hpp lsdyna_plate_impact_deck), so that its figures can be checked in LS-DYNA;
+// (decks/decks.hpp lsdyna_plate_impact_deck), so that its figures can be checked in LS-DYNA;
 // --deck-only writes that deck and stops before the simulation.
 #include "calib/cli/command.hpp"
 #include "calib/cli/progress.hpp"

@@ -1,6 +1,6 @@
 // Fixed-column card fields, the one writer and reader of the LS-DYNA keyword cards and the
 // OpenRadioss block-format cards (calib/io/lsdyna_cards.hpp, calib/io/radioss_cards.hpp) and of
-// the runnable decks (specimens/decks.hpp): every value right-justified in a field of a given
+// the runnable decks (decks/decks.hpp): every value right-justified in a field of a given
 // width, a blank field meaning the solver's default.
 //
 // Reals are written by format_real(), which picks, among fixed and scientific spellings that

@@ -1,6 +1,6 @@
 // Reals on the free-format (comma-separated) data lines of Abaqus / CalculiX input: the one
 // spelling of the material cards (calib/io/abaqus_cards.hpp) and of the ccx decks
-// (specimens/calculix.hpp).
+// (decks/calculix.hpp).
 //
 // A real always carries a decimal point, before the exponent if there is one ("3.", "1.e+15";
 // "1.5e-05" has one): ccx's *SPRING tells a DOF line from a data line by it (CalculiX manual
@@ -8,7 +8,7 @@
 //   significant_digits 0: the shortest text that reads back to the same double (std::to_chars),
 //     for the material cards, whose data lines have no field width that matters;
 //   significant_digits n > 0: %.ng, for ccx, which reads a real from at most 20 characters of
-//     a field (n = 13 fits "-1.234567890123e-100", specimens/calculix.cpp).
+//     a field (n = 13 fits "-1.234567890123e-100", decks/calculix.cpp).
 // Throws std::invalid_argument for NaN or infinity (no input format reads them).
 //
 // Example

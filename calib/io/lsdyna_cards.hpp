@@ -1,5 +1,5 @@
 // LS-DYNA keyword material cards: what `calib export` writes as <name>.k and the strict reader
-// of them (also the material part of the runnable decks, specimens/decks.hpp).
+// of them (also the material part of the runnable decks, decks/decks.hpp).
 //
 // What is written (docs/theory.md section 8; field order and widths from the OpenRadioss
 // LS-DYNA cfg files named there, calib/io/lsdyna_cards.cpp):

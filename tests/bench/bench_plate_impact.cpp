@@ -1,4 +1,4 @@
-// Cost of the [KM07] section 7 plate impact (specimens/plate_impact.hpp: 135 m/s ribbon, Table 1
+// Cost of the [KM07] section 7 plate impact (validation/plate_impact.hpp: 135 m/s ribbon, Table 1
 // material) up to a chosen end time, for profiling: the CLI run (`calib validate plate-impact`)
 // needs the whole program, this needs calib_specimens only, and a short end time keeps
 // callgrind runs to a minute:

@@ -264,8 +264,8 @@ TEST_CASE("validate runs each case in its own orientation unless --plane is give
 TEST_CASE(
     "validate --deck-only writes the run's LS-DYNA deck and nothing else, and refuses --study",
     "[cli]") {
-  // The deck is the model of the run the options describe (specimens/decks.hpp
-  // lsdyna_plate_impact_deck, checked card by card in tests/specimens/deck_export_test.cpp); here:
+  // The deck is the model of the run the options describe (decks/decks.hpp
+  // lsdyna_plate_impact_deck, checked card by card in tests/decks/deck_export_test.cpp); here:
   // the options reach it, full-scale gets the cords scaled by Eq. 6, and --deck-only simulates
   // nothing (no report.md, result.json, csv or vtu beside the deck).
   const fs::path out = scratch_with_params("validate_deck");
@@ -497,7 +497,7 @@ TEST_CASE("simulate --out writes the curve CSV and its metadata with the numbers
 
 namespace {
 
-// The mesh of an LS-DYNA deck as specimens/decks.cpp writes it: *NODE (i8, 3 x 16),
+// The mesh of an LS-DYNA deck as decks/decks.cpp writes it: *NODE (i8, 3 x 16),
 // *ELEMENT_SOLID (10 x i8: EID PID N1..N8), *ELEMENT_BEAM (4 x i8: EID PID N1 N2).
 struct DeckMesh {
   std::map<long, std::array<double, 3>> nodes;

@@ -1,4 +1,4 @@
-// Deck writer, job.dat parser and runner error paths of specimens/calculix.hpp. No ccx needed:
+// Deck writer, job.dat parser and runner error paths of decks/calculix.hpp. No ccx needed:
 // the runner's failure modes are exercised with small stand-in executables (shell scripts)
 // that behave like a failing ccx.
 #include "decks/calculix.hpp"

@@ -1,6 +1,6 @@
 // Shared harness of the CalculiX cross-check tests: one solver-neutral problem (mesh, split
 // Mooney-Rivlin law, fixed DOFs, one node set pulled/pushed along one axis) turned into
-//   * a ccx deck (specimens/calculix.hpp), solved statically (*STATIC, NLGEOM), and
+//   * a ccx deck (decks/calculix.hpp), solved statically (*STATIC, NLGEOM), and
 //   * a calib explicit model (calib/fe/model.hpp) loaded by a slow smooth velocity ramp,
 // both giving load-displacement curves of the same loaded set, and the comparison metric
 // "max |F_calib(u) - F_ccx(u)| over the ccx increments / max |F_ccx|" (the Done-when 2 % of

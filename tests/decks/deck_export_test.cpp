@@ -1,4 +1,4 @@
-// The runnable specimen decks (specimens/decks.hpp), checked two ways:
+// The runnable specimen decks (decks/decks.hpp), checked two ways:
 //   * the CalculiX deck exactly as `calib export-deck` writes it, run by ccx, against calib's own
 //     virtual test (specimens::simulate) on the same mesh: the independent peer solver
 //     reproduces the curve (tension_y within 2 % of peak; with embedded

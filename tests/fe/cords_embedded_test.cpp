@@ -344,7 +344,7 @@ namespace {
 // with the linear cable law F = (E CA / L0) (L - L0) (docs/theory.md 3.1), the force
 // E CA (lambda_c - 1), which the xmax face must carry along F a0 / lambda_c beyond the rubber's
 // part (the same run without the cord: the hex motion is prescribed, so the rubber's forces are
-// the same). The ccx side of the same case: tests/specimens/calculix_embedded_test.cpp.
+// the same). The ccx side of the same case: tests/decks/calculix_embedded_test.cpp.
 constexpr double kAngle22 = 22.0 * std::numbers::pi / 180.0, kCA = 2.6;
 constexpr std::array<std::array<double, 3>, 3> kFend{
     {{1.3, 0.15, 0.0}, {0.0, 0.85, 0.0}, {0.0, 0.0, 0.95}}};

@@ -185,7 +185,7 @@ TEST_CASE("Treloar through the FE block agrees with the direct fit within 1 %",
 // --- The main job itself, its procedure on curves without noise, and the angle fit ([validation])
 // --- fits/table1.json as `calib fit` runs it, on the committed experiments/tyre_synthetic: the
 // issue's line, A1, A2 and cord area within 3 % of Table 1 from the paper's start (A1 0, A2 6.8).
-// With 401 points per curve (specimens/synthetic.hpp: kSyntheticPoints) A1's standard error is
+// With 401 points per curve (synthetic/synthetic.hpp: kSyntheticPoints) A1's standard error is
 // ~1.3 %, so 3 % is ~2.4 standard errors of the data's noise; with 41 points it would be 3.8 %
 // and the line a coin flip. The 95 % intervals are printed, not asserted: each misses the truth
 // in one realisation of the noise in twenty, and on this set the cord area's does. `calib fit

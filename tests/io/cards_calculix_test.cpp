@@ -1,6 +1,6 @@
 // The exported Abaqus/CalculiX material card (io::abaqus_inp, what `calib fit` writes as
 // tyre_abaqus.inp and `calib export` as <name>_abaqus.inp) run by ccx as written: its text is
-// put in place of the material of a one-element C3D8 deck (specimens/calculix.hpp deck_text)
+// put in place of the material of a one-element C3D8 deck (decks/calculix.hpp deck_text)
 // in homogeneous uniaxial tension to +50 % and compression to -30 % (symmetry planes on three
 // faces, lateral faces free), and ccx's nominal stress and volume change are compared with the
 // closed-form homogeneous response of the split Mooney-Rivlin law the card states,

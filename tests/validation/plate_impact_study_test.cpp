@@ -1,4 +1,4 @@
-// [KM07] section 7.4 studies and the section 8 full-scale case (specimens/plate_impact.hpp).
+// [KM07] section 7.4 studies and the section 8 full-scale case (validation/plate_impact.hpp).
 // Default suite: the study definitions, the full-scale model bookkeeping, and the study table of
 // two 0.05 ms runs; [validation]: the full-scale run (about 5 ms of a 1.335 kg fragment).
 #include "validation/full_scale.hpp"

@@ -1,4 +1,4 @@
-// [KM07] section 7: tyre ribbon on the clamped aluminium plate (specimens/plate_impact.hpp).
+// [KM07] section 7: tyre ribbon on the clamped aluminium plate (validation/plate_impact.hpp).
 // Default suite: model bookkeeping and a 0.05 ms run; [validation]: the full 135 m/s, 3.5 ms
 // event with the Done-when checks (energy balance < 2 %, penetration < 5 % of t) and the paper
 // comparison printed.

@@ -6,7 +6,7 @@
 //                homogeneous.hpp) where the test's state is homogeneous: a rubber-only block or
 //                cylinder between frictionless platens;
 //   ccx          CalculiX 2.20 on the same mesh, the deck `calib export-deck --format calculix`
-//                writes (specimens/decks.hpp: same nodes, hexes, cords, grips or platens),
+//                writes (decks/decks.hpp: same nodes, hexes, cords, grips or platens),
 //                *STATIC with NLGEOM. Tension: C3D8I; compression: C3D8R (the element the
 //                CalculiX cross-checks of tests/specimens found reliable in compression).
 // A row compares the calib curve with the reference at every reference point of the compared
