@@ -9,5 +9,7 @@ foreach(specimen tension_x tension_y compression_prism compression_cylinder)
            COMMAND verify_matrix --specimen ${specimen} --out ${CMAKE_CURRENT_BINARY_DIR}/${specimen}.md)
   set_tests_properties(verify:matrix:${specimen} PROPERTIES LABELS "verify;calculix")
   add_test(NAME verify:default:${specimen} COMMAND verify_matrix --subset default --specimen ${specimen})
-  set_tests_properties(verify:default:${specimen} PROPERTIES LABELS "calculix;long")
+  # COST: ctest -j starts the costliest tests first; these run 15-40 s each, among the suite's
+  # longest, and a fresh build tree has no timings of its own to schedule by.
+  set_tests_properties(verify:default:${specimen} PROPERTIES LABELS "calculix;long" COST 40)
 endforeach()
