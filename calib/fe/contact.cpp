@@ -516,9 +516,9 @@ void NodeToSurfaceContact::add_forces(Nodes& nodes, double, double dt, EnergyInc
   // not grown. Checked every cycle (grid_stale, one pass over the master nodes), rebuilt when
   // violated: with skin = reach / 2 (1.2 mm for the 1.6 mm plate) the 135 m/s ribbon case builds
   // it 68 times in 13 003 cycles (tests/bench/bench_plate_impact 3.5 model). Stored as a dense
-  // bucket grid over the covered cells (the per-cycle std::sort of a (key, segment) list was
-  // ~30 % of the plate-impact run): cells filled in ascending segment order, so each list is
-  // ordered as the sorted list's equal range was.
+  // bucket grid over the covered cells (a per-cycle std::sort of a (key, segment) list costs
+  // ~30 % of the plate-impact run): cells filled in ascending segment order, so each list has
+  // the order of a sorted list's equal range.
   const double pre = 1.25 * reach;
   if (grid_stale(nodes, pre)) build_grid(nodes, h, pre, 0.5 * reach);
 

@@ -69,9 +69,9 @@ ceres::Solver::Options solver_options(const OptimizerOptions& o, double radius0,
   // rejected step cost ~24 simulations (~30 s); (2) when the full step fails Armijo, the search
   // shrinks it along the same direction until the simulations' noise lets a tiny step pass, and
   // the stage then stops on the parameter tolerance instead of the trust region rejecting the
-  // step. (Table 1's stage-1 stop at cost 0.030 against 0.0049 was the finite-difference step,
-  // not this: it happens with 20 contractions and with one alike at fd_step 1e-3, and with
-  // neither at 1e-2; definition.hpp.) So: function
+  // step. (An early stop of Table 1's stage 1, at cost 0.030 against 0.0049, comes from the
+  // finite-difference step, not from this: it occurs with 20 contractions and with one alike at
+  // fd_step 1e-3, and with neither at 1e-2; definition.hpp.) So: function
   // values only (BISECTION) and a single trial (the full, bound-projected step): if it fails
   // Armijo the line search reports failure, Ceres keeps the full step, and the trust region
   // accepts or rejects it and shrinks its radius as Levenberg-Marquardt does without bounds.
