@@ -6,10 +6,15 @@
 # time is the same kernels run for many more steps. Which shorter tests reach the same code there
 # is listed in tests/README.md.
 include(Catch)
+# Test sources are compiled at -O1 (calib_test_options): they hold assertions and set-up, while the
+# kernels they drive are compiled at the libraries' -O3. -O1 cuts the suite's compile time by a
+# quarter (docs/testing.md) and leaves its run time unchanged within noise. Debug builds keep -O0.
+set(calib_test_options $<$<NOT:$<CONFIG:Debug>>:-O1>)
 add_library(calib_catch_main STATIC catch_main.cpp)
 target_link_libraries(calib_catch_main PUBLIC Catch2::Catch2 OpenMP::OpenMP_CXX)
+target_compile_options(calib_catch_main PRIVATE ${calib_test_options})
 # Every test source includes catch2/catch.hpp and most reach Eigen through calib/fe: the two are
-# precompiled once, in calib_test_pch, and reused by every test executable (calib_reuse_test_pch
+# precompiled once, in calib_test_pch, and reused by every test executable (calib_configure_tests
 # below). GCC takes a precompiled header only under the same flags, so every test links OpenMP
 # through the Catch2 main, as calib/fe's users do. catch_main.cpp defines CATCH_CONFIG_MAIN
 # before its include, so it cannot use it.
@@ -19,6 +24,7 @@ if(CALIB_PCH)
   add_library(calib_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp)
   target_link_libraries(calib_test_pch PUBLIC Catch2::Catch2 Eigen3::Eigen OpenMP::OpenMP_CXX)
   target_precompile_headers(calib_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Dense>)
+  target_compile_options(calib_test_pch PRIVATE ${calib_test_options})
 endif()
 
 # Benchmarks and hand-run tools stay out of the default build (the test job builds what the suite
@@ -40,18 +46,21 @@ add_subdirectory(bench)
 add_subdirectory(verify)
 add_subdirectory(docs)
 
-# Each executable of the rooms above that links the Catch2 main reuses its precompiled header.
-function(calib_reuse_test_pch dir)
+# Each executable of the rooms above that links the Catch2 main is a test: it takes the test
+# options and reuses the precompiled header (built under the same options, as GCC requires).
+function(calib_configure_tests dir)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(t IN LISTS targets)
     get_target_property(libs ${t} LINK_LIBRARIES)
     if(libs MATCHES "calib_catch_main")
-      target_precompile_headers(${t} REUSE_FROM calib_test_pch)
+      target_compile_options(${t} PRIVATE ${calib_test_options})
+      if(CALIB_PCH)
+        target_precompile_headers(${t} REUSE_FROM calib_test_pch)
+      endif()
     endif()
   endforeach()
 endfunction()
-if(CALIB_PCH)
-  foreach(room models io fe fe_static specimens validation synthetic decks fit cli bench verify)
-    calib_reuse_test_pch(${room})
-  endforeach()
-endif()
+# The benchmarks (bench/) keep the release options: what they time is compiled as users build it.
+foreach(room models io fe fe_static specimens validation synthetic decks fit cli verify)
+  calib_configure_tests(${room})
+endforeach()
