@@ -1,13 +1,7 @@
 // Closed-form and semi-closed-form homogeneous responses of the rubber laws
 // (docs/theory.md 1.4 and 1.7 "homogeneous verification").
 //
-//   nominal_stress_incompressible  incompressible two-term Mooney-Rivlin, nominal (1st PK) stress
-//       in the loading direction, for the three Abaqus/LS-DYNA fitting modes (docs/theory.md 1.4):
-//         uniaxial    (l, l^-1/2, l^-1/2):  P = 2 (l - l^-2) (C10 + C01/l)
-//         equibiaxial (l, l, l^-2):         P = 2 (l - l^-5) (C10 + l^2 C01)
-//         planar      (l, 1, 1/l):          P = 2 (l - l^-3) (C10 + C01)
-//   incompressible_basis           the same, split into P = C10 phi1 + C01 phi2 (linear in the
-//       constants; LS-DYNA's built-in MAT_027 fit is linear least squares on the uniaxial basis).
+//   nominal_stress_incompressible, incompressible_basis  (models/incompressible.hpp)
 //   homogeneous_compressible       any law with pk2(C) and cast<U>(): the free lateral stretch is
 //       solved by Newton for zero lateral stress, so a nearly incompressible law (nu = 0.495)
 //       can be compared with a single element and with the incompressible limit.
@@ -22,6 +16,7 @@
 //   auto st = calib::models::homogeneous_compressible(Mode::uniaxial, mr, 1.5);  // st.P, st.l2
 #pragma once
 
+#include "models/incompressible.hpp"
 #include "models/tensor.hpp"
 
 #include <ceres/jet.h>
@@ -34,63 +29,10 @@
 
 namespace calib::models {
 
-enum class Mode { uniaxial, equibiaxial, planar };
-
-inline const char* to_string(Mode m) {
-  switch (m) {
-    case Mode::uniaxial: return "uniaxial";
-    case Mode::equibiaxial: return "equibiaxial";
-    case Mode::planar: return "planar";
-  }
-  return "?";
-}
-
-inline bool parse_mode(std::string_view s, Mode& m) {
-  if (s == "uniaxial")
-    m = Mode::uniaxial;
-  else if (s == "equibiaxial" || s == "biaxial")
-    m = Mode::equibiaxial;
-  else if (s == "planar" || s == "pure_shear" || s == "shear")
-    m = Mode::planar;
-  else
-    return false;
-  return true;
-}
-
 // Plain double value of a (possibly nested) Jet; used only for convergence tests and starting
 // guesses, never for the returned value, so derivatives are not cut.
 inline double value_of(double x) { return x; }
 template <class T, int N> double value_of(const ceres::Jet<T, N>& x) { return value_of(x.a); }
-
-// Linear basis of the incompressible two-term MR nominal stress: P = c10 phi1 + c01 phi2
-// (docs/theory.md 1.4; expand the factored forms above).
-template <class T> void incompressible_basis(Mode m, const T& lambda, T& phi1, T& phi2) {
-  const T& l = lambda;
-  const T l2 = l * l;
-  const T l3 = l2 * l;
-  switch (m) {
-    case Mode::uniaxial:  // 2(l - l^-2)(C10 + C01/l)
-      phi1 = T(2.0) * (l - T(1.0) / l2);
-      phi2 = T(2.0) * (T(1.0) - T(1.0) / l3);
-      return;
-    case Mode::equibiaxial:  // 2(l - l^-5)(C10 + l^2 C01)
-      phi1 = T(2.0) * (l - T(1.0) / (l3 * l2));
-      phi2 = T(2.0) * (l3 - T(1.0) / l3);
-      return;
-    case Mode::planar:  // 2(l - l^-3)(C10 + C01)
-      phi1 = T(2.0) * (l - T(1.0) / l3);
-      phi2 = phi1;
-      return;
-  }
-  throw std::invalid_argument("incompressible_basis: unknown mode");
-}
-
-template <class T>
-T nominal_stress_incompressible(Mode m, const T& c10, const T& c01, const T& lambda) {
-  T phi1, phi2;
-  incompressible_basis(m, lambda, phi1, phi2);
-  return c10 * phi1 + c01 * phi2;
-}
 
 template <class T> struct HomogeneousState {
   T l1, l2, l3;  // principal stretches (1 = loading direction)

@@ -1,26 +1,36 @@
 // The parameter sets that travel between the rooms: the tyre material of [KM07] (Mooney-Rivlin
 // matrix + tension-only cords) and the J2 metal of the plate. Plain values, no behaviour beyond
-// derived quantities; the laws themselves live in mooney_rivlin.hpp, cable.hpp, j2_plasticity.hpp.
-// Units: calib::units (MPa, mm^2, g/mm^3).
+// derived quantities; the laws themselves live in rubber_law.hpp (the list of rubber laws),
+// cable.hpp, j2_plasticity.hpp. Units: calib::units (MPa, mm^2, g/mm^3).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
 namespace calib::models {
 
-// Which Mooney-Rivlin form the rubber uses (docs/theory.md 1.2 vs 1.5, open point 10.1):
-// MAT_027 for LS-DYNA parity, the split form for Abaqus/CalculiX.
-enum class RubberForm { mat027, split };
-
-inline const char* to_string(RubberForm f) { return f == RubberForm::mat027 ? "mat027" : "split"; }
+// Which rubber law the matrix uses: an index into models::RubberLaws (models/rubber_law.hpp,
+// the one registration of the laws), which also gives each law its name ("mat027", "split",
+// "yeoh"), its parameters and its factory. The two Mooney-Rivlin forms have named constants
+// (docs/theory.md 1.2 vs 1.5, open point 10.1): MAT_027 for LS-DYNA parity, the split form
+// for Abaqus/CalculiX; rubber_law.hpp checks that they are the list's first two entries.
+struct RubberForm {
+  std::size_t index = 0;
+  friend constexpr bool operator==(RubberForm, RubberForm) = default;
+  static const RubberForm mat027, split;
+};
+inline constexpr RubberForm RubberForm::mat027{0};
+inline constexpr RubberForm RubberForm::split{1};
 
 struct MaterialSet {
   // Rubber matrix ([KM07] Table 1).
-  double A1 = 0.5;    // MPa  (= LS-DYNA A = C10)
+  double A1 = 0.5;    // MPa  (= LS-DYNA A = C10; also the Yeoh C10)
   double A2 = 4.2;    // MPa  (= LS-DYNA B = C01)
   double nu = 0.495;  // small-strain Poisson ratio of the rubber
   RubberForm form = RubberForm::mat027;
+  double C20 = 0.0;       // MPa, Yeoh (I1bar-3)^2 constant (models/yeoh.hpp)
+  double C30 = 0.0;       // MPa, Yeoh (I1bar-3)^3 constant
   double rho0 = 1.02e-3;  // g/mm^3, actual tyre density 1020 kg/m^3 ([KM07] section 3)
 
   // Cords ([KM07] Table 1): linear elastic in tension, nothing in compression.
@@ -35,6 +45,19 @@ struct MaterialSet {
   double reduced_density(double volume_fraction_r) const {
     return rho0 / (1.0 + volume_fraction_r);
   }
+};
+
+// One fitted constant of a rubber law as the fit's parameter table sees it
+// (calib/fit/parameters.hpp): its name in fit definitions and parameter files, the MaterialSet
+// field it sets, its default row (value, physical bounds, typical magnitude for scaling, unit) and
+// whether a parameter file must give it. Each law lists its own (kParameters in mooney_rivlin.hpp,
+// yeoh.hpp).
+struct LawParameter {
+  const char* name;
+  double MaterialSet::*field;
+  double value, lower, upper, scale;
+  const char* unit;
+  bool required;
 };
 
 // Tabulated isotropic hardening: yield stress vs effective plastic strain (LS-DYNA MAT_024

@@ -35,11 +35,7 @@ BlockResult simulate_homogeneous_block(const models::MaterialSet& m, const Block
   Model model;
   auto blk = add_block(model.nodes(),
                        {.nx = s.cells, .ny = s.cells, .nz = s.cells, .lx = L, .ly = L, .lz = L});
-  const RubberLaw law =
-      m.form == models::RubberForm::mat027
-          ? RubberLaw(models::MooneyRivlin027<double>{m.A1, m.A2, m.nu})
-          : RubberLaw(models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu));
-  model.add_hexes("block", blk.hexes, law, m.rho0);
+  model.add_hexes("block", blk.hexes, models::rubber_law(m), m.rho0);
   model.bc().fix(blk.face(Face::xmin), kDofX);
   model.bc().fix(blk.face(Face::ymin), kDofY);
   model.bc().fix(blk.face(Face::zmin), kDofZ);

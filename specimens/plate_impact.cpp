@@ -3,6 +3,7 @@
 
 #include "calib/fe/mesh.hpp"
 #include "calib/fe/vtu.hpp"
+#include "models/rubber_law.hpp"
 #include "specimens/meshes.hpp"
 
 #include <fmt/format.h>
@@ -19,12 +20,6 @@
 namespace calib::specimens {
 
 namespace {
-
-fe::RubberLaw rubber_law(const models::MaterialSet& m) {
-  if (m.form == models::RubberForm::split)
-    return models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu);
-  return models::MooneyRivlin027<double>{m.A1, m.A2, m.nu};
-}
 
 double node_set_mass(const fe::Nodes& nodes, const fe::NodeSet& set) {
   double m = 0;
@@ -206,7 +201,7 @@ PlateImpactModel build_plate_impact(const models::MaterialSet& material,
   // (section 7.1): rho = m / (V_rubber (1 + r)), r = V_cords / V_rubber.
   b.volume_fraction = b.cord_length * material.cord_area / b.rubber_volume;
   b.reduced_density = s.ribbon_mass / (b.rubber_volume * (1.0 + b.volume_fraction));
-  b.rubber = &b.model.add_hexes("rubber", b.hexes, rubber_law(material), b.reduced_density);
+  b.rubber = &b.model.add_hexes("rubber", b.hexes, models::rubber_law(material), b.reduced_density);
   if (!pairs.empty()) {
     auto cords = std::make_unique<fe::CableSet>("cords", cord_law, b.reduced_density);
     for (const auto& [p, q] : pairs) cords->add(nodes, p, q);

@@ -8,7 +8,7 @@
 #include "specimens/meshes.hpp"
 #include "specimens/static_simulate.hpp"
 #include "models/homogeneous.hpp"
-#include "models/mooney_rivlin.hpp"
+#include "models/rubber_law.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -212,12 +212,6 @@ double Curve::interpolate(const std::string& xname, const std::string& yname, do
 
 namespace {
 
-fe::RubberLaw rubber_law(const models::MaterialSet& m) {
-  if (m.form == models::RubberForm::split)
-    return models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu);
-  return models::MooneyRivlin027<double>{m.A1, m.A2, m.nu};
-}
-
 // Displacement of fe::smooth_ramp(v, tr) at time t: the integral of v (1 - cos(pi t / tr)) / 2.
 double ramp_displacement(double v, double tr, double t) {
   if (t <= 0) return 0.0;
@@ -416,7 +410,7 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   b.reduced_density = material.reduced_density(b.volume_fraction);
 
   // --- Sets. Rubber first (sets() order is the energies' order).
-  b.rubber = &b.model.add_hexes("rubber", hexes, rubber_law(material), b.reduced_density);
+  b.rubber = &b.model.add_hexes("rubber", hexes, models::rubber_law(material), b.reduced_density);
   b.rubber->set_step_estimate(s.step_estimate);
   if (std::any_of(pairs.begin(), pairs.end(), [](const CordPair& p) { return !p.cut_end; })) {
     auto cords = std::make_unique<fe::CableSet>("cords", cord_law, b.reduced_density);
@@ -619,15 +613,13 @@ void judge_homogeneous_path(const models::MaterialSet& m, const Setup& setup,
                             const std::vector<double>& strain, const std::vector<double>& stress,
                             QuasiStaticVerdict& verdict) {
   const QuasiStaticLimits lim;
+  const models::RubberLaw law = models::rubber_law(m);
   auto closed = [&](double e) {
-    if (m.form == models::RubberForm::split)
-      return -models::homogeneous_compressible(
-                  models::Mode::uniaxial,
-                  models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu), 1.0 - e)
-                  .P;
-    return -models::homogeneous_compressible(
-                models::Mode::uniaxial, models::MooneyRivlin027<double>{m.A1, m.A2, m.nu}, 1.0 - e)
-                .P;
+    return std::visit(
+        [&](const auto& l) {
+          return -models::homogeneous_compressible(models::Mode::uniaxial, l, 1.0 - e).P;
+        },
+        law);
   };
   try {
     for (std::size_t i = 0; i < strain.size(); ++i) {

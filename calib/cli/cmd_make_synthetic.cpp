@@ -7,6 +7,7 @@
 #include "specimens/curve_text.hpp"
 #include "specimens/specimen.hpp"
 #include "specimens/synthetic.hpp"
+#include "models/rubber_law.hpp"
 
 #include <fmt/core.h>
 

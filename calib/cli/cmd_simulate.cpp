@@ -7,6 +7,7 @@
 #include "calib/io/error.hpp"
 #include "specimens/curve_text.hpp"
 #include "specimens/specimen.hpp"
+#include "models/rubber_law.hpp"
 
 #include <fmt/core.h>
 

@@ -12,13 +12,12 @@
 //   f = f_a + (p_bar - q) dv/dx,   dv/dx_a = sum_g w detJ0 cof(F_g) grad0 N_a
 // gives the bulk-viscosity pressure q (6.4) and the volume rate dv/dt = dv/dx . v for free.
 //
-// Layout: elements in batches of kBatch lanes, every per-element quantity an array over lanes,
-// every lane loop innermost-vectorisable (GCC ivdep; `omp simd` made GCC 12 keep the local
-// arrays as simd arrays and give up), no branches inside except selects; the rare lane that needs
-// an exact cube root outside [0.5, 2] or has J <= 0 is handled after the loop (OpenRadioss habit:
-// the rare case goes through an index list, not a branch in the hot loop).
+// Layout: elements in batches of kBatch lanes, every per-element quantity an array over lanes;
+// the kernel's stages are the functions of hex8_kernel.hpp, run here batch by batch; an element
+// with J <= 0 is recorded in the loop and reported after it.
 #include "calib/fe/hex8.hpp"
 #include "calib/fe/hex8_gauss.hpp"
+#include "calib/fe/hex8_kernel.hpp"
 
 #include "calib/fe/failure.hpp"
 
@@ -33,157 +32,13 @@
 
 namespace calib::fe {
 
-namespace {
-
-constexpr int NB = HexSet::kBatch;
-using hex8_detail::kGauss;
+using hex8_detail::det3;
+using hex8_detail::kFace;
+using hex8_detail::kRefPerBatch;
+using hex8_detail::kRefPerGp;
 using hex8_detail::kSign;
-using hex8_detail::ShapeTable;
-// Faces in LS-DYNA order (for the characteristic length L = V / A_max, docs/theory.md 6.3).
-constexpr int kFace[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                             {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
-constexpr const ShapeTable& kT = hex8_detail::kShapeTable;
-
-// Sum factorisation (tensor-product structure of the trilinear hex at 2x2x2 Gauss points).
-// With phi(s, p) = (1 + s p g) / 2 the 1-D shape value of node sign s at point sign p,
-//   dN_a/dxi_j (q) = (s_j / 2) phi(s_A, p_A) phi(s_B, p_B)      ({A, B} = the other two axes),
-// so dx/dxi_j at the 4 (p_A, p_B) point pairs is the bilinear interpolation of the 4 edge
-// differences (x(s_j = +) - x(s_j = -)) / 2 — 20 operations per component instead of 64 — and,
-// because phi is symmetric in (s, p), the force assembly sum_q G_q dN_a(q) is the same
-// interpolation applied to G summed over p_j. Cuts the kernel from ~7.1 to ~4.9 kflop.
-constexpr int kOther[3][2] = {{1, 2}, {0, 2}, {0, 1}};
-struct SfTables {
-  int node[3][2][4];  // [j][s_j (0 -, 1 +)][sA * 2 + sB] -> node a
-  int pair[3][8];     // [j][gauss point q] -> pA * 2 + pB
-};
-constexpr SfTables make_sf() {
-  SfTables t{};
-  for (int j = 0; j < 3; ++j)
-    for (int a = 0; a < 8; ++a) {
-      const int sj = (kSign[a][j] + 1) / 2, sA = (kSign[a][kOther[j][0]] + 1) / 2,
-                sB = (kSign[a][kOther[j][1]] + 1) / 2;
-      t.node[j][sj][sA * 2 + sB] = a;
-      t.pair[j][a] = sA * 2 + sB;  // Gauss points use the same sign table
-    }
-  return t;
-}
-constexpr SfTables kSf = make_sf();
-
-// out[pA * 2 + pB] = sum_{sA, sB} phi(sA, pA) phi(sB, pB) v[sA * 2 + sB]; self-transpose.
-inline void interp4(const double v[4], double out[4]) {
-  constexpr double hg = 0.5 * kGauss;
-  double y[4];  // [sA * 2 + pB]
-  for (int sA = 0; sA < 2; ++sA) {
-    const double m = 0.5 * (v[sA * 2] + v[sA * 2 + 1]), d = hg * (v[sA * 2 + 1] - v[sA * 2]);
-    y[sA * 2] = m - d;
-    y[sA * 2 + 1] = m + d;
-  }
-  for (int pB = 0; pB < 2; ++pB) {
-    const double m = 0.5 * (y[pB] + y[2 + pB]), d = hg * (y[2 + pB] - y[pB]);
-    out[pB] = m - d;
-    out[2 + pB] = m + d;
-  }
-}
-
-// r^(-1/3) without division or libm (vectorisable): z <- z (1-h)^(-1/3), h = 1 - r z^3, with
-// the series of (1-h)^(-1/3) to h^4 (error ~ 0.11 h^5). Three passes from z = 1 are exact to
-// round-off for r in [0.5, 2]; `ok` is false outside that, and the caller then uses std::cbrt.
-inline double inv_cbrt(double r) {
-  double z = 1.0;
-#pragma GCC unroll 3
-  for (int it = 0; it < 3; ++it) {
-    const double h = 1.0 - r * z * z * z;
-    z *= 1.0 + h * (1.0 / 3.0 + h * (2.0 / 9.0 + h * (14.0 / 81.0 + h * (35.0 / 243.0))));
-  }
-  return z;
-}
-inline bool inv_cbrt_exact(double r) { return r >= 0.5 && r <= 2.0; }
-
-// Symmetric 3x3 in Voigt order (0 11, 1 22, 2 33, 3 12, 4 23, 5 13).
-inline void adjugate_sym(const double c[6], double a[6]) {
-  a[0] = c[1] * c[2] - c[4] * c[4];
-  a[1] = c[0] * c[2] - c[5] * c[5];
-  a[2] = c[0] * c[1] - c[3] * c[3];
-  a[3] = c[5] * c[4] - c[3] * c[2];
-  a[4] = c[3] * c[5] - c[0] * c[4];
-  a[5] = c[3] * c[4] - c[5] * c[1];
-}
-
-// Law kernels: element constants from theta (det C_bar = theta^2 exactly), then S_bar(C_bar).
-// Written from docs/theory.md 1.3 / 1.5 in plain doubles; tests compare them with models/.
-struct Mr027Kernel {
-  double A, B, Cc, D, K, G;
-  explicit Mr027Kernel(const models::MooneyRivlin027<double>& m)
-      : A(m.A), B(m.B), Cc(m.C()), D(m.D()), K(m.bulk_modulus()), G(m.shear_modulus()) {}
-  // e[0] = W3(I3 = theta^2), element-constant because det C_bar = theta^2.
-  void element(double theta, double e[3]) const {
-    const double I3 = theta * theta;
-    e[0] = -2.0 * Cc / (I3 * I3 * I3) + 2.0 * D * (I3 - 1.0);
-    e[1] = e[2] = 0.0;
-  }
-  // S = 2 [(A + I1 B) I - B C + I3 W3 C^-1],  I3 C^-1 = adj(C)
-  void pk2(const double c[6], const double e[3], double S[6]) const {
-    double ad[6];
-    adjugate_sym(c, ad);
-    const double k1 = 2.0 * (A + (c[0] + c[1] + c[2]) * B);
-    const double w = 2.0 * e[0];
-    for (int i = 0; i < 3; ++i) S[i] = k1 - 2.0 * B * c[i] + w * ad[i];
-    for (int i = 3; i < 6; ++i) S[i] = -2.0 * B * c[i] + w * ad[i];
-  }
-};
-
-struct SplitKernel {
-  double C10, C01, invD1, K, G;
-  explicit SplitKernel(const models::MooneyRivlinSplit<double>& m)
-      : C10(m.C10), C01(m.C01), invD1(1.0 / m.D1), K(m.bulk_modulus()), G(m.shear_modulus()) {}
-  // e[0] = theta^(-2/3) (set by the caller, needs a cube root), e[1] = theta p, e[2] = 1/theta^2.
-  void element(double theta, double e[3]) const {
-    e[1] = theta * 2.0 * (theta - 1.0) * invD1;
-    e[2] = 1.0 / (theta * theta);
-  }
-  // S = J p C^-1 + J^-2/3 DEV(Sb), Sb = 2[(C10 + C01 I1b) I - C01 Cb], Cb = J^-2/3 C, J = theta.
-  void pk2(const double c[6], const double e[3], double S[6]) const {
-    double ad[6];
-    adjugate_sym(c, ad);
-    const double t23 = e[0];
-    const double I1 = c[0] + c[1] + c[2];
-    const double k1 = 2.0 * (C10 + C01 * t23 * I1);
-    const double k2 = -2.0 * C01 * t23;
-    const double CC =
-        c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + 2.0 * (c[3] * c[3] + c[4] * c[4] + c[5] * c[5]);
-    const double SbC = k1 * I1 + k2 * CC;
-    const double ka = (e[1] - t23 * SbC / 3.0) * e[2];
-    for (int i = 0; i < 3; ++i) S[i] = t23 * (k1 + k2 * c[i]) + ka * ad[i];
-    for (int i = 3; i < 6; ++i) S[i] = t23 * k2 * c[i] + ka * ad[i];
-  }
-};
-
-inline double det3(const double F[9]) {
-  return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
-         F[2] * (F[3] * F[7] - F[4] * F[6]);
-}
-
-// Per-thread scratch of one batch of NL active lanes (about 50 kB for NL = kBatch = 32; lives on
-// the stack). Lane strides of the set's own arrays (ref_, conn_, fe_) stay kBatch for any NL.
-template <int NL> struct alignas(64) Scratch {
-  double x[8][3][NL];
-  double v[8][3][NL];
-  double F[8][9][NL];
-  double J[8][NL];
-  double X[3][3][4][NL];   // dx_i/dxi_j at the Gauss pairs [j][i][pair]
-  double HA[3][3][4][NL];  // sum over p_j of G_a [j][i][pair]
-  double HV[3][3][4][NL];  // same for G_v
-  double fa[8][3][NL];
-  double fv[8][3][NL];
-  double theta[NL], psum[NL], e[3][NL], alpha2[8][NL];
-  unsigned char bad_J[NL];
-};
-
-// Reference data of one Gauss point: 9 entries of J0^-1 (row-major, dxi_i/dX_j), w detJ0.
-constexpr int kRefPerGp = 10;
-constexpr int kRefPerBatch = 8 * kRefPerGp * NB;
-
-}  // namespace
+using hex8_detail::NB;
+constexpr const hex8_detail::ShapeTable& kT = hex8_detail::kShapeTable;
 
 std::array<double, 8> hex_shape_functions(const std::array<double, 3>& xi) {
   std::array<double, 8> N;
@@ -328,13 +183,16 @@ void HexSet::add_mass(std::vector<double>& m) const {
     for (Index g : hexes_[e]) m[g] += 0.125 * rho0_ * vol0_[e];
 }
 
-template <class Law>
-void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_bv) {
-  constexpr bool kSplit = std::is_same_v<Law, SplitKernel>;
-  const double M = law.K + 4.0 / 3.0 * law.G;  // dilatational modulus, small strain
-  const double inv_rho0 = 1.0 / rho0_;
-  const double q1 = bv_.q1, q2 = bv_.q2;
-  const bool lsdyna = step_estimate_ == StepEstimate::lsdyna_face;
+template <class Kernel>
+void HexSet::run_kernel(const Kernel& law, const Nodes& nodes, double t, bool with_bv) {
+  using namespace hex8_detail;
+  const StepInputs step{law.K + 4.0 / 3.0 * law.G,
+                        rho0_,
+                        1.0 / rho0_,
+                        bv_.q1,
+                        bv_.q2,
+                        step_estimate_ == StepEstimate::lsdyna_face,
+                        with_bv};
   const std::size_t ne = hexes_.size();
   std::int64_t bad_elem = std::numeric_limits<std::int64_t>::max();
 
@@ -345,238 +203,21 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     const Index* cn = &conn_[b * 8 * NB];
     const double* ref = &ref_[b * kRefPerBatch];
     const double* V0 = &vol0_[b * NB];
-
-    // Gather (the only indirect access).
-    for (int a = 0; a < 8; ++a)
-      for (int d = 0; d < 3; ++d) {
-        const double* xd = nodes.x[d].data();
-        for (int l = 0; l < NL; ++l) s.x[a][d][l] = xd[cn[a * NB + l]];
-      }
-    if (with_bv)
-      for (int a = 0; a < 8; ++a)
-        for (int d = 0; d < 3; ++d) {
-          const double* vd = nodes.v[d].data();
-          for (int l = 0; l < NL; ++l) s.v[a][d][l] = vd[cn[a * NB + l]];
-        }
-
-        // Pass 0: F and J at the Gauss points, current volume.
-#pragma GCC ivdep
-    for (int l = 0; l < NL; ++l) {
-      s.psum[l] = 0.0;
-      s.theta[l] = 0.0;
-      s.bad_J[l] = 0;
-    }
-    for (int j = 0; j < 3; ++j)
-      for (int i = 0; i < 3; ++i)
-#pragma GCC ivdep
-        for (int l = 0; l < NL; ++l) {
-          double e[4], o[4];
-          for (int k = 0; k < 4; ++k)
-            e[k] = 0.5 * (s.x[kSf.node[j][1][k]][i][l] - s.x[kSf.node[j][0][k]][i][l]);
-          interp4(e, o);
-          for (int k = 0; k < 4; ++k) s.X[j][i][k][l] = o[k];
-        }
-    for (int q = 0; q < 8; ++q) {
-      const double* r = ref + q * kRefPerGp * NB;
-      const int p0 = kSf.pair[0][q], p1 = kSf.pair[1][q], p2 = kSf.pair[2][q];
-#pragma GCC ivdep
-      for (int l = 0; l < NL; ++l) {
-        double Jx[9];
-        for (int i = 0; i < 3; ++i) {
-          Jx[3 * i] = s.X[0][i][p0][l];
-          Jx[3 * i + 1] = s.X[1][i][p1][l];
-          Jx[3 * i + 2] = s.X[2][i][p2][l];
-        }
-        double F[9];
-        for (int i = 0; i < 3; ++i)
-          for (int k = 0; k < 3; ++k)
-            F[3 * i + k] = Jx[3 * i] * r[k * NB + l] + Jx[3 * i + 1] * r[(3 + k) * NB + l] +
-                           Jx[3 * i + 2] * r[(6 + k) * NB + l];
-        for (int k = 0; k < 9; ++k) s.F[q][k][l] = F[k];
-        const double J = det3(F);
-        s.J[q][l] = J;
-        s.theta[l] += r[9 * NB + l] * J;  // current volume for now
-        s.bad_J[l] |= static_cast<unsigned char>(!(J > 0.0));
-      }
-    }
+    gather_positions(s, nodes, cn);
+    if (with_bv) gather_velocities(s, nodes, cn);
+    deformation_gradients(s, ref);
     // J <= 0 (or NaN): stop. Recorded here, thrown after the parallel loop.
     for (int l = 0; l < NL; ++l)
       if (s.bad_J[l] && b * NB + l < ne) {
 #pragma omp critical(calib_hex_bad)
         bad_elem = std::min<std::int64_t>(bad_elem, static_cast<std::int64_t>(b * NB + l));
       }
-
-    // Element constants: theta, law constants, alpha^2 per Gauss point.
-    bool any_bad_root = false;
-#pragma GCC ivdep
-    for (int l = 0; l < NL; ++l) {
-      const double vol = s.theta[l];
-      const double th = vol / V0[l];
-      s.theta[l] = th;
-      double e[3];
-      law.element(th, e);
-      if constexpr (kSplit) {
-        const double z = inv_cbrt(th);
-        e[0] = z * z;
-      }
-      for (int k = 0; k < 3; ++k) s.e[k][l] = e[k];
-    }
-    for (int q = 0; q < 8; ++q)
-#pragma GCC ivdep
-      for (int l = 0; l < NL; ++l) {
-        const double r = s.theta[l] / s.J[q][l];
-        const double z = inv_cbrt(r);
-        s.alpha2[q][l] = r * z;  // (theta/J)^(2/3)
-      }
-    for (int q = 0; q < 8; ++q)
-      for (int l = 0; l < NL; ++l) any_bad_root |= !inv_cbrt_exact(s.theta[l] / s.J[q][l]);
-    if (any_bad_root)  // rare: strongly non-uniform J inside one element
-      for (int q = 0; q < 8; ++q)
-        for (int l = 0; l < NL; ++l)
-          if (!inv_cbrt_exact(s.theta[l] / s.J[q][l]) && s.J[q][l] > 0) {
-            const double c = std::cbrt(s.theta[l] / s.J[q][l]);
-            s.alpha2[q][l] = c * c;
-          }
-    if constexpr (kSplit)
-      for (int l = 0; l < NL; ++l)
-        if (!(s.theta[l] >= 0.5 && s.theta[l] <= 2.0) && s.theta[l] > 0) {
-          const double c = std::cbrt(s.theta[l]);
-          s.e[0][l] = 1.0 / (c * c);
-        }
-
-    // Pass 1: stresses and element force pieces.
-    std::memset(s.HA, 0, sizeof s.HA);
-    std::memset(s.HV, 0, sizeof s.HV);
-    for (int q = 0; q < 8; ++q) {
-      const double* r = ref + q * kRefPerGp * NB;
-      const int pr[3] = {kSf.pair[0][q], kSf.pair[1][q], kSf.pair[2][q]};
-#pragma GCC ivdep
-      for (int l = 0; l < NL; ++l) {
-        double F[9];
-        for (int k = 0; k < 9; ++k) F[k] = s.F[q][k][l];
-        const double J = s.J[q][l];
-        const double al2 = s.alpha2[q][l];
-        // C_bar = alpha^2 F^T F (Voigt)
-        double c[6];
-        c[0] = al2 * (F[0] * F[0] + F[3] * F[3] + F[6] * F[6]);
-        c[1] = al2 * (F[1] * F[1] + F[4] * F[4] + F[7] * F[7]);
-        c[2] = al2 * (F[2] * F[2] + F[5] * F[5] + F[8] * F[8]);
-        c[3] = al2 * (F[0] * F[1] + F[3] * F[4] + F[6] * F[7]);
-        c[4] = al2 * (F[1] * F[2] + F[4] * F[5] + F[7] * F[8]);
-        c[5] = al2 * (F[0] * F[2] + F[3] * F[5] + F[6] * F[8]);
-        const double e[3] = {s.e[0][l], s.e[1][l], s.e[2][l]};
-        double S[6];
-        law.pk2(c, e, S);
-        const double sc = S[0] * c[0] + S[1] * c[1] + S[2] * c[2] +
-                          2.0 * (S[3] * c[3] + S[4] * c[4] + S[5] * c[5]);
-        const double wd = r[9 * NB + l];
-        s.psum[l] += wd * sc;
-        // cofactor of F (= J F^-T)
-        const double cf[9] = {
-            F[4] * F[8] - F[5] * F[7], F[5] * F[6] - F[3] * F[8], F[3] * F[7] - F[4] * F[6],
-            F[2] * F[7] - F[1] * F[8], F[0] * F[8] - F[2] * F[6], F[1] * F[6] - F[0] * F[7],
-            F[1] * F[5] - F[2] * F[4], F[2] * F[3] - F[0] * F[5], F[0] * F[4] - F[1] * F[3]};
-        const double Sm[9] = {S[0], S[3], S[5], S[3], S[1], S[4], S[5], S[4], S[2]};
-        const double kc = sc / (3.0 * J);
-        double Pa[9];
-        for (int i = 0; i < 3; ++i)
-          for (int k = 0; k < 3; ++k)
-            Pa[3 * i + k] =
-                al2 * (F[3 * i] * Sm[k] + F[3 * i + 1] * Sm[3 + k] + F[3 * i + 2] * Sm[6 + k]) -
-                kc * cf[3 * i + k];
-        // G = w detJ0 P J0^-T  (so that f_a,i = sum_j G_ij dN_a/dxi_j)
-        double Ga[9], Gv[9];
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) {
-            const double r0 = r[(3 * j) * NB + l], r1 = r[(3 * j + 1) * NB + l],
-                         r2 = r[(3 * j + 2) * NB + l];
-            Ga[3 * i + j] = wd * (Pa[3 * i] * r0 + Pa[3 * i + 1] * r1 + Pa[3 * i + 2] * r2);
-            Gv[3 * i + j] = wd * (cf[3 * i] * r0 + cf[3 * i + 1] * r1 + cf[3 * i + 2] * r2);
-          }
-        for (int j = 0; j < 3; ++j)
-          for (int i = 0; i < 3; ++i) {
-            s.HA[j][i][pr[j]][l] += Ga[3 * i + j];
-            s.HV[j][i][pr[j]][l] += Gv[3 * i + j];
-          }
-      }
-    }
-    // f_a,i = sum_j (s_j / 2) interp4(H_j,i)[sA(a), sB(a)]
-    std::memset(s.fa, 0, sizeof s.fa);
-    std::memset(s.fv, 0, sizeof s.fv);
-    for (int j = 0; j < 3; ++j)
-      for (int i = 0; i < 3; ++i)
-#pragma GCC ivdep
-        for (int l = 0; l < NL; ++l) {
-          double ha[4], hv[4], ta[4], tv[4];
-          for (int k = 0; k < 4; ++k) {
-            ha[k] = s.HA[j][i][k][l];
-            hv[k] = s.HV[j][i][k][l];
-          }
-          interp4(ha, ta);
-          interp4(hv, tv);
-          for (int k = 0; k < 4; ++k) {
-            s.fa[kSf.node[j][1][k]][i][l] += 0.5 * ta[k];
-            s.fa[kSf.node[j][0][k]][i][l] -= 0.5 * ta[k];
-            s.fv[kSf.node[j][1][k]][i][l] += 0.5 * tv[k];
-            s.fv[kSf.node[j][0][k]][i][l] -= 0.5 * tv[k];
-          }
-        }
-
-    // Element pressure terms, bulk viscosity, stable step; write the element forces. Split in
-    // simple lane loops (one fused loop here defeated GCC 12's vectoriser).
-    double* fe = &fe_[b * 24 * NB];
-    double* dte = &dt_elem_[b * NB];
-    double* bvp = &bv_power_[b * NB];
-    double amax2[NL], bb[NL], dvdt[NL];
-    for (int l = 0; l < NL; ++l) amax2[l] = bb[l] = dvdt[l] = 0.0;
-    for (int f = 0; f < 6; ++f) {
-      const int n0 = kFace[f][0], n1 = kFace[f][1], n2 = kFace[f][2], n3 = kFace[f][3];
-#pragma GCC ivdep
-      for (int l = 0; l < NL; ++l) {
-        // quad area = |d1 x d2| / 2 with the diagonals d1, d2
-        const double d1x = s.x[n2][0][l] - s.x[n0][0][l], d1y = s.x[n2][1][l] - s.x[n0][1][l],
-                     d1z = s.x[n2][2][l] - s.x[n0][2][l];
-        const double d2x = s.x[n3][0][l] - s.x[n1][0][l], d2y = s.x[n3][1][l] - s.x[n1][1][l],
-                     d2z = s.x[n3][2][l] - s.x[n1][2][l];
-        const double cx = d1y * d2z - d1z * d2y, cy = d1z * d2x - d1x * d2z,
-                     cz = d1x * d2y - d1y * d2x;
-        const double a2 = 0.25 * (cx * cx + cy * cy + cz * cz);
-        amax2[l] = a2 > amax2[l] ? a2 : amax2[l];
-      }
-    }
-    for (int a = 0; a < 8; ++a)
-      for (int i = 0; i < 3; ++i)
-#pragma GCC ivdep
-        for (int l = 0; l < NL; ++l) bb[l] += s.fv[a][i][l] * s.fv[a][i][l];
-    if (with_bv)
-      for (int a = 0; a < 8; ++a)
-        for (int i = 0; i < 3; ++i)
-#pragma GCC ivdep
-          for (int l = 0; l < NL; ++l) dvdt[l] += s.fv[a][i][l] * s.v[a][i][l];
-    const double rho0 = rho0_;
+    element_constants(s, law, V0);
+    stress_pieces(s, law, ref);
+    nodal_pieces(s);
     double pm[NL];
-#pragma GCC ivdep
-    for (int l = 0; l < NL; ++l) {
-      const double th = s.theta[l];
-      const double vol = th * V0[l];
-      const double pbar = s.psum[l] / (3.0 * vol);
-      const double Lq = vol / std::sqrt(amax2[l]);  // LS-DYNA length, also used in q (6.4)
-      const double L = lsdyna ? Lq : vol / std::sqrt(2.0 * bb[l]);
-      const double rho = rho0 / th;
-      const double c = std::sqrt(M * th * inv_rho0);
-      const double rate = dvdt[l] / vol;  // volumetric strain rate eps_kk = (dv/dt) / v
-      const double comp = rate < 0.0 ? -rate : 0.0;
-      const double qv = rho * Lq * (q1 * Lq * comp * comp + q2 * c * comp);
-      const double Qs = (comp > 0.0 ? q2 * c : 0.0) + q1 * L * comp;
-      dte[l] = L / (Qs + std::sqrt(Qs * Qs + c * c));
-      bvp[l] = qv * comp * vol;
-      pm[l] = pbar - qv;
-    }
-    for (int a = 0; a < 8; ++a)
-      for (int i = 0; i < 3; ++i)
-#pragma GCC ivdep
-        for (int l = 0; l < NL; ++l)
-          fe[(a * 3 + i) * NB + l] = s.fa[a][i][l] + pm[l] * s.fv[a][i][l];
+    pressure_and_step(s, V0, step, &dt_elem_[b * NB], &bv_power_[b * NB], pm);
+    write_forces(s, pm, &fe_[b * 24 * NB]);
   };
   // Small sets run serially: a fork/join costs more than a few batches (results are the same),
   // and on this shared 2-core machine a barrier waits for a descheduled thread (measured: the
@@ -597,6 +238,16 @@ void HexSet::run_kernel(const Law& law, const Nodes& nodes, double t, bool with_
     throw SimulationFailure(SimulationFailure::Kind::negative_jacobian, name_, bad_elem, t,
                             msg.str());
   }
+}
+
+// The one dispatch from the set's law to its kernel (models/rubber_law.hpp contract).
+void HexSet::run_law_kernel(const Nodes& nodes, double t, bool with_bv) {
+  std::visit(
+      [&](const auto& m) {
+        using Law = std::decay_t<decltype(m)>;
+        run_kernel(typename Law::Kernel(m), nodes, t, with_bv);
+      },
+      law_);
 }
 
 void HexSet::gather_forces() {
@@ -640,15 +291,7 @@ void HexSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) 
     }
     ++global_age_;
   }
-  std::visit(
-      [&](const auto& m) {
-        using M = std::decay_t<decltype(m)>;
-        if constexpr (std::is_same_v<M, models::MooneyRivlin027<double>>)
-          run_kernel(Mr027Kernel(m), nodes, t, with_bv);
-        else
-          run_kernel(SplitKernel(m), nodes, t, with_bv);
-      },
-      law_);
+  run_law_kernel(nodes, t, with_bv);
   gather_forces();
 
   // Work of the internal forces over the last step, trapezoidal (docs/theory.md 6.5), and the
@@ -735,15 +378,7 @@ double HexSet::lanczos_critical_step(const Nodes& nodes, double& element_min, in
   const double h = std::cbrt(vmin);
   Nodes probe = nodes;  // only x (and v, unused without bulk viscosity) is read by the kernel
   const auto eval = [&](std::vector<double>& out) {
-    std::visit(
-        [&](const auto& m) {
-          using L = std::decay_t<decltype(m)>;
-          if constexpr (std::is_same_v<L, models::MooneyRivlin027<double>>)
-            run_kernel(Mr027Kernel(m), probe, last_t_, false);
-          else
-            run_kernel(SplitKernel(m), probe, last_t_, false);
-        },
-        law_);
+    run_law_kernel(probe, last_t_, false);
     gather_forces();
     for (std::size_t i = 0; i < nn; ++i)
       for (int d = 0; d < 3; ++d) out[3 * i + d] = f_now_[d][i];

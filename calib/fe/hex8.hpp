@@ -20,9 +20,10 @@
 //     below (default: the element eigenvalue bound, because LS-DYNA's V / A_max is not
 //     conservative for this element).
 //
-// Both Mooney-Rivlin forms are supported, chosen per set at run time; the element kernel is a
-// template on the law (no virtual call per Gauss point) and runs over batches of kBatch
-// elements in structure-of-arrays layout so that the compiler vectorises across elements.
+// Every law of models::RubberLaws is supported, chosen per set at run time; the element kernel
+// (its stages in hex8_kernel.hpp) is a template on the law's Kernel (no virtual call per Gauss
+// point) and runs over batches of kBatch elements in structure-of-arrays layout so that the
+// compiler vectorises across elements.
 // Element forces go into per-element buffers and are gathered node by node in a fixed order,
 // so results are bit-identical for any OpenMP thread count.
 //
@@ -35,7 +36,7 @@
 
 #include "calib/fe/mesh.hpp"
 #include "calib/fe/nodes.hpp"
-#include "models/mooney_rivlin.hpp"
+#include "models/rubber_law.hpp"
 
 #include <array>
 #include <optional>
@@ -45,7 +46,8 @@
 
 namespace calib::fe {
 
-using RubberLaw = std::variant<models::MooneyRivlin027<double>, models::MooneyRivlinSplit<double>>;
+// Any law of the open material contract (models/rubber_law.hpp).
+using RubberLaw = models::RubberLaw;
 
 // LS-DYNA *CONTROL_BULK_VISCOSITY defaults (docs/theory.md 6.4). q1 = q2 = 0 switches it off.
 struct BulkViscosity {
@@ -170,7 +172,9 @@ class HexSet final : public ForceSet {
   void internal_forces(const Nodes& nodes, std::array<std::vector<double>, 3>& f) const;
 
  private:
-  template <class Law> void run_kernel(const Law& law, const Nodes& nodes, double t, bool with_bv);
+  template <class Kernel>
+  void run_kernel(const Kernel& law, const Nodes& nodes, double t, bool with_bv);
+  void run_law_kernel(const Nodes& nodes, double t, bool with_bv);
   void gather_forces();
 
   std::string name_;

@@ -20,16 +20,8 @@
 // and the element rank-two term -p_bar v m_ai m_bj. The m-columns of Q are summed over the Gauss
 // points first (u = sum_g w q6 . eps) and added as u m^T + m u^T + (sum_g w q77 - p_bar v) m m^T.
 //
-// Laws (Kirchhoff stress and spatial tangent at F_bar, docs/theory.md 1.3 and 1.5):
-//   MAT_027:  tau = 2 [(A + I1 B) b - B b^2 + I3 W3 I],  I3 = theta^2 (det b = theta^2 exactly)
-//             c   = 4 [B (b (x) b - b (.) b) + I3 (W3 + I3 W33) I (x) I - I3 W3 II]
-//             (the push-forward of docs/theory.md 1.3: C^-1 -> I, I -> b, II -> b (.) b)
-//   split:    tau = theta p I + dev tau~,  tau~ = 2 [(C10 + C01 I1~) b~ - C01 b~^2],  b~ =
-//   theta^-2/3 b
-//             c   = theta [p~ I (x) I - 2 p II] + PP : c~ : PP + (2/3) tr(tau~) PP
-//                   - (2/3) (I (x) dev tau~ + dev tau~ (x) I),  c~ = 4 C01 [b~ (x) b~ - b~ (.) b~]
-//             p = 2 (theta - 1) / D1, p~ = p + theta dp/dtheta = 2 (2 theta - 1) / D1,
-//             PP = II - (1/3) I (x) I (Holzapfel 2000, 6.6-6.7; docs/theory.md 1.5).
+// Laws: the Kirchhoff stress tau and spatial tangent c at F_bar come from the law's Tangent
+// (models/rubber_law.hpp contract; the forms are written out in mooney_rivlin.hpp, yeoh.hpp).
 #include "calib/fe/hex8_stiffness.hpp"
 #include "calib/fe/hex8_gauss.hpp"
 
@@ -47,111 +39,18 @@ using hex8_detail::ShapeTable;
 constexpr const ShapeTable& kT = hex8_detail::kShapeTable;
 
 // Voigt order (11, 22, 33, 12, 23, 13); kVoigt[i][j] = position of (i, j).
-constexpr int kVoigt[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
-constexpr int kPair[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}};
+constexpr const auto& kVoigt = models::voigt::kIndex;
+using models::voigt::kPair;
 // Engineering-Voigt sym(e_i (x) g): value g[kEpsComp[i][k]] at position kEpsPos[i][k].
 constexpr int kEpsPos[3][3] = {{0, 3, 5}, {1, 3, 4}, {2, 4, 5}};
 constexpr int kEpsComp[3][3] = {{0, 1, 2}, {1, 0, 2}, {2, 1, 0}};
-constexpr double kOne[6] = {1, 1, 1, 0, 0, 0};  // I in Voigt (tensor components)
-
-using Tan = double[6][6];
+using models::voigt::kOne;  // I in Voigt (tensor components)
+using Tan = models::voigt::Tangent;
 
 inline double det3(const double F[9]) {
   return F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
          F[2] * (F[3] * F[7] - F[4] * F[6]);
 }
-
-// (a a)_ij for symmetric a in Voigt.
-inline void sym_square(const double a[6], double out[6]) {
-  for (int p = 0; p < 6; ++p) {
-    const int i = kPair[p][0], j = kPair[p][1];
-    out[p] = a[kVoigt[i][0]] * a[kVoigt[0][j]] + a[kVoigt[i][1]] * a[kVoigt[1][j]] +
-             a[kVoigt[i][2]] * a[kVoigt[2][j]];
-  }
-}
-// D += c A (x) B
-inline void add_outer(Tan& D, double c, const double A[6], const double B[6]) {
-  for (int p = 0; p < 6; ++p)
-    for (int q = 0; q < 6; ++q) D[p][q] += c * A[p] * B[q];
-}
-// D += c A (.) A, (A (.) A)_ijkl = (A_ik A_jl + A_il A_jk) / 2
-inline void add_odot(Tan& D, double c, const double A[6]) {
-  for (int p = 0; p < 6; ++p) {
-    const int i = kPair[p][0], j = kPair[p][1];
-    for (int q = 0; q < 6; ++q) {
-      const int k = kPair[q][0], l = kPair[q][1];
-      D[p][q] += 0.5 * c * (A[kVoigt[i][k]] * A[kVoigt[j][l]] + A[kVoigt[i][l]] * A[kVoigt[j][k]]);
-    }
-  }
-}
-// X <- PP : X : PP with PP = II - (1/3) I (x) I (X minor-symmetric, Voigt tensor components).
-inline void deviatoric_projection(Tan& X) {
-  double r[6] = {}, c[6] = {};
-  for (int p = 0; p < 6; ++p)
-    for (int n = 0; n < 3; ++n) {
-      r[p] += X[n][p];  // (I : X)_q
-      c[p] += X[p][n];  // (X : I)_p
-    }
-  const double t = r[0] + r[1] + r[2];
-  for (int p = 0; p < 6; ++p)
-    for (int q = 0; q < 6; ++q)
-      X[p][q] += -kOne[p] * r[q] / 3.0 - c[p] * kOne[q] / 3.0 + t * kOne[p] * kOne[q] / 9.0;
-}
-
-// Kirchhoff stress and spatial tangent of MAT_027 at F_bar (b = F_bar F_bar^T, det b = theta^2).
-struct Mr027Tangent {
-  double A, B, Cc, Dd;
-  explicit Mr027Tangent(const models::MooneyRivlin027<double>& m)
-      : A(m.A), B(m.B), Cc(m.C()), Dd(m.D()) {}
-  void eval(const double b[6], double theta, double tau[6], Tan& D) const {
-    const double I3 = theta * theta;
-    const double W3 = -2.0 * Cc / (I3 * I3 * I3) + 2.0 * Dd * (I3 - 1.0);
-    const double W33 = 6.0 * Cc / (I3 * I3 * I3 * I3) + 2.0 * Dd;
-    const double I1 = b[0] + b[1] + b[2];
-    double bb[6];
-    sym_square(b, bb);
-    for (int p = 0; p < 6; ++p)
-      tau[p] = 2.0 * ((A + I1 * B) * b[p] - B * bb[p] + I3 * W3 * kOne[p]);
-    for (auto& row : D)
-      for (double& v : row) v = 0.0;
-    add_outer(D, 4.0 * B, b, b);
-    add_odot(D, -4.0 * B, b);
-    add_outer(D, 4.0 * I3 * (W3 + I3 * W33), kOne, kOne);
-    add_odot(D, -4.0 * I3 * W3, kOne);
-  }
-};
-
-// Same for the split form at F_bar (volume ratio theta).
-struct SplitTangent {
-  double C10, C01, invD1;
-  explicit SplitTangent(const models::MooneyRivlinSplit<double>& m)
-      : C10(m.C10), C01(m.C01), invD1(1.0 / m.D1) {}
-  void eval(const double b[6], double theta, double tau[6], Tan& D) const {
-    const double c3 = std::cbrt(theta);
-    const double t23 = 1.0 / (c3 * c3);
-    double bt[6], bt2[6], tt[6], dt[6];
-    for (int p = 0; p < 6; ++p) bt[p] = t23 * b[p];
-    sym_square(bt, bt2);
-    const double I1t = bt[0] + bt[1] + bt[2];
-    for (int p = 0; p < 6; ++p) tt[p] = 2.0 * ((C10 + C01 * I1t) * bt[p] - C01 * bt2[p]);
-    const double trt = tt[0] + tt[1] + tt[2];
-    for (int p = 0; p < 6; ++p) dt[p] = tt[p] - trt / 3.0 * kOne[p];
-    const double pr = 2.0 * (theta - 1.0) * invD1, prt = 2.0 * (2.0 * theta - 1.0) * invD1;
-    for (int p = 0; p < 6; ++p) tau[p] = theta * pr * kOne[p] + dt[p];
-    for (auto& row : D)
-      for (double& v : row) v = 0.0;
-    add_outer(D, 4.0 * C01, bt, bt);
-    add_odot(D, -4.0 * C01, bt);
-    deviatoric_projection(D);
-    // (2/3) tr(tau~) PP
-    add_odot(D, 2.0 / 3.0 * trt, kOne);
-    add_outer(D, -2.0 / 9.0 * trt, kOne, kOne);
-    add_outer(D, -2.0 / 3.0, kOne, dt);
-    add_outer(D, -2.0 / 3.0, dt, kOne);
-    add_outer(D, theta * prt, kOne, kOne);
-    add_odot(D, -2.0 * theta * pr, kOne);
-  }
-};
 
 template <class Law>
 bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, double* K,
@@ -299,14 +198,12 @@ bool element_stiffness(const Law& law, const HexCoords& X, const HexCoords& x, d
   return true;
 }
 
+// The one dispatch from a law to its static-path form (models/rubber_law.hpp contract).
 template <class Fn> decltype(auto) with_law(const RubberLaw& law, Fn&& fn) {
   return std::visit(
       [&](const auto& mlaw) {
-        using M = std::decay_t<decltype(mlaw)>;
-        if constexpr (std::is_same_v<M, models::MooneyRivlin027<double>>)
-          return fn(Mr027Tangent(mlaw));
-        else
-          return fn(SplitTangent(mlaw));
+        using Law = std::decay_t<decltype(mlaw)>;
+        return fn(typename Law::Tangent(mlaw));
       },
       law);
 }

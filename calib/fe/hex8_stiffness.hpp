@@ -1,7 +1,7 @@
 // Consistent (exact) tangent stiffness of the F-bar 8-node hex of HexSet (docs/theory.md 4.5):
 // K = d f_int / d x, the Hessian of the discrete energy Pi = sum_g w_g W(C_bar_g) whose gradient
-// is the internal force of HexSet::add_forces (hex8.cpp), for both RubberLaw variants, at the
-// current configuration, without bulk viscosity (v = 0: the static path of calib/fe/static).
+// is the internal force of HexSet::add_forces (hex8.cpp), for every law of models::RubberLaws, at
+// the current configuration, without bulk viscosity (v = 0: the static path of calib/fe/static).
 //
 // Analytic linearisation in spatial form (de Souza Neto, Peric, Dutko & Owen 1996, IJSS 33,
 // "F-bar" consistent tangent; Simo & Hughes 1998 / Simo-Taylor-Pister 1985 for the mean

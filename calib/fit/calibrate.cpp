@@ -2,7 +2,7 @@
 
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/csv.hpp"
-#include "models/drucker.hpp"
+#include "models/rubber_drucker.hpp"
 
 #include <ceres/ceres.h>
 #include <ceres/evaluation_callback.h>
@@ -994,9 +994,9 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J,
   return id;
 }
 
-DruckerVerdict drucker_verdict(double A1, double A2) {
+DruckerVerdict drucker_verdict(const models::MaterialSet& m) {
   DruckerVerdict v;
-  const auto r = models::drucker_mooney_rivlin(A1, A2);
+  const auto r = models::drucker_report(models::rubber_law(m));
   v.stable = r.stable;
   for (const auto& c : r.checks)
     if (c.first_unstable_strain)
@@ -1282,7 +1282,7 @@ FitResult run_fit(const FitDefinition& def,
   res.converged = std::all_of(res.stages.begin(), res.stages.end(),
                               [](const StageResult& s) { return s.converged; });
   for (const auto& s : res.stages) res.failed_points += s.failed_points;
-  res.drucker = drucker_verdict(table.at("A1").value, table.at("A2").value);
+  res.drucker = drucker_verdict(table.apply(def.material));
   res.wall_s = wall_before + seconds_since(t0);
   return res;
 }

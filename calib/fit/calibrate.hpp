@@ -190,7 +190,7 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J_physical,
                                         const std::vector<std::string>& names,
                                         const std::vector<double>& values, double cost);
 
-DruckerVerdict drucker_verdict(double A1, double A2);
+DruckerVerdict drucker_verdict(const models::MaterialSet& m);
 
 // The --json object: A1, A2, nu, cord_E, cord_area, cord_angle_deg, cost, iterations, wall_s,
 // converged, failed_points, stages [...] (each with quasi_static_dropped [...]), std_errors {...},

@@ -2,6 +2,7 @@
 
 #include "calib/fit/registry.hpp"
 #include "calib/io/error.hpp"
+#include "models/rubber_law.hpp"
 
 #include <nlopt.h>
 
@@ -138,12 +139,11 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
     const json& m = j["material"];
     check_keys(m, {"form", "rho0", "cord_layers", "cord_nu"}, W + ".material");
     const std::string form = get_or<std::string>(m, "form", "mat027", W + ".material");
-    if (form == "mat027")
-      d.material.form = models::RubberForm::mat027;
-    else if (form == "split")
-      d.material.form = models::RubberForm::split;
-    else
-      throw std::invalid_argument(W + ".material: form must be mat027 or split");
+    const auto parsed = models::parse_rubber_form(form);
+    if (!parsed)
+      throw std::invalid_argument(W + ".material: form must be " + models::rubber_form_names());
+    d.material.form = *parsed;
+    d.parameters = ParameterTable::defaults(d.material.form);  // the law's own rubber rows
     d.material.rho0 = number(m, "rho0", d.material.rho0, W + ".material");
     d.material.cord_layers = get_or<int>(m, "cord_layers", d.material.cord_layers, W + ".material");
     d.material.cord_nu = number(m, "cord_nu", d.material.cord_nu, W + ".material");
@@ -154,10 +154,11 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
     if (!ps.is_object()) throw std::invalid_argument(W + ".parameters: must be an object");
     for (const auto& [name, row] : ps.items()) {
       const std::string w = W + ".parameters." + name;
-      if (!d.parameters.has(name))
-        throw std::invalid_argument(w +
-                                    ": unknown parameter (known: A1, A2, nu, cord_E, cord_area, "
-                                    "cord_angle_deg, density_factor)");
+      if (!d.parameters.has(name)) {
+        std::string known;
+        for (const auto& n : d.parameters.names()) known += (known.empty() ? "" : ", ") + n;
+        throw std::invalid_argument(w + ": unknown parameter (known: " + known + ")");
+      }
       check_keys(row, {"value", "lower", "upper", "free", "scale", "unit"}, w);
       Parameter& p = d.parameters.at(name);
       p.value = number(row, "value", p.value, w);
@@ -175,6 +176,11 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
     check_keys(j["drucker"], {"constrain"}, W + ".drucker");
     d.drucker_constrain = get_or<bool>(j["drucker"], "constrain", false, W + ".drucker");
   }
+  if (d.drucker_constrain && !(d.parameters.has("A1") && d.parameters.has("A2")))
+    throw std::invalid_argument(W +
+                                ".drucker.constrain: A1, A2 >= 0 is the Mooney-Rivlin "
+                                "sufficient condition; form " +
+                                models::to_string(d.material.form) + " has no A1, A2");
   if (d.drucker_constrain)
     for (const char* n : {"A1", "A2"}) {
       Parameter& p = d.parameters.at(n);

@@ -1,30 +1,38 @@
 #include "calib/fit/parameters.hpp"
 
+#include "models/rubber_law.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace calib::fit {
 
-ParameterTable ParameterTable::defaults() {
+ParameterTable ParameterTable::defaults(models::RubberForm form) {
   ParameterTable t;
-  // Bounds: physical admissibility, not prior knowledge. nu < 0.5 (MAT_027's D blows up at 0.5),
-  // and above ~0.45 because a lower PR makes D < 0 (models/homogeneous.hpp MAT_027 note).
-  t.rows_ = {
-      {"A1", 0.5, -5.0, 20.0, false, 1.0, "MPa"},
-      {"A2", 4.2, -5.0, 20.0, false, 1.0, "MPa"},
-      {"nu", 0.495, 0.46, 0.4999, false, 0.01, "-"},
-      {"cord_E", 250.0, 1.0, 1e5, false, 100.0, "MPa"},
-      {"cord_area", 3.0, 1e-3, 100.0, false, 1.0, "mm^2"},
-      {"cord_angle_deg", 18.43, 0.0, 90.0, false, 10.0, "deg"},
-      {"density_factor", 1.0, 0.1, 10.0, false, 1.0, "-"},
-  };
+  // The rubber law's own rows (models/rubber_law.hpp), then the cords and the density.
+  for (const auto& p : models::rubber_parameters(form))
+    t.rows_.push_back({p.name, p.value, p.lower, p.upper, false, p.scale, p.unit});
+  // Bounds: physical admissibility, not prior knowledge.
+  t.rows_.insert(t.rows_.end(), {
+                                    {"cord_E", 250.0, 1.0, 1e5, false, 100.0, "MPa"},
+                                    {"cord_area", 3.0, 1e-3, 100.0, false, 1.0, "mm^2"},
+                                    {"cord_angle_deg", 18.43, 0.0, 90.0, false, 10.0, "deg"},
+                                    {"density_factor", 1.0, 0.1, 10.0, false, 1.0, "-"},
+                                });
   return t;
 }
 
-const std::vector<std::string>& ParameterTable::known_names() {
-  static const std::vector<std::string> names{
-      "A1", "A2", "nu", "cord_E", "cord_area", "cord_angle_deg", "density_factor"};
+std::vector<std::string> ParameterTable::known_names() {
+  std::vector<std::string> names;
+  for (const auto& p : models::all_rubber_parameters()) names.push_back(p.name);
+  names.insert(names.end(), {"cord_E", "cord_area", "cord_angle_deg", "density_factor"});
   return names;
+}
+
+std::vector<std::string> ParameterTable::names() const {
+  std::vector<std::string> n;
+  for (const auto& p : rows_) n.push_back(p.name);
+  return n;
 }
 
 Parameter& ParameterTable::at(const std::string& name) {
@@ -79,13 +87,12 @@ void ParameterTable::set_values(const std::vector<double>& v) {
 }
 
 void set_material_value(models::MaterialSet& m, const std::string& name, double v) {
-  if (name == "A1")
-    m.A1 = v;
-  else if (name == "A2")
-    m.A2 = v;
-  else if (name == "nu")
-    m.nu = v;
-  else if (name == "cord_E")
+  for (const auto& p : models::all_rubber_parameters())
+    if (name == p.name) {
+      m.*p.field = v;
+      return;
+    }
+  if (name == "cord_E")
     m.cord_E = v;
   else if (name == "cord_area")
     m.cord_area = v;

@@ -3,8 +3,10 @@
 // the identifiability analysis, the report and the card writer all read the same rows.
 //
 // Names and what they set in models::MaterialSet:
-//   A1, A2 (MPa)          Mooney-Rivlin constants (= LS-DYNA A, B = C10, C01)
-//   nu (-)                small-strain Poisson ratio of the rubber
+//   the rubber law's own  (models/rubber_law.hpp: each law's kParameters), e.g.
+//     A1, A2 (MPa)        Mooney-Rivlin constants (= LS-DYNA A, B = C10, C01), mat027 and split
+//     C10, C20, C30 (MPa) Yeoh constants (C10 sets MaterialSet::A1)
+//     nu (-)              small-strain Poisson ratio of the rubber
 //   cord_E (MPa)          cord Young modulus
 //   cord_area (mm^2)      cord cross-section
 //   cord_angle_deg (deg)  cord angle to x (embedded cords; shared-node cords take it from the mesh)
@@ -33,9 +35,11 @@ struct Parameter {
 
 class ParameterTable {
  public:
-  // [KM07] Table 1 values with physical bounds; all fixed.
-  static ParameterTable defaults();
-  static const std::vector<std::string>& known_names();
+  // [KM07] Table 1 values with physical bounds; all fixed. The rubber rows are those of the
+  // form's law (default MAT_027: A1, A2, nu).
+  static ParameterTable defaults(models::RubberForm form = {});
+  static std::vector<std::string> known_names();  // every law's rubber names, then the rest
+  std::vector<std::string> names() const;         // this table's rows in order
 
   std::vector<Parameter>& rows() { return rows_; }
   const std::vector<Parameter>& rows() const { return rows_; }

@@ -2,7 +2,7 @@
 
 #include "calib/fe/failure.hpp"
 #include "models/homogeneous.hpp"
-#include "models/mooney_rivlin.hpp"
+#include "models/rubber_law.hpp"
 #include "specimens/homogeneous_block.hpp"
 #include "specimens/specimen.hpp"
 
@@ -73,7 +73,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 SpecimenKind homogeneous_kind() {
   SpecimenKind k{"homogeneous",
-                 "closed-form Mooney-Rivlin homogeneous response (models/homogeneous.hpp)",
+                 "closed-form homogeneous response of the rubber law (models/homogeneous.hpp)",
                  "stretch",
                  "stress",
                  {}};
@@ -85,21 +85,15 @@ SpecimenKind homogeneous_kind() {
     return [mode, compressible](const models::MaterialSet& m, const std::vector<double>& x) {
       SimOutput out;
       out.y.reserve(x.size());
-      for (double l : x) {
-        if (!compressible || std::abs(l - 1.0) < 1e-12) {
-          out.y.push_back(std::abs(l - 1.0) < 1e-12
-                              ? 0.0
-                              : models::nominal_stress_incompressible(mode, m.A1, m.A2, l));
-        } else if (m.form == models::RubberForm::mat027) {
-          out.y.push_back(models::homogeneous_compressible(
-                              mode, models::MooneyRivlin027<double>{m.A1, m.A2, m.nu}, l)
-                              .P);
-        } else {
-          out.y.push_back(models::homogeneous_compressible(
-                              mode, models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu), l)
-                              .P);
-        }
-      }
+      const models::RubberLaw law = models::rubber_law(m);
+      for (double l : x)
+        out.y.push_back(std::visit(
+            [&](const auto& rubber) {
+              if (std::abs(l - 1.0) < 1e-12) return 0.0;
+              if (!compressible) return rubber.nominal_incompressible(mode, l);
+              return models::homogeneous_compressible(mode, rubber, l).P;
+            },
+            law));
       return out;
     };
   };

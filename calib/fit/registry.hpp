@@ -20,7 +20,8 @@
 // values; it must not simulate (the definition is validated before any simulation).
 //
 // Built in (default_registry()):
-//   homogeneous           closed-form MR nominal stress; settings {mode, compressible (true)}
+//   homogeneous           closed-form nominal stress of the material's rubber law
+//                         (models/rubber_law.hpp); settings {mode, compressible (true)}
 //   fe_homogeneous_block  specimens/homogeneous_block.hpp; {mode, cells, transits, output_points}
 //   cord_sheet_analytic   rubber uniaxial (incompressible closed form) + affine tension-only
 //                         cords; {cords_per_mm2, layers_note}: a cheap cord-dominated test in

@@ -5,6 +5,7 @@
 #include "calib/io/cards.hpp"
 #include "calib/io/html.hpp"
 #include "specimens/specimen.hpp"
+#include "models/rubber_law.hpp"
 
 #include <fmt/format.h>
 

@@ -2,6 +2,7 @@
 
 #include "calib/io/csv.hpp"
 #include "calib/io/error.hpp"
+#include "models/rubber_law.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -38,29 +39,37 @@ models::MaterialSet read_material_params(const std::string& file, bool require_r
     if (!std::isfinite(out))
       throw InputError(file, 0, field, InputRule::bad_parameter, "not a finite number");
   };
-  num("A1", m.A1, require_rubber);
-  num("A2", m.A2, require_rubber);
-  num("nu", m.nu, false);
+  if (p.contains("form")) {
+    const std::string f = p["form"].is_string() ? p["form"].get<std::string>() : "";
+    const auto form = models::parse_rubber_form(f);
+    if (!form)
+      throw InputError(file, 0, prefix + "form", InputRule::bad_metadata,
+                       "must be " + models::rubber_form_names() + ", got " + p["form"].dump());
+    m.form = *form;
+  }
+  // The form's own constants (models/rubber_law.hpp), then the cords and the density.
+  for (const auto& lp : models::rubber_parameters(m.form))
+    num(lp.name, m.*lp.field, require_rubber && lp.required);
   num("cord_E", m.cord_E, false);
   num("cord_area", m.cord_area, false);
   num("cord_angle_deg", m.cord_angle_deg, false);
   num("rho0", m.rho0, false);
-  if (p.contains("form")) {
-    const std::string f = p["form"].is_string() ? p["form"].get<std::string>() : "";
-    if (f == "mat027")
-      m.form = models::RubberForm::mat027;
-    else if (f == "split")
-      m.form = models::RubberForm::split;
-    else
-      throw InputError(file, 0, prefix + "form", InputRule::bad_metadata,
-                       "must be \"mat027\" or \"split\", got " + p["form"].dump());
-  }
   const auto bad = [&](const char* key, const std::string& rule) {
     throw InputError(file, 0, prefix + key, InputRule::bad_parameter, rule);
   };
-  // docs/theory.md 1.2: mu0 = 2(A1 + A2) is the small-strain shear modulus of both forms.
-  if (!(m.A1 + m.A2 > 0.0))
-    bad("A2", fmt::format("A1 + A2 = {} must be > 0 (shear modulus 2(A1 + A2))", m.A1 + m.A2));
+  // docs/theory.md 1.2: mu0 = 2(A1 + A2) is the small-strain shear modulus of both
+  // Mooney-Rivlin forms; any other law states its own (models/rubber_law.hpp).
+  if (m.form == models::RubberForm::mat027 || m.form == models::RubberForm::split) {
+    if (!(m.A1 + m.A2 > 0.0))
+      bad("A2", fmt::format("A1 + A2 = {} must be > 0 (shear modulus 2(A1 + A2))", m.A1 + m.A2));
+  } else {
+    const double mu0 =
+        std::visit([](const auto& l) { return l.shear_modulus(); }, models::rubber_law(m));
+    if (!(mu0 > 0.0))
+      bad(models::rubber_parameters(m.form).front().name,
+          fmt::format("small-strain shear modulus {} MPa of the {} law must be > 0", mu0,
+                      models::to_string(m.form)));
+  }
   if (!(m.nu > -1.0 && m.nu < 0.5)) bad("nu", fmt::format("{} is outside (-1, 0.5)", m.nu));
   if (!(m.cord_E >= 0.0)) bad("cord_E", fmt::format("{} MPa must be >= 0", m.cord_E));
   if (!(m.cord_area >= 0.0)) bad("cord_area", fmt::format("{} mm^2 must be >= 0", m.cord_area));

@@ -188,7 +188,7 @@ std::vector<Case> params_cases() {
       {"params_negative_area.json", {": /cord_area: ", "must be >= 0"}},
       {"params_syntax_error.json", {":4: char 6: ", "parameter file: parse error at line 4"}},
       {"params_not_object.json", {": ", "must be a JSON object"}},
-      {"params_bad_form.json", {": /form: ", "\"mat027\" or \"split\""}},
+      {"params_bad_form.json", {": /form: ", "\"mat027\", \"split\" or \"yeoh\""}},
       {"params_nu_out_of_range.json", {": /nu: ", "outside (-1, 0.5)"}},
       {"params_negative_density.json", {": /rho0: ", "must be > 0"}},
       {"params_zero_shear_modulus.json", {": /A2: ", "A1 + A2 = 0 must be > 0"}},

@@ -7,6 +7,7 @@
 #include "calib/io/cards.hpp"
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
+#include "models/yeoh.hpp"
 
 #include <algorithm>
 #include <array>
@@ -943,5 +944,49 @@ TEST_CASE(
     if (strain[i] > 0.05) worst = std::max(worst, std::abs(stress[i] / closed(strain[i]) - 1.0));
   std::printf("  largest deviation from the closed form before that strain: %.3g\n", worst);
   CHECK(worst < 0.02);
+  fs::remove_all(out);
+}
+
+TEST_CASE(
+    "simulate: a Yeoh rubber reaches the FE specimen through the material contract and follows "
+    "its homogeneous closed form",
+    "[cli][yeoh]") {
+  // The rubber-only prism between frictionless walls (fast loading) is in homogeneous uniaxial
+  // compression, so its nominal stress is the Yeoh law's compressible closed form
+  // (models/homogeneous.hpp): within 2 % up to 30 % strain, the tolerance of the prism test
+  // above. With C20 = C30 = 0 the Yeoh kernel performs the split kernel's operations with
+  // C01 = 0 (k1 = 2 C10 + 0, k2 = -0), so the curve equals the split form's bit for bit.
+  const fs::path out = scratch_with_params("yeoh_prism");
+  std::ofstream(out / "yeoh.json")
+      << "{\"form\": \"yeoh\", \"C10\": 0.9, \"C20\": -0.05, \"C30\": 0.01, \"nu\": 0.495}\n";
+  std::ofstream(out / "neo.json") << "{\"form\": \"yeoh\", \"C10\": 0.9, \"nu\": 0.495}\n";
+  std::ofstream(out / "split.json")
+      << "{\"form\": \"split\", \"A1\": 0.9, \"A2\": 0.0, \"nu\": 0.495}\n";
+  const std::string cmd =
+      "simulate compression_prism --friction 0 --cords none --points 12 --json --quiet --params '";
+  const RunResult r = run_calib(cmd + (out / "yeoh.json").string() + "'");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto strain = json_column(j, "strain"), stress = json_column(j, "stress");
+  REQUIRE(strain.size() == 12);
+  const auto law = calib::models::Yeoh<double>::from_nu(0.9, -0.05, 0.01, 0.495);
+  double worst = 0.0;
+  for (std::size_t i = 1; i < strain.size(); ++i) {
+    if (strain[i] > 0.3) break;
+    const double closed = -calib::models::homogeneous_compressible(calib::models::Mode::uniaxial,
+                                                                   law, 1.0 - strain[i])
+                               .P;
+    worst = std::max(worst, std::abs(stress[i] / closed - 1.0));
+  }
+  std::printf("[yeoh] frictionless prism vs closed form up to 30 %% strain: max rel dev %.3g\n",
+              worst);
+  CHECK(worst < 0.02);
+  const RunResult neo = run_calib(cmd + (out / "neo.json").string() + "'");
+  const RunResult split = run_calib(cmd + (out / "split.json").string() + "'");
+  REQUIRE(neo.exit_code == 0);
+  REQUIRE(split.exit_code == 0);
+  CHECK(json_column(nlohmann::json::parse(neo.out), "stress") ==
+        json_column(nlohmann::json::parse(split.out), "stress"));
   fs::remove_all(out);
 }

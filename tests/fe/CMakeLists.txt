@@ -1,5 +1,6 @@
 # Explicit engine tests. The default set is fast (seconds); longer runs carry LABEL validation.
 add_executable(fe_tests
+  hex_kernel_test.cpp
   hex_patch_test.cpp
   hex_uniaxial_test.cpp
   hex_timestep_test.cpp

@@ -120,6 +120,8 @@ TEST_CASE("hex element stiffness equals central differences of HexSet::add_force
       {"MAT_027 A1 < 0", calib::models::MooneyRivlin027<double>{-0.3, 6.9, 0.495}},
       {"split nu 0.495", calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495)},
       {"split nu 0.4999", calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.4999)},
+      {"Yeoh nu 0.495", calib::models::Yeoh<double>::from_nu(0.9, -0.05, 0.01, 0.495)},
+      {"Yeoh C30 < 0", calib::models::Yeoh<double>::from_nu(0.6, 0.08, -0.002, 0.4999)},
   };
   for (const Case& cs : cases)
     for (std::uint32_t seed : {1u, 2u, 3u}) {
