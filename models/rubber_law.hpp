@@ -28,9 +28,9 @@
 // deviatoric energy for any other: a new law adds its drucker_report_of() there).
 //
 // Adding a law: write models/<law>.hpp, add it to RubberLaws below and its drucker_report_of()
-// to rubber_drucker.hpp, and give the card writers
-// (calib/io) its cards. Nothing else changes: the fit definition's "material.form", the
-// parameter table's rows, calib simulate / fit / export and the FE engine follow from here.
+// to rubber_drucker.hpp, and give the card writers (calib/io/cards.cpp) its cards. Nothing else
+// changes: the fit definition's "material.form", the parameter table's rows, calib simulate /
+// fit / export and the FE engine follow from here.
 //
 // Example:
 //   calib::models::MaterialSet m;           // form mat027, Table 1 constants

@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "models/mooney_rivlin.hpp"
+#include "models/rubber_law.hpp"
 #include "models/units.hpp"
 
 namespace calib::io {
@@ -109,6 +110,12 @@ using CardSpec = std::span<const FieldSpec>;
 constexpr FieldSpec mat027_card1[] = {{"MID", true}, {"RHO", false}, {"PR", false},
                                       {"A", false},  {"B", false},   {"REF", false}};
 constexpr FieldSpec mat027_card2[] = {{"SGL", false}, {"SW", false}, {"ST", false}, {"LCID", true}};
+constexpr FieldSpec mat077h_card1[] = {{"MID", true},   {"RO", false}, {"PR", false},
+                                       {"N", true},     {"NV", true},  {"G", false},
+                                       {"SIGF", false}, {"REF", false}};
+constexpr FieldSpec mat077h_card2[] = {{"C10", false},   {"C01", false}, {"C11", false},
+                                       {"C20", false},   {"C02", false}, {"C30", false},
+                                       {"THERML", false}};
 constexpr FieldSpec mat071_card1[] = {{"MID", true},    {"RHO", false}, {"E", false},
                                       {"LCID", true},   {"F0", false},  {"TMAXF0", false},
                                       {"TRAMP", false}, {"IREAD", true}};
@@ -316,6 +323,10 @@ void validate_density(const CardSet& s) {
   }
 }
 
+bool is_yeoh(const CardSet& s) {
+  return s.tyre.form == models::rubber_form_of<models::Yeoh<double>>();
+}
+
 void validate(const CardSet& s) {
   validate_density(s);
   if (s.cords) check_positive(s.cord_density, "cord_density");
@@ -324,7 +335,12 @@ void validate(const CardSet& s) {
   check_finite(s.tyre.nu, "nu");
   if (!(s.tyre.nu > -1.0 && s.tyre.nu < 0.5))
     throw std::invalid_argument("card export: rubber nu must be in (-1, 0.5)");
-  if (!(s.tyre.A1 + s.tyre.A2 > 0))
+  if (is_yeoh(s)) {
+    check_finite(s.tyre.C20, "C20");
+    check_finite(s.tyre.C30, "C30");
+    if (!(s.tyre.A1 > 0))
+      throw std::invalid_argument("card export: Yeoh C10 must be > 0 (shear modulus 2 C10)");
+  } else if (!(s.tyre.A1 + s.tyre.A2 > 0))
     throw std::invalid_argument("card export: A1 + A2 must be > 0 (shear modulus 2(A1+A2))");
   if (s.cords) {
     check_positive(s.tyre.cord_E, "cord_E");
@@ -483,14 +499,91 @@ std::string format_int(long long v, int width) {
 
 // ---------------------------------------------------------------------------------------------
 
+// --- The Yeoh law (models/yeoh.hpp) on LS-DYNA and OpenRadioss cards. -----------------------
+namespace {
+
+// MAT_077_H with N = 0: C10 = A1, C20, C30 given, C01 = C11 = C02 = 0; PR sets K from
+// G0 = 2 C10 as calib's D1 = 3(1-2nu)/(mu0(1+nu)) does (models/yeoh.hpp); NV = 0, G = SIGF = 0:
+// no viscoelastic cards, no frequency-independent damping; REF = 0.
+Mat077H yeoh_mat077h(const CardSet& s) {
+  Mat077H m;
+  m.mid = s.ids.rubber_mid;
+  m.ro = s.rubber_density;
+  m.pr = s.tyre.nu;
+  m.c10 = s.tyre.A1;
+  m.c20 = s.tyre.C20;
+  m.c30 = s.tyre.C30;
+  return m;
+}
+
+template <class Line> void write_mat077h(const Line& line, const Mat077H& m) {
+  line("*MAT_HYPERELASTIC_RUBBER");
+  line(comment_line(mat077h_card1, kWidth));
+  line(card_line(mat077h_card1,
+                 {I(m.mid), R(m.ro), R(m.pr), I(m.n), I(m.nv), R(m.g), R(m.sigf), R(m.ref)},
+                 kWidth));
+  line(comment_line(mat077h_card2, kWidth));
+  line(card_line(mat077h_card2,
+                 {R(m.c10), R(m.c01), R(m.c11), R(m.c20), R(m.c02), R(m.c30), R(m.therml)},
+                 kWidth));
+}
+
+Mat077H read_mat077h(Reader& rd, const RawKeyword& kw) {
+  rd.expect_cards(kw, 2, 2);
+  const auto f1 = rd.fields(kw, 0, mat077h_card1, kWidth);
+  const auto f2 = rd.fields(kw, 1, mat077h_card2, kWidth);
+  Mat077H m;
+  m.mid = int(rd.required(f1, 0, kw, 0, mat077h_card1));
+  m.ro = rd.required(f1, 1, kw, 0, mat077h_card1);
+  m.pr = value_or(f1[2], 0.0);
+  m.n = int_or(f1[3], 0);
+  if (m.n != 0)
+    rd.fail(kw.cards[0].line, "*" + kw.name + " card 1 field 4 'N'",
+            "calib reads N = 0 only (constants given, no curve fit)");
+  m.nv = int_or(f1[4], 0);
+  m.g = value_or(f1[5], 0.0);
+  m.sigf = value_or(f1[6], 0.0);
+  m.ref = value_or(f1[7], 0.0);
+  m.c10 = value_or(f2[0], 0.0);
+  m.c01 = value_or(f2[1], 0.0);
+  m.c11 = value_or(f2[2], 0.0);
+  m.c20 = value_or(f2[3], 0.0);
+  m.c02 = value_or(f2[4], 0.0);
+  m.c30 = value_or(f2[5], 0.0);
+  m.therml = value_or(f2[6], 0.0);
+  return m;
+}
+
+std::string yeoh_lsdyna_note(const CardSet& s) {
+  return fmt::format(
+      "rubber MID {}: Yeoh C10 = {}, C20 = {}, C30 = {} MPa as MAT_077_H with N = 0 "
+      "(C01 = C11 = C02 = 0), K from PR and G0 = 2 C10 (docs/theory.md 1.5; Yeoh 1993)",
+      s.ids.rubber_mid, s.tyre.A1, s.tyre.C20, s.tyre.C30);
+}
+
+// OpenRadioss block format has no card whose law is exactly calib's Yeoh: LAW42 is Ogden (a
+// sum of stretch powers, not a polynomial in I1bar) and LAW69 fits its own constants to a curve.
+[[noreturn]] void refuse_radioss_yeoh() {
+  throw std::invalid_argument(
+      "card export: OpenRadioss block format has no law card that takes the Yeoh constants "
+      "exactly (/MAT/LAW42 is Ogden, /MAT/LAW69 fits to a curve); write --format lsdyna "
+      "instead: OpenRadioss reads the keyword deck's *MAT_HYPERELASTIC_RUBBER (starter -i "
+      "model.k)");
+}
+
+}  // namespace
+
 LsDynaDeck lsdyna_deck(const CardSet& s) {
   validate(s);
   LsDynaDeck d;
   d.units = units::kSystemName;
   // MAT_027: A = A1 = C10, B = A2 = C01, PR = small-strain Poisson ratio (docs/theory.md 1.2).
   // REF = 0 (no *INITIAL_FOAM_REFERENCE_GEOMETRY); card 2 all zero: A, B given, no curve fit.
-  d.rubber = Mat027{
-      s.ids.rubber_mid, s.rubber_density, s.tyre.nu, s.tyre.A1, s.tyre.A2, 0.0, 0.0, 0.0, 0.0, 0};
+  if (is_yeoh(s))
+    d.rubber_yeoh = yeoh_mat077h(s);
+  else
+    d.rubber = Mat027{
+        s.ids.rubber_mid, s.rubber_density, s.tyre.nu, s.tyre.A1, s.tyre.A2, 0.0, 0.0, 0.0, 0.0, 0};
   // MAT_071 with E > 0 (a modulus, K = E*CA/L0), no curve, no preload (docs/theory.md 3.1).
   if (s.cords) {
     d.cord = Mat071{s.ids.cord_mid, s.cord_density, s.tyre.cord_E, 0, 0.0, 0.0, 0.0, 0};
@@ -540,6 +633,7 @@ std::string write_lsdyna_keyword(const LsDynaDeck& d, const std::vector<std::str
     line(comment_line(mat027_card2, kWidth));
     line(card_line(mat027_card2, {R(m.sgl), R(m.sw), R(m.st), I(m.lcid)}, kWidth));
   }
+  if (d.rubber_yeoh) write_mat077h(line, *d.rubber_yeoh);
   if (d.cord) {
     const auto& m = *d.cord;
     if (m.iread != 0)
@@ -607,8 +701,12 @@ std::string lsdyna_keyword(const CardSet& s) {
   std::vector<std::string> notes;
   notes.push_back("length mm, time ms, mass g; force N, stress MPa, density g/mm^3, energy mJ");
   notes.push_back("calib material cards: " + s.title);
-  notes.push_back(fmt::format(
-      "rubber MID {}: Mooney-Rivlin A = A1 = C10, B = A2 = C01 [KM07 Table 1]", s.ids.rubber_mid));
+  if (is_yeoh(s))
+    notes.push_back(yeoh_lsdyna_note(s));
+  else
+    notes.push_back(
+        fmt::format("rubber MID {}: Mooney-Rivlin A = A1 = C10, B = A2 = C01 [KM07 Table 1]",
+                    s.ids.rubber_mid));
   if (s.tyre.form == models::RubberForm::split)
     notes.push_back(
         "constants fitted with the split (Abaqus) form; MAT_027 is the coupled form: same "
@@ -683,14 +781,18 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
         seen_end = true;
         continue;
       }
-      static constexpr std::string_view known[] = {
-          "MAT_MOONEY-RIVLIN_RUBBER", "MAT_CABLE_DISCRETE_BEAM", "SECTION_BEAM",
-          "MAT_PIECEWISE_LINEAR_PLASTICITY", "DEFINE_CURVE"};
+      static constexpr std::string_view known[] = {"MAT_MOONEY-RIVLIN_RUBBER",
+                                                   "MAT_CABLE_DISCRETE_BEAM",
+                                                   "SECTION_BEAM",
+                                                   "MAT_PIECEWISE_LINEAR_PLASTICITY",
+                                                   "DEFINE_CURVE",
+                                                   "MAT_HYPERELASTIC_RUBBER"};
       if (std::find(std::begin(known), std::end(known), name) == std::end(known))
         rd.fail(line_no, "*" + name,
                 "keyword not read by calib (known: *MAT_MOONEY-RIVLIN_RUBBER, "
                 "*MAT_CABLE_DISCRETE_BEAM, "
-                "*SECTION_BEAM, *MAT_PIECEWISE_LINEAR_PLASTICITY, *DEFINE_CURVE)");
+                "*SECTION_BEAM, *MAT_PIECEWISE_LINEAR_PLASTICITY, *DEFINE_CURVE, "
+                "*MAT_HYPERELASTIC_RUBBER)");
       kws.push_back(RawKeyword{name, line_no, {}});
       continue;
     }
@@ -727,6 +829,10 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
       m.st = value_or(f2[2], 0.0);
       m.lcid = int_or(f2[3], 0);
       d.rubber = m;
+    } else if (kw.name == "MAT_HYPERELASTIC_RUBBER") {
+      if (d.rubber_yeoh)
+        rd.fail(kw.line, "*" + kw.name, "second *MAT_HYPERELASTIC_RUBBER: calib writes one");
+      d.rubber_yeoh = read_mat077h(rd, kw);
     } else if (kw.name == "MAT_CABLE_DISCRETE_BEAM") {
       if (d.cord)
         rd.fail(kw.line, "*" + kw.name, "second *MAT_CABLE_DISCRETE_BEAM: calib writes one");
@@ -835,6 +941,28 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
 // ---------------------------------------------------------------------------------------------
 // Abaqus / CalculiX.
 
+// --- The Yeoh law (models/yeoh.hpp) on Abaqus / CalculiX cards. ------------------------------
+namespace {
+
+// *HYPERELASTIC, YEOH: C10, C20, C30, D1, D2, D3 on one line (Abaqus Keywords Reference
+// *HYPERELASTIC; CalculiX reads the same), D1 from nu as models::Yeoh::from_nu, D2 = D3 = 0.
+void yeoh_abaqus(const CardSet& s, AbaqusMaterial& m) {
+  const auto y = models::Yeoh<double>::from_nu(s.tyre.A1, s.tyre.C20, s.tyre.C30, s.tyre.nu);
+  m.yeoh = std::array<double, 4>{y.C10, y.C20, y.C30, y.D1};
+  m.notes.push_back(
+      fmt::format("{}: Yeoh C10 = A1, C20, C30, D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2 C10, nu = {} "
+                  "(docs/theory.md 1.5; Yeoh 1993)",
+                  m.name, s.tyre.nu));
+}
+
+template <class Line> void write_abaqus_yeoh(const Line& line, const std::array<double, 4>& c) {
+  line("*HYPERELASTIC, YEOH");
+  line(abaqus_number(c[0]) + ", " + abaqus_number(c[1]) + ", " + abaqus_number(c[2]) + ", " +
+       abaqus_number(c[3]) + ", 0, 0");
+}
+
+}  // namespace
+
 AbaqusDeck abaqus_deck(const CardSet& s) {
   validate(s);
   AbaqusDeck d;
@@ -843,17 +971,21 @@ AbaqusDeck abaqus_deck(const CardSet& s) {
     AbaqusMaterial m;
     m.name = s.ids.rubber_name;
     m.density = s.rubber_density;
-    // Split form, D1 from nu: D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(C10+C01) (docs/theory.md 1.5).
-    const auto mr = models::MooneyRivlinSplit<double>::from_nu(s.tyre.A1, s.tyre.A2, s.tyre.nu);
-    m.mooney_rivlin = std::array<double, 3>{mr.C10, mr.C01, mr.D1};
-    m.notes.push_back(
-        fmt::format("{}: split Mooney-Rivlin C10 = A1, C01 = A2, D1 = 3(1-2nu)/(mu0(1+nu)), "
-                    "mu0 = 2(C10+C01), nu = {} (docs/theory.md 1.5)",
-                    m.name, s.tyre.nu));
-    if (s.tyre.form == models::RubberForm::mat027)
+    if (is_yeoh(s)) {
+      yeoh_abaqus(s, m);
+    } else {
+      // Split form, D1 from nu: D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(C10+C01) (docs/theory.md 1.5).
+      const auto mr = models::MooneyRivlinSplit<double>::from_nu(s.tyre.A1, s.tyre.A2, s.tyre.nu);
+      m.mooney_rivlin = std::array<double, 3>{mr.C10, mr.C01, mr.D1};
       m.notes.push_back(
-          "constants fitted with LS-DYNA's MAT_027 (coupled) form: same small-strain moduli, "
-          "differs under finite volume change (docs/theory.md 1.2)");
+          fmt::format("{}: split Mooney-Rivlin C10 = A1, C01 = A2, D1 = 3(1-2nu)/(mu0(1+nu)), "
+                      "mu0 = 2(C10+C01), nu = {} (docs/theory.md 1.5)",
+                      m.name, s.tyre.nu));
+      if (s.tyre.form == models::RubberForm::mat027)
+        m.notes.push_back(
+            "constants fitted with LS-DYNA's MAT_027 (coupled) form: same small-strain moduli, "
+            "differs under finite volume change (docs/theory.md 1.2)");
+    }
     d.materials.push_back(std::move(m));
   }
   if (s.cords) {
@@ -908,6 +1040,7 @@ std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>
       const auto& c = *m.mooney_rivlin;
       line(abaqus_number(c[0]) + ", " + abaqus_number(c[1]) + ", " + abaqus_number(c[2]));
     }
+    if (m.yeoh) write_abaqus_yeoh(line, *m.yeoh);
     if (m.elastic) {
       line("*ELASTIC");
       line(abaqus_number(m.elastic->first) + ", " + abaqus_number(m.elastic->second));
@@ -929,7 +1062,7 @@ std::string abaqus_inp(const CardSet& s) {
 AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
   Reader rd{path};
   AbaqusDeck d;
-  enum class Block { none, density, hyper, elastic, plastic };
+  enum class Block { none, density, hyper, yeoh, elastic, plastic };
   Block block = Block::none;
   std::size_t block_line = 0, block_rows = 0;
   std::size_t line_no = 0, pos = 0;
@@ -1008,10 +1141,11 @@ AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
       } else if (kw == "HYPERELASTIC") {
         const bool mr = parts.size() == 2 && parts[1] == "MOONEY-RIVLIN";
         const bool poly = parts.size() == 3 && parts[1] == "POLYNOMIAL" && parts[2] == "N=1";
-        if (!mr && !poly)
+        const bool yeoh = parts.size() == 2 && parts[1] == "YEOH";
+        if (!mr && !poly && !yeoh)
           rd.fail(line_no, "*HYPERELASTIC",
-                  "only MOONEY-RIVLIN (or POLYNOMIAL, N=1) is read by calib");
-        block = Block::hyper;
+                  "only MOONEY-RIVLIN (or POLYNOMIAL, N=1) or YEOH is read by calib");
+        block = yeoh ? Block::yeoh : Block::hyper;
       } else if (kw == "ELASTIC") {
         only_params({"TYPE"});
         if (auto t = param("TYPE"); t && *t != "ISOTROPIC")
@@ -1074,6 +1208,13 @@ AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path) {
         once("*HYPERELASTIC");
         need(3, "*HYPERELASTIC, MOONEY-RIVLIN (C10, C01, D1)");
         m.mooney_rivlin = std::array<double, 3>{v[0], v[1], v[2]};
+        break;
+      case Block::yeoh:
+        once("*HYPERELASTIC");
+        need(6, "*HYPERELASTIC, YEOH (C10, C20, C30, D1, D2, D3)");
+        if (v[4] != 0.0 || v[5] != 0.0)
+          rd.fail(line_no, "", "*HYPERELASTIC, YEOH: calib reads D2 = D3 = 0 only");
+        m.yeoh = std::array<double, 4>{v[0], v[1], v[2], v[3]};
         break;
       case Block::elastic:
         once("*ELASTIC");
@@ -1192,6 +1333,7 @@ std::vector<std::optional<double>> rad_fields(const std::string& path, std::size
 }  // namespace
 
 RadiossDeck radioss_deck(const CardSet& s) {
+  if (is_yeoh(s)) refuse_radioss_yeoh();
   // Only the rubber goes into this file: check what it needs (validate() also checks cords
   // and plate, which are not in it).
   validate_density(s);

@@ -109,6 +109,17 @@ struct Mat027 {  // *MAT_MOONEY-RIVLIN_RUBBER
   double sgl = 0, sw = 0, st = 0;
   int lcid = 0;
 };
+// *MAT_HYPERELASTIC_RUBBER (MAT_077_H) with N = 0 (constants given, no curve fit), NV = 0 and
+// no viscoelastic cards: W = sum C_pq (I1bar-3)^p (I2bar-3)^q + K/2 (J-1)^2, K from PR and
+// G0 = 2 (C10 + C01) (LS-DYNA Keyword User's Manual, *MAT_077_H). calib writes the Yeoh law
+// (models/yeoh.hpp) as C10, C20, C30 with C01 = C11 = C02 = 0.
+struct Mat077H {
+  int mid = 0;
+  double ro = 0, pr = 0;
+  int n = 0, nv = 0;
+  double g = 0, sigf = 0, ref = 0;
+  double c10 = 0, c01 = 0, c11 = 0, c20 = 0, c02 = 0, c30 = 0, therml = 0;
+};
 struct Mat071 {  // *MAT_CABLE_DISCRETE_BEAM
   int mid = 0;
   double ro = 0, e = 0;
@@ -143,6 +154,7 @@ struct LsDynaDeck {
   std::string units;                  // from the "$ units:" comment ("" if none)
   std::vector<std::string> comments;  // all '$' comment lines, without the '$'
   std::optional<Mat027> rubber;
+  std::optional<Mat077H> rubber_yeoh;  // instead of `rubber` for the Yeoh law
   std::optional<Mat071> cord;
   std::optional<SectionBeam> cord_section;
   std::optional<Mat024> plate;
@@ -169,6 +181,7 @@ struct AbaqusMaterial {
   std::string name;
   std::optional<double> density;
   std::optional<std::array<double, 3>> mooney_rivlin;  // C10, C01, D1
+  std::optional<std::array<double, 4>> yeoh;           // C10, C20, C30, D1 (*HYPERELASTIC, YEOH)
   std::optional<std::pair<double, double>> elastic;    // E, nu
   std::vector<std::pair<double, double>> plastic;      // (yield stress, plastic strain)
   std::vector<std::string> notes;                      // '**' lines written before *MATERIAL
@@ -181,7 +194,7 @@ struct AbaqusDeck {
 AbaqusDeck abaqus_deck(const CardSet& s);
 std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>& notes = {});
 std::string abaqus_inp(const CardSet& s);
-// Reads *MATERIAL blocks with *DENSITY, *HYPERELASTIC (MOONEY-RIVLIN or POLYNOMIAL, N=1),
+// Reads *MATERIAL blocks with *DENSITY, *HYPERELASTIC (MOONEY-RIVLIN, POLYNOMIAL N=1 or YEOH),
 // *ELASTIC, *PLASTIC. Strict on value counts per line; InputError(bad_card) otherwise.
 AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path = "<inp>");
 

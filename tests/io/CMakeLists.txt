@@ -5,6 +5,7 @@ add_executable(io_tests
   csv_test.cpp
   atomic_file_test.cpp
   cards_test.cpp
+  cards_yeoh_test.cpp
   nominal_test.cpp
   radioss_test.cpp
   html_test.cpp
