@@ -120,6 +120,11 @@ inline RubberLaw rubber_law(const MaterialSet& m) {
   return *law;
 }
 
+// Small-strain shear modulus of a material set's rubber law (wave speeds, ramp times).
+inline double rubber_shear_modulus(const MaterialSet& m) {
+  return std::visit([](const auto& law) { return law.shear_modulus(); }, rubber_law(m));
+}
+
 // The fit's parameter rows of a form's law (first) ...
 inline std::vector<LawParameter> rubber_parameters(RubberForm f) {
   std::vector<LawParameter> out;

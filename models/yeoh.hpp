@@ -123,7 +123,8 @@ template <class T> struct Yeoh {
       const double I1 = c[0] + c[1] + c[2];
       const double x = t23 * I1 - 3.0;
       const double k1 = 2.0 * (C10 + x * (2.0 * C20 + 3.0 * C30 * x));
-      const double ka = (e[1] - t23 * k1 * I1 / 3.0) * e[2];
+      const double SbC = k1 * I1;  // Sbar : C_bar, as MooneyRivlinSplit::Kernel with C01 = 0
+      const double ka = (e[1] - t23 * SbC / 3.0) * e[2];
       for (int i = 0; i < 3; ++i) S[i] = t23 * k1 + ka * ad[i];
       for (int i = 3; i < 6; ++i) S[i] = ka * ad[i];
     }

@@ -1,7 +1,7 @@
 #include "specimens/homogeneous_block.hpp"
 
 #include "calib/fe/model.hpp"
-#include "models/mooney_rivlin.hpp"
+#include "models/rubber_law.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -41,7 +41,7 @@ BlockResult simulate_homogeneous_block(const models::MaterialSet& m, const Block
   model.bc().fix(blk.face(Face::zmin), kDofZ);
 
   // Run time from the shear wave (the slow wave sets how fast the lateral faces follow).
-  const double G = std::max(2.0 * (m.A1 + m.A2), 1e-6);
+  const double G = std::max(models::rubber_shear_modulus(m), 1e-6);
   const double transit = L / std::sqrt(G / m.rho0);
   const double t_run = s.transits * transit;
   const double t_ramp = s.ramp_fraction * t_run;

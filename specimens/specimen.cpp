@@ -246,8 +246,11 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   if (!(s.tssfac > 0 && s.tssfac <= 1))
     throw std::invalid_argument("specimen: tssfac must lie in (0, 1]");
   if (s.output_points < 2) throw std::invalid_argument("specimen: output_points must be >= 2");
-  if (!(material.A1 + material.A2 > 0) || !(material.nu > -1 && material.nu < 0.5))
-    throw std::invalid_argument("specimen: rubber needs A1 + A2 > 0 and -1 < nu < 0.5");
+  // Small-strain shear modulus of the law (2 (A1 + A2) for both Mooney-Rivlin forms).
+  if (!(models::rubber_shear_modulus(material) > 0) || !(material.nu > -1 && material.nu < 0.5))
+    throw std::invalid_argument(
+        "specimen: rubber needs a shear modulus > 0 (A1 + A2 > 0 for Mooney-Rivlin) and -1 < nu < "
+        "0.5");
   const bool with_cords =
       s.cords != CordPlacement::none && s.cord_layers > 0 && s.test != Test::compression_cylinder;
   if (with_cords && !(material.cord_E > 0 && material.cord_area > 0))
@@ -431,7 +434,7 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   }
 
   // --- Wave transit (bar speed of the rubber, E = 2 mu (1 + nu)) sets the default ramp.
-  const double mu = 2.0 * (material.A1 + material.A2);
+  const double mu = models::rubber_shear_modulus(material);
   const double c_bar = std::sqrt(2.0 * mu * (1.0 + material.nu) / b.reduced_density);
   b.transit_time = b.gauge_length / c_bar;
 
