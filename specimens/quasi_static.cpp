@@ -2,13 +2,14 @@
 #include "specimens/quasi_static.hpp"
 
 #include "models/homogeneous.hpp"
-#include "models/mooney_rivlin.hpp"
+#include "models/rubber_law.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <utility>
+#include <variant>
 
 namespace calib::specimens {
 
@@ -83,15 +84,13 @@ void judge_homogeneous_path(const models::MaterialSet& m, double max_strain,
                             const std::vector<double>& strain, const std::vector<double>& stress,
                             QuasiStaticVerdict& verdict) {
   const QuasiStaticLimits lim;
+  const models::RubberLaw law = models::rubber_law(m);
   auto closed = [&](double e) {
-    if (m.form == models::RubberForm::split)
-      return -models::homogeneous_compressible(
-                  models::Mode::uniaxial,
-                  models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu), 1.0 - e)
-                  .P;
-    return -models::homogeneous_compressible(
-                models::Mode::uniaxial, models::MooneyRivlin027<double>{m.A1, m.A2, m.nu}, 1.0 - e)
-                .P;
+    return std::visit(
+        [&](const auto& l) {
+          return -models::homogeneous_compressible(models::Mode::uniaxial, l, 1.0 - e).P;
+        },
+        law);
   };
   try {
     for (std::size_t i = 0; i < strain.size(); ++i) {

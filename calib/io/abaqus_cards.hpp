@@ -3,6 +3,7 @@
 //
 // What is written (docs/theory.md section 8):
 //   *MATERIAL, NAME=RUBBER  *DENSITY  *HYPERELASTIC, MOONEY-RIVLIN  C10, C01, D1
+//                                     (Yeoh law: *HYPERELASTIC, YEOH  C10, C20, C30, D1, 0, 0)
 //   *MATERIAL, NAME=CORD    *DENSITY  *ELASTIC  E, nu   (+ note: no *NO COMPRESSION in CalculiX)
 //   *MATERIAL, NAME=PLATE   *DENSITY  *ELASTIC  *PLASTIC  stress, plastic strain per line
 // The file starts with "** units: mm-ms-g-N-MPa-mJ" (models/units.hpp); reals are spelled by
@@ -29,6 +30,7 @@ struct AbaqusMaterial {
   std::string name;
   std::optional<double> density;
   std::optional<std::array<double, 3>> mooney_rivlin;  // C10, C01, D1
+  std::optional<std::array<double, 4>> yeoh;           // C10, C20, C30, D1 (*HYPERELASTIC, YEOH)
   std::optional<std::pair<double, double>> elastic;    // E, nu
   std::vector<std::pair<double, double>> plastic;      // (yield stress, plastic strain)
   std::vector<std::string> notes;                      // '**' lines written before *MATERIAL
@@ -41,7 +43,7 @@ struct AbaqusDeck {
 AbaqusDeck abaqus_deck(const CardSet& s);
 std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>& notes = {});
 std::string abaqus_inp(const CardSet& s);
-// Reads *MATERIAL blocks with *DENSITY, *HYPERELASTIC (MOONEY-RIVLIN or POLYNOMIAL, N=1),
+// Reads *MATERIAL blocks with *DENSITY, *HYPERELASTIC (MOONEY-RIVLIN, POLYNOMIAL N=1 or YEOH),
 // *ELASTIC, *PLASTIC. Strict on value counts per line; InputError(bad_card) otherwise.
 AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path = "<inp>");
 

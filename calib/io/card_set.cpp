@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "models/rubber_law.hpp"
+
 namespace calib::io {
 namespace {
 
@@ -68,10 +70,21 @@ void validate_rubber_constants(const CardSet& s) {
   check_finite(s.tyre.nu, "nu");
   if (!(s.tyre.nu > -1.0 && s.tyre.nu < 0.5))
     throw std::invalid_argument("card export: rubber nu must be in (-1, 0.5)");
+  if (is_yeoh(s)) {
+    check_finite(s.tyre.C20, "C20");
+    check_finite(s.tyre.C30, "C30");
+  }
+}
+
+bool is_yeoh(const CardSet& s) {
+  return s.tyre.form == models::rubber_form_of<models::Yeoh<double>>();
 }
 
 void validate_shear_modulus(const CardSet& s) {
-  if (!(s.tyre.A1 + s.tyre.A2 > 0))
+  if (is_yeoh(s)) {
+    if (!(s.tyre.A1 > 0))
+      throw std::invalid_argument("card export: Yeoh C10 must be > 0 (shear modulus 2 C10)");
+  } else if (!(s.tyre.A1 + s.tyre.A2 > 0))
     throw std::invalid_argument("card export: A1 + A2 must be > 0 (shear modulus 2(A1+A2))");
 }
 

@@ -53,14 +53,17 @@ struct CardSet {
 // The checks of a CardSet; a failure is a programming error of the caller, not user input
 // (std::invalid_argument "card export: ...").
 // Everything a writer of all materials needs: densities > 0 (the rubber's = rho0/(1+r) when r
-// is given), finite constants, nu in (-1, 0.5), A1 + A2 > 0, cords and plate table shape.
+// is given), finite constants, nu in (-1, 0.5), a shear modulus > 0, cords and plate table
+// shape.
 void validate_card_set(const CardSet& s);
 // The rubber's density: > 0 and, with volume_fraction, equal to rho0/(1+r) to 1e-12.
 void validate_rubber_density(const CardSet& s);
-// A1, A2 and nu finite, nu in (-1, 0.5).
+// A1, A2 and nu finite, nu in (-1, 0.5); for the Yeoh law also C20, C30 finite.
 void validate_rubber_constants(const CardSet& s);
-// A1 + A2 > 0 (shear modulus 2(A1 + A2)).
+// Shear modulus > 0: A1 + A2 > 0 (2(A1 + A2)) for Mooney-Rivlin, C10 = A1 > 0 (2 C10) for Yeoh.
 void validate_shear_modulus(const CardSet& s);
+// The rubber is the Yeoh law (models/yeoh.hpp): C10 = A1, C20, C30 instead of A1, A2.
+bool is_yeoh(const CardSet& s);
 
 // The density note of every file: `what` = rho0/(1+r) with r and its source, or "as given".
 std::string density_note(const CardSet& s, const char* what);

@@ -1,6 +1,7 @@
 // Material-card export and strict read-back, for every solver calib writes: include this for
 // all of them, or the one solver's header.
-//   calib/io/lsdyna_cards.hpp   LS-DYNA keyword .k (MAT_027, MAT_071 + SECTION_BEAM, MAT_024)
+//   calib/io/lsdyna_cards.hpp   LS-DYNA keyword .k (MAT_027 or MAT_077_H, MAT_071 + SECTION_BEAM,
+//                               MAT_024)
 //   calib/io/abaqus_cards.hpp   Abaqus / CalculiX .inp (*HYPERELASTIC, *ELASTIC, *PLASTIC)
 //   calib/io/radioss_cards.hpp  OpenRadioss block format (/MAT/LAW42 with /UNIT)
 // What they share:
