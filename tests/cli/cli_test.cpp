@@ -953,9 +953,11 @@ TEST_CASE(
     "[cli][yeoh]") {
   // The rubber-only prism between frictionless walls (fast loading) is in homogeneous uniaxial
   // compression, so its nominal stress is the Yeoh law's compressible closed form
-  // (models/homogeneous.hpp): within 2 % up to 30 % strain, the tolerance of the prism test
-  // above. With C20 = C30 = 0 the Yeoh kernel performs the split kernel's operations with
-  // C01 = 0 (k1 = 2 C10 + 0, k2 = -0), so the curve equals the split form's bit for bit.
+  // (models/homogeneous.hpp): within 2 % from 5 % to 30 % strain, the window and tolerance of
+  // the prism test above (below 5 % the loading ramp's start transient dominates: the first
+  // output point, at 0.58 % strain, is 11 % above the closed form). With C20 = C30 = 0 the Yeoh
+  // kernel performs the split kernel's operations with C01 = 0 (k1 = 2 C10 + 0, k2 = -0), so the
+  // curve equals the split form's bit for bit.
   const fs::path out = scratch_with_params("yeoh_prism");
   std::ofstream(out / "yeoh.json")
       << "{\"form\": \"yeoh\", \"C10\": 0.9, \"C20\": -0.05, \"C30\": 0.01, \"nu\": 0.495}\n";
@@ -974,6 +976,7 @@ TEST_CASE(
   double worst = 0.0;
   for (std::size_t i = 1; i < strain.size(); ++i) {
     if (strain[i] > 0.3) break;
+    if (strain[i] <= 0.05) continue;
     const double closed = -calib::models::homogeneous_compressible(calib::models::Mode::uniaxial,
                                                                    law, 1.0 - strain[i])
                                .P;
