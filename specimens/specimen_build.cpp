@@ -8,7 +8,7 @@
 #include "calib/fe/mesh.hpp"
 #include "specimens/corded_rubber.hpp"
 #include "specimens/meshes.hpp"
-#include "models/mooney_rivlin.hpp"
+#include "models/rubber_law.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,12 +21,6 @@
 namespace calib::specimens {
 
 namespace {
-
-fe::RubberLaw rubber_law(const models::MaterialSet& m) {
-  if (m.form == models::RubberForm::split)
-    return models::MooneyRivlinSplit<double>::from_nu(m.A1, m.A2, m.nu);
-  return models::MooneyRivlin027<double>{m.A1, m.A2, m.nu};
-}
 
 struct CordPair {
   fe::Index a, b;
@@ -45,8 +39,11 @@ void check_setup(const models::MaterialSet& material, const Setup& s) {
   if (!(s.tssfac > 0 && s.tssfac <= 1))
     throw std::invalid_argument("specimen: tssfac must lie in (0, 1]");
   if (s.output_points < 2) throw std::invalid_argument("specimen: output_points must be >= 2");
-  if (!(material.A1 + material.A2 > 0) || !(material.nu > -1 && material.nu < 0.5))
-    throw std::invalid_argument("specimen: rubber needs A1 + A2 > 0 and -1 < nu < 0.5");
+  // Small-strain shear modulus of the law (2 (A1 + A2) for both Mooney-Rivlin forms).
+  if (!(models::rubber_shear_modulus(material) > 0) || !(material.nu > -1 && material.nu < 0.5))
+    throw std::invalid_argument(
+        "specimen: rubber needs a shear modulus > 0 (A1 + A2 > 0 for Mooney-Rivlin) and -1 < nu < "
+        "0.5");
   const bool with_cords = builds_cords(s);
   if (with_cords && !(material.cord_E > 0 && material.cord_area > 0))
     throw std::invalid_argument("specimen: cords need cord_E > 0 and cord_area > 0");
@@ -221,7 +218,7 @@ std::vector<CordPair> embedded_pairs(Built& b, const RubberMesh& mesh,
 void add_sets(Built& b, const fe::HexConnectivity& hexes, const std::vector<CordPair>& pairs,
               const models::MaterialSet& material, const models::CableLaw<double>& cord_law) {
   fe::Nodes& nodes = b.model.nodes();
-  b.rubber = &b.model.add_hexes("rubber", hexes, rubber_law(material), b.reduced_density);
+  b.rubber = &b.model.add_hexes("rubber", hexes, models::rubber_law(material), b.reduced_density);
   b.rubber->set_step_estimate(b.setup.step_estimate);
   if (std::any_of(pairs.begin(), pairs.end(), [](const CordPair& p) { return !p.cut_end; })) {
     auto cords = std::make_unique<fe::CableSet>("cords", cord_law, b.reduced_density);
@@ -326,7 +323,7 @@ Built build(const models::MaterialSet& material, const Setup& s) {
   add_sets(b, mesh.hexes, pairs, material, cord_law);
 
   // Wave transit (bar speed of the rubber, E = 2 mu (1 + nu)) sets the default ramp.
-  const double mu = 2.0 * (material.A1 + material.A2);
+  const double mu = models::rubber_shear_modulus(material);
   const double c_bar = std::sqrt(2.0 * mu * (1.0 + material.nu) / b.reduced_density);
   b.transit_time = b.gauge_length / c_bar;
 

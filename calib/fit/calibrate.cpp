@@ -19,7 +19,7 @@
 #include "calib/fit/quasi_static_guard.hpp"
 #include "calib/fit/stage_statistics.hpp"
 #include "calib/fit/stopwatch.hpp"
-#include "models/drucker.hpp"
+#include "models/rubber_drucker.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -258,9 +258,9 @@ bool run_stage(FitRun& run, std::size_t k, const std::vector<PreparedExperiment>
 
 }  // namespace
 
-DruckerVerdict drucker_verdict(double A1, double A2) {
+DruckerVerdict drucker_verdict(const models::MaterialSet& m) {
   DruckerVerdict v;
-  const auto r = models::drucker_mooney_rivlin(A1, A2);
+  const auto r = models::drucker_report(models::rubber_law(m));
   v.stable = r.stable;
   for (const auto& c : r.checks)
     if (c.first_unstable_strain)
@@ -302,7 +302,7 @@ FitResult run_fit(const FitDefinition& def,
   res.converged = std::all_of(res.stages.begin(), res.stages.end(),
                               [](const StageResult& s) { return s.converged; });
   for (const auto& s : res.stages) res.failed_points += s.failed_points;
-  res.drucker = drucker_verdict(run.table.at("A1").value, run.table.at("A2").value);
+  res.drucker = drucker_verdict(run.table.apply(def.material));
   res.wall_s = run.wall_s();
   return res;
 }

@@ -180,7 +180,7 @@ FitResult run_fit(const FitDefinition& def,
                   const std::vector<std::vector<PreparedExperiment>>& prepared,
                   const RunOptions& options);
 
-DruckerVerdict drucker_verdict(double A1, double A2);
+DruckerVerdict drucker_verdict(const models::MaterialSet& m);
 
 // The --json object: A1, A2, nu, cord_E, cord_area, cord_angle_deg, cost, iterations, wall_s,
 // converged, failed_points, stages [...] (each with quasi_static_dropped [...]), std_errors {...},

@@ -2,6 +2,7 @@
 
 #include "calib/fit/registry.hpp"
 #include "calib/io/error.hpp"
+#include "models/rubber_law.hpp"
 
 #include <nlopt.h>
 
@@ -118,12 +119,9 @@ void parse_optimizer(const json& j, OptimizerOptions& o, const std::string& wher
 void parse_material(const json& m, models::MaterialSet& material, const std::string& W) {
   check_keys(m, {"form", "rho0", "cord_layers", "cord_nu"}, W);
   const std::string form = get_or<std::string>(m, "form", "mat027", W);
-  if (form == "mat027")
-    material.form = models::RubberForm::mat027;
-  else if (form == "split")
-    material.form = models::RubberForm::split;
-  else
-    throw std::invalid_argument(W + ": form must be mat027 or split");
+  const auto parsed = models::parse_rubber_form(form);
+  if (!parsed) throw std::invalid_argument(W + ": form must be " + models::rubber_form_names());
+  material.form = *parsed;
   material.rho0 = number(m, "rho0", material.rho0, W);
   material.cord_layers = get_or<int>(m, "cord_layers", material.cord_layers, W);
   material.cord_nu = number(m, "cord_nu", material.cord_nu, W);
@@ -133,10 +131,11 @@ void parse_parameters(const json& ps, ParameterTable& table, const std::string& 
   if (!ps.is_object()) throw std::invalid_argument(W + ": must be an object");
   for (const auto& [name, row] : ps.items()) {
     const std::string w = W + "." + name;
-    if (!table.has(name))
-      throw std::invalid_argument(w +
-                                  ": unknown parameter (known: A1, A2, nu, cord_E, cord_area, "
-                                  "cord_angle_deg, density_factor)");
+    if (!table.has(name)) {
+      std::string known;
+      for (const auto& n : table.names()) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument(w + ": unknown parameter (known: " + known + ")");
+    }
     check_keys(row, {"value", "lower", "upper", "free", "scale", "unit"}, w);
     Parameter& p = table.at(name);
     p.value = number(row, "value", p.value, w);
@@ -280,12 +279,20 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
   d.output_dir = base_dir / (j.contains("output_dir")
                                  ? std::filesystem::path(get<std::string>(j, "output_dir", W))
                                  : std::filesystem::path("out") / d.name);
-  if (j.contains("material")) parse_material(j["material"], d.material, W + ".material");
+  if (j.contains("material")) {
+    parse_material(j["material"], d.material, W + ".material");
+    d.parameters = ParameterTable::defaults(d.material.form);  // the law's own rubber rows
+  }
   if (j.contains("parameters")) parse_parameters(j["parameters"], d.parameters, W + ".parameters");
   if (j.contains("drucker")) {
     check_keys(j["drucker"], {"constrain"}, W + ".drucker");
     d.drucker_constrain = get_or<bool>(j["drucker"], "constrain", false, W + ".drucker");
   }
+  if (d.drucker_constrain && !(d.parameters.has("A1") && d.parameters.has("A2")))
+    throw std::invalid_argument(W +
+                                ".drucker.constrain: A1, A2 >= 0 is the Mooney-Rivlin "
+                                "sufficient condition; form " +
+                                models::to_string(d.material.form) + " has no A1, A2");
   if (d.drucker_constrain)
     for (const char* n : {"A1", "A2"}) {
       Parameter& p = d.parameters.at(n);

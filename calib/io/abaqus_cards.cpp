@@ -11,7 +11,9 @@
 #include "calib/io/inp_number.hpp"
 #include "calib/io/text.hpp"
 #include "models/mooney_rivlin.hpp"
+#include "models/rubber_law.hpp"
 #include "models/units.hpp"
+#include "models/yeoh.hpp"
 
 namespace calib::io {
 namespace {
@@ -19,10 +21,33 @@ namespace {
 constexpr std::size_t kAbaqusColumns = 256;  // Abaqus data-line limit
 constexpr std::size_t kCommentColumns = 80;  // comments wrapped as on the LS-DYNA cards
 
+// --- The Yeoh law (models/yeoh.hpp) on Abaqus / CalculiX cards. ------------------------------
+
+// *HYPERELASTIC, YEOH: C10, C20, C30, D1, D2, D3 on one line (Abaqus Keywords Reference
+// *HYPERELASTIC; CalculiX reads the same), D1 from nu as models::Yeoh::from_nu, D2 = D3 = 0.
+void yeoh_abaqus(const CardSet& s, AbaqusMaterial& m) {
+  const auto y = models::Yeoh<double>::from_nu(s.tyre.A1, s.tyre.C20, s.tyre.C30, s.tyre.nu);
+  m.yeoh = std::array<double, 4>{y.C10, y.C20, y.C30, y.D1};
+  m.notes.push_back(
+      fmt::format("{}: Yeoh C10 = A1, C20, C30, D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2 C10, nu = {} "
+                  "(docs/theory.md 1.5; Yeoh 1993)",
+                  m.name, s.tyre.nu));
+}
+
+void write_abaqus_yeoh(DeckText& deck, const std::array<double, 4>& c) {
+  deck.line("*HYPERELASTIC, YEOH");
+  deck.line(inp_number(c[0]) + ", " + inp_number(c[1]) + ", " + inp_number(c[2]) + ", " +
+            inp_number(c[3]) + ", 0, 0");
+}
+
 AbaqusMaterial rubber_material(const CardSet& s) {
   AbaqusMaterial m;
   m.name = s.ids.rubber_name;
   m.density = s.rubber_density;
+  if (is_yeoh(s)) {
+    yeoh_abaqus(s, m);
+    return m;
+  }
   // Split form, D1 from nu: D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(C10+C01) (docs/theory.md 1.5).
   const auto mr = models::MooneyRivlinSplit<double>::from_nu(s.tyre.A1, s.tyre.A2, s.tyre.nu);
   m.mooney_rivlin = std::array<double, 3>{mr.C10, mr.C01, mr.D1};
@@ -83,6 +108,7 @@ void write_material(DeckText& deck, const AbaqusMaterial& m) {
     const auto& c = *m.mooney_rivlin;
     deck.line(inp_number(c[0]) + ", " + inp_number(c[1]) + ", " + inp_number(c[2]));
   }
+  if (m.yeoh) write_abaqus_yeoh(deck, *m.yeoh);
   if (m.elastic) {
     deck.line("*ELASTIC");
     deck.line(inp_number(m.elastic->first) + ", " + inp_number(m.elastic->second));
@@ -162,7 +188,7 @@ class InpReader {
   }
 
  private:
-  enum class Block { none, density, hyper, elastic, plastic };
+  enum class Block { none, density, hyper, yeoh, elastic, plastic };
 
   [[noreturn]] void fail(std::size_t line, const std::string& field,
                          const std::string& what) const {
@@ -226,9 +252,11 @@ class InpReader {
     if (kw == "HYPERELASTIC") {
       const bool mr = parts.size() == 2 && parts[1] == "MOONEY-RIVLIN";
       const bool poly = parts.size() == 3 && parts[1] == "POLYNOMIAL" && parts[2] == "N=1";
-      if (!mr && !poly)
-        fail(line_no_, "*HYPERELASTIC", "only MOONEY-RIVLIN (or POLYNOMIAL, N=1) is read by calib");
-      return Block::hyper;
+      const bool yeoh = parts.size() == 2 && parts[1] == "YEOH";
+      if (!mr && !poly && !yeoh)
+        fail(line_no_, "*HYPERELASTIC",
+             "only MOONEY-RIVLIN (or POLYNOMIAL, N=1) or YEOH is read by calib");
+      return yeoh ? Block::yeoh : Block::hyper;
     }
     if (kw == "ELASTIC") {
       only_params(k, {"TYPE"});
@@ -296,6 +324,13 @@ class InpReader {
         once("*HYPERELASTIC");
         need(v, 3, "*HYPERELASTIC, MOONEY-RIVLIN (C10, C01, D1)");
         m.mooney_rivlin = std::array<double, 3>{v[0], v[1], v[2]};
+        break;
+      case Block::yeoh:
+        once("*HYPERELASTIC");
+        need(v, 6, "*HYPERELASTIC, YEOH (C10, C20, C30, D1, D2, D3)");
+        if (v[4] != 0.0 || v[5] != 0.0)
+          fail(line_no_, "", "*HYPERELASTIC, YEOH: calib reads D2 = D3 = 0 only");
+        m.yeoh = std::array<double, 4>{v[0], v[1], v[2], v[3]};
         break;
       case Block::elastic:
         once("*ELASTIC");

@@ -5,6 +5,7 @@
 //   hm_cfg_files/config/CFG/Keyword971/PROPERTY/SectBeam.cfg *SECTION_BEAM
 //   hm_cfg_files/config/CFG/Keyword971/MAT/mat_024.cfg       *MAT_PIECEWISE_LINEAR_PLASTICITY
 //   hm_cfg_files/config/CFG/Keyword971_R9.3/CURVE/define_curve.cfg  *DEFINE_CURVE
+// and *MAT_HYPERELASTIC_RUBBER (MAT_077_H) from the LS-DYNA Keyword User's Manual.
 #include "calib/io/lsdyna_cards.hpp"
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 
 #include "calib/io/deck_text.hpp"
 #include "calib/io/text.hpp"
+#include "models/rubber_law.hpp"
 #include "models/units.hpp"
 
 namespace calib::io {
@@ -26,6 +28,12 @@ constexpr FixedField mat027_card1[] = {{"MID", true, 10}, {"RHO", false, 10}, {"
                                        {"A", false, 10},  {"B", false, 10},   {"REF", false, 10}};
 constexpr FixedField mat027_card2[] = {
     {"SGL", false, 10}, {"SW", false, 10}, {"ST", false, 10}, {"LCID", true, 10}};
+constexpr FixedField mat077h_card1[] = {{"MID", true, 10},   {"RO", false, 10}, {"PR", false, 10},
+                                        {"N", true, 10},     {"NV", true, 10},  {"G", false, 10},
+                                        {"SIGF", false, 10}, {"REF", false, 10}};
+constexpr FixedField mat077h_card2[] = {
+    {"C10", false, 10}, {"C01", false, 10}, {"C11", false, 10},   {"C20", false, 10},
+    {"C02", false, 10}, {"C30", false, 10}, {"THERML", false, 10}};
 constexpr FixedField mat071_card1[] = {
     {"MID", true, 10}, {"RHO", false, 10},    {"E", false, 10},     {"LCID", true, 10},
     {"F0", false, 10}, {"TMAXF0", false, 10}, {"TRAMP", false, 10}, {"IREAD", true, 10}};
@@ -168,8 +176,11 @@ struct RawKeyword {
 };
 
 constexpr std::string_view kKnownKeywords[] = {"MAT_MOONEY-RIVLIN_RUBBER",
-                                               "MAT_CABLE_DISCRETE_BEAM", "SECTION_BEAM",
-                                               "MAT_PIECEWISE_LINEAR_PLASTICITY", "DEFINE_CURVE"};
+                                               "MAT_CABLE_DISCRETE_BEAM",
+                                               "SECTION_BEAM",
+                                               "MAT_PIECEWISE_LINEAR_PLASTICITY",
+                                               "DEFINE_CURVE",
+                                               "MAT_HYPERELASTIC_RUBBER"};
 
 struct Reader {
   const std::string& path;
@@ -265,7 +276,8 @@ std::vector<RawKeyword> split_keywords(std::string_view text, const Reader& rd, 
         rd.fail(line_no, "*" + name,
                 "keyword not read by calib (known: *MAT_MOONEY-RIVLIN_RUBBER, "
                 "*MAT_CABLE_DISCRETE_BEAM, "
-                "*SECTION_BEAM, *MAT_PIECEWISE_LINEAR_PLASTICITY, *DEFINE_CURVE)");
+                "*SECTION_BEAM, *MAT_PIECEWISE_LINEAR_PLASTICITY, *DEFINE_CURVE, "
+                "*MAT_HYPERELASTIC_RUBBER)");
       kws.push_back(RawKeyword{name, line_no, {}});
       continue;
     }
@@ -411,6 +423,63 @@ DefineCurve read_define_curve(const Reader& rd, const RawKeyword& kw) {
   return c;
 }
 
+// --- The Yeoh law (models/yeoh.hpp) on LS-DYNA cards. ----------------------------------------
+
+// MAT_077_H with N = 0: C10 = A1, C20, C30 given, C01 = C11 = C02 = 0; PR sets K from
+// G0 = 2 C10 as calib's D1 = 3(1-2nu)/(mu0(1+nu)) does (models/yeoh.hpp); NV = 0, G = SIGF = 0:
+// no viscoelastic cards, no frequency-independent damping; REF = 0.
+Mat077H yeoh_mat077h(const CardSet& s) {
+  Mat077H m;
+  m.mid = s.ids.rubber_mid;
+  m.ro = s.rubber_density;
+  m.pr = s.tyre.nu;
+  m.c10 = s.tyre.A1;
+  m.c20 = s.tyre.C20;
+  m.c30 = s.tyre.C30;
+  return m;
+}
+
+void write_mat077h(DeckText& deck, const Mat077H& m) {
+  deck.line("*MAT_HYPERELASTIC_RUBBER");
+  card(deck, mat077h_card1,
+       {I(m.mid), R(m.ro), R(m.pr), I(m.n), I(m.nv), R(m.g), R(m.sigf), R(m.ref)});
+  card(deck, mat077h_card2,
+       {R(m.c10), R(m.c01), R(m.c11), R(m.c20), R(m.c02), R(m.c30), R(m.therml)});
+}
+
+Mat077H read_mat077h(const Reader& rd, const RawKeyword& kw) {
+  rd.expect_cards(kw, 2, 2);
+  const auto f1 = rd.fields(kw, 0, mat077h_card1);
+  const auto f2 = rd.fields(kw, 1, mat077h_card2);
+  Mat077H m;
+  m.mid = int(rd.required(f1, 0, kw, 0, mat077h_card1));
+  m.ro = rd.required(f1, 1, kw, 0, mat077h_card1);
+  m.pr = value_or(f1[2], 0.0);
+  m.n = int_or(f1[3], 0);
+  if (m.n != 0)
+    rd.fail(kw.cards[0].line, "*" + kw.name + " card 1 field 4 'N'",
+            "calib reads N = 0 only (constants given, no curve fit)");
+  m.nv = int_or(f1[4], 0);
+  m.g = value_or(f1[5], 0.0);
+  m.sigf = value_or(f1[6], 0.0);
+  m.ref = value_or(f1[7], 0.0);
+  m.c10 = value_or(f2[0], 0.0);
+  m.c01 = value_or(f2[1], 0.0);
+  m.c11 = value_or(f2[2], 0.0);
+  m.c20 = value_or(f2[3], 0.0);
+  m.c02 = value_or(f2[4], 0.0);
+  m.c30 = value_or(f2[5], 0.0);
+  m.therml = value_or(f2[6], 0.0);
+  return m;
+}
+
+std::string yeoh_lsdyna_note(const CardSet& s) {
+  return fmt::format(
+      "rubber MID {}: Yeoh C10 = {}, C20 = {}, C30 = {} MPa as MAT_077_H with N = 0 "
+      "(C01 = C11 = C02 = 0), K from PR and G0 = 2 C10 (docs/theory.md 1.5; Yeoh 1993)",
+      s.ids.rubber_mid, s.tyre.A1, s.tyre.C20, s.tyre.C30);
+}
+
 }  // namespace
 
 // =============================================================================================
@@ -421,8 +490,11 @@ LsDynaDeck lsdyna_deck(const CardSet& s) {
   d.units = units::kSystemName;
   // MAT_027: A = A1 = C10, B = A2 = C01, PR = small-strain Poisson ratio (docs/theory.md 1.2).
   // REF = 0 (no *INITIAL_FOAM_REFERENCE_GEOMETRY); card 2 all zero: A, B given, no curve fit.
-  d.rubber = Mat027{
-      s.ids.rubber_mid, s.rubber_density, s.tyre.nu, s.tyre.A1, s.tyre.A2, 0.0, 0.0, 0.0, 0.0, 0};
+  if (is_yeoh(s))
+    d.rubber_yeoh = yeoh_mat077h(s);
+  else
+    d.rubber = Mat027{
+        s.ids.rubber_mid, s.rubber_density, s.tyre.nu, s.tyre.A1, s.tyre.A2, 0.0, 0.0, 0.0, 0.0, 0};
   // MAT_071 with E > 0 (a modulus, K = E*CA/L0), no curve, no preload (docs/theory.md 3.1).
   if (s.cords) {
     d.cord = Mat071{s.ids.cord_mid, s.cord_density, s.tyre.cord_E, 0, 0.0, 0.0, 0.0, 0};
@@ -442,6 +514,7 @@ std::string write_lsdyna_keyword(const LsDynaDeck& d, const std::vector<std::str
   deck.line("*KEYWORD");
   deck.header(d.units, notes);
   if (d.rubber) write_mat027(deck, *d.rubber);
+  if (d.rubber_yeoh) write_mat077h(deck, *d.rubber_yeoh);
   if (d.cord) write_mat071(deck, *d.cord);
   if (d.cord_section) write_section_beam(deck, *d.cord_section);
   if (d.plate) write_mat024(deck, *d.plate);
@@ -455,8 +528,12 @@ std::string lsdyna_keyword(const CardSet& s) {
   std::vector<std::string> notes;
   notes.push_back("length mm, time ms, mass g; force N, stress MPa, density g/mm^3, energy mJ");
   notes.push_back("calib material cards: " + s.title);
-  notes.push_back(fmt::format(
-      "rubber MID {}: Mooney-Rivlin A = A1 = C10, B = A2 = C01 [KM07 Table 1]", s.ids.rubber_mid));
+  if (is_yeoh(s))
+    notes.push_back(yeoh_lsdyna_note(s));
+  else
+    notes.push_back(
+        fmt::format("rubber MID {}: Mooney-Rivlin A = A1 = C10, B = A2 = C01 [KM07 Table 1]",
+                    s.ids.rubber_mid));
   if (s.tyre.form == models::RubberForm::split)
     notes.push_back(
         "constants fitted with the split (Abaqus) form; MAT_027 is the coupled form: same "
@@ -486,6 +563,9 @@ LsDynaDeck parse_lsdyna_keyword(std::string_view text, const std::string& path) 
     if (kw.name == "MAT_MOONEY-RIVLIN_RUBBER") {
       rd.once(d.rubber.has_value(), kw);
       d.rubber = read_mat027(rd, kw);
+    } else if (kw.name == "MAT_HYPERELASTIC_RUBBER") {
+      rd.once(d.rubber_yeoh.has_value(), kw);
+      d.rubber_yeoh = read_mat077h(rd, kw);
     } else if (kw.name == "MAT_CABLE_DISCRETE_BEAM") {
       rd.once(d.cord.has_value(), kw);
       d.cord = read_mat071(rd, kw);

@@ -307,9 +307,22 @@ RadiossLaw42 read_law42(const BlockReader& r) {
   return m;
 }
 
+// --- The Yeoh law (models/yeoh.hpp): no OpenRadioss block-format card. -----------------------
+
+// OpenRadioss block format has no card whose law is exactly calib's Yeoh: LAW42 is Ogden (a
+// sum of stretch powers, not a polynomial in I1bar) and LAW69 fits its own constants to a curve.
+[[noreturn]] void refuse_radioss_yeoh() {
+  throw std::invalid_argument(
+      "card export: OpenRadioss block format has no law card that takes the Yeoh constants "
+      "exactly (/MAT/LAW42 is Ogden, /MAT/LAW69 fits to a curve); write --format lsdyna "
+      "instead: OpenRadioss reads the keyword deck's *MAT_HYPERELASTIC_RUBBER (starter -i "
+      "model.k)");
+}
+
 }  // namespace
 
 RadiossDeck radioss_deck(const CardSet& s) {
+  if (is_yeoh(s)) refuse_radioss_yeoh();
   // Only the rubber goes into this file: check what it needs (validate_card_set() also checks
   // cords and plate, which are not in it).
   validate_rubber_density(s);
