@@ -2,6 +2,7 @@
 // the ties' corrections; the ccx runner and the job.dat reader are in calculix_run.cpp.
 #include "decks/calculix.hpp"
 
+#include "calib/io/abaqus_cards.hpp"
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/inp_number.hpp"
 
@@ -62,9 +63,16 @@ void validate_mesh(const Deck& d) {
   for (const auto& c : d.coordinates)
     for (double x : c)
       if (!std::isfinite(x)) throw DeckError("calculix deck: non-finite coordinate");
-  if (!(d.law.C10 + d.law.C01 > 0.0) || !(d.law.D1 > 0.0))
+  if (d.yeoh) {
+    if (!(d.yeoh->C10 > 0.0) || !(d.yeoh->D1 > 0.0) || !std::isfinite(d.yeoh->C20) ||
+        !std::isfinite(d.yeoh->C30))
+      throw DeckError(
+          "calculix deck: Yeoh needs C10 > 0, D1 > 0 and finite C20, C30 (ccx replaces D1 = 0 by "
+          "its own nu = 0.475)");
+  } else if (!(d.law.C10 + d.law.C01 > 0.0) || !(d.law.D1 > 0.0)) {
     throw DeckError(
         "calculix deck: need C10 + C01 > 0 and D1 > 0 (ccx replaces D1 = 0 by its own nu = 0.475)");
+  }
   if (!(d.density > 0.0)) throw DeckError("calculix deck: density must be positive");
 }
 
@@ -468,13 +476,21 @@ void write_equations(std::ostream& os, const Deck& d) {
 
 // Rubber, spring tables and the platens' material.
 void write_materials(std::ostream& os, const Deck& d) {
-  // "*HYPERELASTIC": MOONEY-RIVLIN data line C10, C01, D1 (split form, docs/theory.md 8.1).
+  // "*HYPERELASTIC": MOONEY-RIVLIN data line C10, C01, D1 (split form, docs/theory.md 8.1), or
+  // YEOH data line C10, C20, C30, D1, D2, D3 (models/yeoh.hpp: the volumetric part is (J-1)^2 / D1
+  // alone, so D2 = D3 = io::kYeohNoHigherVolumetric: ccx replaces a zero D by its own value).
   os << "*MATERIAL, NAME=RUBBER\n"
      << "*DENSITY\n"
-     << num(d.density) << "\n"
-     << "*HYPERELASTIC, MOONEY-RIVLIN\n"
-     << num(d.law.C10) << ", " << num(d.law.C01) << ", " << num(d.law.D1) << "\n"
-     << "*SOLID SECTION, ELSET=EALL, MATERIAL=RUBBER\n";
+     << num(d.density) << "\n";
+  if (d.yeoh)
+    os << "*HYPERELASTIC, YEOH\n"
+       << num(d.yeoh->C10) << ", " << num(d.yeoh->C20) << ", " << num(d.yeoh->C30) << ", "
+       << num(d.yeoh->D1) << ", " << num(io::kYeohNoHigherVolumetric) << ", "
+       << num(io::kYeohNoHigherVolumetric) << "\n";
+  else
+    os << "*HYPERELASTIC, MOONEY-RIVLIN\n"
+       << num(d.law.C10) << ", " << num(d.law.C01) << ", " << num(d.law.D1) << "\n";
+  os << "*SOLID SECTION, ELSET=EALL, MATERIAL=RUBBER\n";
   // "*SPRING": for SPRINGA the second line is empty (no DOFs), then force, elongation pairs in
   // increasing elongation; ccx interpolates linearly between them.
   for (const auto& g : d.springs) {

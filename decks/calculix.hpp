@@ -73,6 +73,7 @@
 
 #include "calib/fe/mesh.hpp"
 #include "models/mooney_rivlin.hpp"
+#include "models/yeoh.hpp"
 
 #include <array>
 #include <filesystem>
@@ -195,6 +196,8 @@ struct Deck {
   fe::HexConnectivity hexes;                       // LS-DYNA node order (== ccx C3D8 order)
   Element element = Element::C3D8I;
   models::MooneyRivlinSplit<double> law{0.5, 4.2, 2.1348e-3};  // C10, C01 MPa; D1 1/MPa
+  // When set, the rubber is this Yeoh law (*HYPERELASTIC, YEOH) and `law` is not written.
+  std::optional<models::Yeoh<double>> yeoh;
   double density = 1.02e-3;                                    // g/mm^3 (inert in *STATIC)
   std::vector<SpringGroup> springs;  // element ids follow the hexes, in group order
   std::vector<LinearTie> ties;

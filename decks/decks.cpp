@@ -4,6 +4,8 @@
 #include "calib/fe/embedded.hpp"
 #include "calib/io/lsdyna_cards.hpp"
 #include "models/mooney_rivlin.hpp"
+#include "models/rubber_law.hpp"
+#include "models/yeoh.hpp"
 #include "models/units.hpp"
 
 #include <fmt/core.h>
@@ -110,13 +112,23 @@ cx::Deck calculix_specimen_deck(const models::MaterialSet& material, const Setup
   const fe::Nodes& nodes = b.model.nodes();
 
   cx::Deck d;
+  const bool yeoh = material.form == models::rubber_form_of<models::Yeoh<double>>();
   d.heading =
-      fmt::format("calib {} specimen, A1 {} A2 {} nu {} MPa, cords {}", to_string(setup.test),
-                  material.A1, material.A2, material.nu, to_string(setup.cords));
+      yeoh ? fmt::format("calib {} specimen, Yeoh C10 {} C20 {} C30 {} nu {} MPa, cords {}",
+                         to_string(setup.test), material.A1, material.C20, material.C30,
+                         material.nu, to_string(setup.cords))
+           : fmt::format("calib {} specimen, A1 {} A2 {} nu {} MPa, cords {}",
+                         to_string(setup.test), material.A1, material.A2, material.nu,
+                         to_string(setup.cords));
   d.coordinates = cx::coordinates_of(nodes);
   d.hexes = b.rubber->connectivity();
   d.element = o.element;
-  d.law = models::MooneyRivlinSplit<double>::from_nu(material.A1, material.A2, material.nu);
+  // ccx has no MAT_027 volumetric term: both Mooney-Rivlin forms are written in the split form
+  // with D1 from nu (docs/theory.md 8.1); a Yeoh material is written as Yeoh.
+  if (yeoh)
+    d.yeoh = models::Yeoh<double>::from_material(material);
+  else
+    d.law = models::MooneyRivlinSplit<double>::from_nu(material.A1, material.A2, material.nu);
   d.density = b.reduced_density;
   if (b.cords) d.springs = springs_of(*b.cords, "CORD");
   if (setup.cords == CordPlacement::embedded && b.cords) tie_embedded_cords(d, b, nodes);

@@ -5,6 +5,7 @@
 #include "calib/io/cards.hpp"
 #include "calib/io/error.hpp"
 #include "calib/io/params.hpp"
+#include "models/rubber_law.hpp"
 #include "models/units.hpp"
 
 #include <fmt/core.h>
@@ -52,9 +53,12 @@ models::MaterialSet material_from(const ExportArgs& a) {
 void check_options(const ExportArgs& a, const models::MaterialSet& m) {
   if (!(m.nu > -1.0 && m.nu < 0.5))
     throw std::invalid_argument(fmt::format("--nu {} must lie in (-1, 0.5)", m.nu));
-  if (!(m.A1 + m.A2 > 0.0))
-    throw std::invalid_argument(
-        fmt::format("A1 + A2 = {} must be > 0 (shear modulus 2(A1 + A2))", m.A1 + m.A2));
+  // The law's own small-strain shear modulus: 2 (A1 + A2) for Mooney-Rivlin, 2 C10 for Yeoh.
+  if (const double mu0 = models::rubber_shear_modulus(m); !(mu0 > 0.0))
+    throw std::invalid_argument(fmt::format(
+        "the {} rubber's small-strain shear modulus {} must be > 0 (Mooney-Rivlin: 2 (A1 + A2), "
+        "Yeoh: 2 C10)",
+        models::to_string(m.form), mu0));
   if (a.volume_fraction && !(*a.volume_fraction >= 0.0))
     throw std::invalid_argument("--volume-fraction must be >= 0");
   if (a.cord_length && !(*a.cord_length > 0.0))

@@ -24,7 +24,8 @@ constexpr std::size_t kCommentColumns = 80;  // comments wrapped as on the LS-DY
 // --- The Yeoh law (models/yeoh.hpp) on Abaqus / CalculiX cards. ------------------------------
 
 // *HYPERELASTIC, YEOH: C10, C20, C30, D1, D2, D3 on one line (Abaqus Keywords Reference
-// *HYPERELASTIC; CalculiX reads the same), D1 from nu as models::Yeoh::from_nu, D2 = D3 = 0.
+// *HYPERELASTIC; CalculiX reads the same), D1 from nu as models::Yeoh::from_nu, D2 = D3 =
+// kYeohNoHigherVolumetric (abaqus_cards.hpp: why not 0).
 void yeoh_abaqus(const CardSet& s, AbaqusMaterial& m) {
   const auto y = models::Yeoh<double>::from_nu(s.tyre.A1, s.tyre.C20, s.tyre.C30, s.tyre.nu);
   m.yeoh = std::array<double, 4>{y.C10, y.C20, y.C30, y.D1};
@@ -37,7 +38,8 @@ void yeoh_abaqus(const CardSet& s, AbaqusMaterial& m) {
 void write_abaqus_yeoh(DeckText& deck, const std::array<double, 4>& c) {
   deck.line("*HYPERELASTIC, YEOH");
   deck.line(inp_number(c[0]) + ", " + inp_number(c[1]) + ", " + inp_number(c[2]) + ", " +
-            inp_number(c[3]) + ", 0, 0");
+            inp_number(c[3]) + ", " + inp_number(kYeohNoHigherVolumetric) + ", " +
+            inp_number(kYeohNoHigherVolumetric));
 }
 
 AbaqusMaterial rubber_material(const CardSet& s) {
@@ -328,8 +330,13 @@ class InpReader {
       case Block::yeoh:
         once("*HYPERELASTIC");
         need(v, 6, "*HYPERELASTIC, YEOH (C10, C20, C30, D1, D2, D3)");
-        if (v[4] != 0.0 || v[5] != 0.0)
-          fail(line_no_, "", "*HYPERELASTIC, YEOH: calib reads D2 = D3 = 0 only");
+        // D2, D3: 0 (Abaqus: no term) or >= kYeohNoHigherVolumetric (no term in both codes).
+        for (int i : {4, 5})
+          if (v[i] != 0.0 && !(v[i] >= kYeohNoHigherVolumetric))
+            fail(line_no_, fmt::format("field {}", i + 1),
+                 fmt::format("*HYPERELASTIC, YEOH: calib reads D2, D3 = 0 or >= {:g} (no "
+                             "(J-1)^4, (J-1)^6 terms) only",
+                             kYeohNoHigherVolumetric));
         m.yeoh = std::array<double, 4>{v[0], v[1], v[2], v[3]};
         break;
       case Block::elastic:

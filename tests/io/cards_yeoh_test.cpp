@@ -63,5 +63,20 @@ TEST_CASE("Yeoh cards read back: MAT_077_H and *HYPERELASTIC, YEOH", "[cards][ye
   CHECK(c[2] == 0.01);
   CHECK(c[3] == Approx(y.D1).epsilon(1e-15));
 
+  // D2, D3 are written as kYeohNoHigherVolumetric (CalculiX replaces a zero D by its own value);
+  // the reader takes that or Abaqus's 0 and refuses a finite higher term it could not honour.
+  CHECK_THAT(inp, Contains("0.011148272017837245, 1.e+30, 1.e+30\n"));
+  auto with_d2 = [&](const std::string& d2) {
+    const std::string line = "*HYPERELASTIC, YEOH\n";
+    std::string t = inp;
+    const auto at = t.find(line) + line.size();
+    const auto end = t.find('\n', at);
+    t.replace(at, end - at, "0.9, -0.05, 0.01, 0.003, " + d2 + ", 0");
+    return t;
+  };
+  CHECK(calib::io::parse_abaqus_inp(with_d2("0"), "yeoh.inp").materials[0].yeoh);
+  CHECK_THROWS_WITH(calib::io::parse_abaqus_inp(with_d2("0.5"), "yeoh.inp"),
+                    Contains("yeoh.inp") && Contains("field 5") && Contains("D2, D3"));
+
   CHECK_THROWS_WITH(calib::io::radioss_inc(s), Contains("--format lsdyna"));
 }
