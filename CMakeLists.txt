@@ -15,7 +15,17 @@ option(CALIB_BUILD_TESTS "Build the Catch2 test suite and benchmarks" ON)
 option(CALIB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CALIB_MPI "Spread the simulations of calib fit over MPI ranks (OpenMPI from Debian; calib/fit/mpi_pool.hpp)" OFF)
 option(CALIB_PCH "Precompile the heaviest third-party headers (CLI11, Ceres, Catch2, Eigen) once per room" ON)
+option(CALIB_UNITY "Compile the sources of each target in batches of 8 (CMake unity build); calib/fe and calib/fe/static are always compiled file by file" ON)
 option(CALIB_FUZZ "Build the libFuzzer targets of tests/fuzz (Clang only; use with CALIB_SANITIZE)" OFF)
+
+# A unity build compiles the headers (Eigen, Ceres, nlohmann::json, CLI11, Catch2) a target's
+# files share once per batch instead of once per file: it halves the build's CPU time
+# (docs/testing.md). Every file still stands alone (no file relies on a batch-mate's includes:
+# the CALIB_UNITY=OFF build checks it), and names at file scope are unique within a target.
+if(CALIB_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

@@ -20,6 +20,9 @@ target_link_libraries(calib_fe PUBLIC calib_models calib_io OpenMP::OpenMP_CXX)
 # RelWithDebInfo. No -ffast-math: the failure checks rely on NaN semantics; -fno-math-errno
 # only drops errno writes so that sqrt vectorises inside the element loops.
 target_compile_options(calib_fe PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno)
+# File by file even with CALIB_UNITY: batching would let the compiler inline across files and so
+# move where it contracts a * b + c into an FMA; the engine's results must not depend on that.
+set_target_properties(calib_fe PROPERTIES UNITY_BUILD OFF)
 
 # Eigen is the heavy header of this room: precompiled once for it.
 if(CALIB_PCH)

@@ -1,5 +1,6 @@
 #include "calib/fit/identifiability.hpp"
 
+#include "calib/fit/missing_value.hpp"
 #include "calib/fit/number_text.hpp"
 #include "calib/fit/student_t.hpp"
 
@@ -10,7 +11,6 @@
 namespace calib::fit {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Relative singular values: at or below kUndetermined a direction the data do not fix, at or
 // below kWeak one they fix poorly.
 constexpr double kUndetermined = 1e-6;

@@ -1,6 +1,7 @@
 #include "calib/fit/local_fit.hpp"
 
 #include "calib/fit/experiment_cost.hpp"
+#include "calib/fit/missing_value.hpp"
 #include "calib/fit/number_text.hpp"
 
 #include <ceres/ceres.h>
@@ -12,8 +13,6 @@
 
 namespace calib::fit {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Noise floor of an FE objective: the curves of an explicit run move by ~1e-6 of themselves
 // when a parameter changes (time step and output sampling change with it), so near the minimum

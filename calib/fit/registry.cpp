@@ -1,6 +1,7 @@
 #include "calib/fit/registry.hpp"
 
 #include "calib/fe/failure.hpp"
+#include "calib/fit/stopwatch.hpp"
 #include "models/homogeneous.hpp"
 #include "models/rubber_law.hpp"
 #include "specimens/homogeneous_block.hpp"
@@ -55,7 +56,7 @@ models::Mode mode_setting(const nlohmann::json& s, const std::string& where) {
 }
 
 template <class T>
-T get_or(const nlohmann::json& s, const char* key, T def, const std::string& where) {
+T setting_or(const nlohmann::json& s, const char* key, T def, const std::string& where) {
   if (!s.contains(key)) return def;
   try {
     if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>)
@@ -65,10 +66,6 @@ T get_or(const nlohmann::json& s, const char* key, T def, const std::string& whe
   } catch (const nlohmann::json::exception&) {
     throw std::invalid_argument(where + ": setting '" + key + "' has the wrong type");
   }
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 SpecimenKind homogeneous_kind() {
@@ -81,7 +78,7 @@ SpecimenKind homogeneous_kind() {
     const std::string where = "specimen homogeneous";
     check_keys(s, {"mode", "compressible"}, where + " settings");
     const models::Mode mode = mode_setting(s, where);
-    const bool compressible = get_or<bool>(s, "compressible", true, where);
+    const bool compressible = setting_or<bool>(s, "compressible", true, where);
     return [mode, compressible](const models::MaterialSet& m, const std::vector<double>& x) {
       SimOutput out;
       out.y.reserve(x.size());
@@ -113,10 +110,10 @@ SpecimenKind fe_block_kind() {
                where + " settings");
     specimens::BlockSetup b;
     b.mode = mode_setting(s, where);
-    b.cells = get_or<int>(s, "cells", b.cells, where);
-    b.transits = get_or<double>(s, "transits", b.transits, where);
-    b.output_points = get_or<int>(s, "output_points", b.output_points, where);
-    b.ramp_fraction = get_or<double>(s, "ramp_fraction", b.ramp_fraction, where);
+    b.cells = setting_or<int>(s, "cells", b.cells, where);
+    b.transits = setting_or<double>(s, "transits", b.transits, where);
+    b.output_points = setting_or<int>(s, "output_points", b.output_points, where);
+    b.ramp_fraction = setting_or<double>(s, "ramp_fraction", b.ramp_fraction, where);
     if (b.cells < 1 || b.transits < 5.0 || b.output_points < 2 ||
         !(b.ramp_fraction > 0 && b.ramp_fraction < 1))
       throw std::invalid_argument(
@@ -158,7 +155,7 @@ SpecimenKind cord_sheet_kind() {
   k.make = [](const nlohmann::json& s) -> Simulator {
     const std::string where = "specimen cord_sheet_analytic";
     check_keys(s, {"cords_per_mm2"}, where + " settings");
-    const double n = get_or<double>(s, "cords_per_mm2", 0.05, where);
+    const double n = setting_or<double>(s, "cords_per_mm2", 0.05, where);
     if (!(n > 0.0)) throw std::invalid_argument(where + ": cords_per_mm2 must be > 0");
     return [n](const models::MaterialSet& m, const std::vector<double>& x) {
       SimOutput out;
@@ -194,17 +191,17 @@ SpecimenKind paper_kind(specimens::Test test) {
                {"setup", "speed", "cords", "solver", "refine", "output_points", "mass_damping",
                 "friction", "cord_layers", "ramp_time", "specimen_angle_deg", "cord_cut_length"},
                where + " settings");
-    const std::string base = get_or<std::string>(s, "setup", "fast", where);
+    const std::string base = setting_or<std::string>(s, "setup", "fast", where);
     if (base != "fast" && base != "paper")
       throw std::invalid_argument(where + ": setup must be fast or paper");
     specimens::Setup st =
         base == "fast" ? specimens::Setup::fast(test) : specimens::Setup::paper(test);
-    if (s.contains("refine")) st = st.refined(get_or<int>(s, "refine", 1, where));
-    st.speed = get_or<double>(s, "speed", st.speed, where);
+    if (s.contains("refine")) st = st.refined(setting_or<int>(s, "refine", 1, where));
+    st.speed = setting_or<double>(s, "speed", st.speed, where);
     if (s.contains("cords"))
-      st.cords = specimens::placement_from_string(get_or<std::string>(s, "cords", "", where));
+      st.cords = specimens::placement_from_string(setting_or<std::string>(s, "cords", "", where));
     if (s.contains("solver")) {
-      const std::string sv = get_or<std::string>(s, "solver", "", where);
+      const std::string sv = setting_or<std::string>(s, "solver", "", where);
       if (sv == "explicit")
         st.solver = specimens::Solver::explicit_dynamics;
       else if (sv == "static")
@@ -213,13 +210,14 @@ SpecimenKind paper_kind(specimens::Test test) {
         throw std::invalid_argument(where + ": solver must be explicit or static");
     }
     const bool points_given = s.contains("output_points");
-    st.output_points = get_or<int>(s, "output_points", st.output_points, where);
-    st.mass_damping = get_or<double>(s, "mass_damping", st.mass_damping, where);
-    st.friction = get_or<double>(s, "friction", st.friction, where);
-    st.cord_layers = get_or<int>(s, "cord_layers", st.cord_layers, where);
-    st.ramp_time = get_or<double>(s, "ramp_time", st.ramp_time, where);
-    st.specimen_angle_deg = get_or<double>(s, "specimen_angle_deg", st.specimen_angle_deg, where);
-    st.cord_cut_length = get_or<double>(s, "cord_cut_length", st.cord_cut_length, where);
+    st.output_points = setting_or<int>(s, "output_points", st.output_points, where);
+    st.mass_damping = setting_or<double>(s, "mass_damping", st.mass_damping, where);
+    st.friction = setting_or<double>(s, "friction", st.friction, where);
+    st.cord_layers = setting_or<int>(s, "cord_layers", st.cord_layers, where);
+    st.ramp_time = setting_or<double>(s, "ramp_time", st.ramp_time, where);
+    st.specimen_angle_deg =
+        setting_or<double>(s, "specimen_angle_deg", st.specimen_angle_deg, where);
+    st.cord_cut_length = setting_or<double>(s, "cord_cut_length", st.cord_cut_length, where);
     if (!(st.cord_cut_length >= 0.0))
       throw std::invalid_argument(where + ": cord_cut_length must be >= 0 (mm)");
     return [st, impact, points_given](const models::MaterialSet& m, const std::vector<double>& x) {

@@ -1,13 +1,13 @@
 #include "calib/fit/stage_statistics.hpp"
 
+#include "calib/fit/missing_value.hpp"
+
 #include <cmath>
 #include <limits>
 #include <utility>
 
 namespace calib::fit {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Experiment ex against its simulated curve y (nullptr: the run failed, statistics NaN).
 ExperimentFit experiment_fit(const PreparedExperiment& ex, const std::vector<double>* y) {

@@ -93,4 +93,15 @@ std::vector<std::optional<double>> read_fixed_card(const std::string& path, std:
                                                    const std::string& text, FixedLayout layout,
                                                    const FixedReadRules& rules);
 
+// One card line as read, with its 1-based line number (the readers of lsdyna_cards.hpp and
+// radioss_cards.hpp group them under their keyword).
+struct RawCard {
+  std::size_t line;
+  std::string text;
+};
+
+// A read field, or the solver's default for a blank one.
+inline double value_or(const std::optional<double>& v, double d) { return v ? *v : d; }
+inline int int_or(const std::optional<double>& v, int d) { return v ? int(*v) : d; }
+
 }  // namespace calib::io

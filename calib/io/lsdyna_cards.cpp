@@ -165,10 +165,6 @@ std::string vol_note(const CardSet& s) {
 // ---------------------------------------------------------------------------------------------
 // Reading.
 
-struct RawCard {
-  std::size_t line;
-  std::string text;
-};
 struct RawKeyword {
   std::string name;
   std::size_t line;
@@ -224,9 +220,6 @@ struct Reader {
     if (seen) fail(kw.line, "*" + kw.name, "second *" + kw.name + ": calib writes one");
   }
 };
-
-double value_or(const std::optional<double>& v, double d) { return v ? *v : d; }
-int int_or(const std::optional<double>& v, int d) { return v ? int(*v) : d; }
 
 // A vertical tab or form feed in a card is no blank to trim: the card is rejected.
 void reject_control_characters(const Reader& rd, std::size_t line_no, const std::string& l) {

@@ -138,10 +138,6 @@ std::vector<std::string> inc_notes(const CardSet& s) {
 // ---------------------------------------------------------------------------------------------
 // Reading.
 
-struct RawCard {
-  std::size_t line;
-  std::string text;
-};
 // A keyword line ("/MAT/LAW42/1/1") and the cards up to the next one.
 struct Block {
   std::string header;
@@ -240,9 +236,6 @@ class BlockReader {
   const Block& b_;
   const std::string& path_;
 };
-
-double value_or(const std::optional<double>& v, double d) { return v ? *v : d; }
-int int_or(const std::optional<double>& v, int d) { return v ? int(*v) : d; }
 
 RadiossUnit read_unit(const BlockReader& r) {
   if (r.parts.size() != 2) r.fail_header("expected /UNIT/unit_ID");

@@ -6,6 +6,8 @@
 //
 // Also: every subcommand's --help has an example, and --json / --quiet behave the same way in
 // every subcommand (command.hpp's conventions).
+#include "tests/test_files.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -34,12 +36,7 @@ struct Run {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using calib::test::slurp;
 
 // A fresh, empty directory removed at the end of the scope.
 struct Scratch {

@@ -8,6 +8,7 @@
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
 #include "models/yeoh.hpp"
+#include "tests/test_files.hpp"
 
 #include <algorithm>
 #include <array>
@@ -26,12 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // The whole text of a file ("" if it cannot be read).
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using calib::test::slurp;
 
 struct RunResult {
   int exit_code;

@@ -11,7 +11,9 @@
 using namespace calib::fe;
 
 namespace {
-constexpr double kE = 250.0, kA = 3.0, kRho = 0.67 * 1.02e-3;
+using cords_test::kA;
+using cords_test::kE;
+using cords_test::kRho;
 
 // ni x nj square grid in the xy plane, spacing h; node (i, j) = j * ni + i.
 Nodes grid(int ni, int nj, double h) {

@@ -17,8 +17,10 @@
 using namespace calib::fe;
 
 namespace {
-constexpr double kE = 250.0, kA = 3.0, kRho = 0.67 * 1.02e-3;
-const calib::models::MooneyRivlin027<double> kRubber{0.5, 4.2, 0.495};
+using cords_test::kA;
+using cords_test::kE;
+using cords_test::kRho;
+using cords_test::kRubber;
 
 std::vector<Index> flat(const HexConnectivity& h) {
   std::vector<Index> c;

@@ -1,9 +1,11 @@
-// A bare central-difference loop over ForceSets and Constraints in the documented cycle order of
-// calib/fe/nodes.hpp, for the cord tests that need no hex element (cable networks, embedding
-// transfer, wall momentum exchange on free nodes). Whole-model tests use fe::Model.
+// Shared by the cord tests: the paper's cord and rubber constants, and a bare central-difference
+// loop over ForceSets and Constraints in the documented cycle order of calib/fe/nodes.hpp, for the
+// cord tests that need no hex element (cable networks, embedding transfer, wall momentum exchange
+// on free nodes). Whole-model tests use fe::Model.
 #pragma once
 
 #include "calib/fe/nodes.hpp"
+#include "models/mooney_rivlin.hpp"
 
 #include <cmath>
 #include <vector>
@@ -14,6 +16,11 @@ using calib::fe::Constraint;
 using calib::fe::EnergyIncrement;
 using calib::fe::ForceSet;
 using calib::fe::Nodes;
+
+// [KM07] Table 1: cord modulus (MPa) and area (mm^2), and the rubber matrix; both parts at the
+// reduced density rho0 / (1 + r) with r = 0.49 (0.67 rho0, g/mm^3).
+inline constexpr double kE = 250.0, kA = 3.0, kRho = 0.67 * 1.02e-3;
+inline const calib::models::MooneyRivlin027<double> kRubber{0.5, 4.2, 0.495};
 
 struct Harness {
   Nodes& nodes;

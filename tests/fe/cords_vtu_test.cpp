@@ -3,6 +3,7 @@
 #include "calib/fe/cable.hpp"
 #include "calib/fe/mesh.hpp"
 #include "calib/fe/vtu.hpp"
+#include "tests/test_files.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -86,12 +87,7 @@ std::vector<double> numbers(const std::string& text) {
   return v;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using calib::test::slurp;
 
 const Element* array_named(const Element& parent, const std::string& name) {
   for (const auto& c : parent.children)

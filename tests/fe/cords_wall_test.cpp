@@ -165,8 +165,8 @@ TEST_CASE("free particles hitting a moving wall: momentum exact, energy bookkeep
 }
 
 namespace {
-const calib::models::MooneyRivlin027<double> kRubber{0.5, 4.2, 0.495};
-constexpr double kRho = 0.67 * 1.02e-3;
+using cords_test::kRho;
+using cords_test::kRubber;
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include "specimens/specimen.hpp"
 
 #include "fit_test_util.hpp"
+#include "tests/test_files.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -24,12 +25,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using calib::test::slurp;
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include "fit_test_util.hpp"
 #include "models/homogeneous.hpp"
 #include "png_decode.hpp"
+#include "tests/test_files.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -22,12 +23,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using calib::test::slurp;
 
 std::size_t count(const std::string& s, const std::string& what) {
   std::size_t n = 0;

@@ -9,26 +9,15 @@
 #include <unistd.h>
 
 #include "calib/io/atomic_file.hpp"
+#include "tests/test_files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    std::string t = (fs::temp_directory_path() / "calib_atomic_test_XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~ScratchDir() { fs::remove_all(path); }
-};
+using calib::test::ScratchDir;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using calib::test::slurp;
 
 std::size_t entries(const fs::path& dir) {
   std::size_t n = 0;

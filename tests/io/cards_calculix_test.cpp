@@ -18,6 +18,7 @@
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
 #include "decks/calculix.hpp"
+#include "tests/test_files.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -36,12 +37,7 @@ using calib::io::CardSet;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using calib::test::slurp;
 
 struct Measured {
   double max_P_err = 0.0;  // max |P_ccx / P_law - 1|

@@ -10,6 +10,7 @@
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/csv.hpp"
 #include "models/units.hpp"
+#include "tests/test_files.hpp"
 
 namespace fs = std::filesystem;
 using calib::io::Curve;
@@ -24,14 +25,7 @@ const std::string kBad = CALIB_IO_BAD_DIR;
 const std::string kTreloar = CALIB_TRELOAR_DIR;
 
 // A scratch directory removed at the end of the test.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    std::string t = (fs::temp_directory_path() / "calib_io_test_XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~ScratchDir() { fs::remove_all(path); }
-};
+using calib::test::ScratchDir;
 
 }  // namespace
 

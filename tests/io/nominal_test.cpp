@@ -11,6 +11,7 @@
 #include "calib/io/atomic_file.hpp"
 #include "calib/io/nominal.hpp"
 #include "calib/io/params.hpp"
+#include "tests/test_files.hpp"
 
 namespace fs = std::filesystem;
 using calib::io::Curve;
@@ -22,13 +23,7 @@ using Catch::Matchers::StartsWith;
 
 namespace {
 
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    std::string t = (fs::temp_directory_path() / "calib_nominal_test_XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~ScratchDir() { fs::remove_all(path); }
+struct NominalDir : calib::test::ScratchDir {
   // Writes name (and name's metadata JSON if meta is non-empty); returns the CSV path.
   std::string put(const std::string& name, std::string_view csv, std::string_view meta = {},
                   const char* meta_suffix = ".json") {
@@ -56,7 +51,7 @@ void expect_error(F&& f, InputRule rule, const std::string& file, const std::str
 }  // namespace
 
 TEST_CASE("force-displacement with specimen geometry in the metadata JSON", "[nominal]") {
-  ScratchDir d;
+  NominalDir d;
   // L0 = 75 mm, A0 = 200 mm^2: d = 7.5, 15, 30 mm -> e = 0.1, 0.2, 0.4; F = 100, 250, 600 N
   // -> P = 0.5, 1.25, 3.0 MPa.
   const std::string csv =
@@ -94,7 +89,7 @@ TEST_CASE("force-displacement with specimen geometry in the metadata JSON", "[no
 }
 
 TEST_CASE("Zwick-style export: semicolons, kN, travel column, width x thickness", "[nominal]") {
-  ScratchDir d;
+  NominalDir d;
   // A0 = 20 mm * 10 mm = 200 mm^2, L0 = 50 mm. 0.2 kN = 200 N -> 1.0 MPa; 10 mm travel -> 0.2.
   const std::string path = d.put("zwick_run3.csv",
                                  "# testXpert II export, specimen 3\n"
@@ -115,7 +110,7 @@ TEST_CASE("Zwick-style export: semicolons, kN, travel column, width x thickness"
 
 TEST_CASE("a file with both machine and nominal columns is read from the nominal ones",
           "[nominal]") {
-  ScratchDir d;
+  NominalDir d;
   // Instron Bluehill style: Time, Extension, Load, Tensile strain (%), Tensile stress (MPa).
   const std::string csv =
       d.put("instron.csv",
@@ -129,7 +124,7 @@ TEST_CASE("a file with both machine and nominal columns is read from the nominal
 }
 
 TEST_CASE("true strain and true stress to nominal under incompressibility", "[nominal]") {
-  ScratchDir d;
+  NominalDir d;
   SECTION("tension: lambda = exp(eps), P = sigma / lambda") {
     // eps = 0.1, ln 1.5; sigma = exp(0.1) * 1 MPa, 1.5 * 2 MPa -> P = 1, 2 MPa; e = exp(0.1) - 1,
     // 0.5.
@@ -168,7 +163,7 @@ TEST_CASE("true strain and true stress to nominal under incompressibility", "[no
 }
 
 TEST_CASE("percent vs fraction and stress / force units on the nominal path", "[nominal]") {
-  ScratchDir d;
+  NominalDir d;
   SECTION("fraction, mm/mm and '-' are the same as no unit; % is 1/100") {
     for (const char* u : {" [fraction]", " [mm/mm]", " [-]", ""}) {
       INFO(u);
@@ -197,7 +192,7 @@ TEST_CASE("percent vs fraction and stress / force units on the nominal path", "[
 }
 
 TEST_CASE("bad combinations name the file, the line or JSON key, and the rule", "[nominal][bad]") {
-  ScratchDir d;
+  NominalDir d;
   const std::string fd = "displacement [mm],force [N]\n0,0\n7.5,100\n15,250\n";
   SECTION("force column but no area") {
     const std::string csv = d.put("noarea.csv", fd, R"({"specimen": {"gauge_length_mm": 75}})");
@@ -276,7 +271,7 @@ TEST_CASE("bad combinations name the file, the line or JSON key, and the rule", 
 // Finite file values whose conversion overflows (the finiteness check of tests/fuzz/fuzz_csv):
 // the result would be inf, so the conversion refuses, naming the line of the point.
 TEST_CASE("a conversion that overflows double range is an InputError", "[nominal][bad]") {
-  ScratchDir d;
+  NominalDir d;
   const std::string disp = d.put("tiny_l0.csv", "displacement [mm],force [N]\n0,0\n1,2\n2,3\n",
                                  R"({"specimen": {"gauge_length_mm": 1e-310, "area_mm2": 1}})");
   expect_error([&] { calib::io::read_nominal_curve(disp); }, InputRule::bad_conversion, disp,
@@ -295,7 +290,7 @@ TEST_CASE("a conversion that overflows double range is an InputError", "[nominal
 
 TEST_CASE("parameter files: required rubber constants, types, ranges, syntax position",
           "[params][bad]") {
-  ScratchDir d;
+  NominalDir d;
   const auto put = [&](const char* name, std::string_view text) {
     const std::string p = (d.path / name).string();
     calib::io::write_file_atomically(p, text);

@@ -4,6 +4,7 @@
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
 #include "models/tangent.hpp"
+#include "tests/models/models_test_util.hpp"
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
@@ -38,7 +39,7 @@ std::vector<M3> sample_F() {
   return out;
 }
 
-double max_abs(const auto& m) { return m.cwiseAbs().maxCoeff(); }
+using models_test::max_abs;
 
 // S = 2 dW/dC by central differences on the symmetric C: perturbing C_kk by h changes W by
 // S_kk h / 2; perturbing C_kl = C_lk together by h changes W by S_kl h.

@@ -5,6 +5,7 @@
 // material tangent (tangent.hpp). A law added to the list is tested here without a new test.
 #include "models/rubber_law.hpp"
 #include "models/tangent.hpp"
+#include "tests/models/models_test_util.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -17,10 +18,9 @@
 
 using namespace calib::models;
 using M3 = Mat3<double>;
+using models_test::max_abs;
 
 namespace {
-
-double max_abs(const auto& m) { return m.cwiseAbs().maxCoeff(); }
 
 // Table 1 Mooney-Rivlin constants and a filled-rubber Yeoh set in one material.
 MaterialSet material_of(std::size_t form) {
@@ -34,7 +34,7 @@ MaterialSet material_of(std::size_t form) {
   return m;
 }
 
-std::vector<M3> sample_F() {
+std::vector<M3> law_list_samples() {
   std::mt19937 rng(2007u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<M3> out;
@@ -95,7 +95,7 @@ TEST_CASE("every law's explicit-kernel stress equals its pk2", "[models][contrac
     const typename Law::Kernel k(law);
     CHECK(k.K == Approx(law.bulk_modulus()).epsilon(1e-15));
     CHECK(k.G == Approx(law.shear_modulus()).epsilon(1e-15));
-    for (const M3& F : sample_F()) {
+    for (const M3& F : law_list_samples()) {
       const M3 C = F.transpose() * F;
       const double theta = F.determinant();
       double e[3] = {0.0, 0.0, 0.0};
@@ -122,7 +122,7 @@ TEST_CASE("every law's static-path tangent is the push-forward of its material t
     using Law = RubberLawAt<i>;
     const Law law = std::get<Law>(rubber_law(material_of(i)));
     const typename Law::Tangent t(law);
-    for (const M3& F : sample_F()) {
+    for (const M3& F : law_list_samples()) {
       const M3 b = F * F.transpose();
       const double bv[6] = {b(0, 0), b(1, 1), b(2, 2), b(0, 1), b(1, 2), b(0, 2)};
       double tau[6];

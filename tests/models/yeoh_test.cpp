@@ -7,6 +7,7 @@
 #include "models/rubber_drucker.hpp"
 #include "models/tangent.hpp"
 #include "models/yeoh.hpp"
+#include "tests/models/models_test_util.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -17,12 +18,11 @@
 
 using namespace calib::models;
 using M3 = Mat3<double>;
+using models_test::max_abs;
 
 namespace {
 
-double max_abs(const auto& m) { return m.cwiseAbs().maxCoeff(); }
-
-std::vector<M3> sample_F() {
+std::vector<M3> yeoh_samples() {
   std::mt19937 rng(19930066u);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<M3> out;
@@ -65,7 +65,7 @@ void principal_cauchy(const Yeoh<double>& y, double l1, double l2, double l3, do
 // wrong term (a factor or sign error is O(1)).
 TEST_CASE("Yeoh PK2 equals 2 dW/dC by central differences", "[models][yeoh]") {
   for (const auto* law : {&kRubber, &kLowPr})
-    for (const M3& F : sample_F()) {
+    for (const M3& F : yeoh_samples()) {
       const M3 C = F.transpose() * F;
       M3 Sfd;
       const double h = 1e-5;
@@ -134,7 +134,7 @@ TEST_CASE("Yeoh with C20 = C30 = 0 is the split form with C01 = 0", "[models][ye
   const auto y = Yeoh<double>::from_nu(0.7, 0.0, 0.0, 0.45);
   const auto s = MooneyRivlinSplit<double>::from_nu(0.7, 0.0, 0.45);
   CHECK(y.D1 == Approx(s.D1).epsilon(1e-15));
-  for (const M3& F : sample_F()) {
+  for (const M3& F : yeoh_samples()) {
     const M3 C = F.transpose() * F;
     CHECK(y.energy(C) == Approx(s.energy(C)).epsilon(1e-13).margin(1e-14));
     CHECK(max_abs(y.pk2(C) - s.pk2(C)) <= 1e-13 * max_abs(s.pk2(C)));

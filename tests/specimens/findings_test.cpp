@@ -3,6 +3,7 @@
 // paper's 0.5 m/s and the mesh halving (minutes). Every measured number is printed.
 #include "specimens/specimen.hpp"
 #include "synthetic/synthetic.hpp"
+#include "tests/specimens/specimens_test_util.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -36,11 +37,7 @@ const Result& run(const std::string& key, const Setup& s,
   return cache.emplace(key, std::move(r)).first->second;
 }
 
-double peak(const Curve& c, const std::string& y) {
-  double p = 0;
-  for (double v : c.column(y).values) p = std::max(p, std::abs(v));
-  return p;
-}
+using specimens_test::peak;
 
 // max |a(x) - b(x)| over b's x values in (0, x_max], a interpolated.
 double max_difference(const Curve& a, const Curve& b, const std::string& x, const std::string& y,

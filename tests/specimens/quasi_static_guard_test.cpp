@@ -19,8 +19,8 @@ using namespace calib::specimens;
 
 namespace {
 
-const Result& run(const std::string& key, const Setup& s,
-                  calib::models::MaterialSet m = table1_material()) {
+const Result& guard_run(const std::string& key, const Setup& s,
+                        calib::models::MaterialSet m = table1_material()) {
   static std::map<std::string, Result> cache;
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
@@ -131,7 +131,7 @@ TEST_CASE(
     "[specimens][quasi_static]") {
   Setup bad = Setup::fast(Test::tension_x);
   bad.speed = 20.0, bad.ramp_time = 0.02, bad.max_strain = 0.2, bad.output_points = 41;
-  const Result& r = run("tension_x 20 m/s, 0.02 ms ramp", bad);
+  const Result& r = guard_run("tension_x 20 m/s, 0.02 ms ramp", bad);
   const auto& v = r.stats.verdict;
   REQUIRE_FALSE(v.quasi_static);
   CHECK(v.reason == QuasiStaticLoss::kinetic_energy);
@@ -141,7 +141,7 @@ TEST_CASE(
   // The quasi-static reference is the full Setup::fast run (the same run as the no-false-alarm
   // case below): cut to 20 % its check window would open at 2 % strain, inside the ramp's
   // transient (KE/IE 0.018 measured there, against 0.0086 over 4-40 %).
-  const Result& q = run("tension_x fast", Setup::fast(Test::tension_x));
+  const Result& q = guard_run("tension_x fast", Setup::fast(Test::tension_x));
   REQUIRE(q.stats.verdict.quasi_static);
   const double off = r.curve.interpolate("strain", "stress", v.lost_at_strain) /
                          q.curve.interpolate("strain", "stress", v.lost_at_strain) -
@@ -156,7 +156,7 @@ TEST_CASE(
 // has the smallest margin (KE/IE 0.0086 against 0.02); the other three are 10-12x below the
 // limit and take 10-30 s each on a busy 2-core machine: [long].
 TEST_CASE("Setup::fast tension_x is quasi-static", "[specimens][quasi_static]") {
-  const Result& r = run("tension_x fast", Setup::fast(Test::tension_x));
+  const Result& r = guard_run("tension_x fast", Setup::fast(Test::tension_x));
   INFO(r.stats.verdict.detail);
   CHECK(r.stats.verdict.quasi_static);
   std::printf("  largest stress fall below its peak: %.3g (limit %.3g)\n", largest_drop(r.curve),
@@ -166,7 +166,7 @@ TEST_CASE("Setup::fast tension_x is quasi-static", "[specimens][quasi_static]") 
 TEST_CASE("Setup::fast tension_y, compression_prism and compression_cylinder are quasi-static",
           "[specimens][quasi_static][long]") {
   for (Test t : {Test::tension_y, Test::compression_prism, Test::compression_cylinder}) {
-    const Result& r = run(std::string(to_string(t)) + " fast", Setup::fast(t));
+    const Result& r = guard_run(std::string(to_string(t)) + " fast", Setup::fast(t));
     INFO(to_string(t) << ": " << r.stats.verdict.detail);
     CHECK(r.stats.verdict.quasi_static);
     std::printf("  largest stress fall below its peak: %.3g (limit %.3g)\n", largest_drop(r.curve),

@@ -9,6 +9,7 @@
 // number is printed.
 #include "specimens/specimen.hpp"
 #include "synthetic/synthetic.hpp"
+#include "tests/specimens/specimens_test_util.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -21,11 +22,7 @@ using namespace calib::specimens;
 
 namespace {
 
-double peak(const Curve& c, const std::string& y) {
-  double p = 0;
-  for (double v : c.column(y).values) p = std::max(p, std::abs(v));
-  return p;
-}
+using specimens_test::peak;
 
 struct Difference {
   double max = 0, at = 0;  // max |a(x) - b(x)| over b's points in (0, x_max], and its strain
