@@ -1,7 +1,7 @@
-// Yeoh rubber (Yeoh 1993, Rubber Chem. Technol. 66; Abaqus *HYPERELASTIC, YEOH; LS-DYNA
-// *MAT_HYPERELASTIC_RUBBER (MAT_077_H) with N = 0 and C10, C20, C30): a three-term polynomial
-// in the first isochoric invariant with the volumetric term of the split Mooney-Rivlin form
-// (docs/theory.md 1.5),
+// Yeoh rubber (docs/theory.md 1.8; Yeoh 1993, Rubber Chem. Technol. 66; Abaqus *HYPERELASTIC,
+// YEOH; LS-DYNA *MAT_HYPERELASTIC_RUBBER (MAT_077_H) with N = 0 and C10, C20, C30): a three-term
+// polynomial in the first isochoric invariant with the volumetric term of the split
+// Mooney-Rivlin form (docs/theory.md 1.5),
 //   W = C10 (I1bar-3) + C20 (I1bar-3)^2 + C30 (I1bar-3)^3 + (J-1)^2 / D1,
 //   D1 = 3(1-2nu) / [mu0 (1+nu)],  mu0 = 2 C10  (small-strain shear modulus),
 // so K0 = 2/D1 = 2 mu0 (1+nu) / (3(1-2nu)): the bulk modulus Abaqus takes from D1 and LS-DYNA's

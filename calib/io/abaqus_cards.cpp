@@ -31,7 +31,7 @@ void yeoh_abaqus(const CardSet& s, AbaqusMaterial& m) {
   m.yeoh = std::array<double, 4>{y.C10, y.C20, y.C30, y.D1};
   m.notes.push_back(
       fmt::format("{}: Yeoh C10 = A1, C20, C30, D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2 C10, nu = {} "
-                  "(docs/theory.md 1.5; Yeoh 1993)",
+                  "(docs/theory.md 1.8; Yeoh 1993)",
                   m.name, s.tyre.nu));
 }
 

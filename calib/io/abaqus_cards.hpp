@@ -29,8 +29,8 @@ namespace calib::io {
 // D2 and D3 of a *HYPERELASTIC, YEOH data line for a law without the (J-1)^4 and (J-1)^6 terms
 // (models/yeoh.hpp has (J-1)^2 / D1 only). Abaqus reads D2 = D3 = 0 as "no term", CalculiX 2.20
 // does not: it replaces a zero D by a finite value of its own, which stiffens the volume
-// (measured on a homogeneous block at nu 0.45: J - 1 26 % below the closed form at stretch 2;
-// tests/decks/calculix_homogeneous_test.cpp). 1e30 makes 1/D2 = 1e-30 in both codes.
+// (docs/theory.md 1.8; tests/decks/calculix_homogeneous_test.cpp). 1e30 makes 1/D2 = 1e-30 in
+// both codes.
 inline constexpr double kYeohNoHigherVolumetric = 1e30;
 
 struct AbaqusMaterial {

@@ -469,7 +469,7 @@ Mat077H read_mat077h(const Reader& rd, const RawKeyword& kw) {
 std::string yeoh_lsdyna_note(const CardSet& s) {
   return fmt::format(
       "rubber MID {}: Yeoh C10 = {}, C20 = {}, C30 = {} MPa as MAT_077_H with N = 0 "
-      "(C01 = C11 = C02 = 0), K from PR and G0 = 2 C10 (docs/theory.md 1.5; Yeoh 1993)",
+      "(C01 = C11 = C02 = 0), K from PR and G0 = 2 C10 (docs/theory.md 1.8; Yeoh 1993)",
       s.ids.rubber_mid, s.tyre.A1, s.tyre.C20, s.tyre.C30);
 }
 

@@ -302,14 +302,14 @@ RadiossLaw42 read_law42(const BlockReader& r) {
 
 // --- The Yeoh law (models/yeoh.hpp): no OpenRadioss block-format card. -----------------------
 
-// OpenRadioss block format has no card whose law is exactly calib's Yeoh: LAW42 is Ogden (a
-// sum of stretch powers, not a polynomial in I1bar) and LAW69 fits its own constants to a curve.
+// calib writes no OpenRadioss block-format card for the Yeoh law: OpenRadioss has one,
+// /MAT/LAW94, but calib has neither its writer nor its strict reader, and a card it cannot read
+// back is not written (docs/theory.md 1.8).
 [[noreturn]] void refuse_radioss_yeoh() {
   throw std::invalid_argument(
-      "card export: OpenRadioss block format has no law card that takes the Yeoh constants "
-      "exactly (/MAT/LAW42 is Ogden, /MAT/LAW69 fits to a curve); write --format lsdyna "
-      "instead: OpenRadioss reads the keyword deck's *MAT_HYPERELASTIC_RUBBER (starter -i "
-      "model.k)");
+      "card export: calib writes no OpenRadioss block-format card for the Yeoh law (OpenRadioss's "
+      "/MAT/LAW94 has no writer and reader in calib); write --format lsdyna instead: OpenRadioss "
+      "reads the keyword deck's *MAT_HYPERELASTIC_RUBBER (starter -i model.k)");
 }
 
 }  // namespace
