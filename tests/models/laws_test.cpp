@@ -23,15 +23,7 @@ namespace {
 // large distortion and up to ~+-60% volume change occur), plus a simple shear and a diagonal
 // stretch so that pure shear and principal states are always covered.
 std::vector<M3> sample_F() {
-  std::mt19937 rng(20070647u);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<M3> out;
-  while (out.size() < 8) {
-    M3 F = M3::Identity();
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) F(i, j) += 0.35 * u(rng);
-    if (F.determinant() > 0.4) out.push_back(F);
-  }
+  std::vector<M3> out = models_test::random_deformations(20070647u, 8, 0.35, 0.4);
   M3 shear = M3::Identity();
   shear(0, 1) = 0.7;  // simple shear, J = 1
   out.push_back(shear);

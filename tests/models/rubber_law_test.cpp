@@ -35,15 +35,7 @@ MaterialSet material_of(std::size_t form) {
 }
 
 std::vector<M3> law_list_samples() {
-  std::mt19937 rng(2007u);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<M3> out;
-  while (out.size() < 6) {
-    M3 F = M3::Identity();
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) F(i, j) += 0.3 * u(rng);
-    if (F.determinant() > 0.6 && F.determinant() < 1.6) out.push_back(F);
-  }
+  std::vector<M3> out = models_test::random_deformations(2007u, 6, 0.3, 0.6, 1.6);
   out.push_back(diag_stretch(1.6, 0.8, 0.85));
   return out;
 }

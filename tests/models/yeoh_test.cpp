@@ -23,15 +23,7 @@ using models_test::max_abs;
 namespace {
 
 std::vector<M3> yeoh_samples() {
-  std::mt19937 rng(19930066u);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<M3> out;
-  while (out.size() < 8) {
-    M3 F = M3::Identity();
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) F(i, j) += 0.35 * u(rng);
-    if (F.determinant() > 0.4) out.push_back(F);
-  }
+  std::vector<M3> out = models_test::random_deformations(19930066u, 8, 0.35, 0.4);
   out.push_back(diag_stretch(1.6, 0.8, 0.85));
   return out;
 }
