@@ -32,6 +32,12 @@ struct MaterialSet {
   double C20 = 0.0;       // MPa, Yeoh (I1bar-3)^2 constant (models/yeoh.hpp)
   double C30 = 0.0;       // MPa, Yeoh (I1bar-3)^3 constant
   double rho0 = 1.02e-3;  // g/mm^3, actual tyre density 1020 kg/m^3 ([KM07] section 3)
+  // Prony series on the isochoric stress (models/prony.hpp): the first prony_terms pairs
+  // (g_i, tau_i) are active; 0 = rate-independent. Split laws only (split, yeoh).
+  int prony_terms = 0;
+  double prony_g1 = 0.0, prony_g2 = 0.0, prony_g3 = 0.0, prony_g4 = 0.0;  // -
+  double prony_tau1_ms = 1.0, prony_tau2_ms = 10.0, prony_tau3_ms = 100.0,
+         prony_tau4_ms = 1000.0;  // ms
 
   // Cords ([KM07] Table 1): linear elastic in tension, nothing in compression.
   double cord_E = 250.0;          // MPa
