@@ -40,8 +40,8 @@ namespace calib::models {
 inline constexpr int kMaxPronyTerms = 4;
 
 template <class T = double> struct PronySeries {
-  int n = 0;                          // active terms
-  std::array<T, kMaxPronyTerms> g{};  // relative moduli of the instantaneous shear modulus
+  int n = 0;                            // active terms
+  std::array<T, kMaxPronyTerms> g{};    // relative moduli of the instantaneous shear modulus
   std::array<T, kMaxPronyTerms> tau{};  // ms
   bool active() const { return n > 0; }
   T g_sum() const {

@@ -22,7 +22,8 @@
 //   auto law = calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495);
 //   calib::models::PronySeries<double> p{1, {0.3}, {2.0}};
 //   std::vector<double> t{0, 1, 10}, l{1, 1.5, 1.5};   // step, then hold
-//   auto P = calib::models::viscoelastic_incompressible(calib::models::Mode::uniaxial, law, p, t, l);
+//   auto P = calib::models::viscoelastic_incompressible(calib::models::Mode::uniaxial, law, p, t,
+//   l);
 #pragma once
 
 #include "models/homogeneous.hpp"
@@ -122,8 +123,8 @@ std::vector<T> viscoelastic_incompressible(Mode m, const Law& law, const PronySe
     detail::Diag<T> S{};
     detail::Diag<T> ls{};
     for (int j = 1; j <= ns; ++j) {
-      const T lk = (k == 0) ? T(lambda[0])
-                            : lprev + (T(lambda[k]) - lprev) * (T(double(j)) / T(double(ns)));
+      const T lk =
+          (k == 0) ? T(lambda[0]) : lprev + (T(lambda[k]) - lprev) * (T(double(j)) / T(double(ns)));
       ls = stretches(lk);
       S = detail::viscous_state(law, p, ls, dt, hist, next);
       hist = next;

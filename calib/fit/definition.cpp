@@ -1,7 +1,10 @@
 #include "calib/fit/definition.hpp"
 
+#include "models/prony.hpp"
+
 #include "calib/fit/registry.hpp"
 #include "calib/io/error.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 
 #include <nlopt.h>
@@ -117,7 +120,7 @@ void parse_optimizer(const json& j, OptimizerOptions& o, const std::string& wher
 }
 
 void parse_material(const json& m, models::MaterialSet& material, const std::string& W) {
-  check_keys(m, {"form", "rho0", "cord_layers", "cord_nu"}, W);
+  check_keys(m, {"form", "rho0", "cord_layers", "cord_nu", "prony_terms"}, W);
   const std::string form = get_or<std::string>(m, "form", "mat027", W);
   const auto parsed = models::parse_rubber_form(form);
   if (!parsed) throw std::invalid_argument(W + ": form must be " + models::rubber_form_names());
@@ -125,6 +128,13 @@ void parse_material(const json& m, models::MaterialSet& material, const std::str
   material.rho0 = number(m, "rho0", material.rho0, W);
   material.cord_layers = get_or<int>(m, "cord_layers", material.cord_layers, W);
   material.cord_nu = number(m, "cord_nu", material.cord_nu, W);
+  // Prony terms (models/prony.hpp): their rows join the parameter table; split laws only.
+  material.prony_terms = get_or<int>(m, "prony_terms", 0, W);
+  if (material.prony_terms < 0 || material.prony_terms > models::kMaxPronyTerms)
+    throw std::invalid_argument(W + ".prony_terms: must be 0.." +
+                                std::to_string(models::kMaxPronyTerms));
+  if (material.prony_terms > 0 && material.form == models::RubberForm::mat027)
+    throw std::invalid_argument(W + ".prony_terms: " + *models::prony_error(material));
 }
 
 void parse_parameters(const json& ps, ParameterTable& table, const std::string& W) {
@@ -281,7 +291,8 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
                                  : std::filesystem::path("out") / d.name);
   if (j.contains("material")) {
     parse_material(j["material"], d.material, W + ".material");
-    d.parameters = ParameterTable::defaults(d.material.form);  // the law's own rubber rows
+    // the law's own rubber rows and its Prony terms
+    d.parameters = ParameterTable::defaults(d.material.form, d.material.prony_terms);
   }
   if (j.contains("parameters")) parse_parameters(j["parameters"], d.parameters, W + ".parameters");
   if (j.contains("drucker")) {

@@ -5,7 +5,9 @@
 //     "name": "table1",                          required; output folder fits/out/<name>/ by
 //     default "description": "...",                      optional text "output_dir": "out/table1",
 //     optional, relative to the definition's folder "material": {"form": "mat027"|"split",
-//     "rho0": 1.02e-3, "cord_layers": 4, "cord_nu": 0.3},
+//     "rho0": 1.02e-3, "cord_layers": 4, "cord_nu": 0.3, "prony_terms": 2},
+//                                                prony_terms: rows prony_g<i>, prony_tau<i>_ms
+//                                                (models/prony.hpp; split and yeoh only)
 //                                                optional base MaterialSet (values not fitted)
 //     "parameters": {                            rows of the parameter table (parameters.hpp);
 //       "A1": {"value": 0.0, "lower": -5, "upper": 20, "free": true, "scale": 1, "unit": "MPa"},

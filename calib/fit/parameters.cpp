@@ -1,5 +1,6 @@
 #include "calib/fit/parameters.hpp"
 
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 
 #include <cmath>
@@ -7,10 +8,13 @@
 
 namespace calib::fit {
 
-ParameterTable ParameterTable::defaults(models::RubberForm form) {
+ParameterTable ParameterTable::defaults(models::RubberForm form, int prony_terms) {
   ParameterTable t;
-  // The rubber law's own rows (models/rubber_law.hpp), then the cords and the density.
+  // The rubber law's own rows (models/rubber_law.hpp), its Prony terms (models/prony.hpp), then
+  // the cords and the density.
   for (const auto& p : models::rubber_parameters(form))
+    t.rows_.push_back({p.name, p.value, p.lower, p.upper, false, p.scale, p.unit});
+  for (const auto& p : models::prony_parameters(prony_terms))
     t.rows_.push_back({p.name, p.value, p.lower, p.upper, false, p.scale, p.unit});
   // Bounds: physical admissibility, not prior knowledge.
   t.rows_.insert(t.rows_.end(), {
@@ -25,6 +29,7 @@ ParameterTable ParameterTable::defaults(models::RubberForm form) {
 std::vector<std::string> ParameterTable::known_names() {
   std::vector<std::string> names;
   for (const auto& p : models::all_rubber_parameters()) names.push_back(p.name);
+  for (const auto& p : models::kPronyParameters) names.push_back(p.name);
   names.insert(names.end(), {"cord_E", "cord_area", "cord_angle_deg", "density_factor"});
   return names;
 }
@@ -88,6 +93,11 @@ void ParameterTable::set_values(const std::vector<double>& v) {
 
 void set_material_value(models::MaterialSet& m, const std::string& name, double v) {
   for (const auto& p : models::all_rubber_parameters())
+    if (name == p.name) {
+      m.*p.field = v;
+      return;
+    }
+  for (const auto& p : models::kPronyParameters)
     if (name == p.name) {
       m.*p.field = v;
       return;

@@ -7,6 +7,8 @@
 //     A1, A2 (MPa)        Mooney-Rivlin constants (= LS-DYNA A, B = C10, C01), mat027 and split
 //     C10, C20, C30 (MPa) Yeoh constants (C10 sets MaterialSet::A1)
 //     nu (-)              small-strain Poisson ratio of the rubber
+//   prony_g<i>, prony_tau<i>_ms  the first `prony_terms` Prony terms (models/prony.hpp):
+//                         relative modulus (-) and relaxation time (ms), i = 1..4
 //   cord_E (MPa)          cord Young modulus
 //   cord_area (mm^2)      cord cross-section
 //   cord_angle_deg (deg)  cord angle to x (embedded cords; shared-node cords take it from the mesh)
@@ -36,8 +38,8 @@ struct Parameter {
 class ParameterTable {
  public:
   // [KM07] Table 1 values with physical bounds; all fixed. The rubber rows are those of the
-  // form's law (default MAT_027: A1, A2, nu).
-  static ParameterTable defaults(models::RubberForm form = {});
+  // form's law (default MAT_027: A1, A2, nu), then its first `prony_terms` Prony terms.
+  static ParameterTable defaults(models::RubberForm form = {}, int prony_terms = 0);
   static std::vector<std::string> known_names();  // every law's rubber names, then the rest
   std::vector<std::string> names() const;         // this table's rows in order
 
