@@ -51,7 +51,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED)
-find_package(SUNDIALS 6 REQUIRED COMPONENTS kinsol nvecserial)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS kinsol cvode nvecserial)
 find_package(Catch2 2 REQUIRED)
 
 enable_testing()

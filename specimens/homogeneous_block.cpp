@@ -1,6 +1,7 @@
 #include "specimens/homogeneous_block.hpp"
 
 #include "calib/fe/model.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 
 #include <algorithm>
@@ -35,7 +36,10 @@ BlockResult simulate_homogeneous_block(const models::MaterialSet& m, const Block
   Model model;
   auto blk = add_block(model.nodes(),
                        {.nx = s.cells, .ny = s.cells, .nz = s.cells, .lx = L, .ly = L, .lz = L});
-  model.add_hexes("block", blk.hexes, models::rubber_law(m), m.rho0);
+  if (const auto why = models::prony_error(m))
+    throw std::invalid_argument("homogeneous block: " + *why);
+  HexSet& block = model.add_hexes("block", blk.hexes, models::rubber_law(m), m.rho0);
+  if (m.prony_terms > 0) block.set_prony(models::prony_series(m));
   model.bc().fix(blk.face(Face::xmin), kDofX);
   model.bc().fix(blk.face(Face::ymin), kDofY);
   model.bc().fix(blk.face(Face::zmin), kDofZ);
@@ -63,6 +67,7 @@ BlockResult simulate_homogeneous_block(const models::MaterialSet& m, const Block
     const double lam = mm.position_at_output(probe, 0) / L;
     r.stretch.push_back(lam);
     r.stress.push_back(-mm.reaction(xmin)[0] / area);
+    r.time.push_back(mm.output_time());
     const auto& e = mm.energies();
     if (mm.output_time() > t_ramp && e.internal > 0.0)
       r.kinetic_internal_max = std::max(r.kinetic_internal_max, e.kinetic / e.internal);
@@ -70,6 +75,7 @@ BlockResult simulate_homogeneous_block(const models::MaterialSet& m, const Block
   // Reference state first, then sort by stretch (compression runs record decreasing stretch).
   r.stretch.push_back(1.0);
   r.stress.push_back(0.0);
+  r.time.push_back(0.0);
   std::vector<std::size_t> idx(r.stretch.size());
   std::iota(idx.begin(), idx.end(), std::size_t{0});
   std::sort(idx.begin(), idx.end(),
@@ -80,6 +86,7 @@ BlockResult simulate_homogeneous_block(const models::MaterialSet& m, const Block
       continue;  // strictly increasing
     out.stretch.push_back(r.stretch[i]);
     out.stress.push_back(r.stress[i]);
+    out.time.push_back(r.time[i]);
   }
   out.steps = stats.steps;
   out.kinetic_internal_max = r.kinetic_internal_max;

@@ -44,6 +44,7 @@ struct BlockSetup {
 struct BlockResult {
   std::vector<double> stretch;  // increasing
   std::vector<double> stress;   // nominal (1st PK) in x, MPa
+  std::vector<double> time;     // ms, of each point (the loading is monotonic in time)
   long steps = 0;
   double wall_seconds = 0.0;
   double kinetic_internal_max = 0.0;  // KE / IE after the ramp (quasi-static check)
@@ -51,6 +52,7 @@ struct BlockResult {
   double stress_at(double lambda) const;
 };
 
+// Prony terms of the material (models/prony.hpp) run on the model's own clock.
 // Throws std::invalid_argument for a bad setup (stretch_end <= 0 or == 1, cells < 1, ...) and
 // fe::SimulationFailure when the run fails (element inversion, non-finite state).
 BlockResult simulate_homogeneous_block(const models::MaterialSet& material,

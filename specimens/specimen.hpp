@@ -121,7 +121,12 @@ struct Setup {
   double max_strain = 0.40;        // quasi-static: nominal strain at the end of the run
   double max_displacement = 14.0;  // impacts: stop at this impactor displacement (mm)
   double impactor_mass = 12.0e3;   // g
-  double friction = 0.778;         // walls ([KM07] §5)
+  // Quasi-static tests with Prony terms (models/prony.hpp): the laboratory's speed (mm/ms, same
+  // meaning as `speed`) whose rates the viscous history sees; the run stays at `speed` (explicit
+  // dynamics cannot run for the seconds a laboratory test takes) and the history's clock runs
+  // speed / test_speed times faster (HexSet::set_prony). 0: the run's own speed. Impacts: unused.
+  double test_speed = 0.0;
+  double friction = 0.778;  // walls ([KM07] §5)
   Solver solver = Solver::explicit_dynamics;
   // Explicit controls.
   double tssfac = 0.9;

@@ -8,6 +8,7 @@
 #include "calib/fe/mesh.hpp"
 #include "specimens/corded_rubber.hpp"
 #include "specimens/meshes.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 
 #include <algorithm>
@@ -54,6 +55,18 @@ void check_setup(const models::MaterialSet& material, const Setup& s) {
     throw std::invalid_argument("specimen: specimen_angle_deg must lie in [-90, 90]");
   if (!(s.cord_cut_length >= 0.0))
     throw std::invalid_argument("specimen: cord_cut_length must be >= 0 (mm)");
+  if (const auto why = models::prony_error(material))
+    throw std::invalid_argument("specimen: " + *why);
+  if (!(s.test_speed >= 0.0) || !std::isfinite(s.test_speed))
+    throw std::invalid_argument("specimen: test_speed must be >= 0 (0: the run's own speed)");
+}
+
+// The Prony clock (docs/theory.md 1.9): a quasi-static test run at `speed` stands for the
+// laboratory's test at `test_speed`, so its history advances by speed / test_speed of the run's
+// time; impacts run at their own speed.
+double prony_time_scale(const Setup& s) {
+  if (is_impact(s.test) || !(s.test_speed > 0.0)) return 1.0;
+  return s.speed / s.test_speed;
 }
 
 // The rubber's hexes; the block (not for the cylinder) and its in-plane cell sizes, which set
@@ -220,6 +233,8 @@ void add_sets(Built& b, const fe::HexConnectivity& hexes, const std::vector<Cord
   fe::Nodes& nodes = b.model.nodes();
   b.rubber = &b.model.add_hexes("rubber", hexes, models::rubber_law(material), b.reduced_density);
   b.rubber->set_step_estimate(b.setup.step_estimate);
+  if (material.prony_terms > 0)
+    b.rubber->set_prony(models::prony_series(material), prony_time_scale(b.setup));
   if (std::any_of(pairs.begin(), pairs.end(), [](const CordPair& p) { return !p.cut_end; })) {
     auto cords = std::make_unique<fe::CableSet>("cords", cord_law, b.reduced_density);
     for (const auto& p : pairs)

@@ -4,6 +4,7 @@
 
 #include "calib/fe/static/static_solver.hpp"
 #include "specimens/specimen_measures.hpp"
+#include "models/prony.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -220,7 +221,9 @@ Result simulate_static(const models::MaterialSet& material, const Setup& setup,
                                 " is an impact (a free-mass wall): the static path has no inertia; "
                                 "use the explicit solver");
   const auto t0 = std::chrono::steady_clock::now();
-  Built b = build(material, setup);
+  // The static path has no clock: Prony terms give their long-term (relaxed) response, the
+  // limit of a test slow against every tau (models/prony.hpp long_term_material).
+  Built b = build(models::long_term_material(material), setup);
   fe::Model& model = b.model;
   // (fe::StaticSystem calls Model::initialize() itself: in wall_seconds here, in build_seconds
   // explicitly.)

@@ -170,6 +170,32 @@ void HexSet::reset_history() {
   have_prev_ = false;
   bv_work_ = 0.0;
   dt_valid_ = false;
+  reset_prony_history();
+}
+
+void HexSet::set_prony(const models::PronySeries<double>& p, double time_scale) {
+  if (!(time_scale > 0.0) || !std::isfinite(time_scale))
+    throw std::invalid_argument("HexSet " + name_ + ": Prony time scale must be > 0");
+  prony_ = p;
+  visco_time_scale_ = time_scale;
+  reset_prony_history();
+}
+
+void HexSet::reset_prony_history() {
+  visco_started_ = false;
+  visco_t_ = 0.0;
+  visco_work_ = 0.0;
+  const std::size_t per = 6 * 8 * NB;
+  visco_h_.assign(prony_.active() ? nbatch_ * prony_.n * per : 0, 0.0);
+  visco_sd_.assign(prony_.active() ? nbatch_ * per : 0, 0.0);
+  visco_sv_.assign(prony_.active() ? nbatch_ * per : 0, 0.0);
+  visco_work_elem_.assign(prony_.active() ? nbatch_ * NB : 0, 0.0);
+  // C_bar of the reference configuration (I) as the state before the first evaluation.
+  visco_cb_.assign(prony_.active() ? nbatch_ * per : 0, 0.0);
+  for (std::size_t b = 0; prony_.active() && b < nbatch_; ++b)
+    for (int k = 0; k < 3; ++k)
+      for (int q = 0; q < 8; ++q)
+        for (int l = 0; l < NB; ++l) visco_cb_[b * per + (k * 8 + q) * NB + l] = 1.0;
 }
 
 double HexSet::reference_volume() const {
@@ -184,7 +210,8 @@ void HexSet::add_mass(std::vector<double>& m) const {
 }
 
 template <class Kernel>
-void HexSet::run_kernel(const Kernel& law, const Nodes& nodes, double t, bool with_bv) {
+void HexSet::run_kernel(const Kernel& law, const Nodes& nodes, double t, bool with_bv,
+                        bool commit) {
   using namespace hex8_detail;
   const StepInputs step{law.K + 4.0 / 3.0 * law.G,
                         rho0_,
@@ -195,6 +222,23 @@ void HexSet::run_kernel(const Kernel& law, const Nodes& nodes, double t, bool wi
                         with_bv};
   const std::size_t ne = hexes_.size();
   std::int64_t bad_elem = std::numeric_limits<std::int64_t>::max();
+
+  // Prony step coefficients: the physical time since the last committed evaluation (none before
+  // the first: h starts at 0 there); a probe (commit false) reads the history as it is.
+  const bool visco = prony_.active();
+  ViscoBatch vb0{};
+  if (visco) {
+    vb0.n = prony_.n;
+    vb0.commit = commit;
+    const double dtv = commit && visco_started_ ? visco_time_scale_ * (t - visco_t_) : 0.0;
+    const auto c = models::prony_step(prony_, dtv);
+    for (int i = 0; i < prony_.n; ++i) {
+      vb0.a[i] = commit ? c.a[i] : 1.0;
+      vb0.c1[i] = commit ? c.c1[i] : 0.0;
+      vb0.c0[i] = commit ? c.c0[i] : 0.0;
+    }
+  }
+  const std::size_t per = 6 * 8 * NB;
 
   // One batch with NL active lanes: NL = kBatch, or kTail for a last batch of at most kTail
   // elements (a one-element model then costs 8 lanes, not 32; per-lane arithmetic is the same).
@@ -213,7 +257,17 @@ void HexSet::run_kernel(const Kernel& law, const Nodes& nodes, double t, bool wi
         bad_elem = std::min<std::int64_t>(bad_elem, static_cast<std::int64_t>(b * NB + l));
       }
     element_constants(s, law, V0);
-    stress_pieces(s, law, ref);
+    if (visco) {
+      ViscoBatch vb = vb0;
+      vb.h = &visco_h_[b * prony_.n * per];
+      vb.sd = &visco_sd_[b * per];
+      vb.cb = &visco_cb_[b * per];
+      vb.sv = &visco_sv_[b * per];
+      vb.work = &visco_work_elem_[b * NB];
+      stress_pieces<NL, Kernel, true>(s, law, ref, &vb);
+    } else {
+      stress_pieces(s, law, ref);
+    }
     nodal_pieces(s);
     double pm[NL];
     pressure_and_step(s, V0, step, &dt_elem_[b * NB], &bv_power_[b * NB], pm);
@@ -238,14 +292,21 @@ void HexSet::run_kernel(const Kernel& law, const Nodes& nodes, double t, bool wi
     throw SimulationFailure(SimulationFailure::Kind::negative_jacobian, name_, bad_elem, t,
                             msg.str());
   }
+  if (visco && commit) {
+    visco_started_ = true;
+    visco_t_ = t;
+    double w = 0.0;  // fixed order: the same sum for any thread count
+    for (std::size_t e = 0; e < ne; ++e) w += visco_work_elem_[e];
+    visco_work_ = w;
+  }
 }
 
 // The one dispatch from the set's law to its kernel (models/rubber_law.hpp contract).
-void HexSet::run_law_kernel(const Nodes& nodes, double t, bool with_bv) {
+void HexSet::run_law_kernel(const Nodes& nodes, double t, bool with_bv, bool commit) {
   std::visit(
       [&](const auto& m) {
         using Law = std::decay_t<decltype(m)>;
-        run_kernel(typename Law::Kernel(m), nodes, t, with_bv);
+        run_kernel(typename Law::Kernel(m), nodes, t, with_bv, commit);
       },
       law_);
 }
@@ -291,7 +352,7 @@ void HexSet::add_forces(Nodes& nodes, double t, double dt, EnergyIncrement& de) 
     }
     ++global_age_;
   }
-  run_law_kernel(nodes, t, with_bv);
+  run_law_kernel(nodes, t, with_bv, true);
   gather_forces();
 
   // Work of the internal forces over the last step, trapezoidal (docs/theory.md 6.5), and the
@@ -537,13 +598,47 @@ template <class Fn> static void for_each_gp(const Nodes& nodes, const Hex& h, Fn
   for (int q = 0; q < 8; ++q) fn(q, g[q], theta, vol);
 }
 
+std::array<double, 6> HexSet::viscous_pk2(std::size_t e, int q, const double c[6],
+                                          double theta) const {
+  std::array<double, 6> sv{};
+  if (!prony_.active()) return sv;
+  const std::size_t b = e / NB, l = e % NB, per = 6 * 8 * NB;
+  double H[6] = {0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < prony_.n; ++i)
+    for (int k = 0; k < 6; ++k)
+      H[k] += visco_h_[b * prony_.n * per + ((i * 6 + k) * 8 + q) * NB + l];
+  double ad[6];
+  models::voigt::adjugate_sym(c, ad);
+  const double hc =
+      H[0] * c[0] + H[1] * c[1] + H[2] * c[2] + 2.0 * (H[3] * c[3] + H[4] * c[4] + H[5] * c[5]);
+  for (int k = 0; k < 6; ++k) sv[k] = -(H[k] - hc / (3.0 * theta * theta) * ad[k]);
+  return sv;
+}
+
+namespace {
+// Voigt (11, 22, 33, 12, 23, 13) of a symmetric matrix, and back.
+void to_voigt6(const models::Mat3<double>& A, double v[6]) {
+  v[0] = A(0, 0), v[1] = A(1, 1), v[2] = A(2, 2), v[3] = A(0, 1), v[4] = A(1, 2), v[5] = A(0, 2);
+}
+models::Mat3<double> from_voigt6(const std::array<double, 6>& v) {
+  models::Mat3<double> A;
+  A << v[0], v[3], v[5], v[3], v[1], v[4], v[5], v[4], v[2];
+  return A;
+}
+}  // namespace
+
 std::vector<std::array<double, 6>> HexSet::element_cauchy(const Nodes& nodes) const {
   std::vector<std::array<double, 6>> out(hexes_.size());
   for (std::size_t e = 0; e < hexes_.size(); ++e) {
     Mat3<double> sum = Mat3<double>::Zero();
-    for_each_gp(nodes, hexes_[e], [&](int, const GpKin& g, double theta, double) {
+    for_each_gp(nodes, hexes_[e], [&](int q, const GpKin& g, double theta, double) {
       const Mat3<double> Fb = std::cbrt(theta / g.J) * g.F;
       sum += std::visit([&](const auto& m) { return m.cauchy(Fb); }, law_);
+      if (prony_.active()) {  // sigma_v = F_bar S_v F_bar^T / theta
+        double c[6];
+        to_voigt6(Fb.transpose() * Fb, c);
+        sum += Fb * from_voigt6(viscous_pk2(e, q, c, theta)) * Fb.transpose() / theta;
+      }
     });
     const models::Vec6<double> v = models::to_voigt_stress<double>(sum / 8.0);
     for (int k = 0; k < 6; ++k) out[e][k] = v[k];
@@ -570,7 +665,8 @@ double HexSet::strain_energy(const Nodes& nodes) const {
 
 void HexSet::internal_forces(const Nodes& nodes, std::array<std::vector<double>, 3>& f) const {
   // Same consistent F-bar force as the kernel, written with Eigen and the models/ pk2.
-  for (const Hex& h : hexes_) {
+  for (std::size_t e = 0; e < hexes_.size(); ++e) {
+    const Hex& h = hexes_[e];
     GpKin gs[8];
     double th = 0, vol = 0, psum = 0;
     for_each_gp(nodes, h, [&](int q, const GpKin& g, double theta, double v) {
@@ -582,7 +678,12 @@ void HexSet::internal_forces(const Nodes& nodes, std::array<std::vector<double>,
     for (int q = 0; q < 8; ++q) {
       const double al2 = std::pow(th / gs[q].J, 2.0 / 3.0);
       const Mat3<double> Cb = al2 * gs[q].F.transpose() * gs[q].F;
-      const Mat3<double> S = std::visit([&](const auto& m) { return m.pk2(Cb); }, law_);
+      Mat3<double> S = std::visit([&](const auto& m) { return m.pk2(Cb); }, law_);
+      if (prony_.active()) {
+        double c[6];
+        to_voigt6(Cb, c);
+        S += from_voigt6(viscous_pk2(e, q, c, th));
+      }
       const double sc = (S.array() * Cb.array()).sum();
       psum += gs[q].wd * sc;
       cf[q] = gs[q].J * gs[q].F.inverse().transpose();

@@ -36,6 +36,7 @@
 
 #include "calib/fe/mesh.hpp"
 #include "calib/fe/nodes.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 
 #include <array>
@@ -124,6 +125,17 @@ class HexSet final : public ForceSet {
   // re-initialise the model after set_density.
   void set_law(const RubberLaw& law) { law_ = law; }
   const RubberLaw& law() const { return law_; }
+  // Prony terms on the isochoric stress (models/prony.hpp, docs/theory.md 1.9): internal
+  // variables per Gauss point, updated once per add_forces over the physical time
+  // time_scale * (t - t_previous) (time_scale > 1: a quasi-static test run faster than the
+  // laboratory's, so that the history sees the laboratory's rates). n = 0 switches them off and
+  // the kernel is then exactly the elastic one. Resets the history.
+  void set_prony(const models::PronySeries<double>& p, double time_scale = 1.0);
+  const models::PronySeries<double>& prony() const { return prony_; }
+  double prony_time_scale() const { return visco_time_scale_; }
+  // Work of the Prony overstress on the rubber so far (mJ): dissipated, or held in the relaxing
+  // terms; the nodal force work of the set is the law's stored energy plus this.
+  double viscous_work() const { return visco_work_; }
   void set_density(double rho0) { rho0_ = rho0; }
   double density() const { return rho0_; }
   void set_bulk_viscosity(BulkViscosity bv) { bv_ = bv; }
@@ -173,8 +185,13 @@ class HexSet final : public ForceSet {
 
  private:
   template <class Kernel>
-  void run_kernel(const Kernel& law, const Nodes& nodes, double t, bool with_bv);
-  void run_law_kernel(const Nodes& nodes, double t, bool with_bv);
+  void run_kernel(const Kernel& law, const Nodes& nodes, double t, bool with_bv, bool commit);
+  // commit: advance the Prony history to t (the one evaluation per step); otherwise read it.
+  void run_law_kernel(const Nodes& nodes, double t, bool with_bv, bool commit = false);
+  void reset_prony_history();
+  // The Prony overstress -DEV(sum h) (PK2 at C_bar, Voigt) of element e at Gauss point q from the
+  // committed history (output and the reference force path).
+  std::array<double, 6> viscous_pk2(std::size_t e, int q, const double c[6], double theta) const;
   void gather_forces();
 
   std::string name_;
@@ -211,6 +228,14 @@ class HexSet final : public ForceSet {
   bool dt_valid_ = false;
   double bv_work_ = 0.0;
   double last_t_ = 0.0;
+
+  // Prony history (hex8_kernel.hpp ViscoBatch layout), per batch: n x 6 x 8 x kBatch for h, then
+  // 6 x 8 x kBatch each for S_D, C_bar and the overstress of the last committed evaluation.
+  models::PronySeries<double> prony_;
+  double visco_time_scale_ = 1.0;
+  std::vector<double> visco_h_, visco_sd_, visco_cb_, visco_sv_, visco_work_elem_;
+  bool visco_started_ = false;
+  double visco_t_ = 0.0, visco_work_ = 0.0;
 };
 
 }  // namespace calib::fe

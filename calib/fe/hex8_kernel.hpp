@@ -24,6 +24,7 @@
 
 #include "calib/fe/hex8.hpp"
 #include "calib/fe/hex8_gauss.hpp"
+#include "models/kernel_algebra.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -220,11 +221,68 @@ inline void element_constants(Scratch<NL>& s, const Kernel& law, const double* V
       }
 }
 
-// Pass 1: S_bar(C_bar) by the law's kernel at each Gauss point, s.psum = sum_g w detJ0 S:C,
-// and G = w detJ0 P J0^-T of the stress part (s.HA) and of the cofactor (s.HV), summed over
-// p_j for the sum-factorised assembly.
-template <int NL, class Kernel>
-inline void stress_pieces(Scratch<NL>& s, const Kernel& law, const double* ref) {
+// The Prony history of one batch (models/prony.hpp; docs/theory.md 1.9): per term i, Voigt
+// component k, Gauss point q and lane l, h at [((i * 6 + k) * 8 + q) * NB + l]; the isochoric
+// stress S_D and the right Cauchy-Green tensor C_bar of the last committed evaluation, and the
+// viscous overstress of that evaluation, at [(k * 8 + q) * NB + l]; the work of the overstress per
+// lane. `commit` false (Lanczos probes, output): h is read, nothing written (a = 1, c = 0).
+struct ViscoBatch {
+  double* h;
+  double* sd;
+  double* cb;
+  double* sv;
+  double* work;
+  int n;
+  double a[4], c1[4], c0[4];
+  bool commit;
+};
+
+// S <- S - DEV[sum_i h_i] with the exact step update of each h_i from the isochoric part
+// S_D = DEV S of the law's stress (DEV X = X - (X : C)/3 C^-1, C^-1 = adj(C) / theta^2 because
+// det C_bar = theta^2), and the overstress work w detJ0 (S_v(n) + S_v(n+1))/2 : (C(n+1) - C(n))/2.
+inline void viscous_stress(const ViscoBatch& vb, int q, int l, const double c[6], double theta,
+                           double wd, double S[6]) {
+  double ad[6];
+  models::voigt::adjugate_sym(c, ad);
+  const double inv3 = 1.0 / (3.0 * theta * theta);
+  const double s0c =
+      S[0] * c[0] + S[1] * c[1] + S[2] * c[2] + 2.0 * (S[3] * c[3] + S[4] * c[4] + S[5] * c[5]);
+  double sd[6], H[6] = {0, 0, 0, 0, 0, 0};
+  for (int k = 0; k < 6; ++k) sd[k] = S[k] - s0c * inv3 * ad[k];
+  for (int i = 0; i < vb.n; ++i)
+    for (int k = 0; k < 6; ++k) {
+      double& hi = vb.h[((i * 6 + k) * 8 + q) * NB + l];
+      const double hn = vb.a[i] * hi + vb.c1[i] * sd[k] + vb.c0[i] * vb.sd[(k * 8 + q) * NB + l];
+      if (vb.commit) hi = hn;
+      H[k] += hn;
+    }
+  const double hc =
+      H[0] * c[0] + H[1] * c[1] + H[2] * c[2] + 2.0 * (H[3] * c[3] + H[4] * c[4] + H[5] * c[5]);
+  double sv[6];
+  for (int k = 0; k < 6; ++k) {
+    sv[k] = -(H[k] - hc * inv3 * ad[k]);
+    S[k] += sv[k];
+  }
+  if (vb.commit) {
+    double w = 0.0;
+    for (int k = 0; k < 6; ++k) {
+      const int at = (k * 8 + q) * NB + l;
+      const double f = k < 3 ? 0.25 : 0.5;  // shear components count twice in X : Y
+      w += f * (vb.sv[at] + sv[k]) * (c[k] - vb.cb[at]);
+      vb.sd[at] = sd[k];
+      vb.cb[at] = c[k];
+      vb.sv[at] = sv[k];
+    }
+    vb.work[l] += wd * w;
+  }
+}
+
+// Pass 1: S_bar(C_bar) by the law's kernel at each Gauss point (with the Prony overstress when
+// kVisco), s.psum = sum_g w detJ0 S:C, and G = w detJ0 P J0^-T of the stress part (s.HA) and of
+// the cofactor (s.HV), summed over p_j for the sum-factorised assembly.
+template <int NL, class Kernel, bool kVisco = false>
+inline void stress_pieces(Scratch<NL>& s, const Kernel& law, const double* ref,
+                          const ViscoBatch* vb = nullptr) {
   std::memset(s.HA, 0, sizeof s.HA);
   std::memset(s.HV, 0, sizeof s.HV);
   for (int q = 0; q < 8; ++q) {
@@ -247,6 +305,7 @@ inline void stress_pieces(Scratch<NL>& s, const Kernel& law, const double* ref) 
       const double e[3] = {s.e[0][l], s.e[1][l], s.e[2][l]};
       double S[6];
       law.pk2(c, e, S);
+      if constexpr (kVisco) viscous_stress(*vb, q, l, c, s.theta[l], r[9 * NB + l], S);
       const double sc =
           S[0] * c[0] + S[1] * c[1] + S[2] * c[2] + 2.0 * (S[3] * c[3] + S[4] * c[4] + S[5] * c[5]);
       const double wd = r[9 * NB + l];
