@@ -1,5 +1,7 @@
 #include "specimens/curve_text.hpp"
 
+#include "models/prony.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -113,8 +115,17 @@ nlohmann::json setup_json(const Setup& s) {
     j["max_displacement_mm"] = s.max_displacement;
   } else {
     j["max_strain"] = s.max_strain;
+    // The laboratory speed whose rates a Prony history sees (Setup::test_speed); absent when
+    // the run's own speed is meant, so sets made without it keep their bytes.
+    if (s.test_speed > 0.0) j["test_speed_m_per_s"] = s.test_speed;
   }
   return j;
+}
+
+void put_prony_parameters(nlohmann::json& parameters, const models::MaterialSet& m) {
+  if (m.prony_terms <= 0) return;
+  parameters["prony_terms"] = m.prony_terms;
+  for (const auto& lp : models::prony_parameters(m.prony_terms)) parameters[lp.name] = m.*lp.field;
 }
 
 }  // namespace calib::specimens

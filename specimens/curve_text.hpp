@@ -21,5 +21,8 @@ nlohmann::json curve_columns_json(const Curve& c, const std::vector<std::string>
 nlohmann::json curve_json(const Curve& c);
 nlohmann::json stats_json(const RunStats& s);
 nlohmann::json setup_json(const Setup& s);
+// A material's Prony terms (models/prony.hpp) into a metadata "parameters" object: prony_terms
+// and its active prony_g<i>, prony_tau<i>_ms; nothing without terms (the object keeps its bytes).
+void put_prony_parameters(nlohmann::json& parameters, const models::MaterialSet& m);
 
 }  // namespace calib::specimens

@@ -28,6 +28,25 @@ models::MaterialSet table1_material() {
   return m;
 }
 
+models::MaterialSet table1_rate_material() {
+  models::MaterialSet m = table1_material();
+  m.form = models::RubberForm::split;
+  m.prony_terms = 2;
+  m.prony_g1 = 0.3, m.prony_tau1_ms = 0.3;
+  m.prony_g2 = 0.2, m.prony_tau2_ms = 3000.0;
+  return m;
+}
+
+std::vector<RateTest> rate_tests() {
+  return {{Test::tension_x, kSlowTestSpeed, "tension_x"},
+          {Test::tension_y, kSlowTestSpeed, "tension_y_slow", 20.0},
+          {Test::tension_y, kFastTestSpeed, "tension_y_fast", 20.0},
+          {Test::compression_prism, kSlowTestSpeed, "compression_prism_slow", 4.0},
+          {Test::compression_prism, kFastTestSpeed, "compression_prism_fast", 4.0},
+          {Test::drop_hammer, 0.0, "drop_hammer"},
+          {Test::gas_gun, 0.0, "gas_gun"}};
+}
+
 void add_multiplicative_noise(Curve& c, const std::string& column, double sigma,
                               std::uint32_t seed) {
   std::vector<double>* y = nullptr;

@@ -29,6 +29,30 @@ std::vector<std::string> synthetic_columns(Test t);
 // Table 1 of [KM07]: A1 0.5, A2 4.2, nu 0.495, E 250 MPa, A 3 mm^2, angle atan(1/3), rho0 1020.
 models::MaterialSet table1_material();
 
+// The rate-dependent set experiments/tyre_synthetic_rate (`calib make-synthetic --rate`): Table 1
+// as the instantaneous constants of the split law plus two Prony terms (models/prony.hpp), one
+// the impacts see (tau1 0.3 ms: the gas gun loads for ~0.3 ms, the drop hammer for ~2 ms) and
+// one the quasi-static tests see at their laboratory speeds (tau2 3 s: a tension_y pull to 110 %
+// lasts 4.1 s at 10 mm/s and 410 s at 0.1 mm/s), g1 0.3, g2 0.2 (long-term fraction 0.5).
+models::MaterialSet table1_rate_material();
+// One test of the rate set: the test, its laboratory speed (mm/s, Setup::test_speed in mm/ms
+// times 1e3; 0 for impacts, which run at their own speed), its file stem and the run's speed
+// (mm/ms, Setup::speed; 0: Setup::fast's). tension_y and the compression prism run at twice
+// Setup::fast's speed (20 and 4 m/s): a Prony run costs ~4x an elastic one, and the guard still
+// passes with room (excess KE / IE <= 1.1 % against 2 %, the slow compression). tension_x keeps
+// its 5 m/s: at 10 m/s a start 30 % softer than the set trips the guard (KE / IE 3.6 % at 4 %
+// strain).
+struct RateTest {
+  Test test;
+  double test_speed_mm_per_s;
+  std::string stem;
+  double run_speed = 0.0;
+};
+// Laboratory speeds of the rate set's quasi-static tests (mm/s).
+inline constexpr double kSlowTestSpeed = 0.1, kFastTestSpeed = 10.0;
+// tension_x (slow), tension_y and the compression prism at both speeds, the two impacts.
+std::vector<RateTest> rate_tests();
+
 // y_i <- y_i (1 + sigma z_i), z_i standard normal from std::mt19937 (exactly specified by the
 // standard) through Box-Muller (our own, because std::normal_distribution is not specified
 // bit-for-bit across library versions); the first point (zero load) is left as is.

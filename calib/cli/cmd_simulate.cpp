@@ -34,6 +34,7 @@ struct SimulateArgs {
   std::optional<double> cord_cut;
   std::optional<double> friction;
   std::optional<double> ramp_time;
+  double test_speed = 0.0;  // mm/s
 };
 
 // The options of `calib simulate` into a.
@@ -75,6 +76,10 @@ void add_simulate_options(CLI::App& app, SimulateArgs& a) {
                  "quasi-static tests: time (ms) of the smooth velocity ramp to --speed (default: "
                  "several bar-wave transits)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--test-speed", a.test_speed,
+                 "quasi-static tests with Prony terms: the laboratory speed (mm/s) whose strain "
+                 "rates the viscous history sees (default 0: the run's own speed)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--refine", a.refine, "divide every element size by this factor")
       ->check(CLI::PositiveNumber);
   app.add_option("--tssfac", a.tssfac, "time-step scale factor (0, 1]");
@@ -117,6 +122,7 @@ specimens::Setup setup_from(const SimulateArgs& a, specimens::Test t) {
   if (a.cord_cut) s.cord_cut_length = *a.cord_cut;
   if (a.friction) s.friction = *a.friction;
   if (a.ramp_time) s.ramp_time = *a.ramp_time;
+  s.test_speed = a.test_speed * 1e-3;  // mm/s -> mm/ms
   if (a.refine > 1) s = s.refined(a.refine);
   return s;
 }
@@ -148,6 +154,7 @@ void write_curve_files(const std::string& out, const specimens::Result& r,
                         {"rho0", m.rho0},
                         {"form", models::to_string(m.form)}}},
                       {"run", stats_json(r.stats)}};
+  put_prony_parameters(meta["parameters"], m);
   if (judged) {
     nlohmann::json q{{"quasi_static", v.quasi_static}};
     if (!v.quasi_static) q["lost"] = lost_json(v);

@@ -189,7 +189,8 @@ SpecimenKind paper_kind(specimens::Test test) {
     const std::string where = std::string("specimen ") + specimens::to_string(test);
     check_keys(s,
                {"setup", "speed", "cords", "solver", "refine", "output_points", "mass_damping",
-                "friction", "cord_layers", "ramp_time", "specimen_angle_deg", "cord_cut_length"},
+                "friction", "cord_layers", "ramp_time", "specimen_angle_deg", "cord_cut_length",
+                "test_speed_mm_per_s"},
                where + " settings");
     const std::string base = setting_or<std::string>(s, "setup", "fast", where);
     if (base != "fast" && base != "paper")
@@ -220,6 +221,16 @@ SpecimenKind paper_kind(specimens::Test test) {
     st.cord_cut_length = setting_or<double>(s, "cord_cut_length", st.cord_cut_length, where);
     if (!(st.cord_cut_length >= 0.0))
       throw std::invalid_argument(where + ": cord_cut_length must be >= 0 (mm)");
+    // The laboratory speed a Prony history sees (Setup::test_speed, mm/ms; here mm/s as the
+    // laboratory states it); impacts run at their own speed and refuse it.
+    if (s.contains("test_speed_mm_per_s")) {
+      const double v = setting_or<double>(s, "test_speed_mm_per_s", 0.0, where);
+      if (impact || !(v > 0.0) || !std::isfinite(v))
+        throw std::invalid_argument(where +
+                                    ": test_speed_mm_per_s must be > 0 and only for quasi-static "
+                                    "tests (impacts run at their own speed)");
+      st.test_speed = v * 1e-3;
+    }
     return [st, impact, points_given](const models::MaterialSet& m, const std::vector<double>& x) {
       specimens::Setup run = st;
       // The simulated curve at least as finely sampled as the data (unless the settings say
