@@ -38,7 +38,7 @@ models::MaterialSet table1_rate_material() {
 }
 
 std::vector<RateTest> rate_tests() {
-  return {{Test::tension_x, kSlowTestSpeed, "tension_x"},
+  return {{Test::tension_x, kSlowTestSpeed, "tension_x", 2.5},
           {Test::tension_y, kSlowTestSpeed, "tension_y_slow", 20.0},
           {Test::tension_y, kFastTestSpeed, "tension_y_fast", 20.0},
           {Test::compression_prism, kSlowTestSpeed, "compression_prism_slow", 4.0},

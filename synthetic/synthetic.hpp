@@ -39,9 +39,9 @@ models::MaterialSet table1_rate_material();
 // times 1e3; 0 for impacts, which run at their own speed), its file stem and the run's speed
 // (mm/ms, Setup::speed; 0: Setup::fast's). tension_y and the compression prism run at twice
 // Setup::fast's speed (20 and 4 m/s): a Prony run costs ~4x an elastic one, and the guard still
-// passes with room (excess KE / IE <= 1.1 % against 2 %, the slow compression). tension_x keeps
-// its 5 m/s: at 10 m/s a start 30 % softer than the set trips the guard (KE / IE 3.6 % at 4 %
-// strain).
+// passes with room (excess KE / IE <= 1.1 % against 2 %, the slow compression). tension_x runs
+// at half its 5 m/s: at 5 m/s the softer long-term rubber of a fit's intermediate stage trips the
+// guard (excess KE / IE 2.2 % at 4 % strain, the first strain judged).
 struct RateTest {
   Test test;
   double test_speed_mm_per_s;
