@@ -13,6 +13,10 @@
 // 7 cord layers, cords scaled by beta of Eq. 6 as calib scale-cords computes it) at 114 m/s and
 // 30 deg on an ASSUMED flat clamped 600 x 400 x 2 mm panel (PlateImpactSetup::full_scale()).
 //
+// calib validate impact-split --params FILE: for a material with Prony terms, the drop hammer's
+// and the gas gun's load over the static one split into inertia and rate at 4, 6, 8, 10 mm
+// (calib/fit/rate_split.hpp), written as DIR/impact_split.md and DIR/result.json.
+//
 // Every single run also writes DIR/<case>.k, the LS-DYNA keyword deck of the same model
 // (decks/decks.hpp lsdyna_plate_impact_deck), so that its figures can be checked in LS-DYNA;
 // --deck-only writes that deck and stops before the simulation.
@@ -20,7 +24,9 @@
 #include "calib/cli/progress.hpp"
 #include "calib/fit/cord_scaling.hpp"
 #include "calib/fit/plot.hpp"
+#include "calib/fit/rate_split.hpp"
 #include "calib/io/atomic_file.hpp"
+#include "calib/io/error.hpp"
 #include "calib/io/html.hpp"
 #include "calib/io/params.hpp"
 #include "decks/decks.hpp"
@@ -111,9 +117,10 @@ std::vector<io::HtmlFigure> write_plots(const specimens::PlateImpactResult& r,
 void add_validate_options(CLI::App& app, ValidateArgs& a) {
   app.add_option("case", a.which,
                  "validation case: plate-impact ([KM07] section 7) | full-scale (section 8, "
-                 "assumed flat panel)")
+                 "assumed flat panel) | impact-split (drop hammer and gas gun: static, inertia "
+                 "and rate parts of the load; needs Prony terms)")
       ->required()
-      ->check(CLI::IsMember({"plate-impact", "full-scale"}));
+      ->check(CLI::IsMember({"plate-impact", "full-scale", "impact-split"}));
   app.add_option("--study", a.study,
                  "plate-impact: run the section 7.4 study instead: velocity | friction | all")
       ->check(CLI::IsMember({"velocity", "friction", "all"}));
@@ -162,6 +169,8 @@ void add_validate_options(CLI::App& app, ValidateArgs& a) {
       "  calib validate plate-impact --params P.json --angle 60 --out out/validate-60 (30 deg to "
       "the plate normal)\n"
       "  calib validate full-scale --params P.json --out out/validate/full-scale      (section 8)\n"
+      "  calib validate impact-split --params fits/out/table1_rate/params.json --out "
+      "out/validate/impact-split\n"
       "  calib validate plate-impact --params P.json --deck-only --out decks        "
       "(decks/plate_impact.k for LS-DYNA)");
 }
@@ -317,9 +326,40 @@ int run_single(const ValidateArgs& a, const models::MaterialSet& m,
   return static_cast<int>(kOk);
 }
 
+// impact-split: the split of both impacts (rate_split.hpp) into DIR/impact_split.md and
+// DIR/result.json. Exit 2 without Prony terms (nothing to split), 1 if a run fails.
+int run_impact_split(const ValidateArgs& a, const models::MaterialSet& m,
+                     const CommonFlags& flags) {
+  if (m.prony_terms <= 0)
+    throw io::InputError(a.params, 0, "/prony_terms", io::InputRule::bad_parameter,
+                         "impact-split needs Prony terms (prony_terms >= 1): without them the "
+                         "impacts have no rate part");
+  const fit::RateSplit rs = fit::impact_rate_split(m, {4.0, 6.0, 8.0, 10.0});
+  if (!rs.error.empty()) {
+    if (flags.json)
+      print_json({{"ok", false}, {"error", rs.error}});
+    else
+      fmt::print(stderr, "calib validate impact-split: {}\n", rs.error);
+    return static_cast<int>(kNotConverged);
+  }
+  const std::filesystem::path dir(a.out == "out/validate/plate-impact" ? "out/validate/impact-split"
+                                                                       : a.out);
+  const std::string md = "# Impact load split: " + a.params + "\n\n" + fit::rate_split_markdown(rs);
+  nlohmann::json j = fit::rate_split_json(rs);
+  j["ok"] = true;
+  io::write_file_atomically(dir / "impact_split.md", md);
+  io::write_file_atomically(dir / "result.json", j.dump(2) + "\n");
+  if (flags.json)
+    print_json(j);
+  else if (!flags.quiet)
+    fmt::print(stderr, "{}wrote {}/impact_split.md (+ result.json)\n", md, dir.string());
+  return static_cast<int>(kOk);
+}
+
 int run_validate(ValidateArgs& a, const CommonFlags& flags) {
   check_options(a);
   models::MaterialSet m = io::read_material_params(a.params);
+  if (a.which == "impact-split") return run_impact_split(a, m, flags);
   const bool full = a.which == "full-scale";
   // Section 8, Eq. 6: the coarse mesh's cords carry beta times the fine cord area, E unchanged.
   const fit::CordScaling cs = fit::scale_cords(9.365, 28.572, m.cord_area, m.cord_E);

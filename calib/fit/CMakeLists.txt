@@ -5,7 +5,7 @@ add_library(calib_fit STATIC curve_fit.cpp
   # the calibration loop (calibrate.hpp), one concept per file
   calibrate.cpp prepare_stages.cpp evaluator.cpp local_fit.cpp global_start.cpp
   latin_hypercube.cpp student_t.cpp identifiability.cpp quasi_static_guard.cpp
-  stage_statistics.cpp checkpoint.cpp result_json.cpp)
+  stage_statistics.cpp checkpoint.cpp result_json.cpp rate_split.cpp)
 target_include_directories(calib_fit PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(calib_fit PUBLIC calib_models Ceres::ceres calib_specimens calib_io NLopt::nlopt
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -19,6 +19,7 @@
 #include "calib/fit/quasi_static_guard.hpp"
 #include "calib/fit/stage_statistics.hpp"
 #include "calib/fit/stopwatch.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_drucker.hpp"
 
 #include <algorithm>
@@ -302,7 +303,12 @@ FitResult run_fit(const FitDefinition& def,
   res.converged = std::all_of(res.stages.begin(), res.stages.end(),
                               [](const StageResult& s) { return s.converged; });
   for (const auto& s : res.stages) res.failed_points += s.failed_points;
-  res.drucker = drucker_verdict(run.table.apply(def.material));
+  const models::MaterialSet fitted = run.table.apply(def.material);
+  res.drucker = drucker_verdict(fitted);
+  if (fitted.prony_terms > 0) {
+    res.drucker_long_term = drucker_verdict(models::long_term_material(fitted));
+    res.rate_split = impact_rate_split(fitted, {4.0, 6.0, 8.0, 10.0});
+  }
   res.wall_s = run.wall_s();
   return res;
 }

@@ -28,6 +28,7 @@
 
 #include "calib/fit/definition.hpp"
 #include "calib/fit/identifiability.hpp"
+#include "calib/fit/rate_split.hpp"
 #include "calib/fit/parameters.hpp"
 #include "calib/fit/registry.hpp"
 #include "calib/fit/simulation_pool.hpp"
@@ -128,6 +129,7 @@ struct StageResult {
   std::vector<IterationRecord> history;
   std::vector<ExperimentFit> fits;
   Identifiability ident;
+  ExperimentViews views;  // each experiment's share of the identifiability (identifiability.hpp)
   double wall_s = 0.0;
   double volume_fraction = 0.0;  // of the last specimen run with cords
   std::vector<QuasiStaticFlag>
@@ -143,7 +145,12 @@ struct FitResult {
   std::string name;
   ParameterTable parameters;
   std::vector<StageResult> stages;
-  DruckerVerdict drucker;
+  DruckerVerdict drucker;  // of the fitted constants (with Prony terms: the instantaneous ones)
+  // With Prony terms (models/prony.hpp): Drucker stability of the long-term constants
+  // (models::long_term_material) and the impacts' load split into static, inertia and rate
+  // (rate_split.hpp). Absent without Prony terms.
+  std::optional<DruckerVerdict> drucker_long_term;
+  std::optional<RateSplit> rate_split;
   int iterations = 0, failed_points = 0;
   double cost = 0.0, wall_s = 0.0;
   bool converged = false;

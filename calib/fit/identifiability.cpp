@@ -136,6 +136,8 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J,
       id.flags.push_back(null_direction_flag(V, i, rel, names));
     }
   }
+  id.condition = s.size() && s(s.size() - 1) > 0 ? smax / s(s.size() - 1)
+                                                 : std::numeric_limits<double>::infinity();
   id.covariance = id.sigma2 * d.asDiagonal() * cov_l * d.asDiagonal();
   id.correlation = correlation_of(Jl, smax);
   const double t = student_t975(static_cast<int>(m - n));
@@ -159,6 +161,85 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& J,
       id.flags.push_back(correlation_flag(id, a, b, rho, values, t));
     }
   return id;
+}
+
+namespace {
+
+// 95 % half-widths in % of the value and the condition number of the log-scaled rows Jl, with
+// the residual variance of the whole stage (the rows left out do not change the noise).
+LeftOut left_out(const std::string& label, const Eigen::MatrixXd& Jl, double sigma2, double t) {
+  LeftOut lo{label, {}, std::numeric_limits<double>::infinity()};
+  const Eigen::Index n = Jl.cols();
+  lo.halfwidth_pct.assign(static_cast<std::size_t>(n), kNaN);
+  if (Jl.rows() < n) return lo;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jl, Eigen::ComputeThinV);
+  const Eigen::VectorXd s = svd.singularValues();
+  const double smax = s.size() ? s(0) : 0.0;
+  if (!(smax > 0.0)) return lo;
+  if (s(n - 1) > 0.0) lo.condition = smax / s(n - 1);
+  const Eigen::MatrixXd V = svd.matrixV();
+  Eigen::MatrixXd cov_l = Eigen::MatrixXd::Zero(n, n);
+  std::vector<bool> undetermined(static_cast<std::size_t>(n), false);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (s(i) / smax > kUndetermined) {
+      cov_l += V.col(i) * V.col(i).transpose() / (s(i) * s(i));
+    } else {
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (std::abs(V(j, i)) > 0.1) undetermined[static_cast<std::size_t>(j)] = true;
+    }
+  }
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!undetermined[static_cast<std::size_t>(j)])
+      lo.halfwidth_pct[static_cast<std::size_t>(j)] =
+          100.0 * t * std::sqrt(std::max(sigma2 * cov_l(j, j), 0.0));
+  return lo;
+}
+
+}  // namespace
+
+ExperimentViews experiment_views(const Eigen::MatrixXd& J, const std::vector<ExperimentRows>& rows,
+                                 const std::vector<double>& values, double sigma2, int dof) {
+  ExperimentViews v;
+  const Eigen::Index n = J.cols();
+  const Eigen::VectorXd d = log_scales(values);
+  Eigen::MatrixXd Jl = J;
+  for (Eigen::Index j = 0; j < n; ++j) Jl.col(j) *= d(j);
+  const double t = student_t975(dof);
+  for (const auto& r : rows) {
+    v.experiments.push_back(r.name);
+    std::vector<double> col;
+    for (Eigen::Index j = 0; j < n; ++j)
+      col.push_back(r.count > 0 ? Jl.col(j).segment(r.first, r.count).norm() /
+                                      std::sqrt(static_cast<double>(r.count))
+                                : kNaN);
+    v.sight.push_back(col);
+  }
+  // The rows of the experiments `keep` says to keep, stacked.
+  const auto rows_kept = [&](const auto& keep) {
+    long m = 0;
+    for (std::size_t e = 0; e < rows.size(); ++e)
+      if (keep(e)) m += rows[e].count;
+    Eigen::MatrixXd out(m, n);
+    long at = 0;
+    for (std::size_t e = 0; e < rows.size(); ++e)
+      if (keep(e)) {
+        out.middleRows(at, rows[e].count) = Jl.middleRows(rows[e].first, rows[e].count);
+        at += rows[e].count;
+      }
+    return out;
+  };
+  v.without.push_back(left_out("all", Jl, sigma2, t));
+  if (rows.size() < 2) return v;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    v.without.push_back(left_out("without " + rows[k].name,
+                                 rows_kept([&](std::size_t e) { return e != k; }), sigma2, t));
+  const auto impacts =
+      std::count_if(rows.begin(), rows.end(), [](const auto& r) { return r.impact; });
+  if (impacts > 1 && impacts < static_cast<long>(rows.size()))
+    v.without.push_back(left_out("without the impacts",
+                                 rows_kept([&](std::size_t e) { return !rows[e].impact; }), sigma2,
+                                 t));
+  return v;
 }
 
 }  // namespace calib::fit

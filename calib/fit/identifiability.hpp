@@ -25,7 +25,35 @@ struct Identifiability {
   double sigma2 = 0.0;                               // residual variance 2 cost / (m - n)
   std::vector<std::string> flags;  // human-readable findings (empty: all determined)
   bool determined = true;
+  double condition = 0.0;  // largest / smallest singular value (inf: a direction not determined)
 };
+
+// What each experiment of a stage contributes to its identifiability, from the same Jacobian
+// (no extra simulation):
+//   sight[e][j]   rms over experiment e's rows of d r / d ln p_j: with relative residuals the
+//                 curve's rms change in % per 1 % change of p_j, i.e. which parameters (which
+//                 taus) a test can see at all;
+//   without[k]    the 95 % half-widths (% of the value; NaN: not determined) and the condition
+//                 number with a block of rows left out: each experiment alone and, when the
+//                 stage mixes impacts and quasi-static tests, all the impacts together.
+struct ExperimentRows {
+  std::string name;
+  long first = 0, count = 0;  // rows of the stacked Jacobian
+  bool impact = false;
+};
+struct LeftOut {
+  std::string label;                  // "all", "without drop_hammer", "without the impacts"
+  std::vector<double> halfwidth_pct;  // per free parameter, NaN where not determined
+  double condition = 0.0;
+};
+struct ExperimentViews {
+  std::vector<std::string> experiments;
+  std::vector<std::vector<double>> sight;  // [experiment][parameter]
+  std::vector<LeftOut> without;
+};
+ExperimentViews experiment_views(const Eigen::MatrixXd& J_physical,
+                                 const std::vector<ExperimentRows>& rows,
+                                 const std::vector<double>& values, double sigma2, int dof);
 
 // Identifiability from a Jacobian in physical units (rows residuals, columns `names`).
 Identifiability analyse_identifiability(const Eigen::MatrixXd& J_physical,

@@ -5,6 +5,7 @@
 #include "calib/io/cards.hpp"
 #include "calib/io/html.hpp"
 #include "specimens/specimen.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 
 #include <fmt/format.h>
@@ -40,6 +41,50 @@ std::map<std::string, Uncertainty> uncertainties(const FitResult& r) {
   return u;
 }
 
+// The long-term constants' Drucker verdict (models::long_term_material): the isochoric constants
+// times g_inf > 0, so the deviatoric energy is the instantaneous one scaled and the six checks
+// agree; printed because a stable instantaneous law is not what a slow test loads.
+void long_term_drucker_markdown(std::ostringstream& md, const FitResult& r,
+                                const FitDefinition& def) {
+  const models::MaterialSet lt = models::long_term_material(r.parameters.apply(def.material));
+  md << "Drucker stability of the long-term constants (models::long_term_material, g_inf = "
+     << g(models::prony_series(r.parameters.apply(def.material)).g_inf()) << "): A1 = " << g(lt.A1)
+     << ", A2 = " << g(lt.A2) << ", nu = " << g(lt.nu) << ": "
+     << (r.drucker_long_term->stable ? "**stable**" : "**unstable**");
+  for (const auto& u : r.drucker_long_term->unstable) md << "; " << u;
+  md << ".\n\n";
+}
+
+// A stage's experiment views (identifiability.hpp): the condition number, what each test sees
+// and the intervals with an experiment (or all the impacts) left out.
+void experiment_views_markdown(std::ostringstream& md, const StageResult& s) {
+  const auto& v = s.views;
+  md << "\nCondition number of the Jacobian in ln-parameters: " << g(s.ident.condition, 4)
+     << "\n\nWhat each experiment sees (rms change of its curve in % per 1 % change of the "
+        "parameter):\n\n| experiment |";
+  for (const auto& n : s.ident.names) md << " " << n << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < s.ident.names.size(); ++i) md << "---|";
+  md << "\n";
+  for (std::size_t e = 0; e < v.experiments.size(); ++e) {
+    md << "| " << v.experiments[e] << " |";
+    for (double x : v.sight[e]) md << " " << g(x, 3) << " |";
+    md << "\n";
+  }
+  md << "\n95 % half-widths (% of the value) with experiments left out (not determined: the "
+        "rest cannot fix it):\n\n| rows | condition |";
+  for (const auto& n : s.ident.names) md << " " << n << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < s.ident.names.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& lo : v.without) {
+    md << "| " << lo.label << " | " << g(lo.condition, 4) << " |";
+    for (double x : lo.halfwidth_pct)
+      md << " " << (std::isfinite(x) ? "+-" + g(x, 3) : std::string("not determined")) << " |";
+    md << "\n";
+  }
+}
+
 }  // namespace
 
 json params_json(const FitResult& r) {
@@ -64,6 +109,9 @@ json params_json(const FitResult& r) {
   json j = result_json(r);
   j["parameters"] = ps;
   j["drucker"] = {{"stable", r.drucker.stable}, {"unstable", r.drucker.unstable}};
+  if (r.drucker_long_term)
+    j["drucker_long_term"] = {{"stable", r.drucker_long_term->stable},
+                              {"unstable", r.drucker_long_term->unstable}};
   return j;
 }
 
@@ -105,6 +153,8 @@ std::string report_markdown(const FitResult& r, const FitDefinition& def) {
      << (r.drucker.stable ? "**stable**" : "**unstable**");
   for (const auto& s : r.drucker.unstable) md << "; " << s;
   md << (def.drucker_constrain ? " (fit constrained to A1, A2 >= 0)" : "") << ".\n\n";
+  if (r.drucker_long_term) long_term_drucker_markdown(md, r, def);
+  if (r.rate_split) md << rate_split_markdown(*r.rate_split);
   for (const auto& s : r.stages) {
     md << "## Stage " << s.name << "\n\nFree: ";
     for (const auto& f : s.free) md << f << " ";
@@ -152,6 +202,7 @@ std::string report_markdown(const FitResult& r, const FitDefinition& def) {
           md << " " << g(id.correlation(a, b), 3) << " |";
         md << "\n";
       }
+      if (def.material.prony_terms > 0) experiment_views_markdown(md, s);
       md << "\nIdentifiability: "
          << (id.flags.empty() ? "all free parameters determined by the data.\n" : "\n");
       for (const auto& f : id.flags) md << "- " << f << "\n";
@@ -190,6 +241,12 @@ std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDe
   for (json* level : {&pj, &pj["parameters"]}) {
     if (!level->contains("rho0")) (*level)["rho0"] = fitted.rho0;
     if (!level->contains("form")) (*level)["form"] = models::to_string(fitted.form);
+    // The Prony terms (models/prony.hpp), fitted or fixed: prony_terms and its active rows.
+    if (fitted.prony_terms > 0) {
+      (*level)["prony_terms"] = fitted.prony_terms;
+      for (const auto& lp : models::prony_parameters(fitted.prony_terms))
+        if (!level->contains(lp.name)) (*level)[lp.name] = fitted.*lp.field;
+    }
   }
   put("params.json", pj.dump(2) + "\n");
   put("report.md", report_markdown(r, def));

@@ -53,6 +53,27 @@ json stage_result_json(const StageResult& s, json& flags) {
   return sj;
 }
 
+// A stage's experiment views (identifiability.hpp), NaN as null.
+json views_json(const StageResult& s) {
+  const auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json sight = json::object(), without = json::array();
+  for (std::size_t e = 0; e < s.views.experiments.size(); ++e) {
+    json row = json::object();
+    for (std::size_t j = 0; j < s.ident.names.size() && j < s.views.sight[e].size(); ++j)
+      row[s.ident.names[j]] = num(s.views.sight[e][j]);
+    sight[s.views.experiments[e]] = row;
+  }
+  for (const auto& lo : s.views.without) {
+    json hw = json::object();
+    for (std::size_t j = 0; j < s.ident.names.size() && j < lo.halfwidth_pct.size(); ++j)
+      hw[s.ident.names[j]] = num(lo.halfwidth_pct[j]);
+    without.push_back(
+        {{"rows", lo.label}, {"condition", num(lo.condition)}, {"ci95_halfwidth_pct", hw}});
+  }
+  return {
+      {"condition", num(s.ident.condition)}, {"sight_pct_per_pct", sight}, {"left_out", without}};
+}
+
 }  // namespace
 
 json result_json(const FitResult& r) {
@@ -66,9 +87,12 @@ json result_json(const FitResult& r) {
   j["interrupted"] = r.interrupted;
   j["failed_points"] = r.failed_points;
   j["drucker_stable"] = r.drucker.stable;
+  if (r.drucker_long_term) j["drucker_long_term_stable"] = r.drucker_long_term->stable;
+  if (r.rate_split) j["rate_split"] = rate_split_json(*r.rate_split);
   json stages = json::array(), flags = json::array(), se = json::object();
   for (const auto& s : r.stages) {
     stages.push_back(stage_result_json(s, flags));
+    if (r.rate_split && !s.ident.names.empty()) stages.back()["identifiability"] = views_json(s);
     for (const auto& f : s.ident.flags) flags.push_back(s.name + ": " + f);
     for (std::size_t i = 0; i < s.ident.names.size() && i < s.ident.std_error.size(); ++i) {
       const double v = s.ident.std_error[i];

@@ -32,20 +32,34 @@ ExperimentFit experiment_fit(const PreparedExperiment& ex, const std::vector<dou
   return f;
 }
 
-// Identifiability from the Jacobian at z, taken back to physical units (columns / scale).
-Identifiability identifiability_at(const StageResult& st, Evaluator& ev,
-                                   const std::vector<double>& z) {
+// The impacts, whose rows the experiment views can leave out together.
+bool is_impact_specimen(const std::string& specimen) {
+  return specimen == "drop_hammer" || specimen == "gas_gun";
+}
+
+// Identifiability and the experiment views from the Jacobian at z, taken back to physical
+// units (columns / scale).
+void identifiability_at(StageResult& st, Evaluator& ev, const std::vector<double>& z) {
   Eigen::MatrixXd J;
   if (ev.stacked(z, nullptr, &J)) {
     for (int j = 0; j < ev.nfree(); ++j) J.col(j) /= ev.scale()[j];
-    return analyse_identifiability(J, st.free, physical(ev, z), st.cost);
+    st.ident = analyse_identifiability(J, st.free, physical(ev, z), st.cost);
+    std::vector<ExperimentRows> rows;
+    long first = 0;
+    for (std::size_t e = 0; e < ev.experiments(); ++e) {
+      const auto& ex = ev.experiment(e);
+      const long count = static_cast<long>(ex.y.size());
+      rows.push_back({ex.name, first, count, is_impact_specimen(ex.specimen)});
+      first += count;
+    }
+    st.views = experiment_views(J, rows, physical(ev, z), st.ident.sigma2,
+                                static_cast<int>(J.rows() - J.cols()));
+    return;
   }
-  Identifiability id = st.ident;
-  id.determined = false;
-  id.flags.push_back(
+  st.ident.determined = false;
+  st.ident.flags.push_back(
       "Jacobian at the solution could not be computed (simulation failed at a "
       "finite-difference point)");
-  return id;
 }
 
 }  // namespace
@@ -54,7 +68,7 @@ void finish_stage(StageResult& st, Evaluator& ev, const std::vector<double>& z) 
   st.fits.clear();
   for (std::size_t e = 0; e < ev.experiments(); ++e)
     st.fits.push_back(experiment_fit(ev.experiment(e), ev.simulated(e, z)));
-  if (ev.nfree() > 0) st.ident = identifiability_at(st, ev, z);
+  if (ev.nfree() > 0) identifiability_at(st, ev, z);
   st.failed_points = ev.failed_points();
   st.failed_fd_points = ev.failed_fd();
   st.fd_shrinks = ev.fd_shrinks();
