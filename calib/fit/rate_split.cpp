@@ -84,9 +84,10 @@ RateSplit impact_rate_split(const models::MaterialSet& m, const std::vector<doub
       RateSplitRow r;
       r.displacement = d;
       // Nominal stress (MPa) times the initial area (mm^2) is N; impacts record kN.
-      r.static_kN = st.curve.interpolate("strain", "stress", d / height) * st.stats.area0 * 1e-3;
-      r.elastic_kN = el.curve.interpolate("displacement", "load", d);
-      r.viscous_kN = vi.curve.interpolate("displacement", "load", d);
+      r.static_kN = window_mean(st.curve, "strain", "stress", d / height, kWindow / height) *
+                    st.stats.area0 * 1e-3;
+      r.elastic_kN = window_mean(el.curve, "displacement", "load", d, kWindow);
+      r.viscous_kN = window_mean(vi.curve, "displacement", "load", d, kWindow);
       r.inertia_pct = 100.0 * (r.elastic_kN - r.static_kN) / r.static_kN;
       r.rate_pct = 100.0 * (r.viscous_kN - r.elastic_kN) / r.static_kN;
       t.rows.push_back(r);
