@@ -2,6 +2,9 @@
 // the five virtual tests of [KM07] §4-5 run with Table 1 and seeded 2 % multiplicative Gaussian
 // noise on the measured column, each CSV with a metadata JSON that says it is synthetic and how
 // it was made. For testing the calibration (recover Table 1 from them); never measured data.
+// --rate: the rate-dependent set experiments/tyre_synthetic_rate (synthetic/synthetic.hpp
+// rate_tests: Table 1 as instantaneous split-law constants plus two Prony terms, tension_y and
+// the prism at two laboratory speeds).
 #include "calib/cli/command.hpp"
 #include "calib/io/atomic_file.hpp"
 #include "specimens/curve_text.hpp"
