@@ -46,8 +46,9 @@ std::pair<std::vector<double>, std::vector<double>> read_two_columns(
   return {x, y};
 }
 
-void check_file(const std::filesystem::path& csv, const Setup& s, std::uint32_t seed) {
-  Result r = simulate(table1_material(), s);
+void check_file(const std::filesystem::path& csv, const Setup& s, std::uint32_t seed,
+                const calib::models::MaterialSet& m = table1_material()) {
+  Result r = simulate(m, s);
   const std::string yc = measured_column(s.test);
   add_multiplicative_noise(r.curve, yc, 0.02, seed);
   const auto [x, y] = read_two_columns(csv);
@@ -90,4 +91,22 @@ TEST_CASE("experiments/tyre_synthetic_embedded: embedded cords and the 45 deg sp
   check_file(dir / "tension_x.csv", s, 20070201);
   s.specimen_angle_deg = 45.0;
   check_file(dir / "tension_x_at_45.csv", s, 20070201 + 5);
+}
+
+TEST_CASE("experiments/tyre_synthetic_rate: the impacts' and the fast tension's files are current",
+          "[specimens][synthetic][long]") {
+  // `calib make-synthetic --rate`: file k of rate_tests() has seed 20070201 + k. The gas gun (the
+  // fast Prony term, 1 s) and tension_y_fast (the slow term through the laboratory clock, ~7 s).
+  const std::filesystem::path dir =
+      std::filesystem::path(CALIB_SOURCE_DIR) / "experiments/tyre_synthetic_rate";
+  const auto tests = rate_tests();
+  for (std::size_t k = 0; k < tests.size(); ++k) {
+    if (tests[k].stem != "gas_gun" && tests[k].stem != "tension_y_fast") continue;
+    Setup s = Setup::fast(tests[k].test);
+    s.output_points = kSyntheticPoints;
+    s.test_speed = tests[k].test_speed_mm_per_s * 1e-3;
+    if (tests[k].run_speed > 0.0) s.speed = tests[k].run_speed;
+    check_file(dir / (tests[k].stem + ".csv"), s, 20070201 + static_cast<std::uint32_t>(k),
+               table1_rate_material());
+  }
 }
