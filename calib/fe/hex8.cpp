@@ -188,7 +188,7 @@ void HexSet::reset_prony_history() {
   const std::size_t per = 6 * 8 * NB;
   visco_h_.assign(prony_.active() ? nbatch_ * prony_.n * per : 0, 0.0);
   visco_sd_.assign(prony_.active() ? nbatch_ * per : 0, 0.0);
-  visco_sv_.assign(prony_.active() ? nbatch_ * per : 0, 0.0);
+  visco_sq_.assign(prony_.active() ? nbatch_ * per : 0, 0.0);
   visco_work_elem_.assign(prony_.active() ? nbatch_ * NB : 0, 0.0);
   // C_bar of the reference configuration (I) as the state before the first evaluation.
   visco_cb_.assign(prony_.active() ? nbatch_ * per : 0, 0.0);
@@ -229,6 +229,7 @@ void HexSet::run_kernel(const Kernel& law, const Nodes& nodes, double t, bool wi
   ViscoBatch vb0{};
   if (visco) {
     vb0.n = prony_.n;
+    vb0.g = prony_.g_sum();
     vb0.commit = commit;
     const double dtv = commit && visco_started_ ? visco_time_scale_ * (t - visco_t_) : 0.0;
     const auto c = models::prony_step(prony_, dtv);
@@ -262,7 +263,7 @@ void HexSet::run_kernel(const Kernel& law, const Nodes& nodes, double t, bool wi
       vb.h = &visco_h_[b * prony_.n * per];
       vb.sd = &visco_sd_[b * per];
       vb.cb = &visco_cb_[b * per];
-      vb.sv = &visco_sv_[b * per];
+      vb.sq = &visco_sq_[b * per];
       vb.work = &visco_work_elem_[b * NB];
       stress_pieces<NL, Kernel, true>(s, law, ref, &vb);
     } else {

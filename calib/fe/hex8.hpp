@@ -133,8 +133,9 @@ class HexSet final : public ForceSet {
   void set_prony(const models::PronySeries<double>& p, double time_scale = 1.0);
   const models::PronySeries<double>& prony() const { return prony_; }
   double prony_time_scale() const { return visco_time_scale_; }
-  // Work of the Prony overstress on the rubber so far (mJ): dissipated, or held in the relaxing
-  // terms; the nodal force work of the set is the law's stored energy plus this.
+  // Work of the non-equilibrium stress S - S_inf of the Prony terms (the Maxwell arms) on the
+  // rubber so far (mJ): dissipated, or held in the arms until they relax. The set's nodal force
+  // work is the long-term law's stored energy (models::long_term_material) plus this.
   double viscous_work() const { return visco_work_; }
   void set_density(double rho0) { rho0_ = rho0; }
   double density() const { return rho0_; }
@@ -230,10 +231,11 @@ class HexSet final : public ForceSet {
   double last_t_ = 0.0;
 
   // Prony history (hex8_kernel.hpp ViscoBatch layout), per batch: n x 6 x 8 x kBatch for h, then
-  // 6 x 8 x kBatch each for S_D, C_bar and the overstress of the last committed evaluation.
+  // 6 x 8 x kBatch each for S_D, C_bar and the non-equilibrium stress of the last committed
+  // evaluation.
   models::PronySeries<double> prony_;
   double visco_time_scale_ = 1.0;
-  std::vector<double> visco_h_, visco_sd_, visco_cb_, visco_sv_, visco_work_elem_;
+  std::vector<double> visco_h_, visco_sd_, visco_cb_, visco_sq_, visco_work_elem_;
   bool visco_started_ = false;
   double visco_t_ = 0.0, visco_work_ = 0.0;
 };

@@ -223,23 +223,26 @@ inline void element_constants(Scratch<NL>& s, const Kernel& law, const double* V
 
 // The Prony history of one batch (models/prony.hpp; docs/theory.md 1.9): per term i, Voigt
 // component k, Gauss point q and lane l, h at [((i * 6 + k) * 8 + q) * NB + l]; the isochoric
-// stress S_D and the right Cauchy-Green tensor C_bar of the last committed evaluation, and the
-// viscous overstress of that evaluation, at [(k * 8 + q) * NB + l]; the work of the overstress per
-// lane. `commit` false (Lanczos probes, output): h is read, nothing written (a = 1, c = 0).
+// stress S_D, the right Cauchy-Green tensor C_bar and the non-equilibrium stress of the last
+// committed evaluation at [(k * 8 + q) * NB + l]; the work of the non-equilibrium stress per lane.
+// `commit` false (Lanczos probes, output): h is read, nothing written (a = 1, c = 0).
 struct ViscoBatch {
   double* h;
   double* sd;
   double* cb;
-  double* sv;
+  double* sq;
   double* work;
   int n;
+  double g;  // sum of g_i
   double a[4], c1[4], c0[4];
   bool commit;
 };
 
 // S <- S - DEV[sum_i h_i] with the exact step update of each h_i from the isochoric part
 // S_D = DEV S of the law's stress (DEV X = X - (X : C)/3 C^-1, C^-1 = adj(C) / theta^2 because
-// det C_bar = theta^2), and the overstress work w detJ0 (S_v(n) + S_v(n+1))/2 : (C(n+1) - C(n))/2.
+// det C_bar = theta^2), and the work w detJ0 (Q(n) + Q(n+1))/2 : (C(n+1) - C(n))/2 of the
+// non-equilibrium stress Q = S - S_inf = g S_D - DEV[sum_i h_i] (the Maxwell arms; S_inf is the
+// long-term stress S0 - g S_D).
 inline void viscous_stress(const ViscoBatch& vb, int q, int l, const double c[6], double theta,
                            double wd, double S[6]) {
   double ad[6];
@@ -268,10 +271,11 @@ inline void viscous_stress(const ViscoBatch& vb, int q, int l, const double c[6]
     for (int k = 0; k < 6; ++k) {
       const int at = (k * 8 + q) * NB + l;
       const double f = k < 3 ? 0.25 : 0.5;  // shear components count twice in X : Y
-      w += f * (vb.sv[at] + sv[k]) * (c[k] - vb.cb[at]);
+      const double qk = vb.g * sd[k] + sv[k];
+      w += f * (vb.sq[at] + qk) * (c[k] - vb.cb[at]);
       vb.sd[at] = sd[k];
       vb.cb[at] = c[k];
-      vb.sv[at] = sv[k];
+      vb.sq[at] = qk;
     }
     vb.work[l] += wd * w;
   }

@@ -3,6 +3,7 @@
 # slip-to-roll check on shells (contact_rolling_test.cpp, 3 s) is here for the cylinder mesh of
 # specimens/meshes.hpp.
 add_executable(specimens_tests specimens_test.cpp findings_test.cpp static_vs_explicit_test.cpp
+                               viscoelastic_test.cpp
                                quasi_static_guard_test.cpp contact_rolling_test.cpp)
 # calib_synthetic: Table 1 of [KM07] (synthetic/synthetic.hpp table1_material()).
 target_link_libraries(specimens_tests PRIVATE calib_specimens calib_synthetic calib_catch_main)
