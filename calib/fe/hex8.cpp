@@ -265,7 +265,7 @@ void HexSet::run_kernel(const Kernel& law, const Nodes& nodes, double t, bool wi
       vb.cb = &visco_cb_[b * per];
       vb.sq = &visco_sq_[b * per];
       vb.work = &visco_work_elem_[b * NB];
-      stress_pieces<NL, Kernel, true>(s, law, ref, &vb);
+      stress_pieces_viscous(s, law, ref, vb);
     } else {
       stress_pieces(s, law, ref);
     }

@@ -9,7 +9,8 @@
 //                                          alpha^2 = (theta/J)^(2/3) per Gauss point
 //   stress_pieces<Kernel>                  pass 1: S(C_bar) by the law's kernel, the
 //                                          Kirchhoff trace sum, G = w detJ0 P J0^-T summed
-//                                          over the sum-factorisation pairs
+//                                          over the sum-factorisation pairs (gp_assemble)
+//   stress_pieces_viscous<Kernel>          the same with the Prony terms' history update
 //   nodal_pieces                           f_a (stress) and dv/dx_a at the nodes
 //   pressure_and_step                      mean pressure, bulk viscosity, stable step
 //   write_forces                           f = f_a + (p_bar - q) dv/dx into the set's buffer
@@ -238,55 +239,65 @@ struct ViscoBatch {
   bool commit;
 };
 
-// S <- S - DEV[sum_i h_i] with the exact step update of each h_i from the isochoric part
-// S_D = DEV S of the law's stress (DEV X = X - (X : C)/3 C^-1, C^-1 = adj(C) / theta^2 because
-// det C_bar = theta^2), and the work w detJ0 (Q(n) + Q(n+1))/2 : (C(n+1) - C(n))/2 of the
-// non-equilibrium stress Q = S - S_inf = g S_D - DEV[sum_i h_i] (the Maxwell arms; S_inf is the
-// long-term stress S0 - g S_D).
-inline void viscous_stress(const ViscoBatch& vb, int q, int l, const double c[6], double theta,
-                           double wd, double S[6]) {
-  double ad[6];
-  models::voigt::adjugate_sym(c, ad);
-  const double inv3 = 1.0 / (3.0 * theta * theta);
-  const double s0c =
-      S[0] * c[0] + S[1] * c[1] + S[2] * c[2] + 2.0 * (S[3] * c[3] + S[4] * c[4] + S[5] * c[5]);
-  double sd[6], H[6] = {0, 0, 0, 0, 0, 0};
-  for (int k = 0; k < 6; ++k) sd[k] = S[k] - s0c * inv3 * ad[k];
-  for (int i = 0; i < vb.n; ++i)
-    for (int k = 0; k < 6; ++k) {
-      double& hi = vb.h[((i * 6 + k) * 8 + q) * NB + l];
-      const double hn = vb.a[i] * hi + vb.c1[i] * sd[k] + vb.c0[i] * vb.sd[(k * 8 + q) * NB + l];
-      if (vb.commit) hi = hn;
-      H[k] += hn;
-    }
-  const double hc =
-      H[0] * c[0] + H[1] * c[1] + H[2] * c[2] + 2.0 * (H[3] * c[3] + H[4] * c[4] + H[5] * c[5]);
-  double sv[6];
-  for (int k = 0; k < 6; ++k) {
-    sv[k] = -(H[k] - hc * inv3 * ad[k]);
-    S[k] += sv[k];
-  }
-  if (vb.commit) {
-    double w = 0.0;
-    for (int k = 0; k < 6; ++k) {
-      const int at = (k * 8 + q) * NB + l;
-      const double f = k < 3 ? 0.25 : 0.5;  // shear components count twice in X : Y
-      const double qk = vb.g * sd[k] + sv[k];
-      w += f * (vb.sq[at] + qk) * (c[k] - vb.cb[at]);
-      vb.sd[at] = sd[k];
-      vb.cb[at] = c[k];
-      vb.sq[at] = qk;
-    }
-    vb.work[l] += wd * w;
-  }
+// C_bar = alpha^2 F^T F (Voigt) at Gauss point q of lane l, with F.
+template <int NL>
+[[gnu::always_inline]] inline void gp_right_cauchy_green(const Scratch<NL>& s, int q, int l,
+                                                         double F[9], double c[6]) {
+  for (int k = 0; k < 9; ++k) F[k] = s.F[q][k][l];
+  const double al2 = s.alpha2[q][l];
+  c[0] = al2 * (F[0] * F[0] + F[3] * F[3] + F[6] * F[6]);
+  c[1] = al2 * (F[1] * F[1] + F[4] * F[4] + F[7] * F[7]);
+  c[2] = al2 * (F[2] * F[2] + F[5] * F[5] + F[8] * F[8]);
+  c[3] = al2 * (F[0] * F[1] + F[3] * F[4] + F[6] * F[7]);
+  c[4] = al2 * (F[1] * F[2] + F[4] * F[5] + F[7] * F[8]);
+  c[5] = al2 * (F[0] * F[2] + F[3] * F[5] + F[6] * F[8]);
 }
 
-// Pass 1: S_bar(C_bar) by the law's kernel at each Gauss point (with the Prony overstress when
-// kVisco), s.psum = sum_g w detJ0 S:C, and G = w detJ0 P J0^-T of the stress part (s.HA) and of
-// the cofactor (s.HV), summed over p_j for the sum-factorised assembly.
-template <int NL, class Kernel, bool kVisco = false>
-inline void stress_pieces(Scratch<NL>& s, const Kernel& law, const double* ref,
-                          const ViscoBatch* vb = nullptr) {
+// From the stress S at C_bar = c of Gauss point q, lane l: s.psum += w detJ0 S:C, and
+// G = w detJ0 P J0^-T of the stress part (s.HA) and of the cofactor (s.HV), summed over p_j for
+// the sum-factorised assembly.
+template <int NL>
+[[gnu::always_inline]] inline void gp_assemble(Scratch<NL>& s, int q, int l, const double* r,
+                                               const int pr[3], const double F[9],
+                                               const double c[6], const double S[6]) {
+  const double J = s.J[q][l];
+  const double al2 = s.alpha2[q][l];
+  const double sc =
+      S[0] * c[0] + S[1] * c[1] + S[2] * c[2] + 2.0 * (S[3] * c[3] + S[4] * c[4] + S[5] * c[5]);
+  const double wd = r[9 * NB + l];
+  s.psum[l] += wd * sc;
+  // cofactor of F (= J F^-T)
+  const double cf[9] = {
+      F[4] * F[8] - F[5] * F[7], F[5] * F[6] - F[3] * F[8], F[3] * F[7] - F[4] * F[6],
+      F[2] * F[7] - F[1] * F[8], F[0] * F[8] - F[2] * F[6], F[1] * F[6] - F[0] * F[7],
+      F[1] * F[5] - F[2] * F[4], F[2] * F[3] - F[0] * F[5], F[0] * F[4] - F[1] * F[3]};
+  const double Sm[9] = {S[0], S[3], S[5], S[3], S[1], S[4], S[5], S[4], S[2]};
+  const double kc = sc / (3.0 * J);
+  double Pa[9];
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k)
+      Pa[3 * i + k] =
+          al2 * (F[3 * i] * Sm[k] + F[3 * i + 1] * Sm[3 + k] + F[3 * i + 2] * Sm[6 + k]) -
+          kc * cf[3 * i + k];
+  // G = w detJ0 P J0^-T  (so that f_a,i = sum_j G_ij dN_a/dxi_j)
+  double Ga[9], Gv[9];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double r0 = r[(3 * j) * NB + l], r1 = r[(3 * j + 1) * NB + l],
+                   r2 = r[(3 * j + 2) * NB + l];
+      Ga[3 * i + j] = wd * (Pa[3 * i] * r0 + Pa[3 * i + 1] * r1 + Pa[3 * i + 2] * r2);
+      Gv[3 * i + j] = wd * (cf[3 * i] * r0 + cf[3 * i + 1] * r1 + cf[3 * i + 2] * r2);
+    }
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      s.HA[j][i][pr[j]][l] += Ga[3 * i + j];
+      s.HV[j][i][pr[j]][l] += Gv[3 * i + j];
+    }
+}
+
+// Pass 1: S_bar(C_bar) by the law's kernel at each Gauss point, then gp_assemble.
+template <int NL, class Kernel>
+inline void stress_pieces(Scratch<NL>& s, const Kernel& law, const double* ref) {
   std::memset(s.HA, 0, sizeof s.HA);
   std::memset(s.HV, 0, sizeof s.HV);
   for (int q = 0; q < 8; ++q) {
@@ -294,53 +305,95 @@ inline void stress_pieces(Scratch<NL>& s, const Kernel& law, const double* ref,
     const int pr[3] = {kSf.pair[0][q], kSf.pair[1][q], kSf.pair[2][q]};
 #pragma GCC ivdep
     for (int l = 0; l < NL; ++l) {
-      double F[9];
-      for (int k = 0; k < 9; ++k) F[k] = s.F[q][k][l];
-      const double J = s.J[q][l];
-      const double al2 = s.alpha2[q][l];
-      // C_bar = alpha^2 F^T F (Voigt)
-      double c[6];
-      c[0] = al2 * (F[0] * F[0] + F[3] * F[3] + F[6] * F[6]);
-      c[1] = al2 * (F[1] * F[1] + F[4] * F[4] + F[7] * F[7]);
-      c[2] = al2 * (F[2] * F[2] + F[5] * F[5] + F[8] * F[8]);
-      c[3] = al2 * (F[0] * F[1] + F[3] * F[4] + F[6] * F[7]);
-      c[4] = al2 * (F[1] * F[2] + F[4] * F[5] + F[7] * F[8]);
-      c[5] = al2 * (F[0] * F[2] + F[3] * F[5] + F[6] * F[8]);
+      double F[9], c[6];
+      gp_right_cauchy_green(s, q, l, F, c);
       const double e[3] = {s.e[0][l], s.e[1][l], s.e[2][l]};
       double S[6];
       law.pk2(c, e, S);
-      if constexpr (kVisco) viscous_stress(*vb, q, l, c, s.theta[l], r[9 * NB + l], S);
-      const double sc =
+      gp_assemble(s, q, l, r, pr, F, c, S);
+    }
+  }
+}
+
+// Pass 1 with the Prony terms: per Gauss point, in separate lane loops (each vectorises; a loop
+// over the terms inside the lane loop would not),
+//   1. S0 by the law's kernel and S_D = DEV S0 (C_bar^-1 = adj(C_bar) / theta^2, because
+//      det C_bar = theta^2);
+//   2. per term the exact step h(n+1) = a h(n) + c1 S_D(n+1) + c0 S_D(n), summed into H;
+//   3. S = S0 - DEV H, the work w detJ0 (Q(n) + Q(n+1))/2 : (C(n+1) - C(n))/2 of the
+//      non-equilibrium stress Q = S - S_inf = g S_D - DEV H (the Maxwell arms; S_inf = S0 - g S_D
+//      the long-term stress), and gp_assemble.
+template <int NL, class Kernel>
+inline void stress_pieces_viscous(Scratch<NL>& s, const Kernel& law, const double* ref,
+                                  const ViscoBatch& vb) {
+  std::memset(s.HA, 0, sizeof s.HA);
+  std::memset(s.HV, 0, sizeof s.HV);
+  alignas(64) double S0[6][NL], sd[6][NL], H[6][NL], ad[6][NL], inv3[NL];
+  for (int q = 0; q < 8; ++q) {
+    const double* r = ref + q * kRefPerGp * NB;
+    const int pr[3] = {kSf.pair[0][q], kSf.pair[1][q], kSf.pair[2][q]};
+#pragma GCC ivdep
+    for (int l = 0; l < NL; ++l) {
+      double F[9], c[6], a6[6];
+      gp_right_cauchy_green(s, q, l, F, c);
+      const double e[3] = {s.e[0][l], s.e[1][l], s.e[2][l]};
+      double S[6];
+      law.pk2(c, e, S);
+      models::voigt::adjugate_sym(c, a6);
+      const double th = s.theta[l];
+      const double i3 = 1.0 / (3.0 * th * th);
+      const double s0c =
           S[0] * c[0] + S[1] * c[1] + S[2] * c[2] + 2.0 * (S[3] * c[3] + S[4] * c[4] + S[5] * c[5]);
-      const double wd = r[9 * NB + l];
-      s.psum[l] += wd * sc;
-      // cofactor of F (= J F^-T)
-      const double cf[9] = {
-          F[4] * F[8] - F[5] * F[7], F[5] * F[6] - F[3] * F[8], F[3] * F[7] - F[4] * F[6],
-          F[2] * F[7] - F[1] * F[8], F[0] * F[8] - F[2] * F[6], F[1] * F[6] - F[0] * F[7],
-          F[1] * F[5] - F[2] * F[4], F[2] * F[3] - F[0] * F[5], F[0] * F[4] - F[1] * F[3]};
-      const double Sm[9] = {S[0], S[3], S[5], S[3], S[1], S[4], S[5], S[4], S[2]};
-      const double kc = sc / (3.0 * J);
-      double Pa[9];
-      for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 3; ++k)
-          Pa[3 * i + k] =
-              al2 * (F[3 * i] * Sm[k] + F[3 * i + 1] * Sm[3 + k] + F[3 * i + 2] * Sm[6 + k]) -
-              kc * cf[3 * i + k];
-      // G = w detJ0 P J0^-T  (so that f_a,i = sum_j G_ij dN_a/dxi_j)
-      double Ga[9], Gv[9];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-          const double r0 = r[(3 * j) * NB + l], r1 = r[(3 * j + 1) * NB + l],
-                       r2 = r[(3 * j + 2) * NB + l];
-          Ga[3 * i + j] = wd * (Pa[3 * i] * r0 + Pa[3 * i + 1] * r1 + Pa[3 * i + 2] * r2);
-          Gv[3 * i + j] = wd * (cf[3 * i] * r0 + cf[3 * i + 1] * r1 + cf[3 * i + 2] * r2);
+      for (int k = 0; k < 6; ++k) {
+        S0[k][l] = S[k];
+        ad[k][l] = a6[k];
+        sd[k][l] = S[k] - s0c * i3 * a6[k];
+        H[k][l] = 0.0;
+      }
+      inv3[l] = i3;
+    }
+    for (int i = 0; i < vb.n; ++i)
+      for (int k = 0; k < 6; ++k) {
+        double* h = vb.h + ((i * 6 + k) * 8 + q) * NB;
+        const double* sp = vb.sd + (k * 8 + q) * NB;
+        const double a = vb.a[i], c1 = vb.c1[i], c0 = vb.c0[i];
+        if (vb.commit) {
+#pragma GCC ivdep
+          for (int l = 0; l < NL; ++l) {
+            const double hn = a * h[l] + c1 * sd[k][l] + c0 * sp[l];
+            h[l] = hn;
+            H[k][l] += hn;
+          }
+        } else {
+#pragma GCC ivdep
+          for (int l = 0; l < NL; ++l) H[k][l] += h[l];
         }
-      for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 3; ++i) {
-          s.HA[j][i][pr[j]][l] += Ga[3 * i + j];
-          s.HV[j][i][pr[j]][l] += Gv[3 * i + j];
+      }
+#pragma GCC ivdep
+    for (int l = 0; l < NL; ++l) {
+      double F[9], c[6];
+      gp_right_cauchy_green(s, q, l, F, c);
+      const double hc = H[0][l] * c[0] + H[1][l] * c[1] + H[2][l] * c[2] +
+                        2.0 * (H[3][l] * c[3] + H[4][l] * c[4] + H[5][l] * c[5]);
+      double S[6], sv[6];
+      for (int k = 0; k < 6; ++k) {
+        sv[k] = -(H[k][l] - hc * inv3[l] * ad[k][l]);
+        S[k] = S0[k][l] + sv[k];
+      }
+      if (vb.commit) {
+        double w = 0.0;
+        for (int k = 0; k < 6; ++k) {
+          const int at = (k * 8 + q) * NB + l;
+          const double f = k < 3 ? 0.25 : 0.5;  // shear components count twice in X : Y
+          const double qk = vb.g * sd[k][l] + sv[k];
+          w += f * (vb.sq[at] + qk) * (c[k] - vb.cb[at]);
+          vb.sd[at] = sd[k][l];
+          vb.cb[at] = c[k];
+          vb.sq[at] = qk;
         }
+        vb.work[l] += r[9 * NB + l] * w;
+      }
+      gp_assemble(s, q, l, r, pr, F, c, S);
     }
   }
 }

@@ -1,6 +1,7 @@
 // Cost per hex element-cycle of the explicit engine: a 20x20x20 block of Mooney-Rivlin F-bar
 // hexes (8000 elements) under a compressive prescribed velocity (bulk viscosity active), full
-// Model cycles and the HexSet force evaluation alone, 1 and 2 threads, median of repeats.
+// Model cycles and the HexSet force evaluation alone, 1 and 2 threads, median of repeats; the
+// split form also with two Prony terms (models/prony.hpp), the viscoelastic kernel's cost.
 //   bench_hex [repeats=7] [cycles=200]
 //
 // What limits it (measured on the 2-core AVX-512 EPYC VM, GCC 12, -O3 -march=native): the
@@ -53,11 +54,12 @@ double median(std::vector<double> v) {
 struct Bench {
   Model model;
   HexSet* set = nullptr;
-  explicit Bench(const RubberLaw& law) {
+  explicit Bench(const RubberLaw& law, const calib::models::PronySeries<double>& prony = {}) {
     auto blk =
         add_block(model.nodes(), {.nx = 20, .ny = 20, .nz = 20, .lx = 50, .ly = 50, .lz = 50});
     distort(model.nodes(), blk.interior_nodes(), 0.3, 1);
     set = &model.add_hexes("rubber", blk.hexes, law, 1.02e-3);
+    if (prony.active()) set->set_prony(prony);
     model.bc().fix(blk.face(Face::zmin), kDofAll);
     model.bc().prescribe_velocity(blk.face(Face::zmax), 2, smooth_ramp(-10.0, 0.01));
     model.initialize();
@@ -72,14 +74,18 @@ int main(int argc, char** argv) {
   const int cycles = argc > 2 ? std::atoi(argv[2]) : 200;
   const RubberLaw laws[] = {calib::models::MooneyRivlin027<double>{0.5, 4.2, 0.495},
                             calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495)};
-  const char* names[] = {"MAT_027", "split"};
+  const char* names[] = {"MAT_027", "split", "split+2 Prony"};
+  calib::models::PronySeries<double> prony;
+  prony.n = 2;
+  prony.g = {0.25, 0.15, 0.0, 0.0};
+  prony.tau = {0.01, 1.0, 1.0, 1.0};  // ms
   std::printf(
       "bench_hex: 20x20x20 = 8000 F-bar hexes (2x2x2 Gauss), batch %d, median of %d x %d cycles\n",
       HexSet::kBatch, repeats, cycles);
-  for (int li = 0; li < 2; ++li)
+  for (int li = 0; li < 3; ++li)
     for (int threads : {1, 2}) {
       omp_set_num_threads(threads);
-      Bench b(laws[li]);
+      Bench b(laws[li < 2 ? li : 1], li == 2 ? prony : calib::models::PronySeries<double>{});
       const double ne = static_cast<double>(b.set->size());
       std::vector<double> full, kernel, kernel_cpu, full_cpu;
       for (int r = 0; r < repeats; ++r) {
@@ -101,7 +107,7 @@ int main(int argc, char** argv) {
         kernel.push_back(std::chrono::duration<double>(t1 - t0).count() / (cycles * ne) * 1e6);
       }
       std::printf(
-          "  %-7s %d thread%s: full cycle %.4f us/element-cycle, HexSet::add_forces %.4f "
+          "  %-13s %d thread%s: full cycle %.4f us/element-cycle, HexSet::add_forces %.4f "
           "us/element-cycle "
           "(min %.4f / %.4f); CPU time (summed over threads) full %.4f, add_forces %.4f "
           "us/element-cycle; load %.2f\n",

@@ -1,4 +1,4 @@
-// The Prony series in the explicit engine (calib/fe/hex8_kernel.hpp viscous_stress;
+// The Prony series in the explicit engine (calib/fe/hex8_kernel.hpp stress_pieces_viscous;
 // docs/theory.md 1.9) against the material point and the energy balance:
 //   * a hex block under homogeneous uniaxial loading equals the compressible material point
 //     (models/viscoelastic_point.hpp) driven by the block's own stretch history;
