@@ -27,6 +27,11 @@
 // rubber_drucker.hpp (closed forms for Mooney-Rivlin, the generic route on the law's
 // deviatoric energy for any other: a new law adds its drucker_report_of() there).
 //
+// Rate dependence is not a law of this list: the Prony terms of models/prony.hpp relax the
+// isochoric part DEV S of any split law's stress (split, yeoh), in the hex kernel
+// (calib/fe/hex8_kernel.hpp stress_pieces_viscous) and at the material point
+// (viscoelastic_point.hpp), so a new split law gets them without further code.
+//
 // Adding a law: write models/<law>.hpp, add it to RubberLaws below and its drucker_report_of()
 // to rubber_drucker.hpp, and give the card writers (calib/io/lsdyna_cards.cpp, abaqus_cards.cpp,
 // radioss_cards.cpp) its cards. Nothing else changes: the fit definition's "material.form", the

@@ -3,6 +3,7 @@
 #include "validation/plate_impact_model.hpp"
 
 #include "calib/fe/mesh.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 #include "specimens/corded_rubber.hpp"
 
@@ -106,6 +107,10 @@ void add_ribbon_sets(PlateImpactModel& b, const fe::Block& blk, const models::Ma
   b.volume_fraction = b.cord_length * material.cord_area / b.rubber_volume;
   b.reduced_density = s.ribbon_mass / (b.rubber_volume * (1.0 + b.volume_fraction));
   b.rubber = &b.model.add_hexes("rubber", b.hexes, models::rubber_law(material), b.reduced_density);
+  // Prony terms (models/prony.hpp) on the impact's own clock.
+  if (const auto why = models::prony_error(material))
+    throw std::invalid_argument("plate impact: " + *why);
+  if (material.prony_terms > 0) b.rubber->set_prony(models::prony_series(material));
   if (!pairs.empty()) {
     auto cords = std::make_unique<fe::CableSet>("cords", cord_law, b.reduced_density);
     for (const auto& [p, q] : pairs) cords->add(nodes, p, q);

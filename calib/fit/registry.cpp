@@ -80,6 +80,11 @@ SpecimenKind homogeneous_kind() {
     const models::Mode mode = mode_setting(s, where);
     const bool compressible = setting_or<bool>(s, "compressible", true, where);
     return [mode, compressible](const models::MaterialSet& m, const std::vector<double>& x) {
+      // A closed form of stretch alone has no clock (docs/theory.md 1.9).
+      if (m.prony_terms > 0)
+        throw std::invalid_argument(
+            "specimen homogeneous: the closed form is rate-independent and cannot run Prony "
+            "terms; use the FE block (fe_block) or a time-history specimen");
       SimOutput out;
       out.y.reserve(x.size());
       const models::RubberLaw law = models::rubber_law(m);
