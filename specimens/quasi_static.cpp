@@ -2,6 +2,7 @@
 #include "specimens/quasi_static.hpp"
 
 #include "models/homogeneous.hpp"
+#include "models/viscoelastic_point.hpp"
 #include "models/rubber_law.hpp"
 
 #include <algorithm>
@@ -82,9 +83,11 @@ QuasiStaticVerdict judge_quasi_static(const std::vector<double>& strain,
 // convex, homogeneous.hpp) is not judged.
 void judge_homogeneous_path(const models::MaterialSet& m, double max_strain,
                             const std::vector<double>& strain, const std::vector<double>& stress,
-                            QuasiStaticVerdict& verdict) {
+                            QuasiStaticVerdict& verdict, const std::vector<double>& prony_time) {
   const QuasiStaticLimits lim;
   const models::RubberLaw law = models::rubber_law(m);
+  const bool visco = m.prony_terms > 0;
+  if (visco && prony_time.size() != strain.size()) return;  // no clock: not judged
   auto closed = [&](double e) {
     return std::visit(
         [&](const auto& l) {
@@ -93,9 +96,21 @@ void judge_homogeneous_path(const models::MaterialSet& m, double max_strain,
         law);
   };
   try {
+    std::vector<double> path;  // the viscoelastic point over the whole history
+    if (visco) {
+      std::vector<double> lambda;
+      for (double e : strain) lambda.push_back(1.0 - e);
+      path = std::visit(
+          [&](const auto& l) {
+            return models::viscoelastic_compressible(models::Mode::uniaxial, l,
+                                                     models::prony_series(m), prony_time, lambda, 4)
+                .P;
+          },
+          law);
+    }
     for (std::size_t i = 0; i < strain.size(); ++i) {
       if (strain[i] < lim.load_drop_from * max_strain || !(strain[i] < 1.0)) continue;
-      const double ref = closed(strain[i]);
+      const double ref = visco ? -path[i] : closed(strain[i]);
       const double d = stress[i] / ref - 1.0;
       if (std::abs(d) > lim.homogeneous_path) {
         char what[200];

@@ -88,9 +88,12 @@ QuasiStaticVerdict judge_quasi_static(const std::vector<double>& strain,
 // A rubber-only specimen between frictionless walls: the verdict loses
 // left_homogeneous_path at the first output point (from load_drop_from x max_strain on) whose
 // nominal stress is more than limits.homogeneous_path off the homogeneous uniaxial compression
-// of the law (models/homogeneous.hpp; strain = compression, stress positive).
+// of the law (models/homogeneous.hpp; strain = compression, stress positive). With Prony terms
+// the path is the viscoelastic material point's (models/viscoelastic_point.hpp) over the points'
+// times on the Prony clock, `prony_time` (ms, one per point, increasing).
 void judge_homogeneous_path(const models::MaterialSet& material, double max_strain,
                             const std::vector<double>& strain, const std::vector<double>& stress,
-                            QuasiStaticVerdict& verdict);
+                            QuasiStaticVerdict& verdict,
+                            const std::vector<double>& prony_time = {});
 
 }  // namespace calib::specimens

@@ -186,8 +186,13 @@ QuasiStaticVerdict quasi_static_verdict(const models::MaterialSet& material, con
   const auto& strain = curve.column("strain").values;
   const auto& stress = curve.column("stress").values;
   QuasiStaticVerdict v = judge_quasi_static(strain, stress, ke_max, setup.max_strain);
-  if (!is_tension(setup.test) && setup.friction == 0.0 && !b.cords)
-    judge_homogeneous_path(material, setup.max_strain, strain, stress, v);
+  if (!is_tension(setup.test) && setup.friction == 0.0 && !b.cords) {
+    std::vector<double> prony_time;  // the Prony clock of each point (HexSet::set_prony)
+    if (material.prony_terms > 0)
+      for (double t : curve.column("time").values)
+        prony_time.push_back(t * b.rubber->prony_time_scale());
+    judge_homogeneous_path(material, setup.max_strain, strain, stress, v, prony_time);
+  }
   return v;
 }
 

@@ -144,3 +144,27 @@ TEST_CASE("Prony clock of a quasi-static test follows the laboratory speed", "[s
   CHECK(lab > slow * 1.05);
   CHECK(lab < fast * 0.95);
 }
+
+TEST_CASE("Prony frictionless prism is judged against the viscoelastic homogeneous path",
+          "[specimens][prony]") {
+  // Rubber only, frictionless walls: the fundamental state is homogeneous compression of the
+  // viscoelastic point. tau 1 s at a laboratory speed of 1 mm/s (loading 10 s): the curve lies
+  // between the long-term and the instantaneous ones, 10-40 % off both.
+  const auto m = split_rubber(0.3, 1000.0, 0.2, 1e4);
+  Setup s = Setup::fast(Test::compression_prism);
+  s.cords = CordPlacement::none;
+  s.friction = 0.0;
+  s.max_strain = 0.4;
+  s.test_speed = 1e-3;
+  const auto r = simulate(m, s);
+  INFO(r.stats.verdict.detail);
+  CHECK(r.stats.verdict.quasi_static);
+  // The same curve judged against the elastic closed form leaves it: the judgement uses the clock.
+  QuasiStaticVerdict elastic;
+  auto e = m;
+  e.prony_terms = 0;
+  judge_homogeneous_path(e, s.max_strain, r.curve.column("strain").values,
+                         r.curve.column("stress").values, elastic);
+  CHECK(!elastic.quasi_static);
+  CHECK(elastic.reason == QuasiStaticLoss::left_homogeneous_path);
+}
