@@ -5,6 +5,7 @@
 #include "calib/io/cards.hpp"
 #include "calib/io/html.hpp"
 #include "specimens/specimen.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 
 #include <fmt/format.h>
@@ -190,6 +191,12 @@ std::vector<std::filesystem::path> write_outputs(const FitResult& r, const FitDe
   for (json* level : {&pj, &pj["parameters"]}) {
     if (!level->contains("rho0")) (*level)["rho0"] = fitted.rho0;
     if (!level->contains("form")) (*level)["form"] = models::to_string(fitted.form);
+    // The Prony terms (models/prony.hpp), fitted or fixed: prony_terms and its active rows.
+    if (fitted.prony_terms > 0) {
+      (*level)["prony_terms"] = fitted.prony_terms;
+      for (const auto& lp : models::prony_parameters(fitted.prony_terms))
+        if (!level->contains(lp.name)) (*level)[lp.name] = fitted.*lp.field;
+    }
   }
   put("params.json", pj.dump(2) + "\n");
   put("report.md", report_markdown(r, def));

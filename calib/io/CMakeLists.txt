@@ -13,6 +13,7 @@ add_library(calib_io STATIC
   lsdyna_cards.cpp
   abaqus_cards.cpp
   radioss_cards.cpp
+  rubber_cards.cpp
   html.cpp
 )
 target_include_directories(calib_io PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,5 @@
 // See abaqus_cards.hpp. Keywords and parameters as in the Abaqus Keywords Reference and the
-// CalculiX manual (*MATERIAL, *DENSITY, *HYPERELASTIC, *ELASTIC, *PLASTIC).
+// CalculiX manual (*MATERIAL, *DENSITY, *HYPERELASTIC, *VISCOELASTIC, *ELASTIC, *PLASTIC).
 #include "calib/io/abaqus_cards.hpp"
 
 #include <initializer_list>
@@ -11,6 +11,7 @@
 #include "calib/io/inp_number.hpp"
 #include "calib/io/text.hpp"
 #include "models/mooney_rivlin.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 #include "models/units.hpp"
 #include "models/yeoh.hpp"
@@ -42,12 +43,31 @@ void write_abaqus_yeoh(DeckText& deck, const std::array<double, 4>& c) {
             inp_number(kYeohNoHigherVolumetric));
 }
 
+// *VISCOELASTIC, TIME=PRONY: Abaqus' convention is calib's (models/prony.hpp): g_i relative to
+// the instantaneous shear modulus of the *HYPERELASTIC constants, k_i = 0 (the volumetric
+// response stays elastic), tau_i in the file's time unit, ms.
+void prony_abaqus(const CardSet& s, AbaqusMaterial& m) {
+  const auto p = models::prony_series(s.tyre);
+  if (!p.active()) return;
+  for (int i = 0; i < p.n; ++i) m.viscoelastic.push_back({p.g[i], 0.0, p.tau[i]});
+  m.notes.push_back(fmt::format(
+      "{}: {} Prony terms on the isochoric stress, *VISCOELASTIC, TIME=PRONY g_i, k_i = 0, "
+      "tau_i in ms; the *HYPERELASTIC constants are the instantaneous response (models/prony.hpp)",
+      m.name, p.n));
+  // CalculiX 2.20 has no *VISCOELASTIC: it warns "card image cannot be interpreted" and runs
+  // the instantaneous elastic law (docs/cards.md).
+  m.notes.push_back(
+      "CalculiX 2.20 does not read *VISCOELASTIC (it skips the block with a warning and runs the "
+      "instantaneous elastic response); Abaqus does (docs/cards.md)");
+}
+
 AbaqusMaterial rubber_material(const CardSet& s) {
   AbaqusMaterial m;
   m.name = s.ids.rubber_name;
   m.density = s.rubber_density;
   if (is_yeoh(s)) {
     yeoh_abaqus(s, m);
+    prony_abaqus(s, m);
     return m;
   }
   // Split form, D1 from nu: D1 = 3(1-2nu)/(mu0(1+nu)), mu0 = 2(C10+C01) (docs/theory.md 1.5).
@@ -61,6 +81,7 @@ AbaqusMaterial rubber_material(const CardSet& s) {
     m.notes.push_back(
         "constants fitted with LS-DYNA's MAT_027 (coupled) form: same small-strain moduli, "
         "differs under finite volume change (docs/theory.md 1.2)");
+  prony_abaqus(s, m);
   return m;
 }
 
@@ -111,6 +132,11 @@ void write_material(DeckText& deck, const AbaqusMaterial& m) {
     deck.line(inp_number(c[0]) + ", " + inp_number(c[1]) + ", " + inp_number(c[2]));
   }
   if (m.yeoh) write_abaqus_yeoh(deck, *m.yeoh);
+  if (!m.viscoelastic.empty()) {
+    deck.line("*VISCOELASTIC, TIME=PRONY");
+    for (const auto& v : m.viscoelastic)
+      deck.line(inp_number(v[0]) + ", " + inp_number(v[1]) + ", " + inp_number(v[2]));
+  }
   if (m.elastic) {
     deck.line("*ELASTIC");
     deck.line(inp_number(m.elastic->first) + ", " + inp_number(m.elastic->second));
@@ -190,7 +216,7 @@ class InpReader {
   }
 
  private:
-  enum class Block { none, density, hyper, yeoh, elastic, plastic };
+  enum class Block { none, density, hyper, yeoh, viscoelastic, elastic, plastic };
 
   [[noreturn]] void fail(std::size_t line, const std::string& field,
                          const std::string& what) const {
@@ -260,6 +286,14 @@ class InpReader {
              "only MOONEY-RIVLIN (or POLYNOMIAL, N=1) or YEOH is read by calib");
       return yeoh ? Block::yeoh : Block::hyper;
     }
+    if (kw == "VISCOELASTIC") {
+      only_params(k, {"TIME"});
+      if (k.param("TIME") != std::optional<std::string>("PRONY"))
+        fail(line_no_, "*VISCOELASTIC", "only TIME=PRONY is read by calib");
+      if (!d_.materials.back().viscoelastic.empty())
+        fail(line_no_, "*VISCOELASTIC", "given twice in material " + d_.materials.back().name);
+      return Block::viscoelastic;
+    }
     if (kw == "ELASTIC") {
       only_params(k, {"TYPE"});
       if (auto t = k.param("TYPE"); t && *t != "ISOTROPIC")
@@ -273,8 +307,8 @@ class InpReader {
       return Block::plastic;
     }
     fail(line_no_, "*" + kw,
-         "keyword not read by calib (known: *MATERIAL, *DENSITY, *HYPERELASTIC, *ELASTIC, "
-         "*PLASTIC)");
+         "keyword not read by calib (known: *MATERIAL, *DENSITY, *HYPERELASTIC, *VISCOELASTIC, "
+         "*ELASTIC, *PLASTIC)");
   }
 
   // A data line: comma-separated numbers; one trailing comma allowed ("6.834e-4,").
@@ -338,6 +372,12 @@ class InpReader {
                              "(J-1)^4, (J-1)^6 terms) only",
                              kYeohNoHigherVolumetric));
         m.yeoh = std::array<double, 4>{v[0], v[1], v[2], v[3]};
+        break;
+      case Block::viscoelastic:
+        need(v, 3, "*VISCOELASTIC, TIME=PRONY (g_i, k_i, tau_i)");
+        if (!(v[0] >= 0.0 && v[1] >= 0.0 && v[2] > 0.0))
+          fail(line_no_, "", "*VISCOELASTIC: g_i, k_i must be >= 0 and tau_i > 0");
+        m.viscoelastic.push_back({v[0], v[1], v[2]});
         break;
       case Block::elastic:
         once("*ELASTIC");

@@ -4,6 +4,9 @@
 // What is written (docs/theory.md section 8):
 //   *MATERIAL, NAME=RUBBER  *DENSITY  *HYPERELASTIC, MOONEY-RIVLIN  C10, C01, D1
 //                                     (Yeoh law: *HYPERELASTIC, YEOH  C10, C20, C30, D1, 0, 0)
+//                           with Prony terms (models/prony.hpp) also
+//                           *VISCOELASTIC, TIME=PRONY  g_i, k_i = 0, tau_i (ms) per line, the
+//                           Abaqus convention calib's law has (instantaneous constants above)
 //   *MATERIAL, NAME=CORD    *DENSITY  *ELASTIC  E, nu   (+ note: no *NO COMPRESSION in CalculiX)
 //   *MATERIAL, NAME=PLATE   *DENSITY  *ELASTIC  *PLASTIC  stress, plastic strain per line
 // The file starts with "** units: mm-ms-g-N-MPa-mJ" (models/units.hpp); reals are spelled by
@@ -40,6 +43,9 @@ struct AbaqusMaterial {
   std::optional<std::array<double, 4>> yeoh;           // C10, C20, C30, D1 (*HYPERELASTIC, YEOH)
   std::optional<std::pair<double, double>> elastic;    // E, nu
   std::vector<std::pair<double, double>> plastic;      // (yield stress, plastic strain)
+  // *VISCOELASTIC, TIME=PRONY rows (g_i, k_i, tau_i): shear and bulk fractions of the
+  // instantaneous moduli, relaxation time in the file's time unit (ms).
+  std::vector<std::array<double, 3>> viscoelastic;
   std::vector<std::string> notes;                      // '**' lines written before *MATERIAL
 };
 struct AbaqusDeck {
@@ -51,7 +57,7 @@ AbaqusDeck abaqus_deck(const CardSet& s);
 std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>& notes = {});
 std::string abaqus_inp(const CardSet& s);
 // Reads *MATERIAL blocks with *DENSITY, *HYPERELASTIC (MOONEY-RIVLIN, POLYNOMIAL N=1 or YEOH),
-// *ELASTIC, *PLASTIC. Strict on value counts per line; InputError(bad_card) otherwise.
+// *VISCOELASTIC (TIME=PRONY, 3 values a line), *ELASTIC, *PLASTIC. Strict on value counts per line; InputError(bad_card) otherwise.
 AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path = "<inp>");
 
 }  // namespace calib::io

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 
 namespace calib::io {
@@ -74,6 +75,7 @@ void validate_rubber_constants(const CardSet& s) {
     check_finite(s.tyre.C20, "C20");
     check_finite(s.tyre.C30, "C30");
   }
+  if (const auto e = models::prony_error(s.tyre)) throw std::invalid_argument("card export: " + *e);
 }
 
 bool is_yeoh(const CardSet& s) {

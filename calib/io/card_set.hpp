@@ -58,7 +58,8 @@ struct CardSet {
 void validate_card_set(const CardSet& s);
 // The rubber's density: > 0 and, with volume_fraction, equal to rho0/(1+r) to 1e-12.
 void validate_rubber_density(const CardSet& s);
-// A1, A2 and nu finite, nu in (-1, 0.5); for the Yeoh law also C20, C30 finite.
+// A1, A2 and nu finite, nu in (-1, 0.5); for the Yeoh law also C20, C30 finite; the Prony
+// terms admissible (models::prony_error).
 void validate_rubber_constants(const CardSet& s);
 // Shear modulus > 0: A1 + A2 > 0 (2(A1 + A2)) for Mooney-Rivlin, C10 = A1 > 0 (2 C10) for Yeoh.
 void validate_shear_modulus(const CardSet& s);

@@ -14,7 +14,9 @@
 #include <fmt/format.h>
 
 #include "calib/io/deck_text.hpp"
+#include "calib/io/rubber_cards.hpp"
 #include "calib/io/text.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 #include "models/units.hpp"
 
@@ -34,6 +36,15 @@ constexpr FixedField mat077h_card1[] = {{"MID", true, 10},   {"RO", false, 10}, 
 constexpr FixedField mat077h_card2[] = {
     {"C10", false, 10}, {"C01", false, 10}, {"C11", false, 10},   {"C20", false, 10},
     {"C02", false, 10}, {"C30", false, 10}, {"THERML", false, 10}};
+// The optional viscoelastic cards (mat_077_H.cfg: "%10lg%10lg%10lg%10lg" GI BETAi GJ SIGFJ;
+// the manual adds VFLAG in columns 41-50 on the first one).
+constexpr FixedField mat077h_visco[] = {{"GI", false, 10},
+                                        {"BETAI", false, 10},
+                                        {"GJ", false, 10},
+                                        {"SIGFJ", false, 10},
+                                        {"VFLAG", true, 10}};
+// At most 12 viscoelastic cards (manual: "up to 12 cards"; NV's maximum).
+constexpr std::size_t kMat077hMaxVisco = 12;
 constexpr FixedField mat071_card1[] = {
     {"MID", true, 10}, {"RHO", false, 10},    {"E", false, 10},     {"LCID", true, 10},
     {"F0", false, 10}, {"TMAXF0", false, 10}, {"TRAMP", false, 10}, {"IREAD", true, 10}};
@@ -433,15 +444,76 @@ Mat077H yeoh_mat077h(const CardSet& s) {
 }
 
 void write_mat077h(DeckText& deck, const Mat077H& m) {
+  if (m.visco.size() > kMat077hMaxVisco)
+    throw std::invalid_argument("write_lsdyna_keyword: MAT_077_H takes at most 12 GI/BETAI cards");
   deck.line("*MAT_HYPERELASTIC_RUBBER");
   card(deck, mat077h_card1,
        {I(m.mid), R(m.ro), R(m.pr), I(m.n), I(m.nv), R(m.g), R(m.sigf), R(m.ref)});
   card(deck, mat077h_card2,
        {R(m.c10), R(m.c01), R(m.c11), R(m.c20), R(m.c02), R(m.c30), R(m.therml)});
+  if (m.visco.empty()) return;
+  deck.line(names_line(mat077h_visco, '$'));
+  for (const auto& [gi, beta] : m.visco)
+    deck.line(layout_card(mat077h_visco, {R(gi), R(beta), Blank(), Blank(), Blank()}));
+}
+
+// A split law with Prony terms: MAT_077_H with the long-term constants and GI = g_i mu0,
+// BETAI = 1/tau_i (calib/io/rubber_cards.hpp; the manual's Prony series is added to the
+// hyperelastic stress, so the card's constants are the relaxed ones).
+Mat077H prony_mat077h(const CardSet& s) {
+  const LongTermCard c = long_term_card(s.tyre);
+  Mat077H m;
+  m.mid = s.ids.rubber_mid;
+  m.ro = s.rubber_density;
+  m.pr = c.relaxed.nu;
+  m.c10 = c.relaxed.A1;
+  if (is_yeoh(s)) {
+    m.c20 = c.relaxed.C20;
+    m.c30 = c.relaxed.C30;
+  } else {
+    m.c01 = c.relaxed.A2;
+  }
+  for (const auto& t : c.terms) m.visco.emplace_back(t.G, 1.0 / t.tau_ms);
+  return m;
+}
+
+std::string prony_lsdyna_note(const CardSet& s) {
+  const LongTermCard c = long_term_card(s.tyre);
+  return fmt::format(
+      "rubber MID {}: {} law with {} Prony terms as MAT_077_H (N = 0). LS-DYNA adds its Prony "
+      "stress to the hyperelastic one, calib (Abaqus) relaxes the instantaneous law: the card "
+      "holds calib's constants x g_inf = {:.6g} (long-term, mu_inf = {:.6g} MPa), GI = g_i mu0 "
+      "(mu0 = {:.6g} MPa), BETAI = 1/tau_i (1/ms), PR for the same bulk modulus. Same G(t) at "
+      "small strain; at finite strain LS-DYNA's viscous stress is linear in the strain rate, "
+      "calib's follows the law's isochoric stress (docs/cards.md)",
+      s.ids.rubber_mid, is_yeoh(s) ? "Yeoh" : "split Mooney-Rivlin", s.tyre.prony_terms,
+      c.mu_inf / c.mu0, c.mu_inf, c.mu0);
+}
+
+// The viscoelastic cards after card 2: GI, BETAI given, GJ = SIGFJ = 0 (no frictional
+// damping), VFLAG = 0 (the standard formulation calib converts to).
+void read_mat077h_visco(const Reader& rd, const RawKeyword& kw, Mat077H& m) {
+  for (std::size_t k = 2; k < kw.cards.size(); ++k) {
+    const auto f = rd.fields(kw, k, mat077h_visco);
+    const auto where = [&](int field) {
+      return fmt::format("*{} card {} field {} '{}'", kw.name, k + 1, field + 1,
+                         mat077h_visco[field].name);
+    };
+    const double gi = rd.required(f, 0, kw, k, mat077h_visco);
+    const double beta = rd.required(f, 1, kw, k, mat077h_visco);
+    if (!(gi >= 0.0)) rd.fail(kw.cards[k].line, where(0), "GI must be >= 0");
+    if (!(beta > 0.0)) rd.fail(kw.cards[k].line, where(1), "BETAI must be > 0");
+    for (int j : {2, 3})
+      if (value_or(f[j], 0.0) != 0.0)
+        rd.fail(kw.cards[k].line, where(j), "frictional damping (GJ, SIGFJ) is not read by calib");
+    if (int_or(f[4], 0) != 0)
+      rd.fail(kw.cards[k].line, where(4), "calib reads VFLAG = 0 (standard formulation) only");
+    m.visco.emplace_back(gi, beta);
+  }
 }
 
 Mat077H read_mat077h(const Reader& rd, const RawKeyword& kw) {
-  rd.expect_cards(kw, 2, 2);
+  rd.expect_cards(kw, 2, 2 + kMat077hMaxVisco);
   const auto f1 = rd.fields(kw, 0, mat077h_card1);
   const auto f2 = rd.fields(kw, 1, mat077h_card2);
   Mat077H m;
@@ -463,6 +535,10 @@ Mat077H read_mat077h(const Reader& rd, const RawKeyword& kw) {
   m.c02 = value_or(f2[4], 0.0);
   m.c30 = value_or(f2[5], 0.0);
   m.therml = value_or(f2[6], 0.0);
+  if (m.pr < 0.0)
+    rd.fail(kw.cards[0].line, "*" + kw.name + " card 1 field 3 'PR'",
+            "PR < 0 (an extra card for hysteresis) is not read by calib");
+  read_mat077h_visco(rd, kw, m);
   return m;
 }
 
@@ -483,7 +559,9 @@ LsDynaDeck lsdyna_deck(const CardSet& s) {
   d.units = units::kSystemName;
   // MAT_027: A = A1 = C10, B = A2 = C01, PR = small-strain Poisson ratio (docs/theory.md 1.2).
   // REF = 0 (no *INITIAL_FOAM_REFERENCE_GEOMETRY); card 2 all zero: A, B given, no curve fit.
-  if (is_yeoh(s))
+  if (s.tyre.prony_terms > 0)
+    d.rubber_yeoh = prony_mat077h(s);
+  else if (is_yeoh(s))
     d.rubber_yeoh = yeoh_mat077h(s);
   else
     d.rubber = Mat027{
@@ -521,13 +599,15 @@ std::string lsdyna_keyword(const CardSet& s) {
   std::vector<std::string> notes;
   notes.push_back("length mm, time ms, mass g; force N, stress MPa, density g/mm^3, energy mJ");
   notes.push_back("calib material cards: " + s.title);
-  if (is_yeoh(s))
+  if (s.tyre.prony_terms > 0)
+    notes.push_back(prony_lsdyna_note(s));
+  else if (is_yeoh(s))
     notes.push_back(yeoh_lsdyna_note(s));
   else
     notes.push_back(
         fmt::format("rubber MID {}: Mooney-Rivlin A = A1 = C10, B = A2 = C01 [KM07 Table 1]",
                     s.ids.rubber_mid));
-  if (s.tyre.form == models::RubberForm::split)
+  if (s.tyre.form == models::RubberForm::split && s.tyre.prony_terms == 0)
     notes.push_back(
         "constants fitted with the split (Abaqus) form; MAT_027 is the coupled form: same "
         "small-strain "

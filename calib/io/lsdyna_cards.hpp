@@ -5,9 +5,10 @@
 // LS-DYNA cfg files named there, calib/io/lsdyna_cards.cpp):
 //   *KEYWORD
 //   *MAT_MOONEY-RIVLIN_RUBBER        MID RO PR A B REF / SGL SW ST LCID      [mat_027.cfg]
-//   or, for the Yeoh law,
+//   or, for the Yeoh law and for a split law with Prony terms,
 //   *MAT_HYPERELASTIC_RUBBER         MID RO PR N NV G SIGF REF /
-//                                    C10 C01 C11 C20 C02 C30 THERML           [manual, MAT_077_H]
+//                                    C10 C01 C11 C20 C02 C30 THERML /
+//                                    GI BETAI (one card per Prony term)       [manual, MAT_077_H]
 //   *MAT_CABLE_DISCRETE_BEAM         MID RO E LCID F0 TMAXF0 TRAMP IREAD     [R7.1 mat_071.cfg]
 //   *SECTION_BEAM (ELFORM 6)         SECID ELFORM SHRF QR CST SCOOR NSM /
 //                                    VOL INER CID CA OFFSET RRCON SRCON TRCON [SectBeam.cfg]
@@ -47,16 +48,20 @@ struct Mat027 {  // *MAT_MOONEY-RIVLIN_RUBBER
   double sgl = 0, sw = 0, st = 0;
   int lcid = 0;
 };
-// *MAT_HYPERELASTIC_RUBBER (MAT_077_H) with N = 0 (constants given, no curve fit), NV = 0 and
-// no viscoelastic cards: W = sum C_pq (I1bar-3)^p (I2bar-3)^q + K/2 (J-1)^2, K from PR and
-// G0 = 2 (C10 + C01) (LS-DYNA Keyword User's Manual, *MAT_077_H). calib writes the Yeoh law
-// (models/yeoh.hpp) as C10, C20, C30 with C01 = C11 = C02 = 0.
+// *MAT_HYPERELASTIC_RUBBER (MAT_077_H) with N = 0 (constants given, no curve fit), NV = 0:
+// W = sum C_pq (I1bar-3)^p (I2bar-3)^q + K/2 (J-1)^2, K from PR and G0 = 2 (C10 + C01) (LS-DYNA
+// Keyword User's Manual, *MAT_077_H). calib writes the Yeoh law (models/yeoh.hpp) as C10, C20,
+// C30 with C01 = C11 = C02 = 0, and a split law with Prony terms (models/prony.hpp) as its
+// long-term constants with one viscoelastic card GI, BETAI per term (calib/io/rubber_cards.hpp):
+// the manual's viscous stress is a convolution of the relaxation function
+// g(t) = sum GI exp(-BETAI t) added to the hyperelastic stress.
 struct Mat077H {
   int mid = 0;
   double ro = 0, pr = 0;
   int n = 0, nv = 0;
   double g = 0, sigf = 0, ref = 0;
   double c10 = 0, c01 = 0, c11 = 0, c20 = 0, c02 = 0, c30 = 0, therml = 0;
+  std::vector<std::pair<double, double>> visco;  // (GI MPa, BETAI 1/ms), GJ = SIGFJ = VFLAG = 0
 };
 struct Mat071 {  // *MAT_CABLE_DISCRETE_BEAM
   int mid = 0;
@@ -92,7 +97,7 @@ struct LsDynaDeck {
   std::string units;                  // from the "$ units:" comment ("" if none)
   std::vector<std::string> comments;  // all '$' comment lines, without the '$'
   std::optional<Mat027> rubber;
-  std::optional<Mat077H> rubber_yeoh;  // instead of `rubber` for the Yeoh law
+  std::optional<Mat077H> rubber_yeoh;  // instead of `rubber`: Yeoh law or Prony terms
   std::optional<Mat071> cord;
   std::optional<SectionBeam> cord_section;
   std::optional<Mat024> plate;

@@ -2,6 +2,7 @@
 
 #include "calib/io/csv.hpp"
 #include "calib/io/error.hpp"
+#include "models/prony.hpp"
 #include "models/rubber_law.hpp"
 
 #include <fmt/format.h>
@@ -10,6 +11,44 @@
 #include <cmath>
 
 namespace calib::io {
+namespace {
+
+// The field a models::prony_error() message is about: it starts with the key it names
+// ("prony_g2 = ...", "prony_terms = ..."); the sum of the g_i is reported at prony_g1, the law
+// without an isochoric split at "form".
+std::string prony_field(const std::string& message) {
+  if (message.rfind("prony_", 0) == 0) return message.substr(0, message.find(' '));
+  if (message.rfind("sum of prony_g", 0) == 0) return "prony_g1";
+  return "form";
+}
+
+// prony_terms (an integer 0..4) and the active prony_g<i>, prony_tau<i>_ms (models/prony.hpp),
+// checked by models::prony_error: an InputError(bad_parameter) naming the field.
+template <class Num>
+void read_prony(const nlohmann::json& p, const std::string& prefix, const std::string& file,
+                models::MaterialSet& m, Num& num) {
+  if (!p.contains("prony_terms")) return;
+  const nlohmann::json& v = p["prony_terms"].is_object() && p["prony_terms"].contains("value")
+                                ? p["prony_terms"]["value"]
+                                : p["prony_terms"];
+  if (!v.is_number_integer())
+    throw InputError(file, 0, prefix + "prony_terms", InputRule::bad_metadata,
+                     "must be an integer 0.." + std::to_string(models::kMaxPronyTerms) + ", got " +
+                         v.dump());
+  m.prony_terms = v.get<int>();
+  if (m.prony_terms >= 0 && m.prony_terms <= models::kMaxPronyTerms)
+    for (const auto& lp : models::prony_parameters(m.prony_terms)) {
+      if (!p.contains(lp.name))
+        throw InputError(file, 0, prefix + lp.name, InputRule::bad_metadata,
+                         fmt::format("missing: prony_terms = {} needs {} ({})", m.prony_terms,
+                                     lp.name, lp.unit));
+      num(lp.name, m.*lp.field, true);
+    }
+  if (const auto e = models::prony_error(m))
+    throw InputError(file, 0, prefix + prony_field(*e), InputRule::bad_parameter, *e);
+}
+
+}  // namespace
 
 models::MaterialSet read_material_params(const std::string& file, bool require_rubber) {
   const nlohmann::json j = read_json_file(file, "parameter file");
@@ -50,6 +89,7 @@ models::MaterialSet read_material_params(const std::string& file, bool require_r
   // The form's own constants (models/rubber_law.hpp), then the cords and the density.
   for (const auto& lp : models::rubber_parameters(m.form))
     num(lp.name, m.*lp.field, require_rubber && lp.required);
+  read_prony(p, prefix, file, m, num);
   num("cord_E", m.cord_E, false);
   num("cord_area", m.cord_area, false);
   num("cord_angle_deg", m.cord_angle_deg, false);

@@ -9,8 +9,13 @@
 // silently defaulted constant is a wrong run); the other keys default to [KM07] Table 1.
 // Other keys (fit statistics, R^2, ...) are ignored.
 //
+// Prony terms (models/prony.hpp): "prony_terms": n (integer 0..4, default 0) and then
+// prony_g1..prony_g<n>, prony_tau1_ms..prony_tau<n>_ms are required; terms beyond n are ignored.
+//
 // Ranges checked (InputError(bad_parameter) naming the key): 2(A1 + A2) > 0 (initial shear
-// modulus), -1 < nu < 0.5, cord_E >= 0, cord_area >= 0, rho0 > 0, |cord_angle_deg| <= 90.
+// modulus), -1 < nu < 0.5, cord_E >= 0, cord_area >= 0, rho0 > 0, |cord_angle_deg| <= 90, and
+// models::prony_error's rules (g_i >= 0, sum g_i < 1 reported at prony_g1, tau_i > 0, a split
+// law: reported at form).
 #pragma once
 
 #include "models/material_set.hpp"

@@ -8,6 +8,7 @@
 
 #include "calib/io/deck_text.hpp"
 #include "calib/io/fixed_format.hpp"
+#include "calib/io/rubber_cards.hpp"
 #include "calib/io/text.hpp"
 #include "models/units.hpp"
 
@@ -32,6 +33,17 @@ constexpr FixedField rad_alpha[] = {{"alpha_1", false, 20},
                                     {"alpha_3", false, 20},
                                     {"alpha_4", false, 20},
                                     {"alpha_5", false, 20}};
+
+// The Prony cards: the cfg's CELL_LIST of 20-column cells, five to a 100-column card; calib
+// writes at most 4 terms, so one card of G_i and one of tau_i.
+constexpr FixedField rad_prony_g[] = {
+    {"G_1", false, 20}, {"G_2", false, 20}, {"G_3", false, 20}, {"G_4", false, 20}, {"G_5", false, 20}};
+constexpr FixedField rad_prony_tau[] = {{"tau_1", false, 20},
+                                        {"tau_2", false, 20},
+                                        {"tau_3", false, 20},
+                                        {"tau_4", false, 20},
+                                        {"tau_5", false, 20}};
+constexpr std::size_t kRadiossMaxProny = 5;
 
 constexpr FixedReadRules kRules{"tab character: block-format cards need spaces", nullptr};
 
@@ -67,9 +79,22 @@ void write_ogden_terms(DeckText& deck, const std::array<double, 10>& v, FixedLay
   deck.line("");
 }
 
+// The G_i card and the tau_i card (M > 0).
+void write_prony(DeckText& deck, const RadiossLaw42& m) {
+  std::vector<FieldValue> g, tau;
+  for (std::size_t i = 0; i < m.prony_g.size(); ++i)
+    g.push_back(R(m.prony_g[i])), tau.push_back(R(m.prony_tau[i]));
+  deck.line("#              G_i (MPa): shear moduli of the Prony terms");
+  deck.line(layout_card(std::span(rad_prony_g).first(g.size()), g));
+  deck.line("#             tau_i (ms): relaxation times");
+  deck.line(layout_card(std::span(rad_prony_tau).first(tau.size()), tau));
+}
+
 void write_law42(DeckText& deck, const RadiossLaw42& m) {
-  if (m.m != 0)
-    throw std::invalid_argument("write_radioss: Prony terms (M > 0) are not written by calib");
+  if (m.m < 0 || std::size_t(m.m) != m.prony_g.size() || m.prony_g.size() != m.prony_tau.size() ||
+      m.prony_g.size() > kRadiossMaxProny)
+    throw std::invalid_argument(
+        "write_radioss: M must equal the number of Prony terms (G_i, tau_i pairs), at most 5");
   if (m.title.empty()) throw std::invalid_argument("write_radioss: LAW42 needs a material title");
   deck.line(m.unit_id > 0 ? fmt::format("/MAT/LAW42/{}/{}", m.mat_id, m.unit_id)
                           : fmt::format("/MAT/LAW42/{}", m.mat_id));
@@ -82,11 +107,15 @@ void write_law42(DeckText& deck, const RadiossLaw42& m) {
                optional_real(m.fscale_blk), optional_int(m.m), optional_int(m.iform)}));
   write_ogden_terms(deck, m.mu, rad_mu, "#               mu_6 .. mu_10: blank card");
   write_ogden_terms(deck, m.alpha, rad_alpha, "#            alpha_6 .. alpha_10: blank card");
+  if (m.m > 0) write_prony(deck, m);
 }
 
 // The notes of radioss_inc(): how to include the file, the ids, the law, the density.
 std::vector<std::string> inc_notes(const CardSet& s) {
   const int mid = s.ids.rubber_mid, uid = s.ids.radioss_unit;
+  // The constants on the card: with Prony terms the long-term ones (rubber_cards.hpp).
+  const models::MaterialSet c =
+      s.tyre.prony_terms > 0 ? long_term_card(s.tyre).relaxed : s.tyre;
   std::vector<std::string> notes{
       "length mm, time ms, mass g; force N, stress MPa, density g/mm^3, energy mJ",
       "calib material cards: " + s.title,
@@ -113,12 +142,11 @@ std::vector<std::string> inc_notes(const CardSet& s) {
                   "terms mu_1 = 2 C10, "
                   "alpha_1 = 2, mu_2 = -2 C01, alpha_2 = -2 (OpenRadioss Reference Guide, "
                   "/MAT/LAW42 (OGDEN))",
-                  mid, s.tyre.A1, s.tyre.A2),
+                  mid, c.A1, c.A2),
       fmt::format(
           "bulk modulus from Nu = {} by the starter: K = (sum mu_p alpha_p)(1 + nu)/(3(1 - 2nu)) = "
           "{:.6g} MPa",
-          s.tyre.nu,
-          4.0 * (s.tyre.A1 + s.tyre.A2) * (1.0 + s.tyre.nu) / (3.0 * (1.0 - 2.0 * s.tyre.nu))),
+          c.nu, 4.0 * (c.A1 + c.A2) * (1.0 + c.nu) / (3.0 * (1.0 - 2.0 * c.nu))),
       "rubber only: the cords (tension-only cables) and the plate are not in this file; a "
       "block-format model needs its own "
       "cards for them. OpenRadioss also runs LS-DYNA keyword decks (starter -i model.k), but one "
@@ -131,6 +159,17 @@ std::vector<std::string> inc_notes(const CardSet& s) {
         "volumetric parts: "
         "same small-strain moduli, differs under finite volume change (docs/theory.md 1.2 vs "
         "1.5)");
+  if (s.tyre.prony_terms > 0) {
+    const LongTermCard lt = long_term_card(s.tyre);
+    notes.push_back(fmt::format(
+        "{} Prony terms, M = {}: LAW42 adds its viscous stress to the Ogden one, calib (Abaqus) "
+        "relaxes the instantaneous law, so mu_p and Nu above are calib's long-term constants "
+        "(x g_inf = {:.6g}, same bulk modulus), G_i = g_i mu0 (mu0 = {:.6g} MPa), tau_i in ms. "
+        "Same G(t) at small strain; at finite strain LAW42's viscous stress is linear in the "
+        "isochoric left Cauchy-Green tensor, calib's follows the law's isochoric stress "
+        "(docs/cards.md)",
+        s.tyre.prony_terms, s.tyre.prony_terms, lt.mu_inf / lt.mu0, lt.mu0));
+  }
   notes.push_back(density_note(s, "RHO_I"));
   return notes;
 }
@@ -280,9 +319,10 @@ RadiossLaw42 read_law42(const BlockReader& r) {
   m.fscale_blk = value_or(f_nu[4], 0.0);
   m.m = int_or(f_nu[5], 0);
   m.iform = int_or(f_nu[6], 0);
-  if (m.m != 0)
+  if (m.m < 0 || std::size_t(m.m) > kRadiossMaxProny)
     r.fail(r.card(2).line, "/MAT/LAW42 card 3 field 6 'M'",
-           "Prony terms (M > 0) are not read by calib");
+           fmt::format("calib reads 0 to {} Prony terms (one card of G_i, one of tau_i)",
+                       kRadiossMaxProny));
   const auto f_mu = r.fields(3, rad_mu);
   if (!r.card(4).text.empty())
     r.fail(r.card(4).line, "/MAT/LAW42 card 5 (mu_6..mu_10)",
@@ -296,7 +336,22 @@ RadiossLaw42 read_law42(const BlockReader& r) {
     m.mu[k] = value_or(f_mu[k], 0.0);
     m.alpha[k] = value_or(f_al[k], 0.0);
   }
-  r.trailing_blank_only(7);
+  if (m.m > 0) {
+    const std::size_t n = std::size_t(m.m);
+    const auto f_g = r.fields(7, std::span(rad_prony_g).first(n));
+    const auto f_t = r.fields(8, std::span(rad_prony_tau).first(n));
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!f_g[k] || !(*f_g[k] >= 0.0))
+        r.fail(r.card(7).line, fmt::format("/MAT/LAW42 card 8 field {} 'G_{}'", k + 1, k + 1),
+               "a Prony shear modulus >= 0 is required for each of the M terms");
+      if (!f_t[k] || !(*f_t[k] > 0.0))
+        r.fail(r.card(8).line, fmt::format("/MAT/LAW42 card 9 field {} 'tau_{}'", k + 1, k + 1),
+               "a relaxation time > 0 is required for each of the M terms");
+      m.prony_g.push_back(*f_g[k]);
+      m.prony_tau.push_back(*f_t[k]);
+    }
+  }
+  r.trailing_blank_only(m.m > 0 ? 9 : 7);
   return m;
 }
 
@@ -343,11 +398,20 @@ RadiossDeck radioss_deck(const CardSet& s) {
   m.unit_id = s.ids.radioss_unit;
   m.title = (s.ids.rubber_name + " " + s.title).substr(0, kRadiossColumns);
   m.rho = s.rubber_density;
-  m.nu = s.tyre.nu;
+  // With Prony terms the long-term constants and G_i = g_i mu0, tau_i (rubber_cards.hpp: LAW42
+  // adds its viscous stress to the Ogden one; sigeps42.F).
+  models::MaterialSet c = s.tyre;
+  if (s.tyre.prony_terms > 0) {
+    const LongTermCard lt = long_term_card(s.tyre);
+    c = lt.relaxed;
+    for (const auto& t : lt.terms) m.prony_g.push_back(t.G), m.prony_tau.push_back(t.tau_ms);
+    m.m = int(lt.terms.size());
+  }
+  m.nu = c.nu;
   // Mooney-Rivlin as two Ogden terms (radioss_cards.hpp): C10 = A1, C01 = A2.
-  m.mu[0] = 2.0 * s.tyre.A1;
+  m.mu[0] = 2.0 * c.A1;
   m.alpha[0] = 2.0;
-  m.mu[1] = -2.0 * s.tyre.A2;
+  m.mu[1] = -2.0 * c.A2;
   m.alpha[1] = -2.0;
   d.rubber = m;
   return d;

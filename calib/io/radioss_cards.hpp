@@ -12,6 +12,7 @@
 //   mu_6 .. mu_10                                                  blank card (required)
 //   alpha_1 .. alpha_5                                             5 x 20
 //   alpha_6 .. alpha_10                                            blank card (required)
+//   G_1 .. G_M, then tau_1 .. tau_M                                 if M > 0: 5 x 20 a card
 //   /UNIT/unit_ID, title, then MUNIT LUNIT TUNIT as 3 x 20-character strings.
 // Radioss data lines are 100 columns; '#' lines are comments. Fields are written and read by
 // calib/io/fixed_format.hpp.
@@ -60,8 +61,11 @@ struct RadiossLaw42 {           // /MAT/LAW42
   double nu = 0, sigma_cut = 0;  // 0 = blank = starter default (0.495 / no cut-off)
   int fct_id_blk = 0;
   double fscale_blk = 0;
-  int m = 0, iform = 0;
+  int m = 0, iform = 0;  // m = number of Prony terms (prony_g.size())
   std::array<double, 10> mu{}, alpha{};
+  // Prony terms (M > 0): shear moduli G_i (MPa) and relaxation times tau_i (ms), each list on
+  // its own card(s), five 20-column fields a card (matl42_Ogden.cfg CELL_LIST(ORDER,"%20lg")).
+  std::vector<double> prony_g, prony_tau;
 };
 struct RadiossDeck {
   std::string units;                  // from the "# units:" comment ("" if none)
@@ -77,7 +81,7 @@ std::string write_radioss(const RadiossDeck& d, const std::vector<std::string>& 
 std::string radioss_inc(const CardSet& s);
 // Strict reader of what write_radioss writes: fields in their slots and right-justified, no
 // tabs, lines <= 100 columns, the blank mu_6..10 / alpha_6..10 cards present, only /UNIT and
-// /MAT/LAW42 (M = 0: no Prony cards). Throws InputError(bad_card) naming line, card and field.
+// /MAT/LAW42 (M = 0..5: one card of G_i and one of tau_i). Throws InputError(bad_card) naming line, card and field.
 RadiossDeck parse_radioss(std::string_view text, const std::string& path = "<rad>");
 
 }  // namespace calib::io
