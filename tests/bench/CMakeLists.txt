@@ -32,5 +32,10 @@ set_tests_properties(bench_plate_impact PROPERTIES LABELS bench)
 add_executable(trace_penetration EXCLUDE_FROM_ALL trace_penetration.cpp)
 target_link_libraries(trace_penetration PRIVATE calib_validation)
 
+# The LS-DYNA MAT_077_H and OpenRadioss LAW42 viscous forms against calib's Prony law on the
+# specimens' histories (a tool run by hand, no ctest entry; docs/cards.md).
+add_executable(prony_forms EXCLUDE_FROM_ALL prony_forms.cpp)
+target_link_libraries(prony_forms PRIVATE calib_models)
+
 add_dependencies(calib_bench bench_hex bench_step bench_cable bench_plate_impact)
-add_dependencies(calib_tools trace_penetration)
+add_dependencies(calib_tools trace_penetration prony_forms)

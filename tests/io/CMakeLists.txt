@@ -6,6 +6,7 @@ add_executable(io_tests
   atomic_file_test.cpp
   cards_test.cpp
   cards_yeoh_test.cpp
+  cards_prony_test.cpp
   nominal_test.cpp
   radioss_test.cpp
   html_test.cpp
