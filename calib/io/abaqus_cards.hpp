@@ -46,7 +46,7 @@ struct AbaqusMaterial {
   // *VISCOELASTIC, TIME=PRONY rows (g_i, k_i, tau_i): shear and bulk fractions of the
   // instantaneous moduli, relaxation time in the file's time unit (ms).
   std::vector<std::array<double, 3>> viscoelastic;
-  std::vector<std::string> notes;                      // '**' lines written before *MATERIAL
+  std::vector<std::string> notes;  // '**' lines written before *MATERIAL
 };
 struct AbaqusDeck {
   std::string units;
@@ -57,7 +57,8 @@ AbaqusDeck abaqus_deck(const CardSet& s);
 std::string write_abaqus_inp(const AbaqusDeck& d, const std::vector<std::string>& notes = {});
 std::string abaqus_inp(const CardSet& s);
 // Reads *MATERIAL blocks with *DENSITY, *HYPERELASTIC (MOONEY-RIVLIN, POLYNOMIAL N=1 or YEOH),
-// *VISCOELASTIC (TIME=PRONY, 3 values a line), *ELASTIC, *PLASTIC. Strict on value counts per line; InputError(bad_card) otherwise.
+// *VISCOELASTIC (TIME=PRONY, 3 values a line), *ELASTIC, *PLASTIC. Strict on value counts per line;
+// InputError(bad_card) otherwise.
 AbaqusDeck parse_abaqus_inp(std::string_view text, const std::string& path = "<inp>");
 
 }  // namespace calib::io

@@ -32,9 +32,9 @@ void read_prony(const nlohmann::json& p, const std::string& prefix, const std::s
                                 ? p["prony_terms"]["value"]
                                 : p["prony_terms"];
   if (!v.is_number_integer())
-    throw InputError(file, 0, prefix + "prony_terms", InputRule::bad_metadata,
-                     "must be an integer 0.." + std::to_string(models::kMaxPronyTerms) + ", got " +
-                         v.dump());
+    throw InputError(
+        file, 0, prefix + "prony_terms", InputRule::bad_metadata,
+        "must be an integer 0.." + std::to_string(models::kMaxPronyTerms) + ", got " + v.dump());
   m.prony_terms = v.get<int>();
   if (m.prony_terms >= 0 && m.prony_terms <= models::kMaxPronyTerms)
     for (const auto& lp : models::prony_parameters(m.prony_terms)) {

@@ -36,8 +36,11 @@ constexpr FixedField rad_alpha[] = {{"alpha_1", false, 20},
 
 // The Prony cards: the cfg's CELL_LIST of 20-column cells, five to a 100-column card; calib
 // writes at most 4 terms, so one card of G_i and one of tau_i.
-constexpr FixedField rad_prony_g[] = {
-    {"G_1", false, 20}, {"G_2", false, 20}, {"G_3", false, 20}, {"G_4", false, 20}, {"G_5", false, 20}};
+constexpr FixedField rad_prony_g[] = {{"G_1", false, 20},
+                                      {"G_2", false, 20},
+                                      {"G_3", false, 20},
+                                      {"G_4", false, 20},
+                                      {"G_5", false, 20}};
 constexpr FixedField rad_prony_tau[] = {{"tau_1", false, 20},
                                         {"tau_2", false, 20},
                                         {"tau_3", false, 20},
@@ -114,8 +117,7 @@ void write_law42(DeckText& deck, const RadiossLaw42& m) {
 std::vector<std::string> inc_notes(const CardSet& s) {
   const int mid = s.ids.rubber_mid, uid = s.ids.radioss_unit;
   // The constants on the card: with Prony terms the long-term ones (rubber_cards.hpp).
-  const models::MaterialSet c =
-      s.tyre.prony_terms > 0 ? long_term_card(s.tyre).relaxed : s.tyre;
+  const models::MaterialSet c = s.tyre.prony_terms > 0 ? long_term_card(s.tyre).relaxed : s.tyre;
   std::vector<std::string> notes{
       "length mm, time ms, mass g; force N, stress MPa, density g/mm^3, energy mJ",
       "calib material cards: " + s.title,

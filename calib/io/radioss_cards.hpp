@@ -81,7 +81,8 @@ std::string write_radioss(const RadiossDeck& d, const std::vector<std::string>& 
 std::string radioss_inc(const CardSet& s);
 // Strict reader of what write_radioss writes: fields in their slots and right-justified, no
 // tabs, lines <= 100 columns, the blank mu_6..10 / alpha_6..10 cards present, only /UNIT and
-// /MAT/LAW42 (M = 0..5: one card of G_i and one of tau_i). Throws InputError(bad_card) naming line, card and field.
+// /MAT/LAW42 (M = 0..5: one card of G_i and one of tau_i). Throws InputError(bad_card) naming line,
+// card and field.
 RadiossDeck parse_radioss(std::string_view text, const std::string& path = "<rad>");
 
 }  // namespace calib::io

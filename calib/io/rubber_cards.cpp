@@ -43,8 +43,7 @@ void check_terms(std::size_t n, const std::string& path, const char* card) {
 }  // namespace
 
 LongTermCard long_term_card(const models::MaterialSet& m) {
-  if (const auto e = models::prony_error(m))
-    throw std::invalid_argument("card export: " + *e);
+  if (const auto e = models::prony_error(m)) throw std::invalid_argument("card export: " + *e);
   LongTermCard c;
   c.relaxed = models::long_term_material(m);
   c.mu0 = split_mu0(m);
@@ -153,7 +152,8 @@ models::MaterialSet rubber_material(const RadiossLaw42& r, const std::string& pa
   m.nu = r.nu;
   check_terms(r.prony_g.size(), path, "/MAT/LAW42 M");
   std::vector<ShearTerm> terms;
-  for (std::size_t i = 0; i < r.prony_g.size(); ++i) terms.push_back({r.prony_g[i], r.prony_tau[i]});
+  for (std::size_t i = 0; i < r.prony_g.size(); ++i)
+    terms.push_back({r.prony_g[i], r.prony_tau[i]});
   return instantaneous_material(m, terms);
 }
 

@@ -17,8 +17,8 @@
 //   LAW42     OpenRadioss engine sigeps42.F (Prony branch, ISMSTR != 10): h_i(n+1) =
 //             exp(-dt/tau_i) h_i(n) + exp(-dt/(2 tau_i)) [dev bbar(n+1) - dev bbar(n)], Kirchhoff
 //             tau_v = sum G_i h_i (bbar = J^(-2/3) F F^T), added to the long-term Ogden stress.
-// A small-strain history (stretch 1.0001 in 0.5 ms = tau_1) checks that the card conversion gives the same G(t):
-// there all forms agree.
+// A small-strain history (stretch 1.0001 in 0.5 ms = tau_1) checks that the card conversion gives
+// the same G(t): there all forms agree.
 //
 //   prony_forms [steps per ramp = 20000]
 #include "models/mooney_rivlin.hpp"
@@ -75,8 +75,8 @@ Peaks run(const Material& mat, const PronySeries<double>& p, const History& h, i
   Peaks out;
   // calib: the instantaneous law relaxed (models/viscoelastic_point.hpp).
   const auto law = calib::models::MooneyRivlinSplit<double>::from_nu(mat.c10, mat.c01, 0.495);
-  out.calib = peak_abs(calib::models::viscoelastic_incompressible(
-      calib::models::Mode::uniaxial, law, p, t, l));
+  out.calib = peak_abs(
+      calib::models::viscoelastic_incompressible(calib::models::Mode::uniaxial, law, p, t, l));
 
   // The card's constants (rubber_cards.hpp): long-term C10, C01 and absolute G_i.
   const double mu0 = 2.0 * (mat.c10 + mat.c01), ginf = p.g_inf();
@@ -84,9 +84,10 @@ Peaks run(const Material& mat, const PronySeries<double>& p, const History& h, i
   std::vector<double> G(p.n), tau(p.n);
   for (int i = 0; i < p.n; ++i) G[i] = p.g[i] * mu0, tau[i] = p.tau[i];
 
-  std::vector<double> q_cauchy(p.n, 0.0);             // s_11 - s_33 per term
-  std::vector<std::array<double, 2>> q_pk2(std::size_t(p.n), std::array<double, 2>{});  // S_11, S_33
-  std::vector<double> h42(p.n, 0.0);                  // (h_11 - h_33) per term
+  std::vector<double> q_cauchy(p.n, 0.0);  // s_11 - s_33 per term
+  std::vector<std::array<double, 2>> q_pk2(std::size_t(p.n),
+                                           std::array<double, 2>{});  // S_11, S_33
+  std::vector<double> h42(p.n, 0.0);                                  // (h_11 - h_33) per term
   std::vector<double> Pd, Pk, Pr, P0, Pinf;
   for (int k = 0; k <= steps; ++k) {
     const double lk = l[k];
@@ -143,10 +144,11 @@ int main(int argc, char** argv) {
                           {"tension 1.4, 1/s", 1.4, 1.0},
                           {"compression 0.3, 400/s", 0.3, 400.0},
                           {"compression 0.3, 2800/s", 0.3, 2800.0}};
-  std::printf("Prony g = (0.25, 0.15), tau = (0.5, 1000) ms; incompressible uniaxial, %d steps a "
-              "ramp.\nPeak nominal stress (MPa): instantaneous and long-term elastic, calib's law; "
-              "the others' peak |P| minus calib's (%% of calib's).\n",
-              steps);
+  std::printf(
+      "Prony g = (0.25, 0.15), tau = (0.5, 1000) ms; incompressible uniaxial, %d steps a "
+      "ramp.\nPeak nominal stress (MPa): instantaneous and long-term elastic, calib's law; "
+      "the others' peak |P| minus calib's (%% of calib's).\n",
+      steps);
   for (const auto& m : mats) {
     std::printf("\n%s\n", m.name);
     std::printf("%-28s %11s %11s %11s | %9s %9s %9s\n", "history", "P elast0", "P long", "P calib",

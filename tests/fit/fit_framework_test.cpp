@@ -8,6 +8,8 @@
 #include "calib/fit/report.hpp"
 #include "calib/io/cards.hpp"
 #include "calib/io/error.hpp"
+#include "calib/io/params.hpp"
+#include "calib/io/rubber_cards.hpp"
 #include "models/homogeneous.hpp"
 
 #include <catch2/catch.hpp>
@@ -626,6 +628,35 @@ TEST_CASE("outputs: params.json, report.md, SVG plots and cards that read back",
   std::stringstream md;
   md << std::ifstream(dir / "out" / "report.md").rdbuf();
   CHECK(md.str().find("| A2 | 2 |") != std::string::npos);
+}
+
+// A material with Prony terms (models/prony.hpp), here fixed in the definition's material:
+// params.json carries prony_terms and its rows, `calib export --params` reads them back, and the
+// cards written beside it are the viscoelastic ones.
+TEST_CASE("outputs: params.json and cards of a rubber with Prony terms", "[fit][prony]") {
+  const auto dir = fit_test::temp_dir("outputs_prony");
+  auto calls = std::make_shared<std::atomic<long>>(0);
+  auto def = parse_definition(exp_definition(dir), dir);
+  def.material.form = calib::models::RubberForm::split;
+  def.material.prony_terms = 2;
+  def.material.prony_g1 = 0.25;
+  def.material.prony_g2 = 0.15;
+  def.material.prony_tau1_ms = 0.5;
+  def.material.prony_tau2_ms = 1000.0;
+  const auto r = run_fit(def, registry_with(fit_test::exp_kind(1e9, calls)), {});
+  write_outputs(r, def, dir / "out");
+  const auto m = calib::io::read_material_params((dir / "out" / "params.json").string());
+  CHECK(m.prony_terms == 2);
+  CHECK(m.prony_g1 == 0.25);
+  CHECK(m.prony_g2 == 0.15);
+  CHECK(m.prony_tau1_ms == 0.5);
+  CHECK(m.prony_tau2_ms == 1000.0);
+  std::stringstream k;
+  k << std::ifstream(dir / "out" / "tyre.k").rdbuf();
+  const auto back = calib::io::rubber_material(calib::io::parse_lsdyna_keyword(k.str()), "tyre.k");
+  CHECK(back.prony_terms == 2);
+  CHECK(rel(back.prony_g1, 0.25) < 1e-6);  // 10-column fields: tests/io/cards_prony_test.cpp
+  CHECK(rel(back.A2, r.parameters.at("A2").value) < 1e-6);
 }
 
 TEST_CASE("scale-cords reproduces [KM07] section 8 (Eq. 6)", "[fit]") {

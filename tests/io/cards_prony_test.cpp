@@ -78,7 +78,9 @@ void check_same_law(const calib::models::MaterialSet& back, const calib::models:
   }
 }
 
-double mu0_of(const calib::models::MaterialSet& m) { return calib::models::rubber_shear_modulus(m); }
+double mu0_of(const calib::models::MaterialSet& m) {
+  return calib::models::rubber_shear_modulus(m);
+}
 
 struct TempDir {
   fs::path path;
@@ -105,7 +107,8 @@ TEST_CASE("Prony cards: Abaqus *VISCOELASTIC, TIME=PRONY reads back to the fitte
           "[cards][prony]") {
   for (const CardSet& s : {prony_set(), yeoh_prony_set()}) {
     const std::string inp = calib::io::abaqus_inp(s);
-    CHECK_THAT(inp, Contains("*VISCOELASTIC, TIME=PRONY\n0.25123456789, 0., 0.5\n0.15, 0., 1000.\n"));
+    CHECK_THAT(inp,
+               Contains("*VISCOELASTIC, TIME=PRONY\n0.25123456789, 0., 0.5\n0.15, 0., 1000.\n"));
     CHECK_THAT(inp, Contains("** units: mm-ms-g-N-MPa-mJ"));
     CHECK_THAT(inp, Contains("CalculiX 2.20 does not read *VISCOELASTIC"));
     const auto d = calib::io::parse_abaqus_inp(inp, "p.inp");
@@ -119,9 +122,8 @@ TEST_CASE("Prony cards: Abaqus *VISCOELASTIC, TIME=PRONY reads back to the fitte
     t.replace(t.find(from), from.size(), to);
     return t;
   };
-  CHECK_THROWS_WITH(
-      calib::io::parse_abaqus_inp(with("TIME=PRONY\n", "TIME=FREQUENCY\n"), "p.inp"),
-      Contains("p.inp") && Contains("only TIME=PRONY"));
+  CHECK_THROWS_WITH(calib::io::parse_abaqus_inp(with("TIME=PRONY\n", "TIME=FREQUENCY\n"), "p.inp"),
+                    Contains("p.inp") && Contains("only TIME=PRONY"));
   CHECK_THROWS_WITH(calib::io::parse_abaqus_inp(with("0.15, 0., 1000.", "0.15, 1000."), "p.inp"),
                     Contains("expected 3 value(s)"));
   const auto k = calib::io::parse_abaqus_inp(with("0.15, 0., 1000.", "0.15, 0.1, 1000."), "p.inp");
@@ -134,8 +136,7 @@ TEST_CASE("Prony cards: Abaqus *VISCOELASTIC, TIME=PRONY reads back to the fitte
 // inverse scales by mu0/mu_inf (sums and ratios of at most 5 such fields) and re-solves nu
 // through K, whose 1/(1 - 2nu) = 108 amplification of the PR field's error is undone by
 // dnu/dlnK ~ mu/(2K) = 0.003: 1e-6 bounds the read-back.
-TEST_CASE("Prony cards: LS-DYNA MAT_077_H GI/BETAI read back to the fitted set",
-          "[cards][prony]") {
+TEST_CASE("Prony cards: LS-DYNA MAT_077_H GI/BETAI read back to the fitted set", "[cards][prony]") {
   for (const CardSet& s : {prony_set(), yeoh_prony_set()}) {
     const std::string k = calib::io::lsdyna_keyword(s);
     CHECK_THAT(k, Contains("*MAT_HYPERELASTIC_RUBBER"));
@@ -161,8 +162,7 @@ TEST_CASE("Prony cards: LS-DYNA MAT_077_H GI/BETAI read back to the fitted set",
 
 // LAW42: 20-column fields keep 15 significant digits, so the read-back is round-off of the
 // scaling and the nu re-solve (amplified by 1/(1 - 2nu) ~ 1e2): 1e-12.
-TEST_CASE("Prony cards: OpenRadioss LAW42 M terms read back to the fitted set",
-          "[cards][prony]") {
+TEST_CASE("Prony cards: OpenRadioss LAW42 M terms read back to the fitted set", "[cards][prony]") {
   const CardSet s = prony_set();
   const std::string inc = calib::io::radioss_inc(s);
   CHECK_THAT(inc, Contains("LAW42 adds its viscous stress"));
@@ -188,8 +188,7 @@ TEST_CASE("Prony cards: OpenRadioss LAW42 M terms read back to the fitted set",
 //                      sum mu_p alpha_p (hm_read_mat42.F).
 // Tolerance: the 10-column fields (5e-8, fixed_format.hpp) for LS-DYNA, and for K the PR
 // field's error amplified by 1/(1 - 2 nu) ~ 1e2: 1e-5; LAW42's 20-column fields: 1e-12.
-TEST_CASE("Prony cards: the solvers' G(t) and K from the cards are calib's",
-          "[cards][prony]") {
+TEST_CASE("Prony cards: the solvers' G(t) and K from the cards are calib's", "[cards][prony]") {
   const CardSet s = prony_set();
   const auto p = calib::models::prony_series(s.tyre);
   const double mu0 = mu0_of(s.tyre);
