@@ -17,6 +17,8 @@
 #include "calib/fe/mesh.hpp"
 #include "models/homogeneous.hpp"
 #include "models/mooney_rivlin.hpp"
+#include "models/prony.hpp"
+#include "models/viscoelastic_point.hpp"
 #include "decks/calculix.hpp"
 #include "tests/test_files.hpp"
 
@@ -161,4 +163,83 @@ TEST_CASE(
       CHECK(m.max_J_err < 0.02);
     }
   }
+}
+
+// The exported card of a rubber with Prony terms (models/prony.hpp): CalculiX 2.20 has no
+// *VISCOELASTIC (docs/cards.md). On one C3D8 unit cube stretched to 1.2 in 0.1 ms and held to
+// 100 ms in a *VISCO step, ccx warns that the *VISCOELASTIC card "cannot be interpreted" and the
+// force stays the instantaneous elastic one, where calib's law (models::viscoelastic_compressible,
+// the same constants and terms) has relaxed by a quarter. The day ccx reads the block, this test
+// fails and becomes the relaxation comparison of calib's law with ccx.
+TEST_CASE("exported Prony card: CalculiX 2.20 skips *VISCOELASTIC, runs the instantaneous law",
+          "[calculix][cards][prony]") {
+  const auto exe = cx::find_ccx();
+  if (!exe) {
+    if (std::getenv("CALIB_REQUIRE_CCX"))
+      FAIL("ccx not found on PATH (or $CALIB_CCX) and CALIB_REQUIRE_CCX is set");
+    std::printf("CALIB_SKIP: CalculiX ccx is not installed; Prony card check not run\n");
+    return;
+  }
+  CardSet s;
+  s.tyre.form = calib::models::RubberForm::split;
+  s.tyre.A1 = 0.5;
+  s.tyre.A2 = 4.2;
+  s.tyre.nu = 0.495;
+  s.tyre.prony_terms = 2;
+  s.tyre.prony_g1 = 0.25;
+  s.tyre.prony_g2 = 0.15;
+  s.tyre.prony_tau1_ms = 0.5;
+  s.tyre.prony_tau2_ms = 1000.0;
+  s.rubber_density = 1e-3;
+  s.cords = false;
+  s.title = "ccx Prony check";
+  std::string cards = calib::io::abaqus_inp(s);
+  REQUIRE(cards.find("*VISCOELASTIC, TIME=PRONY\n") != std::string::npos);
+  cards = cards.substr(cards.find("*MATERIAL, NAME=RUBBER"));
+  // Unit cube, symmetry planes x = 0, y = 0, z = 0, face x = 1 displaced by 0.2 along a ramp of
+  // 0.1 ms, then held (times in ms, the card's unit).
+  const std::string deck =
+      "*NODE\n1,0,0,0\n2,1,0,0\n3,1,1,0\n4,0,1,0\n5,0,0,1\n6,1,0,1\n7,1,1,1\n"
+      "8,0,1,1\n*ELEMENT,TYPE=C3D8,ELSET=E\n1,1,2,3,4,5,6,7,8\n"
+      "*NSET,NSET=X0\n1,4,5,8\n*NSET,NSET=Y0\n1,2,5,6\n*NSET,NSET=Z0\n1,2,3,4\n"
+      "*NSET,NSET=X1\n2,3,6,7\n" +
+      cards +
+      "*SOLID SECTION,ELSET=E,MATERIAL=RUBBER\n"
+      "*AMPLITUDE,NAME=RAMP\n0,0,0.1,1,100,1\n"
+      "*STEP,NLGEOM,INC=1000\n*VISCO,CETOL=1e-3\n0.01,100,1e-6,1\n"
+      "*BOUNDARY\nX0,1,1\nY0,2,2\nZ0,3,3\n*BOUNDARY,AMPLITUDE=RAMP\nX1,1,1,0.2\n"
+      "*NODE PRINT,NSET=X1,TOTALS=ONLY\nRF\n*END STEP\n";
+  std::string tmpl = (fs::temp_directory_path() / "calib_prony_ccx_XXXXXX").string();
+  REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
+  const fs::path dir = tmpl;
+  std::ofstream(dir / "job.inp") << deck;
+  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 '" + exe->string() +
+                          "' -i job > job.log 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string log = slurp(dir / "job.log");
+  const std::string dat = slurp(dir / "job.dat");
+  fs::remove_all(dir);
+  INFO("ccx log tail: " << log.substr(log.size() > 3000 ? log.size() - 3000 : 0));
+  REQUIRE(status == 0);
+  // ccx echoes the card image without blanks after its warning.
+  const std::size_t warn = log.find("Card image cannot be inter");
+  REQUIRE(warn != std::string::npos);
+  CHECK(log.find("*VISCOELASTIC,TIME=PRONY", warn) != std::string::npos);
+  const auto& rf = cx::parse_dat(dat).reactions.at("X1");
+  REQUIRE(rf.back().time == Approx(100.0));
+  const double P_ccx = rf.back().value[0];  // unit reference area
+  const auto law = calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495);
+  const double P_elastic =
+      calib::models::homogeneous_compressible(calib::models::Mode::uniaxial, law, 1.2).P;
+  const auto ve = calib::models::viscoelastic_compressible(calib::models::Mode::uniaxial, law,
+                                                           calib::models::prony_series(s.tyre),
+                                                           {0.0, 0.1, 100.0}, {1.0, 1.2, 1.2}, 200);
+  std::printf(
+      "Prony card in ccx at 100 ms: P %.6g MPa; instantaneous elastic %.6g; calib's law "
+      "%.6g (%.1f %% below)\n",
+      P_ccx, P_elastic, ve.P.back(), 100.0 * (1.0 - ve.P.back() / P_ccx));
+  // ccx's Newton tolerance on the homogeneous state (the test above: <= 3.4e-7): 0.5 %.
+  CHECK(std::abs(P_ccx / P_elastic - 1.0) < 0.005);
+  // calib's law relaxes g1 + g2 (1 - e^-0.1) = 26 % of the isochoric stress: far outside it.
+  CHECK(ve.P.back() < 0.8 * P_ccx);
 }
