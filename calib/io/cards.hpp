@@ -2,10 +2,12 @@
 // all of them, or the one solver's header.
 //   calib/io/lsdyna_cards.hpp   LS-DYNA keyword .k (MAT_027 or MAT_077_H, MAT_071 + SECTION_BEAM,
 //                               MAT_024)
-//   calib/io/abaqus_cards.hpp   Abaqus / CalculiX .inp (*HYPERELASTIC, *ELASTIC, *PLASTIC)
-//   calib/io/radioss_cards.hpp  OpenRadioss block format (/MAT/LAW42 with /UNIT)
+//   calib/io/abaqus_cards.hpp   Abaqus / CalculiX .inp (*HYPERELASTIC, *VISCOELASTIC, *ELASTIC,
+//                               *PLASTIC)
+//   calib/io/radioss_cards.hpp  OpenRadioss block format (/MAT/LAW42 with /UNIT, Prony terms)
 // What they share:
 //   calib/io/card_set.hpp       what is exported (CardSet, CardIds), its checks, the density note
+//   calib/io/rubber_cards.hpp   Prony terms as long-term cards, the rubber read back from each
 //   calib/io/fixed_format.hpp   fixed-column fields (format_real, format_int, layouts, reader)
 //   calib/io/inp_number.hpp     reals on free-format .inp data lines
 //   calib/io/deck_text.hpp      line limits and wrapped comments of the file being written
@@ -25,3 +27,4 @@
 #include "calib/io/fixed_format.hpp"
 #include "calib/io/lsdyna_cards.hpp"
 #include "calib/io/radioss_cards.hpp"
+#include "calib/io/rubber_cards.hpp"
