@@ -135,7 +135,8 @@ TEST_CASE("Prony cards: Abaqus *VISCOELASTIC, TIME=PRONY reads back to the fitte
 // fields keep moduli and rates in fixed notation to 5e-8 (calib/io/fixed_format.hpp); the
 // inverse scales by mu0/mu_inf (sums and ratios of at most 5 such fields) and re-solves nu
 // through K, whose 1/(1 - 2nu) = 108 amplification of the PR field's error is undone by
-// dnu/dlnK ~ mu/(2K) = 0.003: 1e-6 bounds the read-back.
+// dnu/dlnK ~ mu/(2K) = 0.003: 1e-6 bounds the read-back (measured: 6.1e-8, C20 of the Yeoh
+// set, a negative field with one digit fewer).
 TEST_CASE("Prony cards: LS-DYNA MAT_077_H GI/BETAI read back to the fitted set", "[cards][prony]") {
   for (const CardSet& s : {prony_set(), yeoh_prony_set()}) {
     const std::string k = calib::io::lsdyna_keyword(s);
@@ -213,7 +214,7 @@ TEST_CASE("Prony cards: the solvers' G(t) and K from the cards are calib's", "[c
   CHECK(prel(law42.mu[0], 2.0 * p.g_inf() * s.tyre.A1) <= 1e-14);
 }
 
-TEST_CASE("Prony cards: no Prony terms, no change; bad terms refused", "[cards][prony]") {
+TEST_CASE("Prony cards: no Prony terms, no change, and bad terms refused", "[cards][prony]") {
   CardSet s = prony_set();
   s.tyre.prony_terms = 0;
   const std::string k = calib::io::lsdyna_keyword(s);
