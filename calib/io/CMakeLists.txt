@@ -3,6 +3,7 @@
 add_library(calib_io STATIC
   csv.cpp
   nominal.cpp
+  history.cpp
   atomic_file.cpp
   params.cpp
   text.cpp

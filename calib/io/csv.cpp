@@ -9,6 +9,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -158,7 +159,93 @@ struct Column {
   std::size_t index = 0;     // 0-based
   std::string suffix_guess;  // "kpa" in "stress_kpa": for the missing-unit hint
   bool unit_from_meta = false;
+  std::size_t unit_line = 0;  // the units row's line when the unit came from it
 };
+
+// Column names of Chinese test-machine exports (experiments/vhb4910: 时间 / 位移 / 力, time /
+// displacement / force, in GBK, the Windows code page 936, or in UTF-8): each name in UTF-8, its
+// GBK bytes, and its quantity. GBK is read only for these names (a header that is not UTF-8
+// is matched name by name from its first byte); any other text must be UTF-8.
+struct ForeignName {
+  std::string_view utf8, gbk, quantity;
+};
+constexpr std::array<ForeignName, 9> kForeignNames{{
+    {"\u8bd5\u9a8c\u529b", "\xCA\xD4\xD1\xE9\xC1\xA6", "force"},  // 试验力 test force
+    {"\u65f6\u95f4", "\xCA\xB1\xBC\xE4", "time"},                 // 时间 time
+    {"\u4f4d\u79fb", "\xCE\xBB\xD2\xC6", "displacement"},         // 位移 displacement
+    {"\u53d8\u5f62", "\xB1\xE4\xD0\xCE", "displacement"},         // 变形 deformation
+    {"\u8d1f\u8377", "\xB8\xBA\xBA\xC9", "force"},                // 负荷 load
+    {"\u8f7d\u8377", "\xD4\xD8\xBA\xC9", "force"},                // 载荷 load
+    {"\u5e94\u529b", "\xD3\xA6\xC1\xA6", "stress"},               // 应力 stress
+    {"\u5e94\u53d8", "\xD3\xA6\xB1\xE4", "strain"},               // 应变 strain
+    {"\u529b", "\xC1\xA6", "force"},                              // 力 force
+}};
+
+// Whether s is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, <= U+10FFFF).
+bool valid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      n = 1, cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      n = 2, cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      n = 3, cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + n >= s.size()) return false;  // truncated sequence
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    constexpr std::uint32_t kMin[4] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += n + 1;
+  }
+  return true;
+}
+
+// A header cell in GBK made of ASCII and the names above, in UTF-8; nullopt for any other byte.
+std::optional<std::string> gbk_names_to_utf8(std::string_view s) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    if (static_cast<unsigned char>(s[i]) < 0x80) {
+      out += s[i++];
+      continue;
+    }
+    const auto hit =
+        std::find_if(kForeignNames.begin(), kForeignNames.end(),
+                     [&](const ForeignName& f) { return s.substr(i).starts_with(f.gbk); });
+    if (hit == kForeignNames.end()) return std::nullopt;
+    out += hit->utf8;
+    i += hit->gbk.size();
+  }
+  return out;
+}
+
+// Printable text of bytes that are not UTF-8: non-ASCII bytes as \xNN.
+std::string escaped_bytes(std::string_view s) {
+  std::string out;
+  for (char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u < 0x80) {
+      out += ch;
+    } else {
+      constexpr char kHex[] = "0123456789ABCDEF";
+      out.append("\\x").append(1, kHex[u >> 4]).append(1, kHex[u & 15]);
+    }
+  }
+  return out;
+}
 
 // "stress [MPa]" / "stress (MPa)" / "nominal_stress_MPa" / "stress".
 void split_name_unit(Column& c) {
@@ -256,7 +343,11 @@ void apply_metadata(std::vector<Column>& cols, const json& meta, const std::stri
     const std::string& key = item.key();
     const json& val = item.value();
     const std::string where = "/columns/" + key;
+    // "#<n>" names the n-th column (1-based), for headers that are no usable text.
+    const auto position =
+        key.size() > 1 && key[0] == '#' ? to_integer(key.substr(1)) : std::nullopt;
     auto c = std::find_if(cols.begin(), cols.end(), [&](const Column& x) {
+      if (position) return static_cast<long long>(x.index) + 1 == *position;
       return lower(x.info.name) == lower(key) || lower(x.info.header) == lower(key);
     });
     if (c == cols.end())
@@ -299,7 +390,7 @@ void resolve_unit(Column& c, const std::string& path, std::size_t header_line,
   const std::string field = column_field(c.info.name, c.index + 1);
   // A unit from the JSON is the JSON's mistake, so point there.
   const std::string& upath = c.unit_from_meta ? meta_path : path;
-  const std::size_t uline = c.unit_from_meta ? 0 : header_line;
+  const std::size_t uline = c.unit_from_meta ? 0 : (c.unit_line ? c.unit_line : header_line);
   if (c.info.quantity.empty())
     throw InputError(
         path, header_line, field, InputRule::wrong_quantity,
@@ -398,6 +489,8 @@ std::optional<double> unit_factor(std::string_view q, std::string_view u) {
 }
 
 std::string infer_quantity(std::string_view column_name) {
+  for (const auto& f : kForeignNames)
+    if (trim(column_name) == f.utf8) return std::string(f.quantity);
   const auto t = name_tokens(column_name);
   const auto has = [&](std::initializer_list<const char*> words) {
     for (const auto& tok : t)
@@ -493,9 +586,23 @@ namespace {
 // blank lines dropped; the separator is the header's.
 struct Rows {
   std::optional<RowRef> header;
+  std::optional<RowRef> units;  // a units row under the header: "(s),(mm),(N)"
   std::vector<RowRef> rows;
   Sep sep = Sep::comma;
 };
+
+// A row whose every cell is a unit in brackets, "(mm)" or "[N]" (quotes stripped): the units
+// row that test-machine exports write under the column names.
+bool is_units_row(const std::vector<std::string>& cells) {
+  if (cells.empty()) return false;
+  for (const auto& cell : cells) {
+    const std::string_view c = unquote(cell);
+    if (c.size() < 2 ||
+        !((c.front() == '(' && c.back() == ')') || (c.front() == '[' && c.back() == ']')))
+      return false;
+  }
+  return true;
+}
 
 Rows read_rows(std::string_view text) {
   Rows r;
@@ -515,8 +622,10 @@ Rows read_rows(std::string_view text) {
     if (!r.header) {
       r.sep = detect_separator(t);
       r.header = RowRef{line_no, split_header(t, r.sep)};
+    } else if (auto cells = split(t, r.sep); r.rows.empty() && !r.units && is_units_row(cells)) {
+      r.units = RowRef{line_no, std::move(cells)};
     } else {
-      r.rows.push_back(RowRef{line_no, split(t, r.sep)});
+      r.rows.push_back(RowRef{line_no, std::move(cells)});
     }
     if (nl == text.size()) break;
   }
@@ -530,6 +639,12 @@ std::vector<Column> header_columns(const RowRef& header, const std::string& path
     Column c;
     c.info.header = header.cells[i];
     c.index = i;
+    // A GBK export's names become UTF-8 (kForeignNames); other bytes that are not UTF-8 are
+    // shown escaped, so that messages stay text (the metadata can name the column as "#<n>").
+    if (!valid_utf8(c.info.header)) {
+      const auto utf8 = gbk_names_to_utf8(c.info.header);
+      c.info.header = utf8 ? *utf8 : escaped_bytes(c.info.header);
+    }
     if (trim(c.info.header).empty())
       throw InputError(path, header.line, "column " + std::to_string(i + 1),
                        InputRule::missing_column, "empty header cell");
@@ -542,6 +657,29 @@ std::vector<Column> header_columns(const RowRef& header, const std::string& path
     cols.push_back(std::move(c));
   }
   return cols;
+}
+
+// The units row's units on the columns: one cell per column; a header that gives a unit too
+// must give the same one.
+void apply_units_row(std::vector<Column>& cols, const RowRef& units, const std::string& path,
+                     Sep sep) {
+  if (units.cells.size() != cols.size())
+    throw InputError(path, units.line, "units row", InputRule::ragged_row,
+                     std::to_string(units.cells.size()) + " cells, header has " +
+                         std::to_string(cols.size()) + " (separator " + sep_name(sep) + ")");
+  for (auto& c : cols) {
+    const std::string_view cell = unquote(units.cells[c.index]);
+    const std::string u(trim(cell.substr(1, cell.size() - 2)));
+    if (u.empty()) continue;
+    if (!c.info.unit.empty() && c.info.unit != u)
+      throw InputError(path, units.line, column_field(c.info.name, c.index + 1),
+                       InputRule::unknown_unit,
+                       quoted(std::string_view(u))
+                           .append(" in the units row contradicts the header unit ")
+                           .append(quoted(std::string_view(c.info.unit))));
+    c.info.unit = u;
+    c.unit_line = units.line;
+  }
 }
 
 // The x and y values of every row, in the curve's units; ragged rows, too few points and (if
@@ -585,6 +723,7 @@ Curve parse_curve(std::string_view text, const std::string& path, const CurveSpe
     throw InputError(path, 0, "", InputRule::empty, "no header row (only blank or '#' lines)");
   const RowRef& header = *r.header;
   std::vector<Column> cols = header_columns(header, path);
+  if (r.units) apply_units_row(cols, *r.units, path, r.sep);
   if (meta)
     apply_metadata(cols, *meta, meta_path.empty() ? path + ".json" : meta_path, header.line, path);
 

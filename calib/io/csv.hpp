@@ -6,13 +6,20 @@
 //     lines are skipped; separator ',' or ';' or whitespace, detected from the header row
 //     (';' if present, else ',' if present, else whitespace);
 //   - a unit per column, in the header:  "stress [MPa]", "stress (MPa)", "nominal_stress_MPa",
-//     "strain [%]"  — or in a metadata JSON beside the file, <file>.json ("x.csv.json") or
-//     <stem>.meta.json ("x.meta.json"):
+//     "strain [%]"; or in a units row right under the header whose every cell is a unit in
+//     brackets, as test machines export it: "(s),(mm),(N)"; or in a metadata JSON beside the
+//     file, <file>.json ("x.csv.json") or <stem>.meta.json ("x.meta.json"):
 //       { "columns": { "strain": {"quantity": "strain", "unit": "%"},
 //                      "stress": {"quantity": "stress", "unit": "kPa"} },
 //         "mode": "uniaxial", "specimen": {...}, "provenance": "..." }
 //     The JSON may name a column's quantity and/or unit; if the header also gives a unit they
-//     must agree. Everything in the JSON is handed back in Curve::meta.
+//     must agree. A key "#<n>" names the n-th column (1-based) whatever its header says.
+//     Everything in the JSON is handed back in Curve::meta.
+//   - column names in UTF-8. The Chinese names of test-machine exports are recognised in UTF-8
+//     and in GBK (code page 936): 时间 time, 位移 / 变形 displacement, 力 / 试验力 / 负荷 / 载荷
+//     force, 应力 stress, 应变 strain (experiments/vhb4910); a header cell in any other
+//     encoding is shown with its bytes escaped ("\xB2\xE2") and can be named by "#<n>".
+//   - cells may be quoted ("0.0200"); line ends LF or CRLF; a UTF-8 byte-order mark is skipped.
 //   - quantities (inferred from the column name, or "quantity" in the JSON) and units:
 //       stretch        -, 1, (none)
 //       strain         nominal (engineering): -, 1, mm/mm, fraction, (none) -> fraction; %

@@ -1,8 +1,9 @@
 # io_tests: CSV reader, atomic writer, card export/read-back. Test data: tests/io/bad/ (one file
-# per reader rule) and experiments/treloar/; paths are passed in as compile definitions so
+# per reader rule), experiments/treloar/ and the raw exports of experiments/vhb4910/; paths are passed in as compile definitions so
 # the tests run from any working directory.
 add_executable(io_tests
   csv_test.cpp
+  history_test.cpp
   atomic_file_test.cpp
   cards_test.cpp
   cards_yeoh_test.cpp
@@ -16,7 +17,8 @@ add_executable(io_tests
 target_link_libraries(io_tests PRIVATE calib_io calib_catch_main)
 target_compile_definitions(io_tests PRIVATE
   CALIB_IO_BAD_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bad"
-  CALIB_TRELOAR_DIR="${PROJECT_SOURCE_DIR}/experiments/treloar")
+  CALIB_TRELOAR_DIR="${PROJECT_SOURCE_DIR}/experiments/treloar"
+  CALIB_VHB_DIR="${PROJECT_SOURCE_DIR}/experiments/vhb4910")
 catch_discover_tests(io_tests EXTRA_ARGS -w NoTests)
 # The exported Abaqus card run by CalculiX (cards_calculix_test.cpp): the ccx runner and job.dat
 # parser live in calib_calculix (decks/calculix.hpp). Same ctest conventions as tests/decks:
