@@ -4,7 +4,8 @@ add_executable(models_tests
   homogeneous_test.cpp
   drucker_test.cpp
   rubber_law_test.cpp
-  yeoh_test.cpp)
+  yeoh_test.cpp
+  viscoelastic_point_test.cpp)
 target_link_libraries(models_tests PRIVATE calib_models calib_catch_main)
 catch_discover_tests(models_tests EXTRA_ARGS -w NoTests)
 
