@@ -2,7 +2,7 @@
 # The subcommands that do not depend on MPI are compiled once, as an object library shared by
 # `calib` and, with -DCALIB_MPI=ON, `calib-mpi`; main.cpp (the MPI session) and cmd_fit.cpp (the
 # MPI pool) are compiled for each (they test CALIB_HAVE_MPI, defined by calib_fit_mpi).
-add_library(calib_cli_commands OBJECT cmd_fit_curve.cpp cmd_drucker.cpp cmd_export.cpp cmd_export_deck.cpp cmd_simulate.cpp
+add_library(calib_cli_commands OBJECT cmd_fit_curve.cpp cmd_fit_history.cpp cmd_drucker.cpp cmd_export.cpp cmd_export_deck.cpp cmd_simulate.cpp
                                       cmd_make_synthetic.cpp cmd_scale_cords.cpp cmd_validate.cpp
                                       progress.cpp)  # the progress bar of simulate / fit / validate; tests/cli compiles it on its own
 target_link_libraries(calib_cli_commands PUBLIC calib_fit calib_decks calib_validation calib_synthetic calib_specimens calib_io CLI11::CLI11 fmt::fmt

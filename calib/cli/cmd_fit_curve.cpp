@@ -1,4 +1,5 @@
 // calib fit-curve: Mooney-Rivlin A1, A2 directly from homogeneous test curves (no FE).
+#include "calib/cli/cmd_fit_history.hpp"
 #include "calib/cli/command.hpp"
 #include "calib/cli/drucker_output.hpp"
 #include "calib/fit/curve_fit.hpp"
@@ -29,6 +30,7 @@ struct FitCurveArgs {
   double max_stretch = std::numeric_limits<double>::infinity();
   double min_stretch = 0.0;
   std::string out;
+  std::string definition, out_dir;  // the material-point history fit (cmd_fit_history.hpp)
 };
 
 // The i-th value of a per-curve option given 0 times (default), once (for all) or per curve.
@@ -179,6 +181,13 @@ void print_text(const FitCurveArgs& a, const std::string& formulation,
 }
 
 int run(const FitCurveArgs& a, const CommonFlags& flags) {
+  if (!a.definition.empty()) {
+    if (!a.csv.empty())
+      throw std::invalid_argument("--definition names the curves itself: give no CSV files");
+    return run_history_definition(a.definition, a.out_dir, flags);
+  }
+  if (a.csv.empty()) throw std::invalid_argument("give CSV files or --definition");
+  if (!a.out_dir.empty()) throw std::invalid_argument("--out-dir goes with --definition");
   const fit::CurveFitOptions opt = options_from(a);
   std::vector<fit::CurveData> curves;
   std::vector<nlohmann::json> conversions(a.csv.size());
@@ -204,8 +213,13 @@ Action add_fit_curve(CLI::App& app) {
                  "curve files: stretch, nominal or true strain, or displacement; nominal or true "
                  "stress, or force "
                  "(README: Input curves: accepted forms)")
-      ->required()
       ->check(CLI::ExistingFile);
+  app.add_option("--definition", a->definition,
+                 "a law with Prony terms fitted to measured time-stretch-stress histories at the "
+                 "material point (fits/vhb4910.json; calib/fit/history_definition.hpp)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--out-dir", a->out_dir,
+                 "with --definition: write the report here instead of the definition's folder");
   app.add_option("--mode", a->modes,
                  "uniaxial|equibiaxial|planar, once for all files or once per file (default: the "
                  "metadata's mode, else uniaxial)")
@@ -248,7 +262,8 @@ Action add_fit_curve(CLI::App& app) {
       "  calib fit-curve --mode uniaxial experiments/treloar/uniaxial.csv --mode equibiaxial "
       "experiments/treloar/equibiaxial.csv --json\n"
       "  calib fit-curve --gauge-length 75 --area 200 lab/force_displacement.csv   (README: Input "
-      "curves)");
+      "curves)\n"
+      "  calib fit-curve --definition fits/vhb4910.json   (rate-dependent, docs/vhb4910.md)");
   return [a](const CommonFlags& f) { return run(*a, f); };
 }
 

@@ -1,6 +1,8 @@
 # calib/fit: parameters, residuals and fits. The direct (closed-form) curve fits (curve_fit.cpp)
 # and the FE-specimen calibration framework.
 add_library(calib_fit STATIC curve_fit.cpp
+  # the material-point fit of measured histories (history_fit.hpp)
+  history_fit.cpp history_definition.cpp history_report.cpp
   parameters.cpp definition.cpp registry.cpp report.cpp plot.cpp svg.cpp png.cpp
   # the calibration loop (calibrate.hpp), one concept per file
   calibrate.cpp prepare_stages.cpp evaluator.cpp local_fit.cpp global_start.cpp

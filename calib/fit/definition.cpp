@@ -333,6 +333,14 @@ FitDefinition parse_definition(const json& j, const std::filesystem::path& base_
   return d;
 }
 
+void parse_material_object(const json& m, models::MaterialSet& material, const std::string& w) {
+  parse_material(m, material, w);
+}
+
+void parse_parameter_rows(const json& ps, ParameterTable& table, const std::string& w) {
+  parse_parameters(ps, table, w);
+}
+
 FitDefinition load_definition(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in)

@@ -191,4 +191,12 @@ FitDefinition parse_definition(const nlohmann::json& j, const std::filesystem::p
 // Reads the file (InputError if unreadable / not JSON) and parses it.
 FitDefinition load_definition(const std::filesystem::path& file);
 
+// The "material" object and the "parameters" rows as parse_definition reads them, for the
+// other definitions that share these keys (history_definition.hpp). Throw
+// std::invalid_argument naming `where`.
+void parse_material_object(const nlohmann::json& m, models::MaterialSet& material,
+                           const std::string& where);
+void parse_parameter_rows(const nlohmann::json& ps, ParameterTable& table,
+                          const std::string& where);
+
 }  // namespace calib::fit

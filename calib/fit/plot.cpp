@@ -106,16 +106,19 @@ PlotLayout layout_plot(const SvgPlot& p, const std::vector<SvgSeries>& series) {
   }
   L.texts.push_back({L.left + L.plot_w / 2, p.height - 12.0, p.xlabel, Anchor::middle});
   L.texts.push_back({16, L.top + L.plot_h / 2, p.ylabel, Anchor::middle, 12, true});
+  std::size_t rows = 0;
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
-    SeriesGeometry g{series_colour(k), s.markers, {}};
+    const Rgb colour = series_colour(s.colour >= 0 ? static_cast<std::size_t>(s.colour) : k);
+    SeriesGeometry g{colour, s.markers, {}};
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
       if (usable(s.x[i], s.y[i])) g.points.push_back({L.px(s.x[i]), L.py(s.y[i])});
     L.series.push_back(std::move(g));
+    if (s.label.empty()) continue;
     // Legend rows 16 px apart inside the frame's top-left corner; the sample sits left of the
     // label.
-    const double baseline = L.top + 14 + 16.0 * k;
-    L.legend.push_back({series_colour(k), s.markers, L.left + 14, baseline - 4});
+    const double baseline = L.top + 14 + 16.0 * static_cast<double>(rows++);
+    L.legend.push_back({colour, s.markers, L.left + 14, baseline - 4});
     L.texts.push_back({L.left + 28, baseline, s.label, Anchor::start});
   }
   return L;

@@ -20,9 +20,11 @@
 namespace calib::fit {
 
 struct SvgSeries {
-  std::string label;
+  std::string label;  // legend text; an empty label has no legend row
   std::vector<double> x, y;
   bool markers = false;  // markers only (measured) vs polyline (model)
+  int colour = -1;       // series_colour index; -1: the series' position (a measured curve and
+                         // its model share one colour when both give the same index)
 };
 
 // The plot description, shared by the SVG and the PNG back-ends.
@@ -75,7 +77,7 @@ struct PlotLayout {
   std::vector<PlotSegment> grid;  // light grey grid lines at the ticks
   std::vector<PlotText> texts;    // title, tick labels, axis labels, legend labels
   std::vector<SeriesGeometry> series;
-  std::vector<LegendEntry> legend;  // one per series, same order
+  std::vector<LegendEntry> legend;  // one per labelled series, same order
 
   // The data -> pixel mapping the series were drawn with (tests use it to find the curves).
   double px(double x) const;

@@ -1,7 +1,7 @@
 # calib/fit tests: one executable; the default suite stays under a few minutes on 2 cores,
 # longer runs carry the ctest label "validation" (Catch tag [validation]).
 add_executable(fit_tests fit_framework_test.cpp fit_fe_test.cpp plot_test.cpp report_html_test.cpp identifiability_test.cpp
-                         yeoh_fit_test.cpp
+                         yeoh_fit_test.cpp history_fit_test.cpp
                          peer_calculix_test.cpp quasi_static_guard_fit_test.cpp)
 target_link_libraries(fit_tests PRIVATE calib_fit calib_synthetic calib_catch_main)
 target_compile_definitions(fit_tests PRIVATE CALIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

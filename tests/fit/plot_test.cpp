@@ -147,3 +147,19 @@ TEST_CASE("write_plot_files: .svg and .png from one layout, the PNG decodes", "[
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
   CHECK(entries == 2);
 }
+
+TEST_CASE("a series may take another's colour, and an empty label has no legend row",
+          "[fit][plot]") {
+  // A measured curve and its model share a colour (calib/fit/history_report.cpp's loops).
+  const std::vector<double> x{1.0, 2.0}, y{0.0, 1.0};
+  const calib::fit::PlotLayout L =
+      calib::fit::layout_plot({.title = "t", .xlabel = "x", .ylabel = "y"},
+                              {{"a", x, y, true, 3}, {"", x, y, false, 3}, {"b", x, y, true}});
+  REQUIRE(L.series.size() == 3);
+  CHECK(L.series[0].colour.hex() == calib::fit::series_colour(3).hex());
+  CHECK(L.series[1].colour.hex() == calib::fit::series_colour(3).hex());
+  CHECK(L.series[2].colour.hex() == calib::fit::series_colour(2).hex());  // its position
+  REQUIRE(L.legend.size() == 2);
+  CHECK(L.legend[1].colour.hex() == calib::fit::series_colour(2).hex());
+  CHECK(L.legend[1].y - L.legend[0].y == Approx(16.0));  // rows close up over the gap
+}
