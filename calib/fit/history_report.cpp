@@ -49,7 +49,8 @@ HistoryFinding largest_misfit(const HistoryDefinition& d, const HistoryFitResult
                   100.0 * (r.predicted[worst][k] - c.stress[k]) / peak, peak * kKPa, c.lines[k])};
 }
 
-// Mean signed misfit of each phase, in % of each curve's peak measured stress.
+// Mean signed misfit of each phase, in % of each curve's peak measured stress (a mean within
+// 1 % of the peak is called no systematic offset).
 std::vector<HistoryFinding> phase_bias(const HistoryDefinition& d, const HistoryFitResult& r) {
   std::map<std::string, std::pair<double, std::size_t>> sum;
   std::map<std::string, double> worst;
@@ -70,8 +71,9 @@ std::vector<HistoryFinding> phase_bias(const HistoryDefinition& d, const History
     out.push_back({p, fmt::format("{} points: mean misfit (model - measured) {:+.3g} % of the "
                                   "curve's peak, largest {:+.3g} % ({})",
                                   s.second, mean, worst[p],
-                                  mean < 0 ? "the model runs below the data"
-                                           : "the model runs above the data")});
+                                  std::abs(mean) < 1.0 ? "no systematic offset"
+                                  : mean < 0           ? "the model runs below the data"
+                                                       : "the model runs above the data")});
   }
   return out;
 }

@@ -989,3 +989,46 @@ TEST_CASE(
         json_column(nlohmann::json::parse(split.out), "stress"));
   fs::remove_all(out);
 }
+
+TEST_CASE("fit-curve --definition fits the VHB 4910 histories and writes its report", "[cli]") {
+  // The full definition (24 raw exports, 591047 rows read): about 2 s in Release.
+  const fs::path out = fs::temp_directory_path() / ("calib_cli_vhb_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const RunResult r = run_calib("fit-curve --definition fits/vhb4910.json --out-dir '" +
+                                out.string() + "' --json --quiet");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["termination"] == "CONVERGENCE");
+  CHECK(j["curves"].size() == 24);
+  for (const auto& c : j["curves"]) CHECK(c["r2"].get<double>() > 0.9);
+  CHECK(j["parameters"].contains("prony_tau4_ms"));
+  for (const char* f : {"report.md", "result.json", "loops_0d01_s.svg", "loops_0d05_s.svg",
+                        "relaxation_ramp.svg", "relaxation_hold.svg"})
+    CHECK(fs::exists(out / f));
+  fs::remove_all(out);
+}
+
+TEST_CASE("fit-curve --definition with a bad CSV: exit 2, file and line, nothing written",
+          "[cli]") {
+  const fs::path dir =
+      fs::temp_directory_path() / ("calib_cli_vhbbad_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string csv = std::string(CALIB_SOURCE_DIR) + "/tests/io/bad/not_a_number.csv";
+  std::ofstream(dir / "d.json")
+      << R"({"name": "bad", "material": {"form": "yeoh", "prony_terms": 1},
+    "parameters": {"C10": {"free": true}},
+    "specimen": {"gauge_length_mm": 80, "area_mm2": 22},
+    "curves": [{"csv": ")"
+      << csv << R"(", "kind": "relaxation"}]})";
+  const RunResult r = run_calib("fit-curve --definition '" + (dir / "d.json").string() + "'");
+  CHECK(r.exit_code == 2);
+  // The reader asks for a time column first: the file has none (stretch, stress).
+  CHECK(r.err.find(csv + ":1: missing column: abscissa: no column named or measuring time") !=
+        std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out"));
+  CHECK(run_calib("fit-curve --definition fits/vhb4910.json experiments/treloar/uniaxial.csv")
+            .exit_code == 2);
+  fs::remove_all(dir);
+}

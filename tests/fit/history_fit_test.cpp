@@ -128,7 +128,8 @@ TEST_CASE("history fit of a real VHB 4910 subset converges", "[history]") {
         {{"csv", "single_step_relaxation/1d5.csv"}, {"kind", "relaxation"}}}}};
   const fit::HistoryDefinition d =
       fit::parse_history_definition(j, kSource / "experiments/vhb4910");
-  // The first row's force is the offset: 0d01_1d5.csv starts at -0.0012 N (PROVENANCE.md).
+  // The first row's force is the offset: 0d01_1d5.csv starts at -0.0012 N
+  // (experiments/vhb4910/PROVENANCE.md).
   CHECK(d.sources[0].offset_MPa == Approx(-0.0012 / 22.0));
   CHECK(d.curves[0].stress.front() == 0.0);
   CHECK(d.curves[0].fitted_points() < d.curves[0].stress.size());  // the slack end is left out

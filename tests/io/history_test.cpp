@@ -1,4 +1,4 @@
-// Raw test-machine exports (experiments/vhb4910, PROVENANCE.md): Chinese column names in GBK and
+// Raw test-machine exports (experiments/vhb4910/PROVENANCE.md): Chinese column names in GBK and
 // UTF-8, the units row "(s),(mm),(N)", quoted values, CRLF, leading blank lines; the measured
 // history reader (calib/io/history.hpp) on them; and the rules around the new forms: a ragged
 // or contradicting units row, an unknown unit there, a header that is no UTF-8 text and the
@@ -44,7 +44,7 @@ TEST_CASE("a GBK export with a units row reads as delivered", "[csv][history]") 
   CHECK(c.x_unit == "s");
   CHECK(c.y_unit == "N");
   CHECK(c.header_line == 2);
-  REQUIRE(c.x.size() == 5006);  // rows of the file (PROVENANCE.md)
+  REQUIRE(c.x.size() == 5006);  // rows of the file (experiments/vhb4910/PROVENANCE.md)
   CHECK(c.lines.front() == 4);
   // Row 2: "0.0200","0.0001","0.0036"; the last: "100.0780","-0.0006","-0.0092".
   CHECK(c.x[1] == Approx(20.0));  // ms
