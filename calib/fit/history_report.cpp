@@ -246,6 +246,33 @@ std::vector<fs::path> write_plots(const fs::path& dir, const HistoryDefinition& 
   return files;
 }
 
+// The fit per group (a rate, the relaxations): curves, lowest and mean R^2, pooled rms.
+std::string group_table(const HistoryDefinition& d, const HistoryFitResult& r) {
+  struct Sum {
+    std::size_t curves = 0, points = 0;
+    double r2_min = 1.0, r2_sum = 0.0, ss = 0.0;
+  };
+  std::vector<std::pair<std::string, Sum>> groups;
+  for (std::size_t i = 0; i < d.curves.size(); ++i) {
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const auto& g) { return g.first == d.curves[i].group; });
+    if (it == groups.end()) it = groups.insert(groups.end(), {d.curves[i].group, Sum{}});
+    Sum& g = it->second;
+    const std::size_t n = d.curves[i].fitted_points();
+    g.curves += 1, g.points += n;
+    g.r2_min = std::min(g.r2_min, r.stats[i].r2), g.r2_sum += r.stats[i].r2;
+    g.ss += r.stats[i].rms * r.stats[i].rms * static_cast<double>(n);
+  }
+  std::string md =
+      "\n| group | curves | fitted points | lowest R^2 | mean R^2 | rms [kPa] |\n"
+      "|---|---|---|---|---|---|\n";
+  for (const auto& [name, g] : groups)
+    md += fmt::format("| {} | {} | {} | {:.4f} | {:.4f} | {:.3g} |\n", name, g.curves, g.points,
+                      g.r2_min, g.r2_sum / static_cast<double>(g.curves),
+                      std::sqrt(g.ss / static_cast<double>(g.points)) * kKPa);
+  return md;
+}
+
 std::string interval_text(const HistoryFitResult& r, std::size_t j) {
   const double lo = r.ident.ci_low[j], hi = r.ident.ci_high[j];
   if (!std::isfinite(lo) || !std::isfinite(hi)) return "not determined";
@@ -324,6 +351,7 @@ std::string report_markdown(const HistoryDefinition& d, const HistoryFitResult& 
         (r.predicted[i][s.max_at] - c.stress[s.max_at]) * kKPa, c.time_ms[s.max_at] / 1e3,
         phase(c, d.sources[i], s.max_at));
   }
+  md += group_table(d, r);
   md += "\n## Where the law cannot follow the data\n\n";
   for (const auto& f : history_findings(d, r)) md += "- **" + f.topic + "**: " + f.text + "\n";
   md += "\n## Figures\n\n";
