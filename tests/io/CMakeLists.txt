@@ -1,6 +1,6 @@
 # io_tests: CSV reader, atomic writer, card export/read-back. Test data: tests/io/bad/ (one file
-# per reader rule), experiments/treloar/ and the raw exports of experiments/vhb4910/; paths are passed in as compile definitions so
-# the tests run from any working directory.
+# per reader rule), experiments/treloar/ and the raw exports of experiments/vhb4910/; paths are
+# passed in as compile definitions so the tests run from any working directory.
 add_executable(io_tests
   csv_test.cpp
   history_test.cpp
