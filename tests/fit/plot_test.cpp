@@ -66,14 +66,15 @@ TEST_CASE("plot layout: frame, ticks and the data-to-pixel mapping", "[fit][plot
   CHECK(L.series[2].points.at(0)[0] == Approx(345));
   CHECK(L.series[2].points.at(0)[1] == Approx(119.5));
   // Log y: one tick per decade; 1 .. 1000 spans three decades, so 10 sits a third of the way up.
-  const PlotLayout G =
-      layout_plot({.log_y = true}, {{"p", {0, 1, 2, 3}, {1, 10, 100, 1000}, false}});
+  const PlotLayout G = layout_plot({.title = {}, .xlabel = {}, .ylabel = {}, .log_y = true},
+                                   {{"p", {0, 1, 2, 3}, {1, 10, 100, 1000}, false}});
   CHECK(G.y0 == 0);
   CHECK(G.y1 == 3);
   CHECK(G.py(10) == Approx(370 - 334.0 / 3));
   CHECK(G.series[0].points.size() == 4);
   // Non-positive values cannot be drawn on log y: dropped, not mapped to -infinity.
-  const PlotLayout D = layout_plot({.log_y = true}, {{"p", {0, 1, 2}, {0.0, -1.0, 10.0}, false}});
+  const PlotLayout D = layout_plot({.title = {}, .xlabel = {}, .ylabel = {}, .log_y = true},
+                                   {{"p", {0, 1, 2}, {0.0, -1.0, 10.0}, false}});
   CHECK(D.series[0].points.size() == 1);
 }
 
@@ -83,7 +84,8 @@ TEST_CASE("SVG of the known plot: the same pixel positions as the layout", "[fit
   CHECK(svg.find("<circle cx=\"345\" cy=\"119.5\" r=\"3\"") != std::string::npos);
   CHECK(svg.find("stroke=\"#d62728\"") != std::string::npos);
   // Labels are user text: escaped.
-  const std::string esc = svg_plot({.title = "a<b & \"c\""}, {{"x<y>", {0, 1}, {0, 1}, false}});
+  const std::string esc = svg_plot({.title = "a<b & \"c\"", .xlabel = {}, .ylabel = {}},
+                                   {{"x<y>", {0, 1}, {0, 1}, false}});
   CHECK(esc.find("a&lt;b &amp; &quot;c&quot;") != std::string::npos);
   CHECK(esc.find("x&lt;y&gt;") != std::string::npos);
   CHECK(esc.find("a<b") == std::string::npos);

@@ -70,8 +70,8 @@ TEST_CASE("a UTF-8 export without quotes reads the same way", "[csv][history]") 
 }
 
 TEST_CASE("read_stretch_history: stretch 1 + d / L0, stress F / A0, time in ms", "[csv][history]") {
-  const calib::io::StretchHistory h =
-      calib::io::read_stretch_history(kGbk, {.gauge_length_mm = 80.0, .area_mm2 = 22.0});
+  const calib::io::StretchHistory h = calib::io::read_stretch_history(
+      kGbk, {.gauge_length_mm = 80.0, .area_mm2 = 22.0, .mode = {}});
   REQUIRE(h.time_ms.size() == 5006);
   CHECK(h.time_ms[1] == Approx(20.0));
   CHECK(h.stretch[1] == Approx(1.0 + 0.0001 / 80.0).epsilon(1e-15));
