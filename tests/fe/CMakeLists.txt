@@ -7,7 +7,8 @@ add_executable(fe_tests
   model_wave_test.cpp
   model_energy_test.cpp
   model_threads_test.cpp
-  model_failure_test.cpp)
+  model_failure_test.cpp
+  hex_viscoelastic_test.cpp)
 target_link_libraries(fe_tests PRIVATE calib_fe calib_catch_main)
 catch_discover_tests(fe_tests EXTRA_ARGS -w NoTests)
 
