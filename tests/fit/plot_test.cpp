@@ -66,14 +66,15 @@ TEST_CASE("plot layout: frame, ticks and the data-to-pixel mapping", "[fit][plot
   CHECK(L.series[2].points.at(0)[0] == Approx(345));
   CHECK(L.series[2].points.at(0)[1] == Approx(119.5));
   // Log y: one tick per decade; 1 .. 1000 spans three decades, so 10 sits a third of the way up.
-  const PlotLayout G =
-      layout_plot({.log_y = true}, {{"p", {0, 1, 2, 3}, {1, 10, 100, 1000}, false}});
+  const PlotLayout G = layout_plot({.title = {}, .xlabel = {}, .ylabel = {}, .log_y = true},
+                                   {{"p", {0, 1, 2, 3}, {1, 10, 100, 1000}, false}});
   CHECK(G.y0 == 0);
   CHECK(G.y1 == 3);
   CHECK(G.py(10) == Approx(370 - 334.0 / 3));
   CHECK(G.series[0].points.size() == 4);
   // Non-positive values cannot be drawn on log y: dropped, not mapped to -infinity.
-  const PlotLayout D = layout_plot({.log_y = true}, {{"p", {0, 1, 2}, {0.0, -1.0, 10.0}, false}});
+  const PlotLayout D = layout_plot({.title = {}, .xlabel = {}, .ylabel = {}, .log_y = true},
+                                   {{"p", {0, 1, 2}, {0.0, -1.0, 10.0}, false}});
   CHECK(D.series[0].points.size() == 1);
 }
 
@@ -83,7 +84,8 @@ TEST_CASE("SVG of the known plot: the same pixel positions as the layout", "[fit
   CHECK(svg.find("<circle cx=\"345\" cy=\"119.5\" r=\"3\"") != std::string::npos);
   CHECK(svg.find("stroke=\"#d62728\"") != std::string::npos);
   // Labels are user text: escaped.
-  const std::string esc = svg_plot({.title = "a<b & \"c\""}, {{"x<y>", {0, 1}, {0, 1}, false}});
+  const std::string esc = svg_plot({.title = "a<b & \"c\"", .xlabel = {}, .ylabel = {}},
+                                   {{"x<y>", {0, 1}, {0, 1}, false}});
   CHECK(esc.find("a&lt;b &amp; &quot;c&quot;") != std::string::npos);
   CHECK(esc.find("x&lt;y&gt;") != std::string::npos);
   CHECK(esc.find("a<b") == std::string::npos);
@@ -146,4 +148,20 @@ TEST_CASE("write_plot_files: .svg and .png from one layout, the PNG decodes", "[
   int entries = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
   CHECK(entries == 2);
+}
+
+TEST_CASE("a series may take another's colour, and an empty label has no legend row",
+          "[fit][plot]") {
+  // A measured curve and its model share a colour (calib/fit/history_report.cpp's loops).
+  const std::vector<double> x{1.0, 2.0}, y{0.0, 1.0};
+  const calib::fit::PlotLayout L =
+      calib::fit::layout_plot({.title = "t", .xlabel = "x", .ylabel = "y"},
+                              {{"a", x, y, true, 3}, {"", x, y, false, 3}, {"b", x, y, true}});
+  REQUIRE(L.series.size() == 3);
+  CHECK(L.series[0].colour.hex() == calib::fit::series_colour(3).hex());
+  CHECK(L.series[1].colour.hex() == calib::fit::series_colour(3).hex());
+  CHECK(L.series[2].colour.hex() == calib::fit::series_colour(2).hex());  // its position
+  REQUIRE(L.legend.size() == 2);
+  CHECK(L.legend[1].colour.hex() == calib::fit::series_colour(2).hex());
+  CHECK(L.legend[1].y - L.legend[0].y == Approx(16.0));  // rows close up over the gap
 }
