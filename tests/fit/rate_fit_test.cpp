@@ -75,9 +75,8 @@ TEST_CASE("impact_rate_split: rate > 0; small drop-hammer inertia; no rate witho
 
 // fits/table1_rate.json on the committed rate set: A1, A2 and the cord area within 3 %, every
 // g_i and tau_i within 10 %, each inside its reported 95 % interval, converged (calib issue 20's
-// target). Measured (2 threads, 1676 s on a loaded machine): it FAILS on A1 (-5.0 %) and on six
-// of the seven intervals; the last stage stops on the noise-floor rule at cost 0.734192, above
-// the 0.728333 of the set's own values (docs/calibration.md, "The rate fit").
+// target). It FAILS: the last stage descends the A1-tau1 valley slowly (after 950 s, A1 +12.8 %,
+// cost 0.628 against 0.587 at the set's own values; docs/calibration.md, "The rate fit").
 TEST_CASE("fits/table1_rate.json recovers the rubber, the cords and both Prony terms",
           "[validation][fit][table1_rate]") {
   auto def =
