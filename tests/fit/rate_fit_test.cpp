@@ -18,7 +18,7 @@ using namespace calib;
 using fit_test::rel;
 
 TEST_CASE(
-    "test_speed_mm_per_s: quasi-static specimens take it; impacts and non-positive values refuse",
+    "test_speed_mm_per_s: quasi-static specimens take it, impacts and non-positive values refuse",
     "[fit]") {
   const auto reg = fit::default_registry();
   CHECK_NOTHROW(reg.at("tension_y").make({{"test_speed_mm_per_s", 0.1}}));
@@ -52,7 +52,7 @@ TEST_CASE("test_speed_mm_per_s makes the slow and the fast tension_y of the rate
 // terms switched off (g1 = g2 = 0) has no rate part (the viscous run adds -0.0 overstress; the
 // long-term nu re-solved from K and mu0 agrees with nu to rounding: measured 1.1e-9 %, hence 1e-6 %
 // rather than 0).
-TEST_CASE("impact_rate_split: rate > 0; small drop-hammer inertia; no rate without terms",
+TEST_CASE("impact_rate_split: rate > 0, small drop-hammer inertia, no rate without terms",
           "[fit][long]") {
   const auto m = specimens::table1_rate_material();
   const auto s = fit::impact_rate_split(m, {6.0});
