@@ -225,7 +225,8 @@ TEST_CASE("exported Prony card: CalculiX 2.20 skips *VISCOELASTIC, runs the inst
   const std::size_t warn = log.find("Card image cannot be inter");
   REQUIRE(warn != std::string::npos);
   CHECK(log.find("*VISCOELASTIC,TIME=PRONY", warn) != std::string::npos);
-  const auto& rf = cx::parse_dat(dat).reactions.at("X1");
+  const auto parsed = cx::parse_dat(dat);
+  const auto& rf = parsed.reactions.at("X1");
   REQUIRE(rf.back().time == Approx(100.0));
   const double P_ccx = rf.back().value[0];  // unit reference area
   const auto law = calib::models::MooneyRivlinSplit<double>::from_nu(0.5, 4.2, 0.495);
