@@ -39,6 +39,10 @@ template <class T> T shear_modulus(const T& a1, const T& a2) { return T(2.0) * (
 template <class T> T bulk_modulus_from_nu(const T& mu0, const T& nu) {
   return T(2.0) * mu0 * (T(1.0) + nu) / (T(3.0) * (T(1.0) - T(2.0) * nu));
 }
+// Its inverse: the Poisson ratio of bulk modulus K and shear modulus mu.
+template <class T> T nu_from_moduli(const T& K, const T& mu) {
+  return (T(3.0) * K - T(2.0) * mu) / (T(2.0) * (T(3.0) * K + mu));
+}
 
 template <class T> struct Invariants { T I1, I2, I3; };
 

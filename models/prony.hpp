@@ -28,6 +28,7 @@
 #pragma once
 
 #include "models/material_set.hpp"
+#include "models/rubber_law.hpp"
 
 #include <array>
 #include <cmath>
@@ -149,15 +150,14 @@ inline MaterialSet long_term_material(MaterialSet m) {
   if (!p.active()) return m;
   const double ginf = p.g_inf();
   // K from the instantaneous constants: both split laws take it from nu and mu0 (theory 1.5,
-  // 1.8) as K = 2 mu0 (1 + nu) / (3 (1 - 2 nu)).
-  const double mu0 = m.form == RubberForm::split ? 2.0 * (m.A1 + m.A2) : 2.0 * m.A1;
-  const double K = 2.0 * mu0 * (1.0 + m.nu) / (3.0 * (1.0 - 2.0 * m.nu));
+  // 1.8).
+  const double mu0 = rubber_shear_modulus(m);
+  const double K = bulk_modulus_from_nu(mu0, m.nu);
   m.A1 *= ginf;
   m.A2 *= ginf;
   m.C20 *= ginf;
   m.C30 *= ginf;
-  const double mu = ginf * mu0;
-  m.nu = (3.0 * K - 2.0 * mu) / (2.0 * (3.0 * K + mu));
+  m.nu = nu_from_moduli(K, ginf * mu0);
   m.prony_terms = 0;
   return m;
 }

@@ -17,14 +17,6 @@ namespace {
   throw InputError(path, 0, field, InputRule::bad_card, what);
 }
 
-// Small-strain shear modulus of a split law's constants (docs/theory.md 1.5, 1.8).
-double split_mu0(const models::MaterialSet& m) {
-  return m.form == models::RubberForm::split ? 2.0 * (m.A1 + m.A2) : 2.0 * m.A1;
-}
-
-// nu of bulk modulus K and shear modulus mu: K = 2 mu (1 + nu) / (3 (1 - 2 nu)).
-double nu_of(double K, double mu) { return (3.0 * K - 2.0 * mu) / (2.0 * (3.0 * K + mu)); }
-
 void set_prony(models::MaterialSet& m, const std::vector<double>& g,
                const std::vector<double>& tau) {
   m.prony_terms = int(g.size());
@@ -46,7 +38,7 @@ LongTermCard long_term_card(const models::MaterialSet& m) {
   if (const auto e = models::prony_error(m)) throw std::invalid_argument("card export: " + *e);
   LongTermCard c;
   c.relaxed = models::long_term_material(m);
-  c.mu0 = split_mu0(m);
+  c.mu0 = models::rubber_shear_modulus(m);
   const auto p = models::prony_series(m);
   c.mu_inf = p.g_inf() * c.mu0;
   for (int i = 0; i < p.n; ++i) c.terms.push_back({p.g[i] * c.mu0, p.tau[i]});
@@ -57,7 +49,7 @@ models::MaterialSet instantaneous_material(const models::MaterialSet& relaxed,
                                            const std::vector<ShearTerm>& terms) {
   models::MaterialSet m = relaxed;
   if (terms.empty()) return m;
-  const double mu_inf = split_mu0(relaxed);
+  const double mu_inf = models::rubber_shear_modulus(relaxed);
   double mu0 = mu_inf;
   for (const auto& t : terms) mu0 += t.G;
   const double s = mu0 / mu_inf;
@@ -65,7 +57,7 @@ models::MaterialSet instantaneous_material(const models::MaterialSet& relaxed,
   m.A2 *= s;
   m.C20 *= s;
   m.C30 *= s;
-  m.nu = nu_of(models::bulk_modulus_from_nu(mu_inf, relaxed.nu), mu0);
+  m.nu = models::nu_from_moduli(models::bulk_modulus_from_nu(mu_inf, relaxed.nu), mu0);
   std::vector<double> g, tau;
   for (const auto& t : terms) g.push_back(t.G / mu0), tau.push_back(t.tau_ms);
   set_prony(m, g, tau);
@@ -124,7 +116,7 @@ models::MaterialSet rubber_material(const AbaqusMaterial& a, const std::string& 
     bad(path, "*MATERIAL, NAME=" + a.name, "no *HYPERELASTIC");
   }
   // D1 = 3 (1 - 2 nu) / (mu0 (1 + nu)) (docs/theory.md 1.5) solved for nu; K = 2 / D1.
-  m.nu = nu_of(2.0 / d1, mu0);
+  m.nu = models::nu_from_moduli(2.0 / d1, mu0);
   check_terms(a.viscoelastic.size(), path, "*VISCOELASTIC");
   std::vector<double> g, tau;
   for (const auto& row : a.viscoelastic) {
